@@ -1,0 +1,3 @@
+//! The `ascent` command.
+#![forbid(unsafe_code)]
+fn main() {}

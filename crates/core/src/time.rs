@@ -1,0 +1,127 @@
+//! Time scales at the edges of Ascent.
+//!
+//! Inside, every instant is a hifitime [`Epoch`] kept in GPST (or TAI):
+//! differences of UTC epochs across a leap second would be wrong by a second.
+//! At the edges Ascent also accepts GLONASS system time and Moscow decree
+//! time, both UTC + 3 h (GLONASS ICD 5.1, section 3.3.3), the scale of the
+//! paper's launch times.
+
+use hifitime::{Duration, Epoch, TimeScale};
+use std::str::FromStr;
+use thiserror::Error;
+
+/// Offset of GLONASS system time and of Moscow decree time from UTC, s.
+pub const MOSCOW_OFFSET_FROM_UTC_S: f64 = 3.0 * 3600.0;
+
+/// An epoch string that could not be read.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("cannot read epoch {text:?}: {reason}")]
+pub struct EpochError {
+    /// The text as given.
+    pub text: String,
+    /// Why it was refused.
+    pub reason: String,
+}
+
+/// Scale names accepted after the date that hifitime does not know itself.
+const UTC_PLUS_3H: [&str; 4] = ["GLONASST", "GLST", "MSK", "MSD"];
+
+/// Parses an ISO 8601 epoch with a time-scale suffix (`UTC`, `GPST`, `TAI`,
+/// `TT`, `GST`, `BDT`, or `GLONASST`/`MSK` for UTC + 3 h) and returns it in
+/// GPST. With no suffix the epoch is taken as UTC, as hifitime does.
+///
+/// ```
+/// use ascent_core::time::parse_epoch;
+/// let msk = parse_epoch("1998-01-29T19:33:42 MSK").unwrap();
+/// let utc = parse_epoch("1998-01-29T16:33:42 UTC").unwrap();
+/// assert_eq!(msk, utc);
+/// ```
+pub fn parse_epoch(text: &str) -> Result<Epoch, EpochError> {
+    let trimmed = text.trim();
+    let fail = |reason: String| EpochError {
+        text: text.to_string(),
+        reason,
+    };
+    let (body, suffix) = match trimmed.rsplit_once(' ') {
+        Some((b, s)) => (b.trim(), s.trim()),
+        None => (trimmed, ""),
+    };
+    let epoch = if UTC_PLUS_3H.contains(&suffix.to_ascii_uppercase().as_str()) {
+        let utc = Epoch::from_str(&format!("{body} UTC")).map_err(|e| fail(e.to_string()))?;
+        utc - Duration::from_seconds(MOSCOW_OFFSET_FROM_UTC_S)
+    } else {
+        Epoch::from_str(trimmed).map_err(|e| fail(e.to_string()))?
+    };
+    Ok(to_gpst(epoch))
+}
+
+/// The same instant, labelled in GPST.
+pub fn to_gpst(epoch: Epoch) -> Epoch {
+    epoch.to_time_scale(TimeScale::GPST)
+}
+
+/// GLONASS system time (UTC + 3 h) of an instant, as a "UTC" calendar
+/// reading shifted by three hours: the form GLONASS ephemerides give tb in.
+pub fn glonass_calendar(epoch: Epoch) -> Epoch {
+    epoch.to_time_scale(TimeScale::UTC) + Duration::from_seconds(MOSCOW_OFFSET_FROM_UTC_S)
+}
+
+/// The instant whose GLONASS system time reads as the given UTC-labelled epoch.
+pub fn from_glonass_calendar(reading: Epoch) -> Epoch {
+    to_gpst(
+        reading.to_time_scale(TimeScale::UTC) - Duration::from_seconds(MOSCOW_OFFSET_FROM_UTC_S),
+    )
+}
+
+/// ISO 8601 text of an epoch in GPST, e.g. `2020-06-25T06:00:00 GPST`.
+pub fn format_gpst(epoch: Epoch) -> String {
+    epoch.to_gregorian_str(TimeScale::GPST)
+}
+
+/// Seconds from `from` to `to` (scale-independent: hifitime counts TAI).
+pub fn seconds_between(from: Epoch, to: Epoch) -> f64 {
+    (to - from).to_seconds()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gpst_is_utc_plus_18_s_in_2020() {
+        // IERS Bulletin C: TAI − UTC = 37 s since 2017; GPST = TAI − 19 s.
+        let utc = parse_epoch("2020-06-25T00:00:00 UTC").unwrap();
+        let gps = parse_epoch("2020-06-25T00:00:18 GPST").unwrap();
+        assert_eq!(utc, gps);
+        assert_eq!(format_gpst(utc), "2020-06-25T00:00:18 GPST");
+    }
+
+    #[test]
+    fn difference_across_the_2016_leap_second() {
+        // 2016-12-31T23:59:60 UTC was inserted: 00:00:00 minus 23:59:59 is 2 s.
+        let a = parse_epoch("2016-12-31T23:59:59 UTC").unwrap();
+        let b = parse_epoch("2017-01-01T00:00:00 UTC").unwrap();
+        assert!((seconds_between(a, b) - 2.0).abs() < 1e-9);
+    }
+
+    #[test]
+    fn moscow_and_glonass_times_are_utc_plus_three_hours() {
+        let utc = parse_epoch("1998-01-29T16:33:42 UTC").unwrap();
+        assert_eq!(parse_epoch("1998-01-29T19:33:42 MSK").unwrap(), utc);
+        assert_eq!(parse_epoch("1998-01-29T19:33:42 GLONASST").unwrap(), utc);
+        let reading = glonass_calendar(utc);
+        assert_eq!(from_glonass_calendar(reading), utc);
+    }
+
+    #[test]
+    fn garbage_is_an_error_not_a_panic() {
+        for bad in [
+            "",
+            "yesterday",
+            "2020-13-45T99:99:99 UTC",
+            "2020-06-25T00:00:00 MARS",
+        ] {
+            assert!(parse_epoch(bad).is_err(), "{bad}");
+        }
+    }
+}
