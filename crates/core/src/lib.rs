@@ -18,4 +18,7 @@
 pub mod earth;
 pub mod frames;
 pub mod geodetic;
+pub mod hermite;
+pub mod nominal;
+mod nominal_csv;
 pub mod time;
