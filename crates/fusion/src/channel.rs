@@ -35,7 +35,7 @@ pub struct Observation {
 impl Observation {
     /// An observation with every one of the first `dim` components present.
     pub fn full(epoch: Epoch, values: &[f64]) -> Self {
-        let mut value = SVector::zeros();
+        let mut value = SVector::<f64, MAX_OBS_DIM>::zeros();
         let n = values.len().min(MAX_OBS_DIM);
         value.as_mut_slice()[..n].copy_from_slice(&values[..n]);
         Self {
