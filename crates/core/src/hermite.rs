@@ -4,6 +4,9 @@
 
 use nalgebra::Vector3;
 
+/// Position (m), velocity (m/s) and acceleration (m/s²), in that order.
+pub type PosVelAcc = (Vector3<f64>, Vector3<f64>, Vector3<f64>);
+
 /// One node of a table: time and the kinematic state there.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Node {
@@ -18,7 +21,7 @@ pub struct Node {
 }
 
 /// Position, velocity and acceleration interpolated at `t_s` in [n0.t_s, n1.t_s].
-pub fn interpolate(n0: &Node, n1: &Node, t_s: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+pub fn interpolate(n0: &Node, n1: &Node, t_s: f64) -> PosVelAcc {
     let h = n1.t_s - n0.t_s;
     let s = (t_s - n0.t_s) / h;
     match (n0.a_mps2, n1.a_mps2) {
@@ -52,7 +55,7 @@ fn cubic_basis(s: f64) -> [[f64; 4]; 3] {
     ]
 }
 
-fn cubic(n0: &Node, n1: &Node, h: f64, s: f64) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+fn cubic(n0: &Node, n1: &Node, h: f64, s: f64) -> PosVelAcc {
     let b = cubic_basis(s);
     let terms = [n0.r_m, n0.v_mps * h, n1.r_m, n1.v_mps * h];
     let combine = |w: &[f64; 4]| {
@@ -103,7 +106,7 @@ fn quintic(
     a1: &Vector3<f64>,
     h: f64,
     s: f64,
-) -> (Vector3<f64>, Vector3<f64>, Vector3<f64>) {
+) -> PosVelAcc {
     let b = quintic_basis(s);
     let terms = [
         n0.r_m,

@@ -11,7 +11,7 @@
 
 use crate::earth::{Ellipsoid, WGS84};
 use crate::frames::{LaunchSite, LocalFrame, Nssk};
-use crate::hermite::{self, Node};
+use crate::hermite::{self, Node, PosVelAcc};
 use hifitime::Epoch;
 use nalgebra::Vector3;
 use thiserror::Error;
@@ -70,6 +70,25 @@ pub struct Nominal {
     ellipsoid: Ellipsoid,
     ssk: LocalFrame,
     nodes: Vec<Node>,
+    source_frame: SourceFrame,
+}
+
+/// The frame a nominal table was given in (rows are kept in SSK either way).
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum SourceFrame {
+    /// Given in the launch frame.
+    Ssk,
+    /// Given in ECEF and converted.
+    Ecef,
+}
+
+impl std::fmt::Display for SourceFrame {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            SourceFrame::Ssk => "SSK",
+            SourceFrame::Ecef => "ECEF",
+        })
+    }
 }
 
 impl Nominal {
@@ -81,6 +100,7 @@ impl Nominal {
             ellipsoid: WGS84,
             ssk: site.ssk(&WGS84),
             nodes,
+            source_frame: SourceFrame::Ssk,
         })
     }
 
@@ -93,7 +113,14 @@ impl Nominal {
             v_mps: ssk.vector_from_ecef(&n.v_mps),
             a_mps2: n.a_mps2.map(|a| ssk.vector_from_ecef(&a)),
         };
-        Self::from_ssk_nodes(site, nodes.into_iter().map(to_ssk).collect())
+        let mut nominal = Self::from_ssk_nodes(site, nodes.into_iter().map(to_ssk).collect())?;
+        nominal.source_frame = SourceFrame::Ecef;
+        Ok(nominal)
+    }
+
+    /// The frame the table was given in.
+    pub fn source_frame(&self) -> SourceFrame {
+        self.source_frame
     }
 
     /// Reads the contract's nominal CSV; `source` names the file in errors,
@@ -152,10 +179,7 @@ impl Nominal {
     }
 
     /// Position, velocity and acceleration in SSK at `t_s` from lift-off.
-    pub fn state_ssk(
-        &self,
-        t_s: f64,
-    ) -> Result<(Vector3<f64>, Vector3<f64>, Vector3<f64>), OutsideNominal> {
+    pub fn state_ssk(&self, t_s: f64) -> Result<PosVelAcc, OutsideNominal> {
         let (start_s, end_s) = self.span_s();
         if !(t_s >= start_s && t_s <= end_s) {
             return Err(OutsideNominal {
@@ -223,6 +247,44 @@ fn check_nodes(nodes: &[Node]) -> Result<(), NominalBuildError> {
         }
     }
     Ok(())
+}
+
+impl std::fmt::Display for Nominal {
+    /// A one-paragraph description, as `ascent inspect` prints it.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        let g = &self.site.geodetic;
+        let (start_s, end_s) = self.span_s();
+        writeln!(f, "nominal trajectory, given in {}", self.source_frame)?;
+        writeln!(
+            f,
+            "  site {:.6}° {:.6}° {:.1} m, azimuth {:.4}°",
+            g.lat_rad.to_degrees(),
+            g.lon_rad.to_degrees(),
+            g.alt_m,
+            self.site.azimuth_rad.to_degrees()
+        )?;
+        writeln!(
+            f,
+            "  lift-off {}",
+            crate::time::format_gpst(self.site.liftoff)
+        )?;
+        writeln!(
+            f,
+            "  span {start_s} s to {end_s} s, {} rows",
+            self.nodes.len()
+        )?;
+        let with_acc = self.nodes[0].a_mps2.is_some();
+        writeln!(
+            f,
+            "  accelerations given: {}",
+            if with_acc {
+                "yes (quintic Hermite)"
+            } else {
+                "no (cubic Hermite)"
+            }
+        )?;
+        write!(f, "  discontinuities at: {:?} s", self.discontinuities_s())
+    }
 }
 
 #[cfg(test)]

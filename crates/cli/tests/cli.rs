@@ -1,0 +1,66 @@
+//! The binary's contract: exit codes and `error: FILE:LINE:` messages.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use std::process::Command;
+
+fn ascent(args: &[&str]) -> (i32, String, String) {
+    let out = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(args)
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .output()
+        .unwrap();
+    (
+        out.status.code().unwrap_or(-1),
+        String::from_utf8_lossy(&out.stdout).into_owned(),
+        String::from_utf8_lossy(&out.stderr).into_owned(),
+    )
+}
+
+#[test]
+fn inspect_describes_a_nominal_table() {
+    let (code, out, _) = ascent(&["inspect", "testdata/nominal/two_cubic_arcs_ssk.csv"]);
+    assert_eq!(code, 0);
+    assert!(
+        out.contains("given in SSK") && out.contains("12 rows"),
+        "{out}"
+    );
+    assert!(out.contains("discontinuities at: [50.0]"), "{out}");
+}
+
+#[test]
+fn malformed_nominal_exits_1_with_file_and_line() {
+    let dir = std::env::temp_dir().join(format!("ascent-cli-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let bad = dir.join("bad_nominal.csv");
+    std::fs::write(
+        &bad,
+        "# frame: SSK\n# epoch: 1998-01-29T16:33:42 UTC\n# site_lat_deg: 45.9\n# site_lon_deg: 63.3\n\
+         # site_alt_m: 90\n# azimuth_deg: 62\nt_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n\
+         0,0,0,0,0,0,0\n10,1,1,1,1,1,1\n5,2,2,2,2,2,2\n",
+    )
+    .unwrap();
+    let (code, out, err) = ascent(&["inspect", bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(out.is_empty(), "{out}");
+    let expected = format!("error: {}:10: ", bad.display());
+    assert!(err.starts_with(&expected), "{err}");
+    assert!(err.contains("does not increase"), "{err}");
+}
+
+#[test]
+fn missing_file_and_unknown_kind_exit_1() {
+    assert_eq!(ascent(&["inspect", "no/such/file.csv"]).0, 1);
+    let (code, _, err) = ascent(&["inspect", "README.md"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.starts_with("error: README.md:1: not a file kind"),
+        "{err}"
+    );
+}
+
+#[test]
+fn usage_errors_exit_2() {
+    assert_eq!(ascent(&["no-such-command"]).0, 2);
+    assert_eq!(ascent(&["inspect"]).0, 2);
+    assert_eq!(ascent(&["--help"]).0, 0);
+}
