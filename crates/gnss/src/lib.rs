@@ -1,0 +1,24 @@
+//! # ascent-gnss
+//!
+//! GPS and GLONASS for Ascent: readers for RINEX 3 navigation
+//! ([`nav`]) and observation ([`obs`]) files and SP3-c/d precise orbits
+//! ([`sp3`]); broadcast orbits and clocks ([`gps`] by IS-GPS-200,
+//! [`glonass`] by the GLONASS ICD, chosen per instant by [`ephemeris`]).
+//!
+//! Every reader returns a [`GnssError`] naming `file:line` for bad input;
+//! none panics.
+#![forbid(unsafe_code)]
+
+pub mod ephemeris;
+pub mod error;
+pub mod glonass;
+pub mod gps;
+pub mod nav;
+pub mod sat;
+pub mod state;
+pub mod text;
+
+pub use ephemeris::{Broadcast, SatelliteSource};
+pub use error::{EphemerisError, ErrorKind, GnssError};
+pub use sat::{SatId, System};
+pub use state::SatState;

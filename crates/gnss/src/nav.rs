@@ -1,0 +1,245 @@
+//! RINEX 3 navigation files (3.00–3.05): GPS LNAV and GLONASS records are
+//! kept; records of other systems are skipped whole; mixed files are fine.
+//!
+//! Records are split on layout, not on a per-version line count: a record
+//! starts with a satellite id in column 1 and goes on with lines that start
+//! with blanks. GPS records must have 8 lines, GLONASS 4 (≤ 3.04) or 5
+//! (3.05, with the extra status line).
+
+use crate::error::{ErrorKind, GnssError};
+use crate::glonass::GlonassEphemeris;
+use crate::gps::GpsEphemeris;
+use crate::sat::{SatId, System};
+use crate::text::{calendar, col, int, label, real, Lines};
+use hifitime::{Epoch, TimeScale};
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// Klobuchar ionosphere coefficients from the header (`GPSA`, `GPSB`).
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Klobuchar {
+    /// α0..α3: s, s/semicircle, s/semicircle², s/semicircle³.
+    pub alpha: [f64; 4],
+    /// β0..β3: s, s/semicircle, s/semicircle², s/semicircle³.
+    pub beta: [f64; 4],
+}
+
+/// What the header of a navigation file says that Ascent uses.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NavHeader {
+    /// Format version, e.g. 3.05.
+    pub version: f64,
+    /// Satellite system letter of the file (`M` for mixed).
+    pub system: char,
+    /// GPS Klobuchar coefficients, when both `GPSA` and `GPSB` are given.
+    pub klobuchar: Option<Klobuchar>,
+    /// `LEAP SECONDS` (GPST − UTC), when given.
+    pub leap_seconds: Option<i64>,
+}
+
+/// The content of a navigation file.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct NavData {
+    /// Header values.
+    pub header: NavHeader,
+    /// GPS LNAV ephemerides, in file order.
+    pub gps: Vec<GpsEphemeris>,
+    /// GLONASS ephemerides, in file order.
+    pub glonass: Vec<GlonassEphemeris>,
+    /// Records skipped, by system.
+    pub skipped: BTreeMap<System, usize>,
+}
+
+/// One record as read: its first line number, satellite, epoch fields and
+/// the numbers (three on the first line, four on each of the others).
+pub(crate) struct RawRecord {
+    /// Line number of the record's first line.
+    pub line: usize,
+    /// The satellite.
+    pub sat: SatId,
+    /// Epoch as written (time scale chosen by the caller).
+    pub epoch: Epoch,
+    /// The numbers, blank fields as `None`.
+    pub fields: Vec<Option<f64>>,
+}
+
+impl RawRecord {
+    /// Number of lines the record had.
+    pub fn lines(&self) -> usize {
+        1 + (self.fields.len() - 3) / 4
+    }
+
+    /// Line on which field `i` was.
+    pub fn line_of(&self, i: usize) -> usize {
+        if i < 3 {
+            self.line
+        } else {
+            self.line + 1 + (i - 3) / 4
+        }
+    }
+
+    /// Required field `i`.
+    pub fn get(&self, i: usize, name: &'static str, file: &str) -> Result<f64, GnssError> {
+        self.fields
+            .get(i)
+            .copied()
+            .flatten()
+            .ok_or_else(|| GnssError::at(file, self.line_of(i), ErrorKind::Missing(name)))
+    }
+}
+
+/// Reads a navigation file from disk (`.gz` or plain).
+pub fn read_nav(path: &Path) -> Result<NavData, GnssError> {
+    let text = crate::text::read_path(path)?;
+    parse_nav(&path.display().to_string(), &text)
+}
+
+/// Parses the text of a navigation file; `file` names it in errors.
+pub fn parse_nav(file: &str, text: &str) -> Result<NavData, GnssError> {
+    let mut lines = Lines::new(file, text);
+    let header = parse_header(&mut lines)?;
+    let mut data = NavData {
+        header,
+        ..NavData::default()
+    };
+    while let Some((n, line)) = lines.next_line() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let sat = col(line, 0, 3);
+        let sat = SatId::parse(sat)
+            .filter(|_| !line.starts_with(' '))
+            .ok_or_else(|| lines.error(n, ErrorKind::Satellite(sat.to_string())))?;
+        match sat.system {
+            System::Gps => data.gps.push(GpsEphemeris::from_raw(
+                &read_record(&mut lines, n, line, sat, TimeScale::GPST)?,
+                file,
+            )?),
+            System::Glonass => {
+                let raw = read_record(&mut lines, n, line, sat, TimeScale::UTC)?;
+                data.glonass.push(GlonassEphemeris::from_raw(&raw, file)?);
+            }
+            other => {
+                skip_continuation(&mut lines);
+                *data.skipped.entry(other).or_default() += 1;
+            }
+        }
+    }
+    Ok(data)
+}
+
+fn skip_continuation(lines: &mut Lines<'_>) {
+    while lines.peek().is_some_and(|l| l.starts_with(' ')) {
+        lines.next_line();
+    }
+}
+
+fn read_record(
+    lines: &mut Lines<'_>,
+    n: usize,
+    first: &str,
+    sat: SatId,
+    scale: TimeScale,
+) -> Result<RawRecord, GnssError> {
+    let fields6 = [
+        col(first, 4, 8),
+        col(first, 9, 11),
+        col(first, 12, 14),
+        col(first, 15, 17),
+        col(first, 18, 20),
+        col(first, 21, 23),
+    ];
+    let epoch = calendar(fields6, scale).map_err(|k| lines.error(n, k))?;
+    let mut fields = Vec::with_capacity(31);
+    for k in 0..3 {
+        fields.push(
+            real(col(first, 23 + 19 * k, 42 + 19 * k), "clock field")
+                .map_err(|e| lines.error(n, e))?,
+        );
+    }
+    while lines.peek().is_some_and(|l| l.starts_with(' ')) {
+        let Some((m, line)) = lines.next_line() else {
+            break;
+        };
+        if line.len() > 80 {
+            return Err(lines.error(m, ErrorKind::Range("line longer than 80 columns".into())));
+        }
+        for k in 0..4 {
+            fields.push(
+                real(col(line, 4 + 19 * k, 23 + 19 * k), "orbit field")
+                    .map_err(|e| lines.error(m, e))?,
+            );
+        }
+    }
+    Ok(RawRecord {
+        line: n,
+        sat,
+        epoch,
+        fields,
+    })
+}
+
+fn parse_header(lines: &mut Lines<'_>) -> Result<NavHeader, GnssError> {
+    let (n, first) = lines.require("the header")?;
+    let found = || {
+        first
+            .chars()
+            .take(60)
+            .collect::<String>()
+            .trim()
+            .to_string()
+    };
+    if label(first) != "RINEX VERSION / TYPE" || col(first, 20, 21) != "N" {
+        return Err(lines.error(
+            n,
+            ErrorKind::WrongType {
+                expected: "RINEX navigation",
+                found: found(),
+            },
+        ));
+    }
+    let version = real(col(first, 0, 9), "version")
+        .ok()
+        .flatten()
+        .unwrap_or(0.0);
+    if !(3.0..4.0).contains(&version) {
+        return Err(lines.error(n, ErrorKind::Version(col(first, 0, 9).trim().to_string())));
+    }
+    let mut h = NavHeader {
+        version,
+        system: col(first, 40, 41).chars().next().unwrap_or('G'),
+        ..NavHeader::default()
+    };
+    let (mut alpha, mut beta) = (None, None);
+    loop {
+        let (n, line) = lines.require("the header (no END OF HEADER)")?;
+        match label(line) {
+            "END OF HEADER" => break,
+            "IONOSPHERIC CORR" => {
+                let v = four_coefficients(line).map_err(|k| lines.error(n, k))?;
+                match col(line, 0, 4) {
+                    "GPSA" => alpha = Some(v),
+                    "GPSB" => beta = Some(v),
+                    _ => {}
+                }
+            }
+            "LEAP SECONDS" => {
+                h.leap_seconds =
+                    Some(int(col(line, 0, 6), "leap seconds").map_err(|k| lines.error(n, k))?);
+            }
+            _ => {}
+        }
+    }
+    if let (Some(alpha), Some(beta)) = (alpha, beta) {
+        h.klobuchar = Some(Klobuchar { alpha, beta });
+    }
+    Ok(h)
+}
+
+fn four_coefficients(line: &str) -> Result<[f64; 4], ErrorKind> {
+    let mut v = [0.0; 4];
+    for (k, slot) in v.iter_mut().enumerate() {
+        *slot = real(col(line, 5 + 12 * k, 17 + 12 * k), "ionosphere coefficient")?.unwrap_or(0.0);
+    }
+    Ok(v)
+}
