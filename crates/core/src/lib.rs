@@ -18,6 +18,7 @@
 pub mod earth;
 pub mod frames;
 pub mod geodetic;
+pub mod gravity;
 pub mod hermite;
 pub mod nominal;
 mod nominal_csv;
