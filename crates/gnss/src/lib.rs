@@ -14,7 +14,10 @@ pub mod error;
 pub mod glonass;
 pub mod gps;
 pub mod nav;
+pub mod obs;
+mod obs_header;
 pub mod sat;
+pub mod sp3;
 pub mod state;
 pub mod text;
 

@@ -104,6 +104,7 @@ impl std::str::FromStr for SatId {
 }
 
 #[cfg(test)]
+#[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
     use super::*;
 

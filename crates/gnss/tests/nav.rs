@@ -1,6 +1,8 @@
 //! The RINEX 3.05 mixed navigation file of ESBC00DNK, 2020-06-25, against
 //! the counts and values its provenance README reports.
 
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
 mod common;
 use ascent_gnss::nav::{parse_nav, read_nav};
 use ascent_gnss::{Broadcast, SatId, System};

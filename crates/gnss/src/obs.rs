@@ -1,0 +1,183 @@
+//! RINEX 3 observation files: C1C (m), D1C (Hz) and S1C (dB-Hz) of GPS and
+//! GLONASS satellites; other signals and systems are read past.
+//!
+//! Format: IGS/RTCM "RINEX 3.05", 2020, section 5 and tables A6–A9.
+
+use crate::error::{ErrorKind, GnssError};
+use crate::sat::{SatId, System};
+use crate::text::{calendar, col, int, real, Lines};
+use hifitime::{Epoch, TimeScale};
+use nalgebra::Vector3;
+use std::collections::BTreeMap;
+use std::path::Path;
+
+/// What the header of an observation file says that Ascent uses.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ObsHeader {
+    /// Format version, e.g. 3.05.
+    pub version: f64,
+    /// `MARKER NAME`.
+    pub marker: String,
+    /// `APPROX POSITION XYZ`, m.
+    pub approx_pos_m: Option<Vector3<f64>>,
+    /// Observation types by system, in file order.
+    pub types: BTreeMap<System, Vec<String>>,
+    /// GLONASS frequency channel by slot (`GLONASS SLOT / FRQ #`).
+    pub glonass_channels: BTreeMap<SatId, i8>,
+    /// `INTERVAL`, s.
+    pub interval_s: Option<f64>,
+    /// Time scale of the epochs (`TIME OF FIRST OBS`; GPS when absent).
+    pub time_scale: Option<TimeScale>,
+}
+
+/// The L1 C/A observables of one satellite at one epoch.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SatObs {
+    /// The satellite.
+    pub sat: SatId,
+    /// C1C pseudorange, m.
+    pub c1c_m: Option<f64>,
+    /// D1C Doppler, Hz (positive when approaching).
+    pub d1c_hz: Option<f64>,
+    /// S1C carrier-to-noise density, dB-Hz.
+    pub s1c_dbhz: Option<f64>,
+}
+
+/// One observation epoch.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ObsEpoch {
+    /// Receiver time tag, as an instant (GPST inside).
+    pub epoch: Epoch,
+    /// Epoch flag (0 OK, 1 power failure before this epoch).
+    pub flag: u8,
+    /// Receiver clock offset written with the epoch, s.
+    pub clock_offset_s: Option<f64>,
+    /// GPS and GLONASS satellites observed.
+    pub sats: Vec<SatObs>,
+}
+
+/// An observation file.
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ObsData {
+    /// Header values.
+    pub header: ObsHeader,
+    /// Epochs with flag 0 or 1, in file order.
+    pub epochs: Vec<ObsEpoch>,
+}
+
+/// Reads an observation file from disk (`.gz` or plain).
+pub fn read_obs(path: &Path) -> Result<ObsData, GnssError> {
+    let text = crate::text::read_path(path)?;
+    parse_obs(&path.display().to_string(), &text)
+}
+
+/// Parses the text of a RINEX 3 observation file; `file` names it in errors.
+pub fn parse_obs(file: &str, text: &str) -> Result<ObsData, GnssError> {
+    let mut lines = Lines::new(file, text);
+    let header = crate::obs_header::parse_header(&mut lines)?;
+    let scale = header.time_scale.unwrap_or(TimeScale::GPST);
+    let slots = Slots::new(&header);
+    let mut epochs = Vec::new();
+    while let Some((n, line)) = lines.next_line() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        if !line.starts_with('>') {
+            return Err(lines.error(
+                n,
+                ErrorKind::Range(format!(
+                    "expected an epoch line ('>'), found {:?}",
+                    col(line, 0, 20)
+                )),
+            ));
+        }
+        let (epoch, flag, count, clock_offset_s) =
+            epoch_line(line, scale).map_err(|k| lines.error(n, k))?;
+        let mut sats = Vec::with_capacity(count);
+        for _ in 0..count {
+            let (m, data) = lines.require("an epoch's records")?;
+            if flag <= 1 {
+                if let Some(o) = sat_line(data, &slots).map_err(|k| lines.error(m, k))? {
+                    sats.push(o);
+                }
+            }
+        }
+        if flag <= 1 {
+            epochs.push(ObsEpoch {
+                epoch,
+                flag,
+                clock_offset_s,
+                sats,
+            });
+        }
+    }
+    Ok(ObsData { header, epochs })
+}
+
+/// Where C1C, D1C and S1C sit in the record of each system.
+struct Slots {
+    gps: [Option<usize>; 3],
+    glonass: [Option<usize>; 3],
+}
+
+impl Slots {
+    fn new(h: &ObsHeader) -> Self {
+        let find = |sys| {
+            let types = h.types.get(&sys);
+            ["C1C", "D1C", "S1C"].map(|t| types.and_then(|v| v.iter().position(|x| x == t)))
+        };
+        Self {
+            gps: find(System::Gps),
+            glonass: find(System::Glonass),
+        }
+    }
+}
+
+fn epoch_line(line: &str, scale: TimeScale) -> Result<(Epoch, u8, usize, Option<f64>), ErrorKind> {
+    let f = [
+        col(line, 2, 6),
+        col(line, 7, 9),
+        col(line, 10, 12),
+        col(line, 13, 15),
+        col(line, 16, 18),
+        col(line, 18, 29),
+    ];
+    let epoch = calendar(f, scale).map(ascent_core::time::to_gpst);
+    let flag = int(col(line, 29, 32), "epoch flag")?;
+    let count = int(col(line, 32, 35), "number of satellites")?;
+    let clock = real(col(line, 41, 56), "receiver clock offset")?;
+    if !(0..=6).contains(&flag) || !(0..=999).contains(&count) {
+        return Err(ErrorKind::Range(format!(
+            "epoch flag {flag} or satellite count {count} out of range"
+        )));
+    }
+    // Event records (flag > 1) may have no date; only flags 0, 1 and 6 need one.
+    let epoch = match (epoch, flag) {
+        (Ok(e), _) => e,
+        (Err(_), 2..=5) => Epoch::from_gpst_seconds(0.0),
+        (Err(k), _) => return Err(k),
+    };
+    Ok((epoch, flag as u8, count as usize, clock))
+}
+
+fn sat_line(line: &str, slots: &Slots) -> Result<Option<SatObs>, ErrorKind> {
+    let id = col(line, 0, 3);
+    let sat = SatId::parse(id).ok_or_else(|| ErrorKind::Satellite(id.to_string()))?;
+    let idx = match sat.system {
+        System::Gps => slots.gps,
+        System::Glonass => slots.glonass,
+        _ => return Ok(None),
+    };
+    let value = |k: Option<usize>, name| -> Result<Option<f64>, ErrorKind> {
+        match k {
+            Some(k) => real(col(line, 3 + 16 * k, 17 + 16 * k), name),
+            None => Ok(None),
+        }
+    };
+    Ok(Some(SatObs {
+        sat,
+        c1c_m: value(idx[0], "C1C")?,
+        d1c_hz: value(idx[1], "D1C")?,
+        s1c_dbhz: value(idx[2], "S1C")?,
+    }))
+}
