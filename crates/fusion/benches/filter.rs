@@ -1,0 +1,2 @@
+//! Filter benchmarks (placeholder).
+fn main() {}

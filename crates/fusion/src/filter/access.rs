@@ -1,0 +1,107 @@
+//! Reading the filter's estimate and statistics, and re-expressing the
+//! estimate against another nominal trajectory.
+
+use super::Filter;
+use crate::error::FusionError;
+use crate::gate::ChannelId;
+use crate::guard::Recovery;
+use crate::process::ProcessModel;
+use crate::state::{StateLayout, POS, VEL};
+use crate::stats::ChannelStats;
+use ascent_core::nominal::Nominal;
+use hifitime::Epoch;
+use nalgebra::{SMatrix, SVector, Vector3};
+
+impl<const N: usize> Filter<N> {
+    /// The epoch of the current estimate.
+    pub fn epoch(&self) -> Epoch {
+        self.epoch
+    }
+
+    /// The deviation estimate x̂ (real − nominal, SSK).
+    pub fn state(&self) -> &SVector<f64, N> {
+        &self.x
+    }
+
+    /// Its covariance P.
+    pub fn covariance(&self) -> &SMatrix<f64, N, N> {
+        &self.p
+    }
+
+    /// 1σ of each state, √diag P.
+    pub fn sigma(&self) -> SVector<f64, N> {
+        self.p.diagonal().map(f64::sqrt)
+    }
+
+    /// The state layout.
+    pub fn layout(&self) -> &StateLayout {
+        &self.layout
+    }
+
+    /// The process model.
+    pub fn model(&self) -> &ProcessModel {
+        &self.model
+    }
+
+    /// Number of registered channels.
+    pub fn channel_count(&self) -> usize {
+        self.slots.len()
+    }
+
+    /// The name of channel `id`.
+    pub fn channel_name(&self, id: ChannelId) -> Option<&str> {
+        self.slots.get(id.0).map(|s| s.channel.name())
+    }
+
+    /// The statistics of channel `id`.
+    pub fn stats(&self, id: ChannelId) -> Option<&ChannelStats> {
+        self.slots.get(id.0).map(|s| &s.stats)
+    }
+
+    /// Every firing of the lock-out guard so far.
+    pub fn recoveries(&self) -> &[Recovery] {
+        &self.guard_state.events
+    }
+
+    /// Re-expresses the deviation against a new nominal table without
+    /// losing the estimate: x_new = x_old + nominal_old(t) − nominal_new(t)
+    /// for position, velocity and (if carried) acceleration, in SSK; P is
+    /// unchanged (the tables are exact). Both tables must share the launch
+    /// frame and cover the filter's epoch.
+    pub fn swap_nominal(&mut self, old: &Nominal, new: &Nominal) -> Result<(), FusionError> {
+        let t_s = old.t_s(self.epoch);
+        if old.site().geodetic != new.site().geodetic
+            || old.site().azimuth_rad != new.site().azimuth_rad
+        {
+            return Err(FusionError::Nominal {
+                t_s,
+                reason: "the two nominals have different launch frames".into(),
+            });
+        }
+        let outside = |e: ascent_core::nominal::OutsideNominal| FusionError::Nominal {
+            t_s,
+            reason: e.to_string(),
+        };
+        let (r0, v0, a0) = old.state_ssk(t_s).map_err(outside)?;
+        let (r1, v1, a1) = new.state_ssk(new.t_s(self.epoch)).map_err(outside)?;
+        let mut dx = SVector::<f64, N>::zeros();
+        put3(&mut dx, POS, &(r0 - r1));
+        put3(&mut dx, VEL, &(v0 - v1));
+        if let Some(acc) = self.layout.acc() {
+            put3(&mut dx, acc, &(a0 - a1));
+        }
+        self.x += dx;
+        if let Some(h) = &mut self.history {
+            h.shift_last(&dx);
+        }
+        Ok(())
+    }
+}
+
+fn put3<const N: usize>(x: &mut SVector<f64, N>, at: usize, v: &Vector3<f64>) {
+    for (k, value) in v.iter().enumerate() {
+        if let Some(e) = x.get_mut(at + k) {
+            *e = *value;
+        }
+    }
+}

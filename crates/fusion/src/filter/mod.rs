@@ -1,0 +1,305 @@
+//! The Kalman filter in "current estimate" form (paper eq. 8–13) over the
+//! deviation state, with a registry of channels, each with its own gate
+//! and statistics.
+
+use crate::channel::{Channel, Context, Linearization, Observation};
+use crate::dynamics::Dynamics;
+use crate::error::FusionError;
+use crate::gate::{ChannelId, CompiledGate, Disposition, GateConfig, RejectReason};
+use crate::guard::{GuardState, LockoutGuard};
+use crate::history::History;
+use crate::process::ProcessModel;
+use crate::state::StateLayout;
+use crate::stats::ChannelStats;
+use crate::update::{is_spd, prepare};
+
+mod access;
+use hifitime::Epoch;
+use nalgebra::{SMatrix, SVector};
+
+struct Slot<const N: usize> {
+    channel: Box<dyn Channel<N>>,
+    gate: CompiledGate,
+    stats: ChannelStats,
+}
+
+/// The estimator of the deviation state, N = `layout.dim()`.
+///
+/// Everything on the measurement path is fixed-size: after the channels are
+/// registered, [`Filter::predict_to`] and [`Filter::process`] do not
+/// allocate (history recording within its capacity included).
+pub struct Filter<const N: usize> {
+    layout: StateLayout,
+    model: ProcessModel,
+    epoch: Epoch,
+    x: SVector<f64, N>,
+    p: SMatrix<f64, N, N>,
+    slots: Vec<Slot<N>>,
+    guard: Option<LockoutGuard>,
+    guard_state: GuardState,
+    history: Option<History<N>>,
+    scratch: Linearization<N>,
+}
+
+impl<const N: usize> Filter<N> {
+    /// A filter at `epoch` with deviation `x0` and covariance `p0`, the
+    /// default [`LockoutGuard`], and no channels.
+    pub fn new(
+        layout: StateLayout,
+        model: ProcessModel,
+        epoch: Epoch,
+        x0: SVector<f64, N>,
+        p0: SMatrix<f64, N, N>,
+    ) -> Result<Self, FusionError> {
+        if layout.dim() != N {
+            return Err(FusionError::StateSize {
+                const_n: N,
+                layout_dim: layout.dim(),
+            });
+        }
+        model.check(&layout)?;
+        let p0 = (p0 + p0.transpose()) * 0.5;
+        if !is_spd(&p0) || !x0.iter().all(|v| v.is_finite()) {
+            return Err(FusionError::NotSpd("initial covariance"));
+        }
+        Ok(Self {
+            layout,
+            model,
+            epoch,
+            x: x0,
+            p: p0,
+            slots: Vec::new(),
+            guard: Some(LockoutGuard::default()),
+            guard_state: GuardState::new(epoch),
+            history: None,
+            scratch: Linearization::default(),
+        })
+    }
+
+    /// Replaces the lock-out guard (`None` disables it).
+    pub fn set_guard(&mut self, guard: Option<LockoutGuard>) {
+        self.guard = guard;
+    }
+
+    /// Registers a channel with its gate; the returned id names it in
+    /// [`Filter::process`].
+    pub fn add_channel(
+        &mut self,
+        channel: Box<dyn Channel<N>>,
+        gate: GateConfig,
+    ) -> Result<ChannelId, FusionError> {
+        let gate = CompiledGate::new(&gate)?;
+        self.slots.push(Slot {
+            channel,
+            gate,
+            stats: ChannelStats::default(),
+        });
+        self.guard_state.add_channel();
+        Ok(ChannelId(self.slots.len() - 1))
+    }
+
+    /// Starts recording the run for the smoother, with the current estimate
+    /// as the first step; room for `capacity` steps is reserved.
+    pub fn record_history(&mut self, capacity: usize) {
+        let mut h = History::with_capacity(capacity.max(1));
+        h.push_predicted(self.epoch, &SMatrix::identity(), &self.x, &self.p);
+        self.history = Some(h);
+    }
+
+    /// Stops recording and hands over the run recorded so far.
+    pub fn take_history(&mut self) -> Option<History<N>> {
+        self.history.take()
+    }
+
+    /// Predicts to `epoch` with the closed-form Φ, Q of models (a)/(b).
+    pub fn predict_to(&mut self, epoch: Epoch) -> Result<(), FusionError> {
+        self.advance(epoch, None)
+    }
+
+    /// Predicts to `epoch` with model (c): gravity gradient and Earth
+    /// rotation from `dynamics`, Φ and Q by Van Loan's method.
+    pub fn predict_to_with(
+        &mut self,
+        epoch: Epoch,
+        dynamics: &Dynamics,
+    ) -> Result<(), FusionError> {
+        self.advance(epoch, Some(dynamics))
+    }
+
+    /// Processes one measurement of channel `id`: predicts to its epoch
+    /// (models (a)/(b)), linearizes, gates and updates.
+    pub fn process(&mut self, id: ChannelId, obs: &Observation, ctx: &Context<'_>) -> Disposition {
+        self.process_inner(id, obs, ctx, None)
+    }
+
+    /// As [`Filter::process`], predicting with model (c).
+    pub fn process_with(
+        &mut self,
+        id: ChannelId,
+        obs: &Observation,
+        ctx: &Context<'_>,
+        dynamics: &Dynamics,
+    ) -> Disposition {
+        self.process_inner(id, obs, ctx, Some(dynamics))
+    }
+
+    fn advance(&mut self, epoch: Epoch, dynamics: Option<&Dynamics>) -> Result<(), FusionError> {
+        let dt = (epoch - self.epoch).to_seconds();
+        if dt < 0.0 {
+            return Err(FusionError::TimeReversed {
+                filter: self.epoch,
+                asked: epoch,
+            });
+        }
+        if dt == 0.0 {
+            return Ok(());
+        }
+        let mut phi = SMatrix::<f64, N, N>::zeros();
+        let mut q = SMatrix::<f64, N, N>::zeros();
+        match dynamics {
+            None => self.model.discretize(&self.layout, dt, &mut phi, &mut q),
+            Some(d) => self
+                .model
+                .discretize_with(&self.layout, dt, d, &mut phi, &mut q),
+        }
+        let x = phi * self.x;
+        let p = phi * self.p * phi.transpose() + q;
+        let p = (p + p.transpose()) * 0.5;
+        if !p.iter().chain(x.iter()).all(|v| v.is_finite()) {
+            return Err(FusionError::NotSpd("prediction is not finite"));
+        }
+        self.x = x;
+        self.p = p;
+        self.epoch = epoch;
+        if let Some(h) = &mut self.history {
+            h.push_predicted(epoch, &phi, &x, &p);
+        }
+        Ok(())
+    }
+
+    fn process_inner(
+        &mut self,
+        id: ChannelId,
+        obs: &Observation,
+        ctx: &Context<'_>,
+        dynamics: Option<&Dynamics>,
+    ) -> Disposition {
+        let i = id.0;
+        if i >= self.slots.len() {
+            return Disposition::failed(id, obs.epoch, RejectReason::UnknownChannel);
+        }
+        let prediction = self.advance(obs.epoch, dynamics);
+        if let Err(e) = prediction {
+            let reason = match e {
+                FusionError::TimeReversed { filter, .. } => RejectReason::TimeReversed {
+                    filter_epoch: filter,
+                },
+                _ => RejectReason::CovarianceNotSpd,
+            };
+            return self.fail(i, obs.epoch, reason);
+        }
+        self.scratch = Linearization::default();
+        let slot = &self.slots[i];
+        if let Err(e) = slot.channel.linearize(obs, ctx, &self.x, &mut self.scratch) {
+            return self.fail(i, obs.epoch, RejectReason::Channel(e));
+        }
+        if !linearization_is_finite(&self.scratch) {
+            return self.fail(i, obs.epoch, RejectReason::NotFinite);
+        }
+        match self.scratch.dim {
+            1 => self.gate_and_update::<1>(i, obs.epoch),
+            2 => self.gate_and_update::<2>(i, obs.epoch),
+            3 => self.gate_and_update::<3>(i, obs.epoch),
+            4..=6 => self.gate_and_update::<6>(i, obs.epoch),
+            d => self.fail(i, obs.epoch, RejectReason::BadDimension(d)),
+        }
+    }
+
+    fn fail(&mut self, i: usize, epoch: Epoch, reason: RejectReason) -> Disposition {
+        if let Some(s) = self.slots.get_mut(i) {
+            s.stats.failed += 1;
+        }
+        Disposition::failed(ChannelId(i), epoch, reason)
+    }
+
+    /// Gates the linearization in `scratch` on an M-row kernel and, if it
+    /// passes, updates; the lock-out guard may inflate P and gate again.
+    fn gate_and_update<const M: usize>(&mut self, i: usize, epoch: Epoch) -> Disposition {
+        let lin = self.scratch;
+        let mut disposition =
+            Disposition::failed(ChannelId(i), epoch, RejectReason::UnknownChannel);
+        disposition.dim = lin.dim;
+        disposition.component = lin.component;
+        disposition.innovation = lin.innovation;
+        for r in lin.dim..lin.innovation.len() {
+            disposition.innovation[r] = 0.0;
+        }
+        let mut prep = match prepare::<N, M>(&self.p, &lin) {
+            Ok(p) => p,
+            Err(reason) => return self.fail_with(i, disposition, reason),
+        };
+        let gate = self.slots[i].gate;
+        let mut verdict = gate.test(lin.dim, &prep.normalized, prep.nis);
+        if verdict.is_err() && self.guard_fires(i, epoch) {
+            disposition.recovered = true;
+            prep = match prepare::<N, M>(&self.p, &lin) {
+                Ok(p) => p,
+                Err(reason) => return self.fail_with(i, disposition, reason),
+            };
+            verdict = gate.test(lin.dim, &prep.normalized, prep.nis);
+        }
+        disposition.sigma = prep.sigma;
+        disposition.nis = prep.nis;
+        let stats = &mut self.slots[i].stats;
+        match verdict {
+            Err(reason) => {
+                stats.record_rejected();
+                disposition.outcome = Err(reason);
+            }
+            Ok(()) => match prep.apply(&mut self.x, &mut self.p) {
+                Ok(()) => {
+                    stats.record_used(prep.nis, lin.dim);
+                    self.guard_state.used(i, epoch);
+                    if let Some(h) = &mut self.history {
+                        h.set_filtered(&self.x, &self.p);
+                    }
+                    disposition.outcome = Ok(());
+                }
+                Err(reason) => return self.fail_with(i, disposition, reason),
+            },
+        }
+        disposition
+    }
+
+    fn fail_with(&mut self, i: usize, mut d: Disposition, reason: RejectReason) -> Disposition {
+        self.slots[i].stats.failed += 1;
+        d.outcome = Err(reason);
+        d
+    }
+
+    /// Counts a gate rejection with the guard; if it fires, inflates P.
+    fn guard_fires(&mut self, i: usize, epoch: Epoch) -> bool {
+        let Some(cfg) = self.guard else {
+            return false;
+        };
+        if self.guard_state.rejected(&cfg, i, epoch).is_none() {
+            return false;
+        }
+        let inflated = self.p * cfg.inflation;
+        if let Some(h) = &mut self.history {
+            h.inflate_last(&(inflated - self.p), &inflated);
+        }
+        self.p = inflated;
+        self.slots[i].stats.recoveries += 1;
+        true
+    }
+}
+
+fn linearization_is_finite<const N: usize>(lin: &Linearization<N>) -> bool {
+    let d = lin.dim.min(lin.innovation.len());
+    (0..d).all(|i| {
+        lin.innovation[i].is_finite()
+            && lin.h.row(i).iter().all(|v| v.is_finite())
+            && lin.r.row(i).iter().take(d).all(|v| v.is_finite())
+    })
+}

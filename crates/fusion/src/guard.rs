@@ -1,0 +1,143 @@
+//! The lock-out guard: a filter that has drifted away from the truth
+//! (an unmodelled manoeuvre, a too-optimistic Q) rejects every measurement
+//! by its own too-small covariance and would never recover. The guard
+//! detects that and re-opens the gates.
+//!
+//! # The rule
+//!
+//! Gate rejections (not channel failures) are counted since the last used
+//! measurement. The filter is judged to have drifted, rather than a sensor
+//! to have failed, when either
+//!
+//! 1. **stall**: no measurement of any channel has been used for
+//!    `stall_s` seconds while at least `min_rejections` were rejected by the
+//!    gate (every channel disagrees with the filter); or
+//! 2. **agreement**: at least `quorum` distinct channels are each in a run
+//!    of at least `consecutive` gate rejections (independent sensors that
+//!    agree with each other and not with the filter).
+//!
+//! A single channel in a long run of rejections while the others are used
+//! is the channel's fault: the guard does not act (the run is visible in its
+//! [`crate::filter::ChannelStats::consecutive_rejections`]).
+//!
+//! When the rule fires, P is multiplied by `inflation` (a fading reset that
+//! keeps the correlations and the estimate), the event is counted, the runs
+//! and the stall window restart, and the measurement that tripped the rule
+//! is gated again against the inflated covariance and used if it passes.
+//! If the filter is still off, the rule fires again after another window,
+//! so P grows geometrically until the measurements are re-admitted: the
+//! filter cannot stay locked out.
+
+use hifitime::Epoch;
+use serde::{Deserialize, Serialize};
+
+/// Parameters of the lock-out guard.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct LockoutGuard {
+    /// Stall rule: seconds without a used measurement.
+    pub stall_s: f64,
+    /// Stall rule: gate rejections needed within that time.
+    pub min_rejections: u32,
+    /// Agreement rule: run length of consecutive rejections per channel.
+    pub consecutive: u32,
+    /// Agreement rule: channels that must be in such a run at once.
+    pub quorum: usize,
+    /// Factor applied to P when the guard fires (> 1).
+    pub inflation: f64,
+}
+
+impl Default for LockoutGuard {
+    /// 10 s (the paper's output latency), 5 rejections; 5 in a row on 2
+    /// channels; P × 100 (σ × 10).
+    fn default() -> Self {
+        Self {
+            stall_s: 10.0,
+            min_rejections: 5,
+            consecutive: 5,
+            quorum: 2,
+            inflation: 100.0,
+        }
+    }
+}
+
+/// One firing of the guard.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Recovery {
+    /// When it fired.
+    pub epoch: Epoch,
+    /// Which rule fired.
+    pub rule: RecoveryRule,
+}
+
+/// The rule that fired.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub enum RecoveryRule {
+    /// No measurement used for `stall_s`.
+    Stall,
+    /// `quorum` channels in runs of `consecutive` rejections.
+    Agreement,
+}
+
+/// The guard's running state inside a filter.
+#[derive(Debug, Clone)]
+pub(crate) struct GuardState {
+    /// Start of the stall window: the last use, or the last recovery.
+    window_start: Epoch,
+    rejections_in_window: u32,
+    /// Per channel: current run of gate rejections since the last recovery.
+    runs: Vec<u32>,
+    /// Every firing, in order (allocates only when the guard fires).
+    pub(crate) events: Vec<Recovery>,
+}
+
+impl GuardState {
+    pub(crate) fn new(epoch: Epoch) -> Self {
+        Self {
+            window_start: epoch,
+            rejections_in_window: 0,
+            runs: Vec::new(),
+            events: Vec::new(),
+        }
+    }
+
+    pub(crate) fn add_channel(&mut self) {
+        self.runs.push(0);
+    }
+
+    /// Records a used measurement.
+    pub(crate) fn used(&mut self, channel: usize, epoch: Epoch) {
+        self.window_start = epoch;
+        self.rejections_in_window = 0;
+        if let Some(r) = self.runs.get_mut(channel) {
+            *r = 0;
+        }
+    }
+
+    /// Records a gate rejection and says whether the guard fires.
+    pub(crate) fn rejected(
+        &mut self,
+        cfg: &LockoutGuard,
+        channel: usize,
+        epoch: Epoch,
+    ) -> Option<RecoveryRule> {
+        self.rejections_in_window += 1;
+        if let Some(r) = self.runs.get_mut(channel) {
+            *r += 1;
+        }
+        let stalled = (epoch - self.window_start).to_seconds() >= cfg.stall_s
+            && self.rejections_in_window >= cfg.min_rejections;
+        let agreeing = self.runs.iter().filter(|&&r| r >= cfg.consecutive).count();
+        let rule = if stalled {
+            RecoveryRule::Stall
+        } else if cfg.quorum > 0 && agreeing >= cfg.quorum {
+            RecoveryRule::Agreement
+        } else {
+            return None;
+        };
+        self.window_start = epoch;
+        self.rejections_in_window = 0;
+        self.runs.iter_mut().for_each(|r| *r = 0);
+        self.events.push(Recovery { epoch, rule });
+        Some(rule)
+    }
+}

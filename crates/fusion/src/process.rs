@@ -1,0 +1,221 @@
+//! Process models: how the deviation state evolves between measurements
+//! and how much it may wander (paper eq. 5, 6, 9).
+//!
+//! * (a) [`Kinematics::WhiteAcceleration`]: the 6-state (r, v) deviation
+//!   driven by white acceleration (paper eq. 5 with G = 0).
+//! * (b) [`Kinematics::RandomWalkAcceleration`] and
+//!   [`Kinematics::GaussMarkovAcceleration`]: acceleration as a state, the
+//!   paper's "uniformly accelerated" deviation with a slowly wandering
+//!   acceleration.
+//! * (c) either of the above plus the gravity gradient and the Earth-rotation
+//!   terms, supplied per step as [`crate::dynamics::Dynamics`] (paper eq. 6);
+//!   Φ and Q then come from Van Loan's matrix exponential.
+//!
+//! The receiver clock is the standard two-state model (bias, drift) and the
+//! GLONASS − GPS offset a slow random walk; all in metres.
+
+use crate::error::FusionError;
+use crate::kinematics::axis_blocks;
+use crate::state::StateLayout;
+use nalgebra::{Matrix3, SMatrix};
+use serde::{Deserialize, Serialize};
+
+/// Speed of light, m/s.
+const C_MPS: f64 = 299_792_458.0;
+
+/// The kinematic part of the process model, isotropic over the three SSK axes.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Kinematics {
+    /// (a) White acceleration of spectral density `q_m2ps3` (m²/s³) per
+    /// axis; for the 6-state layout without acceleration (paper eq. 5).
+    WhiteAcceleration {
+        /// Spectral density of the acceleration noise, m²/s³.
+        q_m2ps3: f64,
+    },
+    /// (b) Acceleration state driven by white jerk of spectral density
+    /// `q_m2ps5` (m²/s⁵): a random walk of the acceleration.
+    RandomWalkAcceleration {
+        /// Spectral density of the jerk noise, m²/s⁵.
+        q_m2ps5: f64,
+    },
+    /// (b) Acceleration state as a first-order Gauss–Markov process,
+    /// ȧ = −a/τ + w, with steady-state standard deviation `sigma_mps2`.
+    GaussMarkovAcceleration {
+        /// Correlation time τ, s.
+        tau_s: f64,
+        /// Steady-state σ of the acceleration deviation, m/s².
+        sigma_mps2: f64,
+    },
+}
+
+impl Kinematics {
+    /// Number of kinematic orders per axis: 2 (r, v) or 3 (r, v, a).
+    pub fn chain_len(&self) -> usize {
+        match self {
+            Self::WhiteAcceleration { .. } => 2,
+            _ => 3,
+        }
+    }
+
+    /// Decay rate β = 1/τ of the driven state (0 for a random walk), 1/s.
+    pub fn beta(&self) -> f64 {
+        match *self {
+            Self::GaussMarkovAcceleration { tau_s, .. } => 1.0 / tau_s,
+            _ => 0.0,
+        }
+    }
+
+    /// Spectral density of the white noise driving the last state.
+    pub fn q(&self) -> f64 {
+        match *self {
+            Self::WhiteAcceleration { q_m2ps3 } => q_m2ps3,
+            Self::RandomWalkAcceleration { q_m2ps5 } => q_m2ps5,
+            Self::GaussMarkovAcceleration { tau_s, sigma_mps2 } => {
+                2.0 * sigma_mps2 * sigma_mps2 / tau_s
+            }
+        }
+    }
+
+    /// The per-axis closed-form Φ and Q over `dt` (leading `chain_len` block).
+    pub fn axis_transition(&self, dt_s: f64) -> (Matrix3<f64>, Matrix3<f64>) {
+        axis_blocks(self.chain_len(), self.beta(), self.q(), dt_s)
+    }
+}
+
+/// The two-state receiver clock: bias b (m) and drift d (m/s),
+/// ḃ = d + w_b, ḋ = w_d.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ClockModel {
+    /// Spectral density of the bias (white frequency) noise, m²/s.
+    pub q_bias_m2ps: f64,
+    /// Spectral density of the drift (random-walk frequency) noise, m²/s³.
+    pub q_drift_m2ps3: f64,
+}
+
+impl ClockModel {
+    /// From the Allan-variance power-law coefficients h₀ and h₋₂ of the
+    /// oscillator: q_b = c² h₀/2, q_d = 2π² c² h₋₂.
+    pub fn from_allan(h0: f64, h_minus2: f64) -> Self {
+        let c2 = C_MPS * C_MPS;
+        Self {
+            q_bias_m2ps: c2 * h0 / 2.0,
+            q_drift_m2ps3: 2.0 * std::f64::consts::PI.powi(2) * c2 * h_minus2,
+        }
+    }
+
+    /// A temperature-compensated crystal (h₀ = 2e−19, h₋₂ = 2e−20).
+    pub fn tcxo() -> Self {
+        Self::from_allan(2e-19, 2e-20)
+    }
+
+    /// Φ and Q of (bias, drift) over `dt`.
+    pub fn transition(&self, dt: f64) -> ([[f64; 2]; 2], [[f64; 2]; 2]) {
+        let (qb, qd) = (self.q_bias_m2ps, self.q_drift_m2ps3);
+        let q01 = qd * dt * dt / 2.0;
+        (
+            [[1.0, dt], [0.0, 1.0]],
+            [[qb * dt + qd * dt.powi(3) / 3.0, q01], [q01, qd * dt]],
+        )
+    }
+}
+
+/// The complete process model of the deviation state.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ProcessModel {
+    /// Position, velocity and (optionally) acceleration.
+    pub kinematics: Kinematics,
+    /// Receiver clock, used when the layout carries one.
+    pub clock: ClockModel,
+    /// Random-walk spectral density of the GLONASS − GPS offset, m²/s.
+    pub q_glonass_offset_m2ps: f64,
+}
+
+impl ProcessModel {
+    /// A model with only kinematics (clock noise as for a TCXO, a very slow
+    /// GLONASS offset of 1e−4 m²/s).
+    pub fn new(kinematics: Kinematics) -> Self {
+        Self {
+            kinematics,
+            clock: ClockModel::tcxo(),
+            q_glonass_offset_m2ps: 1e-4,
+        }
+    }
+
+    /// Checks that the model fits `layout` and its parameters are valid.
+    pub fn check(&self, layout: &StateLayout) -> Result<(), FusionError> {
+        let has_acc_model = self.kinematics.chain_len() == 3;
+        if has_acc_model != layout.acceleration {
+            return Err(FusionError::ModelLayout(if layout.acceleration {
+                "acceleration states need an acceleration model (random walk or Gauss–Markov)"
+            } else {
+                "an acceleration model needs acceleration states in the layout"
+            }));
+        }
+        let checks = [
+            ("kinematic noise density", self.kinematics.q()),
+            ("clock bias noise density", self.clock.q_bias_m2ps),
+            ("clock drift noise density", self.clock.q_drift_m2ps3),
+            ("GLONASS offset noise density", self.q_glonass_offset_m2ps),
+            ("decay rate 1/τ", self.kinematics.beta()),
+        ];
+        for (what, value) in checks {
+            if !(value.is_finite() && value >= 0.0) {
+                return Err(FusionError::Config { what, value });
+            }
+        }
+        Ok(())
+    }
+
+    /// Closed-form Φ and Q over `dt_s` for models (a) and (b) (paper eq. 9).
+    pub fn discretize<const N: usize>(
+        &self,
+        layout: &StateLayout,
+        dt_s: f64,
+        phi: &mut SMatrix<f64, N, N>,
+        q: &mut SMatrix<f64, N, N>,
+    ) {
+        phi.fill_with_identity();
+        q.fill(0.0);
+        let (phi_axis, q_axis) = self.kinematics.axis_transition(dt_s);
+        let len = self.kinematics.chain_len();
+        for axis in 0..3 {
+            for j in 0..len {
+                for l in 0..len {
+                    set(phi, 3 * j + axis, 3 * l + axis, phi_axis[(j, l)]);
+                    set(q, 3 * j + axis, 3 * l + axis, q_axis[(j, l)]);
+                }
+            }
+        }
+        self.discretize_receiver(layout, dt_s, phi, q);
+    }
+
+    /// Writes the clock and GLONASS-offset blocks of Φ and Q.
+    pub(crate) fn discretize_receiver<const N: usize>(
+        &self,
+        layout: &StateLayout,
+        dt_s: f64,
+        phi: &mut SMatrix<f64, N, N>,
+        q: &mut SMatrix<f64, N, N>,
+    ) {
+        if let Some(b) = layout.clock_bias() {
+            let (cp, cq) = self.clock.transition(dt_s);
+            for (j, (prow, qrow)) in cp.iter().zip(cq.iter()).enumerate() {
+                for l in 0..2 {
+                    set(phi, b + j, b + l, prow[l]);
+                    set(q, b + j, b + l, qrow[l]);
+                }
+            }
+        }
+        if let Some(g) = layout.glonass_offset() {
+            set(phi, g, g, 1.0);
+            set(q, g, g, self.q_glonass_offset_m2ps * dt_s);
+        }
+    }
+}
+
+/// Sets m[(i, j)] when inside the matrix (never panics).
+pub(crate) fn set<const N: usize>(m: &mut SMatrix<f64, N, N>, i: usize, j: usize, v: f64) {
+    if let Some(e) = m.get_mut((i, j)) {
+        *e = v;
+    }
+}
