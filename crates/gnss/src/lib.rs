@@ -13,6 +13,7 @@ pub mod ephemeris;
 pub mod error;
 pub mod glonass;
 pub mod gps;
+pub mod model;
 pub mod nav;
 pub mod obs;
 mod obs_header;

@@ -1,0 +1,11 @@
+//! Receiver measurement models for a vehicle in flight: pseudorange and
+//! pseudorange-rate with light time solved iteratively, Earth rotation
+//! during signal flight (Sagnac), satellite clock with relativity and TGD,
+//! receiver clock bias and drift, a GLONASS − GPS offset, and ionosphere and
+//! troposphere that fade as the vehicle climbs ([`iono`], [`tropo`]).
+
+pub mod iono;
+mod range;
+pub mod tropo;
+
+pub use range::{predict, wavelength_m, Corrections, Prediction, Receiver};

@@ -1,0 +1,281 @@
+//! Pseudorange and pseudorange-rate of one satellite and their partials.
+//!
+//! With t the receiver time tag, b the receiver clock bias (m), the true
+//! reception instant is t_r = t − b/c and the antenna is then at
+//! r_r = r − v·b/c (r, v at the tag). The transmission instant
+//! t_s = t_r − τ solves τ = |R₃(ω τ) r_s(t_r − τ) − r_r| / c, the rotation
+//! taking the transmit-time ECEF to the reception-time ECEF (Sagnac). Then
+//!
+//!   pr  = g + b − c (δt_s − TGD) + I + T (+ b_GLO for GLONASS)
+//!   prr = k û·(R₃ v_s − v) + d − c δṫ_s,   k = 1 / (1 − û·∂f/∂τ / c)
+//!
+//! where f(τ) = R₃(ωτ) r_s(t_r − τ) and k is the light-time factor of the
+//! implicit differentiation (the exact ∂g/∂r_r is −k û).
+
+use super::{iono, tropo};
+use crate::ephemeris::SatelliteSource;
+use crate::error::EphemerisError;
+use crate::glonass::glonass_l1_hz;
+use crate::nav::Klobuchar;
+use crate::sat::{SatId, System};
+use crate::state::SatState;
+use ascent_core::earth::{SPEED_OF_LIGHT_MPS as C, WGS84};
+use ascent_core::geodetic::Geodetic;
+use hifitime::{Duration, Epoch};
+use nalgebra::{Matrix3, Vector3};
+
+/// Earth rotation rate used for the Sagnac rotation, rad/s (IS-GPS-200N,
+/// Table 20-IV, Ω̇e; the same for GLONASS to 1e-14 rad/s).
+const OMEGA_E_RADPS: f64 = crate::gps::GPS_OMEGA_E_RADPS;
+
+/// The receiver at its time tag: what the models depend on.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Receiver {
+    /// Antenna ECEF position at the time tag, m.
+    pub pos_m: Vector3<f64>,
+    /// Antenna ECEF velocity, m/s.
+    pub vel_mps: Vector3<f64>,
+    /// Receiver clock bias c·δt_r, m.
+    pub clock_bias_m: f64,
+    /// Receiver clock drift c·δṫ_r, m/s.
+    pub clock_drift_mps: f64,
+    /// GLONASS − GPS receiver time offset, m (added to GLONASS pseudoranges).
+    pub glonass_offset_m: f64,
+}
+
+/// Which propagation corrections the model applies.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Corrections {
+    /// Klobuchar coefficients; `None` = no ionosphere.
+    pub klobuchar: Option<Klobuchar>,
+    /// Apply the troposphere.
+    pub troposphere: bool,
+}
+
+/// A predicted measurement pair with its partial derivatives.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Prediction {
+    /// Predicted pseudorange, m.
+    pub pr_m: f64,
+    /// Predicted pseudorange rate, m/s.
+    pub prr_mps: f64,
+    /// ∂pr/∂r (ECEF), 1.
+    pub dpr_dpos: Vector3<f64>,
+    /// ∂pr/∂v (ECEF), s.
+    pub dpr_dvel: Vector3<f64>,
+    /// ∂pr/∂b.
+    pub dpr_dbias: f64,
+    /// ∂pr/∂b_GLO (1 for GLONASS, 0 otherwise).
+    pub dpr_doffset: f64,
+    /// ∂prr/∂r (ECEF), 1/s.
+    pub dprr_dpos: Vector3<f64>,
+    /// ∂prr/∂v (ECEF), 1.
+    pub dprr_dvel: Vector3<f64>,
+    /// ∂prr/∂d.
+    pub dprr_ddrift: f64,
+    /// ∂prr/∂b (through the reception instant t − b/c), 1/s.
+    pub dprr_dbias: f64,
+    /// Elevation of the satellite above the receiver's horizon, rad.
+    pub elevation_rad: f64,
+    /// Azimuth from north towards east, rad.
+    pub azimuth_rad: f64,
+    /// Ionospheric delay applied, m.
+    pub iono_m: f64,
+    /// Tropospheric delay applied, m.
+    pub tropo_m: f64,
+    /// Transmission instant (GPST, to the nanosecond).
+    pub transmit: Epoch,
+    /// Signal flight time t_r − t_s, s (unrounded).
+    pub light_time_s: f64,
+    /// Satellite state at transmission (transmit-time ECEF).
+    pub sat: SatState,
+}
+
+/// L1 wavelength of a satellite, m (GPS L1 C/A; GLONASS L1 by channel).
+pub fn wavelength_m(sat: SatId, glonass_channel: Option<i8>) -> Option<f64> {
+    match sat.system {
+        System::Gps => Some(C / iono::GPS_L1_HZ),
+        System::Glonass => glonass_channel.map(|k| C / glonass_l1_hz(k)),
+        _ => None,
+    }
+}
+
+fn rot_z(angle_rad: f64) -> Matrix3<f64> {
+    let (s, c) = angle_rad.sin_cos();
+    Matrix3::new(c, s, 0.0, -s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// Light-time solution: (τ, satellite state at t_r − τ, R₃(ωτ)).
+fn light_time(
+    src: &dyn SatelliteSource,
+    sat: SatId,
+    t_r: Epoch,
+    r_r: &Vector3<f64>,
+) -> Result<(f64, SatState, Matrix3<f64>), EphemerisError> {
+    let mut tau = 0.075;
+    for _ in 0..10 {
+        let s = src.sat_state(sat, t_r - Duration::from_seconds(tau))?;
+        let rot = rot_z(OMEGA_E_RADPS * tau);
+        let next = (rot * s.pos_m - r_r).norm() / C;
+        if (next - tau).abs() < 1e-12 {
+            let s = src.sat_state(sat, t_r - Duration::from_seconds(next))?;
+            return Ok((next, s, rot_z(OMEGA_E_RADPS * next)));
+        }
+        tau = next;
+    }
+    Err(EphemerisError::Numerical(format!(
+        "{sat}: light time did not converge"
+    )))
+}
+
+fn north_up_east(g: &Geodetic) -> [Vector3<f64>; 3] {
+    let (sl, cl) = g.lat_rad.sin_cos();
+    let (so, co) = g.lon_rad.sin_cos();
+    [
+        Vector3::new(-sl * co, -sl * so, cl),
+        Vector3::new(cl * co, cl * so, sl),
+        Vector3::new(-so, co, 0.0),
+    ]
+}
+
+/// Predicts pseudorange and pseudorange-rate of `sat` for a receiver time
+/// tag `t` (GPST) and receiver state `rx`, with partials.
+pub fn predict(
+    src: &dyn SatelliteSource,
+    sat: SatId,
+    t: Epoch,
+    rx: &Receiver,
+    corr: &Corrections,
+) -> Result<Prediction, EphemerisError> {
+    let b = rx.clock_bias_m;
+    let t_r = t - Duration::from_seconds(b / C);
+    let r_r = rx.pos_m - rx.vel_mps * (b / C);
+    let (tau, s, rot) = light_time(src, sat, t_r, &r_r)?;
+    let f = rot * s.pos_m;
+    let los = f - r_r;
+    let g = los.norm();
+    if g < 1.0 {
+        return Err(EphemerisError::Numerical(format!("{sat}: zero range")));
+    }
+    let u = los / g;
+    // ∂f/∂τ = ω R₃'(ωτ) r_s − R₃ v_s, with R₃' = dR₃/dθ.
+    let d_rot = Matrix3::new(0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0) * rot;
+    let df_dtau = d_rot * s.pos_m * OMEGA_E_RADPS - rot * s.vel_mps;
+    let k = 1.0 / (1.0 - u.dot(&df_dtau) / C);
+    let v_s = rot * s.vel_mps;
+    let dg_dr = -u * k;
+    let dg_db = -k * u.dot(&(v_s - rx.vel_mps)) / C;
+
+    let geo = Geodetic::from_ecef(&r_r, &WGS84);
+    let [north, up, east] = north_up_east(&geo);
+    let elevation_rad = u.dot(&up).clamp(-1.0, 1.0).asin();
+    let azimuth_rad = u
+        .dot(&east)
+        .atan2(u.dot(&north))
+        .rem_euclid(std::f64::consts::TAU);
+    let (iono_m, diono) = iono_delay(corr, sat, src, &geo, elevation_rad, azimuth_rad, t);
+    let (tropo_m, dtropo) = if corr.troposphere {
+        tropo::slant_delay_m(geo.alt_m, elevation_rad)
+    } else {
+        (0.0, [0.0; 2])
+    };
+    let datmo_dr =
+        up * (diono[0] + dtropo[0]) + d_elevation_d_r(&u, &up, g, &geo) * (diono[1] + dtropo[1]);
+    let is_glo = sat.system == System::Glonass;
+    let offset = if is_glo { rx.glonass_offset_m } else { 0.0 };
+
+    let cr = 1.0 + s.clock_rate;
+    let dpr_dpos = dg_dr * cr + datmo_dr;
+    let pr_m = g + b - C * (s.clock_s - s.group_delay_s) + iono_m + tropo_m + offset;
+    let prr_mps = k * u.dot(&(v_s - rx.vel_mps)) + rx.clock_drift_mps - C * s.clock_rate;
+    let proj = Matrix3::identity() - u * u.transpose();
+    let dprr_dpos = -(proj * (v_s - rx.vel_mps)) * (k / g);
+    Ok(Prediction {
+        pr_m,
+        prr_mps,
+        dpr_dpos,
+        dpr_dvel: -dpr_dpos * (b / C),
+        dpr_dbias: cr * (1.0 + dg_db),
+        dpr_doffset: if is_glo { 1.0 } else { 0.0 },
+        dprr_dpos,
+        // v enters through the antenna position at t_r too: r − v·b/c.
+        dprr_dvel: -u * k - dprr_dpos * (b / C),
+        dprr_ddrift: 1.0,
+        dprr_dbias: dprr_dbias(&u, &proj, &(v_s - rx.vel_mps), &(rot * s.pos_m), &v_s, g, k)
+            - dprr_dpos.dot(&rx.vel_mps) / C,
+        elevation_rad,
+        azimuth_rad,
+        iono_m,
+        tropo_m,
+        transmit: t_r - Duration::from_seconds(tau),
+        light_time_s: tau,
+        sat: s,
+    })
+}
+
+/// The part of ∂prr/∂b from moving the reception instant: −(1/c) times the
+/// range acceleration at a fixed antenna, with the satellite's ECEF
+/// acceleration from central gravity and the rotation terms
+/// (a = −μ r/r³ − 2 ω×v − ω×(ω×r); J2 changes it by 1e-3, invisible here).
+fn dprr_dbias(
+    u: &Vector3<f64>,
+    proj: &Matrix3<f64>,
+    dv: &Vector3<f64>,
+    r_s: &Vector3<f64>,
+    v_s: &Vector3<f64>,
+    g: f64,
+    k: f64,
+) -> f64 {
+    let w = Vector3::new(0.0, 0.0, OMEGA_E_RADPS);
+    let rn = r_s.norm();
+    let a_s = -r_s * (crate::gps::GPS_MU_M3PS2 / (rn * rn * rn))
+        - w.cross(v_s) * 2.0
+        - w.cross(&w.cross(r_s));
+    // At a fixed antenna only the satellite moves: u̇ = (I − uuᵀ) v_s / g.
+    let range_acc = k * (u.dot(&a_s) + (proj * v_s).dot(dv) / g);
+    -range_acc / C
+}
+
+/// ∂E/∂r_r: the line of sight turns (−(I − uuᵀ)·up / g) and the local
+/// vertical turns ((I − up upᵀ)·u / (N + h), exact along the prime vertical,
+/// within 1 % along the meridian).
+fn d_elevation_d_r(u: &Vector3<f64>, up: &Vector3<f64>, g: f64, geo: &Geodetic) -> Vector3<f64> {
+    let sin_e = u.dot(up);
+    let cos_e = (1.0 - sin_e * sin_e).max(1e-12).sqrt();
+    let radius = WGS84.prime_vertical_radius_m(geo.lat_rad) + geo.alt_m;
+    let d_sin = -(up - u * sin_e) / g + (u - up * sin_e) / radius;
+    d_sin / cos_e
+}
+
+/// Ionospheric delay (m) and its derivatives with altitude (m/m) and
+/// elevation (m/rad; by a central difference of the Klobuchar formula).
+fn iono_delay(
+    corr: &Corrections,
+    sat: SatId,
+    src: &dyn SatelliteSource,
+    geo: &Geodetic,
+    el: f64,
+    az: f64,
+    t: Epoch,
+) -> (f64, [f64; 2]) {
+    let Some(k) = corr.klobuchar else {
+        return (0.0, [0.0; 2]);
+    };
+    let sow = t.to_gpst_seconds().rem_euclid(86_400.0);
+    let delay = |e: f64| iono::klobuchar_delay_s(&k, geo.lat_rad, geo.lon_rad, e, az, sow) * C;
+    let l1 = delay(el);
+    let h = 1e-6;
+    let dl1_de = (delay(el + h) - delay(el - h)) / (2.0 * h);
+    let scale = match sat.system {
+        System::Glonass => {
+            let f = src.glonass_channel(sat).map_or(1602.0e6, glonass_l1_hz);
+            (iono::GPS_L1_HZ / f).powi(2)
+        }
+        _ => 1.0,
+    };
+    let (frac, dfrac) = iono::fraction_above(geo.alt_m);
+    (
+        l1 * scale * frac,
+        [l1 * scale * dfrac, dl1_de * scale * frac],
+    )
+}
