@@ -1,0 +1,408 @@
+//! Tracking stations: where they are, what they measure and how well.
+//!
+//! Two forms: the contract's CSV (`name,lat_deg,lon_deg,alt_m` with optional
+//! `sigma_range_m,sigma_az_rad,sigma_el_rad,min_el_deg`, and Ascent's own
+//! optional `measures,max_range_m,rate_hz,range_bias_m`), read by
+//! [`read_stations_csv`]; and a TOML array of `[[station]]` tables with the
+//! same keys for scenarios, read by [`stations_from_toml`] (scenario files
+//! may embed [`Station`] directly and call [`Station::validate`]).
+
+use ascent_core::earth::WGS84;
+use ascent_core::frames::LocalFrame;
+use ascent_core::geodetic::Geodetic;
+use nalgebra::Vector3;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+pub use crate::station_csv::{read_stations_csv, write_stations_csv};
+
+/// Default slant-range 1σ, m: an Ascent choice of the order of a
+/// trajectory-measurement radar of the paper's era (the paper gives none).
+pub const DEFAULT_SIGMA_RANGE_M: f64 = 20.0;
+/// Default azimuth 1σ, rad (≈ 1 arc-minute); an Ascent choice, as above.
+pub const DEFAULT_SIGMA_AZ_RAD: f64 = 3.0e-4;
+/// Default elevation 1σ, rad (≈ 1 arc-minute); an Ascent choice, as above.
+pub const DEFAULT_SIGMA_EL_RAD: f64 = 3.0e-4;
+/// Default elevation mask, degrees above the ellipsoid's tangent plane.
+pub const DEFAULT_MIN_EL_DEG: f64 = 0.0;
+/// Default measurement rate, Hz (one measurement vector a second).
+pub const DEFAULT_RATE_HZ: f64 = 1.0;
+/// Lowest elevation a measurement may have (the documented range of
+/// elevation, BRIEF stage 1: [−5°, 90°]); masks may not go below it.
+pub const MIN_DOCUMENTED_EL_DEG: f64 = -5.0;
+
+/// Which of the three radar observables a station measures (paper eq. 7).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Measures {
+    /// Slant range D.
+    pub range: bool,
+    /// Azimuth A.
+    pub azimuth: bool,
+    /// Elevation γ.
+    pub elevation: bool,
+}
+
+impl Default for Measures {
+    fn default() -> Self {
+        Self::ALL
+    }
+}
+
+impl Measures {
+    /// Range, azimuth and elevation.
+    pub const ALL: Self = Self {
+        range: true,
+        azimuth: true,
+        elevation: true,
+    };
+
+    /// Bit mask in observation component order (bit 0 range, 1 azimuth, 2 elevation).
+    pub fn mask(&self) -> u8 {
+        self.range as u8 | (self.azimuth as u8) << 1 | (self.elevation as u8) << 2
+    }
+
+    /// Parses `range+az+el`, `az+el`, `range`, … (any order, `+` separated;
+    /// `azimuth`/`elevation` spelled out also accepted).
+    pub fn parse(text: &str) -> Option<Self> {
+        let mut m = Self {
+            range: false,
+            azimuth: false,
+            elevation: false,
+        };
+        for part in text.split('+').map(str::trim) {
+            match part.to_ascii_lowercase().as_str() {
+                "range" | "r" => m.range = true,
+                "az" | "azimuth" => m.azimuth = true,
+                "el" | "elevation" => m.elevation = true,
+                _ => return None,
+            }
+        }
+        Some(m)
+    }
+
+    /// The `range+az+el` form [`Measures::parse`] reads.
+    pub fn to_text(&self) -> String {
+        let parts = [
+            (self.range, "range"),
+            (self.azimuth, "az"),
+            (self.elevation, "el"),
+        ];
+        let names: Vec<&str> = parts.iter().filter(|p| p.0).map(|p| p.1).collect();
+        names.join("+")
+    }
+}
+
+fn default_sigma_range_m() -> f64 {
+    DEFAULT_SIGMA_RANGE_M
+}
+fn default_sigma_az_rad() -> f64 {
+    DEFAULT_SIGMA_AZ_RAD
+}
+fn default_sigma_el_rad() -> f64 {
+    DEFAULT_SIGMA_EL_RAD
+}
+fn default_min_el_deg() -> f64 {
+    DEFAULT_MIN_EL_DEG
+}
+fn default_rate_hz() -> f64 {
+    DEFAULT_RATE_HZ
+}
+
+/// One tracking station (antenna), geodetic WGS-84.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Station {
+    /// Name, as measurement files refer to it (TDM: the participant).
+    pub name: String,
+    /// Geodetic latitude, degrees north.
+    pub lat_deg: f64,
+    /// Longitude, degrees east.
+    pub lon_deg: f64,
+    /// Height above the WGS-84 ellipsoid, m.
+    pub alt_m: f64,
+    /// Which observables the station measures.
+    #[serde(default)]
+    pub measures: Measures,
+    /// Slant-range noise 1σ, m.
+    #[serde(default = "default_sigma_range_m")]
+    pub sigma_range_m: f64,
+    /// Azimuth noise 1σ, rad.
+    #[serde(default = "default_sigma_az_rad")]
+    pub sigma_az_rad: f64,
+    /// Elevation noise 1σ, rad.
+    #[serde(default = "default_sigma_el_rad")]
+    pub sigma_el_rad: f64,
+    /// Elevation mask, degrees: lower measurements are rejected at stage 1.
+    #[serde(default = "default_min_el_deg")]
+    pub min_el_deg: f64,
+    /// Largest slant range the station can measure, m (none: no limit).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub max_range_m: Option<f64>,
+    /// Measurement rate, Hz (for the simulator).
+    #[serde(default = "default_rate_hz")]
+    pub rate_hz: f64,
+    /// Known range bias, m, added to the predicted range (none: no bias).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_bias_m: Option<f64>,
+}
+
+/// What is wrong with a station's values (see [`StationError`] for where).
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum StationProblem {
+    /// Empty name or one with a comma or leading/trailing blanks.
+    #[error("station name {0:?} is empty or has a comma or surrounding blanks")]
+    BadName(String),
+    /// A value outside its allowed range.
+    #[error("{field} = {value} is outside {allowed}")]
+    OutOfRange {
+        /// Field name, e.g. `lat_deg`.
+        field: &'static str,
+        /// The value given.
+        value: f64,
+        /// The allowed range, in words.
+        allowed: &'static str,
+    },
+    /// The station measures nothing.
+    #[error("the station measures none of range, azimuth, elevation")]
+    MeasuresNothing,
+    /// Two stations with one name.
+    #[error("station name {0:?} appears twice")]
+    Duplicate(String),
+}
+
+/// A station file or table that cannot be used: where and why.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{source_name}:{line}: {}{kind}", station.as_ref().map(|s| format!("station {s:?}: ")).unwrap_or_default())]
+pub struct StationError {
+    /// The file (or other source) name.
+    pub source_name: String,
+    /// 1-based line (0 when no line applies).
+    pub line: usize,
+    /// The station concerned, when known.
+    pub station: Option<String>,
+    /// What is wrong.
+    pub kind: StationErrorKind,
+}
+
+/// The kinds of [`StationError`].
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum StationErrorKind {
+    /// A value is invalid.
+    #[error("{0}")]
+    Invalid(StationProblem),
+    /// The CSV header lacks a required column or has an unknown one.
+    #[error("bad header: {0}")]
+    Header(String),
+    /// A row has the wrong number of cells.
+    #[error("expected {expected} cells, found {found}")]
+    CellCount {
+        /// Cells in the header.
+        expected: usize,
+        /// Cells in the row.
+        found: usize,
+    },
+    /// A cell that is not a number (or not a `measures` list).
+    #[error("column {column}: cannot read {text:?}")]
+    BadCell {
+        /// Column name.
+        column: String,
+        /// The cell as given.
+        text: String,
+    },
+    /// A TOML syntax or type error.
+    #[error("{0}")]
+    Toml(String),
+    /// The file has no station.
+    #[error("no station")]
+    Empty,
+}
+
+fn check(
+    field: &'static str,
+    value: f64,
+    ok: bool,
+    allowed: &'static str,
+) -> Result<(), StationProblem> {
+    if ok && value.is_finite() {
+        Ok(())
+    } else {
+        Err(StationProblem::OutOfRange {
+            field,
+            value,
+            allowed,
+        })
+    }
+}
+
+impl Station {
+    /// A station measuring everything, with the default noise and mask.
+    pub fn new(name: &str, lat_deg: f64, lon_deg: f64, alt_m: f64) -> Self {
+        Self {
+            name: name.to_string(),
+            lat_deg,
+            lon_deg,
+            alt_m,
+            measures: Measures::ALL,
+            sigma_range_m: DEFAULT_SIGMA_RANGE_M,
+            sigma_az_rad: DEFAULT_SIGMA_AZ_RAD,
+            sigma_el_rad: DEFAULT_SIGMA_EL_RAD,
+            min_el_deg: DEFAULT_MIN_EL_DEG,
+            max_range_m: None,
+            rate_hz: DEFAULT_RATE_HZ,
+            range_bias_m: None,
+        }
+    }
+
+    /// Checks every value's range.
+    pub fn validate(&self) -> Result<(), StationProblem> {
+        let n = &self.name;
+        if n.is_empty() || n.contains(',') || n.trim() != n {
+            return Err(StationProblem::BadName(n.clone()));
+        }
+        check(
+            "lat_deg",
+            self.lat_deg,
+            self.lat_deg.abs() <= 90.0,
+            "[-90, 90]",
+        )?;
+        let lon = self.lon_deg;
+        check(
+            "lon_deg",
+            lon,
+            (-180.0..=360.0).contains(&lon),
+            "[-180, 360]",
+        )?;
+        let alt = self.alt_m;
+        check(
+            "alt_m",
+            alt,
+            (-12_000.0..=100_000.0).contains(&alt),
+            "[-12000, 100000]",
+        )?;
+        check(
+            "sigma_range_m",
+            self.sigma_range_m,
+            self.sigma_range_m > 0.0,
+            "(0, ∞)",
+        )?;
+        check(
+            "sigma_az_rad",
+            self.sigma_az_rad,
+            self.sigma_az_rad > 0.0,
+            "(0, ∞)",
+        )?;
+        check(
+            "sigma_el_rad",
+            self.sigma_el_rad,
+            self.sigma_el_rad > 0.0,
+            "(0, ∞)",
+        )?;
+        let mask = self.min_el_deg;
+        check(
+            "min_el_deg",
+            mask,
+            (MIN_DOCUMENTED_EL_DEG..90.0).contains(&mask),
+            "[-5, 90)",
+        )?;
+        if let Some(r) = self.max_range_m {
+            check("max_range_m", r, r > 0.0, "(0, ∞)")?;
+        }
+        check("rate_hz", self.rate_hz, self.rate_hz > 0.0, "(0, ∞)")?;
+        if let Some(b) = self.range_bias_m {
+            check("range_bias_m", b, true, "finite values")?;
+        }
+        if self.measures.mask() == 0 {
+            return Err(StationProblem::MeasuresNothing);
+        }
+        Ok(())
+    }
+
+    /// The antenna's geodetic position.
+    pub fn geodetic(&self) -> Geodetic {
+        Geodetic::from_degrees(self.lat_deg, self.lon_deg, self.alt_m)
+    }
+
+    /// The antenna's ECEF position, m.
+    pub fn ecef_m(&self) -> Vector3<f64> {
+        self.geodetic().to_ecef(&WGS84)
+    }
+
+    /// The station frame SKIP (X north, Y up, Z east).
+    pub fn frame(&self) -> LocalFrame {
+        LocalFrame::station(&self.geodetic(), &WGS84)
+    }
+
+    /// 1σ of observation component k (0 range m, 1 azimuth rad, 2 elevation rad).
+    pub fn sigma(&self, k: usize) -> f64 {
+        [self.sigma_range_m, self.sigma_az_rad, self.sigma_el_rad]
+            .get(k)
+            .copied()
+            .unwrap_or(f64::NAN)
+    }
+}
+
+/// Checks that no two stations share a name; the error names the second.
+pub(crate) fn first_duplicate(stations: &[Station]) -> Option<usize> {
+    let mut seen = std::collections::HashSet::new();
+    stations.iter().position(|s| !seen.insert(s.name.as_str()))
+}
+
+/// The TOML file form: an array of `[[station]]` tables.
+#[derive(Deserialize)]
+#[serde(deny_unknown_fields)]
+struct StationsToml {
+    station: Vec<toml::Spanned<Station>>,
+}
+
+/// Reads stations from TOML (`[[station]]` tables with [`Station`]'s keys);
+/// `source` names the file in errors.
+pub fn stations_from_toml(text: &str, source: &str) -> Result<Vec<Station>, StationError> {
+    let err = |line: usize, station: Option<String>, kind| StationError {
+        source_name: source.to_string(),
+        line,
+        station,
+        kind,
+    };
+    let parsed: StationsToml = toml::from_str(text).map_err(|e| {
+        let line = e
+            .span()
+            .map(|s| crate::text::line_of_offset(text, s.start))
+            .unwrap_or(0);
+        err(line, None, StationErrorKind::Toml(e.message().to_string()))
+    })?;
+    let lines: Vec<usize> = (parsed.station.iter())
+        .map(|s| crate::text::line_of_offset(text, s.span().start))
+        .collect();
+    let stations: Vec<Station> = parsed
+        .station
+        .into_iter()
+        .map(toml::Spanned::into_inner)
+        .collect();
+    for (s, &line) in stations.iter().zip(&lines) {
+        s.validate()
+            .map_err(|p| err(line, Some(s.name.clone()), StationErrorKind::Invalid(p)))?;
+    }
+    if let Some(i) = first_duplicate(&stations) {
+        let name = stations[i].name.clone();
+        let kind = StationErrorKind::Invalid(StationProblem::Duplicate(name.clone()));
+        return Err(err(lines[i], Some(name), kind));
+    }
+    if stations.is_empty() {
+        return Err(err(0, None, StationErrorKind::Empty));
+    }
+    Ok(stations)
+}
+
+/// Writes stations as the TOML [`stations_from_toml`] reads.
+pub fn stations_to_toml(stations: &[Station]) -> Result<String, toml::ser::Error> {
+    #[derive(Serialize)]
+    struct Out<'a> {
+        station: &'a [Station],
+    }
+    toml::to_string(&Out { station: stations })
+}
+
+#[cfg(test)]
+#[path = "station_tests.rs"]
+mod tests;

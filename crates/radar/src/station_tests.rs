@@ -1,0 +1,140 @@
+use super::*;
+
+const CSV: &str = "\
+# stations for a test
+name,lat_deg,lon_deg,alt_m,sigma_range_m,sigma_az_rad,sigma_el_rad,min_el_deg
+Tyuratam,45.96,63.31,100,15,2e-4,,5
+
+Dzhusaly,45.48,64.08,-20.5,,,3e-4,
+";
+
+#[test]
+fn contract_csv_values_and_defaults() {
+    let s = read_stations_csv(CSV, "st.csv").unwrap();
+    assert_eq!(s.len(), 2);
+    assert_eq!(s[0].name, "Tyuratam");
+    assert_eq!(
+        (s[0].lat_deg, s[0].lon_deg, s[0].alt_m),
+        (45.96, 63.31, 100.0)
+    );
+    assert_eq!((s[0].sigma_range_m, s[0].sigma_az_rad), (15.0, 2e-4));
+    assert_eq!(s[0].sigma_el_rad, DEFAULT_SIGMA_EL_RAD);
+    assert_eq!(s[0].min_el_deg, 5.0);
+    assert_eq!(s[1].alt_m, -20.5);
+    assert_eq!(s[1].sigma_range_m, DEFAULT_SIGMA_RANGE_M);
+    assert_eq!(s[1].measures, Measures::ALL);
+    assert_eq!(s[1].max_range_m, None);
+}
+
+#[test]
+fn minimal_csv_and_ascent_columns() {
+    let text = "name,lat_deg,lon_deg,alt_m,measures,max_range_m,rate_hz,range_bias_m\n\
+                A,1,2,3,az+el,2.5e6,0.5,12\nB,0,0,0,range,,,\n";
+    let s = read_stations_csv(text, "x").unwrap();
+    assert_eq!(s[0].measures.mask(), 0b110);
+    assert_eq!(s[0].max_range_m, Some(2.5e6));
+    assert_eq!(s[0].rate_hz, 0.5);
+    assert_eq!(s[0].range_bias_m, Some(12.0));
+    assert_eq!(s[1].measures.mask(), 0b001);
+    assert_eq!(s[1].rate_hz, DEFAULT_RATE_HZ);
+}
+
+fn csv_error(text: &str) -> StationError {
+    read_stations_csv(text, "st.csv").unwrap_err()
+}
+
+#[test]
+fn csv_errors_name_file_and_line() {
+    let head = "name,lat_deg,lon_deg,alt_m\n";
+    let e = csv_error(&format!("{head}A,1,2,3\nB,91,2,3\n"));
+    assert_eq!(e.line, 3);
+    assert_eq!(e.station.as_deref(), Some("B"));
+    assert!(
+        e.to_string()
+            .starts_with("st.csv:3: station \"B\": lat_deg = 91"),
+        "{e}"
+    );
+    let e = csv_error(&format!("{head}A,1,x,3\n"));
+    assert_eq!(e.line, 2);
+    assert!(matches!(e.kind, StationErrorKind::BadCell { .. }));
+    assert_eq!(csv_error(&format!("{head}A,1,2\n")).line, 2);
+    assert_eq!(csv_error(&format!("{head}A,1,2,3\nA,1,2,3\n")).line, 3);
+    assert_eq!(csv_error("name,lat_deg,lon_deg\n").line, 1);
+    assert_eq!(csv_error("name,lat_deg,lon_deg,alt_m,colour\n").line, 1);
+    assert!(matches!(csv_error(head).kind, StationErrorKind::Empty));
+    let e = csv_error("name,lat_deg,lon_deg,alt_m,measures\nA,1,2,3,sonar\n");
+    assert_eq!(e.line, 2);
+    let e = csv_error("name,lat_deg,lon_deg,alt_m,sigma_range_m\nA,1,2,3,-1\n");
+    assert!(e.to_string().contains("sigma_range_m"), "{e}");
+    let e = csv_error("name,lat_deg,lon_deg,alt_m\nA,NaN,2,3\n");
+    assert!(e.to_string().contains("lat_deg"), "{e}");
+}
+
+const TOML: &str = r#"
+[[station]]
+name = "Tyuratam"
+lat_deg = 45.96
+lon_deg = 63.31
+alt_m = 100.0
+sigma_range_m = 15.0
+sigma_az_rad = 2e-4
+min_el_deg = 5.0
+
+[[station]]
+name = "Kolpashevo"
+lat_deg = 58.3
+lon_deg = 82.9
+alt_m = 70.0
+measures = { range = true, azimuth = false, elevation = false }
+max_range_m = 3.0e6
+rate_hz = 0.2
+range_bias_m = -4.0
+"#;
+
+#[test]
+fn toml_values_and_defaults() {
+    let s = stations_from_toml(TOML, "sc.toml").unwrap();
+    assert_eq!(s.len(), 2);
+    assert_eq!(s[0].sigma_az_rad, 2e-4);
+    assert_eq!(s[0].sigma_el_rad, DEFAULT_SIGMA_EL_RAD);
+    assert_eq!(s[1].measures.mask(), 1);
+    assert_eq!(s[1].max_range_m, Some(3.0e6));
+    assert_eq!(s[1].range_bias_m, Some(-4.0));
+    // The TOML form and the CSV form of the same stations agree.
+    let csv = read_stations_csv(CSV, "st.csv").unwrap();
+    assert_eq!(s[0], csv[0]);
+}
+
+#[test]
+fn toml_errors_have_lines() {
+    let bad = TOML.replace("lat_deg = 58.3", "lat_deg = 158.3");
+    let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
+    assert_eq!(e.station.as_deref(), Some("Kolpashevo"));
+    assert_eq!(e.line, 11, "{e}");
+    let bad = TOML.replace("rate_hz = 0.2", "rate_hz = \"fast\"");
+    let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
+    assert_eq!(e.line, 18, "{e}");
+    let bad = TOML.replace("rate_hz", "colour");
+    let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
+    assert!(e.to_string().contains("colour"), "{e}");
+    assert!(stations_from_toml("", "e.toml").is_err());
+}
+
+#[test]
+fn writers_round_trip() {
+    let s = stations_from_toml(TOML, "sc.toml").unwrap();
+    let back = read_stations_csv(&write_stations_csv(&s), "w.csv").unwrap();
+    assert_eq!(back, s);
+    let back = stations_from_toml(&stations_to_toml(&s).unwrap(), "w.toml").unwrap();
+    assert_eq!(back, s);
+}
+
+#[test]
+fn frame_axes_by_hand() {
+    // At 0°N 0°E: north = +Z_ecef, up = +X_ecef, east = +Y_ecef.
+    let s = Station::new("Null", 0.0, 0.0, 0.0);
+    let c = s.frame().local_from_ecef();
+    let expect = nalgebra::Matrix3::new(0.0, 0.0, 1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 0.0);
+    assert!((c - expect).abs().max() < 1e-15);
+    assert!((s.ecef_m() - Vector3::new(6_378_137.0, 0.0, 0.0)).norm() < 1e-9);
+}
