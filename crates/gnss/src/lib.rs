@@ -19,6 +19,7 @@ pub mod obs;
 mod obs_header;
 pub mod sat;
 pub mod sp3;
+pub mod spp;
 pub mod state;
 pub mod text;
 

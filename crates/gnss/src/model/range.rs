@@ -179,8 +179,11 @@ pub fn predict(
     } else {
         (0.0, [0.0; 2])
     };
-    let datmo_dr =
-        up * (diono[0] + dtropo[0]) + d_elevation_d_r(&u, &up, g, &geo) * (diono[1] + dtropo[1]);
+    let datmo_dr = if corr.klobuchar.is_some() || corr.troposphere {
+        up * (diono[0] + dtropo[0]) + d_elevation_d_r(&u, &up, g, &geo) * (diono[1] + dtropo[1])
+    } else {
+        Vector3::zeros()
+    };
     let is_glo = sat.system == System::Glonass;
     let offset = if is_glo { rx.glonass_offset_m } else { 0.0 };
 

@@ -1,0 +1,345 @@
+//! Single-point positioning and velocity from C1C pseudoranges and D1C
+//! Dopplers of GPS and GLONASS: iterated weighted least squares with
+//! elevation-dependent weights, a χ² test of the residuals and exclusion of
+//! the worst satellite while it fails.
+
+use crate::ephemeris::SatelliteSource;
+use crate::model::{predict, wavelength_m, Corrections, Prediction, Receiver};
+use crate::obs::{ObsEpoch, SatObs};
+use crate::sat::{SatId, System};
+use hifitime::Epoch;
+use nalgebra::{DMatrix, DVector, Matrix3, Vector3};
+use thiserror::Error;
+
+/// Settings of the solver.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct SppConfig {
+    /// Elevation mask, rad.
+    pub elevation_mask_rad: f64,
+    /// Pseudorange σ = √(a² + (a / sin E)²) with this a, m (GPS).
+    pub sigma_pr_m: f64,
+    /// Pseudorange-rate σ, the same form, m/s.
+    pub sigma_prr_mps: f64,
+    /// GLONASS σ factor (its ranging and broadcast orbits are noisier).
+    pub glonass_factor: f64,
+    /// Propagation corrections.
+    pub corrections: Corrections,
+    /// Most satellites excluded by the χ² test.
+    pub max_exclusions: usize,
+}
+
+impl Default for SppConfig {
+    fn default() -> Self {
+        Self {
+            elevation_mask_rad: 10f64.to_radians(),
+            sigma_pr_m: 0.5,
+            sigma_prr_mps: 0.05,
+            glonass_factor: 1.5,
+            corrections: Corrections::default(),
+            max_exclusions: 3,
+        }
+    }
+}
+
+/// Why no solution was found.
+#[derive(Debug, Clone, PartialEq, Error)]
+pub enum SppError {
+    /// Fewer usable satellites than unknowns.
+    #[error("{have} usable satellites, {need} needed")]
+    TooFew {
+        /// Satellites available.
+        have: usize,
+        /// Unknowns.
+        need: usize,
+    },
+    /// The iteration did not converge or the geometry is singular.
+    #[error("no convergence: {0}")]
+    Diverged(&'static str),
+}
+
+/// A position solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct PositionSolution {
+    /// Time tag (GPST).
+    pub epoch: Epoch,
+    /// ECEF position, m.
+    pub pos_m: Vector3<f64>,
+    /// Receiver clock bias, m.
+    pub clock_bias_m: f64,
+    /// GLONASS − GPS offset, m (when GLONASS was used with GPS).
+    pub glonass_offset_m: Option<f64>,
+    /// Position covariance, m².
+    pub pos_cov_m2: Matrix3<f64>,
+    /// Satellites used.
+    pub used: Vec<SatId>,
+    /// Satellites excluded by the χ² test.
+    pub excluded: Vec<SatId>,
+    /// χ² of the weighted residuals and its degrees of freedom.
+    pub chi2: (f64, usize),
+    /// Whether the final χ² passed.
+    pub chi2_ok: bool,
+}
+
+/// A velocity solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct VelocitySolution {
+    /// ECEF velocity, m/s.
+    pub vel_mps: Vector3<f64>,
+    /// Receiver clock drift, m/s.
+    pub clock_drift_mps: f64,
+    /// Velocity covariance, m²/s².
+    pub vel_cov_m2ps2: Matrix3<f64>,
+    /// Satellites used.
+    pub used: Vec<SatId>,
+    /// Satellites excluded by the χ² test.
+    pub excluded: Vec<SatId>,
+}
+
+/// Upper χ² quantile at probability 0.999 for `dof` degrees of freedom, by
+/// the Wilson–Hilferty approximation (Wilson & Hilferty 1931), good to
+/// ~1 % for dof ≥ 3: k (1 − 2/(9k) + z √(2/(9k)))³ with z = 3.0902.
+pub fn chi2_999(dof: usize) -> f64 {
+    let k = dof.max(1) as f64;
+    let a = 2.0 / (9.0 * k);
+    k * (1.0 - a + 3.090_232 * a.sqrt()).powi(3)
+}
+
+/// Solves position, clock and (with GPS and GLONASS) the GLONASS offset.
+pub fn solve_position(
+    src: &dyn SatelliteSource,
+    obs: &ObsEpoch,
+    cfg: &SppConfig,
+    start: Vector3<f64>,
+) -> Result<PositionSolution, SppError> {
+    let mut excluded = Vec::new();
+    loop {
+        let sol = position_once(src, obs, cfg, start, &excluded)?;
+        let (chi2, dof) = sol.0.chi2;
+        if chi2 <= chi2_999(dof) || dof == 0 || excluded.len() >= cfg.max_exclusions {
+            let mut s = sol.0;
+            s.chi2_ok = dof > 0 && chi2 <= chi2_999(dof);
+            s.excluded = excluded;
+            return Ok(s);
+        }
+        excluded.push(sol.1);
+    }
+}
+
+fn sigma(cfg: &SppConfig, sat: SatId, el: f64, a: f64) -> f64 {
+    let f = if sat.system == System::Glonass {
+        cfg.glonass_factor
+    } else {
+        1.0
+    };
+    let s = el.sin().max(0.1);
+    f * (a * a + (a / s).powi(2)).sqrt()
+}
+
+/// One least-squares solution without the `skip` satellites: the solution
+/// and the satellite with the largest normalised residual.
+fn position_once(
+    src: &dyn SatelliteSource,
+    obs: &ObsEpoch,
+    cfg: &SppConfig,
+    start: Vector3<f64>,
+    skip: &[SatId],
+) -> Result<(PositionSolution, SatId), SppError> {
+    let cands: Vec<&SatObs> = obs
+        .sats
+        .iter()
+        .filter(|o| o.c1c_m.is_some() && !skip.contains(&o.sat))
+        .collect();
+    let has_glo = cands.iter().any(|o| o.sat.system == System::Glonass);
+    let has_gps = cands.iter().any(|o| o.sat.system == System::Gps);
+    let m = if has_glo && has_gps { 5 } else { 4 };
+    let mut rx = Receiver {
+        pos_m: start,
+        ..Receiver::default()
+    };
+    for iter in 0..15 {
+        let near = rx.pos_m.norm() > 6.0e6 && iter > 0;
+        let corr = if near {
+            cfg.corrections
+        } else {
+            Corrections::default()
+        };
+        let rows = rows_pr(src, obs.epoch, &cands, &rx, &corr, cfg, near);
+        if rows.len() < m {
+            return Err(SppError::TooFew {
+                have: rows.len(),
+                need: m,
+            });
+        }
+        let (dx, cov, chi2, worst) =
+            wls(&rows, m, has_gps).ok_or(SppError::Diverged("singular geometry"))?;
+        rx.pos_m += Vector3::new(dx[0], dx[1], dx[2]);
+        rx.clock_bias_m += dx[3];
+        if m == 5 {
+            rx.glonass_offset_m += dx[4];
+        }
+        if near && dx.norm() < 1e-4 {
+            let sol = PositionSolution {
+                epoch: obs.epoch,
+                pos_m: rx.pos_m,
+                clock_bias_m: rx.clock_bias_m,
+                glonass_offset_m: (m == 5).then_some(rx.glonass_offset_m),
+                pos_cov_m2: cov.fixed_view::<3, 3>(0, 0).into_owned(),
+                used: rows.iter().map(|r| r.sat).collect(),
+                excluded: Vec::new(),
+                chi2: (chi2, rows.len() - m),
+                chi2_ok: true,
+            };
+            return Ok((sol, rows[worst].sat));
+        }
+    }
+    Err(SppError::Diverged("position iteration"))
+}
+
+/// One linearised observation: satellite, partials row, residual, σ.
+struct Row {
+    sat: SatId,
+    h: [f64; 5],
+    residual: f64,
+    sigma: f64,
+}
+
+fn rows_pr(
+    src: &dyn SatelliteSource,
+    t: Epoch,
+    cands: &[&SatObs],
+    rx: &Receiver,
+    corr: &Corrections,
+    cfg: &SppConfig,
+    near: bool,
+) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for o in cands {
+        let (Some(pr), Ok(p)) = (o.c1c_m, predict(src, o.sat, t, rx, corr)) else {
+            continue;
+        };
+        if near && p.elevation_rad < cfg.elevation_mask_rad {
+            continue;
+        }
+        let el = if near {
+            p.elevation_rad
+        } else {
+            std::f64::consts::FRAC_PI_2
+        };
+        rows.push(Row {
+            sat: o.sat,
+            h: [
+                p.dpr_dpos.x,
+                p.dpr_dpos.y,
+                p.dpr_dpos.z,
+                p.dpr_dbias,
+                p.dpr_doffset,
+            ],
+            residual: pr - p.pr_m,
+            sigma: sigma(cfg, o.sat, el, cfg.sigma_pr_m),
+        });
+    }
+    rows
+}
+
+/// Weighted least squares on the first `m` columns: correction, covariance,
+/// χ² and the index of the largest normalised residual after the update.
+fn wls(rows: &[Row], m: usize, has_gps: bool) -> Option<(DVector<f64>, DMatrix<f64>, f64, usize)> {
+    let n = rows.len();
+    let mut h = DMatrix::zeros(n, m);
+    let mut z = DVector::zeros(n);
+    for (i, r) in rows.iter().enumerate() {
+        let w = 1.0 / r.sigma;
+        for j in 0..m {
+            h[(i, j)] = r.h[j] * w;
+        }
+        // A GLONASS-only solution absorbs the offset in the clock column.
+        if m == 4 && !has_gps {
+            h[(i, 3)] = (r.h[3] + r.h[4]) * w;
+        }
+        z[i] = r.residual * w;
+    }
+    let normal = h.transpose() * &h;
+    let cov = normal.clone().cholesky()?.inverse();
+    let dx = &cov * (h.transpose() * &z);
+    let post = &z - &h * &dx;
+    let chi2 = post.norm_squared();
+    let worst = post.iamax();
+    Some((dx, cov, chi2, worst))
+}
+
+/// Solves velocity and clock drift from D1C at a known position.
+pub fn solve_velocity(
+    src: &dyn SatelliteSource,
+    obs: &ObsEpoch,
+    cfg: &SppConfig,
+    pos: &PositionSolution,
+) -> Result<VelocitySolution, SppError> {
+    let mut excluded: Vec<SatId> = Vec::new();
+    loop {
+        let rx = Receiver {
+            pos_m: pos.pos_m,
+            clock_bias_m: pos.clock_bias_m,
+            glonass_offset_m: pos.glonass_offset_m.unwrap_or(0.0),
+            ..Receiver::default()
+        };
+        let rows = rows_prr(src, obs, cfg, &rx, pos, &excluded);
+        if rows.len() < 4 {
+            return Err(SppError::TooFew {
+                have: rows.len(),
+                need: 4,
+            });
+        }
+        // The model is linear in v and d: one step from zero is the solution.
+        let (dx, cov, chi2, worst) =
+            wls(&rows, 4, true).ok_or(SppError::Diverged("singular geometry"))?;
+        let dof = rows.len() - 4;
+        if chi2 <= chi2_999(dof) || dof == 0 || excluded.len() >= cfg.max_exclusions {
+            return Ok(VelocitySolution {
+                vel_mps: Vector3::new(dx[0], dx[1], dx[2]),
+                clock_drift_mps: dx[3],
+                vel_cov_m2ps2: cov.fixed_view::<3, 3>(0, 0).into_owned(),
+                used: rows.iter().map(|r| r.sat).collect(),
+                excluded,
+            });
+        }
+        excluded.push(rows[worst].sat);
+    }
+}
+
+fn rows_prr(
+    src: &dyn SatelliteSource,
+    obs: &ObsEpoch,
+    cfg: &SppConfig,
+    rx: &Receiver,
+    pos: &PositionSolution,
+    skip: &[SatId],
+) -> Vec<Row> {
+    let mut rows = Vec::new();
+    for o in obs
+        .sats
+        .iter()
+        .filter(|o| pos.used.contains(&o.sat) && !skip.contains(&o.sat))
+    {
+        let Some(d_hz) = o.d1c_hz else { continue };
+        let Some(lambda) = wavelength_m(o.sat, src.glonass_channel(o.sat)) else {
+            continue;
+        };
+        let Ok(p): Result<Prediction, _> = predict(src, o.sat, obs.epoch, rx, &cfg.corrections)
+        else {
+            continue;
+        };
+        rows.push(Row {
+            sat: o.sat,
+            h: [
+                p.dprr_dvel.x,
+                p.dprr_dvel.y,
+                p.dprr_dvel.z,
+                p.dprr_ddrift,
+                0.0,
+            ],
+            residual: -lambda * d_hz - p.prr_mps,
+            sigma: sigma(cfg, o.sat, p.elevation_rad, cfg.sigma_prr_mps),
+        });
+    }
+    rows
+}
