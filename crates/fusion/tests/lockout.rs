@@ -1,0 +1,145 @@
+//! The lock-out guard: a drifted, over-confident filter recovers; a single
+//! faulty channel does not make the filter give up its estimate.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use ascent_fusion::state::StateLayout;
+use ascent_fusion::{
+    Context, Filter, GateConfig, Kinematics, LockoutGuard, ProcessModel, RecoveryRule,
+};
+use common::{at, liftoff, toy_nominal, LinearChannel};
+use nalgebra::{SMatrix, SVector};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+const N: usize = 9;
+
+/// A filter 500 m off in every axis that believes itself to 1 m.
+fn drifted() -> Filter<N> {
+    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-8 });
+    let mut x0 = SVector::<f64, N>::zeros();
+    x0.fixed_rows_mut::<3>(0).fill(500.0);
+    let p0 = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_column_slice(&[
+        1.0, 1.0, 1.0, 1e-4, 1e-4, 1e-4, 1e-8, 1e-8, 1e-8,
+    ]));
+    Filter::new(StateLayout::PVA, model, liftoff(), x0, p0).unwrap()
+}
+
+/// Runs `channels` position channels (σ 5 m, `bias` added to channel i's x)
+/// at `rate_hz` for `seconds` on a truth at zero deviation; returns the
+/// filter and the number of uses of each channel in the last 20 s.
+fn run(
+    mut f: Filter<N>,
+    channels: usize,
+    bias: &[f64],
+    rate_hz: f64,
+    seconds: f64,
+) -> (Filter<N>, Vec<u64>) {
+    let nominal = toy_nominal();
+    let layout = StateLayout::PVA;
+    let ctx = Context {
+        nominal: &nominal,
+        layout: &layout,
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(11);
+    let sensors: Vec<_> = (0..channels)
+        .map(|_| LinearChannel::<N>::position(5.0))
+        .collect();
+    let ids: Vec<_> = (0..channels)
+        .map(|_| {
+            f.add_channel(
+                Box::new(LinearChannel::<N>::position(5.0)),
+                GateConfig::default(),
+            )
+            .unwrap()
+        })
+        .collect();
+    let truth = SVector::<f64, N>::zeros();
+    let mut late_uses = vec![0u64; channels];
+    let steps = (seconds * rate_hz) as usize;
+    for k in 1..=steps {
+        let t = k as f64 / rate_hz;
+        for c in 0..channels {
+            let mut obs = sensors[c].observe(at(liftoff(), t + 1e-3 * c as f64), &truth, &mut rng);
+            obs.value[0] += bias[c];
+            let d = f.process(ids[c], &obs, &ctx);
+            if t > seconds - 20.0 && d.is_used() {
+                late_uses[c] += 1;
+            }
+        }
+    }
+    (f, late_uses)
+}
+
+#[test]
+fn without_the_guard_a_drifted_filter_stays_locked_out() {
+    let mut f = drifted();
+    f.set_guard(None);
+    let (f, late) = run(f, 1, &[0.0], 1.0, 120.0);
+    assert_eq!(late, [0]);
+    assert_eq!(f.stats(ascent_fusion::ChannelId(0)).unwrap().used, 0);
+    assert!(f.state()[0] > 400.0);
+}
+
+#[test]
+fn stall_rule_recovers_a_drifted_filter_with_one_channel() {
+    let (f, late) = run(drifted(), 1, &[0.0], 1.0, 120.0);
+    let events = f.recoveries();
+    println!(
+        "stall: {} recoveries at {:?}; final x error {:.2} m (σ {:.2} m)",
+        events.len(),
+        events
+            .iter()
+            .map(|e| (e.epoch - liftoff()).to_seconds())
+            .collect::<Vec<_>>(),
+        f.state()[0],
+        f.sigma()[0]
+    );
+    assert!(!events.is_empty() && events.iter().all(|e| e.rule == RecoveryRule::Stall));
+    assert!(
+        events.len() <= 4,
+        "recovered in a few inflations, not {}",
+        events.len()
+    );
+    // The first firing waited the stall window.
+    assert!((events[0].epoch - liftoff()).to_seconds() >= 10.0);
+    assert!(late[0] >= 19, "channel used again at the end: {late:?}");
+    for axis in 0..3 {
+        assert!(
+            f.state()[axis].abs() < 3.0 * f.sigma()[axis] + 1.0,
+            "axis {axis}: {}",
+            f.state()[axis]
+        );
+    }
+    let s = f.stats(ascent_fusion::ChannelId(0)).unwrap();
+    assert_eq!(s.recoveries as usize, events.len());
+}
+
+#[test]
+fn agreement_rule_fires_first_when_several_channels_disagree_with_the_filter() {
+    let (f, late) = run(drifted(), 3, &[0.0, 0.0, 0.0], 5.0, 60.0);
+    let events = f.recoveries();
+    assert!(!events.is_empty());
+    assert_eq!(events[0].rule, RecoveryRule::Agreement);
+    // 5 rejections on 2 channels at 5 Hz: within ~1.2 s, long before the stall window.
+    assert!((events[0].epoch - liftoff()).to_seconds() < 2.0);
+    assert!(late.iter().all(|&u| u >= 95), "{late:?}");
+    assert!(f.state()[0].abs() < 5.0);
+}
+
+#[test]
+fn one_faulty_channel_does_not_trip_the_guard() {
+    // A healthy filter, one good channel and one with a 300 m bias in x.
+    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-6 });
+    let p0 = SMatrix::<f64, N, N>::identity() * 25.0;
+    let mut f = Filter::new(StateLayout::PVA, model, liftoff(), SVector::zeros(), p0).unwrap();
+    f.set_guard(Some(LockoutGuard::default()));
+    let (f, late) = run(f, 2, &[0.0, 300.0], 1.0, 300.0);
+    assert!(f.recoveries().is_empty());
+    assert_eq!(late[1], 0);
+    assert!(late[0] >= 19);
+    let bad = f.stats(ascent_fusion::ChannelId(1)).unwrap();
+    assert_eq!((bad.used, bad.consecutive_rejections), (0, 300));
+    assert!(f.state()[0].abs() < 10.0);
+}

@@ -1,0 +1,126 @@
+//! The RTS smoother: never less certain than the filter, and equal to the
+//! batch (whole-trajectory) least-squares solution of a linear problem.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+mod common;
+
+use ascent_fusion::state::StateLayout;
+use ascent_fusion::{Context, Filter, Gate, GateConfig, Kinematics, ProcessModel, Smoother};
+use common::{at, liftoff, sample_psd, toy_nominal, LinearChannel};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+
+const N: usize = 6;
+
+#[test]
+fn smoother_matches_batch_and_never_exceeds_the_filter_covariance() {
+    let nominal = toy_nominal();
+    let layout = StateLayout::PV;
+    let ctx = Context {
+        nominal: &nominal,
+        layout: &layout,
+    };
+    let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.05 });
+    let t0 = liftoff();
+    let m0 = SVector::<f64, N>::from_column_slice(&[5.0, -3.0, 1.0, 0.1, 0.0, -0.2]);
+    let p0 = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_column_slice(&[
+        100.0, 100.0, 100.0, 1.0, 1.0, 1.0,
+    ]));
+    let mut filter = Filter::<N>::new(layout, model, t0, m0, p0).unwrap();
+    filter.record_history(64);
+    let channel = LinearChannel::<N>::position(4.0);
+    let h = channel.h.fixed_rows::<3>(0).into_owned();
+    let r = channel.r().fixed_view::<3, 3>(0, 0).into_owned();
+    let mut rng = ChaCha8Rng::seed_from_u64(3);
+    let (mut phi, mut q) = (SMatrix::zeros(), SMatrix::zeros());
+    let mut truth = SVector::<f64, N>::zeros();
+    let mut data = Vec::new();
+    let mut t_prev = 0.0;
+    for k in 1..=30 {
+        let t = k as f64 * 1.0;
+        model.discretize(&layout, t - t_prev, &mut phi, &mut q);
+        truth = phi * truth + sample_psd(&q, &mut rng);
+        data.push((t, channel.observe(at(t0, t), &truth, &mut rng)));
+        t_prev = t;
+    }
+    let id = filter
+        .add_channel(Box::new(channel), GateConfig { gate: Gate::Open })
+        .unwrap();
+    for (k, (t, obs)) in data.iter().enumerate() {
+        assert!(filter.process(id, obs, &ctx).is_used());
+        if k % 4 == 1 {
+            // A prediction-only step between measurements.
+            filter.predict_to(at(t0, t + 0.5)).unwrap();
+        }
+    }
+    let history = filter.take_history().unwrap();
+    let steps = history.steps.clone();
+    let smoothed = Smoother::new(history).smooth().unwrap();
+    assert_eq!(smoothed.len(), steps.len());
+
+    // P_f − P_s ⪰ 0 at every epoch; equal at the last.
+    for (s, f) in smoothed.iter().zip(&steps) {
+        let diff = DMatrix::from_column_slice(N, N, (f.p_filt - s.p).as_slice());
+        let min = diff.symmetric_eigenvalues().min();
+        assert!(
+            min >= -1e-9 * f.p_filt.norm(),
+            "eigenvalue {min} at {}",
+            s.epoch
+        );
+    }
+    let last = smoothed.len() - 1;
+    assert_eq!(smoothed[last].x, steps[last].x_filt);
+
+    // Batch over every step's state: prior, dynamics and measurements.
+    let k = steps.len();
+    let dim = k * N;
+    let mut info = DMatrix::<f64>::zeros(dim, dim);
+    let mut rhs = DVector::<f64>::zeros(dim);
+    let add_block = |info: &mut DMatrix<f64>, i: usize, j: usize, b: &SMatrix<f64, N, N>| {
+        let mut v = info.view_mut((i * N, j * N), (N, N));
+        v += b;
+    };
+    let p0_inv = p0.try_inverse().unwrap();
+    add_block(&mut info, 0, 0, &p0_inv);
+    rhs.rows_mut(0, N).copy_from(&(p0_inv * m0));
+    for i in 1..k {
+        let dt = (steps[i].epoch - steps[i - 1].epoch).to_seconds();
+        model.discretize(&layout, dt, &mut phi, &mut q);
+        let q_inv = q.try_inverse().unwrap();
+        add_block(&mut info, i, i, &q_inv);
+        add_block(&mut info, i - 1, i - 1, &(phi.transpose() * q_inv * phi));
+        add_block(&mut info, i, i - 1, &(-q_inv * phi));
+        add_block(&mut info, i - 1, i, &(-phi.transpose() * q_inv));
+    }
+    let r_inv = r.try_inverse().unwrap();
+    for (_, obs) in &data {
+        let i = steps.iter().position(|s| s.epoch == obs.epoch).unwrap();
+        let z = obs.value.fixed_rows::<3>(0).into_owned();
+        add_block(&mut info, i, i, &(h.transpose() * r_inv * h));
+        let mut seg = rhs.rows_mut(i * N, N);
+        seg += h.transpose() * r_inv * z;
+    }
+    let chol = info.cholesky().unwrap();
+    let x_batch = chol.solve(&rhs);
+    let p_batch = chol.inverse();
+    let mut worst = (0.0f64, 0.0f64);
+    for (i, s) in smoothed.iter().enumerate() {
+        let xb = x_batch.rows(i * N, N);
+        let pb = p_batch.view((i * N, i * N), (N, N));
+        let dx = (s.x - xb).norm() / xb.norm().max(1.0);
+        let dp = (s.p - pb).norm() / pb.norm();
+        worst = (worst.0.max(dx), worst.1.max(dp));
+    }
+    println!(
+        "smoother vs batch over {k} steps: max relative dx {:.1e}, dP {:.1e}",
+        worst.0, worst.1
+    );
+    assert!(worst.0 < 1e-8 && worst.1 < 1e-8);
+}
+
+#[test]
+fn empty_history_is_an_error() {
+    let s = Smoother::<6>::new(ascent_fusion::History::default()).smooth();
+    assert!(s.is_err());
+}
