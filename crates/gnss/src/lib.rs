@@ -13,6 +13,7 @@ pub mod ephemeris;
 pub mod error;
 pub mod glonass;
 pub mod gps;
+mod inspect;
 pub mod model;
 pub mod nav;
 pub mod obs;
@@ -22,6 +23,7 @@ pub mod sp3;
 pub mod spp;
 pub mod state;
 pub mod text;
+pub mod tools;
 
 pub use ephemeris::{Broadcast, SatelliteSource};
 pub use error::{EphemerisError, ErrorKind, GnssError};
