@@ -22,8 +22,11 @@
 //! ```
 #![forbid(unsafe_code)]
 
+pub mod csv;
+pub mod edit;
 pub mod geometry;
 pub mod light_time;
+pub mod measurement;
 pub mod model;
 pub mod refraction;
 pub mod station;

@@ -17,7 +17,6 @@ pub(crate) fn cells(line: &str) -> Vec<&str> {
 }
 
 /// A `# key: value` comment line, if the line is one.
-#[allow(dead_code)] // used by the radar CSV reader (next commit)
 pub(crate) fn comment_key_value(line: &str) -> Option<(&str, &str)> {
     let body = line.trim_start().strip_prefix('#')?;
     let (key, value) = body.split_once(':')?;

@@ -1,0 +1,171 @@
+//! Radar measurements as read from a file, before any editing, and the
+//! error type of every measurement-file reader ([`ReadError`]).
+
+use ascent_fusion::channel::{Observation, MAX_OBS_DIM};
+use hifitime::Epoch;
+use nalgebra::SVector;
+use std::sync::Arc;
+use thiserror::Error;
+
+/// Observation component of the slant range (m).
+pub const RANGE: usize = 0;
+/// Observation component of the azimuth (rad).
+pub const AZIMUTH: usize = 1;
+/// Observation component of the elevation (rad).
+pub const ELEVATION: usize = 2;
+
+/// Where a measurement came from, for dispositions and messages.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct Origin {
+    /// File (or stream) name.
+    pub source_name: Arc<str>,
+    /// 1-based line of the measurement (its first line in a TDM).
+    pub line: usize,
+}
+
+/// One radar measurement vector: any of range, azimuth, elevation.
+#[derive(Debug, Clone, PartialEq)]
+pub struct RadarMeasurement {
+    /// Time tag (reception), GPST.
+    pub epoch: Epoch,
+    /// Station name.
+    pub station: String,
+    /// Two-way slant range, m.
+    pub range_m: Option<f64>,
+    /// Azimuth, rad, from north towards east.
+    pub az_rad: Option<f64>,
+    /// Elevation, rad.
+    pub el_rad: Option<f64>,
+    /// Where it was read.
+    pub origin: Origin,
+}
+
+impl RadarMeasurement {
+    /// The values in component order (range, azimuth, elevation).
+    pub fn values(&self) -> [Option<f64>; 3] {
+        [self.range_m, self.az_rad, self.el_rad]
+    }
+
+    /// Bit k set when component k is present.
+    pub fn present_mask(&self) -> u8 {
+        (self.values().iter().enumerate())
+            .filter(|(_, v)| v.is_some())
+            .fold(0, |m, (k, _)| m | 1 << k)
+    }
+
+    /// The filter's observation: components 0 range, 1 azimuth, 2
+    /// elevation; only those in `mask` (e.g. what the station measures).
+    pub fn to_observation(&self, mask: u8) -> Observation {
+        let mut value = SVector::<f64, MAX_OBS_DIM>::zeros();
+        let mut present = 0;
+        for (k, v) in self.values().iter().enumerate() {
+            if let Some(v) = v {
+                if mask & (1 << k) != 0 {
+                    value[k] = *v;
+                    present |= 1 << k;
+                }
+            }
+        }
+        Observation {
+            epoch: self.epoch,
+            value,
+            present,
+            sigma: None,
+        }
+    }
+}
+
+/// A measurement file that cannot be read: where and why.
+#[derive(Debug, Error, Clone, PartialEq)]
+#[error("{source_name}:{line}: {kind}")]
+pub struct ReadError {
+    /// The file name as given.
+    pub source_name: String,
+    /// 1-based line (0 when no line applies).
+    pub line: usize,
+    /// What is wrong.
+    pub kind: ReadErrorKind,
+}
+
+/// The kinds of [`ReadError`].
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ReadErrorKind {
+    /// No epoch in the file and none given.
+    #[error("no `# epoch:` line and no --epoch given")]
+    MissingEpoch,
+    /// An epoch or date that cannot be read.
+    #[error("cannot read epoch {text:?}: {reason}")]
+    BadEpoch {
+        /// The text as given.
+        text: String,
+        /// Why.
+        reason: String,
+    },
+    /// A CSV header without a required column, or with an unknown one.
+    #[error("bad header: {0}")]
+    Header(String),
+    /// A CSV row with the wrong number of cells.
+    #[error("expected {expected} cells, found {found}")]
+    CellCount {
+        /// Cells in the header.
+        expected: usize,
+        /// Cells in the row.
+        found: usize,
+    },
+    /// A value that is not a number.
+    #[error("{field}: {text:?} is not a number")]
+    BadNumber {
+        /// Column or keyword.
+        field: String,
+        /// The text as given.
+        text: String,
+    },
+    /// A value that is a number but not a usable one (e.g. a NaN time).
+    #[error("{field}: {reason}")]
+    BadValue {
+        /// Column or keyword.
+        field: String,
+        /// Why.
+        reason: String,
+    },
+    /// A keyword or element the format does not define.
+    #[error("unknown keyword {0:?}")]
+    UnknownKeyword(String),
+    /// A required keyword that is missing.
+    #[error("missing {0}")]
+    Missing(String),
+    /// A line or element out of place.
+    #[error("{0}")]
+    Structure(String),
+    /// A time system Ascent cannot convert.
+    #[error("unsupported TIME_SYSTEM {0:?} (supported: UTC, GPS, TAI, TT)")]
+    TimeSystem(String),
+    /// Malformed XML.
+    #[error("XML: {0}")]
+    Xml(String),
+    /// The bytes are not UTF-8 text.
+    #[error("not UTF-8 text")]
+    NotText,
+}
+
+impl ReadError {
+    /// An error at `line` of `source_name`.
+    pub fn new(source_name: &str, line: usize, kind: ReadErrorKind) -> Self {
+        Self {
+            source_name: source_name.to_string(),
+            line,
+            kind,
+        }
+    }
+}
+
+/// Bytes as text, or [`ReadErrorKind::NotText`] at the line of the first bad byte.
+pub fn as_text<'a>(bytes: &'a [u8], source_name: &str) -> Result<&'a str, ReadError> {
+    std::str::from_utf8(bytes).map_err(|e| {
+        let line = 1 + bytes[..e.valid_up_to()]
+            .iter()
+            .filter(|&&b| b == b'\n')
+            .count();
+        ReadError::new(source_name, line, ReadErrorKind::NotText)
+    })
+}
