@@ -9,6 +9,7 @@
 //! none panics.
 #![forbid(unsafe_code)]
 
+pub mod channels;
 pub mod ephemeris;
 pub mod error;
 pub mod glonass;

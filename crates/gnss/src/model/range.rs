@@ -192,7 +192,16 @@ pub fn predict(
     let pr_m = g + b - C * (s.clock_s - s.group_delay_s) + iono_m + tropo_m + offset;
     let prr_mps = k * u.dot(&(v_s - rx.vel_mps)) + rx.clock_drift_mps - C * s.clock_rate;
     let proj = Matrix3::identity() - u * u.transpose();
-    let dprr_dpos = -(proj * (v_s - rx.vel_mps)) * (k / g);
+    let a_s = sat_accel(&f, &v_s);
+    // R₃ v_s changes with τ, and τ with the antenna: dτ/dr = −k û / c.
+    let m_rot = Matrix3::new(0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0);
+    let drv_dtau = m_rot * v_s * OMEGA_E_RADPS - a_s;
+    // ... and k = 1/(1 − û·f'/c) turns with û: ∂k/∂r = −k² (I − ûûᵀ) f' / (g c).
+    let dk_dr = -(proj * df_dtau) * (k * k / (g * C));
+    let dprr_dpos = -(proj * (v_s - rx.vel_mps)) * (k / g) - u * (k * k * u.dot(&drv_dtau) / C)
+        + dk_dr * u.dot(&(v_s - rx.vel_mps))
+        // ... and û turns with f(τ): ∂û/∂r = −(I − ûûᵀ)(I + k f' ûᵀ / c) / g.
+        - u * (k * k * (proj * df_dtau).dot(&(v_s - rx.vel_mps)) / (g * C));
     Ok(Prediction {
         pr_m,
         prr_mps,
@@ -204,7 +213,7 @@ pub fn predict(
         // v enters through the antenna position at t_r too: r − v·b/c.
         dprr_dvel: -u * k - dprr_dpos * (b / C),
         dprr_ddrift: 1.0,
-        dprr_dbias: dprr_dbias(&u, &proj, &(v_s - rx.vel_mps), &(rot * s.pos_m), &v_s, g, k)
+        dprr_dbias: dprr_dbias(&u, &proj, &(v_s - rx.vel_mps), &a_s, &v_s, g, k)
             - dprr_dpos.dot(&rx.vel_mps) / C,
         elevation_rad,
         azimuth_rad,
@@ -216,26 +225,28 @@ pub fn predict(
     })
 }
 
+/// The satellite's ECEF acceleration from central gravity and the rotation
+/// terms, a = −μ r/r³ − 2 ω×v − ω×(ω×r) (J2 changes it by 1e-3, which the
+/// partials cannot see).
+fn sat_accel(r_s: &Vector3<f64>, v_s: &Vector3<f64>) -> Vector3<f64> {
+    let w = Vector3::new(0.0, 0.0, OMEGA_E_RADPS);
+    let rn = r_s.norm();
+    -r_s * (crate::gps::GPS_MU_M3PS2 / (rn * rn * rn)) - w.cross(v_s) * 2.0 - w.cross(&w.cross(r_s))
+}
+
 /// The part of ∂prr/∂b from moving the reception instant: −(1/c) times the
-/// range acceleration at a fixed antenna, with the satellite's ECEF
-/// acceleration from central gravity and the rotation terms
-/// (a = −μ r/r³ − 2 ω×v − ω×(ω×r); J2 changes it by 1e-3, invisible here).
+/// range acceleration at a fixed antenna.
 fn dprr_dbias(
     u: &Vector3<f64>,
     proj: &Matrix3<f64>,
     dv: &Vector3<f64>,
-    r_s: &Vector3<f64>,
+    a_s: &Vector3<f64>,
     v_s: &Vector3<f64>,
     g: f64,
     k: f64,
 ) -> f64 {
-    let w = Vector3::new(0.0, 0.0, OMEGA_E_RADPS);
-    let rn = r_s.norm();
-    let a_s = -r_s * (crate::gps::GPS_MU_M3PS2 / (rn * rn * rn))
-        - w.cross(v_s) * 2.0
-        - w.cross(&w.cross(r_s));
     // At a fixed antenna only the satellite moves: u̇ = (I − uuᵀ) v_s / g.
-    let range_acc = k * (u.dot(&a_s) + (proj * v_s).dot(dv) / g);
+    let range_acc = k * (u.dot(a_s) + (proj * v_s).dot(dv) / g);
     -range_acc / C
 }
 

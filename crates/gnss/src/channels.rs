@@ -1,0 +1,289 @@
+//! GNSS channels for the fusion filter: one per satellite for the
+//! pseudorange and one per satellite for the pseudorange-rate (tight
+//! coupling, each gated on its own by the filter), and the receiver's own
+//! position-velocity solution (loose coupling).
+//!
+//! The state is the deviation from the nominal in SSK: the vehicle is at
+//! r = r_nom + M·x[0..3], v = v_nom + M·x[3..6] with M = SSK → ECEF, so
+//! ∂h/∂x_pos = ∂h/∂r_ecef · M (and likewise for velocity). Clock bias,
+//! drift and the GLONASS − GPS offset are in metres at the layout's indices.
+
+use crate::ephemeris::SatelliteSource;
+use crate::model::{predict, Corrections, Prediction, Receiver};
+use crate::sat::{SatId, System};
+use ascent_fusion::state::{POS, VEL};
+use ascent_fusion::{Channel, ChannelError, Context, Linearization, Observation};
+use nalgebra::{Matrix3, SVector, Vector3};
+use std::sync::Arc;
+
+/// The vehicle's ECEF position and velocity at `obs.epoch` for state `x`.
+fn vehicle<const N: usize>(
+    ctx: &Context<'_>,
+    obs: &Observation,
+    x: &SVector<f64, N>,
+) -> Result<(Vector3<f64>, Vector3<f64>, Matrix3<f64>), ChannelError> {
+    if N < 6 {
+        return Err(ChannelError::MissingState("position-velocity"));
+    }
+    let nom = ctx
+        .nominal
+        .state_at(obs.epoch)
+        .map_err(|e| ChannelError::OutsideNominal(e.to_string()))?;
+    let m = ctx.nominal.ssk().ecef_from_local();
+    let dr = Vector3::new(x[POS], x[POS + 1], x[POS + 2]);
+    let dv = Vector3::new(x[VEL], x[VEL + 1], x[VEL + 2]);
+    Ok((nom.r_ecef_m + m * dr, nom.v_ecef_mps + m * dv, m))
+}
+
+fn sigma_of(obs: &Observation, k: usize, default: f64) -> f64 {
+    obs.sigma
+        .map(|s| s[k])
+        .filter(|s| s.is_finite() && *s > 0.0)
+        .unwrap_or(default)
+}
+
+/// Common part of the two tight channels: the receiver and the prediction.
+struct Tight {
+    p: Prediction,
+    m: Matrix3<f64>,
+    bias: usize,
+    offset: Option<usize>,
+}
+
+fn tight<const N: usize>(
+    source: &dyn SatelliteSource,
+    sat: SatId,
+    corrections: &Corrections,
+    obs: &Observation,
+    ctx: &Context<'_>,
+    x: &SVector<f64, N>,
+) -> Result<Tight, ChannelError> {
+    if !obs.has(0) || !obs.value[0].is_finite() {
+        return Err(ChannelError::Empty);
+    }
+    let bias = ctx
+        .layout
+        .clock_bias()
+        .ok_or(ChannelError::MissingState("clock"))?;
+    let drift = ctx
+        .layout
+        .clock_drift()
+        .ok_or(ChannelError::MissingState("clock"))?;
+    if drift >= N {
+        return Err(ChannelError::MissingState("clock"));
+    }
+    let offset = ctx
+        .layout
+        .glonass_offset()
+        .filter(|&i| i < N && sat.system == System::Glonass);
+    let (pos_m, vel_mps, m) = vehicle(ctx, obs, x)?;
+    let rx = Receiver {
+        pos_m,
+        vel_mps,
+        clock_bias_m: x[bias],
+        clock_drift_mps: x[drift],
+        glonass_offset_m: offset.map_or(0.0, |i| x[i]),
+    };
+    let p = predict(source, sat, obs.epoch, &rx, corrections)
+        .map_err(|_| ChannelError::Degenerate("no valid ephemeris or light time"))?;
+    Ok(Tight { p, m, bias, offset })
+}
+
+/// Pseudorange of one satellite (observation component 0: C1C, m).
+pub struct PseudorangeChannel {
+    name: String,
+    sat: SatId,
+    source: Arc<dyn SatelliteSource>,
+    corrections: Corrections,
+    sigma_m: f64,
+}
+
+impl PseudorangeChannel {
+    /// A channel named `pr:G05` for `sat`, with 1σ `sigma_m`.
+    pub fn new(
+        sat: SatId,
+        source: Arc<dyn SatelliteSource>,
+        corrections: Corrections,
+        sigma_m: f64,
+    ) -> Self {
+        Self {
+            name: format!("pr:{sat}"),
+            sat,
+            source,
+            corrections,
+            sigma_m,
+        }
+    }
+}
+
+impl<const N: usize> Channel<N> for PseudorangeChannel {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn linearize(
+        &self,
+        obs: &Observation,
+        ctx: &Context<'_>,
+        x: &SVector<f64, N>,
+        out: &mut Linearization<N>,
+    ) -> Result<(), ChannelError> {
+        let t = tight(
+            self.source.as_ref(),
+            self.sat,
+            &self.corrections,
+            obs,
+            ctx,
+            x,
+        )?;
+        *out = Linearization::default();
+        out.dim = 1;
+        out.innovation[0] = obs.value[0] - t.p.pr_m;
+        let hp = t.p.dpr_dpos.transpose() * t.m;
+        let hv = t.p.dpr_dvel.transpose() * t.m;
+        for k in 0..3 {
+            out.h[(0, POS + k)] = hp[k];
+            out.h[(0, VEL + k)] = hv[k];
+        }
+        out.h[(0, t.bias)] = t.p.dpr_dbias;
+        if let Some(i) = t.offset {
+            out.h[(0, i)] = t.p.dpr_doffset;
+        }
+        out.r[(0, 0)] = sigma_of(obs, 0, self.sigma_m).powi(2);
+        Ok(())
+    }
+}
+
+/// Pseudorange-rate of one satellite (component 0: −λ·D1C, m/s).
+pub struct PseudorangeRateChannel {
+    name: String,
+    sat: SatId,
+    source: Arc<dyn SatelliteSource>,
+    corrections: Corrections,
+    sigma_mps: f64,
+}
+
+impl PseudorangeRateChannel {
+    /// A channel named `prr:G05` for `sat`, with 1σ `sigma_mps`.
+    pub fn new(
+        sat: SatId,
+        source: Arc<dyn SatelliteSource>,
+        corrections: Corrections,
+        sigma_mps: f64,
+    ) -> Self {
+        Self {
+            name: format!("prr:{sat}"),
+            sat,
+            source,
+            corrections,
+            sigma_mps,
+        }
+    }
+}
+
+impl<const N: usize> Channel<N> for PseudorangeRateChannel {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn linearize(
+        &self,
+        obs: &Observation,
+        ctx: &Context<'_>,
+        x: &SVector<f64, N>,
+        out: &mut Linearization<N>,
+    ) -> Result<(), ChannelError> {
+        let t = tight(
+            self.source.as_ref(),
+            self.sat,
+            &self.corrections,
+            obs,
+            ctx,
+            x,
+        )?;
+        *out = Linearization::default();
+        out.dim = 1;
+        out.innovation[0] = obs.value[0] - t.p.prr_mps;
+        let hp = t.p.dprr_dpos.transpose() * t.m;
+        let hv = t.p.dprr_dvel.transpose() * t.m;
+        for k in 0..3 {
+            out.h[(0, POS + k)] = hp[k];
+            out.h[(0, VEL + k)] = hv[k];
+        }
+        out.h[(0, t.bias)] = t.p.dprr_dbias;
+        out.h[(0, t.bias + 1)] = t.p.dprr_ddrift;
+        out.r[(0, 0)] = sigma_of(obs, 0, self.sigma_mps).powi(2);
+        Ok(())
+    }
+}
+
+/// The receiver's position-velocity solution (loose coupling): components
+/// 0..3 ECEF position (m), 3..6 ECEF velocity (m/s), any subset present.
+pub struct PvtChannel {
+    name: String,
+    /// Measurement covariance of the six components (ECEF), m² and m²/s².
+    covariance: nalgebra::Matrix6<f64>,
+}
+
+impl PvtChannel {
+    /// A channel with independent 1σ per position and velocity component.
+    pub fn new(name: &str, sigma_pos_m: f64, sigma_vel_mps: f64) -> Self {
+        let (p, v) = (sigma_pos_m * sigma_pos_m, sigma_vel_mps * sigma_vel_mps);
+        let d = nalgebra::Vector6::new(p, p, p, v, v, v);
+        Self::with_covariance(name, nalgebra::Matrix6::from_diagonal(&d))
+    }
+
+    /// A channel with a full 6×6 covariance (e.g. from the receiver's own
+    /// least squares); an observation's `sigma` replaces it by a diagonal.
+    pub fn with_covariance(name: &str, covariance: nalgebra::Matrix6<f64>) -> Self {
+        Self {
+            name: name.to_string(),
+            covariance,
+        }
+    }
+}
+
+impl<const N: usize> Channel<N> for PvtChannel {
+    fn name(&self) -> &str {
+        &self.name
+    }
+
+    fn linearize(
+        &self,
+        obs: &Observation,
+        ctx: &Context<'_>,
+        x: &SVector<f64, N>,
+        out: &mut Linearization<N>,
+    ) -> Result<(), ChannelError> {
+        let (r, v, m) = vehicle(ctx, obs, x)?;
+        let pred = [r.x, r.y, r.z, v.x, v.y, v.z];
+        *out = Linearization::default();
+        let mut rows = [0usize; 6];
+        for k in (0..6).filter(|&k| obs.has(k) && obs.value[k].is_finite()) {
+            let i = out.dim;
+            rows[i] = k;
+            out.component[i] = k as u8;
+            out.innovation[i] = obs.value[k] - pred[k];
+            let (col0, axis) = if k < 3 { (POS, k) } else { (VEL, k - 3) };
+            for j in 0..3 {
+                out.h[(i, col0 + j)] = m[(axis, j)];
+            }
+            out.dim += 1;
+        }
+        if out.dim == 0 {
+            return Err(ChannelError::Empty);
+        }
+        for a in 0..out.dim {
+            for b in 0..out.dim {
+                out.r[(a, b)] = match obs.sigma {
+                    Some(_) if a == b => {
+                        sigma_of(obs, rows[a], self.covariance[(rows[a], rows[a])].sqrt()).powi(2)
+                    }
+                    Some(_) => 0.0,
+                    None => self.covariance[(rows[a], rows[b])],
+                };
+            }
+        }
+        Ok(())
+    }
+}
