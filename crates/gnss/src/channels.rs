@@ -16,12 +16,15 @@ use ascent_fusion::{Channel, ChannelError, Context, Linearization, Observation};
 use nalgebra::{Matrix3, SVector, Vector3};
 use std::sync::Arc;
 
+/// Vehicle ECEF position (m), velocity (m/s) and the SSK → ECEF rotation.
+type VehicleEcef = (Vector3<f64>, Vector3<f64>, Matrix3<f64>);
+
 /// The vehicle's ECEF position and velocity at `obs.epoch` for state `x`.
 fn vehicle<const N: usize>(
     ctx: &Context<'_>,
     obs: &Observation,
     x: &SVector<f64, N>,
-) -> Result<(Vector3<f64>, Vector3<f64>, Matrix3<f64>), ChannelError> {
+) -> Result<VehicleEcef, ChannelError> {
     if N < 6 {
         return Err(ChannelError::MissingState("position-velocity"));
     }
