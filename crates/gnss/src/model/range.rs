@@ -147,6 +147,19 @@ pub fn predict(
     rx: &Receiver,
     corr: &Corrections,
 ) -> Result<Prediction, EphemerisError> {
+    let finite = rx
+        .pos_m
+        .iter()
+        .chain(rx.vel_mps.iter())
+        .all(|v| v.is_finite())
+        && rx.clock_bias_m.is_finite()
+        && rx.clock_drift_mps.is_finite()
+        && rx.glonass_offset_m.is_finite();
+    if !finite {
+        return Err(EphemerisError::Numerical(format!(
+            "{sat}: receiver state is not finite"
+        )));
+    }
     let b = rx.clock_bias_m;
     let t_r = t - Duration::from_seconds(b / C);
     let r_r = rx.pos_m - rx.vel_mps * (b / C);
