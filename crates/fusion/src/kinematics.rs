@@ -18,6 +18,7 @@
 //! Q = q[[T³/3, T²/2], [T²/2, T]]) and the acceleration random walk.
 
 use nalgebra::Matrix3;
+use std::sync::OnceLock;
 
 /// Number of series terms; at x = 1 the next term is below 1e-30.
 const TERMS: usize = 30;
@@ -51,18 +52,32 @@ fn g(p: usize, x: f64) -> f64 {
     }
 }
 
-/// S_ij(x) by its series (x ≤ 1).
+/// Series coefficients c_m(p_i, p_j) = Σ_k 1/((k+p_i)!(m−k+p_j)!)/(m+p_i+p_j+1),
+/// computed once (no heap: the table lives in the `OnceLock`).
+fn coefficients() -> &'static [[[f64; TERMS]; 3]; 3] {
+    static TABLE: OnceLock<[[[f64; TERMS]; 3]; 3]> = OnceLock::new();
+    TABLE.get_or_init(|| {
+        let mut t = [[[0.0; TERMS]; 3]; 3];
+        for (pi, row) in t.iter_mut().enumerate() {
+            for (pj, c) in row.iter_mut().enumerate() {
+                for (m, cm) in c.iter_mut().enumerate() {
+                    let inner: f64 = (0..=m)
+                        .map(|k| 1.0 / (factorial(k + pi) * factorial(m - k + pj)))
+                        .sum();
+                    *cm = inner / (m + pi + pj + 1) as f64;
+                }
+            }
+        }
+        t
+    })
+}
+
+/// S_ij(x) by its series (x ≤ 1), Horner in −x.
 fn s_series(pi: usize, pj: usize, x: f64) -> f64 {
-    let mut sum = 0.0;
-    let mut xm = 1.0;
-    for m in 0..TERMS {
-        let inner: f64 = (0..=m)
-            .map(|k| 1.0 / (factorial(k + pi) * factorial(m - k + pj)))
-            .sum();
-        sum += xm * inner / (m + pi + pj + 1) as f64;
-        xm *= -x;
-    }
-    sum
+    coefficients()[pi][pj]
+        .iter()
+        .rev()
+        .fold(0.0, |acc, c| acc * -x + c)
 }
 
 /// S_ij(x) for the three-state chain (orders 2, 1, 0) in closed form, x > 1.

@@ -4,7 +4,8 @@
 //! nothing), so a scalar update never pays for a 6 × 6 one. V is factored by
 //! Cholesky and every V⁻¹ is a triangular solve; the covariance update is in
 //! Joseph form, P⁺ = (I − KH) P (I − KH)ᵀ + K R Kᵀ, then symmetrized and
-//! checked positive definite.
+//! checked positive definite. (I − KH) is never formed: it is applied
+//! through its rank-M structure, so the update costs O(N²M), not O(N³).
 
 use crate::channel::{Linearization, MAX_OBS_DIM};
 use crate::gate::RejectReason;
@@ -80,8 +81,11 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
         // Kᵀ = V⁻¹ (P Hᵀ)ᵀ by two triangular solves.
         let kt = self.chol.solve(&self.pht.transpose());
         let k = kt.transpose();
-        let a = SMatrix::<f64, N, N>::identity() - k * self.h;
-        let joseph = a * *p * a.transpose() + k * self.r * kt;
+        // Joseph form with A = I − KH applied through its rank-M structure:
+        // B = A P = P − K (H P); A P Aᵀ + K R Kᵀ = B − (B Hᵀ − K R) Kᵀ.
+        let b = *p - k * self.pht.transpose();
+        let c = b * self.h.transpose() - k * self.r;
+        let joseph = b - c * kt;
         let updated = (joseph + joseph.transpose()) * 0.5;
         let dx = k * self.nu;
         if !is_spd(&updated) || !dx.iter().all(|v| v.is_finite()) {
@@ -93,7 +97,32 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
     }
 }
 
-/// Whether `p` is finite and positive definite (its Cholesky factor exists).
+/// Whether `p` is finite and (symmetric) positive definite: a Cholesky
+/// factorization of its lower triangle runs to the end with positive pivots.
+/// Hand-written on the stack (cheaper than building a `Cholesky` value).
 pub fn is_spd<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
-    p.iter().all(|v| v.is_finite()) && Cholesky::new(*p).is_some()
+    if !p.iter().all(|v| v.is_finite()) {
+        return false;
+    }
+    let mut l = [[0.0f64; N]; N];
+    for j in 0..N {
+        let row_j = &mut l[j];
+        let d = p[(j, j)] - dot(&row_j[..j], &row_j[..j]);
+        if !(d > 0.0 && d.is_finite()) {
+            return false;
+        }
+        let d = d.sqrt();
+        row_j[j] = d;
+        let lj = *row_j;
+        let inv_d = 1.0 / d;
+        for (i, row_i) in l.iter_mut().enumerate().skip(j + 1) {
+            let s = p[(i, j)] - dot(&row_i[..j], &lj[..j]);
+            row_i[j] = s * inv_d;
+        }
+    }
+    true
+}
+
+fn dot(a: &[f64], b: &[f64]) -> f64 {
+    a.iter().zip(b).map(|(x, y)| x * y).sum()
 }
