@@ -31,4 +31,5 @@ pub mod model;
 pub mod refraction;
 pub mod station;
 mod station_csv;
+pub mod tdm;
 mod text;

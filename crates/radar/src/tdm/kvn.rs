@@ -1,0 +1,74 @@
+//! The KVN form of a TDM: `KEYWORD = value` lines, `COMMENT` lines and the
+//! META_START/META_STOP, DATA_START/DATA_STOP markers; data lines are
+//! `KEYWORD = epoch value`.
+
+use super::build::{Builder, Event};
+use super::{Tdm, TdmFormat};
+use crate::measurement::{ReadError, ReadErrorKind};
+use crate::text::excerpt;
+
+/// Reads a TDM in KVN; `source` names the file in errors.
+pub fn read_tdm_kvn(text: &str, source: &str) -> Result<Tdm, ReadError> {
+    let mut builder = Builder::new(source, TdmFormat::Kvn);
+    let mut in_data = false;
+    for (i, raw) in text.lines().enumerate() {
+        let line = i + 1;
+        let t = raw.trim();
+        if t.is_empty() {
+            continue;
+        }
+        let event = match t {
+            "META_START" => Event::MetaStart,
+            "META_STOP" => Event::MetaStop,
+            "DATA_START" => {
+                in_data = true;
+                Event::DataStart
+            }
+            "DATA_STOP" => {
+                in_data = false;
+                Event::DataStop
+            }
+            _ if t == "COMMENT" || t.starts_with("COMMENT ") || t.starts_with("COMMENT\t") => {
+                Event::Comment(t["COMMENT".len()..].trim().to_string())
+            }
+            _ => key_value(t, in_data).map_err(|kind| ReadError::new(source, line, kind))?,
+        };
+        builder.push(line, event)?;
+    }
+    builder.finish()
+}
+
+fn key_value(t: &str, in_data: bool) -> Result<Event, ReadErrorKind> {
+    let Some((key, value)) = t.split_once('=') else {
+        return Err(ReadErrorKind::Structure(format!(
+            "expected KEYWORD = value, got {:?}",
+            excerpt(t, 40)
+        )));
+    };
+    let (key, value) = (key.trim(), value.trim());
+    if key.is_empty() || key.contains(char::is_whitespace) {
+        return Err(ReadErrorKind::Structure(format!(
+            "bad keyword {:?}",
+            excerpt(key, 40)
+        )));
+    }
+    if key == "CCSDS_TDM_VERS" {
+        return Ok(Event::Version(value.to_string()));
+    }
+    if !in_data {
+        return Ok(Event::KeyValue(key.to_string(), value.to_string()));
+    }
+    let mut tokens = value.split_whitespace();
+    match (tokens.next(), tokens.next(), tokens.next()) {
+        (Some(epoch), Some(v), None) => Ok(Event::Data(
+            key.to_string(),
+            epoch.to_string(),
+            v.to_string(),
+        )),
+        _ => Err(ReadErrorKind::Structure(format!(
+            "{}: expected `epoch value`, got {:?}",
+            excerpt(key, 40),
+            excerpt(value, 60)
+        ))),
+    }
+}
