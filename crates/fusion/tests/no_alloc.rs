@@ -1,6 +1,9 @@
 //! No heap allocation per measurement: a counting global allocator (from
 //! `stats_alloc`, so no `unsafe` here) sees zero allocations across many
 //! predict + process calls after warm-up, with history recording on.
+//!
+//! The allocator counts every thread, so this file runs without the libtest
+//! harness (`harness = false`): the measured loop is alone in the process.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
@@ -18,7 +21,11 @@ static GLOBAL: &StatsAlloc<System> = &INSTRUMENTED_SYSTEM;
 const N: usize = 12;
 const STEPS: usize = 2_000;
 
-#[test]
+fn main() {
+    predict_and_process_do_not_allocate();
+    println!("no_alloc: 1 passed, 0 failed");
+}
+
 fn predict_and_process_do_not_allocate() {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA_CLOCK;
@@ -91,6 +98,7 @@ fn predict_and_process_do_not_allocate() {
     }
     let change = region.change();
     println!("{used} measurements used; allocations during {STEPS} steps: {change:?}");
+    assert!(f.recoveries().is_empty());
     assert_eq!(change.allocations, 0);
     assert_eq!(change.reallocations, 0);
     assert!(used > 2 * STEPS, "most measurements used: {used}");
