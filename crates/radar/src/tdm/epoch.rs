@@ -113,6 +113,9 @@ pub fn parse_tdm_epoch(text: &str, system: TimeSystem) -> Result<Epoch, String> 
     }
     let frac9 = format!("{:0<9}", &frac[..frac.len().min(9)]);
     let nanos: u32 = frac9.parse().map_err(|_| bad())?;
+    if hour > 23 || minute > 59 || second > 60 {
+        return Err(format!("time of day {time:?} out of range"));
+    }
     Epoch::maybe_from_gregorian(
         year,
         month,
