@@ -6,7 +6,22 @@
 //! [`glonass`] by the GLONASS ICD, chosen per instant by [`ephemeris`]).
 //!
 //! Every reader returns a [`GnssError`] naming `file:line` for bad input;
-//! none panics.
+//! none panics. Receiver models are in [`model`], single-point positioning
+//! in [`spp`], the fusion-filter channels in [`channels`] and the library
+//! side of `ascent ephemeris` / `ascent inspect` in [`tools`].
+//!
+//! ```
+//! use ascent_gnss::{nav::read_nav, Broadcast, SatId, SatelliteSource};
+//! # fn main() -> Result<(), Box<dyn std::error::Error>> {
+//! let path = std::path::Path::new(env!("CARGO_MANIFEST_DIR"))
+//!     .join("../../testdata/gnss/ESBC00DNK_R_20201770000_01D_MN.rnx.gz");
+//! let eph = Broadcast::new(&read_nav(&path)?);
+//! let t = ascent_core::time::parse_epoch("2020-06-25T06:00:00 GPST")?;
+//! let g05 = eph.sat_state(SatId::gps(5), t)?;
+//! assert!((g05.pos_m.norm() - 26.56e6).abs() < 0.2e6); // a GPS orbit radius
+//! # Ok(())
+//! # }
+//! ```
 #![forbid(unsafe_code)]
 
 pub mod channels;

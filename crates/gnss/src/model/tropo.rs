@@ -48,13 +48,14 @@ mod tests {
 
     #[test]
     fn zenith_values_by_hand() {
+        // 0.0022768 m/hPa × 1013.25 hPa = 2.3069676 m, plus 0.1 m wet.
         let (z0, _) = slant_delay_m(0.0, std::f64::consts::FRAC_PI_2);
-        assert!((z0 - 1.001 / 1.002_001f64.sqrt() * (2.306_992_2 + 0.1)).abs() < 1e-6);
+        assert!((z0 - 1.001 / 1.002_001f64.sqrt() * (2.306_967_6 + 0.1)).abs() < 1e-6);
         // Above 100 km nothing is left.
         assert!(slant_delay_m(100e3, 0.2).0 < 1e-4);
         let fd = (slant_delay_m(1001.0, 0.3).0 - slant_delay_m(999.0, 0.3).0) / 2.0;
         assert!((slant_delay_m(1000.0, 0.3).1[0] - fd).abs() < 1e-9);
-        let fd = (slant_delay_m(1000.0, 0.3001).0 - slant_delay_m(1000.0, 0.2999).0) / 2e-4;
+        let fd = (slant_delay_m(1000.0, 0.300_001).0 - slant_delay_m(1000.0, 0.299_999).0) / 2e-6;
         assert!((slant_delay_m(1000.0, 0.3).1[1] - fd).abs() < 1e-6);
     }
 }
