@@ -1,0 +1,176 @@
+//! The event loop of a flight: steps that end on every event, mass drops at
+//! separations, cutoff found by bisection inside its step.
+
+use super::{Ascent, AscentError, Event, Flight, Model, Phase, State, CUTOFF_BISECTIONS, STEP_S};
+use ascent_core::earth::WGS84;
+
+/// Fixed events: (time, name, mass dropped there).
+fn schedule(a: &Ascent) -> Vec<(f64, &'static str, f64)> {
+    let v = &a.vehicle;
+    let mut events = vec![
+        (a.guidance.vertical_s, "pitch-over start", 0.0),
+        (
+            v.boosters.burn_time_s(),
+            "strap-on separation",
+            v.boosters.dry_kg,
+        ),
+        (v.fairing_jettison_s, "fairing jettison", v.fairing_kg),
+        (
+            v.core.burn_time_s(),
+            "core cutoff and separation",
+            v.core.dry_kg,
+        ),
+    ];
+    events.sort_by(|x, y| x.0.total_cmp(&y.0));
+    events
+}
+
+/// Stages burning just after `t_s` (before cutoff).
+fn phase_at(a: &Ascent, t_s: f64, cut_off: bool) -> Phase {
+    let v = &a.vehicle;
+    let boosters = (t_s < v.boosters.burn_time_s()).then_some(v.boosters);
+    let core = (t_s < v.core.burn_time_s()).then_some(v.core);
+    let upper = (!cut_off && t_s >= v.core.burn_time_s()).then_some(v.upper);
+    Phase {
+        burning: if core.is_some() {
+            [boosters, core]
+        } else {
+            [upper, None]
+        },
+    }
+}
+
+fn check(a: &Ascent) -> Result<(), AscentError> {
+    let v = &a.vehicle;
+    let positive = [
+        v.boosters.thrust_vac_n,
+        v.core.thrust_vac_n,
+        v.upper.thrust_vac_n,
+        v.boosters.isp_vac_s,
+        v.core.isp_vac_s,
+        v.upper.isp_vac_s,
+        v.boosters.propellant_kg,
+        v.core.propellant_kg,
+        v.upper.propellant_kg,
+        v.payload_kg,
+        a.cutoff_semi_major_axis_m,
+    ];
+    if positive.iter().any(|x| !(x.is_finite() && *x > 0.0)) {
+        return Err(AscentError::Invalid(
+            "thrusts, Isp, propellant, payload and target must be positive".into(),
+        ));
+    }
+    if !(v.boosters.burn_time_s() < v.core.burn_time_s()
+        && a.guidance.vertical_s < v.boosters.burn_time_s())
+    {
+        return Err(AscentError::Invalid(
+            "need vertical rise < strap-on burnout < core burnout".into(),
+        ));
+    }
+    Ok(())
+}
+
+/// Flies from lift-off through cutoff and the coast.
+pub(super) fn fly(a: &Ascent) -> Result<Flight, AscentError> {
+    check(a)?;
+    let m = a.model();
+    let site = a.launch_site();
+    let r0 = site.geodetic.to_ecef(&WGS84);
+    let v0 = WGS84.omega_ecef_radps().cross(&r0);
+    let mut x: State = (r0, v0, a.vehicle.liftoff_mass_kg());
+    let mut t = 0.0;
+    let mut nodes = vec![m.node(t, &x, &phase_at(a, t, false))];
+    let mut events = Vec::new();
+    let mut pending = schedule(a).into_iter().peekable();
+    let upper_burnout_s = a.vehicle.core.burn_time_s() + a.vehicle.upper.burn_time_s();
+    let mut cutoff: Option<f64> = None;
+    loop {
+        let end_s = cutoff.map(|c| c + a.coast_s);
+        let next_event = pending.peek().map(|e| e.0).unwrap_or(f64::INFINITY);
+        // Steps end on events, at the end of the coast, and at upper-stage
+        // burnout while it still burns.
+        let burnout_limit = if cutoff.is_none() && t < upper_burnout_s {
+            upper_burnout_s
+        } else {
+            f64::INFINITY
+        };
+        let limit = next_event
+            .min(end_s.unwrap_or(f64::INFINITY))
+            .min(burnout_limit);
+        let h = STEP_S.min(limit - t);
+        let phase = phase_at(a, t, cutoff.is_some());
+        let mut next = m.rk4(t, &x, h, &phase);
+        let mut h_taken = h;
+        let burning_upper = cutoff.is_none() && t >= a.vehicle.core.burn_time_s();
+        let cut_now = burning_upper && m.semi_major_axis_m(&next) >= a.cutoff_semi_major_axis_m;
+        if cut_now {
+            h_taken = cutoff_within(&m, t, &x, h, &phase, a.cutoff_semi_major_axis_m);
+            next = m.rk4(t, &x, h_taken, &phase);
+        }
+        t += h_taken;
+        x = next;
+        if m.altitude_m(t, &x.0) < -100.0 {
+            return Err(AscentError::Crashed(t));
+        }
+        nodes.push(m.node(t, &x, &phase));
+        if cut_now {
+            cutoff = Some(t);
+            events.push(Event {
+                name: "third-stage cutoff".into(),
+                t_s: t,
+            });
+            nodes.push(m.node(t, &x, &phase_at(a, t, true)));
+        } else if burning_upper && t >= upper_burnout_s {
+            return Err(AscentError::Underburn {
+                t_s: t,
+                alt_km: m.altitude_m(t, &x.0) / 1e3,
+                semi_major_axis_km: m.semi_major_axis_m(&x) / 1e3,
+            });
+        }
+        if pending.peek().is_some_and(|e| e.0 <= t) {
+            if let Some((_, name, drop_kg)) = pending.next() {
+                x.2 -= drop_kg;
+                events.push(Event {
+                    name: name.into(),
+                    t_s: t,
+                });
+                if drop_kg > 0.0 {
+                    nodes.push(m.node(t, &x, &phase_at(a, t, cutoff.is_some())));
+                }
+            }
+        }
+        if end_s.is_some_and(|e| t >= e) {
+            break;
+        }
+    }
+    let cutoff_s = cutoff.unwrap_or(t);
+    let at_cutoff = nodes
+        .iter()
+        .find(|n| n.t_s == cutoff_s)
+        .copied()
+        .unwrap_or(nodes[nodes.len() - 1]);
+    let epoch = site.liftoff + hifitime::Duration::from_seconds(cutoff_s);
+    let cutoff_inertial = m
+        .inertial
+        .state_from_ecef(epoch, &at_cutoff.r_m, &at_cutoff.v_mps);
+    Ok(Flight {
+        nodes_ecef: nodes,
+        events,
+        cutoff_s,
+        cutoff_inertial,
+    })
+}
+
+/// The step length at which the semi-major axis reaches the target.
+fn cutoff_within(m: &Model, t: f64, x: &State, h: f64, phase: &Phase, target_m: f64) -> f64 {
+    let (mut lo, mut hi) = (0.0, h);
+    for _ in 0..CUTOFF_BISECTIONS {
+        let mid = 0.5 * (lo + hi);
+        if m.semi_major_axis_m(&m.rk4(t, x, mid, phase)) < target_m {
+            lo = mid;
+        } else {
+            hi = mid;
+        }
+    }
+    hi
+}

@@ -1,0 +1,10 @@
+//! # ascent-sim
+//!
+//! Simulation for Ascent: a 3-degree-of-freedom ascent model that gives the
+//! default nominal trajectory and, with dispersed parameters, the truth.
+#![forbid(unsafe_code)]
+
+pub mod ascent;
+pub mod atmosphere;
+pub mod targeting;
+pub mod vehicle;
