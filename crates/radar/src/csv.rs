@@ -34,7 +34,6 @@ pub struct RadarCsv {
 }
 
 /// Whether a header line is a radar CSV header.
-#[allow(dead_code)] // used by inspect (next commit)
 pub(crate) fn is_radar_header(line: &str) -> bool {
     let c = cells(line);
     c.contains(&"time_s") && c.contains(&"station")

@@ -22,9 +22,11 @@
 //! ```
 #![forbid(unsafe_code)]
 
+pub mod channel;
 pub mod csv;
 pub mod edit;
 pub mod geometry;
+pub mod inspect;
 pub mod light_time;
 pub mod measurement;
 pub mod model;

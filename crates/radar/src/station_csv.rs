@@ -21,7 +21,6 @@ const OPTIONAL: [&str; 8] = [
 ];
 
 /// Whether a CSV header line is a stations header.
-#[allow(dead_code)] // used by inspect (next commit)
 pub(crate) fn is_stations_header(line: &str) -> bool {
     let c = cells(line);
     c.len() >= 4 && c[..4] == REQUIRED
