@@ -33,5 +33,6 @@ pub mod model;
 pub mod refraction;
 pub mod station;
 mod station_csv;
+mod station_toml;
 pub mod tdm;
 mod text;

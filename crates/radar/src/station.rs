@@ -15,6 +15,7 @@ use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 pub use crate::station_csv::{read_stations_csv, write_stations_csv};
+pub use crate::station_toml::{stations_from_toml, stations_to_toml};
 
 /// Default slant-range 1σ, m: an Ascent choice of the order of a
 /// trajectory-measurement radar of the paper's era (the paper gives none).
@@ -346,61 +347,6 @@ impl Station {
 pub(crate) fn first_duplicate(stations: &[Station]) -> Option<usize> {
     let mut seen = std::collections::HashSet::new();
     stations.iter().position(|s| !seen.insert(s.name.as_str()))
-}
-
-/// The TOML file form: an array of `[[station]]` tables.
-#[derive(Deserialize)]
-#[serde(deny_unknown_fields)]
-struct StationsToml {
-    station: Vec<toml::Spanned<Station>>,
-}
-
-/// Reads stations from TOML (`[[station]]` tables with [`Station`]'s keys);
-/// `source` names the file in errors.
-pub fn stations_from_toml(text: &str, source: &str) -> Result<Vec<Station>, StationError> {
-    let err = |line: usize, station: Option<String>, kind| StationError {
-        source_name: source.to_string(),
-        line,
-        station,
-        kind,
-    };
-    let parsed: StationsToml = toml::from_str(text).map_err(|e| {
-        let line = e
-            .span()
-            .map(|s| crate::text::line_of_offset(text, s.start))
-            .unwrap_or(0);
-        err(line, None, StationErrorKind::Toml(e.message().to_string()))
-    })?;
-    let lines: Vec<usize> = (parsed.station.iter())
-        .map(|s| crate::text::line_of_offset(text, s.span().start))
-        .collect();
-    let stations: Vec<Station> = parsed
-        .station
-        .into_iter()
-        .map(toml::Spanned::into_inner)
-        .collect();
-    for (s, &line) in stations.iter().zip(&lines) {
-        s.validate()
-            .map_err(|p| err(line, Some(s.name.clone()), StationErrorKind::Invalid(p)))?;
-    }
-    if let Some(i) = first_duplicate(&stations) {
-        let name = stations[i].name.clone();
-        let kind = StationErrorKind::Invalid(StationProblem::Duplicate(name.clone()));
-        return Err(err(lines[i], Some(name), kind));
-    }
-    if stations.is_empty() {
-        return Err(err(0, None, StationErrorKind::Empty));
-    }
-    Ok(stations)
-}
-
-/// Writes stations as the TOML [`stations_from_toml`] reads.
-pub fn stations_to_toml(stations: &[Station]) -> Result<String, toml::ser::Error> {
-    #[derive(Serialize)]
-    struct Out<'a> {
-        station: &'a [Station],
-    }
-    toml::to_string(&Out { station: stations })
 }
 
 #[cfg(test)]

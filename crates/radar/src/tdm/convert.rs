@@ -28,7 +28,7 @@ pub enum SkipReason {
     UnsupportedAngleType,
     /// No PATH in the metadata: the station cannot be identified.
     NoPath,
-    /// Time tag at transmission and no range at that epoch to move it.
+    /// Time tag at transmission and no usable range at that epoch to move it.
     TransmitTagWithoutRange,
 }
 
@@ -198,7 +198,8 @@ impl Tdm {
 fn move_to_reception(out: &mut RadarData, first: usize) {
     let tail: Vec<RadarMeasurement> = out.measurements.drain(first..).collect();
     for mut m in tail {
-        match m.range_m {
+        // A range past 10⁹ km (or not finite) cannot be a usable light time.
+        match m.range_m.filter(|r| r.is_finite() && r.abs() < 1e12) {
             Some(r) => {
                 m.epoch += Duration::from_seconds(2.0 * r / SPEED_OF_LIGHT_MPS);
                 out.measurements.push(m);
