@@ -150,3 +150,11 @@ fn update_scalar(bencher: Bencher) {
     let obs = Observation::full(f.epoch(), &[0.3]);
     bencher.bench_local(|| black_box(f.process(b, black_box(&obs), &ctx)));
 }
+
+/// The SPD check run after every update (12 × 12).
+#[divan::bench]
+fn spd_check_12(bencher: Bencher) {
+    let (f, _, _) = filter();
+    let p = *f.covariance();
+    bencher.bench_local(|| ascent_fusion::is_spd(black_box(&p)));
+}

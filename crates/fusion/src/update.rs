@@ -88,7 +88,7 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
         let joseph = b - c * kt;
         let updated = (joseph + joseph.transpose()) * 0.5;
         let dx = k * self.nu;
-        if !is_spd(&updated) || !dx.iter().all(|v| v.is_finite()) {
+        if !is_spd(&updated) || !all_finite(dx.as_slice()) {
             return Err(RejectReason::CovarianceNotSpd);
         }
         *x += dx;
@@ -97,32 +97,55 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
     }
 }
 
-/// Whether `p` is finite and (symmetric) positive definite: a Cholesky
-/// factorization of its lower triangle runs to the end with positive pivots.
-/// Hand-written on the stack (cheaper than building a `Cholesky` value).
+/// Whether the symmetric matrix `p` (its lower triangle is read) is finite
+/// and positive definite: its Cholesky factor exists and has a finite
+/// diagonal. A NaN fails a pivot's square root; an infinity off the
+/// diagonal drives a later pivot to −∞, and one on it gives an infinite
+/// factor diagonal.
 pub fn is_spd<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
-    if !p.iter().all(|v| v.is_finite()) {
-        return false;
-    }
-    let mut l = [[0.0f64; N]; N];
-    for j in 0..N {
-        let row_j = &mut l[j];
-        let d = p[(j, j)] - dot(&row_j[..j], &row_j[..j]);
-        if !(d > 0.0 && d.is_finite()) {
-            return false;
-        }
-        let d = d.sqrt();
-        row_j[j] = d;
-        let lj = *row_j;
-        let inv_d = 1.0 / d;
-        for (i, row_i) in l.iter_mut().enumerate().skip(j + 1) {
-            let s = p[(i, j)] - dot(&row_i[..j], &lj[..j]);
-            row_i[j] = s * inv_d;
-        }
-    }
-    true
+    Cholesky::new(*p).is_some_and(|c| c.l_dirty().diagonal().iter().all(|d| d.is_finite()))
 }
 
-fn dot(a: &[f64], b: &[f64]) -> f64 {
-    a.iter().zip(b).map(|(x, y)| x * y).sum()
+/// Whether every value is finite: NaN and ±∞ propagate through a sum
+/// (four independent partial sums, so it is not latency-bound; a sum that
+/// overflows is rejected too, harmlessly).
+pub(crate) fn all_finite(values: &[f64]) -> bool {
+    let mut acc = [0.0f64; 4];
+    let chunks = values.chunks_exact(4);
+    let rest: f64 = chunks.remainder().iter().sum();
+    for c in chunks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v;
+        }
+    }
+    (acc.iter().sum::<f64>() + rest).is_finite()
+}
+
+#[cfg(test)]
+mod tests {
+    use super::is_spd;
+    use nalgebra::{Matrix3, SMatrix};
+
+    #[test]
+    fn spd_check_agrees_with_nalgebra() {
+        let a = Matrix3::new(4.0, 2.0, 0.6, 2.0, 5.0, 1.0, 0.6, 1.0, 3.0);
+        assert!(is_spd(&a));
+        let mut b = a;
+        b[(2, 2)] = 0.2; // indefinite
+        assert_eq!(is_spd(&b), nalgebra::Cholesky::new(b).is_some());
+        assert!(!is_spd(&b));
+        let singular = SMatrix::<f64, 2, 2>::new(1.0, 1.0, 1.0, 1.0);
+        assert!(!is_spd(&singular));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for (i, j) in [(0, 0), (1, 0), (2, 1), (2, 2)] {
+                let mut m = a;
+                m[(i, j)] = bad;
+                m[(j, i)] = bad;
+                assert!(!is_spd(&m), "{bad} at ({i}, {j})");
+            }
+        }
+        assert!(
+            super::all_finite(&[1.0; 7]) && !super::all_finite(&[1.0, 2.0, 3.0, 4.0, f64::NAN])
+        );
+    }
 }

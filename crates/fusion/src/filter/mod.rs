@@ -11,7 +11,7 @@ use crate::history::History;
 use crate::process::ProcessModel;
 use crate::state::StateLayout;
 use crate::stats::ChannelStats;
-use crate::update::{is_spd, prepare};
+use crate::update::{all_finite, is_spd, prepare};
 
 mod access;
 use hifitime::Epoch;
@@ -165,7 +165,7 @@ impl<const N: usize> Filter<N> {
         let x = phi * self.x;
         let p = phi * self.p * phi.transpose() + q;
         let p = (p + p.transpose()) * 0.5;
-        if !p.iter().chain(x.iter()).all(|v| v.is_finite()) {
+        if !all_finite(p.as_slice()) || !all_finite(x.as_slice()) {
             return Err(FusionError::NotSpd("prediction is not finite"));
         }
         self.x = x;
@@ -297,9 +297,6 @@ impl<const N: usize> Filter<N> {
 
 fn linearization_is_finite<const N: usize>(lin: &Linearization<N>) -> bool {
     let d = lin.dim.min(lin.innovation.len());
-    (0..d).all(|i| {
-        lin.innovation[i].is_finite()
-            && lin.h.row(i).iter().all(|v| v.is_finite())
-            && lin.r.row(i).iter().take(d).all(|v| v.is_finite())
-    })
+    let rows = (0..d).map(|i| lin.innovation[i] + lin.h.row(i).sum() + lin.r.row(i).sum());
+    rows.sum::<f64>().is_finite()
 }
