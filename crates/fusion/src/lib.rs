@@ -11,6 +11,51 @@
 //!   measurement ends with; [`guard`] — recovery from lock-out;
 //! * [`smoother`] — RTS over a recorded [`history::History`];
 //! * [`consistency`] and [`chi2`] — NEES/NIS and χ² quantiles.
+//!
+//! # Example
+//!
+//! A 6-state filter and a channel that measures the deviation's x position:
+//!
+//! ```
+//! use ascent_core::{frames::LaunchSite, geodetic::Geodetic, hermite::Node, nominal::Nominal};
+//! use ascent_fusion::{Channel, ChannelError, Context, Filter, GateConfig, Kinematics,
+//!     Linearization, Observation, ProcessModel, StateLayout};
+//! use hifitime::{Duration, Epoch};
+//! use nalgebra::{SMatrix, SVector, Vector3};
+//!
+//! struct XFix;
+//! impl Channel<6> for XFix {
+//!     fn name(&self) -> &str { "x-fix" }
+//!     fn linearize(&self, obs: &Observation, _: &Context<'_>, x: &SVector<f64, 6>,
+//!                  out: &mut Linearization<6>) -> Result<(), ChannelError> {
+//!         out.dim = 1;
+//!         out.innovation[0] = obs.value[0] - x[0];
+//!         out.h[(0, 0)] = 1.0;
+//!         out.r[(0, 0)] = 25.0; // σ = 5 m
+//!         Ok(())
+//!     }
+//! }
+//!
+//! let t0 = Epoch::from_gregorian_utc_at_midnight(2025, 6, 1);
+//! let site = LaunchSite { geodetic: Geodetic::from_degrees(45.9, 63.3, 90.0), azimuth_rad: 1.0, liftoff: t0 };
+//! let node = |t_s| Node { t_s, r_m: Vector3::zeros(), v_mps: Vector3::zeros(), a_mps2: None };
+//! let nominal = Nominal::from_ssk_nodes(site, vec![node(0.0), node(600.0)])?;
+//! let layout = StateLayout::PV;
+//! let ctx = Context { nominal: &nominal, layout: &layout };
+//!
+//! let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.1 });
+//! let p0 = SMatrix::<f64, 6, 6>::identity() * 100.0;
+//! let mut filter = Filter::<6>::new(layout, model, t0, SVector::zeros(), p0)?;
+//! let id = filter.add_channel(Box::new(XFix), GateConfig::default())?;
+//!
+//! let obs = Observation::full(t0 + Duration::from_seconds(1.0), &[12.0]);
+//! let d = filter.process(id, &obs, &ctx);
+//! assert!(d.is_used());
+//! assert!(filter.state()[0] > 5.0 && filter.sigma()[0] < 5.0);
+//! let gross = Observation::full(t0 + Duration::from_seconds(2.0), &[500.0]);
+//! assert!(!filter.process(id, &gross, &ctx).is_used()); // outside 3σ: rejected
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![forbid(unsafe_code)]
 
 pub mod channel;

@@ -176,8 +176,14 @@ pub fn sample_gaussian<const N: usize>(
     l * z
 }
 
-/// A sample of N(0, Q) for a positive semi-definite Q (eigen-decomposition).
+/// A sample of N(0, Q) for a positive semi-definite Q: by Cholesky when Q is
+/// definite (continuous in Q, so tiny numerical changes keep the samples),
+/// else by eigen-decomposition.
 pub fn sample_psd<const N: usize>(q: &SMatrix<f64, N, N>, rng: &mut impl Rng) -> SVector<f64, N> {
+    if let Some(c) = nalgebra::Cholesky::new(*q) {
+        let z = SVector::<f64, N>::from_fn(|_, _| rng.sample(StandardNormal));
+        return c.l() * z;
+    }
     let eig = nalgebra::DMatrix::from_column_slice(N, N, q.as_slice()).symmetric_eigen();
     let z = nalgebra::DVector::<f64>::from_fn(N, |i, _| {
         let n: f64 = rng.sample(StandardNormal);
