@@ -8,22 +8,27 @@ pub fn run(files: &[impl AsRef<Path>]) -> Result<(), String> {
     for path in files {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let text = std::fs::read_to_string(path).map_err(|e| format!("{name}: {e}"))?;
-        let description = describe(&text, &name)?;
+        let bytes = std::fs::read(path).map_err(|e| format!("{name}: {e}"))?;
+        let description = describe(&bytes, &name)?;
         println!("{name}:\n{description}");
     }
     Ok(())
 }
 
 /// Recognises a file by its content and describes it.
-fn describe(text: &str, name: &str) -> Result<String, String> {
-    if looks_like_nominal(text) {
-        return Nominal::from_csv(text, name, None)
-            .map(|n| n.to_string())
-            .map_err(|e| e.to_string());
+fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
+    if let Ok(text) = std::str::from_utf8(bytes) {
+        if looks_like_nominal(text) {
+            return Nominal::from_csv(text, name, None)
+                .map(|n| n.to_string())
+                .map_err(|e| e.to_string());
+        }
+    }
+    if let Some(d) = ascent_radar::inspect::inspect(bytes, name, None).map_err(|e| e.to_string())? {
+        return Ok(d.to_string());
     }
     Err(format!(
-        "{name}:1: not a file kind Ascent recognises (nominal trajectory CSV)"
+        "{name}:1: not a file kind Ascent recognises (nominal trajectory CSV, stations CSV, radar CSV, CCSDS TDM)"
     ))
 }
 

@@ -64,3 +64,23 @@ fn usage_errors_exit_2() {
     assert_eq!(ascent(&["inspect"]).0, 2);
     assert_eq!(ascent(&["--help"]).0, 0);
 }
+
+#[test]
+fn inspect_recognises_radar_files() {
+    let (code, out, err) = ascent(&[
+        "inspect",
+        "testdata/ccsds/TDMExample6.txt",
+        "testdata/ccsds/TDMExample6.xml",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        out.contains("CCSDS TDM (KVN)") && out.contains("CCSDS TDM (XML)"),
+        "{out}"
+    );
+    let (code, _, err) = ascent(&["inspect", "testdata/ccsds/TDM-data-number-format-error.txt"]);
+    assert_eq!(code, 1);
+    assert!(
+        err.starts_with("error: testdata/ccsds/TDM-data-number-format-error.txt:"),
+        "{err}"
+    );
+}
