@@ -86,6 +86,14 @@ impl Broadcast {
         b
     }
 
+    /// Adds GLONASS frequency channels known from elsewhere (an observation
+    /// header's `GLONASS SLOT / FRQ #`) for slots the navigation file lacks.
+    pub fn add_glonass_channels(&mut self, channels: &BTreeMap<SatId, i8>) {
+        for (sat, k) in channels {
+            self.channels.entry(*sat).or_insert(*k);
+        }
+    }
+
     /// Satellites with at least one record.
     pub fn sats(&self) -> impl Iterator<Item = SatId> + '_ {
         self.records.keys().copied()

@@ -70,3 +70,26 @@ fn one_line_by_hand() {
     assert_eq!(o.c1c_m, Some(first));
     assert!(o.s1c_dbhz.is_some_and(|s| (20.0..60.0).contains(&s)));
 }
+
+/// The channels of the OBS header agree with those broadcast in the NAV
+/// file for every slot both know, and fill the others.
+#[test]
+fn glonass_channels_agree_with_the_navigation_file() {
+    use ascent_gnss::SatelliteSource;
+    let obs = read_obs(&data(OBS)).unwrap();
+    let mut b = ascent_gnss::Broadcast::new(&ascent_gnss::nav::read_nav(&data(NAV)).unwrap());
+    let mut both = 0;
+    for (sat, k) in &obs.header.glonass_channels {
+        if let Some(nav_k) = b.glonass_channel(*sat) {
+            assert_eq!(nav_k, *k, "{sat}");
+            both += 1;
+        }
+    }
+    assert!(both >= 20, "{both}");
+    b.add_glonass_channels(&obs.header.glonass_channels);
+    assert!(obs
+        .header
+        .glonass_channels
+        .keys()
+        .all(|s| b.glonass_channel(*s).is_some()));
+}
