@@ -69,6 +69,7 @@ pub mod guard;
 pub mod history;
 mod kinematics;
 pub mod process;
+mod small_chol;
 pub mod smoother;
 pub mod state;
 pub mod stats;

@@ -9,7 +9,8 @@
 
 use crate::channel::{Linearization, MAX_OBS_DIM};
 use crate::gate::RejectReason;
-use nalgebra::{Cholesky, Const, SMatrix, SVector};
+use crate::small_chol::SmallCholesky;
+use nalgebra::{Cholesky, SMatrix, SVector};
 
 /// A linearization cut to M rows, with V factored and the NIS computed.
 pub(crate) struct Prepared<const N: usize, const M: usize> {
@@ -17,7 +18,7 @@ pub(crate) struct Prepared<const N: usize, const M: usize> {
     r: SMatrix<f64, M, M>,
     nu: SVector<f64, M>,
     pht: SMatrix<f64, N, M>,
-    chol: Cholesky<f64, Const<M>>,
+    chol: SmallCholesky<M>,
     /// √V_qq per row (rows ≥ dim are 0).
     pub(crate) sigma: SVector<f64, MAX_OBS_DIM>,
     /// ν_q / √V_qq per row (rows ≥ dim are 0).
@@ -46,11 +47,8 @@ pub(crate) fn prepare<const N: usize, const M: usize>(
     let pht = p * h.transpose();
     let v = h * pht + r;
     let v = (v + v.transpose()) * 0.5;
-    let chol = Cholesky::new(v).ok_or(RejectReason::InnovationNotSpd)?;
-    let whitened = chol
-        .l()
-        .solve_lower_triangular(&nu)
-        .ok_or(RejectReason::InnovationNotSpd)?;
+    let chol = SmallCholesky::new(&v).ok_or(RejectReason::InnovationNotSpd)?;
+    let nis = chol.mahalanobis(&nu);
     let mut sigma = SVector::<f64, MAX_OBS_DIM>::zeros();
     let mut normalized = SVector::<f64, MAX_OBS_DIM>::zeros();
     for i in 0..dim {
@@ -65,7 +63,7 @@ pub(crate) fn prepare<const N: usize, const M: usize>(
         chol,
         sigma,
         normalized,
-        nis: whitened.norm_squared(),
+        nis,
     })
 }
 
@@ -79,13 +77,14 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
         p: &mut SMatrix<f64, N, N>,
     ) -> Result<(), RejectReason> {
         // Kᵀ = V⁻¹ (P Hᵀ)ᵀ by two triangular solves.
-        let kt = self.chol.solve(&self.pht.transpose());
-        let k = kt.transpose();
+        let k = self.chol.right_solve(&self.pht);
         // Joseph form with A = I − KH applied through its rank-M structure:
         // B = A P = P − K (H P); A P Aᵀ + K R Kᵀ = B − (B Hᵀ − K R) Kᵀ.
-        let b = *p - k * self.pht.transpose();
+        let mut b = *p;
+        sub_outer(&mut b, &k, &self.pht);
         let c = b * self.h.transpose() - k * self.r;
-        let joseph = b - c * kt;
+        let mut joseph = b;
+        sub_outer(&mut joseph, &c, &k);
         let updated = (joseph + joseph.transpose()) * 0.5;
         let dx = k * self.nu;
         if !is_spd(&updated) || !all_finite(dx.as_slice()) {
@@ -94,6 +93,25 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
         *x += dx;
         *p = updated;
         Ok(())
+    }
+}
+
+/// out −= u vᵀ for N × M factors, as contiguous fixed-length column axpys
+/// (faster than nalgebra's general product at these sizes).
+fn sub_outer<const N: usize, const M: usize>(
+    out: &mut SMatrix<f64, N, N>,
+    u: &SMatrix<f64, N, M>,
+    v: &SMatrix<f64, N, M>,
+) {
+    let (us, vs) = (u.as_slice(), v.as_slice());
+    for (j, col) in out.as_mut_slice().chunks_exact_mut(N).enumerate() {
+        for m in 0..M {
+            let s = vs[m * N + j];
+            let um = &us[m * N..(m + 1) * N];
+            for (o, x) in col.iter_mut().zip(um) {
+                *o -= x * s;
+            }
+        }
     }
 }
 
