@@ -104,6 +104,13 @@ impl GuardState {
         self.runs.push(0);
     }
 
+    /// Restarts the windows and runs (after a reset of the estimate).
+    pub(crate) fn restart(&mut self, epoch: Epoch) {
+        self.window_start = epoch;
+        self.rejections_in_window = 0;
+        self.runs.iter_mut().for_each(|r| *r = 0);
+    }
+
     /// Records a used measurement.
     pub(crate) fn used(&mut self, channel: usize, epoch: Epoch) {
         self.window_start = epoch;

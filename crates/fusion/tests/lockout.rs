@@ -143,3 +143,24 @@ fn one_faulty_channel_does_not_trip_the_guard() {
     assert_eq!((bad.used, bad.consecutive_rejections), (0, 300));
     assert!(f.state()[0].abs() < 10.0);
 }
+
+#[test]
+fn reset_restarts_the_estimate() {
+    let mut f = drifted();
+    f.record_history(8);
+    let t = at(liftoff(), 3.0);
+    let p = SMatrix::<f64, N, N>::identity() * 1e4;
+    f.reset(t, SVector::zeros(), p).unwrap();
+    assert_eq!(
+        (f.epoch(), *f.state(), *f.covariance()),
+        (t, SVector::zeros(), p)
+    );
+    assert_eq!(f.take_history().unwrap().steps.len(), 1);
+    assert!(
+        f.reset(liftoff(), SVector::zeros(), p).is_err(),
+        "backwards"
+    );
+    assert!(f.reset(t, SVector::zeros(), -p).is_err(), "not PD");
+    let (f, late) = run(f, 1, &[0.0], 1.0, 30.0);
+    assert!(f.recoveries().is_empty() && late[0] >= 19);
+}

@@ -63,6 +63,38 @@ impl<const N: usize> Filter<N> {
         &self.guard_state.events
     }
 
+    /// Restarts the estimate at `epoch` with `x` and `p` (e.g. from a first
+    /// fix, or by an operator); channels, statistics and guard events stay,
+    /// the guard's windows restart. A recorded history restarts too (no
+    /// smoothing across a reset): take it first with
+    /// [`Filter::take_history`] to keep it.
+    pub fn reset(
+        &mut self,
+        epoch: Epoch,
+        x: SVector<f64, N>,
+        p: SMatrix<f64, N, N>,
+    ) -> Result<(), FusionError> {
+        let p = (p + p.transpose()) * 0.5;
+        if !crate::update::is_spd(&p) || !x.iter().all(|v| v.is_finite()) {
+            return Err(FusionError::NotSpd("reset covariance"));
+        }
+        if epoch < self.epoch {
+            return Err(FusionError::TimeReversed {
+                filter: self.epoch,
+                asked: epoch,
+            });
+        }
+        self.epoch = epoch;
+        self.x = x;
+        self.p = p;
+        self.guard_state.restart(epoch);
+        if let Some(h) = &mut self.history {
+            h.steps.clear();
+            h.push_predicted(epoch, &SMatrix::identity(), &x, &p);
+        }
+        Ok(())
+    }
+
     /// Re-expresses the deviation against a new nominal table without
     /// losing the estimate: x_new = x_old + nominal_old(t) − nominal_new(t)
     /// for position, velocity and (if carried) acceleration, in SSK; P is
