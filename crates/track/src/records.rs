@@ -1,0 +1,188 @@
+//! What the pipeline puts out: the rows of the report set (CONTRACT, "The
+//! report set"), one type per file, with the contract's column names.
+
+use ascent_orbit::FirstOrbit;
+use serde::{Deserialize, Serialize};
+
+/// One row of `deviations_<mode>.csv`: the deviation estimate − nominal in
+/// NSSK with its 1σ, every report interval of flight.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct DeviationRow {
+    /// Seconds from lift-off.
+    pub t_s: f64,
+    /// Deviation along NSSK X (aiming line), m.
+    pub dx_m: f64,
+    /// Deviation along NSSK Y (height), m.
+    pub dy_m: f64,
+    /// Deviation along NSSK Z (out of plane), m.
+    pub dz_m: f64,
+    /// 1σ of `dx_m`, m.
+    pub sx_m: f64,
+    /// 1σ of `dy_m`, m.
+    pub sy_m: f64,
+    /// 1σ of `dz_m`, m.
+    pub sz_m: f64,
+    /// Velocity deviation along NSSK X, m/s.
+    pub dvx_mps: f64,
+    /// Velocity deviation along NSSK Y, m/s.
+    pub dvy_mps: f64,
+    /// Velocity deviation along NSSK Z, m/s.
+    pub dvz_mps: f64,
+    /// 1σ of `dvx_mps`, m/s (an addition to the contract's columns).
+    pub svx_mps: f64,
+    /// 1σ of `dvy_mps`, m/s.
+    pub svy_mps: f64,
+    /// 1σ of `dvz_mps`, m/s.
+    pub svz_mps: f64,
+    /// True deviation along NSSK X, m (simulation only).
+    pub true_dx_m: Option<f64>,
+    /// True deviation along NSSK Y, m (simulation only).
+    pub true_dy_m: Option<f64>,
+    /// True deviation along NSSK Z, m (simulation only).
+    pub true_dz_m: Option<f64>,
+}
+
+/// One row of `trajectory_<mode>.csv`: the ECEF estimate after a
+/// measurement epoch.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct TrajectoryRow {
+    /// Seconds from lift-off.
+    pub t_s: f64,
+    /// ECEF X, m.
+    pub x_m: f64,
+    /// ECEF Y, m.
+    pub y_m: f64,
+    /// ECEF Z, m.
+    pub z_m: f64,
+    /// ECEF velocity X, m/s.
+    pub vx_mps: f64,
+    /// ECEF velocity Y, m/s.
+    pub vy_mps: f64,
+    /// ECEF velocity Z, m/s.
+    pub vz_mps: f64,
+    /// √trace of the position covariance, m.
+    pub sigma_pos_m: f64,
+    /// √trace of the velocity covariance, m/s.
+    pub sigma_vel_mps: f64,
+}
+
+/// How a measurement ended.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum DispositionKind {
+    /// Used in the filter.
+    Used,
+    /// Rejected before estimation (paper section 6, stage 1).
+    RejectedStage1,
+    /// Rejected by the innovation test (stage 2) or the filter.
+    RejectedStage2,
+}
+
+impl DispositionKind {
+    /// The contract's word for it.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Used => "used",
+            Self::RejectedStage1 => "rejected_stage1",
+            Self::RejectedStage2 => "rejected_stage2",
+        }
+    }
+}
+
+/// One row of `measurements_<mode>.csv`: every measurement received.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MeasurementRecord {
+    /// Time tag, s from lift-off.
+    pub t_s: f64,
+    /// Channel name, e.g. `radar:Baikonur`, `pr:G05`, `pvt`.
+    pub channel: String,
+    /// Kind: `radar`, `pseudorange`, `pseudorange_rate`, `pvt`.
+    pub kind: String,
+    /// Used or rejected, and at which stage.
+    pub disposition: DispositionKind,
+    /// Reason code when rejected (empty when used).
+    pub reason: String,
+    /// Where it came from: `file:line`, `stream:line` or `sim`.
+    pub origin: String,
+    /// Innovations of the components used (measurement minus prediction).
+    pub innovation: Vec<f64>,
+    /// √V_qq of each innovation component.
+    pub innovation_sigma: Vec<f64>,
+    /// Normalised innovation squared νᵀV⁻¹ν (stage-2 tested only).
+    pub nis: Option<f64>,
+    /// Whether the simulator injected a gross error here (simulation only).
+    pub gross: Option<bool>,
+}
+
+/// The state at the orbit epoch (just after cutoff) and its accuracy.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CutoffSummary {
+    /// Seconds from lift-off.
+    pub t_s: f64,
+    /// |estimate − truth| of position, m (null without a truth).
+    pub position_error_m: Option<f64>,
+    /// |estimate − truth| of velocity, m/s.
+    pub velocity_error_mps: Option<f64>,
+    /// √trace of the position covariance, m.
+    pub position_sigma_m: f64,
+    /// √trace of the velocity covariance, m/s.
+    pub velocity_sigma_mps: f64,
+}
+
+/// The first orbit, estimated and (where known) reference, their
+/// difference and the estimate's 1σ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct OrbitSummary {
+    /// From the estimated state.
+    pub estimated: FirstOrbit,
+    /// From the reference (truth in simulation), if any.
+    pub reference: Option<FirstOrbit>,
+    /// Estimated − reference.
+    pub error: Option<FirstOrbit>,
+    /// 1σ propagated from the filter covariance.
+    pub sigma: FirstOrbit,
+}
+
+/// Counts of `summary.json`'s `measurements`.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq, Serialize, Deserialize)]
+pub struct MeasurementCounts {
+    /// Every measurement received.
+    pub received: usize,
+    /// Used in the filter.
+    pub used: usize,
+    /// Rejected at stage 1.
+    pub rejected_stage1: usize,
+    /// Rejected at stage 2.
+    pub rejected_stage2: usize,
+    /// Gross errors injected (simulation only; 0 otherwise).
+    pub gross_injected: usize,
+    /// Injected gross errors that were rejected.
+    pub gross_rejected: usize,
+    /// Good measurements rejected.
+    pub good_rejected: usize,
+}
+
+impl MeasurementCounts {
+    /// Counts over a set of records.
+    pub fn of(records: &[MeasurementRecord]) -> Self {
+        let mut c = Self::default();
+        for r in records {
+            c.received += 1;
+            match r.disposition {
+                DispositionKind::Used => c.used += 1,
+                DispositionKind::RejectedStage1 => c.rejected_stage1 += 1,
+                DispositionKind::RejectedStage2 => c.rejected_stage2 += 1,
+            }
+            let rejected = r.disposition != DispositionKind::Used;
+            match r.gross {
+                Some(true) => {
+                    c.gross_injected += 1;
+                    c.gross_rejected += rejected as usize;
+                }
+                Some(false) => c.good_rejected += rejected as usize,
+                None => {}
+            }
+        }
+        c
+    }
+}
