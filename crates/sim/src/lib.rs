@@ -6,5 +6,6 @@
 
 pub mod ascent;
 pub mod atmosphere;
+pub mod sensors;
 pub mod targeting;
 pub mod vehicle;

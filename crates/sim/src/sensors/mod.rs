@@ -1,0 +1,2 @@
+//! Sensor simulation: radar stations and the onboard GNSS receiver observing
+//! a truth trajectory.
