@@ -207,23 +207,9 @@ fn edit_one<'a>(
     last: &mut HashMap<&'a str, Epoch>,
 ) -> Result<Disposition, Disposition> {
     use RejectReason::*;
-    let present = m.present_mask();
-    let used = present & s.measures.mask();
-    let names = ["range_m", "az_rad", "el_rad"];
-    for (v, name) in m.values().iter().zip(names) {
-        if let Some(v) = v.filter(|v| !v.is_finite()) {
-            return Err(reject(NotFinite, format!("{name} = {v}")));
-        }
-    }
-    if used == 0 {
-        let detail = format!(
-            "present {present:03b}, station measures {}",
-            s.measures.to_text()
-        );
-        return Err(reject(NoValue, detail));
-    }
-    if m.epoch < window.start || m.epoch > window.end {
-        return Err(reject(OutsideWindow, format!("{}", m.epoch)));
+    let accepted = check_measurement(m, s, window);
+    if !accepted.is_accepted() {
+        return Err(accepted);
     }
     if let Some(&prev) = last.get(m.station.as_str()) {
         if m.epoch == prev {
@@ -234,10 +220,39 @@ fn edit_one<'a>(
         }
     }
     last.insert(m.station.as_str(), m.epoch);
-    check_values(m, s)?;
-    Ok(Disposition::Accepted {
-        unused: present & !used,
-    })
+    Ok(accepted)
+}
+
+/// Stage-1 checks of one measurement that need no history: finite values,
+/// something the station measures, the flight window and the documented
+/// ranges. Time order across a station's measurements is the caller's
+/// (see [`edit_stage1`] for a batch); a streaming pipeline keeps it itself.
+pub fn check_measurement(m: &RadarMeasurement, s: &Station, window: &FlightWindow) -> Disposition {
+    use RejectReason::*;
+    let present = m.present_mask();
+    let used = present & s.measures.mask();
+    let names = ["range_m", "az_rad", "el_rad"];
+    for (v, name) in m.values().iter().zip(names) {
+        if let Some(v) = v.filter(|v| !v.is_finite()) {
+            return reject(NotFinite, format!("{name} = {v}"));
+        }
+    }
+    if used == 0 {
+        let detail = format!(
+            "present {present:03b}, station measures {}",
+            s.measures.to_text()
+        );
+        return reject(NoValue, detail);
+    }
+    if m.epoch < window.start || m.epoch > window.end {
+        return reject(OutsideWindow, format!("{}", m.epoch));
+    }
+    match check_values(m, s) {
+        Ok(()) => Disposition::Accepted {
+            unused: present & !used,
+        },
+        Err(d) => d,
+    }
 }
 
 /// An azimuth reading brought into [0, 2π) (e.g. −10° → 350°), for

@@ -5,13 +5,40 @@
 //! channel, a disposition for every measurement, the deviation every 10 s
 //! and the first orbit out. `process`, `stream`, `demo` and Monte Carlo all
 //! run it.
+//!
+//! Each mode has its own filter: radar and loose use 9 states (deviation
+//! position, velocity and acceleration in SSK), tight adds the receiver
+//! clock bias, drift and the GLONASS − GPS offset (12 states).
 #![forbid(unsafe_code)]
 
+pub mod channels;
 pub mod config;
 pub mod input;
 pub mod output;
 pub mod records;
+pub mod report;
+pub mod run;
+pub mod setup;
+pub mod stage1;
+pub mod tracker;
+pub mod tuning;
 
 pub use config::{GateChoice, Mode, TrackConfig};
 pub use input::{Measurement, Payload};
 pub use output::{Consistency, Timing, TrackOutput};
+pub use run::{merge_by_time, track};
+pub use setup::{GnssSetup, Setup};
+pub use tracker::Tracker;
+
+use thiserror::Error;
+
+/// Why a tracking run could not be made.
+#[derive(Debug, Error)]
+pub enum TrackError {
+    /// The filter refused its configuration or failed.
+    #[error("filter: {0}")]
+    Fusion(#[from] ascent_fusion::FusionError),
+    /// The run asked for the nominal outside its table.
+    #[error(transparent)]
+    Outside(#[from] ascent_core::nominal::OutsideNominal),
+}

@@ -167,22 +167,27 @@ impl MeasurementCounts {
     pub fn of(records: &[MeasurementRecord]) -> Self {
         let mut c = Self::default();
         for r in records {
-            c.received += 1;
-            match r.disposition {
-                DispositionKind::Used => c.used += 1,
-                DispositionKind::RejectedStage1 => c.rejected_stage1 += 1,
-                DispositionKind::RejectedStage2 => c.rejected_stage2 += 1,
-            }
-            let rejected = r.disposition != DispositionKind::Used;
-            match r.gross {
-                Some(true) => {
-                    c.gross_injected += 1;
-                    c.gross_rejected += rejected as usize;
-                }
-                Some(false) => c.good_rejected += rejected as usize,
-                None => {}
-            }
+            c.add(r);
         }
         c
+    }
+
+    /// Counts one more record.
+    pub fn add(&mut self, r: &MeasurementRecord) {
+        self.received += 1;
+        match r.disposition {
+            DispositionKind::Used => self.used += 1,
+            DispositionKind::RejectedStage1 => self.rejected_stage1 += 1,
+            DispositionKind::RejectedStage2 => self.rejected_stage2 += 1,
+        }
+        let rejected = r.disposition != DispositionKind::Used;
+        match r.gross {
+            Some(true) => {
+                self.gross_injected += 1;
+                self.gross_rejected += rejected as usize;
+            }
+            Some(false) => self.good_rejected += rejected as usize,
+            None => {}
+        }
     }
 }

@@ -43,6 +43,14 @@ impl<const N: usize> Filter<N> {
         &self.model
     }
 
+    /// Replaces the process model from now on (e.g. more acceleration noise
+    /// around a staging event); it must fit the layout.
+    pub fn set_model(&mut self, model: ProcessModel) -> Result<(), FusionError> {
+        model.check(&self.layout)?;
+        self.model = model;
+        Ok(())
+    }
+
     /// Number of registered channels.
     pub fn channel_count(&self) -> usize {
         self.slots.len()

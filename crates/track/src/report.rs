@@ -1,0 +1,183 @@
+//! Turning the filter's state into report rows: the NSSK deviation with
+//! its σ, the ECEF trajectory, NEES against the truth, and the cutoff
+//! state with the first orbit.
+
+use crate::records::{CutoffSummary, DeviationRow, OrbitSummary, TrajectoryRow};
+use crate::TrackError;
+use ascent_core::earth::WGS84;
+use ascent_core::nominal::{Nominal, OutsideNominal};
+use ascent_fusion::Filter;
+use ascent_orbit::{orbit_sigma, FirstOrbit};
+use hifitime::{Duration, Epoch};
+use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
+
+fn epoch_of(nominal: &Nominal, t_s: f64) -> Epoch {
+    nominal.liftoff() + Duration::from_seconds(t_s)
+}
+
+/// The position-velocity block of the deviation and its covariance (SSK).
+fn pos_vel<const N: usize>(filter: &Filter<N>) -> (Vector6<f64>, Matrix6<f64>) {
+    let x = filter.state().fixed_rows::<6>(0).into_owned();
+    let p = filter.covariance().fixed_view::<6, 6>(0, 0).into_owned();
+    (x, p)
+}
+
+/// 6×6 block-diagonal rotation [[M, 0], [0, M]].
+fn block_diag(m: &Matrix3<f64>) -> Matrix6<f64> {
+    let mut j = Matrix6::zeros();
+    j.fixed_view_mut::<3, 3>(0, 0).copy_from(m);
+    j.fixed_view_mut::<3, 3>(3, 3).copy_from(m);
+    j
+}
+
+/// True deviation (truth − nominal) in SSK at `t_s`.
+pub fn true_deviation_ssk(
+    nominal: &Nominal,
+    truth: &Nominal,
+    t_s: f64,
+) -> Result<Vector6<f64>, OutsideNominal> {
+    let (n, t) = (nominal.state_at_s(t_s)?, truth.state_at_s(t_s)?);
+    let ssk = nominal.ssk();
+    let dr = ssk.vector_from_ecef(&(t.r_ecef_m - n.r_ecef_m));
+    let dv = ssk.vector_from_ecef(&(t.v_ecef_mps - n.v_ecef_mps));
+    Ok(Vector6::new(dr.x, dr.y, dr.z, dv.x, dv.y, dv.z))
+}
+
+/// The deviation report at `t_s` (the filter must be at that epoch).
+pub fn deviation_row<const N: usize>(
+    filter: &Filter<N>,
+    nominal: &Nominal,
+    truth: Option<&Nominal>,
+    t_s: f64,
+) -> Result<DeviationRow, OutsideNominal> {
+    let epoch = epoch_of(nominal, t_s);
+    let nssk = nominal.nssk();
+    let j = nssk.jacobian_from_ssk(epoch);
+    let (x, p) = pos_vel(filter);
+    let d = j * x;
+    let s = (j * p * j.transpose())
+        .diagonal()
+        .map(|v| v.max(0.0).sqrt());
+    let truth_nssk = match truth {
+        Some(t) => Some(j * true_deviation_ssk(nominal, t, t_s)?),
+        None => None,
+    };
+    Ok(DeviationRow {
+        t_s,
+        dx_m: d[0],
+        dy_m: d[1],
+        dz_m: d[2],
+        sx_m: s[0],
+        sy_m: s[1],
+        sz_m: s[2],
+        dvx_mps: d[3],
+        dvy_mps: d[4],
+        dvz_mps: d[5],
+        svx_mps: s[3],
+        svy_mps: s[4],
+        svz_mps: s[5],
+        true_dx_m: truth_nssk.map(|t| t[0]),
+        true_dy_m: truth_nssk.map(|t| t[1]),
+        true_dz_m: truth_nssk.map(|t| t[2]),
+    })
+}
+
+/// ECEF position (m), velocity (m/s) and their 6×6 covariance.
+type EcefEstimate = (Vector3<f64>, Vector3<f64>, Matrix6<f64>);
+
+/// The ECEF estimate (nominal + deviation) and its covariance.
+fn ecef_estimate<const N: usize>(
+    filter: &Filter<N>,
+    nominal: &Nominal,
+    t_s: f64,
+) -> Result<EcefEstimate, OutsideNominal> {
+    let n = nominal.state_at_s(t_s)?;
+    let m = nominal.ssk().ecef_from_local();
+    let (x, p) = pos_vel(filter);
+    let j = block_diag(&m);
+    let r = n.r_ecef_m + m * x.fixed_rows::<3>(0);
+    let v = n.v_ecef_mps + m * x.fixed_rows::<3>(3);
+    Ok((r, v, j * p * j.transpose()))
+}
+
+fn trace_sigma(p: &Matrix6<f64>, first: usize) -> f64 {
+    (p[(first, first)] + p[(first + 1, first + 1)] + p[(first + 2, first + 2)])
+        .max(0.0)
+        .sqrt()
+}
+
+/// The trajectory row after a measurement epoch `t_s`.
+pub fn trajectory_row<const N: usize>(
+    filter: &Filter<N>,
+    nominal: &Nominal,
+    t_s: f64,
+) -> TrajectoryRow {
+    let (r, v, p) = ecef_estimate(filter, nominal, t_s).unwrap_or((
+        Vector3::repeat(f64::NAN),
+        Vector3::repeat(f64::NAN),
+        Matrix6::zeros(),
+    ));
+    TrajectoryRow {
+        t_s,
+        x_m: r.x,
+        y_m: r.y,
+        z_m: r.z,
+        vx_mps: v.x,
+        vy_mps: v.y,
+        vz_mps: v.z,
+        sigma_pos_m: trace_sigma(&p, 0),
+        sigma_vel_mps: trace_sigma(&p, 3),
+    }
+}
+
+/// NEES of the position-velocity deviation against the truth at `t_s`.
+pub fn nees_pos_vel<const N: usize>(
+    filter: &Filter<N>,
+    nominal: &Nominal,
+    truth: &Nominal,
+    t_s: f64,
+) -> Option<f64> {
+    let (x, p) = pos_vel(filter);
+    let e = x - true_deviation_ssk(nominal, truth, t_s).ok()?;
+    let chol = p.cholesky()?;
+    Some(e.dot(&chol.solve(&e)))
+}
+
+/// The state at the orbit epoch `t_s`: accuracy against the truth, and the
+/// first orbit with its σ and its reference.
+pub fn cutoff_and_orbit<const N: usize>(
+    filter: &Filter<N>,
+    nominal: &Nominal,
+    truth: Option<&Nominal>,
+    t_s: f64,
+) -> Result<(CutoffSummary, Option<OrbitSummary>), TrackError> {
+    let (r, v, p) = ecef_estimate(filter, nominal, t_s)?;
+    let true_state = match truth {
+        Some(t) => Some(t.state_at_s(t_s)?),
+        None => None,
+    };
+    let cutoff = CutoffSummary {
+        t_s,
+        position_error_m: true_state.map(|s| (r - s.r_ecef_m).norm()),
+        velocity_error_mps: true_state.map(|s| (v - s.v_ecef_mps).norm()),
+        position_sigma_m: trace_sigma(&p, 0),
+        velocity_sigma_mps: trace_sigma(&p, 3),
+    };
+    let orbit = match (
+        FirstOrbit::from_ecef(&r, &v, &WGS84),
+        orbit_sigma(&r, &v, &p, &WGS84),
+    ) {
+        (Ok(estimated), Ok(sigma)) => {
+            let reference = true_state
+                .and_then(|s| FirstOrbit::from_ecef(&s.r_ecef_m, &s.v_ecef_mps, &WGS84).ok());
+            Some(OrbitSummary {
+                estimated,
+                reference,
+                error: reference.map(|rf| estimated.minus(&rf)),
+                sigma,
+            })
+        }
+        _ => None,
+    };
+    Ok((cutoff, orbit))
+}

@@ -1,0 +1,65 @@
+//! Running a whole batch of measurements through the pipeline.
+
+use crate::config::Mode;
+use crate::input::Measurement;
+use crate::output::TrackOutput;
+use crate::setup::Setup;
+use crate::tracker::Tracker;
+use crate::TrackError;
+use ascent_fusion::StateLayout;
+
+/// State size of the radar and loose modes: position, velocity, acceleration.
+pub const N_PVA: usize = 9;
+/// State size of the tight mode: PVA plus clock bias, drift, GLONASS offset.
+pub const N_PVA_CLOCK: usize = 12;
+
+/// Tracks one flight in one mode: every measurement of a kind the mode
+/// fuses gets a disposition; the output holds the report set's rows.
+/// Measurements are taken in the order given (see [`merge_by_time`]).
+pub fn track(
+    mode: Mode,
+    setup: Setup<'_>,
+    measurements: &[Measurement],
+) -> Result<TrackOutput, TrackError> {
+    match mode {
+        Mode::Radar | Mode::Loose => run::<N_PVA>(mode, setup, StateLayout::PVA, measurements),
+        Mode::Tight => run::<N_PVA_CLOCK>(mode, setup, StateLayout::PVA_CLOCK, measurements),
+    }
+}
+
+fn run<const N: usize>(
+    mode: Mode,
+    setup: Setup<'_>,
+    layout: StateLayout,
+    measurements: &[Measurement],
+) -> Result<TrackOutput, TrackError> {
+    let mut tracker = Tracker::<N>::new(mode, setup, layout)?;
+    for m in measurements {
+        tracker.push(m);
+    }
+    tracker.finish()
+}
+
+/// Merges several time-ordered sources (files, stations) into one stream
+/// by time tag, keeping each source's own order, so that a source whose
+/// tags go backwards is still caught by stage 1.
+pub fn merge_by_time(sources: Vec<Vec<Measurement>>) -> Vec<Measurement> {
+    let total = sources.iter().map(Vec::len).sum();
+    let mut heads: Vec<std::iter::Peekable<std::vec::IntoIter<Measurement>>> = sources
+        .into_iter()
+        .map(|s| s.into_iter().peekable())
+        .collect();
+    let mut out = Vec::with_capacity(total);
+    loop {
+        let next = heads
+            .iter_mut()
+            .enumerate()
+            .filter_map(|(i, h)| h.peek().map(|m| (i, m.epoch)))
+            .min_by(|a, b| a.1.cmp(&b.1).then(a.0.cmp(&b.0)));
+        match next.and_then(|(i, _)| heads[i].next()) {
+            Some(m) => out.push(m),
+            None => break,
+        }
+    }
+    out
+}

@@ -1,0 +1,46 @@
+//! What a tracking run needs besides the measurements.
+
+use crate::config::TrackConfig;
+use ascent_core::nominal::Nominal;
+use ascent_gnss::model::Corrections;
+use ascent_gnss::SatelliteSource;
+use ascent_radar::model::ModelOptions;
+use ascent_radar::station::Station;
+use std::sync::Arc;
+
+/// The receiver as the filter models it.
+#[derive(Clone)]
+pub struct GnssSetup {
+    /// Satellite orbits and clocks the receiver model uses (broadcast).
+    pub source: Arc<dyn SatelliteSource>,
+    /// Ionosphere and troposphere corrections applied in the model.
+    pub corrections: Corrections,
+    /// Pseudorange 1σ, m (receiver noise plus broadcast orbit and clock error).
+    pub pseudorange_sigma_m: f64,
+    /// Pseudorange-rate 1σ, m/s.
+    pub pseudorange_rate_sigma_mps: f64,
+    /// Receiver-solution position 1σ per axis, m, when a solution gives none.
+    pub pvt_sigma_pos_m: f64,
+    /// Receiver-solution velocity 1σ per axis, m/s, when a solution gives none.
+    pub pvt_sigma_vel_mps: f64,
+}
+
+/// Everything fixed for a run.
+#[derive(Clone, Copy)]
+pub struct Setup<'a> {
+    /// The nominal trajectory the deviation is taken from.
+    pub nominal: &'a Nominal,
+    /// The tracking stations.
+    pub stations: &'a [Station],
+    /// The receiver model, if GNSS is to be used.
+    pub gnss: Option<&'a GnssSetup>,
+    /// Filter tuning and gates.
+    pub config: &'a TrackConfig,
+    /// Radar light-time and refraction options.
+    pub radar_options: ModelOptions,
+    /// The true trajectory, in simulation: true deviations, errors, NEES.
+    pub truth: Option<&'a Nominal>,
+    /// Keep a record per measurement (off for large Monte Carlo runs, which
+    /// need only the counts).
+    pub keep_records: bool,
+}

@@ -1,0 +1,151 @@
+//! Stage-1 editing (paper section 6): checks that do not depend on the
+//! estimate. Radar values are checked by `ascent_radar::edit`; GNSS values
+//! here; time-tag order per channel and against the filter for every kind.
+
+use crate::input::{Measurement, Payload};
+use ascent_core::earth::WGS84;
+use ascent_radar::edit::{check_measurement, Disposition, FlightWindow};
+use ascent_radar::station::Station;
+use hifitime::Epoch;
+
+/// Shortest pseudorange accepted, m: a GNSS satellite (≥ 19,100 km up)
+/// seen from low Earth orbit, less a generous clock bias.
+const PR_MIN_M: f64 = 1.5e7;
+/// Longest pseudorange accepted, m: to a satellite beyond the limb from
+/// 1000 km up (≈ 30,000 km), plus a 10 ms receiver clock bias.
+const PR_MAX_M: f64 = 3.0e7 + 3.0e6;
+/// Largest pseudorange-rate magnitude accepted, m/s: LEO speed plus
+/// GNSS satellite speed plus a drift of a few hundred m/s.
+const PRR_MAX_MPS: f64 = 15_000.0;
+/// Receiver solutions must lie between 10 km below the ellipsoid's
+/// semi-minor axis and 3000 km above its semi-major axis, m.
+const PVT_RADIUS_RANGE_M: (f64, f64) = (
+    WGS84.a_m * (1.0 - WGS84.flattening) - 1e4,
+    WGS84.a_m + 3.0e6,
+);
+/// Largest receiver-solution speed accepted, m/s (escape speed at LEO).
+const PVT_SPEED_MAX_MPS: f64 = 11_500.0;
+
+/// A stage-1 rejection: a stable code and a detail in words.
+#[derive(Debug, Clone, PartialEq)]
+pub struct Stage1Reject {
+    /// Snake-case reason code.
+    pub code: &'static str,
+    /// The offending value, in words.
+    pub detail: String,
+}
+
+fn reject(code: &'static str, detail: String) -> Stage1Reject {
+    Stage1Reject { code, detail }
+}
+
+/// Checks a measurement's values and its time against the flight window.
+pub fn check_values(
+    m: &Measurement,
+    stations: &[Station],
+    window: &FlightWindow,
+) -> Result<(), Stage1Reject> {
+    if m.epoch < window.start || m.epoch > window.end {
+        return Err(reject("outside_window", format!("{}", m.epoch)));
+    }
+    match &m.payload {
+        Payload::Radar(r) => {
+            let station = stations
+                .iter()
+                .find(|s| s.name == r.station)
+                .ok_or_else(|| reject("unknown_station", format!("station {:?}", r.station)))?;
+            match check_measurement(r, station, window) {
+                Disposition::Accepted { .. } => Ok(()),
+                Disposition::Rejected { reason, detail } => Err(reject(reason.code(), detail)),
+            }
+        }
+        Payload::Pseudorange { pr_m, .. } => in_range("pr_m", *pr_m, PR_MIN_M, PR_MAX_M),
+        Payload::PseudorangeRate { prr_mps, .. } => {
+            in_range("prr_mps", *prr_mps, -PRR_MAX_MPS, PRR_MAX_MPS)
+        }
+        Payload::Pvt {
+            r_ecef_m,
+            v_ecef_mps,
+            sigma_pos_m,
+            sigma_vel_mps,
+        } => {
+            let all_finite = r_ecef_m
+                .iter()
+                .chain(v_ecef_mps.iter())
+                .all(|v| v.is_finite());
+            let sigmas_ok = [sigma_pos_m, sigma_vel_mps]
+                .iter()
+                .all(|s| s.is_none_or(|s| s.is_finite() && s > 0.0));
+            if !all_finite || !sigmas_ok {
+                return Err(reject(
+                    "not_finite",
+                    "a position, velocity or σ is not a finite positive number".into(),
+                ));
+            }
+            in_range(
+                "radius_m",
+                r_ecef_m.norm(),
+                PVT_RADIUS_RANGE_M.0,
+                PVT_RADIUS_RANGE_M.1,
+            )?;
+            in_range("speed_mps", v_ecef_mps.norm(), 0.0, PVT_SPEED_MAX_MPS)
+        }
+    }
+}
+
+fn in_range(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), Stage1Reject> {
+    if !v.is_finite() {
+        return Err(reject("not_finite", format!("{name} = {v}")));
+    }
+    if !(lo..=hi).contains(&v) {
+        return Err(reject(
+            "out_of_range",
+            format!("{name} = {v} outside [{lo}, {hi}]"),
+        ));
+    }
+    Ok(())
+}
+
+/// Time-tag order of one channel: strictly increasing.
+pub fn check_order(epoch: Epoch, last: Option<Epoch>) -> Result<(), Stage1Reject> {
+    match last {
+        Some(prev) if epoch == prev => Err(reject("duplicate_time", format!("{epoch}"))),
+        Some(prev) if epoch < prev => {
+            Err(reject("time_not_increasing", format!("{epoch} < {prev}")))
+        }
+        _ => Ok(()),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn pvt_limits_admit_a_launch_and_refuse_nonsense() {
+        assert!(in_range(
+            "r",
+            WGS84.a_m + 200e3,
+            PVT_RADIUS_RANGE_M.0,
+            PVT_RADIUS_RANGE_M.1
+        )
+        .is_ok());
+        assert!(in_range("r", 1.0, PVT_RADIUS_RANGE_M.0, PVT_RADIUS_RANGE_M.1).is_err());
+        assert_eq!(
+            in_range("r", f64::NAN, 0.0, 1.0).unwrap_err().code,
+            "not_finite"
+        );
+    }
+
+    #[test]
+    fn order_rejects_duplicates_and_reversals() {
+        let t = Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
+        let later = t + hifitime::Duration::from_seconds(1.0);
+        assert!(check_order(later, Some(t)).is_ok());
+        assert_eq!(check_order(t, Some(t)).unwrap_err().code, "duplicate_time");
+        assert_eq!(
+            check_order(t, Some(later)).unwrap_err().code,
+            "time_not_increasing"
+        );
+    }
+}

@@ -1,0 +1,289 @@
+//! The tracking pipeline for one mode: measurements in, one at a time, in
+//! time order; dispositions, reports and the final state out.
+
+use crate::channels::{ChannelKey, Channels};
+use crate::config::Mode;
+use crate::input::{Measurement, Payload};
+use crate::output::{Consistency, Timing, TrackOutput};
+use crate::records::{
+    DeviationRow, DispositionKind, MeasurementCounts, MeasurementRecord, TrajectoryRow,
+};
+use crate::report::{cutoff_and_orbit, deviation_row, nees_pos_vel, trajectory_row};
+use crate::setup::Setup;
+use crate::stage1::{check_order, check_values, Stage1Reject};
+use crate::tuning::Tuning;
+use crate::TrackError;
+use ascent_fusion::{Context, Disposition, Filter, StateLayout};
+use ascent_radar::edit::FlightWindow;
+use hifitime::{Duration, Epoch};
+use std::collections::HashMap;
+use std::time::Instant;
+
+/// A running track in one mode with an `N`-state filter.
+pub struct Tracker<'a, const N: usize> {
+    mode: Mode,
+    setup: Setup<'a>,
+    layout: StateLayout,
+    filter: Filter<N>,
+    channels: Channels,
+    last_epoch: HashMap<ChannelKey, Epoch>,
+    window: FlightWindow,
+    tuning: Tuning,
+    next_report_s: f64,
+    deviations: Vec<DeviationRow>,
+    trajectory: Vec<TrajectoryRow>,
+    records: Vec<MeasurementRecord>,
+    counts: MeasurementCounts,
+    nees: (f64, usize),
+    nis: (f64, usize),
+    busy_s: f64,
+}
+
+impl<'a, const N: usize> Tracker<'a, N> {
+    /// A tracker at lift-off with the deviation known to the initial σ.
+    pub fn new(mode: Mode, setup: Setup<'a>, layout: StateLayout) -> Result<Self, TrackError> {
+        let tuning = Tuning::new(setup.config, setup.nominal);
+        let filter = tuning.initial_filter::<N>(layout, setup.nominal.liftoff())?;
+        let mut tracker = Self {
+            mode,
+            setup,
+            layout,
+            filter,
+            channels: Channels::default(),
+            last_epoch: HashMap::new(),
+            window: FlightWindow::of_nominal(setup.nominal),
+            tuning,
+            next_report_s: 0.0,
+            deviations: Vec::new(),
+            trajectory: Vec::new(),
+            records: Vec::new(),
+            counts: MeasurementCounts::default(),
+            nees: (0.0, 0),
+            nis: (0.0, 0),
+            busy_s: 0.0,
+        };
+        tracker.channels.add_stations(
+            &mut tracker.filter,
+            setup.stations,
+            setup.radar_options,
+            setup.config,
+        )?;
+        Ok(tracker)
+    }
+
+    /// Whether this mode fuses measurements of this kind.
+    pub fn takes(&self, payload: &Payload) -> bool {
+        matches!(
+            (self.mode, payload),
+            (_, Payload::Radar(_))
+                | (Mode::Loose, Payload::Pvt { .. })
+                | (
+                    Mode::Tight,
+                    Payload::Pseudorange { .. } | Payload::PseudorangeRate { .. }
+                )
+        )
+    }
+
+    /// Processes one measurement; `None` if this mode does not take its kind.
+    /// Reports falling before it are emitted first.
+    pub fn push(&mut self, m: &Measurement) -> Option<MeasurementRecord> {
+        if !self.takes(&m.payload) {
+            return None;
+        }
+        let started = Instant::now();
+        self.report_until(self.setup.nominal.t_s(m.epoch), false);
+        let record = match self.stage1(m) {
+            Err(rej) => self.record(
+                m,
+                "",
+                DispositionKind::RejectedStage1,
+                rej.code.to_string(),
+                None,
+            ),
+            Ok(key) => self.stage2(m, key),
+        };
+        self.busy_s += started.elapsed().as_secs_f64();
+        self.counts.add(&record);
+        if self.setup.keep_records {
+            self.records.push(record.clone());
+        }
+        Some(record)
+    }
+
+    fn stage1(&mut self, m: &Measurement) -> Result<ChannelKey, Stage1Reject> {
+        check_values(m, self.setup.stations, &self.window)?;
+        let key = self
+            .channels
+            .key_of(&m.payload, self.setup.stations)
+            .map_err(|detail| Stage1Reject {
+                code: "unknown_channel",
+                detail,
+            })?;
+        check_order(m.epoch, self.last_epoch.get(&key).copied())?;
+        if m.epoch < self.filter.epoch() {
+            return Err(Stage1Reject {
+                code: "time_reversed",
+                detail: format!("{} before the filter's epoch", m.epoch),
+            });
+        }
+        self.last_epoch.insert(key, m.epoch);
+        Ok(key)
+    }
+
+    fn stage2(&mut self, m: &Measurement, key: ChannelKey) -> MeasurementRecord {
+        let id = match self
+            .channels
+            .id(key, &mut self.filter, self.setup.gnss, self.setup.config)
+        {
+            Ok(id) => id,
+            Err(e) => {
+                return self.record(
+                    m,
+                    "",
+                    DispositionKind::RejectedStage1,
+                    format!("no_channel: {e}"),
+                    None,
+                )
+            }
+        };
+        let obs = self.channels.observation(key, m);
+        let t_s = self.setup.nominal.t_s(m.epoch);
+        self.tuning.apply(&mut self.filter, t_s);
+        let ctx = Context {
+            nominal: self.setup.nominal,
+            layout: &self.layout,
+        };
+        let d = match self.tuning.dynamics(self.setup.nominal, t_s) {
+            Some(dynamics) => self.filter.process_with(id, &obs, &ctx, &dynamics),
+            None => self.filter.process(id, &obs, &ctx),
+        };
+        let name = self.filter.channel_name(id).unwrap_or("").to_string();
+        self.after_update(t_s);
+        let (kind, reason) = match &d.outcome {
+            Ok(()) => (DispositionKind::Used, String::new()),
+            Err(r) => (
+                DispositionKind::RejectedStage2,
+                crate::channels::reason_code(r),
+            ),
+        };
+        if d.is_used() && d.nis.is_finite() {
+            self.nis.0 += d.nis;
+            self.nis.1 += d.dim;
+        }
+        self.record(m, &name, kind, reason, Some(&d))
+    }
+
+    fn after_update(&mut self, t_s: f64) {
+        let row = trajectory_row(&self.filter, self.setup.nominal, t_s);
+        match self.trajectory.last_mut() {
+            Some(last) if last.t_s == t_s => *last = row,
+            _ => self.trajectory.push(row),
+        }
+    }
+
+    fn record(
+        &self,
+        m: &Measurement,
+        channel: &str,
+        disposition: DispositionKind,
+        reason: String,
+        d: Option<&Disposition>,
+    ) -> MeasurementRecord {
+        let dim = d.map_or(0, |d| d.dim);
+        let channel = if channel.is_empty() {
+            self.channels.default_name(&m.payload)
+        } else {
+            channel.to_string()
+        };
+        MeasurementRecord {
+            t_s: self.setup.nominal.t_s(m.epoch),
+            channel,
+            kind: m.payload.kind().to_string(),
+            disposition,
+            reason,
+            origin: m.origin.clone(),
+            innovation: d
+                .map(|d| d.innovation.as_slice()[..dim].to_vec())
+                .unwrap_or_default(),
+            innovation_sigma: d
+                .map(|d| d.sigma.as_slice()[..dim].to_vec())
+                .unwrap_or_default(),
+            nis: d.map(|d| d.nis).filter(|n| n.is_finite()),
+            gross: m.fault,
+        }
+    }
+
+    /// Emits the reports at every interval up to `t_s` (inclusive when
+    /// `inclusive`), predicting the filter to each.
+    fn report_until(&mut self, t_s: f64, inclusive: bool) {
+        let step = self.setup.config.report_interval_s;
+        while self.next_report_s < t_s || (inclusive && self.next_report_s <= t_s) {
+            let t = self.next_report_s;
+            let epoch = self.setup.nominal.liftoff() + Duration::from_seconds(t);
+            if epoch >= self.filter.epoch() {
+                self.tuning.apply(&mut self.filter, t);
+                let predicted = match self.tuning.dynamics(self.setup.nominal, t) {
+                    Some(dynamics) => self.filter.predict_to_with(epoch, &dynamics),
+                    None => self.filter.predict_to(epoch),
+                };
+                if predicted.is_ok() {
+                    self.emit_report(t);
+                }
+            }
+            self.next_report_s += step;
+        }
+    }
+
+    fn emit_report(&mut self, t_s: f64) {
+        let Ok(row) = deviation_row(&self.filter, self.setup.nominal, self.setup.truth, t_s) else {
+            return;
+        };
+        if let Some(truth) = self.setup.truth {
+            if let Some(nees) = nees_pos_vel(&self.filter, self.setup.nominal, truth, t_s) {
+                self.nees.0 += nees;
+                self.nees.1 += 1;
+            }
+        }
+        self.deviations.push(row);
+    }
+
+    /// Ends the run at the end of the nominal table: the last reports, the
+    /// state there and the first orbit.
+    pub fn finish(mut self) -> Result<TrackOutput, TrackError> {
+        let started = Instant::now();
+        let (_, end_s) = self.setup.nominal.span_s();
+        self.report_until(end_s, true);
+        let end = self.setup.nominal.liftoff() + Duration::from_seconds(end_s);
+        if self.filter.epoch() < end {
+            self.tuning.apply(&mut self.filter, end_s);
+            self.filter.predict_to(end)?;
+        }
+        let (cutoff, orbit) =
+            cutoff_and_orbit(&self.filter, self.setup.nominal, self.setup.truth, end_s)?;
+        self.busy_s += started.elapsed().as_secs_f64();
+        let recoveries_s = self
+            .filter
+            .recoveries()
+            .iter()
+            .map(|r| self.setup.nominal.t_s(r.epoch))
+            .collect();
+        Ok(TrackOutput {
+            mode: self.mode,
+            deviations: self.deviations,
+            trajectory: self.trajectory,
+            measurements: self.records,
+            counts: self.counts,
+            cutoff,
+            orbit,
+            consistency: Consistency {
+                nees_mean: (self.nees.1 > 0).then(|| self.nees.0 / self.nees.1 as f64),
+                nis_mean: (self.nis.1 > 0).then(|| self.nis.0 / self.nis.1 as f64),
+            },
+            recoveries_s,
+            timing: Timing {
+                process_s: self.busy_s,
+                measurements_per_s: self.counts.received as f64 / self.busy_s.max(1e-9),
+            },
+        })
+    }
+}
