@@ -24,12 +24,28 @@ fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
                 .map_err(|e| e.to_string());
         }
     }
+    if looks_like_gnss(bytes) {
+        let text = ascent_gnss::text::decode_bytes(name, bytes).map_err(|e| e.to_string())?;
+        return ascent_gnss::tools::inspect_text(name, &text)
+            .map(|s| s.to_string())
+            .map_err(|e| e.to_string());
+    }
     if let Some(d) = ascent_radar::inspect::inspect(bytes, name, None).map_err(|e| e.to_string())? {
         return Ok(d.to_string());
     }
     Err(format!(
-        "{name}:1: not a file kind Ascent recognises (nominal trajectory CSV, stations CSV, radar CSV, CCSDS TDM)"
+        "{name}:1: not a file kind Ascent recognises (nominal trajectory CSV, stations CSV, radar CSV, \
+         CCSDS TDM, RINEX 3 NAV/OBS, SP3)"
     ))
+}
+
+/// Gzip (RINEX and SP3 travel compressed), a RINEX header label, or an
+/// SP3 version line.
+fn looks_like_gnss(bytes: &[u8]) -> bool {
+    let first_line = bytes.split(|b| *b == b'\n').next().unwrap_or(&[]);
+    bytes.starts_with(&[0x1f, 0x8b])
+        || first_line.windows(20).any(|w| w == b"RINEX VERSION / TYPE")
+        || (first_line.len() > 2 && first_line[0] == b'#' && matches!(first_line[1], b'c' | b'd'))
 }
 
 /// A nominal CSV has `# frame:` among its leading comments or a `t_s,x_m` header.

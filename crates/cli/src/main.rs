@@ -4,6 +4,7 @@
 //! `error: FILE:LINE: what is wrong` on stderr; 2 bad command-line usage.
 #![forbid(unsafe_code)]
 
+mod ephemeris;
 mod inspect;
 
 use clap::{Parser, Subcommand};
@@ -26,12 +27,37 @@ enum Command {
         #[arg(required = true)]
         files: Vec<PathBuf>,
     },
+    /// Satellite positions and clocks from broadcast ephemerides, CSV on stdout.
+    Ephemeris {
+        /// RINEX 3 navigation file (plain or .gz).
+        #[arg(long)]
+        nav: PathBuf,
+        /// First epoch, e.g. `2020-06-25T06:00:00 GPST`.
+        #[arg(long)]
+        from: String,
+        /// Last epoch.
+        #[arg(long)]
+        to: String,
+        /// Step, s.
+        #[arg(long)]
+        step: f64,
+        /// Satellites, e.g. `G05,R12` (default: all GPS and GLONASS).
+        #[arg(long)]
+        sats: Option<String>,
+    },
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Inspect { files } => inspect::run(&files),
+        Command::Ephemeris {
+            nav,
+            from,
+            to,
+            step,
+            sats,
+        } => ephemeris::run(&nav, &from, &to, step, sats.as_deref()),
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

@@ -84,3 +84,63 @@ fn inspect_recognises_radar_files() {
         "{err}"
     );
 }
+
+#[test]
+fn inspect_recognises_gnss_files() {
+    let (code, out, err) = ascent(&[
+        "inspect",
+        "testdata/gnss/ESBC00DNK_R_20201770000_01D_MN.rnx.gz",
+        "testdata/gnss/GRG0MGXFIN_20201770000_01D_15M_ORB.SP3.gz",
+        "testdata/gnss/ESBC00DNK_R_20201770000_01D_30S_MO.first30min.rnx",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("NAV") || out.contains("navigation"), "{out}");
+}
+
+#[test]
+fn ephemeris_writes_the_contract_csv() {
+    let (code, out, err) = ascent(&[
+        "ephemeris",
+        "--nav",
+        "testdata/gnss/ESBC00DNK_R_20201770000_01D_MN.rnx.gz",
+        "--from",
+        "2020-06-25T06:00:00 GPST",
+        "--to",
+        "2020-06-25T06:10:00 GPST",
+        "--step",
+        "300",
+        "--sats",
+        "G05,R12",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let mut lines = out.lines();
+    assert_eq!(lines.next(), Some("sat,epoch,x_m,y_m,z_m,clock_s"));
+    let rows: Vec<&str> = lines.collect();
+    assert!(
+        rows.iter()
+            .any(|r| r.starts_with("G05,2020-06-25T06:00:00 GPST,")),
+        "{out}"
+    );
+    // GPS orbit radius ≈ 26,560 km.
+    let g05: Vec<f64> = rows[0]
+        .split(',')
+        .skip(2)
+        .take(3)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let radius = (g05[0].powi(2) + g05[1].powi(2) + g05[2].powi(2)).sqrt();
+    assert!((radius - 26.56e6).abs() < 0.2e6, "{radius}");
+    let (code, _, err) = ascent(&[
+        "ephemeris",
+        "--nav",
+        "README.md",
+        "--from",
+        "2020-06-25T06:00:00 GPST",
+        "--to",
+        "2020-06-25T06:10:00 GPST",
+        "--step",
+        "60",
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.starts_with("error: README.md:"), "{err}");
+}
