@@ -6,6 +6,8 @@
 
 pub mod ascent;
 pub mod atmosphere;
+pub mod dispersion;
 pub mod sensors;
+pub mod stations;
 pub mod targeting;
 pub mod vehicle;
