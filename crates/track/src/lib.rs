@@ -13,6 +13,7 @@
 
 pub mod channels;
 pub mod config;
+pub mod files;
 pub mod input;
 pub mod output;
 pub mod records;

@@ -1,0 +1,72 @@
+//! Reading recorded measurements: counts against the shared files' own
+//! documented contents (testdata/gnss/README.md, testdata/ccsds/README.md).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_track::files::{load_obs, load_pvt, load_radar};
+use ascent_track::Payload;
+
+fn testdata(path: &str) -> String {
+    std::fs::read_to_string(format!(
+        "{}/../../testdata/{path}",
+        env!("CARGO_MANIFEST_DIR")
+    ))
+    .unwrap()
+}
+
+#[test]
+fn obs_file_gives_every_c1c_and_d1c() {
+    // The README: C1C and D1C on all 663 GPS lines and on 539 GLONASS lines.
+    let text = testdata("gnss/ESBC00DNK_R_20201770000_01D_30S_MO.first30min.rnx");
+    let loaded = load_obs(&text, "esbc.rnx", None).unwrap();
+    let count =
+        |f: fn(&Payload) -> bool| loaded.measurements.iter().filter(|m| f(&m.payload)).count();
+    let pr = count(|p| matches!(p, Payload::Pseudorange { .. }));
+    let prr = count(|p| matches!(p, Payload::PseudorangeRate { .. }));
+    let glonass_pr = count(
+        |p| matches!(p, Payload::Pseudorange { sat, .. } if sat.system == ascent_gnss::System::Glonass),
+    );
+    assert_eq!((pr, glonass_pr), (663 + 539, 539));
+    // Every D1C (as many as C1C) is either a rate or a note saying why not.
+    assert_eq!(prr + loaded.notes.len(), 663 + 539);
+    // A static receiver: pseudorange-rates are satellite range rates, < 1 km/s.
+    for m in &loaded.measurements {
+        if let Payload::PseudorangeRate { prr_mps, .. } = m.payload {
+            assert!(prr_mps.abs() < 1_000.0, "{prr_mps}");
+        }
+    }
+}
+
+#[test]
+fn tdm_example_gives_its_radar_measurements_and_notes_the_rest() {
+    let loaded = load_radar(&testdata("ccsds/TDMExample6.txt"), "TDMExample6.txt", None).unwrap();
+    assert_eq!(loaded.measurements.len(), 4);
+    assert!(loaded
+        .notes
+        .iter()
+        .all(|n| n.starts_with("TDMExample6.txt:") && n.contains("unsupported")));
+    assert!(loaded.measurements[0]
+        .origin
+        .starts_with("TDMExample6.txt:"));
+}
+
+#[test]
+fn pvt_csv_reads_and_refuses_with_line_numbers() {
+    let good =
+        "# epoch: 2020-06-25T06:00:00 UTC\ntime_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m\n\
+                1,6.5e6,0,0,0,7500,0,3\n2,6.5e6,7500,0,0,7500,0,\n";
+    let loaded = load_pvt(good, "pvt.csv", None).unwrap();
+    assert_eq!(loaded.measurements.len(), 2);
+    match &loaded.measurements[1].payload {
+        Payload::Pvt { sigma_pos_m, .. } => assert_eq!(*sigma_pos_m, None),
+        other => panic!("{other:?}"),
+    }
+    for (bad, line) in [
+        ("# epoch: 2020-06-25T06:00:00 UTC\ntime_s,x_m,y_m,z_m,vx_mps,vy_mps\n", 2),
+        ("# epoch: 2020-06-25T06:00:00 UTC\ntime_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n1,2,3\n", 3),
+        ("# epoch: 2020-06-25T06:00:00 UTC\ntime_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n1,a,0,0,0,0,0\n", 3),
+        ("time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n1,0,0,0,0,0,0\n", 2),
+    ] {
+        let e = load_pvt(bad, "pvt.csv", None).unwrap_err().to_string();
+        assert!(e.starts_with(&format!("pvt.csv:{line}:")), "{e}");
+    }
+}
