@@ -1,0 +1,168 @@
+//! The drawing surface shared by every figure: the embedded font, one
+//! drawing code rendered to SVG or PNG, and small plotting helpers.
+
+use crate::error::ReportError;
+use plotters::coord::Shift;
+use plotters::prelude::*;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+/// DejaVu Sans (Bitstream Vera licence, see `assets/DejaVuSans-LICENSE.txt`).
+static DEJAVU_SANS: &[u8] = include_bytes!("../assets/DejaVuSans.ttf");
+
+/// The family name every figure uses; registered from [`DEJAVU_SANS`].
+pub(crate) const FAMILY: &str = "sans-serif";
+
+/// Registers the embedded font once; later calls return the first result.
+fn ensure_font() -> Result<(), ReportError> {
+    static DONE: OnceLock<bool> = OnceLock::new();
+    let ok = *DONE.get_or_init(|| {
+        plotters::style::register_font(FAMILY, FontStyle::Normal, DEJAVU_SANS).is_ok()
+    });
+    if ok {
+        Ok(())
+    } else {
+        Err(plot_error("the embedded font does not load"))
+    }
+}
+
+/// A plotting error not yet tied to a file.
+pub(crate) fn plot_error(message: impl Into<String>) -> ReportError {
+    ReportError::Plot {
+        path: PathBuf::new(),
+        message: message.into(),
+    }
+}
+
+/// Output format of a figure.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum FigureFormat {
+    /// SVG text (text as `<text>` elements in `sans-serif`).
+    Svg,
+    /// PNG, RGB, 8 bits a channel, text rasterised with the embedded font.
+    Png,
+}
+
+/// A figure that can be drawn on any plotters backend.
+pub(crate) trait Drawing {
+    /// Draws the figure on `root`, filling it.
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String>;
+}
+
+/// Renders `drawing` at `size` pixels into the bytes of an SVG or PNG file.
+pub(crate) fn render(
+    drawing: &impl Drawing,
+    size: (u32, u32),
+    format: FigureFormat,
+) -> Result<Vec<u8>, ReportError> {
+    ensure_font()?;
+    match format {
+        FigureFormat::Svg => {
+            let mut text = String::new();
+            {
+                let root = SVGBackend::with_string(&mut text, size).into_drawing_area();
+                drawing.draw(&root).map_err(plot_error)?;
+                root.present().map_err(|e| plot_error(e.to_string()))?;
+            }
+            Ok(text.into_bytes())
+        }
+        FigureFormat::Png => {
+            let mut rgb = vec![0u8; size.0 as usize * size.1 as usize * 3];
+            {
+                let root = BitMapBackend::with_buffer(&mut rgb, size).into_drawing_area();
+                drawing.draw(&root).map_err(plot_error)?;
+                root.present().map_err(|e| plot_error(e.to_string()))?;
+            }
+            encode_png(&rgb, size)
+        }
+    }
+}
+
+/// Encodes an RGB buffer as PNG.
+fn encode_png(rgb: &[u8], size: (u32, u32)) -> Result<Vec<u8>, ReportError> {
+    let mut out = Vec::new();
+    {
+        let mut enc = png::Encoder::new(&mut out, size.0, size.1);
+        enc.set_color(png::ColorType::Rgb);
+        enc.set_depth(png::BitDepth::Eight);
+        enc.set_compression(png::Compression::Best);
+        let mut writer = enc
+            .write_header()
+            .map_err(|e| plot_error(format!("PNG header: {e}")))?;
+        writer
+            .write_image_data(rgb)
+            .map_err(|e| plot_error(format!("PNG data: {e}")))?;
+        writer
+            .finish()
+            .map_err(|e| plot_error(format!("PNG end: {e}")))?;
+    }
+    Ok(out)
+}
+
+/// A padded axis range covering every finite value of `values`; a unit
+/// range around the value (or around 0) when they span nothing.
+pub(crate) fn padded_range(values: impl Iterator<Item = f64>, pad: f64) -> (f64, f64) {
+    let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
+    for v in values.filter(|v| v.is_finite()) {
+        lo = lo.min(v);
+        hi = hi.max(v);
+    }
+    if !lo.is_finite() {
+        return (-1.0, 1.0);
+    }
+    let span = hi - lo;
+    if span <= 1e-12 * lo.abs().max(1.0) {
+        let half = (0.1 * lo.abs()).max(1e-3);
+        return (lo - half, hi + half);
+    }
+    (lo - pad * span, hi + pad * span)
+}
+
+/// The closed outline of a band between `lower` and `upper` over `t`.
+pub(crate) fn band(t: &[f64], lower: &[f64], upper: &[f64]) -> Vec<(f64, f64)> {
+    let mut pts: Vec<(f64, f64)> = t.iter().copied().zip(upper.iter().copied()).collect();
+    pts.extend(t.iter().copied().zip(lower.iter().copied()).rev());
+    pts.retain(|(x, y)| x.is_finite() && y.is_finite());
+    pts
+}
+
+/// A length in metres as people read it: `850 m`, `12.3 m`, `2.41 km`.
+pub(crate) fn metres(x: f64) -> String {
+    let a = x.abs();
+    if !x.is_finite() {
+        "n/a".into()
+    } else if a >= 1000.0 {
+        format!("{:.2} km", x / 1000.0)
+    } else if a >= 100.0 {
+        format!("{x:.0} m")
+    } else if a >= 1.0 {
+        format!("{x:.1} m")
+    } else {
+        format!("{x:.2} m")
+    }
+}
+
+/// The text style of `size` pixels in the embedded family.
+pub(crate) fn font(size: u32) -> TextStyle<'static> {
+    TextStyle::from((FAMILY, size).into_font()).color(&BLACK)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn ranges_pad_and_survive_degenerate_input() {
+        assert_eq!(padded_range([0.0, 10.0].into_iter(), 0.1), (-1.0, 11.0));
+        let (lo, hi) = padded_range([5.0, 5.0].into_iter(), 0.1);
+        assert!(lo < 5.0 && hi > 5.0);
+        assert_eq!(padded_range([f64::NAN].into_iter(), 0.1), (-1.0, 1.0));
+    }
+
+    #[test]
+    fn metres_reads_well() {
+        assert_eq!(metres(850.4), "850 m");
+        assert_eq!(metres(2414.0), "2.41 km");
+        assert_eq!(metres(3.21), "3.2 m");
+    }
+}

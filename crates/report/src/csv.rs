@@ -1,0 +1,200 @@
+//! The three CSV tables of the report set, with the contract's columns.
+//!
+//! Numbers are written with Rust's shortest round-trip form, so a reader
+//! gets back the very same `f64`; a missing value is an empty cell.
+
+use crate::error::ReportError;
+use ascent_track::records::{DeviationRow, MeasurementRecord, TrajectoryRow};
+use std::fmt::Write as _;
+use std::path::PathBuf;
+
+/// Columns of `deviations_<mode>.csv` always present, in order.
+pub const DEVIATION_COLUMNS: [&str; 13] = [
+    "t_s", "dx_m", "dy_m", "dz_m", "sx_m", "sy_m", "sz_m", "dvx_mps", "dvy_mps", "dvz_mps",
+    "svx_mps", "svy_mps", "svz_mps",
+];
+
+/// Columns appended to `deviations_<mode>.csv` when a truth exists.
+pub const TRUTH_COLUMNS: [&str; 3] = ["true_dx_m", "true_dy_m", "true_dz_m"];
+
+/// Columns of `trajectory_<mode>.csv`, in order.
+pub const TRAJECTORY_COLUMNS: [&str; 9] = [
+    "t_s",
+    "x_m",
+    "y_m",
+    "z_m",
+    "vx_mps",
+    "vy_mps",
+    "vz_mps",
+    "sigma_pos_m",
+    "sigma_vel_mps",
+];
+
+/// Innovation components a row of `measurements_<mode>.csv` holds
+/// (`nu1..nu6`, `sigma1..sigma6`): enough for a 6-component PVT.
+pub const MAX_COMPONENTS: usize = 6;
+
+/// Appends `x` in shortest round-trip form.
+fn num(line: &mut String, x: f64) {
+    let _ = write!(line, "{x}");
+}
+
+/// Appends `x`, or nothing for `None`.
+fn opt(line: &mut String, x: Option<f64>) {
+    if let Some(x) = x {
+        num(line, x);
+    }
+}
+
+/// A CSV field, quoted when it holds a comma, a quote or a line break.
+fn field(line: &mut String, s: &str) {
+    if s.contains([',', '"', '\n', '\r']) {
+        line.push('"');
+        line.push_str(&s.replace('"', "\"\""));
+        line.push('"');
+    } else {
+        line.push_str(s);
+    }
+}
+
+/// The text of `deviations_<mode>.csv`; with `truth`, the truth columns
+/// too (empty cells where a row has none).
+pub fn deviations_csv(rows: &[DeviationRow], truth: bool) -> String {
+    let mut out = DEVIATION_COLUMNS.join(",");
+    if truth {
+        out.push(',');
+        out.push_str(&TRUTH_COLUMNS.join(","));
+    }
+    out.push('\n');
+    for r in rows {
+        let values = [
+            r.t_s, r.dx_m, r.dy_m, r.dz_m, r.sx_m, r.sy_m, r.sz_m, r.dvx_mps, r.dvy_mps, r.dvz_mps,
+            r.svx_mps, r.svy_mps, r.svz_mps,
+        ];
+        for (i, v) in values.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            num(&mut out, *v);
+        }
+        if truth {
+            for v in [r.true_dx_m, r.true_dy_m, r.true_dz_m] {
+                out.push(',');
+                opt(&mut out, v);
+            }
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The text of `trajectory_<mode>.csv`.
+pub fn trajectory_csv(rows: &[TrajectoryRow]) -> String {
+    let mut out = TRAJECTORY_COLUMNS.join(",");
+    out.push('\n');
+    for r in rows {
+        let values = [
+            r.t_s,
+            r.x_m,
+            r.y_m,
+            r.z_m,
+            r.vx_mps,
+            r.vy_mps,
+            r.vz_mps,
+            r.sigma_pos_m,
+            r.sigma_vel_mps,
+        ];
+        for (i, v) in values.iter().enumerate() {
+            if i > 0 {
+                out.push(',');
+            }
+            num(&mut out, *v);
+        }
+        out.push('\n');
+    }
+    out
+}
+
+/// The header of `measurements_<mode>.csv`: `t_s,channel,kind,disposition,
+/// reason,origin,nu1..nu6,sigma1..sigma6,nis,gross`.
+pub fn measurements_header() -> String {
+    let mut cols: Vec<String> = ["t_s", "channel", "kind", "disposition", "reason", "origin"]
+        .iter()
+        .map(|s| s.to_string())
+        .collect();
+    cols.extend((1..=MAX_COMPONENTS).map(|i| format!("nu{i}")));
+    cols.extend((1..=MAX_COMPONENTS).map(|i| format!("sigma{i}")));
+    cols.push("nis".into());
+    cols.push("gross".into());
+    cols.join(",")
+}
+
+/// The text of `measurements_<mode>.csv`, one row per measurement received.
+///
+/// Unused component cells are empty; `gross` is `true`, `false` or empty
+/// (not simulated). A record with more than [`MAX_COMPONENTS`] innovation
+/// components is an error rather than a silently cut row.
+pub fn measurements_csv(records: &[MeasurementRecord]) -> Result<String, ReportError> {
+    let mut out = measurements_header();
+    out.push('\n');
+    for r in records {
+        let count = r.innovation.len().max(r.innovation_sigma.len());
+        if count > MAX_COMPONENTS {
+            return Err(ReportError::TooManyComponents {
+                path: PathBuf::new(),
+                t_s: r.t_s,
+                channel: r.channel.clone(),
+                count,
+                max: MAX_COMPONENTS,
+            });
+        }
+        num(&mut out, r.t_s);
+        for s in [
+            r.channel.as_str(),
+            r.kind.as_str(),
+            r.disposition.as_str(),
+            r.reason.as_str(),
+            r.origin.as_str(),
+        ] {
+            out.push(',');
+            field(&mut out, s);
+        }
+        for values in [&r.innovation, &r.innovation_sigma] {
+            for i in 0..MAX_COMPONENTS {
+                out.push(',');
+                opt(&mut out, values.get(i).copied());
+            }
+        }
+        out.push(',');
+        opt(&mut out, r.nis);
+        out.push(',');
+        if let Some(g) = r.gross {
+            out.push_str(if g { "true" } else { "false" });
+        }
+        out.push('\n');
+    }
+    Ok(out)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn quotes_only_when_needed() {
+        let mut s = String::new();
+        field(&mut s, "plain");
+        s.push('|');
+        field(&mut s, "a,b");
+        s.push('|');
+        field(&mut s, "say \"hi\"");
+        assert_eq!(s, "plain|\"a,b\"|\"say \"\"hi\"\"\"");
+    }
+
+    #[test]
+    fn header_has_all_component_columns() {
+        let h = measurements_header();
+        assert!(h.starts_with("t_s,channel,kind,disposition,reason,origin,nu1,"));
+        assert!(h.ends_with("sigma6,nis,gross"));
+    }
+}

@@ -1,0 +1,198 @@
+//! `report.html`: one self-contained page, readable offline — plain HTML
+//! and a little CSS, the figures inline as SVG, no script, no external
+//! resource.
+
+use crate::ReportSet;
+use ascent_orbit::FirstOrbit;
+use ascent_track::TrackOutput;
+use std::fmt::Write as _;
+
+const STYLE: &str = "body{font-family:'DejaVu Sans',Verdana,sans-serif;margin:2em auto;max-width:1250px;color:#222;padding:0 1em}\
+h1{font-size:1.6em}h2{border-bottom:2px solid #1f5ab4;padding-bottom:.2em;margin-top:2em}\
+table{border-collapse:collapse;margin:.6em 0 1.2em}th,td{border:1px solid #bbb;padding:.25em .7em;text-align:right}\
+th{background:#eef2f8}td.l,th.l{text-align:left}caption{text-align:left;font-weight:bold;padding:.3em 0}\
+figure{margin:1em 0}figure svg{width:100%;height:auto;border:1px solid #ddd}figcaption{font-size:.9em;color:#555}\
+.note{font-size:.9em;color:#555}";
+
+/// Escapes text for HTML.
+fn esc(s: &str) -> String {
+    s.replace('&', "&amp;")
+        .replace('<', "&lt;")
+        .replace('>', "&gt;")
+        .replace('"', "&quot;")
+}
+
+/// A number with `d` decimals, or a dash when absent or not finite.
+fn num(x: Option<f64>, d: usize) -> String {
+    match x {
+        Some(x) if x.is_finite() => format!("{x:.d$}"),
+        _ => "—".into(),
+    }
+}
+
+/// An SVG document made fit to sit inside the page: no XML declaration,
+/// no namespace URL (HTML knows `<svg>`), labelled for screen readers.
+fn inline_svg(svg: &str, label: &str) -> String {
+    let start = svg.find("<svg").unwrap_or(0);
+    svg[start..]
+        .replacen(" xmlns=\"http://www.w3.org/2000/svg\"", "", 1)
+        .replacen(" xmlns:xlink=\"http://www.w3.org/1999/xlink\"", "", 1)
+        .replacen(
+            "<svg",
+            &format!("<svg role=\"img\" aria-label=\"{}\"", esc(label)),
+            1,
+        )
+}
+
+/// Row of a table-6 style orbit table.
+fn orbit_row(page: &mut String, name: &str, o: Option<&FirstOrbit>) {
+    let _ = writeln!(
+        page,
+        "<tr><th class=l>{name}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+        num(o.map(|o| o.hmin_km), 3),
+        num(o.map(|o| o.hmax_km), 3),
+        num(o.map(|o| o.period_min), 4),
+        num(o.map(|o| o.incl_deg), 6),
+    );
+}
+
+/// Table comparing the modes at cutoff and on the first orbit.
+fn comparison(page: &mut String, outs: &[TrackOutput]) {
+    page.push_str("<table><caption>Modes compared</caption>\n<tr><th class=l>mode</th><th>cutoff t, s</th>\
+<th>position error, m</th><th>position σ, m</th><th>velocity error, m/s</th><th>velocity σ, m/s</th>\
+<th>ΔH<sub>min</sub>, km</th><th>ΔH<sub>max</sub>, km</th><th>ΔT, min</th><th>ΔI, deg</th><th>NEES</th><th>NIS</th></tr>\n");
+    for o in outs {
+        let err = o.orbit.as_ref().and_then(|x| x.error.as_ref());
+        let _ = writeln!(
+            page,
+            "<tr><th class=l>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            o.mode.as_str(),
+            num(Some(o.cutoff.t_s), 1),
+            num(o.cutoff.position_error_m, 1),
+            num(Some(o.cutoff.position_sigma_m), 1),
+            num(o.cutoff.velocity_error_mps, 3),
+            num(Some(o.cutoff.velocity_sigma_mps), 3),
+            num(err.map(|e| e.hmin_km), 3),
+            num(err.map(|e| e.hmax_km), 3),
+            num(err.map(|e| e.period_min), 4),
+            num(err.map(|e| e.incl_deg), 6),
+            num(o.consistency.nees_mean, 2),
+            num(o.consistency.nis_mean, 2),
+        );
+    }
+    page.push_str("</table>\n");
+}
+
+/// Table of measurement counts, one row per mode.
+fn counts(page: &mut String, outs: &[TrackOutput]) {
+    page.push_str("<table><caption>Measurements</caption>\n<tr><th class=l>mode</th><th>received</th><th>used</th>\
+<th>rejected, stage 1</th><th>rejected, stage 2</th><th>gross injected</th><th>gross rejected</th><th>good rejected</th>\
+<th>guard recoveries</th><th>process, s</th><th>measurements/s</th></tr>\n");
+    for o in outs {
+        let c = &o.counts;
+        let _ = writeln!(
+            page,
+            "<tr><th class=l>{}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            o.mode.as_str(),
+            c.received,
+            c.used,
+            c.rejected_stage1,
+            c.rejected_stage2,
+            c.gross_injected,
+            c.gross_rejected,
+            c.good_rejected,
+            o.recoveries_s.len(),
+            num(Some(o.timing.process_s), 3),
+            num(Some(o.timing.measurements_per_s), 0),
+        );
+    }
+    page.push_str("</table>\n");
+}
+
+/// One mode's section: cutoff accuracy, first orbit, figure.
+fn mode_section(page: &mut String, o: &TrackOutput, svg: Option<&str>) {
+    let m = o.mode.as_str();
+    let _ = writeln!(page, "<h2 id=\"mode-{m}\">Mode {m}</h2>");
+    let c = &o.cutoff;
+    let _ = writeln!(
+        page,
+        "<table><caption>State at cutoff, t = {} s</caption>\n<tr><th></th><th>error</th><th>1σ</th></tr>\n\
+<tr><th class=l>position, m</th><td>{}</td><td>{}</td></tr>\n<tr><th class=l>velocity, m/s</th><td>{}</td><td>{}</td></tr>\n</table>",
+        num(Some(c.t_s), 1),
+        num(c.position_error_m, 1),
+        num(Some(c.position_sigma_m), 1),
+        num(c.velocity_error_mps, 3),
+        num(Some(c.velocity_sigma_mps), 3),
+    );
+    page.push_str(
+        "<table><caption>First orbit (layout of the paper's table 6)</caption>\n<tr><th></th>\
+<th>H<sub>min</sub>, km</th><th>H<sub>max</sub>, km</th><th>T, min</th><th>I, deg</th></tr>\n",
+    );
+    match &o.orbit {
+        Some(orb) => {
+            orbit_row(page, "estimated", Some(&orb.estimated));
+            orbit_row(page, "reference", orb.reference.as_ref());
+            orbit_row(page, "error", orb.error.as_ref());
+            orbit_row(page, "σ", Some(&orb.sigma));
+        }
+        None => page.push_str(
+            "<tr><td class=l colspan=5>no closed orbit from the estimated state</td></tr>\n",
+        ),
+    }
+    page.push_str("</table>\n");
+    if !o.recoveries_s.is_empty() {
+        let times: Vec<String> = o.recoveries_s.iter().map(|t| format!("{t:.1}")).collect();
+        let _ = writeln!(
+            page,
+            "<p class=note>Lock-out guard recoveries at t = {} s.</p>",
+            times.join(", ")
+        );
+    }
+    if let Some(svg) = svg {
+        let label = format!("Deviation from nominal along X, Y, Z of NSSK, mode {m}");
+        let _ = writeln!(
+            page,
+            "<figure>{}<figcaption>Figure 1, mode {m}: deviation of the estimated trajectory from the nominal \
+along X (aiming line), Y (height), Z (out of plane) of NSSK, km, against seconds from lift-off; \
+shaded ±1σ; dashed the truth and ◀ the reference value at the end, where known. \
+Files figures/deviation_{m}.svg and .png.</figcaption></figure>",
+            inline_svg(svg, &label)
+        );
+    }
+}
+
+/// The whole page; `svgs` holds `(mode, svg text)` of each figure 1.
+pub(crate) fn page(set: &ReportSet, svgs: &[(String, String)]) -> String {
+    let mut page = String::with_capacity(64 * 1024 + svgs.iter().map(|s| s.1.len()).sum::<usize>());
+    let title = format!("Ascent tracking report — {}", esc(&set.scenario));
+    let _ = writeln!(
+        page,
+        "<!DOCTYPE html>\n<html lang=\"en\">\n<head>\n<meta charset=\"utf-8\">\n<title>{title}</title>\n<style>{STYLE}</style>\n</head>\n<body>\n<h1>{title}</h1>"
+    );
+    let seed = set
+        .seed
+        .map_or("— (recorded measurements)".to_string(), |s| s.to_string());
+    let modes: Vec<&str> = set.outputs.iter().map(|o| o.mode.as_str()).collect();
+    let _ = writeln!(
+        page,
+        "<table><tr><th class=l>scenario</th><td class=l>{}</td></tr>\n<tr><th class=l>seed</th><td class=l>{seed}</td></tr>\n\
+<tr><th class=l>truth</th><td class=l>{}</td></tr>\n<tr><th class=l>modes</th><td class=l>{}</td></tr></table>",
+        esc(&set.scenario),
+        if set.truth { "yes (simulation): errors are estimate − truth" } else { "none: error columns are empty" },
+        modes.join(", "),
+    );
+    page.push_str("<p class=note>Modes: radar = radar only; loose = radar + receiver position/velocity solutions; \
+tight = radar + pseudoranges and pseudorange-rates. NSSK: X along the aiming line, Y height, Z out of plane. \
+NEES is per 6-dimensional state (expected 6); NIS per degree of freedom (expected 1).</p>\n");
+    comparison(&mut page, &set.outputs);
+    counts(&mut page, &set.outputs);
+    for o in &set.outputs {
+        let svg = svgs
+            .iter()
+            .find(|(m, _)| m == o.mode.as_str())
+            .map(|(_, s)| s.as_str());
+        mode_section(&mut page, o, svg);
+    }
+    page.push_str("</body>\n</html>\n");
+    page
+}

@@ -1,0 +1,141 @@
+//! # ascent-report
+//!
+//! Writes the report set of a tracking run (CONTRACT, "The report set"):
+//! `deviations_<mode>.csv`, `trajectory_<mode>.csv`,
+//! `measurements_<mode>.csv`, `summary.json`, the paper's figure 1 per mode
+//! as `figures/deviation_<mode>.svg` and `.png`, and one self-contained
+//! `report.html`. It also draws the Monte Carlo envelope figures
+//! (`figures/envelope_<mode>_{x,y,z}.svg`, the paper's figures 2–6).
+//!
+//! Everything is drawn with an embedded DejaVu Sans font: no system font
+//! or font library is used.
+#![forbid(unsafe_code)]
+
+mod canvas;
+mod csv;
+mod envelope;
+mod error;
+mod figure;
+mod html;
+mod summary;
+pub mod synthetic;
+
+pub use crate::csv::{
+    deviations_csv, measurements_csv, measurements_header, trajectory_csv, DEVIATION_COLUMNS,
+    MAX_COMPONENTS, TRAJECTORY_COLUMNS, TRUTH_COLUMNS,
+};
+pub use crate::envelope::{envelope_figure, EnvelopeSeries};
+pub use crate::error::ReportError;
+pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
+pub use crate::summary::summary_json;
+
+use ascent_track::TrackOutput;
+use std::collections::BTreeSet;
+use std::path::{Path, PathBuf};
+
+/// What to report: one scenario processed in one or more modes.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReportSet {
+    /// Scenario name, as written into `summary.json` and the page.
+    pub scenario: String,
+    /// Random seed of the simulation, if the flight was simulated.
+    pub seed: Option<u64>,
+    /// One output per mode, in report order; no mode twice.
+    pub outputs: Vec<TrackOutput>,
+    /// Whether a truth exists (simulation): adds the `true_d*_m` columns and
+    /// the dashed truth lines in the figures.
+    pub truth: bool,
+}
+
+/// The files a call wrote, relative paths joined to the report directory.
+#[derive(Debug, Clone, Default, PartialEq, Eq)]
+pub struct Written {
+    /// Every file written, in the order written.
+    pub files: Vec<PathBuf>,
+}
+
+impl Written {
+    /// The path of `report.html` (the last file written).
+    pub fn report_html(&self) -> Option<&Path> {
+        self.files
+            .iter()
+            .find(|p| p.file_name().is_some_and(|n| n == "report.html"))
+            .map(PathBuf::as_path)
+    }
+}
+
+/// Writes the whole report set of `set` into `dir` (created if missing).
+///
+/// Files are overwritten. An error names the file it was writing.
+pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportError> {
+    let mut seen = BTreeSet::new();
+    for out in &set.outputs {
+        if !seen.insert(out.mode) {
+            return Err(ReportError::DuplicateMode {
+                mode: out.mode.as_str().to_string(),
+            });
+        }
+    }
+    let figures = dir.join("figures");
+    create_dir(&figures)?;
+    let mut written = Written::default();
+    let mut svgs = Vec::new();
+    for out in &set.outputs {
+        let mode = out.mode.as_str();
+        let path = dir.join(format!("deviations_{mode}.csv"));
+        write_file(&path, deviations_csv(&out.deviations, set.truth).as_bytes())?;
+        written.files.push(path);
+
+        let path = dir.join(format!("trajectory_{mode}.csv"));
+        write_file(&path, trajectory_csv(&out.trajectory).as_bytes())?;
+        written.files.push(path);
+
+        let path = dir.join(format!("measurements_{mode}.csv"));
+        let text = measurements_csv(&out.measurements).map_err(|e| e.at(&path))?;
+        write_file(&path, text.as_bytes())?;
+        written.files.push(path);
+
+        let title = figure::deviation_title(&set.scenario, out.mode);
+        let path = figures.join(format!("deviation_{mode}.svg"));
+        let svg = deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Svg)
+            .map_err(|e| e.at(&path))?;
+        write_file(&path, &svg)?;
+        svgs.push((mode.to_string(), String::from_utf8_lossy(&svg).into_owned()));
+        written.files.push(path);
+
+        let path = figures.join(format!("deviation_{mode}.png"));
+        let png = deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Png)
+            .map_err(|e| e.at(&path))?;
+        write_file(&path, &png)?;
+        written.files.push(path);
+    }
+    let path = dir.join("summary.json");
+    let json = summary_json(set);
+    let text = serde_json::to_string_pretty(&json).map_err(|source| ReportError::Json {
+        path: path.clone(),
+        source,
+    })?;
+    write_file(&path, text.as_bytes())?;
+    written.files.push(path);
+
+    let path = dir.join("report.html");
+    write_file(&path, html::page(set, &svgs).as_bytes())?;
+    written.files.push(path);
+    Ok(written)
+}
+
+/// Creates a directory and its parents.
+pub(crate) fn create_dir(dir: &Path) -> Result<(), ReportError> {
+    std::fs::create_dir_all(dir).map_err(|source| ReportError::Io {
+        path: dir.to_path_buf(),
+        source,
+    })
+}
+
+/// Writes a whole file.
+pub(crate) fn write_file(path: &Path, bytes: &[u8]) -> Result<(), ReportError> {
+    std::fs::write(path, bytes).map_err(|source| ReportError::Io {
+        path: path.to_path_buf(),
+        source,
+    })
+}

@@ -1,0 +1,82 @@
+//! `summary.json`, with exactly the contract's key structure.
+//!
+//! Every key path is always present: a value that needs a truth or a
+//! reference, or that is not a finite number, is `null`.
+
+use crate::ReportSet;
+use ascent_orbit::FirstOrbit;
+use ascent_track::TrackOutput;
+use serde_json::{json, Map, Value};
+
+/// A number, or `null` when absent or not finite.
+fn num(x: Option<f64>) -> Value {
+    match x {
+        Some(x) if x.is_finite() => json!(x),
+        _ => Value::Null,
+    }
+}
+
+/// The contract's orbit keys (plus `period_osc_min`), `null` throughout
+/// when there is no such orbit.
+fn orbit(o: Option<&FirstOrbit>) -> Value {
+    json!({
+        "hmin_km": num(o.map(|o| o.hmin_km)),
+        "hmax_km": num(o.map(|o| o.hmax_km)),
+        "period_min": num(o.map(|o| o.period_min)),
+        "period_osc_min": num(o.map(|o| o.period_osc_min)),
+        "incl_deg": num(o.map(|o| o.incl_deg)),
+    })
+}
+
+/// One mode's object under `modes`.
+fn mode(out: &TrackOutput) -> Value {
+    let c = &out.cutoff;
+    let o = out.orbit.as_ref();
+    let n = &out.counts;
+    json!({
+        "cutoff": {
+            "t_s": num(Some(c.t_s)),
+            "position_error_m": num(c.position_error_m),
+            "velocity_error_mps": num(c.velocity_error_mps),
+            "position_sigma_m": num(Some(c.position_sigma_m)),
+            "velocity_sigma_mps": num(Some(c.velocity_sigma_mps)),
+        },
+        "orbit": {
+            "estimated": orbit(o.map(|o| &o.estimated)),
+            "reference": orbit(o.and_then(|o| o.reference.as_ref())),
+            "error": orbit(o.and_then(|o| o.error.as_ref())),
+            "sigma": orbit(o.map(|o| &o.sigma)),
+        },
+        "measurements": {
+            "received": n.received,
+            "used": n.used,
+            "rejected_stage1": n.rejected_stage1,
+            "rejected_stage2": n.rejected_stage2,
+            "gross_injected": n.gross_injected,
+            "gross_rejected": n.gross_rejected,
+            "good_rejected": n.good_rejected,
+        },
+        "consistency": {
+            "nees_mean": num(out.consistency.nees_mean),
+            "nis_mean": num(out.consistency.nis_mean),
+        },
+        "timing": {
+            "process_s": num(Some(out.timing.process_s)),
+            "measurements_per_s": num(Some(out.timing.measurements_per_s)),
+        },
+    })
+}
+
+/// The value written as `summary.json`: `scenario`, `seed` (`null` when
+/// not simulated) and one object per mode under `modes`.
+pub fn summary_json(set: &ReportSet) -> Value {
+    let mut modes = Map::new();
+    for out in &set.outputs {
+        modes.insert(out.mode.as_str().to_string(), mode(out));
+    }
+    json!({
+        "scenario": set.scenario,
+        "seed": set.seed,
+        "modes": modes,
+    })
+}
