@@ -1,0 +1,414 @@
+//! The report set written from hand-made tracking outputs: files, exact
+//! headers, CSV round trips, summary.json key paths, the page and figures.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_report::{synthetic, write_report_set, ReportError, ReportSet};
+use ascent_track::records::DispositionKind;
+use ascent_track::Mode;
+use std::path::{Path, PathBuf};
+
+/// A fresh directory under the system temp dir, removed on drop.
+struct TempDir(PathBuf);
+impl TempDir {
+    fn new(name: &str) -> Self {
+        let p = std::env::temp_dir().join(format!("ascent-report-{}-{name}", std::process::id()));
+        let _ = std::fs::remove_dir_all(&p);
+        std::fs::create_dir_all(&p).unwrap();
+        Self(p)
+    }
+}
+impl Drop for TempDir {
+    fn drop(&mut self) {
+        let _ = std::fs::remove_dir_all(&self.0);
+    }
+}
+
+/// A small CSV reader: quoted fields with doubled quotes, no line breaks
+/// inside fields (the report never writes them).
+fn read_csv(path: &Path) -> (Vec<String>, Vec<Vec<String>>) {
+    let text = std::fs::read_to_string(path).unwrap();
+    let mut lines = text.lines();
+    let header = split(lines.next().unwrap());
+    let rows: Vec<Vec<String>> = lines.map(split).collect();
+    for r in &rows {
+        assert_eq!(
+            r.len(),
+            header.len(),
+            "{}: ragged row {r:?}",
+            path.display()
+        );
+    }
+    (header, rows)
+}
+
+fn split(line: &str) -> Vec<String> {
+    let mut out = Vec::new();
+    let mut cur = String::new();
+    let mut chars = line.chars().peekable();
+    let mut quoted = false;
+    while let Some(c) = chars.next() {
+        match (quoted, c) {
+            (false, ',') => out.push(std::mem::take(&mut cur)),
+            (false, '"') if cur.is_empty() => quoted = true,
+            (true, '"') if chars.peek() == Some(&'"') => {
+                chars.next();
+                cur.push('"');
+            }
+            (true, '"') => quoted = false,
+            (_, c) => cur.push(c),
+        }
+    }
+    out.push(cur);
+    out
+}
+
+fn f(s: &str) -> f64 {
+    s.parse().unwrap_or_else(|_| panic!("not a number: {s:?}"))
+}
+
+fn of(s: &str) -> Option<f64> {
+    (!s.is_empty()).then(|| f(s))
+}
+
+const DEV: &str =
+    "t_s,dx_m,dy_m,dz_m,sx_m,sy_m,sz_m,dvx_mps,dvy_mps,dvz_mps,svx_mps,svy_mps,svz_mps";
+const TRAJ: &str = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m,sigma_vel_mps";
+const MEAS: &str = "t_s,channel,kind,disposition,reason,origin,nu1,nu2,nu3,nu4,nu5,nu6,\
+sigma1,sigma2,sigma3,sigma4,sigma5,sigma6,nis,gross";
+
+fn first_line(path: &Path) -> String {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .next()
+        .unwrap()
+        .to_string()
+}
+
+#[test]
+fn every_file_is_written_with_the_exact_headers() {
+    for truth in [true, false] {
+        let dir = TempDir::new(&format!("files-{truth}"));
+        let set = synthetic::report_set(truth);
+        let written = write_report_set(&dir.0, &set).unwrap();
+        for mode in ["radar", "loose", "tight"] {
+            let dev = first_line(&dir.0.join(format!("deviations_{mode}.csv")));
+            if truth {
+                assert_eq!(dev, format!("{DEV},true_dx_m,true_dy_m,true_dz_m"));
+            } else {
+                assert_eq!(dev, DEV);
+            }
+            assert_eq!(
+                first_line(&dir.0.join(format!("trajectory_{mode}.csv"))),
+                TRAJ
+            );
+            assert_eq!(
+                first_line(&dir.0.join(format!("measurements_{mode}.csv"))),
+                MEAS
+            );
+            for ext in ["svg", "png"] {
+                assert!(dir
+                    .0
+                    .join(format!("figures/deviation_{mode}.{ext}"))
+                    .is_file());
+            }
+        }
+        assert!(dir.0.join("summary.json").is_file());
+        assert_eq!(
+            written.report_html(),
+            Some(dir.0.join("report.html").as_path())
+        );
+        assert_eq!(written.files.len(), 3 * 5 + 2);
+        assert!(written.files.iter().all(|p| p.is_file()));
+    }
+}
+
+#[test]
+fn csv_files_read_back_to_the_same_numbers() {
+    let dir = TempDir::new("roundtrip");
+    let mut set = synthetic::report_set(true);
+    // A reason and a channel that need quoting.
+    set.outputs[0].measurements[0].reason = "odd, \"quoted\" reason".into();
+    set.outputs[0].measurements[0].channel = "radar:Site, \"B\"".into();
+    write_report_set(&dir.0, &set).unwrap();
+    for out in &set.outputs {
+        let mode = out.mode.as_str();
+        let (_, rows) = read_csv(&dir.0.join(format!("deviations_{mode}.csv")));
+        assert_eq!(rows.len(), out.deviations.len());
+        for (r, d) in rows.iter().zip(&out.deviations) {
+            let want = [
+                d.t_s, d.dx_m, d.dy_m, d.dz_m, d.sx_m, d.sy_m, d.sz_m, d.dvx_mps, d.dvy_mps,
+                d.dvz_mps, d.svx_mps, d.svy_mps, d.svz_mps,
+            ];
+            for (cell, w) in r.iter().zip(want) {
+                assert_eq!(f(cell), w);
+            }
+            assert_eq!(of(&r[13]), d.true_dx_m);
+            assert_eq!(of(&r[14]), d.true_dy_m);
+            assert_eq!(of(&r[15]), d.true_dz_m);
+        }
+
+        let (_, rows) = read_csv(&dir.0.join(format!("trajectory_{mode}.csv")));
+        assert_eq!(rows.len(), out.trajectory.len());
+        for (r, t) in rows.iter().zip(&out.trajectory) {
+            let want = [
+                t.t_s,
+                t.x_m,
+                t.y_m,
+                t.z_m,
+                t.vx_mps,
+                t.vy_mps,
+                t.vz_mps,
+                t.sigma_pos_m,
+                t.sigma_vel_mps,
+            ];
+            let got: Vec<f64> = r.iter().map(|c| f(c)).collect();
+            assert_eq!(got, want);
+        }
+
+        let (_, rows) = read_csv(&dir.0.join(format!("measurements_{mode}.csv")));
+        assert_eq!(rows.len(), out.measurements.len());
+        for (r, m) in rows.iter().zip(&out.measurements) {
+            assert_eq!(f(&r[0]), m.t_s);
+            assert_eq!(r[1], m.channel);
+            assert_eq!(r[2], m.kind);
+            assert_eq!(r[3], m.disposition.as_str());
+            assert_eq!(r[4], m.reason);
+            assert_eq!(r[5], m.origin);
+            let nu: Vec<f64> = r[6..12].iter().filter_map(|c| of(c)).collect();
+            let sig: Vec<f64> = r[12..18].iter().filter_map(|c| of(c)).collect();
+            assert_eq!(nu, m.innovation);
+            assert_eq!(sig, m.innovation_sigma);
+            assert_eq!(of(&r[18]), m.nis);
+            let gross = match r[19].as_str() {
+                "" => None,
+                "true" => Some(true),
+                "false" => Some(false),
+                other => panic!("gross {other:?}"),
+            };
+            assert_eq!(gross, m.gross);
+        }
+        let rejected = rows.iter().filter(|r| r[3] != "used").count();
+        let want = out
+            .measurements
+            .iter()
+            .filter(|m| m.disposition != DispositionKind::Used)
+            .count();
+        assert_eq!(rejected, want);
+    }
+}
+
+/// Every key path of CONTRACT's summary.json.
+fn check_summary(v: &serde_json::Value, modes: &[&str]) {
+    assert!(v["scenario"].is_string());
+    assert!(v.get("seed").is_some());
+    let orbit_keys = ["hmin_km", "hmax_km", "period_min", "incl_deg"];
+    let groups: [(&str, &[&str]); 4] = [
+        (
+            "cutoff",
+            &[
+                "t_s",
+                "position_error_m",
+                "velocity_error_mps",
+                "position_sigma_m",
+                "velocity_sigma_mps",
+            ],
+        ),
+        (
+            "measurements",
+            &[
+                "received",
+                "used",
+                "rejected_stage1",
+                "rejected_stage2",
+                "gross_injected",
+                "gross_rejected",
+                "good_rejected",
+            ],
+        ),
+        ("consistency", &["nees_mean", "nis_mean"]),
+        ("timing", &["process_s", "measurements_per_s"]),
+    ];
+    let obj = v["modes"].as_object().unwrap();
+    assert_eq!(obj.len(), modes.len());
+    for mode in modes {
+        let m = &v["modes"][mode];
+        for (group, keys) in groups {
+            for key in keys {
+                assert!(
+                    m[group].get(key).is_some(),
+                    "modes.{mode}.{group}.{key} missing"
+                );
+            }
+        }
+        for which in ["estimated", "reference", "error", "sigma"] {
+            for key in orbit_keys {
+                assert!(
+                    m["orbit"][which].get(key).is_some(),
+                    "modes.{mode}.orbit.{which}.{key} missing"
+                );
+            }
+        }
+    }
+}
+
+#[test]
+fn summary_json_has_every_contract_key_and_nulls_without_truth() {
+    let dir = TempDir::new("summary");
+    let set = synthetic::report_set(true);
+    write_report_set(&dir.0, &set).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.0.join("summary.json")).unwrap())
+            .unwrap();
+    check_summary(&v, &["radar", "loose", "tight"]);
+    assert_eq!(v["seed"], 1);
+    let radar = &set.outputs[0];
+    assert_eq!(
+        v["modes"]["radar"]["measurements"]["received"],
+        radar.counts.received
+    );
+    assert_eq!(
+        v["modes"]["radar"]["measurements"]["gross_rejected"],
+        radar.counts.gross_rejected
+    );
+    let err = radar.orbit.unwrap().error.unwrap();
+    assert_eq!(
+        v["modes"]["radar"]["orbit"]["error"]["hmax_km"].as_f64(),
+        Some(err.hmax_km)
+    );
+    assert!(v["modes"]["tight"]["cutoff"]["position_error_m"].is_number());
+
+    let dir = TempDir::new("summary-notruth");
+    let mut set = synthetic::report_set(false);
+    set.outputs[2].orbit = None;
+    write_report_set(&dir.0, &set).unwrap();
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.0.join("summary.json")).unwrap())
+            .unwrap();
+    check_summary(&v, &["radar", "loose", "tight"]);
+    assert!(v["seed"].is_null());
+    assert!(v["modes"]["radar"]["cutoff"]["position_error_m"].is_null());
+    assert!(v["modes"]["radar"]["orbit"]["error"]["hmin_km"].is_null());
+    assert!(v["modes"]["radar"]["orbit"]["estimated"]["hmin_km"].is_number());
+    assert!(v["modes"]["radar"]["consistency"]["nees_mean"].is_null());
+    assert!(v["modes"]["tight"]["orbit"]["estimated"]["incl_deg"].is_null());
+}
+
+#[test]
+fn the_page_is_self_contained_and_embeds_the_figures() {
+    let dir = TempDir::new("html");
+    let mut set = synthetic::report_set(true);
+    set.scenario = "a <b> & c".into();
+    write_report_set(&dir.0, &set).unwrap();
+    let html = std::fs::read_to_string(dir.0.join("report.html")).unwrap();
+    assert!(html.starts_with("<!DOCTYPE html>"));
+    let lower = html.to_lowercase();
+    for bad in [
+        "http", "src=\"/", "src=", "href=", "<script", "url(", "@import", "<link",
+    ] {
+        assert!(!lower.contains(bad), "page contains {bad:?}");
+    }
+    assert_eq!(html.matches("<svg").count(), 3);
+    assert_eq!(html.matches("</svg>").count(), 3);
+    assert!(html.contains("a &lt;b&gt; &amp; c"));
+    assert!(html.contains("table 6"));
+    for mode in ["radar", "loose", "tight"] {
+        assert!(html.contains(&format!("id=\"mode-{mode}\"")));
+    }
+    assert!(html.ends_with("</html>\n"));
+}
+
+#[test]
+fn png_has_the_magic_and_the_requested_size() {
+    let dir = TempDir::new("png");
+    write_report_set(&dir.0, &synthetic::report_set(true)).unwrap();
+    let png = std::fs::read(dir.0.join("figures/deviation_radar.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert_eq!(&png[12..16], b"IHDR");
+    let w = u32::from_be_bytes(png[16..20].try_into().unwrap());
+    let h = u32::from_be_bytes(png[20..24].try_into().unwrap());
+    assert_eq!((w, h), ascent_report::FIGURE_SIZE);
+    assert_eq!((w, h), (1200, 900));
+}
+
+#[test]
+fn svg_is_well_formed_enough_and_carries_the_labels() {
+    let dir = TempDir::new("svg");
+    write_report_set(&dir.0, &synthetic::report_set(true)).unwrap();
+    let svg = std::fs::read_to_string(dir.0.join("figures/deviation_loose.svg")).unwrap();
+    assert!(svg.starts_with("<svg") || svg.starts_with("<?xml"));
+    assert!(svg.trim_end().ends_with("</svg>"));
+    assert_eq!(svg.matches("<svg").count(), 1);
+    for text in [
+        "ΔX, km",
+        "ΔY, km",
+        "ΔZ, km",
+        "t, s from lift-off",
+        "loose mode",
+        "reference at end",
+    ] {
+        assert!(svg.contains(text), "svg lacks {text:?}");
+    }
+}
+
+#[test]
+fn no_truth_means_no_truth_columns_and_no_reference_mark() {
+    let dir = TempDir::new("notruth");
+    write_report_set(&dir.0, &synthetic::report_set(false)).unwrap();
+    let (header, rows) = read_csv(&dir.0.join("deviations_radar.csv"));
+    assert_eq!(header.len(), 13);
+    assert_eq!(rows.len(), 54);
+    let svg = std::fs::read_to_string(dir.0.join("figures/deviation_radar.svg")).unwrap();
+    assert!(!svg.contains("reference at end"));
+    assert!(!svg.contains("truth"));
+}
+
+#[test]
+fn empty_outputs_still_give_a_report() {
+    let dir = TempDir::new("empty");
+    let mut out = synthetic::output(Mode::Radar, false);
+    out.deviations.clear();
+    out.trajectory.clear();
+    out.measurements.clear();
+    out.orbit = None;
+    let set = ReportSet {
+        scenario: "empty".into(),
+        seed: None,
+        outputs: vec![out],
+        truth: false,
+    };
+    write_report_set(&dir.0, &set).unwrap();
+    assert_eq!(
+        std::fs::read_to_string(dir.0.join("trajectory_radar.csv")).unwrap(),
+        format!("{TRAJ}\n")
+    );
+    assert!(dir.0.join("figures/deviation_radar.png").is_file());
+    let html = std::fs::read_to_string(dir.0.join("report.html")).unwrap();
+    assert!(html.contains("no closed orbit"));
+}
+
+#[test]
+fn errors_name_the_file_or_the_mode() {
+    let dir = TempDir::new("errors");
+    let mut set = synthetic::report_set(true);
+    set.outputs.push(synthetic::output(Mode::Tight, true));
+    match write_report_set(&dir.0, &set) {
+        Err(ReportError::DuplicateMode { mode }) => assert_eq!(mode, "tight"),
+        other => panic!("{other:?}"),
+    }
+
+    // The report directory is a file.
+    let blocker = dir.0.join("blocker");
+    std::fs::write(&blocker, "x").unwrap();
+    let err = write_report_set(&blocker, &synthetic::report_set(true)).unwrap_err();
+    assert!(err.to_string().contains("blocker"), "{err}");
+
+    let mut set = synthetic::report_set(true);
+    set.outputs[0].measurements[3].innovation = vec![1.0; 7];
+    let err = write_report_set(&dir.0.join("out"), &set).unwrap_err();
+    assert!(
+        matches!(err, ReportError::TooManyComponents { count: 7, .. }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("measurements_radar.csv"), "{err}");
+}
