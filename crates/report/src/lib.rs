@@ -9,6 +9,16 @@
 //!
 //! Everything is drawn with an embedded DejaVu Sans font: no system font
 //! or font library is used.
+//!
+//! ```
+//! use ascent_report::{synthetic, write_report_set};
+//! let dir = std::env::temp_dir().join(format!("ascent-report-doc-{}", std::process::id()));
+//! let written = write_report_set(&dir, &synthetic::report_set(true))?;
+//! assert!(written.report_html().is_some());
+//! assert!(dir.join("figures/deviation_tight.png").is_file());
+//! # std::fs::remove_dir_all(&dir).ok();
+//! # Ok::<(), ascent_report::ReportError>(())
+//! ```
 #![forbid(unsafe_code)]
 
 mod canvas;
