@@ -1,0 +1,377 @@
+//! The onboard GPS/GLONASS receiver: pseudoranges, pseudorange-rates and
+//! the receiver's own solutions.
+//!
+//! The true measurements are `ascent_gnss::model::predict` with the TRUE
+//! satellites (a precise orbit, e.g. [`ascent_gnss::Sp3Source`]), the true
+//! vehicle state and the true receiver clock ([`super::clock`]), plus
+//! Gaussian noise; the filter later predicts them with the broadcast
+//! ephemeris, so the broadcast − precise orbit and clock differences
+//! (≈ 1.4 m GPS, 3.4 m GLONASS RMS on 2020-06-25) show up as the real errors
+//! they are. Only satellites with a valid broadcast ephemeris at the epoch
+//! (a receiver tracks only what it has an ephemeris for), of the configured
+//! systems, above the mask and not blocked ([`super::visibility`]) are
+//! measured. For `lock_loss_s` after each event (staging) nothing is
+//! measured at all.
+//!
+//! Ionosphere and troposphere: the truth applies the same Klobuchar (from
+//! the broadcast file's header) and troposphere the filter applies, so they
+//! cancel except through the state error; `iono_truth_factor` scales the
+//! true ionosphere to make the filter's model wrong on purpose.
+//!
+//! Clock datums: precise (SP3) clocks are referred to their own realisation
+//! of GPS time, broadcast GLONASS clocks to GLONASS time; the common part
+//! goes into the receiver clock bias and the GLONASS part into the GLONASS −
+//! GPS offset the receiver and the filter solve for.
+
+use super::clock::{ClockConfig, ReceiverClock};
+use super::pvt::receiver_solution;
+use super::radar::{DEFAULT_GROSS_MAX_SIGMA, DEFAULT_GROSS_MIN_SIGMA};
+use super::visibility::{satellite_visible, DEFAULT_BLOCKAGE_HEIGHT_M};
+use super::{check_positive, gaussian, sort_by_epoch, GrossErrors, SensorConfigError, SIM_ORIGIN};
+use ascent_core::nominal::Nominal;
+use ascent_gnss::model::{predict, wavelength_m, Corrections, Receiver};
+use ascent_gnss::obs::{ObsEpoch, SatObs};
+use ascent_gnss::spp::SppConfig;
+use ascent_gnss::{Broadcast, SatId, SatelliteSource, System};
+use ascent_track::{Measurement, Payload};
+use hifitime::{Duration, Epoch};
+use nalgebra::Vector3;
+use rand_chacha::ChaCha8Rng;
+use serde::{Deserialize, Serialize};
+
+/// Default pseudorange receiver noise 1σ, m (C/A code, a few dB above
+/// threshold; Ascent choice).
+pub const DEFAULT_PR_SIGMA_M: f64 = 1.0;
+/// Default pseudorange-rate noise 1σ, m/s (Ascent choice).
+pub const DEFAULT_PRR_SIGMA_MPS: f64 = 0.05;
+/// Default GLONASS − GPS receiver offset, m (≈ 7 m solved on ESBC00DNK,
+/// docs/gnss.md).
+pub const DEFAULT_GLONASS_OFFSET_M: f64 = 7.0;
+/// Default elevation mask from the vehicle's local horizon, degrees (a
+/// vehicle antenna sees below the horizon; Ascent choice).
+pub const DEFAULT_GNSS_MASK_DEG: f64 = -5.0;
+/// Default time without lock after each staging event, s (Ascent choice:
+/// shock and plume at separation).
+pub const DEFAULT_LOCK_LOSS_S: f64 = 20.0;
+/// Default gross-error probability per pseudorange (multipath off the
+/// structure, a false lock; Ascent choice).
+pub const DEFAULT_GNSS_GROSS_PROBABILITY: f64 = 0.002;
+
+/// How the receiver is simulated.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GnssSimConfig {
+    /// Systems tracked, by RINEX letter: `"GR"` (GPS + GLONASS), `"G"`, `"R"`.
+    pub systems: String,
+    /// Measurement rate, Hz.
+    pub rate_hz: f64,
+    /// Pseudorange noise 1σ, m.
+    pub pseudorange_sigma_m: f64,
+    /// Pseudorange-rate noise 1σ, m/s.
+    pub pseudorange_rate_sigma_mps: f64,
+    /// Receiver clock.
+    pub clock: ClockConfig,
+    /// GLONASS − GPS receiver time offset, m.
+    pub glonass_offset_m: f64,
+    /// Elevation mask from the vehicle's local horizon, degrees.
+    pub elevation_mask_deg: f64,
+    /// Height of the layer above the ellipsoid a line of sight must clear, m.
+    pub blockage_height_m: f64,
+    /// Time without any measurement after each event, s.
+    pub lock_loss_s: f64,
+    /// Probability of a gross error per pseudorange.
+    pub gross_probability: f64,
+    /// Smallest gross error, in σ of the pseudorange.
+    pub gross_min_sigma: f64,
+    /// Largest gross error, in σ of the pseudorange.
+    pub gross_max_sigma: f64,
+    /// Apply Klobuchar (truth and receiver solution).
+    pub ionosphere: bool,
+    /// Apply the troposphere (truth and receiver solution).
+    pub troposphere: bool,
+    /// Factor on the true ionospheric delay (1: what the model predicts).
+    pub iono_truth_factor: f64,
+    /// Receiver solution rate, Hz (0: no receiver solutions).
+    pub pvt_rate_hz: f64,
+}
+
+impl Default for GnssSimConfig {
+    fn default() -> Self {
+        Self {
+            systems: "GR".to_string(),
+            rate_hz: 1.0,
+            pseudorange_sigma_m: DEFAULT_PR_SIGMA_M,
+            pseudorange_rate_sigma_mps: DEFAULT_PRR_SIGMA_MPS,
+            clock: ClockConfig::default(),
+            glonass_offset_m: DEFAULT_GLONASS_OFFSET_M,
+            elevation_mask_deg: DEFAULT_GNSS_MASK_DEG,
+            blockage_height_m: DEFAULT_BLOCKAGE_HEIGHT_M,
+            lock_loss_s: DEFAULT_LOCK_LOSS_S,
+            gross_probability: DEFAULT_GNSS_GROSS_PROBABILITY,
+            gross_min_sigma: DEFAULT_GROSS_MIN_SIGMA,
+            gross_max_sigma: DEFAULT_GROSS_MAX_SIGMA,
+            ionosphere: true,
+            troposphere: true,
+            iono_truth_factor: 1.0,
+            pvt_rate_hz: 1.0,
+        }
+    }
+}
+
+impl GnssSimConfig {
+    fn gross(&self) -> GrossErrors {
+        GrossErrors {
+            probability: self.gross_probability,
+            min_sigma: self.gross_min_sigma,
+            max_sigma: self.gross_max_sigma,
+        }
+    }
+
+    /// The systems tracked (unknown letters ignored; see [`Self::validate`]).
+    pub fn system_list(&self) -> Vec<System> {
+        let mut out: Vec<System> = (self.systems.chars())
+            .filter_map(|c| match c {
+                'G' | 'R' => System::from_letter(c),
+                _ => None,
+            })
+            .collect();
+        out.dedup();
+        out
+    }
+
+    /// Checks the settings.
+    pub fn validate(&self) -> Result<(), SensorConfigError> {
+        let ok_letters = !self.systems.is_empty() && self.systems.chars().all(|c| "GR".contains(c));
+        if !ok_letters {
+            return Err(SensorConfigError::new(
+                "gnss.systems",
+                format!("{:?}: use G (GPS) and/or R (GLONASS)", self.systems),
+            ));
+        }
+        check_positive("gnss.rate_hz", self.rate_hz)?;
+        check_positive("gnss.pseudorange_sigma_m", self.pseudorange_sigma_m)?;
+        check_positive(
+            "gnss.pseudorange_rate_sigma_mps",
+            self.pseudorange_rate_sigma_mps,
+        )?;
+        self.clock.validate()?;
+        self.gross().validate("gnss")?;
+        let finite = [
+            ("gnss.glonass_offset_m", self.glonass_offset_m),
+            ("gnss.iono_truth_factor", self.iono_truth_factor),
+        ];
+        for (name, v) in finite {
+            if !v.is_finite() {
+                return Err(SensorConfigError::new(name, "must be finite"));
+            }
+        }
+        if !(-90.0..=90.0).contains(&self.elevation_mask_deg) {
+            return Err(SensorConfigError::new(
+                "gnss.elevation_mask_deg",
+                "not in [−90, 90]",
+            ));
+        }
+        let non_negative = [
+            ("gnss.blockage_height_m", self.blockage_height_m),
+            ("gnss.lock_loss_s", self.lock_loss_s),
+            ("gnss.pvt_rate_hz", self.pvt_rate_hz),
+        ];
+        for (name, v) in non_negative {
+            if !(v.is_finite() && v >= 0.0) {
+                return Err(SensorConfigError::new(
+                    name,
+                    format!("{v} is not a number ≥ 0"),
+                ));
+            }
+        }
+        Ok(())
+    }
+
+    /// The propagation corrections of truth and receiver.
+    fn corrections(&self, broadcast: &Broadcast) -> Corrections {
+        Corrections {
+            klobuchar: if self.ionosphere {
+                broadcast.klobuchar()
+            } else {
+                None
+            },
+            troposphere: self.troposphere,
+        }
+    }
+
+    /// The receiver's single-point settings: this mask and corrections.
+    fn spp(&self, broadcast: &Broadcast) -> SppConfig {
+        SppConfig {
+            elevation_mask_rad: self.elevation_mask_deg.to_radians(),
+            corrections: self.corrections(broadcast),
+            ..SppConfig::default()
+        }
+    }
+
+    fn is_pvt_epoch(&self, t_s: f64) -> bool {
+        let k = t_s * self.pvt_rate_hz;
+        self.pvt_rate_hz > 0.0 && (k - k.round()).abs() < 1e-6
+    }
+}
+
+/// Simulates the receiver over the truth: at `rate_hz` (tags k / rate from
+/// lift-off, GPST), every visible satellite's pseudorange and
+/// pseudorange-rate, and at `pvt_rate_hz` the receiver's solution from them
+/// with the broadcast ephemeris. `truth_sats` gives the true satellite
+/// states (precise orbit); `broadcast` decides which satellites the
+/// receiver tracks and gives the Klobuchar coefficients and GLONASS
+/// channels. No measurement for `lock_loss_s` after each of `events_s`.
+/// Time-ordered by tag. Never fails (unusable settings are clamped or
+/// ignored; see [`GnssSimConfig::validate`]).
+pub fn simulate_gnss(
+    truth: &Nominal,
+    truth_sats: &dyn SatelliteSource,
+    broadcast: &Broadcast,
+    cfg: &GnssSimConfig,
+    events_s: &[f64],
+    rng: &mut ChaCha8Rng,
+) -> Vec<Measurement> {
+    let (start_s, end_s) = truth.span_s();
+    let systems = cfg.system_list();
+    let sats: Vec<SatId> = broadcast
+        .sats()
+        .filter(|s| systems.contains(&s.system))
+        .collect();
+    let mut clock = ReceiverClock::new(&cfg.clock, start_s);
+    let mut last_fix = Vector3::zeros();
+    let mut out = Vec::new();
+    for t_s in super::sample_times_s(start_s, end_s, cfg.rate_hz) {
+        clock.advance_to(t_s, rng);
+        let locked = !events_s
+            .iter()
+            .any(|e| t_s >= *e && t_s < e + cfg.lock_loss_s);
+        let Ok(state) = truth.state_at_s(t_s) else {
+            continue;
+        };
+        if !locked {
+            continue;
+        }
+        let rx = Receiver {
+            pos_m: state.r_ecef_m,
+            vel_mps: state.v_ecef_mps,
+            clock_bias_m: clock.bias_m(),
+            clock_drift_mps: clock.drift_mps(),
+            glonass_offset_m: cfg.glonass_offset_m,
+        };
+        let epoch = truth.liftoff() + Duration::from_seconds(t_s);
+        let sky = Sky {
+            truth_sats,
+            broadcast,
+            cfg,
+            sats: &sats,
+        };
+        let (obs, gross_sats) = sky.observe(epoch, &rx, rng, &mut out);
+        if cfg.is_pvt_epoch(t_s) {
+            let fix = receiver_solution(broadcast, &obs, &cfg.spp(broadcast), last_fix);
+            // A fix for an instant before the truth starts (the clock bias
+            // moves it back) describes no part of the flight: dropped.
+            if let Some(fix) = fix.filter(|f| truth.state_at(f.epoch).is_ok()) {
+                last_fix = fix.r_ecef_m;
+                let fault = fix.used.iter().any(|s| gross_sats.contains(s));
+                out.push(Measurement {
+                    epoch: fix.epoch,
+                    payload: Payload::Pvt {
+                        r_ecef_m: fix.r_ecef_m,
+                        v_ecef_mps: fix.v_ecef_mps,
+                        sigma_pos_m: Some(fix.sigma_pos_m),
+                        sigma_vel_mps: Some(fix.sigma_vel_mps),
+                    },
+                    origin: SIM_ORIGIN.to_string(),
+                    fault: Some(fault),
+                });
+            }
+        }
+    }
+    sort_by_epoch(&mut out);
+    out
+}
+
+/// What the receiver sees at one epoch.
+struct Sky<'a> {
+    truth_sats: &'a dyn SatelliteSource,
+    broadcast: &'a Broadcast,
+    cfg: &'a GnssSimConfig,
+    sats: &'a [SatId],
+}
+
+impl Sky<'_> {
+    /// Measures every visible satellite at the tag `epoch`, appending the
+    /// measurements to `out`; returns the epoch as the receiver's
+    /// observation record and the satellites given a gross error.
+    fn observe(
+        &self,
+        epoch: Epoch,
+        rx: &Receiver,
+        rng: &mut ChaCha8Rng,
+        out: &mut Vec<Measurement>,
+    ) -> (ObsEpoch, Vec<SatId>) {
+        let cfg = self.cfg;
+        let corr = cfg.corrections(self.broadcast);
+        let mask_rad = cfg.elevation_mask_deg.to_radians();
+        let mut obs = ObsEpoch {
+            epoch,
+            flag: 0,
+            clock_offset_s: None,
+            sats: Vec::new(),
+        };
+        let mut gross_sats = Vec::new();
+        for &sat in self.sats {
+            if self.broadcast.sat_state(sat, epoch).is_err() {
+                continue;
+            }
+            let Ok(p) = predict(self.truth_sats, sat, epoch, rx, &corr) else {
+                continue;
+            };
+            if !satellite_visible(
+                &rx.pos_m,
+                &p.sat.pos_m,
+                p.elevation_rad,
+                mask_rad,
+                cfg.blockage_height_m,
+            ) {
+                continue;
+            }
+            let gross = cfg.gross().draw(rng).map(|k| k * cfg.pseudorange_sigma_m);
+            let pr_m = p.pr_m
+                + (cfg.iono_truth_factor - 1.0) * p.iono_m
+                + gaussian(rng, cfg.pseudorange_sigma_m)
+                + gross.unwrap_or(0.0);
+            let prr_mps = p.prr_mps + gaussian(rng, cfg.pseudorange_rate_sigma_mps);
+            if gross.is_some() {
+                gross_sats.push(sat);
+            }
+            let lambda = wavelength_m(sat, self.broadcast.glonass_channel(sat));
+            obs.sats.push(SatObs {
+                sat,
+                c1c_m: Some(pr_m),
+                d1c_hz: lambda.map(|l| -prr_mps / l),
+                s1c_dbhz: None,
+            });
+            out.push(gnss_measurement(
+                epoch,
+                Payload::Pseudorange { sat, pr_m },
+                gross.is_some(),
+            ));
+            out.push(gnss_measurement(
+                epoch,
+                Payload::PseudorangeRate { sat, prr_mps },
+                false,
+            ));
+        }
+        (obs, gross_sats)
+    }
+}
+
+fn gnss_measurement(epoch: Epoch, payload: Payload, fault: bool) -> Measurement {
+    Measurement {
+        epoch,
+        payload,
+        origin: SIM_ORIGIN.to_string(),
+        fault: Some(fault),
+    }
+}

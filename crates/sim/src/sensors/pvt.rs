@@ -1,0 +1,55 @@
+//! The receiver's own position-velocity solution: single-point positioning
+//! from its (simulated) pseudoranges and Dopplers with the broadcast
+//! ephemeris, as a real receiver computes it.
+
+use ascent_core::earth::SPEED_OF_LIGHT_MPS as C;
+use ascent_gnss::obs::ObsEpoch;
+use ascent_gnss::spp::{solve_position, solve_velocity, SppConfig};
+use ascent_gnss::{SatId, SatelliteSource};
+use hifitime::{Duration, Epoch};
+use nalgebra::Vector3;
+
+/// One receiver solution.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ReceiverSolution {
+    /// The instant the solution is for (GPST): the time tag minus the
+    /// solved clock bias, as receivers report their fix time.
+    pub epoch: Epoch,
+    /// ECEF position, m.
+    pub r_ecef_m: Vector3<f64>,
+    /// ECEF velocity, m/s.
+    pub v_ecef_mps: Vector3<f64>,
+    /// RMS of the position σ over the three axes, m (from the solution's
+    /// covariance).
+    pub sigma_pos_m: f64,
+    /// RMS of the velocity σ over the three axes, m/s.
+    pub sigma_vel_mps: f64,
+    /// Solved receiver clock bias, m.
+    pub clock_bias_m: f64,
+    /// Satellites the position solution used (after χ² exclusions).
+    pub used: Vec<SatId>,
+}
+
+/// Solves position, clock, velocity and drift of one epoch of observations
+/// with `broadcast` (the receiver's ephemeris), starting from `start`
+/// (e.g. the previous fix; the Earth's centre works). `None` when either
+/// solution fails (too few satellites, divergence).
+pub fn receiver_solution(
+    broadcast: &dyn SatelliteSource,
+    obs: &ObsEpoch,
+    spp: &SppConfig,
+    start: Vector3<f64>,
+) -> Option<ReceiverSolution> {
+    let pos = solve_position(broadcast, obs, spp, start).ok()?;
+    let vel = solve_velocity(broadcast, obs, spp, &pos).ok()?;
+    let rms = |trace: f64| (trace.max(0.0) / 3.0).sqrt();
+    Some(ReceiverSolution {
+        epoch: obs.epoch - Duration::from_seconds(pos.clock_bias_m / C),
+        r_ecef_m: pos.pos_m,
+        v_ecef_mps: vel.vel_mps,
+        sigma_pos_m: rms(pos.pos_cov_m2.trace()),
+        sigma_vel_mps: rms(vel.vel_cov_m2ps2.trace()),
+        clock_bias_m: pos.clock_bias_m,
+        used: pos.used,
+    })
+}

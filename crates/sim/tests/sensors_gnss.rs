@@ -1,0 +1,528 @@
+//! The GNSS receiver simulation against independent computations: a
+//! light-time solution written here in an inertial frame from the precise
+//! orbit, an independent elevation and tangent-height check, lock-loss
+//! windows, fault counts and the receiver's own solutions against the truth.
+
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_core::earth::WGS84;
+use ascent_core::frames::LaunchSite;
+use ascent_core::geodetic::Geodetic;
+use ascent_core::nominal::Nominal;
+use ascent_gnss::nav::read_nav;
+use ascent_gnss::sp3::read_sp3;
+use ascent_gnss::{Broadcast, SatId, SatelliteSource, Sp3Source, System};
+use ascent_sim::ascent::{Ascent, Guidance, SteeringOffsets};
+use ascent_sim::sensors::clock::{ClockConfig, ReceiverClock};
+use ascent_sim::sensors::visibility::earth_blocks;
+use ascent_sim::sensors::{simulate_gnss, GnssSimConfig};
+use ascent_sim::targeting::{target, TargetOrbit};
+use ascent_sim::vehicle::Vehicle;
+use ascent_track::{Measurement, Payload};
+use hifitime::Duration;
+use nalgebra::{Matrix3, Vector3};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use std::collections::BTreeMap;
+use std::path::PathBuf;
+use std::sync::OnceLock;
+
+struct World {
+    truth: Nominal,
+    events_s: Vec<f64>,
+    sp3: Sp3Source,
+    broadcast: Broadcast,
+}
+
+fn data(name: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../../testdata/gnss")
+        .join(name)
+}
+
+fn world() -> &'static World {
+    static W: OnceLock<World> = OnceLock::new();
+    W.get_or_init(|| {
+        let base = Ascent {
+            vehicle: Vehicle::default(),
+            guidance: Guidance {
+                vertical_s: 10.0,
+                pitch_at_staging_deg: 28.0,
+                tangent_rate_per_s: 0.0015,
+                azimuth_deg: 62.0,
+            },
+            offsets: SteeringOffsets::default(),
+            cutoff_semi_major_axis_m: 0.0,
+            site: LaunchSite {
+                geodetic: Geodetic::from_degrees(45.92, 63.34, 90.0),
+                azimuth_rad: 0.0,
+                liftoff: ascent_core::time::parse_epoch("2020-06-25T06:00:00 UTC").unwrap(),
+            },
+            coast_s: 30.0,
+        };
+        let a = target(&base, &TargetOrbit::default()).unwrap();
+        let flight = a.fly().unwrap();
+        let truth = flight.to_nominal(a.launch_site()).unwrap();
+        let broadcast =
+            Broadcast::new(&read_nav(&data("ESBC00DNK_R_20201770000_01D_MN.rnx.gz")).unwrap());
+        let sp3 = read_sp3(&data("GRG0MGXFIN_20201770000_01D_15M_ORB.SP3.gz")).unwrap();
+        World {
+            truth,
+            events_s: (flight.events.iter())
+                .filter(|e| e.name.contains("separation"))
+                .map(|e| e.t_s)
+                .collect(),
+            sp3: Sp3Source::new(&sp3).with_broadcast_extras(&broadcast),
+            broadcast,
+        }
+    })
+}
+
+fn run(cfg: &GnssSimConfig, seed: u64) -> Vec<Measurement> {
+    let w = world();
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    simulate_gnss(&w.truth, &w.sp3, &w.broadcast, cfg, &w.events_s, &mut rng)
+}
+
+const C: f64 = 299_792_458.0;
+/// Earth rotation rate, rad/s (IS-GPS-200).
+const OMEGA: f64 = 7.292_115_146_7e-5;
+
+fn rz(angle: f64) -> Matrix3<f64> {
+    let (s, c) = angle.sin_cos();
+    Matrix3::new(c, -s, 0.0, s, c, 0.0, 0.0, 0.0, 1.0)
+}
+
+/// An independent pseudorange (vacuum): the antenna at the true reception
+/// instant t − b/c, the light time iterated in the inertial frame whose axes
+/// are the ECEF axes at reception, the satellite from the precise orbit.
+/// Returns (pr, satellite in reception-time ECEF, antenna position).
+fn independent_pr(sat: SatId, t_s: f64, b_m: f64, glo_m: f64) -> (f64, Vector3<f64>, Vector3<f64>) {
+    let w = world();
+    let t_r = t_s - b_m / C;
+    // Before lift-off the vehicle stands on the pad where the table starts.
+    let r = w.truth.state_at_s(t_r.max(0.0)).unwrap().r_ecef_m;
+    let rx_epoch = w.truth.liftoff() + Duration::from_seconds(t_r);
+    let mut tau = 0.07;
+    let mut x = Vector3::zeros();
+    let mut st = None;
+    for _ in 0..20 {
+        let s = w
+            .sp3
+            .sat_state(sat, rx_epoch - Duration::from_seconds(tau))
+            .unwrap();
+        x = rz(-OMEGA * tau) * s.pos_m;
+        tau = (x - r).norm() / C;
+        st = Some(s);
+    }
+    let s = st.unwrap();
+    let offset = if sat.system == System::Glonass {
+        glo_m
+    } else {
+        0.0
+    };
+    (
+        (x - r).norm() + b_m - C * (s.clock_s - s.group_delay_s) + offset,
+        x,
+        r,
+    )
+}
+
+/// A configuration whose truth the test can rebuild: a clock without noise,
+/// vacuum, no receiver solutions, 2 % gross errors.
+fn vacuum_cfg() -> GnssSimConfig {
+    GnssSimConfig {
+        clock: ClockConfig {
+            h0_s: 0.0,
+            h_minus2_per_s: 0.0,
+            ..ClockConfig::default()
+        },
+        ionosphere: false,
+        troposphere: false,
+        gross_probability: 0.02,
+        pvt_rate_hz: 0.0,
+        ..GnssSimConfig::default()
+    }
+}
+
+fn vacuum_run() -> &'static Vec<Measurement> {
+    static M: OnceLock<Vec<Measurement>> = OnceLock::new();
+    M.get_or_init(|| run(&vacuum_cfg(), 11))
+}
+
+fn default_run() -> &'static Vec<Measurement> {
+    static M: OnceLock<Vec<Measurement>> = OnceLock::new();
+    M.get_or_init(|| run(&GnssSimConfig::default(), 12))
+}
+
+fn clock_at(cfg: &GnssSimConfig, t_s: f64) -> (f64, f64) {
+    (
+        cfg.clock.initial_bias_m + cfg.clock.initial_drift_mps * t_s,
+        cfg.clock.initial_drift_mps,
+    )
+}
+
+struct Stats {
+    n: usize,
+    mean: f64,
+    std: f64,
+}
+
+fn stats(x: &[f64]) -> Stats {
+    let n = x.len();
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
+    Stats {
+        n,
+        mean,
+        std: var.sqrt(),
+    }
+}
+
+/// Mean within 5 σ/√n of 0, standard deviation within 5 % of σ (its
+/// sampling error is σ/√(2n) ≈ 0.8 % here).
+fn assert_noise(what: &str, s: &Stats, sigma: f64) {
+    eprintln!(
+        "{what}: n {} mean {:.4} std {:.4} (σ {sigma})",
+        s.n, s.mean, s.std
+    );
+    assert!(s.n > 3000, "{what}: only {}", s.n);
+    assert!(
+        s.mean.abs() < 5.0 * sigma / (s.n as f64).sqrt(),
+        "{what}: mean {}",
+        s.mean
+    );
+    assert!((s.std / sigma - 1.0).abs() < 0.05, "{what}: std {}", s.std);
+}
+
+#[test]
+fn sensors_gnss_noise_is_zero_mean_with_the_configured_sigma() {
+    let cfg = vacuum_cfg();
+    let w = world();
+    let (mut pr_res, mut prr_res) = (Vec::new(), Vec::new());
+    for m in vacuum_run() {
+        let t = w.truth.t_s(m.epoch);
+        let (b, _) = clock_at(&cfg, t);
+        match &m.payload {
+            Payload::Pseudorange { sat, pr_m } if m.fault == Some(false) => {
+                pr_res.push(pr_m - independent_pr(*sat, t, b, cfg.glonass_offset_m).0);
+            }
+            Payload::PseudorangeRate { sat, prr_mps } => {
+                let h = 0.05;
+                let (b1, _) = clock_at(&cfg, t + h);
+                let (b0, _) = clock_at(&cfg, t - h);
+                let up = independent_pr(*sat, t + h, b1, 0.0).0;
+                let down = independent_pr(*sat, t - h, b0, 0.0).0;
+                prr_res.push(prr_mps - (up - down) / (2.0 * h));
+            }
+            _ => {}
+        }
+    }
+    assert_noise("pseudorange", &stats(&pr_res), cfg.pseudorange_sigma_m);
+    assert_noise(
+        "pseudorange rate",
+        &stats(&prr_res),
+        cfg.pseudorange_rate_sigma_mps,
+    );
+}
+
+#[test]
+fn sensors_gnss_gross_errors_come_at_the_configured_rate_and_size() {
+    let cfg = vacuum_cfg();
+    let w = world();
+    let (mut n, mut faults) = (0usize, 0usize);
+    for m in vacuum_run() {
+        let Payload::Pseudorange { sat, pr_m } = &m.payload else {
+            assert_eq!(m.fault, Some(false), "only pseudoranges get gross errors");
+            continue;
+        };
+        n += 1;
+        if m.fault == Some(true) {
+            faults += 1;
+            let t = w.truth.t_s(m.epoch);
+            let (b, _) = clock_at(&cfg, t);
+            let k = (pr_m - independent_pr(*sat, t, b, cfg.glonass_offset_m).0).abs();
+            // 30–100 σ plus the noise (σ = 1 m).
+            assert!((25.0..=105.0).contains(&k), "gross error of {k} m");
+        }
+    }
+    let p = cfg.gross_probability;
+    let expected = p * n as f64;
+    let sd = (expected * (1.0 - p)).sqrt();
+    eprintln!("gross errors: {faults} of {n} pseudoranges (expected {expected:.1} ± {sd:.1})");
+    assert!((faults as f64 - expected).abs() < 4.0 * sd);
+}
+
+/// The elevation of `x` from `r` above the ellipsoid's tangent plane, and
+/// the geodetic height of the point of the ray nearest the Earth's centre
+/// when it lies between them (None when the ray only rises).
+fn geometry(r: &Vector3<f64>, x: &Vector3<f64>) -> (f64, Option<f64>) {
+    let g = Geodetic::from_ecef(r, &WGS84);
+    let (sl, cl) = g.lat_rad.sin_cos();
+    let (so, co) = g.lon_rad.sin_cos();
+    let up = Vector3::new(cl * co, cl * so, sl);
+    let d = x - r;
+    let el = (d.dot(&up) / d.norm()).asin();
+    let lambda = -r.dot(&d) / d.norm_squared();
+    let grazing = (lambda > 0.0 && lambda < 1.0)
+        .then(|| Geodetic::from_ecef(&(r + d * lambda), &WGS84).alt_m);
+    (el, grazing)
+}
+
+#[test]
+fn sensors_gnss_measures_exactly_the_visible_satellites() {
+    let cfg = GnssSimConfig::default();
+    let w = world();
+    let mask = cfg.elevation_mask_deg.to_radians();
+    let mut seen: BTreeMap<i64, Vec<SatId>> = BTreeMap::new();
+    for m in default_run() {
+        if let Payload::Pseudorange { sat, .. } = &m.payload {
+            let t = w.truth.t_s(m.epoch);
+            seen.entry(t.round() as i64).or_default().push(*sat);
+            let (_, x, r) = independent_pr(*sat, t, cfg.clock.initial_bias_m, 0.0);
+            let (el, grazing) = geometry(&r, &x);
+            assert!(
+                el >= mask - 1e-6,
+                "{sat} at {t}: elevation {}",
+                el.to_degrees()
+            );
+            assert!(
+                grazing.is_none_or(|h| h > 95e3),
+                "{sat} at {t}: ray down to {grazing:?} m"
+            );
+            assert!(w.broadcast.sat_state(*sat, m.epoch).is_ok());
+        }
+    }
+    // Every satellite clearly visible with a broadcast ephemeris is measured.
+    let (mut per_sys_min, mut per_sys_max) = ([usize::MAX; 2], [0usize; 2]);
+    for (&t, sats) in seen.iter() {
+        let epoch = w.truth.liftoff() + Duration::from_seconds(t as f64);
+        for sat in w
+            .sp3
+            .sats()
+            .filter(|s| matches!(s.system, System::Gps | System::Glonass))
+        {
+            let Ok(_) = w.broadcast.sat_state(sat, epoch) else {
+                continue;
+            };
+            let (_, x, r) = independent_pr(sat, t as f64, cfg.clock.initial_bias_m, 0.0);
+            let (el, grazing) = geometry(&r, &x);
+            if el > mask + 0.01 && grazing.is_none_or(|h| h > 110e3) {
+                assert!(
+                    sats.contains(&sat),
+                    "{sat} visible at {t} s but not measured"
+                );
+            }
+        }
+        for (k, system) in [System::Gps, System::Glonass].into_iter().enumerate() {
+            let n = sats.iter().filter(|s| s.system == system).count();
+            per_sys_min[k] = per_sys_min[k].min(n);
+            per_sys_max[k] = per_sys_max[k].max(n);
+        }
+    }
+    eprintln!(
+        "in view along the flight: GPS {}–{}, GLONASS {}–{}",
+        per_sys_min[0], per_sys_max[0], per_sys_min[1], per_sys_max[1]
+    );
+    assert!(per_sys_min[0] >= 8 && per_sys_min[1] >= 3);
+}
+
+#[test]
+fn sensors_gnss_loses_lock_after_staging() {
+    let cfg = GnssSimConfig::default();
+    let w = world();
+    assert_eq!(w.events_s.len(), 2, "strap-on and core separation");
+    let times: Vec<f64> = default_run().iter().map(|m| w.truth.t_s(m.epoch)).collect();
+    for &e in &w.events_s {
+        // Receiver fixes are time-tagged t − b/c (~0.1 ms earlier).
+        let inside = times
+            .iter()
+            .filter(|&&t| t > e + 1e-3 && t < e + cfg.lock_loss_s - 1e-3)
+            .count();
+        assert_eq!(inside, 0, "measurements during lock loss after {e}");
+        assert!(
+            times.iter().any(|&t| t < e && t > e - 1.5),
+            "none just before {e}"
+        );
+        let back = e + cfg.lock_loss_s;
+        assert!(
+            times.iter().any(|&t| t >= back - 1e-3 && t < back + 1.5),
+            "none after {back}"
+        );
+    }
+}
+
+#[test]
+fn sensors_gnss_receiver_solutions_are_within_metres_of_the_truth() {
+    let w = world();
+    let (mut pos, mut vel, mut sig) = (Vec::new(), Vec::new(), Vec::new());
+    for m in default_run() {
+        if let Payload::Pvt {
+            r_ecef_m,
+            v_ecef_mps,
+            sigma_pos_m,
+            sigma_vel_mps,
+        } = &m.payload
+        {
+            let s = w.truth.state_at(m.epoch).unwrap();
+            pos.push((r_ecef_m - s.r_ecef_m).norm());
+            vel.push((v_ecef_mps - s.v_ecef_mps).norm());
+            sig.push((sigma_pos_m.unwrap(), sigma_vel_mps.unwrap()));
+        }
+    }
+    let pct = |v: &mut Vec<f64>, q: f64| {
+        v.sort_by(f64::total_cmp);
+        v[((v.len() - 1) as f64 * q) as usize]
+    };
+    let n = pos.len();
+    let (p50, p95, pmax) = (pct(&mut pos, 0.5), pct(&mut pos, 0.95), pct(&mut pos, 1.0));
+    let (v50, v95) = (pct(&mut vel, 0.5), pct(&mut vel, 0.95));
+    eprintln!("receiver solutions: {n}; position error median {p50:.2} m, 95 % {p95:.2} m, max {pmax:.2} m; velocity median {v50:.3} m/s, 95 % {v95:.3} m/s; σ {:?}", sig[n / 2]);
+    // 530 s at 1 Hz less 40 s of lock loss.
+    assert!(n > 480, "{n}");
+    assert!(p50 < 5.0 && p95 < 10.0 && pmax < 30.0);
+    assert!(v95 < 0.3);
+}
+
+#[test]
+fn sensors_gnss_is_time_ordered_and_deterministic_per_seed() {
+    let cfg = GnssSimConfig {
+        rate_hz: 0.1,
+        pvt_rate_hz: 0.1,
+        ..GnssSimConfig::default()
+    };
+    let a = run(&cfg, 7);
+    assert_eq!(a, run(&cfg, 7));
+    assert_ne!(a, run(&cfg, 8));
+    assert!(a.windows(2).all(|p| p[0].epoch <= p[1].epoch));
+    assert!(default_run().windows(2).all(|p| p[0].epoch <= p[1].epoch));
+    assert!(a.iter().all(|m| m.origin == "sim" && m.fault.is_some()));
+    let gps_only = run(
+        &GnssSimConfig {
+            systems: "G".into(),
+            ..cfg.clone()
+        },
+        7,
+    );
+    assert!(gps_only.iter().all(|m| match &m.payload {
+        Payload::Pseudorange { sat, .. } | Payload::PseudorangeRate { sat, .. } =>
+            sat.system == System::Gps,
+        _ => true,
+    }));
+    assert!(gps_only
+        .iter()
+        .any(|m| matches!(m.payload, Payload::Pvt { .. })));
+}
+
+#[test]
+fn sensors_gnss_config_defaults_and_refusals() {
+    let cfg: GnssSimConfig = toml_like_defaults();
+    assert_eq!(cfg, GnssSimConfig::default());
+    assert!(cfg.validate().is_ok());
+    for bad in [
+        GnssSimConfig {
+            systems: "GE".into(),
+            ..GnssSimConfig::default()
+        },
+        GnssSimConfig {
+            rate_hz: 0.0,
+            ..GnssSimConfig::default()
+        },
+        GnssSimConfig {
+            gross_probability: 1.5,
+            ..GnssSimConfig::default()
+        },
+        GnssSimConfig {
+            lock_loss_s: f64::NAN,
+            ..GnssSimConfig::default()
+        },
+    ] {
+        assert!(bad.validate().is_err(), "{bad:?}");
+    }
+}
+
+/// A configuration read from an empty serde map: every field defaulted.
+fn toml_like_defaults() -> GnssSimConfig {
+    use serde::de::value::{Error, MapDeserializer};
+    use serde::Deserialize;
+    let empty: Vec<(String, String)> = Vec::new();
+    GnssSimConfig::deserialize(MapDeserializer::<_, Error>::new(empty.into_iter())).unwrap()
+}
+
+#[test]
+fn sensors_gnss_clock_wanders_as_its_allan_coefficients_say() {
+    // White frequency noise h0 alone: var(bias after T) = c² h0 T / 2;
+    // random-walk frequency h−2 alone: var(drift after T) = c² 2π² h−2 T.
+    let t_end = 100.0;
+    let var = |cfg: ClockConfig, drift: bool| {
+        let mut rng = ChaCha8Rng::seed_from_u64(3);
+        let x: Vec<f64> = (0..4000)
+            .map(|_| {
+                let mut c = ReceiverClock::new(&cfg, 0.0);
+                for k in 1..=100 {
+                    c.advance_to(k as f64 * t_end / 100.0, &mut rng);
+                }
+                if drift {
+                    c.drift_mps()
+                } else {
+                    c.bias_m() - cfg.initial_bias_m
+                }
+            })
+            .collect();
+        stats(&x).std.powi(2)
+    };
+    let zero = ClockConfig {
+        initial_drift_mps: 0.0,
+        h0_s: 0.0,
+        h_minus2_per_s: 0.0,
+        ..ClockConfig::default()
+    };
+    let white = var(
+        ClockConfig {
+            h0_s: 2e-19,
+            ..zero
+        },
+        false,
+    );
+    let expect = C * C * 2e-19 * t_end / 2.0;
+    assert!((white / expect - 1.0).abs() < 0.1, "{white} vs {expect}");
+    let rw = var(
+        ClockConfig {
+            h_minus2_per_s: 2e-20,
+            ..zero
+        },
+        true,
+    );
+    let expect = C * C * 2.0 * std::f64::consts::PI.powi(2) * 2e-20 * t_end;
+    assert!((rw / expect - 1.0).abs() < 0.1, "{rw} vs {expect}");
+}
+
+#[test]
+fn sensors_gnss_blockage_geometry() {
+    let r = WGS84.a_m + 200e3;
+    let ant = Vector3::new(r, 0.0, 0.0);
+    let far = 26.0e6;
+    assert!(earth_blocks(&ant, &Vector3::new(-far, 0.0, 0.0), 100e3));
+    assert!(!earth_blocks(&ant, &Vector3::new(far, 0.0, 0.0), 100e3));
+    // Dipping below the horizon from 200 km: tangent height r cos(dip) − a:
+    // 11° → 79 km (blocked), 5° → 175 km (clear).
+    let dip = |deg: f64| {
+        let (s, c) = deg.to_radians().sin_cos();
+        ant + Vector3::new(-s, c, 0.0) * far
+    };
+    assert!(earth_blocks(&ant, &dip(11.0), 100e3));
+    assert!(!earth_blocks(&ant, &dip(5.0), 100e3));
+    // Below the layer, anything under the horizon is blocked.
+    let low = Vector3::new(WGS84.a_m + 50e3, 0.0, 0.0);
+    let (s, c) = 1f64.to_radians().sin_cos();
+    assert!(earth_blocks(
+        &low,
+        &(low + Vector3::new(-s, c, 0.0) * far),
+        100e3
+    ));
+    assert!(!earth_blocks(
+        &low,
+        &(low + Vector3::new(s, c, 0.0) * far),
+        100e3
+    ));
+}
