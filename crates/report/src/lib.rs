@@ -29,6 +29,7 @@ mod figure;
 mod html;
 mod summary;
 pub mod synthetic;
+mod table;
 
 pub use crate::csv::{
     deviations_csv, measurements_csv, measurements_header, trajectory_csv, DEVIATION_COLUMNS,
@@ -38,6 +39,7 @@ pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
 pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
 pub use crate::summary::summary_json;
+pub use crate::table::summary_table;
 
 use ascent_track::TrackOutput;
 use std::collections::BTreeSet;
