@@ -6,18 +6,13 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ascent_core::earth::WGS84;
-use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_core::nominal::Nominal;
 use ascent_gnss::nav::read_nav;
 use ascent_gnss::sp3::read_sp3;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, Sp3Source, System};
-use ascent_sim::ascent::{Ascent, Guidance, SteeringOffsets};
-use ascent_sim::sensors::clock::{ClockConfig, ReceiverClock};
-use ascent_sim::sensors::visibility::earth_blocks;
+use ascent_sim::sensors::clock::ClockConfig;
 use ascent_sim::sensors::{simulate_gnss, GnssSimConfig};
-use ascent_sim::targeting::{target, TargetOrbit};
-use ascent_sim::vehicle::Vehicle;
 use ascent_track::{Measurement, Payload};
 use hifitime::Duration;
 use nalgebra::{Matrix3, Vector3};
@@ -27,8 +22,12 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
+#[path = "sensors_common.rs"]
+mod common;
+use common::{assert_noise, flight, stats, C};
+
 struct World {
-    truth: Nominal,
+    truth: &'static Nominal,
     events_s: Vec<f64>,
     sp3: Sp3Source,
     broadcast: Broadcast,
@@ -43,35 +42,12 @@ fn data(name: &str) -> PathBuf {
 fn world() -> &'static World {
     static W: OnceLock<World> = OnceLock::new();
     W.get_or_init(|| {
-        let base = Ascent {
-            vehicle: Vehicle::default(),
-            guidance: Guidance {
-                vertical_s: 10.0,
-                pitch_at_staging_deg: 28.0,
-                tangent_rate_per_s: 0.0015,
-                azimuth_deg: 62.0,
-            },
-            offsets: SteeringOffsets::default(),
-            cutoff_semi_major_axis_m: 0.0,
-            site: LaunchSite {
-                geodetic: Geodetic::from_degrees(45.92, 63.34, 90.0),
-                azimuth_rad: 0.0,
-                liftoff: ascent_core::time::parse_epoch("2020-06-25T06:00:00 UTC").unwrap(),
-            },
-            coast_s: 30.0,
-        };
-        let a = target(&base, &TargetOrbit::default()).unwrap();
-        let flight = a.fly().unwrap();
-        let truth = flight.to_nominal(a.launch_site()).unwrap();
-        let broadcast =
-            Broadcast::new(&read_nav(&data("ESBC00DNK_R_20201770000_01D_MN.rnx.gz")).unwrap());
+        let nav = read_nav(&data("ESBC00DNK_R_20201770000_01D_MN.rnx.gz")).unwrap();
+        let broadcast = Broadcast::new(&nav);
         let sp3 = read_sp3(&data("GRG0MGXFIN_20201770000_01D_15M_ORB.SP3.gz")).unwrap();
         World {
-            truth,
-            events_s: (flight.events.iter())
-                .filter(|e| e.name.contains("separation"))
-                .map(|e| e.t_s)
-                .collect(),
+            truth: &flight().truth,
+            events_s: flight().staging_s.clone(),
             sp3: Sp3Source::new(&sp3).with_broadcast_extras(&broadcast),
             broadcast,
         }
@@ -81,10 +57,9 @@ fn world() -> &'static World {
 fn run(cfg: &GnssSimConfig, seed: u64) -> Vec<Measurement> {
     let w = world();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    simulate_gnss(&w.truth, &w.sp3, &w.broadcast, cfg, &w.events_s, &mut rng)
+    simulate_gnss(w.truth, &w.sp3, &w.broadcast, cfg, &w.events_s, &mut rng)
 }
 
-const C: f64 = 299_792_458.0;
 /// Earth rotation rate, rad/s (IS-GPS-200).
 const OMEGA: f64 = 7.292_115_146_7e-5;
 
@@ -160,39 +135,6 @@ fn clock_at(cfg: &GnssSimConfig, t_s: f64) -> (f64, f64) {
         cfg.clock.initial_bias_m + cfg.clock.initial_drift_mps * t_s,
         cfg.clock.initial_drift_mps,
     )
-}
-
-struct Stats {
-    n: usize,
-    mean: f64,
-    std: f64,
-}
-
-fn stats(x: &[f64]) -> Stats {
-    let n = x.len();
-    let mean = x.iter().sum::<f64>() / n as f64;
-    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n - 1) as f64;
-    Stats {
-        n,
-        mean,
-        std: var.sqrt(),
-    }
-}
-
-/// Mean within 5 σ/√n of 0, standard deviation within 5 % of σ (its
-/// sampling error is σ/√(2n) ≈ 0.8 % here).
-fn assert_noise(what: &str, s: &Stats, sigma: f64) {
-    eprintln!(
-        "{what}: n {} mean {:.4} std {:.4} (σ {sigma})",
-        s.n, s.mean, s.std
-    );
-    assert!(s.n > 3000, "{what}: only {}", s.n);
-    assert!(
-        s.mean.abs() < 5.0 * sigma / (s.n as f64).sqrt(),
-        "{what}: mean {}",
-        s.mean
-    );
-    assert!((s.std / sigma - 1.0).abs() < 0.05, "{what}: std {}", s.std);
 }
 
 #[test]
@@ -412,117 +354,4 @@ fn sensors_gnss_is_time_ordered_and_deterministic_per_seed() {
     assert!(gps_only
         .iter()
         .any(|m| matches!(m.payload, Payload::Pvt { .. })));
-}
-
-#[test]
-fn sensors_gnss_config_defaults_and_refusals() {
-    let cfg: GnssSimConfig = toml_like_defaults();
-    assert_eq!(cfg, GnssSimConfig::default());
-    assert!(cfg.validate().is_ok());
-    for bad in [
-        GnssSimConfig {
-            systems: "GE".into(),
-            ..GnssSimConfig::default()
-        },
-        GnssSimConfig {
-            rate_hz: 0.0,
-            ..GnssSimConfig::default()
-        },
-        GnssSimConfig {
-            gross_probability: 1.5,
-            ..GnssSimConfig::default()
-        },
-        GnssSimConfig {
-            lock_loss_s: f64::NAN,
-            ..GnssSimConfig::default()
-        },
-    ] {
-        assert!(bad.validate().is_err(), "{bad:?}");
-    }
-}
-
-/// A configuration read from an empty serde map: every field defaulted.
-fn toml_like_defaults() -> GnssSimConfig {
-    use serde::de::value::{Error, MapDeserializer};
-    use serde::Deserialize;
-    let empty: Vec<(String, String)> = Vec::new();
-    GnssSimConfig::deserialize(MapDeserializer::<_, Error>::new(empty.into_iter())).unwrap()
-}
-
-#[test]
-fn sensors_gnss_clock_wanders_as_its_allan_coefficients_say() {
-    // White frequency noise h0 alone: var(bias after T) = c² h0 T / 2;
-    // random-walk frequency h−2 alone: var(drift after T) = c² 2π² h−2 T.
-    let t_end = 100.0;
-    let var = |cfg: ClockConfig, drift: bool| {
-        let mut rng = ChaCha8Rng::seed_from_u64(3);
-        let x: Vec<f64> = (0..4000)
-            .map(|_| {
-                let mut c = ReceiverClock::new(&cfg, 0.0);
-                for k in 1..=100 {
-                    c.advance_to(k as f64 * t_end / 100.0, &mut rng);
-                }
-                if drift {
-                    c.drift_mps()
-                } else {
-                    c.bias_m() - cfg.initial_bias_m
-                }
-            })
-            .collect();
-        stats(&x).std.powi(2)
-    };
-    let zero = ClockConfig {
-        initial_drift_mps: 0.0,
-        h0_s: 0.0,
-        h_minus2_per_s: 0.0,
-        ..ClockConfig::default()
-    };
-    let white = var(
-        ClockConfig {
-            h0_s: 2e-19,
-            ..zero
-        },
-        false,
-    );
-    let expect = C * C * 2e-19 * t_end / 2.0;
-    assert!((white / expect - 1.0).abs() < 0.1, "{white} vs {expect}");
-    let rw = var(
-        ClockConfig {
-            h_minus2_per_s: 2e-20,
-            ..zero
-        },
-        true,
-    );
-    let expect = C * C * 2.0 * std::f64::consts::PI.powi(2) * 2e-20 * t_end;
-    assert!((rw / expect - 1.0).abs() < 0.1, "{rw} vs {expect}");
-}
-
-#[test]
-fn sensors_gnss_blockage_geometry() {
-    let r = WGS84.a_m + 200e3;
-    let ant = Vector3::new(r, 0.0, 0.0);
-    let far = 26.0e6;
-    assert!(earth_blocks(&ant, &Vector3::new(-far, 0.0, 0.0), 100e3));
-    assert!(!earth_blocks(&ant, &Vector3::new(far, 0.0, 0.0), 100e3));
-    // Dipping below the horizon from 200 km: tangent height r cos(dip) − a:
-    // 11° → 79 km (blocked), 5° → 175 km (clear).
-    let dip = |deg: f64| {
-        let (s, c) = deg.to_radians().sin_cos();
-        ant + Vector3::new(-s, c, 0.0) * far
-    };
-    assert!(earth_blocks(&ant, &dip(11.0), 100e3));
-    assert!(!earth_blocks(&ant, &dip(5.0), 100e3));
-    // Below the layer, anything under the horizon is blocked.
-    let low = Vector3::new(WGS84.a_m + 50e3, 0.0, 0.0);
-    let (s, c) = 1f64.to_radians().sin_cos();
-    assert!(earth_blocks(
-        &low,
-        &(low + Vector3::new(-s, c, 0.0) * far),
-        100e3
-    ));
-    assert!(!earth_blocks(
-        &low,
-        &(low + Vector3::new(s, c, 0.0) * far),
-        100e3
-    ));
 }

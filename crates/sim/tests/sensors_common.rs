@@ -1,0 +1,97 @@
+//! The truth both sensor tests observe: the default ascent (Baikonur,
+//! 2020-06-25T06:00:00 UTC, targeted to 200 × 240 km at 51.6°), flown as
+//! `tests/ascent.rs` flies it. Included by the `sensors_*` tests with
+//! `#[path]`; as a test target of its own it holds no tests.
+
+#![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_core::frames::LaunchSite;
+use ascent_core::geodetic::Geodetic;
+use ascent_core::nominal::Nominal;
+use ascent_sim::ascent::{Ascent, Guidance, SteeringOffsets};
+use ascent_sim::targeting::{target, TargetOrbit};
+use ascent_sim::vehicle::Vehicle;
+use std::sync::OnceLock;
+
+/// Speed of light, m/s (SI definition).
+pub const C: f64 = 299_792_458.0;
+
+/// The truth table and the staging times (s from lift-off).
+pub struct Flight {
+    /// The truth table.
+    pub truth: Nominal,
+    /// Staging times, s from lift-off.
+    pub staging_s: Vec<f64>,
+}
+
+/// The default ascent, flown once per test binary.
+pub fn flight() -> &'static Flight {
+    static F: OnceLock<Flight> = OnceLock::new();
+    F.get_or_init(|| {
+        let base = Ascent {
+            vehicle: Vehicle::default(),
+            guidance: Guidance {
+                vertical_s: 10.0,
+                pitch_at_staging_deg: 28.0,
+                tangent_rate_per_s: 0.0015,
+                azimuth_deg: 62.0,
+            },
+            offsets: SteeringOffsets::default(),
+            cutoff_semi_major_axis_m: 0.0,
+            site: LaunchSite {
+                geodetic: Geodetic::from_degrees(45.92, 63.34, 90.0),
+                azimuth_rad: 0.0,
+                liftoff: ascent_core::time::parse_epoch("2020-06-25T06:00:00 UTC").unwrap(),
+            },
+            coast_s: 30.0,
+        };
+        let a = target(&base, &TargetOrbit::default()).unwrap();
+        let f = a.fly().unwrap();
+        Flight {
+            truth: f.to_nominal(a.launch_site()).unwrap(),
+            staging_s: (f.events.iter())
+                .filter(|e| e.name.contains("separation"))
+                .map(|e| e.t_s)
+                .collect(),
+        }
+    })
+}
+
+/// Sample mean and standard deviation.
+pub struct Stats {
+    /// Sample size.
+    pub n: usize,
+    /// Mean.
+    pub mean: f64,
+    /// Standard deviation.
+    pub std: f64,
+}
+
+/// Mean and (n − 1) standard deviation of `x`.
+pub fn stats(x: &[f64]) -> Stats {
+    let n = x.len();
+    let mean = x.iter().sum::<f64>() / n as f64;
+    let var = x.iter().map(|v| (v - mean).powi(2)).sum::<f64>() / (n.max(2) - 1) as f64;
+    Stats {
+        n,
+        mean,
+        std: var.sqrt(),
+    }
+}
+
+/// Mean within 5 σ/√n of 0 and standard deviation within 5 % of σ (its
+/// sampling error is σ/√(2n), about 1 % for the n asked for).
+pub fn assert_noise(what: &str, s: &Stats, sigma: f64) {
+    eprintln!(
+        "{what}: n {} mean {:.4e} std {:.4e} (σ {sigma:e})",
+        s.n, s.mean, s.std
+    );
+    assert!(s.n > 3000, "{what}: only {}", s.n);
+    let bound = 5.0 * sigma / (s.n as f64).sqrt();
+    assert!(
+        s.mean.abs() < bound,
+        "{what}: mean {} beyond {bound}",
+        s.mean
+    );
+    assert!((s.std / sigma - 1.0).abs() < 0.05, "{what}: std {}", s.std);
+}
