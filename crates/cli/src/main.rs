@@ -4,6 +4,7 @@
 //! `error: FILE:LINE: what is wrong` on stderr; 2 bad command-line usage.
 #![forbid(unsafe_code)]
 
+mod demo;
 mod ephemeris;
 mod inspect;
 
@@ -21,6 +22,22 @@ struct Cli {
 
 #[derive(Subcommand)]
 enum Command {
+    /// The main job: simulate the default launch, track it in every mode,
+    /// write the report set.
+    Demo {
+        /// Output directory.
+        #[arg(long, default_value = "ascent-out")]
+        out: PathBuf,
+        /// Random seed of the simulation.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// Scenarios: `ascent scenario default` prints the default as TOML.
+    Scenario {
+        /// Which scenario (only `default`).
+        #[arg(value_parser = ["default"])]
+        which: String,
+    },
     /// Recognise input files, check each whole and print what it holds.
     Inspect {
         /// Files to inspect.
@@ -50,6 +67,8 @@ enum Command {
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
+        Command::Demo { out, seed } => demo::run(&out, seed),
+        Command::Scenario { .. } => demo::print_default_scenario(),
         Command::Inspect { files } => inspect::run(&files),
         Command::Ephemeris {
             nav,

@@ -69,13 +69,20 @@ impl Dispersion {
     pub fn apply(&self, nominal: &Ascent, rng: &mut impl Rng) -> Ascent {
         let mut a = *nominal;
         let mut draw = |sigma: f64| Normal::new(0.0, sigma).map_or(0.0, |n| n.sample(rng));
-        for stage in [&mut a.vehicle.boosters, &mut a.vehicle.core, &mut a.vehicle.upper] {
+        for stage in [
+            &mut a.vehicle.boosters,
+            &mut a.vehicle.core,
+            &mut a.vehicle.upper,
+        ] {
             disperse_stage(stage, self, &mut draw);
         }
         a.vehicle.fairing_kg *= 1.0 + draw(self.dry_mass_rel);
         a.vehicle.payload_kg += draw(self.payload_kg);
         a.vehicle.drag_cd *= (1.0 + draw(self.drag_cd_rel)).max(0.1);
-        a.offsets = SteeringOffsets { pitch_deg: draw(self.pitch_deg), yaw_deg: draw(self.yaw_deg) };
+        a.offsets = SteeringOffsets {
+            pitch_deg: draw(self.pitch_deg),
+            yaw_deg: draw(self.yaw_deg),
+        };
         a
     }
 }

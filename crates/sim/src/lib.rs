@@ -7,6 +7,9 @@
 pub mod ascent;
 pub mod atmosphere;
 pub mod dispersion;
+pub mod gnss_data;
+pub mod launch;
+pub mod scenario;
 pub mod sensors;
 pub mod stations;
 pub mod targeting;

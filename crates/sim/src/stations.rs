@@ -36,7 +36,11 @@ pub fn default_stations() -> Vec<Station> {
         .iter()
         .map(|&(name, lat, lon, alt, range, angles)| {
             let mut s = Station::new(name, lat, lon, alt);
-            s.measures = Measures { range, azimuth: angles, elevation: angles };
+            s.measures = Measures {
+                range,
+                azimuth: angles,
+                elevation: angles,
+            };
             s.sigma_range_m = SIGMA_RANGE_M;
             s.sigma_az_rad = SIGMA_ANGLE_RAD;
             s.sigma_el_rad = SIGMA_ANGLE_RAD;

@@ -217,6 +217,9 @@ impl<'a, const N: usize> Tracker<'a, N> {
     /// `inclusive`), predicting the filter to each.
     fn report_until(&mut self, t_s: f64, inclusive: bool) {
         let step = self.setup.config.report_interval_s;
+        // Never past the table: a measurement after it is rejected at stage 1
+        // and must not move the filter.
+        let t_s = t_s.min(self.setup.nominal.span_s().1);
         while self.next_report_s < t_s || (inclusive && self.next_report_s <= t_s) {
             let t = self.next_report_s;
             let epoch = self.setup.nominal.liftoff() + Duration::from_seconds(t);
@@ -256,7 +259,10 @@ impl<'a, const N: usize> Tracker<'a, N> {
         let end = self.setup.nominal.liftoff() + Duration::from_seconds(end_s);
         if self.filter.epoch() < end {
             self.tuning.apply(&mut self.filter, end_s);
-            self.filter.predict_to(end)?;
+            match self.tuning.dynamics(self.setup.nominal, end_s) {
+                Some(dynamics) => self.filter.predict_to_with(end, &dynamics)?,
+                None => self.filter.predict_to(end)?,
+            }
         }
         let (cutoff, orbit) =
             cutoff_and_orbit(&self.filter, self.setup.nominal, self.setup.truth, end_s)?;

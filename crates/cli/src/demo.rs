@@ -1,0 +1,36 @@
+//! `ascent demo` and `ascent scenario default`.
+
+use ascent_report::{summary_table, write_report_set, ReportSet};
+use ascent_sim::launch::simulate_and_track;
+use ascent_sim::scenario::Scenario;
+use ascent_track::Mode;
+use std::path::Path;
+
+/// Simulates the default launch, tracks it in every mode and writes the
+/// report set into `out`; prints a short summary.
+pub fn run(out: &Path, seed: u64) -> Result<(), String> {
+    let scenario = Scenario::default();
+    let (_, _, outputs) =
+        simulate_and_track(&scenario, seed, &Mode::ALL).map_err(|e| e.to_string())?;
+    let set = ReportSet {
+        scenario: scenario.name.clone(),
+        seed: Some(seed),
+        outputs,
+        truth: true,
+    };
+    let written = write_report_set(out, &set).map_err(|e| e.to_string())?;
+    println!("{}", summary_table(&set));
+    println!(
+        "report set written to {} ({} files)",
+        out.display(),
+        written.files.len()
+    );
+    Ok(())
+}
+
+/// Prints the default scenario as TOML.
+pub fn print_default_scenario() -> Result<(), String> {
+    let text = Scenario::default().to_toml().map_err(|e| e.to_string())?;
+    print!("{text}");
+    Ok(())
+}

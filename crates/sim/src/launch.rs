@@ -1,0 +1,209 @@
+//! One simulated launch from a scenario: the targeted nominal, a dispersed
+//! truth, the sensors' measurements, and the tracking of it in every mode.
+
+use crate::ascent::{Ascent, AscentError, Event, SteeringOffsets};
+use crate::gnss_data::{GnssTruth, GnssTruthError};
+use crate::scenario::Scenario;
+use crate::sensors::gnss::simulate_gnss;
+use crate::sensors::radar::simulate_radar;
+use crate::targeting::{target, TargetingError};
+use ascent_core::frames::LaunchSite;
+use ascent_core::geodetic::Geodetic;
+use ascent_core::nominal::{Nominal, NominalBuildError};
+use ascent_gnss::model::Corrections;
+use ascent_track::{
+    merge_by_time, track, GnssSetup, Measurement, Mode, Setup, TrackError, TrackOutput,
+};
+use rand::SeedableRng;
+use rand_chacha::ChaCha8Rng;
+use thiserror::Error;
+
+/// Extra free flight of the truth beyond the nominal's coast, s: covers a
+/// cutoff up to this much earlier than the nominal's.
+const TRUTH_EXTRA_COAST_S: f64 = 60.0;
+
+/// Why a launch could not be simulated or tracked.
+#[derive(Debug, Error)]
+pub enum LaunchError {
+    /// The scenario's lift-off epoch or a value is wrong.
+    #[error("scenario: {0}")]
+    Scenario(String),
+    /// The nominal could not be targeted.
+    #[error("targeting the nominal: {0}")]
+    Targeting(#[from] TargetingError),
+    /// A flight failed.
+    #[error("flight: {0}")]
+    Flight(#[from] AscentError),
+    /// A trajectory table was refused.
+    #[error("trajectory table: {0}")]
+    Table(#[from] NominalBuildError),
+    /// The GNSS data could not be loaded.
+    #[error("GNSS data: {0}")]
+    Gnss(#[from] GnssTruthError),
+    /// Tracking failed.
+    #[error("tracking: {0}")]
+    Track(#[from] TrackError),
+}
+
+/// What stays the same over every launch of one scenario: the targeted
+/// nominal and the GNSS data.
+pub struct Prepared {
+    /// The scenario.
+    pub scenario: Scenario,
+    /// The targeted nominal ascent (its guidance solved).
+    pub ascent: Ascent,
+    /// The nominal trajectory table.
+    pub nominal: Nominal,
+    /// The nominal's events.
+    pub events: Vec<Event>,
+    /// True and broadcast GNSS orbits.
+    pub gnss: GnssTruth,
+    /// The filter's receiver set-up.
+    pub receiver: GnssSetup,
+}
+
+/// One simulated launch: its truth and every measurement.
+pub struct Launch {
+    /// The seed it was drawn with.
+    pub seed: u64,
+    /// The dispersed flight.
+    pub ascent: Ascent,
+    /// The true trajectory.
+    pub truth: Nominal,
+    /// The true events (staging and cutoff as flown).
+    pub events: Vec<Event>,
+    /// Every measurement, radar and GNSS, in time order.
+    pub measurements: Vec<Measurement>,
+}
+
+impl Prepared {
+    /// Targets the nominal and loads the GNSS data of a scenario.
+    pub fn new(scenario: &Scenario) -> Result<Self, LaunchError> {
+        scenario.validate().map_err(LaunchError::Scenario)?;
+        let liftoff = ascent_core::time::parse_epoch(&scenario.liftoff)
+            .map_err(|e| LaunchError::Scenario(e.to_string()))?;
+        let site = LaunchSite {
+            geodetic: Geodetic::from_degrees(
+                scenario.site.lat_deg,
+                scenario.site.lon_deg,
+                scenario.site.alt_m,
+            ),
+            azimuth_rad: scenario.guidance.azimuth_deg.to_radians(),
+            liftoff,
+        };
+        let base = Ascent {
+            vehicle: scenario.vehicle,
+            guidance: scenario.guidance,
+            offsets: SteeringOffsets::default(),
+            cutoff_semi_major_axis_m: scenario.target.semi_major_axis_m(),
+            site,
+            coast_s: scenario.coast_s,
+        };
+        let ascent = target(&base, &scenario.target)?;
+        let flight = ascent.fly()?;
+        let nominal = flight.to_nominal(ascent.launch_site())?;
+        let gnss = GnssTruth::load(&scenario.gnss_data)?;
+        let rm = &scenario.receiver_model;
+        let receiver = GnssSetup {
+            source: gnss.broadcast.clone(),
+            corrections: Corrections {
+                klobuchar: if rm.ionosphere {
+                    gnss.broadcast.klobuchar()
+                } else {
+                    None
+                },
+                troposphere: rm.troposphere,
+            },
+            pseudorange_sigma_m: rm.pseudorange_sigma_m,
+            pseudorange_rate_sigma_mps: rm.pseudorange_rate_sigma_mps,
+            pvt_sigma_pos_m: rm.pvt_sigma_pos_m,
+            pvt_sigma_vel_mps: rm.pvt_sigma_vel_mps,
+        };
+        Ok(Self {
+            scenario: scenario.clone(),
+            ascent,
+            nominal,
+            events: flight.events,
+            gnss,
+            receiver,
+        })
+    }
+
+    /// Draws one launch: dispersed truth, radar and GNSS measurements.
+    pub fn simulate(&self, seed: u64) -> Result<Launch, LaunchError> {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let mut ascent = self.scenario.dispersion.apply(&self.ascent, &mut rng);
+        // The truth flies on past the nominal's end, whenever its cutoff came.
+        ascent.coast_s += TRUTH_EXTRA_COAST_S;
+        let flight = ascent.fly()?;
+        let truth = flight.to_nominal(ascent.launch_site())?;
+        let radar = simulate_radar(
+            &truth,
+            &self.scenario.stations,
+            &self.scenario.radar,
+            &mut rng,
+        );
+        // The receiver loses lock at each stage separation (the shock).
+        let staging_s: Vec<f64> = flight
+            .events
+            .iter()
+            .filter(|e| e.name.contains("separation"))
+            .map(|e| e.t_s)
+            .collect();
+        let gnss = simulate_gnss(
+            &truth,
+            self.gnss.precise.as_ref(),
+            &self.gnss.broadcast,
+            &self.scenario.gnss,
+            &staging_s,
+            &mut rng,
+        );
+        // Sensors are simulated over the nominal's span: the truth flies on
+        // only so that it can be compared at the nominal's end.
+        let end =
+            self.nominal.liftoff() + hifitime::Duration::from_seconds(self.nominal.span_s().1);
+        let mut measurements = merge_by_time(vec![radar, gnss]);
+        measurements.retain(|m| m.epoch <= end);
+        Ok(Launch {
+            seed,
+            ascent,
+            truth,
+            events: flight.events,
+            measurements,
+        })
+    }
+
+    /// Tracks a launch in one mode.
+    pub fn track(
+        &self,
+        launch: &Launch,
+        mode: Mode,
+        keep_records: bool,
+    ) -> Result<TrackOutput, LaunchError> {
+        let setup = Setup {
+            nominal: &self.nominal,
+            stations: &self.scenario.stations,
+            gnss: Some(&self.receiver),
+            config: &self.scenario.filter,
+            radar_options: Default::default(),
+            truth: Some(&launch.truth),
+            keep_records,
+        };
+        Ok(track(mode, setup, &launch.measurements)?)
+    }
+}
+
+/// Simulates one launch of a scenario and tracks it in each mode.
+pub fn simulate_and_track(
+    scenario: &Scenario,
+    seed: u64,
+    modes: &[Mode],
+) -> Result<(Prepared, Launch, Vec<TrackOutput>), LaunchError> {
+    let prepared = Prepared::new(scenario)?;
+    let launch = prepared.simulate(seed)?;
+    let outputs = modes
+        .iter()
+        .map(|&m| prepared.track(&launch, m, true))
+        .collect::<Result<Vec<_>, _>>()?;
+    Ok((prepared, launch, outputs))
+}

@@ -1,0 +1,236 @@
+//! A scenario: everything one simulated launch depends on, as TOML
+//! (`ascent scenario default` prints the default, to copy and edit).
+
+use crate::ascent::Guidance;
+use crate::dispersion::Dispersion;
+use crate::sensors::gnss::GnssSimConfig;
+use crate::sensors::radar::{Dropout, RadarSimConfig, TimeTagFault};
+use crate::stations::default_stations;
+use crate::targeting::TargetOrbit;
+use crate::vehicle::Vehicle;
+use ascent_radar::station::Station;
+use ascent_track::TrackConfig;
+use serde::{Deserialize, Serialize};
+use thiserror::Error;
+
+/// The launch site (geodetic WGS-84).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Site {
+    /// Latitude, deg north.
+    pub lat_deg: f64,
+    /// Longitude, deg east.
+    pub lon_deg: f64,
+    /// Height above the ellipsoid, m.
+    pub alt_m: f64,
+}
+
+/// How the filter models the receiver's measurements (its σ include the
+/// broadcast orbit and clock error, which the simulator makes real).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReceiverModel {
+    /// Pseudorange 1σ the filter assumes, m.
+    pub pseudorange_sigma_m: f64,
+    /// Pseudorange-rate 1σ the filter assumes, m/s.
+    pub pseudorange_rate_sigma_mps: f64,
+    /// Receiver-solution position 1σ per axis the filter assumes, m.
+    pub pvt_sigma_pos_m: f64,
+    /// Receiver-solution velocity 1σ per axis the filter assumes, m/s.
+    pub pvt_sigma_vel_mps: f64,
+    /// Apply the Klobuchar ionosphere in the filter's model.
+    pub ionosphere: bool,
+    /// Apply the troposphere in the filter's model.
+    pub troposphere: bool,
+}
+
+impl Default for ReceiverModel {
+    fn default() -> Self {
+        Self {
+            pseudorange_sigma_m: 3.0,
+            pseudorange_rate_sigma_mps: 0.1,
+            pvt_sigma_pos_m: 5.0,
+            pvt_sigma_vel_mps: 0.2,
+            ionosphere: true,
+            troposphere: true,
+        }
+    }
+}
+
+/// Where the GNSS orbits come from.
+#[derive(Debug, Clone, PartialEq, Default, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct GnssData {
+    /// RINEX 3 navigation file the receiver uses (default: the built-in
+    /// 2020-06-25 file of ESBC00DNK).
+    pub nav_file: Option<String>,
+    /// SP3 file of the true orbits (default: the built-in GRGS MGEX final
+    /// of 2020-06-25).
+    pub sp3_file: Option<String>,
+}
+
+/// One launch scenario.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct Scenario {
+    /// Name, for reports.
+    pub name: String,
+    /// Lift-off epoch with its scale, e.g. `2020-06-25T06:00:00 UTC`.
+    pub liftoff: String,
+    /// Launch site.
+    pub site: Site,
+    /// The orbit the nominal aims at.
+    pub target: TargetOrbit,
+    /// The vehicle (nominal values).
+    pub vehicle: Vehicle,
+    /// Starting guess of the steering (solved by targeting).
+    pub guidance: Guidance,
+    /// Free flight kept after cutoff, s (the orbit epoch is the table's end).
+    pub coast_s: f64,
+    /// Dispersions of the real flight.
+    #[serde(default)]
+    pub dispersion: Dispersion,
+    /// Tracking stations.
+    pub stations: Vec<Station>,
+    /// Radar simulation: faults, dropouts.
+    #[serde(default)]
+    pub radar: RadarSimConfig,
+    /// Receiver simulation.
+    #[serde(default)]
+    pub gnss: GnssSimConfig,
+    /// The filter's model of the receiver.
+    #[serde(default)]
+    pub receiver_model: ReceiverModel,
+    /// GNSS data files.
+    #[serde(default)]
+    pub gnss_data: GnssData,
+    /// Filter tuning.
+    #[serde(default)]
+    pub filter: TrackConfig,
+}
+
+/// A scenario file that cannot be used.
+#[derive(Debug, Error)]
+pub enum ScenarioError {
+    /// TOML syntax or an unknown / mistyped key.
+    #[error("{source_name}:{line}: {message}")]
+    Toml {
+        /// The file.
+        source_name: String,
+        /// 1-based line of the problem (0 if unknown).
+        line: usize,
+        /// What is wrong.
+        message: String,
+    },
+    /// A value out of its physical range.
+    #[error("{source_name}: {message}")]
+    Invalid {
+        /// The file.
+        source_name: String,
+        /// What is wrong.
+        message: String,
+    },
+}
+
+impl Default for Scenario {
+    /// The default scenario of the brief: a Soyuz-type launch from
+    /// Baikonur to 51.6°, about 200 × 240 km, with the KIK stations, GPS +
+    /// GLONASS of 2020-06-25, gross errors and one station dropout.
+    fn default() -> Self {
+        Self {
+            name: "default: Soyuz-type, Baikonur to 51.6°".into(),
+            liftoff: "2020-06-25T06:00:00 UTC".into(),
+            site: Site {
+                lat_deg: 45.92,
+                lon_deg: 63.34,
+                alt_m: 90.0,
+            },
+            target: TargetOrbit::default(),
+            vehicle: Vehicle::default(),
+            guidance: Guidance {
+                vertical_s: 10.0,
+                pitch_at_staging_deg: 28.0,
+                tangent_rate_per_s: 0.0015,
+                azimuth_deg: 62.0,
+            },
+            coast_s: 30.0,
+            dispersion: Dispersion::default(),
+            stations: default_stations(),
+            radar: default_radar_faults(),
+            gnss: GnssSimConfig::default(),
+            receiver_model: ReceiverModel::default(),
+            gnss_data: GnssData::default(),
+            filter: TrackConfig::default(),
+        }
+    }
+}
+
+/// The default scenario's radar faults: 1 % gross errors, Semipalatinsk
+/// lost for 90 s, and a 1 s time-tag error at Sary-Shagan.
+fn default_radar_faults() -> RadarSimConfig {
+    RadarSimConfig {
+        dropouts: vec![Dropout {
+            station: "Semipalatinsk".into(),
+            from_s: 330.0,
+            to_s: 420.0,
+        }],
+        time_tag_faults: vec![TimeTagFault {
+            station: "Sary-Shagan".into(),
+            t_s: 300.0,
+            error_s: 1.0,
+            duration_s: 0.0,
+        }],
+        ..RadarSimConfig::default()
+    }
+}
+
+impl Scenario {
+    /// Reads a scenario from TOML; `source` names the file in errors.
+    pub fn from_toml(text: &str, source: &str) -> Result<Self, ScenarioError> {
+        let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Toml {
+            source_name: source.to_string(),
+            line: e.span().map_or(0, |s| {
+                text[..s.start.min(text.len())].matches('\n').count() + 1
+            }),
+            message: e.message().to_string(),
+        })?;
+        scenario
+            .validate()
+            .map_err(|message| ScenarioError::Invalid {
+                source_name: source.to_string(),
+                message,
+            })?;
+        Ok(scenario)
+    }
+
+    /// The scenario as TOML.
+    pub fn to_toml(&self) -> Result<String, toml::ser::Error> {
+        toml::to_string_pretty(self)
+    }
+
+    /// Checks values that TOML types alone do not.
+    pub fn validate(&self) -> Result<(), String> {
+        ascent_core::time::parse_epoch(&self.liftoff).map_err(|e| format!("liftoff: {e}"))?;
+        if !(-90.0..=90.0).contains(&self.site.lat_deg)
+            || !self.site.lon_deg.is_finite()
+            || !self.site.alt_m.is_finite()
+        {
+            return Err("site: latitude must be within ±90° and values finite".into());
+        }
+        if !self.dispersion.is_valid() {
+            return Err("dispersion: every σ must be finite and ≥ 0".into());
+        }
+        if !(self.coast_s.is_finite() && self.coast_s > 0.0) {
+            return Err("coast_s must be > 0".into());
+        }
+        for s in &self.stations {
+            s.validate()
+                .map_err(|e| format!("station {}: {e}", s.name))?;
+        }
+        self.radar
+            .validate(&self.stations)
+            .map_err(|e| format!("radar: {e}"))?;
+        self.gnss.validate().map_err(|e| format!("gnss: {e}"))?;
+        Ok(())
+    }
+}
