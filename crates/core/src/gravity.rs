@@ -41,7 +41,11 @@ mod tests {
 
     #[test]
     fn acceleration_is_the_gradient_of_the_potential() {
-        for r in [Vector3::new(6.6e6, 1.0e6, 2.0e6), Vector3::new(1e5, -2e5, 6.5e6), Vector3::new(2.6e7, 0.0, 0.0)] {
+        for r in [
+            Vector3::new(6.6e6, 1.0e6, 2.0e6),
+            Vector3::new(1e5, -2e5, 6.5e6),
+            Vector3::new(2.6e7, 0.0, 0.0),
+        ] {
             let h = 1.0;
             let fd = Vector3::from_fn(|i, _| {
                 let mut d = Vector3::zeros();
