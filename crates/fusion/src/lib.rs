@@ -82,7 +82,7 @@ pub use filter::Filter;
 pub use gate::{ChannelId, Disposition, Gate, GateConfig, RejectReason};
 pub use guard::{LockoutGuard, Recovery, RecoveryRule};
 pub use history::History;
-pub use process::{ClockModel, Kinematics, ProcessModel};
+pub use process::{ClockModel, GaussMarkov, Kinematics, ProcessModel};
 pub use smoother::{Smoothed, Smoother};
 pub use state::StateLayout;
 pub use stats::ChannelStats;

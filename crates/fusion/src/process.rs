@@ -128,6 +128,25 @@ pub struct ProcessModel {
     pub clock: ClockModel,
     /// Random-walk spectral density of the GLONASS − GPS offset, m²/s.
     pub q_glonass_offset_m2ps: f64,
+    /// The GNSS position bias per axis, a first-order Gauss–Markov process.
+    pub gnss_bias: GaussMarkov,
+}
+
+/// A first-order Gauss–Markov process ẋ = −x/τ + w of steady-state σ.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct GaussMarkov {
+    /// Correlation time τ, s.
+    pub tau_s: f64,
+    /// Steady-state standard deviation.
+    pub sigma: f64,
+}
+
+impl GaussMarkov {
+    /// Φ = e^(−T/τ) and Q = σ² (1 − e^(−2T/τ)) over `dt_s` (exact).
+    pub fn transition(&self, dt_s: f64) -> (f64, f64) {
+        let phi = (-dt_s / self.tau_s).exp();
+        (phi, self.sigma * self.sigma * (1.0 - phi * phi))
+    }
 }
 
 impl ProcessModel {
@@ -138,6 +157,11 @@ impl ProcessModel {
             kinematics,
             clock: ClockModel::tcxo(),
             q_glonass_offset_m2ps: 1e-4,
+            // Broadcast orbit and clock errors: metres, correlated over hours.
+            gnss_bias: GaussMarkov {
+                tau_s: 3600.0,
+                sigma: 2.0,
+            },
         }
     }
 
@@ -157,6 +181,8 @@ impl ProcessModel {
             ("clock drift noise density", self.clock.q_drift_m2ps3),
             ("GLONASS offset noise density", self.q_glonass_offset_m2ps),
             ("decay rate 1/τ", self.kinematics.beta()),
+            ("GNSS bias σ", self.gnss_bias.sigma),
+            ("GNSS bias 1/τ", 1.0 / self.gnss_bias.tau_s),
         ];
         for (what, value) in checks {
             if !(value.is_finite() && value >= 0.0) {
@@ -209,6 +235,13 @@ impl ProcessModel {
         if let Some(g) = layout.glonass_offset() {
             set(phi, g, g, 1.0);
             set(q, g, g, self.q_glonass_offset_m2ps * dt_s);
+        }
+        if let Some(b) = layout.gnss_bias() {
+            let (p, qv) = self.gnss_bias.transition(dt_s);
+            for k in b..b + 3 {
+                set(phi, k, k, p);
+                set(q, k, k, qv);
+            }
         }
     }
 }

@@ -23,6 +23,11 @@ pub struct StateLayout {
     pub clock: bool,
     /// GLONASS − GPS receiver time offset (m); needs `clock`.
     pub glonass_offset: bool,
+    /// Position bias of everything GNSS-derived (SSK x, y, z; m): the
+    /// broadcast orbit and clock errors, which stay nearly constant over a
+    /// launch and so cannot be treated as white noise.
+    #[serde(default)]
+    pub gnss_bias: bool,
 }
 
 impl StateLayout {
@@ -31,25 +36,56 @@ impl StateLayout {
         acceleration: false,
         clock: false,
         glonass_offset: false,
+        gnss_bias: false,
     };
     /// Position, velocity and acceleration (9 states): radar and loose modes.
     pub const PVA: Self = Self {
         acceleration: true,
         clock: false,
         glonass_offset: false,
+        gnss_bias: false,
+    };
+    /// PVA plus the GNSS position bias (12 states): loose mode.
+    pub const PVA_BIAS: Self = Self {
+        acceleration: true,
+        clock: false,
+        glonass_offset: false,
+        gnss_bias: true,
     };
     /// PVA plus clock bias, drift and GLONASS offset (12 states): tight mode.
     pub const PVA_CLOCK: Self = Self {
         acceleration: true,
         clock: true,
         glonass_offset: true,
+        gnss_bias: false,
+    };
+    /// PVA_CLOCK plus the GNSS position bias (15 states): tight mode.
+    pub const PVA_CLOCK_BIAS: Self = Self {
+        acceleration: true,
+        clock: true,
+        glonass_offset: true,
+        gnss_bias: true,
     };
 
     /// Number of states.
     pub const fn dim(&self) -> usize {
+        self.receiver_end() + 3 * self.gnss_bias as usize
+    }
+
+    /// One past the last clock / GLONASS-offset state.
+    const fn receiver_end(&self) -> usize {
         6 + 3 * self.acceleration as usize
             + 2 * self.clock as usize
             + (self.clock && self.glonass_offset) as usize
+    }
+
+    /// Index of the first GNSS position-bias component, if carried.
+    pub const fn gnss_bias(&self) -> Option<usize> {
+        if self.gnss_bias {
+            Some(self.receiver_end())
+        } else {
+            None
+        }
     }
 
     /// Index of the first acceleration component, if carried.
@@ -103,11 +139,24 @@ mod tests {
             acceleration: false,
             clock: true,
             glonass_offset: false,
+            gnss_bias: false,
         };
         assert_eq!(
             (l.dim(), l.clock_bias(), l.glonass_offset()),
             (8, Some(6), None)
         );
         assert_eq!(StateLayout::PVA.dim(), 9);
+        assert_eq!(
+            (
+                StateLayout::PVA_BIAS.dim(),
+                StateLayout::PVA_BIAS.gnss_bias()
+            ),
+            (12, Some(9))
+        );
+        let l = StateLayout::PVA_CLOCK_BIAS;
+        assert_eq!(
+            (l.dim(), l.glonass_offset(), l.gnss_bias()),
+            (15, Some(11), Some(12))
+        );
     }
 }

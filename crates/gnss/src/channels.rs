@@ -19,7 +19,9 @@ use std::sync::Arc;
 /// Vehicle ECEF position (m), velocity (m/s) and the SSK → ECEF rotation.
 type VehicleEcef = (Vector3<f64>, Vector3<f64>, Matrix3<f64>);
 
-/// The vehicle's ECEF position and velocity at `obs.epoch` for state `x`.
+/// The antenna's ECEF position and velocity at `obs.epoch` for state `x`,
+/// as GNSS sees it: with the layout's GNSS position bias added (the
+/// broadcast errors shift every GNSS-derived position alike).
 fn vehicle<const N: usize>(
     ctx: &Context<'_>,
     obs: &Observation,
@@ -33,9 +35,22 @@ fn vehicle<const N: usize>(
         .state_at(obs.epoch)
         .map_err(|e| ChannelError::OutsideNominal(e.to_string()))?;
     let m = ctx.nominal.ssk().ecef_from_local();
-    let dr = Vector3::new(x[POS], x[POS + 1], x[POS + 2]);
+    let mut dr = Vector3::new(x[POS], x[POS + 1], x[POS + 2]);
+    if let Some(b) = ctx.layout.gnss_bias().filter(|&b| b + 3 <= N) {
+        dr += Vector3::new(x[b], x[b + 1], x[b + 2]);
+    }
     let dv = Vector3::new(x[VEL], x[VEL + 1], x[VEL + 2]);
     Ok((nom.r_ecef_m + m * dr, nom.v_ecef_mps + m * dv, m))
+}
+
+/// Copies row `row`'s position partials onto the GNSS bias columns: the
+/// bias enters exactly where the position does.
+fn bias_columns<const N: usize>(ctx: &Context<'_>, out: &mut Linearization<N>, row: usize) {
+    if let Some(b) = ctx.layout.gnss_bias().filter(|&b| b + 3 <= N) {
+        for k in 0..3 {
+            out.h[(row, b + k)] = out.h[(row, POS + k)];
+        }
+    }
 }
 
 fn sigma_of(obs: &Observation, k: usize, default: f64) -> f64 {
@@ -152,6 +167,7 @@ impl<const N: usize> Channel<N> for PseudorangeChannel {
         if let Some(i) = t.offset {
             out.h[(0, i)] = t.p.dpr_doffset;
         }
+        bias_columns(ctx, out, 0);
         out.r[(0, 0)] = sigma_of(obs, 0, self.sigma_m).powi(2);
         Ok(())
     }
@@ -215,6 +231,7 @@ impl<const N: usize> Channel<N> for PseudorangeRateChannel {
         }
         out.h[(0, t.bias)] = t.p.dprr_dbias;
         out.h[(0, t.bias + 1)] = t.p.dprr_ddrift;
+        bias_columns(ctx, out, 0);
         out.r[(0, 0)] = sigma_of(obs, 0, self.sigma_mps).powi(2);
         Ok(())
     }
@@ -271,6 +288,7 @@ impl<const N: usize> Channel<N> for PvtChannel {
             for j in 0..3 {
                 out.h[(i, col0 + j)] = m[(axis, j)];
             }
+            bias_columns(ctx, out, i);
             out.dim += 1;
         }
         if out.dim == 0 {

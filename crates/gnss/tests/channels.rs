@@ -51,7 +51,7 @@ fn broadcast() -> Arc<Broadcast> {
     Arc::new(Broadcast::new(&read_nav(&data(NAV)).unwrap()))
 }
 
-const N: usize = 12;
+const N: usize = 15;
 
 /// Innovations at x ± h e_j give −H[:, j] by central differences.
 fn check_h<C: Channel<N>>(
@@ -96,6 +96,10 @@ fn state() -> SVector<f64, N> {
     x[9] = 3.0e4;
     x[10] = 40.0;
     x[11] = 7.0;
+    // GNSS position bias (SSK), m.
+    x[12] = 1.5;
+    x[13] = -2.0;
+    x[14] = 0.7;
     x
 }
 
@@ -103,7 +107,7 @@ fn state() -> SVector<f64, N> {
 fn tight_channels_h_matches_finite_differences() {
     let b = broadcast();
     let t = liftoff() + Duration::from_seconds(300.0);
-    let layout = StateLayout::PVA_CLOCK;
+    let layout = StateLayout::PVA_CLOCK_BIAS;
     let corr = Corrections {
         klobuchar: b.klobuchar(),
         troposphere: true,
@@ -111,7 +115,8 @@ fn tight_channels_h_matches_finite_differences() {
     let sats: Vec<SatId> = b.sats().filter(|s| b.sat_state(*s, t).is_ok()).collect();
     assert!(sats.len() > 15);
     let steps = [
-        100.0, 100.0, 100.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 1.0, 100.0, 1.0, 1.0,
+        100.0, 100.0, 100.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 1.0, 100.0, 1.0, 1.0, 100.0, 100.0,
+        100.0,
     ];
     let mut tol = [1e-7; N];
     tol[3..6].copy_from_slice(&[1e-9; 3]);
@@ -140,7 +145,7 @@ fn tight_channels_h_matches_finite_differences() {
 
 #[test]
 fn pvt_channel_h_r_and_sigma_override() {
-    let layout = StateLayout::PVA_CLOCK;
+    let layout = StateLayout::PVA_CLOCK_BIAS;
     let t = liftoff() + Duration::from_seconds(250.0);
     let nom = nominal();
     let ns = nom.state_at(t).unwrap();

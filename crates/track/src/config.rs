@@ -93,6 +93,11 @@ pub struct TrackConfig {
     pub initial_sigma_clock_drift_mps: f64,
     /// Initial σ of the GLONASS − GPS receiver offset, m.
     pub initial_sigma_glonass_offset_m: f64,
+    /// Steady-state σ per axis of the GNSS position bias, m (broadcast
+    /// orbit and clock errors seen through the geometry).
+    pub gnss_bias_sigma_m: f64,
+    /// Correlation time of the GNSS position bias, s.
+    pub gnss_bias_tau_s: f64,
     /// The stage-2 test.
     pub gate: GateChoice,
     /// Model (c): gravity gradient and Earth-rotation terms in the prediction.
@@ -105,13 +110,15 @@ impl Default for TrackConfig {
             report_interval_s: 10.0,
             acceleration_tau_s: 60.0,
             acceleration_sigma_mps2: 0.5,
-            event_acceleration_sigma_mps2: 15.0,
-            event_window_s: 4.0,
+            event_acceleration_sigma_mps2: 60.0,
+            event_window_s: 6.0,
             initial_sigma_pos_m: 5.0,
             initial_sigma_vel_mps: 0.5,
             initial_sigma_clock_bias_m: 3.0e5,
             initial_sigma_clock_drift_mps: 100.0,
             initial_sigma_glonass_offset_m: 50.0,
+            gnss_bias_sigma_m: 2.0,
+            gnss_bias_tau_s: 3600.0,
             gate: GateChoice::Component { k: 3.0 },
             gravity_gradient: true,
         }

@@ -6,9 +6,11 @@
 //! and the first orbit out. `process`, `stream`, `demo` and Monte Carlo all
 //! run it.
 //!
-//! Each mode has its own filter: radar and loose use 9 states (deviation
-//! position, velocity and acceleration in SSK), tight adds the receiver
-//! clock bias, drift and the GLONASS − GPS offset (12 states).
+//! Each mode has its own filter: radar uses 9 states (deviation position,
+//! velocity and acceleration in SSK); loose adds the GNSS position bias (the
+//! broadcast orbit and clock errors, nearly constant over a launch; 12
+//! states); tight adds to that the receiver clock bias, drift and the
+//! GLONASS − GPS offset (15 states).
 #![forbid(unsafe_code)]
 
 pub mod channels;

@@ -8,10 +8,13 @@ use crate::tracker::Tracker;
 use crate::TrackError;
 use ascent_fusion::StateLayout;
 
-/// State size of the radar and loose modes: position, velocity, acceleration.
-pub const N_PVA: usize = 9;
-/// State size of the tight mode: PVA plus clock bias, drift, GLONASS offset.
-pub const N_PVA_CLOCK: usize = 12;
+/// State size of the radar mode: position, velocity, acceleration.
+pub const N_RADAR: usize = 9;
+/// State size of the loose mode: PVA plus the GNSS position bias.
+pub const N_LOOSE: usize = 12;
+/// State size of the tight mode: PVA, clock bias, drift, GLONASS offset and
+/// the GNSS position bias.
+pub const N_TIGHT: usize = 15;
 
 /// Tracks one flight in one mode: every measurement of a kind the mode
 /// fuses gets a disposition; the output holds the report set's rows.
@@ -22,8 +25,9 @@ pub fn track(
     measurements: &[Measurement],
 ) -> Result<TrackOutput, TrackError> {
     match mode {
-        Mode::Radar | Mode::Loose => run::<N_PVA>(mode, setup, StateLayout::PVA, measurements),
-        Mode::Tight => run::<N_PVA_CLOCK>(mode, setup, StateLayout::PVA_CLOCK, measurements),
+        Mode::Radar => run::<N_RADAR>(mode, setup, StateLayout::PVA, measurements),
+        Mode::Loose => run::<N_LOOSE>(mode, setup, StateLayout::PVA_BIAS, measurements),
+        Mode::Tight => run::<N_TIGHT>(mode, setup, StateLayout::PVA_CLOCK_BIAS, measurements),
     }
 }
 

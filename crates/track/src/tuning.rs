@@ -9,7 +9,7 @@ use crate::TrackError;
 use ascent_core::earth::WGS84;
 use ascent_core::gravity::gradient_point_mass;
 use ascent_core::nominal::Nominal;
-use ascent_fusion::{Dynamics, Filter, Kinematics, ProcessModel, StateLayout};
+use ascent_fusion::{Dynamics, Filter, GaussMarkov, Kinematics, ProcessModel, StateLayout};
 use hifitime::Epoch;
 use nalgebra::{SMatrix, SVector};
 
@@ -37,10 +37,15 @@ impl Tuning {
         } else {
             self.config.acceleration_sigma_mps2
         };
-        ProcessModel::new(Kinematics::GaussMarkovAcceleration {
+        let mut model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
             tau_s: self.config.acceleration_tau_s,
             sigma_mps2: sigma,
-        })
+        });
+        model.gnss_bias = GaussMarkov {
+            tau_s: self.config.gnss_bias_tau_s,
+            sigma: self.config.gnss_bias_sigma_m,
+        };
+        model
     }
 
     fn near_event(&self, t_s: f64) -> bool {
@@ -96,6 +101,9 @@ impl Tuning {
         set(layout.clock_bias(), c.initial_sigma_clock_bias_m);
         set(layout.clock_drift(), c.initial_sigma_clock_drift_mps);
         set(layout.glonass_offset(), c.initial_sigma_glonass_offset_m);
+        for k in 0..3 {
+            set(layout.gnss_bias().map(|b| b + k), c.gnss_bias_sigma_m);
+        }
         let mut filter = Filter::new(layout, self.model(false), liftoff, SVector::zeros(), p0)?;
         filter.set_guard(Some(ascent_fusion::LockoutGuard::default()));
         Ok(filter)
