@@ -144,3 +144,34 @@ fn ephemeris_writes_the_contract_csv() {
     assert_eq!(code, 1);
     assert!(err.starts_with("error: README.md:"), "{err}");
 }
+
+#[test]
+fn demo_writes_the_whole_report_set() {
+    let dir = std::env::temp_dir().join(format!("ascent-demo-test-{}", std::process::id()));
+    let (code, out, err) = ascent(&["demo", "--out", dir.to_str().unwrap(), "--seed", "2"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("radar") && out.contains("tight"), "{out}");
+    for mode in ["radar", "loose", "tight"] {
+        for f in [
+            format!("deviations_{mode}.csv"),
+            format!("trajectory_{mode}.csv"),
+            format!("measurements_{mode}.csv"),
+            format!("figures/deviation_{mode}.svg"),
+            format!("figures/deviation_{mode}.png"),
+        ] {
+            assert!(dir.join(&f).is_file(), "{f} missing");
+        }
+    }
+    let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
+    assert!(summary.contains("\"seed\": 2") || summary.contains("\"seed\":2"), "{summary}");
+    assert!(dir.join("report.html").is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn scenario_default_prints_toml_that_reads_back() {
+    let (code, out, err) = ascent(&["scenario", "default"]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("liftoff = \"2020-06-25T06:00:00 UTC\""), "{out}");
+    assert!(out.contains("[[stations]]") && out.contains("Baikonur"));
+}

@@ -234,3 +234,26 @@ impl Scenario {
         Ok(())
     }
 }
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn default_scenario_round_trips_through_toml() {
+        let s = Scenario::default();
+        let text = s.to_toml().unwrap();
+        assert_eq!(Scenario::from_toml(&text, "default.toml").unwrap(), s);
+    }
+
+    #[test]
+    fn unknown_keys_and_bad_values_name_the_line() {
+        let text = Scenario::default().to_toml().unwrap().replacen("coast_s", "coast_seconds", 1);
+        let e = Scenario::from_toml(&text, "s.toml").unwrap_err().to_string();
+        assert!(e.starts_with("s.toml:") && e.contains("coast"), "{e}");
+        let line = text.lines().position(|l| l.starts_with("coast_seconds")).unwrap() + 1;
+        assert!(e.starts_with(&format!("s.toml:{line}:")), "{e} (expected line {line})");
+        let text = Scenario::default().to_toml().unwrap().replace("coast_s = 30.0", "coast_s = -1.0");
+        assert!(Scenario::from_toml(&text, "s.toml").unwrap_err().to_string().contains("coast_s"));
+    }
+}
