@@ -11,7 +11,11 @@ use std::sync::OnceLock;
 
 fn outputs() -> &'static Vec<TrackOutput> {
     static OUT: OnceLock<Vec<TrackOutput>> = OnceLock::new();
-    OUT.get_or_init(|| simulate_and_track(&Scenario::default(), 1, &Mode::ALL).unwrap().2)
+    OUT.get_or_init(|| {
+        simulate_and_track(&Scenario::default(), 1, &Mode::ALL)
+            .unwrap()
+            .2
+    })
 }
 
 fn mode(m: Mode) -> &'static TrackOutput {
@@ -25,13 +29,23 @@ fn truth_within_3_sigma_at_97_percent_of_reports_in_every_mode() {
             .deviations
             .iter()
             .filter(|r| {
-                let e = [r.dx_m - r.true_dx_m.unwrap(), r.dy_m - r.true_dy_m.unwrap(), r.dz_m - r.true_dz_m.unwrap()];
-                e.iter().zip([r.sx_m, r.sy_m, r.sz_m]).all(|(e, s)| e.abs() <= 3.0 * s)
+                let e = [
+                    r.dx_m - r.true_dx_m.unwrap(),
+                    r.dy_m - r.true_dy_m.unwrap(),
+                    r.dz_m - r.true_dz_m.unwrap(),
+                ];
+                e.iter()
+                    .zip([r.sx_m, r.sy_m, r.sz_m])
+                    .all(|(e, s)| e.abs() <= 3.0 * s)
             })
             .count();
         let n = o.deviations.len();
         assert!(n >= 50, "{}: {n} reports", o.mode);
-        assert!(inside as f64 >= 0.97 * n as f64, "{}: {inside}/{n} inside 3σ", o.mode);
+        assert!(
+            inside as f64 >= 0.97 * n as f64,
+            "{}: {inside}/{n} inside 3σ",
+            o.mode
+        );
     }
 }
 
@@ -40,9 +54,18 @@ fn radar_orbit_errors_are_of_table_6_order_and_tight_far_smaller() {
     // Table 6: σ(H_max) = 11.3 km, σ(H_min) = 3.5 km over the real launches.
     let radar = mode(Mode::Radar).orbit.unwrap();
     let tight = mode(Mode::Tight).orbit.unwrap();
-    assert!((1.0..60.0).contains(&radar.sigma.hmax_km), "{:?}", radar.sigma);
+    assert!(
+        (1.0..60.0).contains(&radar.sigma.hmax_km),
+        "{:?}",
+        radar.sigma
+    );
     assert!(radar.error.unwrap().hmax_km.abs() < 3.0 * radar.sigma.hmax_km);
-    assert!(tight.sigma.hmax_km * 20.0 < radar.sigma.hmax_km, "{:?} vs {:?}", tight.sigma, radar.sigma);
+    assert!(
+        tight.sigma.hmax_km * 20.0 < radar.sigma.hmax_km,
+        "{:?} vs {:?}",
+        tight.sigma,
+        radar.sigma
+    );
     assert!(tight.error.unwrap().hmax_km.abs() < 3.0 * tight.sigma.hmax_km);
 }
 
@@ -52,19 +75,38 @@ fn every_measurement_has_a_disposition_and_gross_errors_are_rejected() {
         let c = o.counts;
         assert_eq!(c.received, o.measurements.len());
         assert_eq!(c.received, c.used + c.rejected_stage1 + c.rejected_stage2);
-        assert!(c.gross_injected > 0, "{}: the scenario injects gross errors", o.mode);
+        assert!(
+            c.gross_injected > 0,
+            "{}: the scenario injects gross errors",
+            o.mode
+        );
         assert_eq!(c.gross_rejected, c.gross_injected, "{}: {c:?}", o.mode);
         // Good data rejected at no more than twice the 3σ gate's rate.
-        assert!((c.good_rejected as f64) < 0.02 * c.received as f64, "{}: {c:?}", o.mode);
+        assert!(
+            (c.good_rejected as f64) < 0.02 * c.received as f64,
+            "{}: {c:?}",
+            o.mode
+        );
     }
     // Radar mode sees only radar; tight sees pseudoranges and rates too.
-    assert!(mode(Mode::Radar).measurements.iter().all(|m| m.kind == "radar"));
-    assert!(mode(Mode::Tight).measurements.iter().any(|m| m.kind == "pseudorange_rate"));
+    assert!(mode(Mode::Radar)
+        .measurements
+        .iter()
+        .all(|m| m.kind == "radar"));
+    assert!(mode(Mode::Tight)
+        .measurements
+        .iter()
+        .any(|m| m.kind == "pseudorange_rate"));
 }
 
 #[test]
 fn the_station_dropout_leaves_a_gap() {
     let radar = mode(Mode::Radar);
-    let semi = |t: f64| radar.measurements.iter().any(|m| m.channel == "radar:Semipalatinsk" && (m.t_s - t).abs() < 1.0);
+    let semi = |t: f64| {
+        radar
+            .measurements
+            .iter()
+            .any(|m| m.channel == "radar:Semipalatinsk" && (m.t_s - t).abs() < 1.0)
+    };
     assert!(!semi(375.0), "Semipalatinsk is out from 330 s to 420 s");
 }

@@ -163,7 +163,10 @@ fn demo_writes_the_whole_report_set() {
         }
     }
     let summary = std::fs::read_to_string(dir.join("summary.json")).unwrap();
-    assert!(summary.contains("\"seed\": 2") || summary.contains("\"seed\":2"), "{summary}");
+    assert!(
+        summary.contains("\"seed\": 2") || summary.contains("\"seed\":2"),
+        "{summary}"
+    );
     assert!(dir.join("report.html").is_file());
     std::fs::remove_dir_all(&dir).ok();
 }
@@ -172,6 +175,9 @@ fn demo_writes_the_whole_report_set() {
 fn scenario_default_prints_toml_that_reads_back() {
     let (code, out, err) = ascent(&["scenario", "default"]);
     assert_eq!(code, 0, "{err}");
-    assert!(out.contains("liftoff = \"2020-06-25T06:00:00 UTC\""), "{out}");
+    assert!(
+        out.contains("liftoff = \"2020-06-25T06:00:00 UTC\""),
+        "{out}"
+    );
     assert!(out.contains("[[stations]]") && out.contains("Baikonur"));
 }

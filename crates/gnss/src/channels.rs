@@ -107,6 +107,43 @@ fn tight<const N: usize>(
     Ok(Tight { p, m, bias, offset })
 }
 
+/// One scalar GNSS row: innovation, ECEF partials, clock-state partials, R.
+struct ScalarRow {
+    innovation: f64,
+    d_pos: Vector3<f64>,
+    d_vel: Vector3<f64>,
+    clock: [(Option<usize>, f64); 2],
+    variance: f64,
+}
+
+impl ScalarRow {
+    /// Writes the row as a one-dimensional linearization: ECEF partials
+    /// turned to SSK by `m`, the clock partials, the GNSS bias columns.
+    fn write<const N: usize>(
+        &self,
+        m: &Matrix3<f64>,
+        ctx: &Context<'_>,
+        out: &mut Linearization<N>,
+    ) {
+        *out = Linearization::default();
+        out.dim = 1;
+        out.innovation[0] = self.innovation;
+        let hp = self.d_pos.transpose() * m;
+        let hv = self.d_vel.transpose() * m;
+        for k in 0..3 {
+            out.h[(0, POS + k)] = hp[k];
+            out.h[(0, VEL + k)] = hv[k];
+        }
+        for (index, value) in self.clock {
+            if let Some(i) = index.filter(|&i| i < N) {
+                out.h[(0, i)] = value;
+            }
+        }
+        bias_columns(ctx, out, 0);
+        out.r[(0, 0)] = self.variance;
+    }
+}
+
 /// Pseudorange of one satellite (observation component 0: C1C, m).
 pub struct PseudorangeChannel {
     name: String,
@@ -154,21 +191,15 @@ impl<const N: usize> Channel<N> for PseudorangeChannel {
             ctx,
             x,
         )?;
-        *out = Linearization::default();
-        out.dim = 1;
-        out.innovation[0] = obs.value[0] - t.p.pr_m;
-        let hp = t.p.dpr_dpos.transpose() * t.m;
-        let hv = t.p.dpr_dvel.transpose() * t.m;
-        for k in 0..3 {
-            out.h[(0, POS + k)] = hp[k];
-            out.h[(0, VEL + k)] = hv[k];
-        }
-        out.h[(0, t.bias)] = t.p.dpr_dbias;
-        if let Some(i) = t.offset {
-            out.h[(0, i)] = t.p.dpr_doffset;
-        }
-        bias_columns(ctx, out, 0);
-        out.r[(0, 0)] = sigma_of(obs, 0, self.sigma_m).powi(2);
+        let clock = [(Some(t.bias), t.p.dpr_dbias), (t.offset, t.p.dpr_doffset)];
+        let row = ScalarRow {
+            innovation: obs.value[0] - t.p.pr_m,
+            d_pos: t.p.dpr_dpos,
+            d_vel: t.p.dpr_dvel,
+            clock,
+            variance: sigma_of(obs, 0, self.sigma_m).powi(2),
+        };
+        row.write(&t.m, ctx, out);
         Ok(())
     }
 }
@@ -220,19 +251,18 @@ impl<const N: usize> Channel<N> for PseudorangeRateChannel {
             ctx,
             x,
         )?;
-        *out = Linearization::default();
-        out.dim = 1;
-        out.innovation[0] = obs.value[0] - t.p.prr_mps;
-        let hp = t.p.dprr_dpos.transpose() * t.m;
-        let hv = t.p.dprr_dvel.transpose() * t.m;
-        for k in 0..3 {
-            out.h[(0, POS + k)] = hp[k];
-            out.h[(0, VEL + k)] = hv[k];
-        }
-        out.h[(0, t.bias)] = t.p.dprr_dbias;
-        out.h[(0, t.bias + 1)] = t.p.dprr_ddrift;
-        bias_columns(ctx, out, 0);
-        out.r[(0, 0)] = sigma_of(obs, 0, self.sigma_mps).powi(2);
+        let clock = [
+            (Some(t.bias), t.p.dprr_dbias),
+            (Some(t.bias + 1), t.p.dprr_ddrift),
+        ];
+        let row = ScalarRow {
+            innovation: obs.value[0] - t.p.prr_mps,
+            d_pos: t.p.dprr_dpos,
+            d_vel: t.p.dprr_dvel,
+            clock,
+            variance: sigma_of(obs, 0, self.sigma_mps).powi(2),
+        };
+        row.write(&t.m, ctx, out);
         Ok(())
     }
 }

@@ -76,30 +76,36 @@ pub struct Launch {
     pub measurements: Vec<Measurement>,
 }
 
+/// The scenario's nominal ascent with its steering solved for the target
+/// orbit (deterministic).
+pub fn targeted_ascent(scenario: &Scenario) -> Result<Ascent, LaunchError> {
+    scenario.validate().map_err(LaunchError::Scenario)?;
+    let liftoff = ascent_core::time::parse_epoch(&scenario.liftoff)
+        .map_err(|e| LaunchError::Scenario(e.to_string()))?;
+    let site = LaunchSite {
+        geodetic: Geodetic::from_degrees(
+            scenario.site.lat_deg,
+            scenario.site.lon_deg,
+            scenario.site.alt_m,
+        ),
+        azimuth_rad: scenario.guidance.azimuth_deg.to_radians(),
+        liftoff,
+    };
+    let base = Ascent {
+        vehicle: scenario.vehicle,
+        guidance: scenario.guidance,
+        offsets: SteeringOffsets::default(),
+        cutoff_semi_major_axis_m: scenario.target.semi_major_axis_m(),
+        site,
+        coast_s: scenario.coast_s,
+    };
+    Ok(target(&base, &scenario.target)?)
+}
+
 impl Prepared {
     /// Targets the nominal and loads the GNSS data of a scenario.
     pub fn new(scenario: &Scenario) -> Result<Self, LaunchError> {
-        scenario.validate().map_err(LaunchError::Scenario)?;
-        let liftoff = ascent_core::time::parse_epoch(&scenario.liftoff)
-            .map_err(|e| LaunchError::Scenario(e.to_string()))?;
-        let site = LaunchSite {
-            geodetic: Geodetic::from_degrees(
-                scenario.site.lat_deg,
-                scenario.site.lon_deg,
-                scenario.site.alt_m,
-            ),
-            azimuth_rad: scenario.guidance.azimuth_deg.to_radians(),
-            liftoff,
-        };
-        let base = Ascent {
-            vehicle: scenario.vehicle,
-            guidance: scenario.guidance,
-            offsets: SteeringOffsets::default(),
-            cutoff_semi_major_axis_m: scenario.target.semi_major_axis_m(),
-            site,
-            coast_s: scenario.coast_s,
-        };
-        let ascent = target(&base, &scenario.target)?;
+        let ascent = targeted_ascent(scenario)?;
         let flight = ascent.fly()?;
         let nominal = flight.to_nominal(ascent.launch_site())?;
         let gnss = GnssTruth::load(&scenario.gnss_data)?;

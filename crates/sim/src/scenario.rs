@@ -248,12 +248,30 @@ mod tests {
 
     #[test]
     fn unknown_keys_and_bad_values_name_the_line() {
-        let text = Scenario::default().to_toml().unwrap().replacen("coast_s", "coast_seconds", 1);
-        let e = Scenario::from_toml(&text, "s.toml").unwrap_err().to_string();
+        let text = Scenario::default()
+            .to_toml()
+            .unwrap()
+            .replacen("coast_s", "coast_seconds", 1);
+        let e = Scenario::from_toml(&text, "s.toml")
+            .unwrap_err()
+            .to_string();
         assert!(e.starts_with("s.toml:") && e.contains("coast"), "{e}");
-        let line = text.lines().position(|l| l.starts_with("coast_seconds")).unwrap() + 1;
-        assert!(e.starts_with(&format!("s.toml:{line}:")), "{e} (expected line {line})");
-        let text = Scenario::default().to_toml().unwrap().replace("coast_s = 30.0", "coast_s = -1.0");
-        assert!(Scenario::from_toml(&text, "s.toml").unwrap_err().to_string().contains("coast_s"));
+        let line = text
+            .lines()
+            .position(|l| l.starts_with("coast_seconds"))
+            .unwrap()
+            + 1;
+        assert!(
+            e.starts_with(&format!("s.toml:{line}:")),
+            "{e} (expected line {line})"
+        );
+        let text = Scenario::default()
+            .to_toml()
+            .unwrap()
+            .replace("coast_s = 30.0", "coast_s = -1.0");
+        assert!(Scenario::from_toml(&text, "s.toml")
+            .unwrap_err()
+            .to_string()
+            .contains("coast_s"));
     }
 }

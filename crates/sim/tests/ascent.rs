@@ -5,36 +5,16 @@
 #![allow(clippy::unwrap_used)]
 
 use ascent_core::earth::WGS84;
-use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_orbit::FirstOrbit;
-use ascent_sim::ascent::{Ascent, Guidance, SteeringOffsets};
-use ascent_sim::targeting::{target, TargetOrbit};
-use ascent_sim::vehicle::Vehicle;
+use ascent_sim::ascent::Ascent;
+use ascent_sim::launch::targeted_ascent;
+use ascent_sim::scenario::Scenario;
 use std::sync::OnceLock;
 
 fn targeted() -> &'static Ascent {
     static A: OnceLock<Ascent> = OnceLock::new();
-    A.get_or_init(|| {
-        let base = Ascent {
-            vehicle: Vehicle::default(),
-            guidance: Guidance {
-                vertical_s: 10.0,
-                pitch_at_staging_deg: 28.0,
-                tangent_rate_per_s: 0.0015,
-                azimuth_deg: 62.0,
-            },
-            offsets: SteeringOffsets::default(),
-            cutoff_semi_major_axis_m: 0.0,
-            site: LaunchSite {
-                geodetic: Geodetic::from_degrees(45.92, 63.34, 90.0),
-                azimuth_rad: 0.0,
-                liftoff: ascent_core::time::parse_epoch("2020-06-25T06:00:00 UTC").unwrap(),
-            },
-            coast_s: 30.0,
-        };
-        target(&base, &TargetOrbit::default()).unwrap()
-    })
+    A.get_or_init(|| targeted_ascent(&Scenario::default()).unwrap())
 }
 
 #[test]

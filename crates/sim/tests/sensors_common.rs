@@ -5,12 +5,9 @@
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 
-use ascent_core::frames::LaunchSite;
-use ascent_core::geodetic::Geodetic;
 use ascent_core::nominal::Nominal;
-use ascent_sim::ascent::{Ascent, Guidance, SteeringOffsets};
-use ascent_sim::targeting::{target, TargetOrbit};
-use ascent_sim::vehicle::Vehicle;
+use ascent_sim::launch::targeted_ascent;
+use ascent_sim::scenario::Scenario;
 use std::sync::OnceLock;
 
 /// Speed of light, m/s (SI definition).
@@ -28,24 +25,7 @@ pub struct Flight {
 pub fn flight() -> &'static Flight {
     static F: OnceLock<Flight> = OnceLock::new();
     F.get_or_init(|| {
-        let base = Ascent {
-            vehicle: Vehicle::default(),
-            guidance: Guidance {
-                vertical_s: 10.0,
-                pitch_at_staging_deg: 28.0,
-                tangent_rate_per_s: 0.0015,
-                azimuth_deg: 62.0,
-            },
-            offsets: SteeringOffsets::default(),
-            cutoff_semi_major_axis_m: 0.0,
-            site: LaunchSite {
-                geodetic: Geodetic::from_degrees(45.92, 63.34, 90.0),
-                azimuth_rad: 0.0,
-                liftoff: ascent_core::time::parse_epoch("2020-06-25T06:00:00 UTC").unwrap(),
-            },
-            coast_s: 30.0,
-        };
-        let a = target(&base, &TargetOrbit::default()).unwrap();
+        let a = targeted_ascent(&Scenario::default()).unwrap();
         let f = a.fly().unwrap();
         Flight {
             truth: f.to_nominal(a.launch_site()).unwrap(),
