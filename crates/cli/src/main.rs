@@ -7,6 +7,7 @@
 mod demo;
 mod ephemeris;
 mod inspect;
+mod recorded;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -38,6 +39,51 @@ enum Command {
         #[arg(value_parser = ["default"])]
         which: String,
     },
+    /// Simulate one launch of a scenario and write its files.
+    Simulate {
+        /// Scenario TOML (see `ascent scenario default`).
+        #[arg(long)]
+        scenario: PathBuf,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+        /// Random seed.
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+    },
+    /// Process recorded measurements: the report set, without truth columns.
+    Process {
+        /// Scenario TOML for the filter tuning (default: the default scenario's).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Nominal trajectory CSV.
+        #[arg(long)]
+        nominal: PathBuf,
+        /// Stations CSV.
+        #[arg(long)]
+        stations: PathBuf,
+        /// Radar files (CSV or CCSDS TDM), one or more.
+        #[arg(long, required = true, num_args = 1..)]
+        radar: Vec<PathBuf>,
+        /// RINEX 3 navigation file.
+        #[arg(long)]
+        nav: Option<PathBuf>,
+        /// RINEX 3 observation file (C1C, D1C).
+        #[arg(long = "gnss-obs")]
+        gnss_obs: Option<PathBuf>,
+        /// Receiver solutions CSV.
+        #[arg(long)]
+        pvt: Option<PathBuf>,
+        /// Epoch of the input files' times, e.g. `2024-03-20T12:00:00 UTC`.
+        #[arg(long)]
+        epoch: Option<String>,
+        /// Only this mode (radar, loose or tight).
+        #[arg(long)]
+        mode: Option<String>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Recognise input files, check each whole and print what it holds.
     Inspect {
         /// Files to inspect.
@@ -64,11 +110,68 @@ enum Command {
     },
 }
 
+/// Turns the `process` arguments into the library's inputs.
+#[allow(clippy::too_many_arguments)]
+fn process_command(
+    scenario: Option<PathBuf>,
+    nominal: PathBuf,
+    stations: PathBuf,
+    radar: Vec<PathBuf>,
+    nav: Option<PathBuf>,
+    gnss_obs: Option<PathBuf>,
+    pvt: Option<PathBuf>,
+    epoch: Option<String>,
+    mode: Option<String>,
+    out: PathBuf,
+) -> Result<(), String> {
+    let epoch = epoch
+        .map(|e| ascent_core::time::parse_epoch(&e).map_err(|e| format!("--epoch: {e}")))
+        .transpose()?;
+    let mode = mode
+        .map(|m| m.parse::<ascent_track::Mode>())
+        .transpose()
+        .map_err(|e| format!("--mode: {e}"))?;
+    let inputs = ascent_track::process::FileInputs {
+        nominal,
+        stations,
+        radar,
+        nav,
+        gnss_obs,
+        pvt,
+        epoch,
+    };
+    recorded::process(recorded::ProcessArgs {
+        scenario,
+        inputs,
+        mode,
+        out,
+    })
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let result = match cli.command {
         Command::Demo { out, seed } => demo::run(&out, seed),
         Command::Scenario { .. } => demo::print_default_scenario(),
+        Command::Simulate {
+            scenario,
+            out,
+            seed,
+        } => recorded::simulate(&scenario, &out, seed),
+        Command::Process {
+            scenario,
+            nominal,
+            stations,
+            radar,
+            nav,
+            gnss_obs,
+            pvt,
+            epoch,
+            mode,
+            out,
+        } => process_command(
+            scenario, nominal, stations, radar, nav, gnss_obs, pvt, epoch, mode, out,
+        ),
         Command::Inspect { files } => inspect::run(&files),
         Command::Ephemeris {
             nav,

@@ -181,3 +181,83 @@ fn scenario_default_prints_toml_that_reads_back() {
     );
     assert!(out.contains("[[stations]]") && out.contains("Baikonur"));
 }
+
+#[test]
+fn simulate_then_process_gives_the_report_set_without_truth() {
+    let dir = std::env::temp_dir().join(format!("ascent-sim-test-{}", std::process::id()));
+    let scenario = dir.join("scenario.toml");
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, toml, _) = ascent(&["scenario", "default"]);
+    std::fs::write(&scenario, toml).unwrap();
+    let data = dir.join("data");
+    let (code, _, err) = ascent(&[
+        "simulate",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        data.to_str().unwrap(),
+        "--seed",
+        "3",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    for f in [
+        "nominal.csv",
+        "truth.csv",
+        "stations.csv",
+        "radar.csv",
+        "radar.tdm",
+        "gnss_obs.rnx",
+        "pvt.csv",
+        "stream.ndjson",
+    ] {
+        assert!(data.join(f).is_file(), "{f} missing");
+    }
+    // Every simulated file is one `inspect` recognises.
+    let inspect: Vec<String> = [
+        "nominal.csv",
+        "stations.csv",
+        "radar.csv",
+        "radar.tdm",
+        "gnss_obs.rnx",
+    ]
+    .iter()
+    .map(|f| data.join(f).to_str().unwrap().to_string())
+    .collect();
+    let mut args = vec!["inspect"];
+    args.extend(inspect.iter().map(String::as_str));
+    let (code, _, err) = ascent(&args);
+    assert_eq!(code, 0, "{err}");
+    let out = dir.join("report");
+    let p = |f: &str| data.join(f).to_str().unwrap().to_string();
+    let (code, stdout, err) = ascent(&[
+        "process",
+        "--nominal",
+        &p("nominal.csv"),
+        "--stations",
+        &p("stations.csv"),
+        "--radar",
+        &p("radar.tdm"),
+        "--nav",
+        "testdata/gnss/ESBC00DNK_R_20201770000_01D_MN.rnx.gz",
+        "--gnss-obs",
+        &p("gnss_obs.rnx"),
+        "--pvt",
+        &p("pvt.csv"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(
+        stdout.contains("radar") && stdout.contains("loose") && stdout.contains("tight"),
+        "{stdout}"
+    );
+    let header = std::fs::read_to_string(out.join("deviations_tight.csv")).unwrap();
+    assert!(!header.lines().next().unwrap().contains("true_dx_m"));
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(
+        summary.contains("\"position_error_m\": null")
+            || summary.contains("\"position_error_m\":null"),
+        "{summary}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -133,6 +133,11 @@ impl Nominal {
         crate::nominal_csv::read(text, source, epoch_override)
     }
 
+    /// The table as the contract's CSV (SSK, with the site keys).
+    pub fn to_csv(&self) -> String {
+        crate::nominal_csv::write(self)
+    }
+
     /// The launch site, aiming azimuth and lift-off epoch.
     pub fn site(&self) -> &LaunchSite {
         &self.site

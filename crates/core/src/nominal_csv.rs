@@ -363,3 +363,40 @@ fn site_below_first_row(nodes: &[Node], liftoff: Epoch) -> Option<LaunchSite> {
         liftoff,
     })
 }
+
+/// Writes a nominal (or any trajectory table) in the contract's CSV, in
+/// SSK with the site keys, accelerations included when the table has them.
+/// Numbers are written in Rust's shortest round-trip form, so reading the
+/// text back gives the same table.
+pub fn write(nominal: &Nominal) -> String {
+    let site = nominal.site();
+    let g = &site.geodetic;
+    let mut out = String::from("# frame: SSK\n");
+    out += &format!("# epoch: {}\n", crate::time::format_gpst(site.liftoff));
+    out += &format!(
+        "# site_lat_deg: {}\n# site_lon_deg: {}\n",
+        g.lat_rad.to_degrees(),
+        g.lon_rad.to_degrees()
+    );
+    out += &format!(
+        "# site_alt_m: {}\n# azimuth_deg: {}\n",
+        g.alt_m,
+        site.azimuth_rad.to_degrees()
+    );
+    let with_acc = nominal.nodes().first().is_some_and(|n| n.a_mps2.is_some());
+    out += "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps";
+    out += if with_acc {
+        ",ax_mps2,ay_mps2,az_mps2\n"
+    } else {
+        "\n"
+    };
+    for n in nominal.nodes() {
+        let (r, v) = (n.r_m, n.v_mps);
+        out += &format!("{},{},{},{},{},{},{}", n.t_s, r.x, r.y, r.z, v.x, v.y, v.z);
+        if let Some(a) = n.a_mps2 {
+            out += &format!(",{},{},{}", a.x, a.y, a.z);
+        }
+        out.push('\n');
+    }
+    out
+}

@@ -158,3 +158,18 @@ fn epoch_override_replaces_the_header() {
     let n = Nominal::from_csv(SHIPPED, "x", Some(e)).unwrap();
     assert_eq!(n.liftoff(), e);
 }
+
+#[test]
+fn written_csv_reads_back_to_the_same_table() {
+    for n in [shipped(), {
+        let mut text =
+            format!("{HEAD}t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,ax_mps2,ay_mps2,az_mps2\n");
+        text += "0,0,0,0,0,0,0,1,2,3\n1.5,0.1,0.2,0.3,1,2,3,1,2,3\n";
+        Nominal::from_csv(&text, "acc.csv", None).unwrap()
+    }] {
+        let back = Nominal::from_csv(&n.to_csv(), "written.csv", None).unwrap();
+        assert_eq!(back.nodes(), n.nodes());
+        assert_eq!(back.liftoff(), n.liftoff());
+        assert!((back.site().azimuth_rad - n.site().azimuth_rad).abs() < 1e-15);
+    }
+}

@@ -18,7 +18,7 @@
 //!
 //! A single channel in a long run of rejections while the others are used
 //! is the channel's fault: the guard does not act (the run is visible in its
-//! [`crate::filter::ChannelStats::consecutive_rejections`]).
+//! [`crate::stats::ChannelStats::consecutive_rejections`]).
 //!
 //! When the rule fires, P is multiplied by `inflation` (a fading reset that
 //! keeps the correlations and the estimate), the event is counted, the runs

@@ -34,6 +34,7 @@ pub mod model;
 pub mod nav;
 pub mod obs;
 mod obs_header;
+pub mod obs_writer;
 pub mod sat;
 pub mod sp3;
 pub mod sp3_source;

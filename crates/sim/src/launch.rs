@@ -10,7 +10,6 @@ use crate::targeting::{target, TargetingError};
 use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_core::nominal::{Nominal, NominalBuildError};
-use ascent_gnss::model::Corrections;
 use ascent_track::{
     merge_by_time, track, GnssSetup, Measurement, Mode, Setup, TrackError, TrackOutput,
 };
@@ -109,22 +108,9 @@ impl Prepared {
         let flight = ascent.fly()?;
         let nominal = flight.to_nominal(ascent.launch_site())?;
         let gnss = GnssTruth::load(&scenario.gnss_data)?;
-        let rm = &scenario.receiver_model;
-        let receiver = GnssSetup {
-            source: gnss.broadcast.clone(),
-            corrections: Corrections {
-                klobuchar: if rm.ionosphere {
-                    gnss.broadcast.klobuchar()
-                } else {
-                    None
-                },
-                troposphere: rm.troposphere,
-            },
-            pseudorange_sigma_m: rm.pseudorange_sigma_m,
-            pseudorange_rate_sigma_mps: rm.pseudorange_rate_sigma_mps,
-            pvt_sigma_pos_m: rm.pvt_sigma_pos_m,
-            pvt_sigma_vel_mps: rm.pvt_sigma_vel_mps,
-        };
+        let receiver = scenario
+            .receiver_model
+            .setup(gnss.broadcast.clone(), gnss.broadcast.klobuchar());
         Ok(Self {
             scenario: scenario.clone(),
             ascent,

@@ -7,6 +7,7 @@
 pub mod ascent;
 pub mod atmosphere;
 pub mod dispersion;
+pub mod export;
 pub mod gnss_data;
 pub mod launch;
 pub mod scenario;

@@ -9,7 +9,7 @@ use crate::stations::default_stations;
 use crate::targeting::TargetOrbit;
 use crate::vehicle::Vehicle;
 use ascent_radar::station::Station;
-use ascent_track::TrackConfig;
+use ascent_track::{ReceiverModel, TrackConfig};
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
@@ -23,38 +23,6 @@ pub struct Site {
     pub lon_deg: f64,
     /// Height above the ellipsoid, m.
     pub alt_m: f64,
-}
-
-/// How the filter models the receiver's measurements (its σ include the
-/// broadcast orbit and clock error, which the simulator makes real).
-#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(deny_unknown_fields, default)]
-pub struct ReceiverModel {
-    /// Pseudorange 1σ the filter assumes, m.
-    pub pseudorange_sigma_m: f64,
-    /// Pseudorange-rate 1σ the filter assumes, m/s.
-    pub pseudorange_rate_sigma_mps: f64,
-    /// Receiver-solution position 1σ per axis the filter assumes, m.
-    pub pvt_sigma_pos_m: f64,
-    /// Receiver-solution velocity 1σ per axis the filter assumes, m/s.
-    pub pvt_sigma_vel_mps: f64,
-    /// Apply the Klobuchar ionosphere in the filter's model.
-    pub ionosphere: bool,
-    /// Apply the troposphere in the filter's model.
-    pub troposphere: bool,
-}
-
-impl Default for ReceiverModel {
-    fn default() -> Self {
-        Self {
-            pseudorange_sigma_m: 3.0,
-            pseudorange_rate_sigma_mps: 0.1,
-            pvt_sigma_pos_m: 5.0,
-            pvt_sigma_vel_mps: 0.2,
-            ionosphere: true,
-            troposphere: true,
-        }
-    }
 }
 
 /// Where the GNSS orbits come from.

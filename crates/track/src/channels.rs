@@ -88,6 +88,18 @@ impl Channels {
         if let Some(id) = self.ids.get(&key) {
             return Ok(*id);
         }
+        if key == ChannelKey::Pvt {
+            // Receiver solutions need no satellite orbits.
+            let rm = crate::setup::ReceiverModel::default();
+            let (sp, sv) = gnss.map_or((rm.pvt_sigma_pos_m, rm.pvt_sigma_vel_mps), |g| {
+                (g.pvt_sigma_pos_m, g.pvt_sigma_vel_mps)
+            });
+            let id = filter
+                .add_channel(Box::new(PvtChannel::new("pvt", sp, sv)), gate_of(config))
+                .map_err(|e| e.to_string())?;
+            self.ids.insert(key, id);
+            return Ok(id);
+        }
         let g = gnss.ok_or("no GNSS receiver set up (navigation data missing)")?;
         let channel: Box<dyn ascent_fusion::Channel<N>> = match key {
             ChannelKey::Pseudorange(sat) => Box::new(PseudorangeChannel::new(

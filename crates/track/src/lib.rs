@@ -15,9 +15,11 @@
 
 pub mod channels;
 pub mod config;
+pub mod export;
 pub mod files;
 pub mod input;
 pub mod output;
+pub mod process;
 pub mod records;
 pub mod report;
 pub mod run;
@@ -30,7 +32,7 @@ pub use config::{GateChoice, Mode, TrackConfig};
 pub use input::{Measurement, Payload};
 pub use output::{Consistency, Timing, TrackOutput};
 pub use run::{merge_by_time, track};
-pub use setup::{GnssSetup, Setup};
+pub use setup::{GnssSetup, ReceiverModel, Setup};
 pub use tracker::Tracker;
 
 use thiserror::Error;

@@ -6,6 +6,7 @@ use ascent_gnss::model::Corrections;
 use ascent_gnss::SatelliteSource;
 use ascent_radar::model::ModelOptions;
 use ascent_radar::station::Station;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
 /// The receiver as the filter models it.
@@ -43,4 +44,57 @@ pub struct Setup<'a> {
     /// Keep a record per measurement (off for large Monte Carlo runs, which
     /// need only the counts).
     pub keep_records: bool,
+}
+
+/// How the filter models the receiver's measurements (its σ include the
+/// broadcast orbit and clock error, which the simulator makes real).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ReceiverModel {
+    /// Pseudorange 1σ the filter assumes, m.
+    pub pseudorange_sigma_m: f64,
+    /// Pseudorange-rate 1σ the filter assumes, m/s.
+    pub pseudorange_rate_sigma_mps: f64,
+    /// Receiver-solution position 1σ per axis the filter assumes, m.
+    pub pvt_sigma_pos_m: f64,
+    /// Receiver-solution velocity 1σ per axis the filter assumes, m/s.
+    pub pvt_sigma_vel_mps: f64,
+    /// Apply the Klobuchar ionosphere in the filter's model.
+    pub ionosphere: bool,
+    /// Apply the troposphere in the filter's model.
+    pub troposphere: bool,
+}
+
+impl Default for ReceiverModel {
+    fn default() -> Self {
+        Self {
+            pseudorange_sigma_m: 3.0,
+            pseudorange_rate_sigma_mps: 0.1,
+            pvt_sigma_pos_m: 5.0,
+            pvt_sigma_vel_mps: 0.2,
+            ionosphere: true,
+            troposphere: true,
+        }
+    }
+}
+
+impl ReceiverModel {
+    /// The filter's receiver set-up with these σ over a satellite source.
+    pub fn setup(
+        &self,
+        source: Arc<dyn SatelliteSource>,
+        klobuchar: Option<ascent_gnss::nav::Klobuchar>,
+    ) -> GnssSetup {
+        GnssSetup {
+            source,
+            corrections: Corrections {
+                klobuchar: if self.ionosphere { klobuchar } else { None },
+                troposphere: self.troposphere,
+            },
+            pseudorange_sigma_m: self.pseudorange_sigma_m,
+            pseudorange_rate_sigma_mps: self.pseudorange_rate_sigma_mps,
+            pvt_sigma_pos_m: self.pvt_sigma_pos_m,
+            pvt_sigma_vel_mps: self.pvt_sigma_vel_mps,
+        }
+    }
 }

@@ -7,7 +7,7 @@
 //! faults (gross errors, time-tag errors) are injected on purpose and each
 //! faulty measurement carries `fault: Some(true)` (all others
 //! `Some(false)`). All randomness comes from the caller's seeded
-//! [`ChaCha8Rng`](rand_chacha::ChaCha8Rng): the same seed and inputs give the
+//! [`ChaCha8Rng`]: the same seed and inputs give the
 //! same measurements.
 //!
 //! - [`radar`]: [`simulate_radar`] with [`RadarSimConfig`].

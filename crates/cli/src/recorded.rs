@@ -1,0 +1,75 @@
+//! `ascent simulate` and `ascent process`.
+
+use ascent_report::{summary_table, write_report_set, ReportSet};
+use ascent_sim::export::write_simulation;
+use ascent_sim::launch::Prepared;
+use ascent_sim::scenario::Scenario;
+use ascent_track::process::{available_modes, process_files, FileInputs};
+use ascent_track::Mode;
+use std::path::{Path, PathBuf};
+
+/// Reads a scenario file, or the default scenario when none is given.
+pub fn load_scenario(path: Option<&Path>) -> Result<Scenario, String> {
+    match path {
+        None => Ok(Scenario::default()),
+        Some(p) => {
+            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            Scenario::from_toml(&text, &p.display().to_string()).map_err(|e| e.to_string())
+        }
+    }
+}
+
+/// Simulates one launch of a scenario and writes its files into `out`.
+pub fn simulate(scenario: &Path, out: &Path, seed: u64) -> Result<(), String> {
+    let scenario = load_scenario(Some(scenario))?;
+    let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
+    let launch = prepared.simulate(seed).map_err(|e| e.to_string())?;
+    let written = write_simulation(&prepared, &launch, out)?;
+    println!(
+        "{} measurements of seed {seed} written to {} ({} files)",
+        launch.measurements.len(),
+        out.display(),
+        written.len()
+    );
+    Ok(())
+}
+
+/// The `process` command's arguments.
+pub struct ProcessArgs {
+    /// Scenario for the filter tuning and receiver model.
+    pub scenario: Option<PathBuf>,
+    /// The input files.
+    pub inputs: FileInputs,
+    /// Only this mode.
+    pub mode: Option<Mode>,
+    /// Output directory.
+    pub out: PathBuf,
+}
+
+/// Processes recorded measurements and writes the report set (no truth).
+pub fn process(args: ProcessArgs) -> Result<(), String> {
+    let scenario = load_scenario(args.scenario.as_deref())?;
+    let modes = match args.mode {
+        Some(m) => vec![m],
+        None => available_modes(&args.inputs),
+    };
+    let processed = process_files(
+        &args.inputs,
+        &modes,
+        &scenario.filter,
+        &scenario.receiver_model,
+    )
+    .map_err(|e| e.to_string())?;
+    for note in &processed.notes {
+        eprintln!("note: {note}");
+    }
+    let set = ReportSet {
+        scenario: scenario.name.clone(),
+        seed: None,
+        outputs: processed.outputs,
+        truth: false,
+    };
+    write_report_set(&args.out, &set).map_err(|e| e.to_string())?;
+    println!("{}", summary_table(&set));
+    Ok(())
+}

@@ -1,0 +1,82 @@
+//! Writing measurements back out: receiver solutions as the contract's
+//! CSV, and every measurement as the time-ordered NDJSON stream that
+//! `ascent stream` reads (CONTRACT, "Stream records").
+
+use crate::input::{Measurement, Payload};
+use hifitime::Epoch;
+use serde_json::{json, Value};
+
+/// Receiver solutions as `time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m,sigma_vel_mps`
+/// with times in s from `epoch` (written as `# epoch:`).
+pub fn pvt_csv(measurements: &[Measurement], epoch: Epoch) -> String {
+    let mut out = format!("# epoch: {}\n", ascent_core::time::format_gpst(epoch));
+    out += "time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m,sigma_vel_mps\n";
+    let opt = |v: &Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
+    for m in measurements {
+        if let Payload::Pvt {
+            r_ecef_m: r,
+            v_ecef_mps: v,
+            sigma_pos_m,
+            sigma_vel_mps,
+        } = &m.payload
+        {
+            let t = (m.epoch - epoch).to_seconds();
+            out += &format!(
+                "{t},{},{},{},{},{},{},{},{}\n",
+                r.x,
+                r.y,
+                r.z,
+                v.x,
+                v.y,
+                v.z,
+                opt(sigma_pos_m),
+                opt(sigma_vel_mps)
+            );
+        }
+    }
+    out
+}
+
+/// One measurement as a stream record; `t_s` from lift-off.
+pub fn stream_record(m: &Measurement, liftoff: Epoch) -> Value {
+    let t_s = (m.epoch - liftoff).to_seconds();
+    match &m.payload {
+        Payload::Radar(r) => {
+            let mut v = json!({ "kind": "radar", "t_s": t_s, "station": r.station });
+            for (key, value) in [
+                ("range_m", r.range_m),
+                ("az_rad", r.az_rad),
+                ("el_rad", r.el_rad),
+            ] {
+                if let Some(x) = value {
+                    v[key] = json!(x);
+                }
+            }
+            v
+        }
+        Payload::Pseudorange { sat, pr_m } => {
+            json!({ "kind": "pseudorange", "t_s": t_s, "sat": sat.to_string(), "pr_m": pr_m })
+        }
+        Payload::PseudorangeRate { sat, prr_mps } => {
+            json!({ "kind": "pseudorange_rate", "t_s": t_s, "sat": sat.to_string(), "prr_mps": prr_mps })
+        }
+        Payload::Pvt {
+            r_ecef_m: r,
+            v_ecef_mps: v,
+            ..
+        } => json!({
+            "kind": "pvt", "t_s": t_s,
+            "x_m": r.x, "y_m": r.y, "z_m": r.z, "vx_mps": v.x, "vy_mps": v.y, "vz_mps": v.z,
+        }),
+    }
+}
+
+/// Every measurement as NDJSON, one record a line, in the given order.
+pub fn stream_ndjson(measurements: &[Measurement], liftoff: Epoch) -> String {
+    let mut out = String::new();
+    for m in measurements {
+        out += &stream_record(m, liftoff).to_string();
+        out.push('\n');
+    }
+    out
+}

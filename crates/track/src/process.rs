@@ -1,0 +1,129 @@
+//! `ascent process`: recorded measurements from files through the pipeline.
+
+use crate::config::{Mode, TrackConfig};
+use crate::files::{load_obs, load_pvt, load_radar, Loaded};
+use crate::output::TrackOutput;
+use crate::run::{merge_by_time, track};
+use crate::setup::{GnssSetup, ReceiverModel, Setup};
+use ascent_core::nominal::Nominal;
+use ascent_gnss::Broadcast;
+use ascent_radar::station::{read_stations_csv, Station};
+use hifitime::Epoch;
+use std::path::{Path, PathBuf};
+use std::sync::Arc;
+use thiserror::Error;
+
+/// The files of one flight.
+#[derive(Debug, Clone, Default)]
+pub struct FileInputs {
+    /// Nominal trajectory CSV.
+    pub nominal: PathBuf,
+    /// Stations CSV.
+    pub stations: PathBuf,
+    /// Radar files (CSV or CCSDS TDM).
+    pub radar: Vec<PathBuf>,
+    /// RINEX 3 navigation (broadcast orbits for pseudoranges).
+    pub nav: Option<PathBuf>,
+    /// RINEX 3 observations (C1C, D1C).
+    pub gnss_obs: Option<PathBuf>,
+    /// Receiver solutions CSV.
+    pub pvt: Option<PathBuf>,
+    /// Overrides the files' epochs.
+    pub epoch: Option<Epoch>,
+}
+
+/// A file that could not be used, or a mode that lacks its inputs.
+#[derive(Debug, Error)]
+#[error("{0}")]
+pub struct ProcessError(pub String);
+
+/// The outputs per mode and the notes on lines not used.
+#[derive(Debug)]
+pub struct Processed {
+    /// One output per mode.
+    pub outputs: Vec<TrackOutput>,
+    /// `file:line: reason` for every input line not turned into a measurement.
+    pub notes: Vec<String>,
+}
+
+fn read(path: &Path) -> Result<String, ProcessError> {
+    let bytes =
+        std::fs::read(path).map_err(|e| ProcessError(format!("{}: {e}", path.display())))?;
+    ascent_gnss::text::decode_bytes(&path.display().to_string(), &bytes)
+        .map_err(|e| ProcessError(e.to_string()))
+}
+
+/// The modes the inputs allow: radar always, loose with receiver solutions,
+/// tight with observations and navigation data.
+pub fn available_modes(inputs: &FileInputs) -> Vec<Mode> {
+    let mut modes = vec![Mode::Radar];
+    if inputs.pvt.is_some() {
+        modes.push(Mode::Loose);
+    }
+    if inputs.gnss_obs.is_some() && inputs.nav.is_some() {
+        modes.push(Mode::Tight);
+    }
+    modes
+}
+
+/// Reads every input and tracks it in each mode.
+pub fn process_files(
+    inputs: &FileInputs,
+    modes: &[Mode],
+    config: &TrackConfig,
+    receiver: &ReceiverModel,
+) -> Result<Processed, ProcessError> {
+    let name = |p: &Path| p.display().to_string();
+    let nominal = Nominal::from_csv(
+        &read(&inputs.nominal)?,
+        &name(&inputs.nominal),
+        inputs.epoch,
+    )
+    .map_err(|e| ProcessError(e.to_string()))?;
+    let stations: Vec<Station> =
+        read_stations_csv(&read(&inputs.stations)?, &name(&inputs.stations))
+            .map_err(|e| ProcessError(e.to_string()))?;
+    let mut notes = Vec::new();
+    let mut sources = Vec::new();
+    let mut take = |loaded: Loaded| {
+        notes.extend(loaded.notes);
+        sources.push(loaded.measurements);
+    };
+    for path in &inputs.radar {
+        take(load_radar(&read(path)?, &name(path), inputs.epoch).map_err(|e| ProcessError(e.0))?);
+    }
+    let gnss = match &inputs.nav {
+        Some(path) => {
+            let nav = ascent_gnss::nav::parse_nav(&name(path), &read(path)?)
+                .map_err(|e| ProcessError(e.to_string()))?;
+            let b = Arc::new(Broadcast::new(&nav));
+            Some(receiver.setup(b.clone(), b.klobuchar()))
+        }
+        None => None,
+    };
+    if let Some(path) = &inputs.gnss_obs {
+        let source = gnss.as_ref().map(|g: &GnssSetup| g.source.as_ref());
+        take(load_obs(&read(path)?, &name(path), source).map_err(|e| ProcessError(e.0))?);
+    }
+    if let Some(path) = &inputs.pvt {
+        take(load_pvt(&read(path)?, &name(path), inputs.epoch).map_err(|e| ProcessError(e.0))?);
+    }
+    let measurements = merge_by_time(sources);
+    let setup = Setup {
+        nominal: &nominal,
+        stations: &stations,
+        gnss: gnss.as_ref(),
+        config,
+        radar_options: Default::default(),
+        truth: None,
+        keep_records: true,
+    };
+    let mut outputs = Vec::new();
+    for &mode in modes {
+        if mode == Mode::Tight && gnss.is_none() {
+            return Err(ProcessError("mode tight needs --nav and --gnss-obs".into()));
+        }
+        outputs.push(track(mode, setup, &measurements).map_err(|e| ProcessError(e.to_string()))?);
+    }
+    Ok(Processed { outputs, notes })
+}
