@@ -24,6 +24,25 @@ fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
                 .map_err(|e| e.to_string());
         }
     }
+    if let Some(text) = std::str::from_utf8(bytes)
+        .ok()
+        .filter(|t| t.trim_start().starts_with("CCSDS_OPM_VERS"))
+    {
+        let s = ascent_orbit::opm::read_opm(text, name).map_err(|e| e.to_string())?;
+        let orbit = s
+            .first_orbit(&ascent_core::earth::WGS84)
+            .map_err(|e| format!("{name}: {e}"))?;
+        return Ok(format!(
+            "CCSDS OPM: {} at {}, frame {:?}\n  first orbit {:.3} × {:.3} km, T {:.4} min, I {:.4}°",
+            s.object,
+            ascent_core::time::format_gpst(s.epoch),
+            s.frame,
+            orbit.hmin_km,
+            orbit.hmax_km,
+            orbit.period_min,
+            orbit.incl_deg
+        ));
+    }
     if looks_like_gnss(bytes) {
         let text = ascent_gnss::text::decode_bytes(name, bytes).map_err(|e| e.to_string())?;
         return ascent_gnss::tools::inspect_text(name, &text)

@@ -80,6 +80,9 @@ enum Command {
         /// Only this mode (radar, loose or tight).
         #[arg(long)]
         mode: Option<String>,
+        /// Reference state for the first orbit (CCSDS OPM, ITRF or TOD).
+        #[arg(long)]
+        reference: Option<PathBuf>,
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
@@ -110,36 +113,21 @@ enum Command {
     },
 }
 
-/// Turns the `process` arguments into the library's inputs.
-#[allow(clippy::too_many_arguments)]
+/// Parses the `process` arguments that need it and runs the command.
 fn process_command(
     scenario: Option<PathBuf>,
-    nominal: PathBuf,
-    stations: PathBuf,
-    radar: Vec<PathBuf>,
-    nav: Option<PathBuf>,
-    gnss_obs: Option<PathBuf>,
-    pvt: Option<PathBuf>,
+    mut inputs: ascent_track::process::FileInputs,
     epoch: Option<String>,
     mode: Option<String>,
     out: PathBuf,
 ) -> Result<(), String> {
-    let epoch = epoch
+    inputs.epoch = epoch
         .map(|e| ascent_core::time::parse_epoch(&e).map_err(|e| format!("--epoch: {e}")))
         .transpose()?;
     let mode = mode
         .map(|m| m.parse::<ascent_track::Mode>())
         .transpose()
         .map_err(|e| format!("--mode: {e}"))?;
-    let inputs = ascent_track::process::FileInputs {
-        nominal,
-        stations,
-        radar,
-        nav,
-        gnss_obs,
-        pvt,
-        epoch,
-    };
     recorded::process(recorded::ProcessArgs {
         scenario,
         inputs,
@@ -168,10 +156,21 @@ fn main() -> ExitCode {
             pvt,
             epoch,
             mode,
+            reference,
             out,
-        } => process_command(
-            scenario, nominal, stations, radar, nav, gnss_obs, pvt, epoch, mode, out,
-        ),
+        } => {
+            let inputs = ascent_track::process::FileInputs {
+                nominal,
+                stations,
+                radar,
+                nav,
+                gnss_obs,
+                pvt,
+                epoch: None,
+                reference,
+            };
+            process_command(scenario, inputs, epoch, mode, out)
+        }
         Command::Inspect { files } => inspect::run(&files),
         Command::Ephemeris {
             nav,

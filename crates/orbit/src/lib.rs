@@ -21,6 +21,7 @@
 
 pub mod elements;
 mod first_orbit;
+pub mod opm;
 pub mod propagate;
 mod sigma;
 

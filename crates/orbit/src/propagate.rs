@@ -7,13 +7,12 @@ use thiserror::Error;
 
 /// RK4 step for LEO propagation, s: local error ~ (n h)^5 ≈ 2e-10 per step.
 const STEP_S: f64 = 10.0;
-/// Longest search for two node crossings: three Keplerian periods of a
-/// 250 km orbit, s.
-const MAX_SPAN_S: f64 = 3.0 * 5400.0;
+/// The search for two node crossings spans this many Keplerian periods.
+const MAX_SPAN_PERIODS: f64 = 3.0;
 
 /// The propagation did not find two ascending-node crossings.
 #[derive(Debug, Error, Clone, Copy, PartialEq)]
-#[error("no full node-to-node revolution within {MAX_SPAN_S} s (decaying or equatorial orbit)")]
+#[error("no full node-to-node revolution within {MAX_SPAN_PERIODS} periods (decaying, unbound or equatorial orbit)")]
 pub struct PropagationError;
 
 fn derivative(x: &Vector6<f64>, ell: &Ellipsoid) -> Vector6<f64> {
@@ -61,11 +60,16 @@ pub fn draconic_period_s(
     v_mps: &Vector3<f64>,
     ell: &Ellipsoid,
 ) -> Result<f64, PropagationError> {
+    let a_m = 1.0 / (2.0 / r_m.norm() - v_mps.norm_squared() / ell.gm_m3ps2);
+    if !(a_m.is_finite() && a_m > 0.0) {
+        return Err(PropagationError);
+    }
+    let max_span_s = MAX_SPAN_PERIODS * std::f64::consts::TAU * (a_m.powi(3) / ell.gm_m3ps2).sqrt();
     let mut x = Vector6::new(r_m.x, r_m.y, r_m.z, v_mps.x, v_mps.y, v_mps.z);
     let mut t = 0.0;
     let mut crossings = [0.0; 2];
     let mut found = 0;
-    while t < MAX_SPAN_S && found < 2 {
+    while t < max_span_s && found < 2 {
         let next = rk4_step(&x, STEP_S, ell);
         if x[2] < 0.0 && next[2] >= 0.0 {
             crossings[found] = t + crossing_in_step(&x, &next, STEP_S);

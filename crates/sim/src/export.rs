@@ -16,7 +16,7 @@ use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
 
 /// The files `simulate` writes, in this order.
-pub const FILES: [&str; 9] = [
+pub const FILES: [&str; 10] = [
     "scenario.toml",
     "nominal.csv",
     "truth.csv",
@@ -26,6 +26,7 @@ pub const FILES: [&str; 9] = [
     "gnss_obs.rnx",
     "pvt.csv",
     "stream.ndjson",
+    "reference.opm",
 ];
 
 /// Writes a simulated launch into `dir`; returns the paths written.
@@ -66,6 +67,7 @@ pub fn write_simulation(
         observations(&launch.measurements, prepared.gnss.broadcast.as_ref()),
         pvt_csv(&launch.measurements, liftoff),
         stream_ndjson(&launch.measurements, liftoff),
+        reference_opm(prepared, launch)?,
     ];
     let mut written = Vec::new();
     for (name, text) in FILES.iter().zip(contents) {
@@ -111,4 +113,21 @@ fn observations(measurements: &[Measurement], source: &dyn SatelliteSource) -> S
         .map(|(t, r)| (t, r.into_values().collect()))
         .collect();
     write_obs("ASCENT-SIM", &epochs, &channels)
+}
+
+/// The true state at the nominal's end (the orbit epoch) as an OPM: the
+/// reference a later orbit determination would give.
+fn reference_opm(prepared: &Prepared, launch: &Launch) -> Result<String, String> {
+    let end_s = prepared.nominal.span_s().1;
+    let truth = launch
+        .truth
+        .state_at_s(end_s)
+        .map_err(|e| format!("reference.opm: {e}"))?;
+    let epoch = prepared.nominal.liftoff() + hifitime::Duration::from_seconds(end_s);
+    Ok(ascent_orbit::opm::write_opm(
+        "LAUNCHER",
+        epoch,
+        &truth.r_ecef_m,
+        &truth.v_ecef_mps,
+    ))
 }

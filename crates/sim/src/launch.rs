@@ -179,6 +179,7 @@ impl Prepared {
             config: &self.scenario.filter,
             radar_options: Default::default(),
             truth: Some(&launch.truth),
+            reference_orbit: None,
             keep_records,
         };
         Ok(track(mode, setup, &launch.measurements)?)

@@ -30,6 +30,8 @@ pub struct FileInputs {
     pub pvt: Option<PathBuf>,
     /// Overrides the files' epochs.
     pub epoch: Option<Epoch>,
+    /// A reference state (CCSDS OPM) whose first orbit the estimate is compared with.
+    pub reference: Option<PathBuf>,
 }
 
 /// A file that could not be used, or a mode that lacks its inputs.
@@ -109,6 +111,18 @@ pub fn process_files(
         take(load_pvt(&read(path)?, &name(path), inputs.epoch).map_err(|e| ProcessError(e.0))?);
     }
     let measurements = merge_by_time(sources);
+    let reference_orbit = match &inputs.reference {
+        Some(path) => {
+            let state = ascent_orbit::opm::read_opm(&read(path)?, &name(path))
+                .map_err(|e| ProcessError(e.to_string()))?;
+            Some(
+                state
+                    .first_orbit(&ascent_core::earth::WGS84)
+                    .map_err(|e| ProcessError(format!("{}: {e}", name(path))))?,
+            )
+        }
+        None => None,
+    };
     let setup = Setup {
         nominal: &nominal,
         stations: &stations,
@@ -116,6 +130,7 @@ pub fn process_files(
         config,
         radar_options: Default::default(),
         truth: None,
+        reference_orbit,
         keep_records: true,
     };
     let mut outputs = Vec::new();

@@ -149,6 +149,7 @@ pub fn cutoff_and_orbit<const N: usize>(
     filter: &Filter<N>,
     nominal: &Nominal,
     truth: Option<&Nominal>,
+    reference_orbit: Option<FirstOrbit>,
     t_s: f64,
 ) -> Result<(CutoffSummary, Option<OrbitSummary>), TrackError> {
     let (r, v, p) = ecef_estimate(filter, nominal, t_s)?;
@@ -168,8 +169,10 @@ pub fn cutoff_and_orbit<const N: usize>(
         orbit_sigma(&r, &v, &p, &WGS84),
     ) {
         (Ok(estimated), Ok(sigma)) => {
-            let reference = true_state
-                .and_then(|s| FirstOrbit::from_ecef(&s.r_ecef_m, &s.v_ecef_mps, &WGS84).ok());
+            let reference = match true_state {
+                Some(s) => FirstOrbit::from_ecef(&s.r_ecef_m, &s.v_ecef_mps, &WGS84).ok(),
+                None => reference_orbit,
+            };
             Some(OrbitSummary {
                 estimated,
                 reference,

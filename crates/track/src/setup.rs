@@ -41,6 +41,9 @@ pub struct Setup<'a> {
     pub radar_options: ModelOptions,
     /// The true trajectory, in simulation: true deviations, errors, NEES.
     pub truth: Option<&'a Nominal>,
+    /// A reference first orbit without a truth (e.g. from a CCSDS OPM of
+    /// the orbit determined later from passive flight).
+    pub reference_orbit: Option<ascent_orbit::FirstOrbit>,
     /// Keep a record per measurement (off for large Monte Carlo runs, which
     /// need only the counts).
     pub keep_records: bool,

@@ -264,8 +264,13 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 None => self.filter.predict_to(end)?,
             }
         }
-        let (cutoff, orbit) =
-            cutoff_and_orbit(&self.filter, self.setup.nominal, self.setup.truth, end_s)?;
+        let (cutoff, orbit) = cutoff_and_orbit(
+            &self.filter,
+            self.setup.nominal,
+            self.setup.truth,
+            self.setup.reference_orbit,
+            end_s,
+        )?;
         self.busy_s += started.elapsed().as_secs_f64();
         let recoveries_s = self
             .filter
