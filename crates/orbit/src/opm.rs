@@ -228,7 +228,7 @@ mod tests {
         let o = s.first_orbit(&ascent_core::earth::WGS84).unwrap();
         assert!((o.incl_deg - 0.117746).abs() < 1e-3, "{o:?}");
         let a_km = ascent_core::earth::WGS84.a_m / 1e3 + (o.hmin_km + o.hmax_km) / 2.0;
-        assert!((a_km - 41_399.5123).abs() < 0.5, "{a_km}");
+        assert!((a_km - 41_399.512_3).abs() < 0.5, "{a_km}");
         let e = read_opm(&text.replace("= TOD", "= EME2000"), "x.txt").unwrap_err();
         assert!(
             e.to_string().starts_with("x.txt:12: REF_FRAME EME2000"),
