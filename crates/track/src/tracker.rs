@@ -91,7 +91,8 @@ impl<'a, const N: usize> Tracker<'a, N> {
             return None;
         }
         let started = Instant::now();
-        self.report_until(self.setup.nominal.t_s(m.epoch), false);
+        // Only a measurement that passed stage 1 moves time on: a bad time
+        // tag must not push the reports, or the filter, into the future.
         let record = match self.stage1(m) {
             Err(rej) => self.record(
                 m,
@@ -100,7 +101,10 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 rej.code.to_string(),
                 None,
             ),
-            Ok(key) => self.stage2(m, key),
+            Ok(key) => {
+                self.report_until(self.setup.nominal.t_s(m.epoch), false);
+                self.stage2(m, key)
+            }
         };
         self.busy_s += started.elapsed().as_secs_f64();
         self.counts.add(&record);
