@@ -10,6 +10,8 @@ pub mod dispersion;
 pub mod export;
 pub mod gnss_data;
 pub mod launch;
+pub mod montecarlo;
+mod montecarlo_stats;
 pub mod scenario;
 pub mod sensors;
 pub mod stations;

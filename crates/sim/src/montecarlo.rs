@@ -1,0 +1,406 @@
+//! Monte Carlo: many simulated launches of one prepared nominal, tracked in
+//! each mode, reduced to exact mergeable accumulators (CONTRACT, "Monte
+//! Carlo output").
+//!
+//! Each seed gives its own partial accumulator; the partials are folded in
+//! seed order, never in completion order, so a result is bit-identical
+//! whatever the thread count. Shards of a seed range merge (Chan's
+//! parallel update of the moments) to the statistics of one run to
+//! rounding.
+
+use crate::launch::Prepared;
+use ascent_track::{Mode, TrackOutput};
+use rayon::prelude::*;
+use serde::{Deserialize, Serialize};
+use std::collections::BTreeMap;
+use std::ops::Range;
+
+pub use crate::montecarlo_stats::{envelope, stats, Envelope};
+
+/// Format tag of `accumulators.json`.
+pub const FORMAT: &str = "ascent-montecarlo-accumulators/1";
+
+/// Count, mean, sum of squared deviations from the mean, min and max of a
+/// sample (Welford; merged by Chan's rule). Min and max are 0 when empty.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Moments {
+    /// Number of values.
+    pub n: u64,
+    /// Their mean.
+    pub mean: f64,
+    /// Σ (x − mean)².
+    pub m2: f64,
+    /// Smallest value.
+    pub min: f64,
+    /// Largest value.
+    pub max: f64,
+}
+
+impl Moments {
+    /// Adds one value.
+    pub fn push(&mut self, x: f64) {
+        self.merge(&Moments {
+            n: 1,
+            mean: x,
+            m2: 0.0,
+            min: x,
+            max: x,
+        });
+    }
+
+    /// Adds every value of `other`.
+    pub fn merge(&mut self, other: &Moments) {
+        if other.n == 0 {
+            return;
+        }
+        if self.n == 0 {
+            *self = *other;
+            return;
+        }
+        let (na, nb) = (self.n as f64, other.n as f64);
+        let n = na + nb;
+        let delta = other.mean - self.mean;
+        self.mean += delta * nb / n;
+        self.m2 += other.m2 + delta * delta * na * nb / n;
+        self.min = self.min.min(other.min);
+        self.max = self.max.max(other.max);
+        self.n += other.n;
+    }
+
+    /// Sample standard deviation (n − 1); `None` below two values.
+    pub fn std(&self) -> Option<f64> {
+        (self.n > 1).then(|| (self.m2.max(0.0) / (self.n - 1) as f64).sqrt())
+    }
+}
+
+/// A count and a sum.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct Sum {
+    /// Number of values.
+    pub n: u64,
+    /// Their sum.
+    pub sum: f64,
+}
+
+impl Sum {
+    /// Adds one value.
+    pub fn push(&mut self, x: f64) {
+        self.n += 1;
+        self.sum += x;
+    }
+
+    /// Adds every value of `other`.
+    pub fn merge(&mut self, other: &Sum) {
+        self.n += other.n;
+        self.sum += other.sum;
+    }
+
+    /// The mean; `None` when empty.
+    pub fn mean(&self) -> Option<f64> {
+        (self.n > 0).then(|| self.sum / self.n as f64)
+    }
+}
+
+/// One NSSK axis at one report time, over runs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct AxisBin {
+    /// The true deviation from the nominal (`true_d*_m`), m.
+    pub true_dev: Moments,
+    /// The filter's 1σ, m.
+    pub sigma: Sum,
+    /// Squared estimation error (estimate − truth)², m².
+    pub error_sq: Sum,
+}
+
+impl AxisBin {
+    fn merge(&mut self, other: &AxisBin) {
+        self.true_dev.merge(&other.true_dev);
+        self.sigma.merge(&other.sigma);
+        self.error_sq.merge(&other.error_sq);
+    }
+}
+
+/// One report time, over runs.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct TimeBin {
+    /// Seconds from lift-off.
+    pub t_s: f64,
+    /// NSSK X, Y, Z.
+    pub axes: [AxisBin; 3],
+}
+
+/// The orbit error's elements over runs (the paper's table 6).
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct OrbitMoments {
+    /// Perigee height error, km.
+    pub hmin_km: Moments,
+    /// Apogee height error, km.
+    pub hmax_km: Moments,
+    /// Draconic period error, min.
+    pub period_min: Moments,
+    /// Inclination error, deg.
+    pub incl_deg: Moments,
+}
+
+impl OrbitMoments {
+    fn merge(&mut self, o: &OrbitMoments) {
+        self.hmin_km.merge(&o.hmin_km);
+        self.hmax_km.merge(&o.hmax_km);
+        self.period_min.merge(&o.period_min);
+        self.incl_deg.merge(&o.incl_deg);
+    }
+}
+
+/// Everything one mode accumulates over runs.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ModeAccumulator {
+    /// The mode.
+    pub mode: Mode,
+    /// Runs tracked to the end.
+    pub runs: u64,
+    /// Seeds whose simulation or tracking failed (not in any statistic).
+    pub failed_seeds: Vec<u64>,
+    /// Report times, keyed by milliseconds from lift-off.
+    pub bins: BTreeMap<i64, TimeBin>,
+    /// Orbit error over the runs that reached a closed orbit.
+    pub orbit_error: OrbitMoments,
+    /// Squared position error at the orbit epoch, m².
+    pub cutoff_position_sq: Sum,
+    /// Squared velocity error at the orbit epoch, (m/s)².
+    pub cutoff_velocity_sq: Sum,
+    /// Each run's mean NEES (6 degrees of freedom).
+    pub nees: Sum,
+    /// Measurements received.
+    pub received: u64,
+    /// Gross errors injected.
+    pub gross_injected: u64,
+    /// Injected gross errors rejected.
+    pub gross_rejected: u64,
+    /// Good measurements rejected.
+    pub good_rejected: u64,
+}
+
+impl ModeAccumulator {
+    /// Nothing accumulated yet.
+    pub fn new(mode: Mode) -> Self {
+        Self {
+            mode,
+            runs: 0,
+            failed_seeds: Vec::new(),
+            bins: BTreeMap::new(),
+            orbit_error: OrbitMoments::default(),
+            cutoff_position_sq: Sum::default(),
+            cutoff_velocity_sq: Sum::default(),
+            nees: Sum::default(),
+            received: 0,
+            gross_injected: 0,
+            gross_rejected: 0,
+            good_rejected: 0,
+        }
+    }
+
+    /// Adds one run's output.
+    pub fn add_run(&mut self, out: &TrackOutput) {
+        self.runs += 1;
+        for row in &out.deviations {
+            let truth = [row.true_dx_m, row.true_dy_m, row.true_dz_m];
+            let est = [row.dx_m, row.dy_m, row.dz_m];
+            let sigma = [row.sx_m, row.sy_m, row.sz_m];
+            let key = (row.t_s * 1000.0).round() as i64;
+            let bin = self.bins.entry(key).or_insert_with(|| TimeBin {
+                t_s: row.t_s,
+                ..TimeBin::default()
+            });
+            for k in 0..3 {
+                let Some(t) = truth[k] else { continue };
+                let axis = &mut bin.axes[k];
+                axis.true_dev.push(t);
+                axis.sigma.push(sigma[k]);
+                axis.error_sq.push((est[k] - t).powi(2));
+            }
+        }
+        if let Some(e) = out.orbit.and_then(|o| o.error) {
+            let o = &mut self.orbit_error;
+            o.hmin_km.push(e.hmin_km);
+            o.hmax_km.push(e.hmax_km);
+            o.period_min.push(e.period_min);
+            o.incl_deg.push(e.incl_deg);
+        }
+        if let Some(p) = out.cutoff.position_error_m {
+            self.cutoff_position_sq.push(p * p);
+        }
+        if let Some(v) = out.cutoff.velocity_error_mps {
+            self.cutoff_velocity_sq.push(v * v);
+        }
+        if let Some(n) = out.consistency.nees_mean {
+            self.nees.push(n);
+        }
+        let c = &out.counts;
+        self.received += c.received as u64;
+        self.gross_injected += c.gross_injected as u64;
+        self.gross_rejected += c.gross_rejected as u64;
+        self.good_rejected += c.good_rejected as u64;
+    }
+
+    /// Adds everything of `other` (same mode).
+    pub fn merge(&mut self, other: &ModeAccumulator) {
+        self.runs += other.runs;
+        self.failed_seeds.extend_from_slice(&other.failed_seeds);
+        self.failed_seeds.sort_unstable();
+        for (key, bin) in &other.bins {
+            let mine = self.bins.entry(*key).or_insert_with(|| TimeBin {
+                t_s: bin.t_s,
+                ..TimeBin::default()
+            });
+            for k in 0..3 {
+                mine.axes[k].merge(&bin.axes[k]);
+            }
+        }
+        self.orbit_error.merge(&other.orbit_error);
+        self.cutoff_position_sq.merge(&other.cutoff_position_sq);
+        self.cutoff_velocity_sq.merge(&other.cutoff_velocity_sq);
+        self.nees.merge(&other.nees);
+        self.received += other.received;
+        self.gross_injected += other.gross_injected;
+        self.gross_rejected += other.gross_rejected;
+        self.good_rejected += other.good_rejected;
+    }
+}
+
+/// A Monte Carlo result, whole or one shard's (`accumulators.json`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Accumulators {
+    /// [`FORMAT`].
+    pub format: String,
+    /// The scenario's name.
+    pub scenario: String,
+    /// Seed ranges covered, half-open `[start, end)`, sorted.
+    pub seeds: Vec<[u64; 2]>,
+    /// One per mode, in the order asked for.
+    pub modes: Vec<ModeAccumulator>,
+}
+
+impl Accumulators {
+    /// Nothing accumulated yet.
+    pub fn new(scenario: &str, modes: &[Mode]) -> Self {
+        Self {
+            format: FORMAT.to_string(),
+            scenario: scenario.to_string(),
+            seeds: Vec::new(),
+            modes: modes.iter().map(|&m| ModeAccumulator::new(m)).collect(),
+        }
+    }
+
+    /// Number of seeds covered.
+    pub fn seed_count(&self) -> u64 {
+        self.seeds.iter().map(|[a, b]| b - a).sum()
+    }
+}
+
+/// Why two accumulators cannot be merged.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum MergeError {
+    /// Not the same format.
+    #[error("not an accumulator file of format {FORMAT} (found {0:?})")]
+    Format(String),
+    /// Different scenarios.
+    #[error("scenario {0:?} cannot merge with scenario {1:?}")]
+    Scenario(String, String),
+    /// Different mode sets.
+    #[error("modes {0:?} cannot merge with modes {1:?}")]
+    Modes(Vec<Mode>, Vec<Mode>),
+    /// A seed range covered twice.
+    #[error("seeds {0}..{1} are covered twice")]
+    Overlap(u64, u64),
+}
+
+fn mode_list(a: &Accumulators) -> Vec<Mode> {
+    a.modes.iter().map(|m| m.mode).collect()
+}
+
+/// Merges `b` into a copy of `a`: the statistics of both seed sets.
+pub fn merge(a: &Accumulators, b: &Accumulators) -> Result<Accumulators, MergeError> {
+    for x in [a, b] {
+        if x.format != FORMAT {
+            return Err(MergeError::Format(x.format.clone()));
+        }
+    }
+    if a.scenario != b.scenario {
+        return Err(MergeError::Scenario(a.scenario.clone(), b.scenario.clone()));
+    }
+    if mode_list(a) != mode_list(b) {
+        return Err(MergeError::Modes(mode_list(a), mode_list(b)));
+    }
+    let mut seeds: Vec<[u64; 2]> = a.seeds.iter().chain(&b.seeds).copied().collect();
+    seeds.sort_unstable();
+    let mut joined: Vec<[u64; 2]> = Vec::with_capacity(seeds.len());
+    for r in seeds {
+        match joined.last_mut() {
+            Some(last) if r[0] < last[1] => {
+                return Err(MergeError::Overlap(r[0], r[1].min(last[1])))
+            }
+            Some(last) if r[0] == last[1] => last[1] = r[1],
+            _ => joined.push(r),
+        }
+    }
+    let mut out = a.clone();
+    out.seeds = joined;
+    for (m, o) in out.modes.iter_mut().zip(&b.modes) {
+        m.merge(o);
+    }
+    Ok(out)
+}
+
+/// The accumulators of one seed: its launch tracked in every mode.
+fn one_seed(prepared: &Prepared, seed: u64, modes: &[Mode]) -> Accumulators {
+    let mut acc = Accumulators::new(&prepared.scenario.name, modes);
+    acc.seeds.push([seed, seed + 1]);
+    let launch = prepared.simulate(seed).ok();
+    for m in &mut acc.modes {
+        let out = launch
+            .as_ref()
+            .and_then(|l| prepared.track(l, m.mode, false).ok());
+        match out {
+            Some(out) => m.add_run(&out),
+            None => m.failed_seeds.push(seed),
+        }
+    }
+    acc
+}
+
+/// Runs the launches of `seeds` in parallel (rayon's pool) and tracks each
+/// in `modes`; `on_done` is called after each launch (for progress). The
+/// result does not depend on the number of threads.
+pub fn run(
+    prepared: &Prepared,
+    seeds: Range<u64>,
+    modes: &[Mode],
+    on_done: &(dyn Fn() + Sync),
+) -> Accumulators {
+    let partials: Vec<Accumulators> = seeds
+        .clone()
+        .into_par_iter()
+        .map(|seed| {
+            let acc = one_seed(prepared, seed, modes);
+            on_done();
+            acc
+        })
+        .collect();
+    let mut acc = Accumulators::new(&prepared.scenario.name, modes);
+    if !seeds.is_empty() {
+        acc.seeds.push([seeds.start, seeds.end]);
+    }
+    for p in &partials {
+        for (m, o) in acc.modes.iter_mut().zip(&p.modes) {
+            m.merge(o);
+        }
+    }
+    acc
+}
+
+/// The seeds of shard `index` of `count` over `runs` seeds from `first`:
+/// `first + i` for `i` in `index·runs/count .. (index+1)·runs/count`.
+pub fn shard_seeds(first: u64, runs: u64, index: u64, count: u64) -> Range<u64> {
+    let at = |i: u64| (i as u128 * runs as u128 / count.max(1) as u128) as u64;
+    first + at(index)..first + at(index + 1)
+}

@@ -1,0 +1,100 @@
+//! Monte Carlo accumulators: shards merge to one run, threads do not matter.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_sim::launch::Prepared;
+use ascent_sim::montecarlo::{merge, run, shard_seeds, stats, Accumulators};
+use ascent_sim::scenario::Scenario;
+use ascent_track::Mode;
+use serde_json::Value;
+use std::sync::OnceLock;
+
+fn prepared() -> &'static Prepared {
+    static P: OnceLock<Prepared> = OnceLock::new();
+    P.get_or_init(|| Prepared::new(&Scenario::default()).unwrap())
+}
+
+/// Every number of `a` equals the one of `b` to `rel` relative.
+fn assert_close(a: &Value, b: &Value, rel: f64, path: &str) {
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            let scale = x.abs().max(y.abs());
+            assert!((x - y).abs() <= rel * scale + 1e-300, "{path}: {x} vs {y}");
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(x.len(), y.len(), "{path}: keys differ");
+            for (k, v) in x {
+                assert_close(v, &y[k], rel, &format!("{path}.{k}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{path}: lengths differ");
+            for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                assert_close(u, v, rel, &format!("{path}[{i}]"));
+            }
+        }
+        _ => assert_eq!(a, b, "{path}"),
+    }
+}
+
+fn shards(first: u64, runs: u64, count: u64, modes: &[Mode]) -> Accumulators {
+    let mut acc: Option<Accumulators> = None;
+    for i in 0..count {
+        let part = run(
+            prepared(),
+            shard_seeds(first, runs, i, count),
+            modes,
+            &|| {},
+        );
+        acc = Some(match acc {
+            None => part,
+            Some(a) => merge(&a, &part).unwrap(),
+        });
+    }
+    acc.unwrap()
+}
+
+fn check_merge(runs: u64, count: u64, modes: &[Mode]) {
+    let whole = run(prepared(), 100..100 + runs, modes, &|| {});
+    let merged = shards(100, runs, count, modes);
+    assert_eq!(merged.seeds, vec![[100, 100 + runs]]);
+    let (w, m) = (stats(&whole), stats(&merged));
+    assert_eq!(w["radar"]["runs"], runs);
+    assert!(w["radar"]["table6"]["std"]["hmax_km"].is_number(), "{w}");
+    assert_close(&w, &m, 1e-12, "stats");
+    let (w, m) = (
+        serde_json::to_value(&whole).unwrap(),
+        serde_json::to_value(&merged).unwrap(),
+    );
+    assert_close(&w, &m, 1e-12, "accumulators");
+    // Through JSON and back, unchanged.
+    let text = serde_json::to_string(&merged).unwrap();
+    let back: Accumulators = serde_json::from_str(&text).unwrap();
+    assert_eq!(back, merged);
+}
+
+#[test]
+fn two_shards_of_four_merge_to_one_run_of_eight() {
+    check_merge(8, 2, &[Mode::Radar]);
+}
+
+/// The brief's full check (4 × 10 seeds, every mode): minutes in the test
+/// profile, so run with `cargo test --release -- --ignored`.
+#[test]
+#[ignore]
+fn four_shards_of_ten_merge_to_one_run_of_forty() {
+    check_merge(40, 4, &Mode::ALL);
+}
+
+#[test]
+fn result_does_not_depend_on_the_thread_count() {
+    let with = |threads: usize| {
+        let pool = rayon::ThreadPoolBuilder::new()
+            .num_threads(threads)
+            .build()
+            .unwrap();
+        let acc = pool.install(|| run(prepared(), 7..10, &[Mode::Radar], &|| {}));
+        serde_json::to_string(&acc).unwrap()
+    };
+    assert_eq!(with(1), with(2));
+}
