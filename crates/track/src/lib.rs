@@ -13,6 +13,7 @@
 //! GLONASS − GPS offset (15 states).
 #![forbid(unsafe_code)]
 
+pub mod any;
 pub mod channels;
 pub mod config;
 pub mod export;
@@ -25,6 +26,7 @@ pub mod report;
 pub mod run;
 pub mod setup;
 pub mod stage1;
+pub mod stream;
 pub mod tracker;
 pub mod tuning;
 

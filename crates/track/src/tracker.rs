@@ -254,6 +254,21 @@ impl<'a, const N: usize> Tracker<'a, N> {
         self.deviations.push(row);
     }
 
+    /// The deviation reports emitted so far.
+    pub fn deviations(&self) -> &[DeviationRow] {
+        &self.deviations
+    }
+
+    /// The ECEF estimate after the latest measurement epoch, if any.
+    pub fn latest_state(&self) -> Option<&TrajectoryRow> {
+        self.trajectory.last()
+    }
+
+    /// The mode this tracker runs.
+    pub fn mode(&self) -> Mode {
+        self.mode
+    }
+
     /// Ends the run at the end of the nominal table: the last reports, the
     /// state there and the first orbit.
     pub fn finish(mut self) -> Result<TrackOutput, TrackError> {

@@ -1,0 +1,63 @@
+//! A tracker of any mode behind one type: each mode has its own state size,
+//! so its filter is a different `Tracker<N>`.
+
+use crate::config::Mode;
+use crate::input::Measurement;
+use crate::output::TrackOutput;
+use crate::records::{DeviationRow, MeasurementRecord, TrajectoryRow};
+use crate::run::{N_LOOSE, N_RADAR, N_TIGHT};
+use crate::setup::Setup;
+use crate::tracker::Tracker;
+use crate::TrackError;
+use ascent_fusion::StateLayout;
+
+/// A running tracker in one of the three modes.
+pub enum AnyTracker<'a> {
+    /// Radar only, 9 states.
+    Radar(Tracker<'a, N_RADAR>),
+    /// Loose, 12 states.
+    Loose(Tracker<'a, N_LOOSE>),
+    /// Tight, 15 states.
+    Tight(Tracker<'a, N_TIGHT>),
+}
+
+macro_rules! each {
+    ($self:expr, $t:ident => $e:expr) => {
+        match $self {
+            AnyTracker::Radar($t) => $e,
+            AnyTracker::Loose($t) => $e,
+            AnyTracker::Tight($t) => $e,
+        }
+    };
+}
+
+impl<'a> AnyTracker<'a> {
+    /// A tracker for `mode` at lift-off.
+    pub fn new(mode: Mode, setup: Setup<'a>) -> Result<Self, TrackError> {
+        Ok(match mode {
+            Mode::Radar => Self::Radar(Tracker::new(mode, setup, StateLayout::PVA)?),
+            Mode::Loose => Self::Loose(Tracker::new(mode, setup, StateLayout::PVA_BIAS)?),
+            Mode::Tight => Self::Tight(Tracker::new(mode, setup, StateLayout::PVA_CLOCK_BIAS)?),
+        })
+    }
+
+    /// See [`Tracker::push`].
+    pub fn push(&mut self, m: &Measurement) -> Option<MeasurementRecord> {
+        each!(self, t => t.push(m))
+    }
+
+    /// See [`Tracker::deviations`].
+    pub fn deviations(&self) -> &[DeviationRow] {
+        each!(self, t => t.deviations())
+    }
+
+    /// See [`Tracker::latest_state`].
+    pub fn latest_state(&self) -> Option<&TrajectoryRow> {
+        each!(self, t => t.latest_state())
+    }
+
+    /// See [`Tracker::finish`].
+    pub fn finish(self) -> Result<TrackOutput, TrackError> {
+        each!(self, t => t.finish())
+    }
+}

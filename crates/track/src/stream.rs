@@ -1,0 +1,292 @@
+//! Real-time mode (CONTRACT, "Stream records"): NDJSON measurement lines
+//! in, in arrival order; out-of-order lines within a window put back in
+//! time order, later ones rejected with a reason; an output record for every
+//! line (a disposition or an error), a report every interval of flight
+//! time, the first orbit at the end and a summary with the latency.
+
+use crate::any::AnyTracker;
+use crate::config::Mode;
+use crate::input::{Measurement, Payload};
+use crate::records::MeasurementRecord;
+use crate::setup::Setup;
+use crate::TrackError;
+use ascent_gnss::SatId;
+use ascent_radar::measurement::{Origin, RadarMeasurement};
+use hifitime::{Duration, Epoch};
+use nalgebra::Vector3;
+use serde_json::{json, Map, Value};
+use std::collections::BTreeMap;
+use std::sync::Arc;
+use std::time::Instant;
+
+/// Default reordering window, s of flight time.
+pub const DEFAULT_WINDOW_S: f64 = 2.0;
+
+fn number(obj: &Map<String, Value>, key: &str) -> Result<Option<f64>, String> {
+    match obj.get(key) {
+        None | Some(Value::Null) => Ok(None),
+        Some(v) => v
+            .as_f64()
+            .filter(|x| x.is_finite())
+            .map(Some)
+            .ok_or_else(|| format!("`{key}` is not a finite number")),
+    }
+}
+
+fn required(obj: &Map<String, Value>, key: &str) -> Result<f64, String> {
+    number(obj, key)?.ok_or_else(|| format!("missing `{key}`"))
+}
+
+fn check_keys(obj: &Map<String, Value>, allowed: &[&str]) -> Result<(), String> {
+    match obj.keys().find(|k| !allowed.contains(&k.as_str())) {
+        Some(k) => Err(format!("unknown key `{k}`")),
+        None => Ok(()),
+    }
+}
+
+/// Parses one stream line; `t_s` is seconds from `liftoff`.
+pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurement, String> {
+    let value: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
+    let obj = value.as_object().ok_or("not a JSON object")?;
+    let kind = obj
+        .get("kind")
+        .and_then(Value::as_str)
+        .ok_or("missing `kind`")?;
+    let t_s = required(obj, "t_s")?;
+    let epoch = liftoff + Duration::from_seconds(t_s);
+    let sat = || -> Result<SatId, String> {
+        let text = obj
+            .get("sat")
+            .and_then(Value::as_str)
+            .ok_or("missing `sat`")?;
+        SatId::parse(text).ok_or_else(|| format!("unknown satellite {text:?}"))
+    };
+    let payload = match kind {
+        "radar" => {
+            check_keys(
+                obj,
+                &["kind", "t_s", "station", "range_m", "az_rad", "el_rad"],
+            )?;
+            let station = obj
+                .get("station")
+                .and_then(Value::as_str)
+                .ok_or("missing `station`")?
+                .to_string();
+            Payload::Radar(RadarMeasurement {
+                epoch,
+                station,
+                range_m: number(obj, "range_m")?,
+                az_rad: number(obj, "az_rad")?,
+                el_rad: number(obj, "el_rad")?,
+                origin: Origin {
+                    source_name: Arc::from("stream"),
+                    line: line_no,
+                },
+            })
+        }
+        "pseudorange" => {
+            check_keys(obj, &["kind", "t_s", "sat", "pr_m"])?;
+            Payload::Pseudorange {
+                sat: sat()?,
+                pr_m: required(obj, "pr_m")?,
+            }
+        }
+        "pseudorange_rate" => {
+            check_keys(obj, &["kind", "t_s", "sat", "prr_mps"])?;
+            Payload::PseudorangeRate {
+                sat: sat()?,
+                prr_mps: required(obj, "prr_mps")?,
+            }
+        }
+        "pvt" => {
+            let keys = [
+                "kind",
+                "t_s",
+                "x_m",
+                "y_m",
+                "z_m",
+                "vx_mps",
+                "vy_mps",
+                "vz_mps",
+                "sigma_pos_m",
+                "sigma_vel_mps",
+            ];
+            check_keys(obj, &keys)?;
+            let v = |k: &str| required(obj, k);
+            Payload::Pvt {
+                r_ecef_m: Vector3::new(v("x_m")?, v("y_m")?, v("z_m")?),
+                v_ecef_mps: Vector3::new(v("vx_mps")?, v("vy_mps")?, v("vz_mps")?),
+                sigma_pos_m: number(obj, "sigma_pos_m")?,
+                sigma_vel_mps: number(obj, "sigma_vel_mps")?,
+            }
+        }
+        other => return Err(format!("unknown kind {other:?}")),
+    };
+    Ok(Measurement {
+        epoch,
+        payload,
+        origin: format!("stream:{line_no}"),
+        fault: None,
+    })
+}
+
+/// A line waiting in the reordering window.
+struct Pending {
+    measurement: Measurement,
+    arrived: Instant,
+}
+
+/// The stream session of one mode.
+pub struct StreamSession<'a> {
+    tracker: AnyTracker<'a>,
+    liftoff: Epoch,
+    window_s: f64,
+    every_s: f64,
+    /// Waiting lines by (time tag, arrival number).
+    pending: BTreeMap<(Epoch, usize), Pending>,
+    arrivals: usize,
+    released_until: Option<Epoch>,
+    newest: Option<Epoch>,
+    reports_sent: usize,
+    next_report_s: f64,
+    latencies_us: Vec<f64>,
+}
+
+impl<'a> StreamSession<'a> {
+    /// A session for `mode`; reports every `every_s` of flight time.
+    pub fn new(
+        mode: Mode,
+        setup: Setup<'a>,
+        window_s: f64,
+        every_s: f64,
+    ) -> Result<Self, TrackError> {
+        Ok(Self {
+            tracker: AnyTracker::new(mode, setup)?,
+            liftoff: setup.nominal.liftoff(),
+            window_s,
+            every_s,
+            pending: BTreeMap::new(),
+            arrivals: 0,
+            released_until: None,
+            newest: None,
+            reports_sent: 0,
+            next_report_s: 0.0,
+            latencies_us: Vec::new(),
+        })
+    }
+
+    /// Takes one input line; returns the output records it gives rise to.
+    pub fn line(&mut self, text: &str, line_no: usize) -> Vec<Value> {
+        let arrived = Instant::now();
+        let trimmed = text.trim();
+        if trimmed.is_empty() {
+            return Vec::new();
+        }
+        let m = match parse_line(trimmed, line_no, self.liftoff) {
+            Ok(m) => m,
+            Err(reason) => {
+                return vec![json!({ "type": "error", "line": line_no, "reason": reason })]
+            }
+        };
+        if self.released_until.is_some_and(|r| m.epoch < r) {
+            let reason = format!(
+                "late: more than {} s behind the newest time tag",
+                self.window_s
+            );
+            return vec![
+                json!({ "type": "disposition", "line": line_no, "t_s": (m.epoch - self.liftoff).to_seconds(),
+                "disposition": "rejected_stage1", "reason": reason }),
+            ];
+        }
+        self.newest = Some(self.newest.map_or(m.epoch, |n| n.max(m.epoch)));
+        self.arrivals += 1;
+        self.pending.insert(
+            (m.epoch, self.arrivals),
+            Pending {
+                measurement: m,
+                arrived,
+            },
+        );
+        let horizon = self
+            .newest
+            .map(|n| n - Duration::from_seconds(self.window_s));
+        self.release(horizon)
+    }
+
+    /// Processes every waiting line with a tag at or before `until` (all of
+    /// them for `None`), in time order.
+    fn release(&mut self, until: Option<Epoch>) -> Vec<Value> {
+        let mut out = Vec::new();
+        while let Some(entry) = self.pending.first_entry() {
+            if until.is_some_and(|u| entry.key().0 > u) {
+                break;
+            }
+            let p = entry.remove();
+            self.released_until = Some(p.measurement.epoch);
+            if let Some(record) = self.tracker.push(&p.measurement) {
+                self.latencies_us
+                    .push(p.arrived.elapsed().as_secs_f64() * 1e6);
+                out.push(disposition(&record, &p.measurement));
+            }
+            out.extend(self.new_reports());
+        }
+        out
+    }
+
+    fn new_reports(&mut self) -> Vec<Value> {
+        let rows = self.tracker.deviations();
+        let mut out = Vec::new();
+        for row in &rows[self.reports_sent..] {
+            if row.t_s + 1e-9 >= self.next_report_s {
+                let mut v = serde_json::to_value(row).unwrap_or(Value::Null);
+                v["type"] = json!("report");
+                if let Some(state) = self.tracker.latest_state() {
+                    v["state"] = serde_json::to_value(state).unwrap_or(Value::Null);
+                }
+                out.push(v);
+                self.next_report_s = row.t_s + self.every_s;
+            }
+        }
+        self.reports_sent = rows.len();
+        out
+    }
+
+    /// Ends the stream: the remaining lines, the last reports, the first
+    /// orbit and the summary.
+    pub fn finish(mut self) -> Result<Vec<Value>, TrackError> {
+        let mut out = self.release(None);
+        let sent = self.reports_sent;
+        let output = self.tracker.finish()?;
+        for row in &output.deviations[sent..] {
+            let mut v = serde_json::to_value(row).unwrap_or(Value::Null);
+            v["type"] = json!("report");
+            out.push(v);
+        }
+        if let Some(orbit) = &output.orbit {
+            let mut v = serde_json::to_value(orbit).unwrap_or(Value::Null);
+            v["type"] = json!("orbit");
+            out.push(v);
+        }
+        let (p50, p99) = percentiles(&mut self.latencies_us);
+        out.push(json!({
+            "type": "summary", "mode": output.mode.as_str(), "measurements": output.counts,
+            "latency_p50_ms": p50 / 1e3, "latency_p99_ms": p99 / 1e3,
+        }));
+        Ok(out)
+    }
+}
+
+fn disposition(r: &MeasurementRecord, m: &Measurement) -> Value {
+    json!({ "type": "disposition", "line": m.origin.trim_start_matches("stream:").parse::<usize>().unwrap_or(0),
+        "t_s": r.t_s, "channel": r.channel, "kind": r.kind, "disposition": r.disposition.as_str(),
+        "reason": r.reason, "innovation": r.innovation, "innovation_sigma": r.innovation_sigma })
+}
+
+fn percentiles(v: &mut [f64]) -> (f64, f64) {
+    if v.is_empty() {
+        return (0.0, 0.0);
+    }
+    v.sort_by(f64::total_cmp);
+    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+    (at(0.5), at(0.99))
+}

@@ -1,0 +1,97 @@
+//! The stream session against the batch pipeline: the simulated launch's
+//! `stream.ndjson`, shuffled within the reordering window, gives the same
+//! final state as the batch run; bad lines get error records; late lines
+//! are rejected with a reason.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_sim::launch::Prepared;
+use ascent_sim::scenario::Scenario;
+use ascent_track::export::stream_record;
+use ascent_track::stream::StreamSession;
+use ascent_track::{track, Mode, Setup};
+use serde_json::Value;
+
+#[test]
+fn stream_equals_batch_and_every_line_has_a_record() {
+    let prepared = Prepared::new(&Scenario::default()).unwrap();
+    let launch = prepared.simulate(4).unwrap();
+    let setup = Setup {
+        nominal: &prepared.nominal,
+        stations: &prepared.scenario.stations,
+        gnss: Some(&prepared.receiver),
+        config: &prepared.scenario.filter,
+        radar_options: Default::default(),
+        truth: None,
+        reference_orbit: None,
+        keep_records: true,
+    };
+    let radar_only: Vec<_> = launch
+        .measurements
+        .iter()
+        .filter(|m| matches!(m.payload, ascent_track::Payload::Radar(_)))
+        .cloned()
+        .collect();
+    let batch = track(Mode::Radar, setup, &radar_only).unwrap();
+    let liftoff = prepared.nominal.liftoff();
+    let mut lines: Vec<String> = radar_only
+        .iter()
+        .map(|m| stream_record(m, liftoff).to_string())
+        .collect();
+    // Swap neighbours of different time tags: out of order by one sample,
+    // inside the 2 s window, so the session restores the batch order (tags
+    // that are equal keep their arrival order, as in the batch).
+    let mut swapped = 0;
+    for k in (0..lines.len() - 1).step_by(7) {
+        if radar_only[k].epoch != radar_only[k + 1].epoch {
+            lines.swap(k, k + 1);
+            swapped += 1;
+        }
+    }
+    assert!(swapped > 20);
+    lines.insert(10, "{not json".into());
+    lines.insert(
+        20,
+        r#"{"kind":"radar","t_s":5,"station":"Nowhere","range_m":1}"#.into(),
+    );
+    lines.insert(30, r#"{"kind":"teleport","t_s":5}"#.into());
+    let mut session = StreamSession::new(Mode::Radar, setup, 2.0, 10.0).unwrap();
+    let mut out: Vec<Value> = Vec::new();
+    for (i, l) in lines.iter().enumerate() {
+        out.extend(session.line(l, i + 1));
+    }
+    // A line far behind the newest tag is late.
+    let late = session.line(
+        r#"{"kind":"radar","t_s":1,"station":"Baikonur","range_m":1000}"#,
+        99_999,
+    );
+    assert_eq!(
+        late[0]["reason"].as_str().unwrap().split(':').next(),
+        Some("late")
+    );
+    out.extend(session.finish().unwrap());
+    let of = |t: &str| out.iter().filter(|v| v["type"] == t).count();
+    assert_eq!(of("error"), 2, "not JSON and unknown kind");
+    assert_eq!(
+        of("disposition"),
+        radar_only.len() + 1,
+        "every measurement and the unknown station"
+    );
+    assert!(of("report") >= 50);
+    let summary = out.iter().find(|v| v["type"] == "summary").unwrap();
+    assert!(summary["latency_p99_ms"].as_f64().unwrap() < 50.0);
+    // The final report equals the batch's last deviation row to 1e-9.
+    let last = out.iter().rev().find(|v| v["type"] == "report").unwrap();
+    let b = batch.deviations.last().unwrap();
+    for (key, want) in [
+        ("dx_m", b.dx_m),
+        ("dy_m", b.dy_m),
+        ("dz_m", b.dz_m),
+        ("sx_m", b.sx_m),
+    ] {
+        let got = last[key].as_f64().unwrap();
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "{key}: {got} vs {want}"
+        );
+    }
+}
