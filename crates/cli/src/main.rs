@@ -7,6 +7,7 @@
 mod demo;
 mod ephemeris;
 mod inspect;
+mod montecarlo;
 mod recorded;
 
 use clap::{Parser, Subcommand};
@@ -83,6 +84,38 @@ enum Command {
         /// Reference state for the first orbit (CCSDS OPM, ITRF or TOD).
         #[arg(long)]
         reference: Option<PathBuf>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Many simulated launches of one nominal, in parallel: statistics and
+    /// envelope figures; a shard writes mergeable partial statistics.
+    Montecarlo {
+        /// Scenario TOML (default: the built-in default scenario).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// Number of launches (over all shards).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: u64,
+        /// Modes to track, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "radar,loose,tight")]
+        modes: Vec<ascent_track::Mode>,
+        /// First seed: the launches use seeds S, S+1, ….
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Run only shard I of K (from 0): seeds S + I·N/K .. S + (I+1)·N/K.
+        #[arg(long, value_parser = montecarlo::parse_shard)]
+        shard: Option<montecarlo::Shard>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
+    /// Merge shard outputs (their accumulators.json) into the statistics a
+    /// single run gives.
+    Merge {
+        /// Shard output directories.
+        #[arg(required = true)]
+        dirs: Vec<PathBuf>,
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
@@ -171,6 +204,22 @@ fn main() -> ExitCode {
             };
             process_command(scenario, inputs, epoch, mode, out)
         }
+        Command::Montecarlo {
+            scenario,
+            runs,
+            modes,
+            seed,
+            shard,
+            out,
+        } => montecarlo::run(montecarlo::MonteCarloArgs {
+            scenario,
+            runs,
+            modes,
+            seed,
+            shard,
+            out,
+        }),
+        Command::Merge { dirs, out } => montecarlo::merge(&dirs, &out),
         Command::Inspect { files } => inspect::run(&files),
         Command::Ephemeris {
             nav,

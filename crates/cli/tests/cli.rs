@@ -261,3 +261,105 @@ fn simulate_then_process_gives_the_report_set_without_truth() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// Every number of `a` equals the one of `b` to `rel` relative.
+fn assert_json_close(a: &serde_json::Value, b: &serde_json::Value, rel: f64, path: &str) {
+    use serde_json::Value;
+    match (a, b) {
+        (Value::Number(x), Value::Number(y)) => {
+            let (x, y) = (x.as_f64().unwrap(), y.as_f64().unwrap());
+            assert!(
+                (x - y).abs() <= rel * x.abs().max(y.abs()),
+                "{path}: {x} vs {y}"
+            );
+        }
+        (Value::Object(x), Value::Object(y)) => {
+            assert_eq!(x.len(), y.len(), "{path}");
+            for (k, v) in x {
+                assert_json_close(v, &y[k], rel, &format!("{path}.{k}"));
+            }
+        }
+        (Value::Array(x), Value::Array(y)) => {
+            assert_eq!(x.len(), y.len(), "{path}");
+            for (i, (u, v)) in x.iter().zip(y).enumerate() {
+                assert_json_close(u, v, rel, &format!("{path}[{i}]"));
+            }
+        }
+        _ => assert_eq!(a, b, "{path}"),
+    }
+}
+
+#[test]
+fn montecarlo_shards_merge_to_the_whole_run() {
+    let dir = std::env::temp_dir().join(format!("ascent-mc-test-{}", std::process::id()));
+    let sub = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let mc = |extra: &[&str], out: &str| {
+        let mut args = vec![
+            "montecarlo",
+            "--runs",
+            "2",
+            "--modes",
+            "radar",
+            "--seed",
+            "5",
+        ];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", out]);
+        let (code, stdout, err) = ascent(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.is_empty(), "progress only on a terminal: {err}");
+        stdout
+    };
+    mc(&[], &sub("whole"));
+    mc(&["--shard", "0/2"], &sub("s0"));
+    mc(&["--shard", "1/2"], &sub("s1"));
+    let (code, _, err) = ascent(&["merge", &sub("s1"), &sub("s0"), "--out", &sub("merged")]);
+    assert_eq!(code, 0, "{err}");
+    let read = |name: &str| -> serde_json::Value {
+        let text = std::fs::read_to_string(dir.join(name).join("stats.json")).unwrap();
+        serde_json::from_str(&text).unwrap()
+    };
+    let (whole, merged) = (read("whole"), read("merged"));
+    let radar = &whole["radar"];
+    assert_eq!(radar["runs"], 2, "{whole}");
+    for key in ["hmin_km", "hmax_km", "period_min", "incl_deg"] {
+        assert!(radar["table6"]["mean"][key].is_number(), "{whole}");
+        assert!(radar["table6"]["std"][key].is_number(), "{whole}");
+    }
+    assert!(radar["cutoff"]["position_rms_m"].is_number());
+    assert!(radar["cutoff"]["velocity_rms_mps"].is_number());
+    for key in ["mean", "lower95", "upper95"] {
+        assert!(radar["nees"][key].is_number(), "{whole}");
+    }
+    assert!(radar["gross"]["injected"].is_u64() && radar["gross"]["rejected"].is_u64());
+    assert!(radar["good_rejected_fraction"].is_number());
+    assert!(whole.get("loose").is_none());
+    assert_json_close(&whole, &merged, 1e-12, "stats");
+    for name in ["whole", "merged"] {
+        for axis in ["x", "y", "z"] {
+            let f = dir
+                .join(name)
+                .join(format!("figures/envelope_radar_{axis}.svg"));
+            assert!(f.is_file(), "{f:?} missing");
+        }
+    }
+    assert!(!dir.join("s0/figures").exists());
+    // The same shard twice is refused.
+    let (code, _, err) = ascent(&["merge", &sub("s0"), &sub("s0"), "--out", &sub("bad")]);
+    assert_eq!(code, 1);
+    assert!(err.contains("covered twice"), "{err}");
+    assert_eq!(
+        ascent(&[
+            "montecarlo",
+            "--runs",
+            "2",
+            "--shard",
+            "2/2",
+            "--out",
+            &sub("x")
+        ])
+        .0,
+        2
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

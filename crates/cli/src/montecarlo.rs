@@ -1,0 +1,164 @@
+//! `ascent montecarlo` and `ascent merge`.
+
+use crate::recorded::load_scenario;
+use ascent_report::{envelope_figure, EnvelopeSeries};
+use ascent_sim::launch::Prepared;
+use ascent_sim::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
+use ascent_track::Mode;
+use std::io::IsTerminal;
+use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicU64, Ordering};
+use std::time::Instant;
+
+/// A shard `I/K`: the I-th (from 0) of K.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub struct Shard {
+    /// Which shard, from 0.
+    pub index: u64,
+    /// How many shards.
+    pub count: u64,
+}
+
+/// Parses `I/K` with `I < K`.
+pub fn parse_shard(s: &str) -> Result<Shard, String> {
+    let (i, k) = s
+        .split_once('/')
+        .ok_or_else(|| format!("{s:?} is not I/K"))?;
+    let index: u64 = i
+        .trim()
+        .parse()
+        .map_err(|_| format!("{i:?} is not a number"))?;
+    let count: u64 = k
+        .trim()
+        .parse()
+        .map_err(|_| format!("{k:?} is not a number"))?;
+    if count == 0 || index >= count {
+        return Err(format!("shard {index}/{count}: need 0 ≤ I < K"));
+    }
+    Ok(Shard { index, count })
+}
+
+/// The `montecarlo` command's arguments.
+pub struct MonteCarloArgs {
+    /// Scenario TOML (default scenario when `None`).
+    pub scenario: Option<PathBuf>,
+    /// Launches over all shards.
+    pub runs: u64,
+    /// Modes to track.
+    pub modes: Vec<Mode>,
+    /// First seed.
+    pub seed: u64,
+    /// This process's shard, if sharded.
+    pub shard: Option<Shard>,
+    /// Output directory.
+    pub out: PathBuf,
+}
+
+/// Runs a Monte Carlo (or one shard of it) and writes `accumulators.json`,
+/// `stats.json` and, unsharded, the envelope figures.
+pub fn run(args: MonteCarloArgs) -> Result<(), String> {
+    let scenario = load_scenario(args.scenario.as_deref())?;
+    let mut modes = args.modes.clone();
+    modes.sort_unstable();
+    modes.dedup();
+    let shard = args.shard.unwrap_or(Shard { index: 0, count: 1 });
+    let seeds = shard_seeds(args.seed, args.runs, shard.index, shard.count);
+    let start = Instant::now();
+    let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
+    let total = seeds.end - seeds.start;
+    let done = AtomicU64::new(0);
+    let progress = std::io::stderr().is_terminal();
+    let on_done = || {
+        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
+        if progress {
+            eprint!("\r{n}/{total} launches");
+        }
+    };
+    let acc = montecarlo::run(&prepared, seeds.clone(), &modes, &on_done);
+    if progress {
+        eprintln!();
+    }
+    let elapsed = start.elapsed().as_secs_f64();
+    write_json(&args.out.join("accumulators.json"), &acc)?;
+    write_outputs(&args.out, &acc, shard.count == 1)?;
+    println!(
+        "{total} launches (seeds {}..{}) in {elapsed:.1} s ({:.2} launches/s); written to {}",
+        seeds.start,
+        seeds.end,
+        total as f64 / elapsed.max(1e-9),
+        args.out.display()
+    );
+    Ok(())
+}
+
+/// Merges the `accumulators.json` of each directory into `out`.
+pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
+    let mut parts = Vec::with_capacity(dirs.len());
+    for dir in dirs {
+        let path = dir.join("accumulators.json");
+        let text =
+            std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+        let acc: Accumulators = serde_json::from_str(&text)
+            .map_err(|e| format!("{}:{}: {e}", path.display(), e.line()))?;
+        parts.push(acc);
+    }
+    // In seed order, whatever the order of the arguments.
+    parts.sort_by_key(|a| a.seeds.first().copied());
+    let mut parts = parts.into_iter();
+    let first = parts.next().ok_or("no directory to merge")?;
+    let merged = parts.try_fold(first, |a, b| {
+        montecarlo::merge(&a, &b).map_err(|e| e.to_string())
+    })?;
+    write_json(&out.join("accumulators.json"), &merged)?;
+    write_outputs(out, &merged, true)?;
+    println!(
+        "{} shards, {} launches merged into {}",
+        dirs.len(),
+        merged.seed_count(),
+        out.display()
+    );
+    Ok(())
+}
+
+fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), String> {
+    if let Some(dir) = path.parent() {
+        std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+    }
+    let text = serde_json::to_string_pretty(value).map_err(|e| e.to_string())?;
+    std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// Writes `stats.json` and, when `figures`, the envelope figures.
+fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), String> {
+    write_json(&out.join("stats.json"), &stats(acc))?;
+    if !figures {
+        return Ok(());
+    }
+    for m in &acc.modes {
+        for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+            let e = envelope(m, k);
+            if e.t_s.is_empty() {
+                continue;
+            }
+            let series = EnvelopeSeries {
+                axis: axis.to_uppercase(),
+                t_s: e.t_s,
+                mean_m: e.mean_m,
+                min_m: e.min_m,
+                max_m: e.max_m,
+                std_m: e.std_m,
+                sigma_mean_m: e.sigma_mean_m,
+                error_rms_m: Some(e.error_rms_m),
+            };
+            let path = out
+                .join("figures")
+                .join(format!("envelope_{}_{axis}.svg", m.mode));
+            let title = format!(
+                "{}: true deviation from the nominal over {} launches",
+                m.mode, m.runs
+            );
+            envelope_figure(&path, &title, &series).map_err(|e| e.to_string())?;
+        }
+    }
+    Ok(())
+}
