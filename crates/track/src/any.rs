@@ -14,11 +14,11 @@ use ascent_fusion::StateLayout;
 /// A running tracker in one of the three modes.
 pub enum AnyTracker<'a> {
     /// Radar only, 9 states.
-    Radar(Tracker<'a, N_RADAR>),
+    Radar(Box<Tracker<'a, N_RADAR>>),
     /// Loose, 12 states.
-    Loose(Tracker<'a, N_LOOSE>),
+    Loose(Box<Tracker<'a, N_LOOSE>>),
     /// Tight, 15 states.
-    Tight(Tracker<'a, N_TIGHT>),
+    Tight(Box<Tracker<'a, N_TIGHT>>),
 }
 
 macro_rules! each {
@@ -35,9 +35,13 @@ impl<'a> AnyTracker<'a> {
     /// A tracker for `mode` at lift-off.
     pub fn new(mode: Mode, setup: Setup<'a>) -> Result<Self, TrackError> {
         Ok(match mode {
-            Mode::Radar => Self::Radar(Tracker::new(mode, setup, StateLayout::PVA)?),
-            Mode::Loose => Self::Loose(Tracker::new(mode, setup, StateLayout::PVA_BIAS)?),
-            Mode::Tight => Self::Tight(Tracker::new(mode, setup, StateLayout::PVA_CLOCK_BIAS)?),
+            Mode::Radar => Self::Radar(Box::new(Tracker::new(mode, setup, StateLayout::PVA)?)),
+            Mode::Loose => Self::Loose(Box::new(Tracker::new(mode, setup, StateLayout::PVA_BIAS)?)),
+            Mode::Tight => Self::Tight(Box::new(Tracker::new(
+                mode,
+                setup,
+                StateLayout::PVA_CLOCK_BIAS,
+            )?)),
         })
     }
 
