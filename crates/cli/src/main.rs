@@ -9,6 +9,7 @@ mod ephemeris;
 mod inspect;
 mod montecarlo;
 mod recorded;
+mod stream;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -109,6 +110,21 @@ enum Command {
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
+    },
+    /// Real-time mode: NDJSON measurements in (stdin or TCP), NDJSON records out.
+    Stream {
+        /// Scenario TOML: epoch, stations and nominal.
+        #[arg(long)]
+        scenario: PathBuf,
+        /// Listen for TCP clients on this loopback address, e.g. 127.0.0.1:7000.
+        #[arg(long)]
+        listen: Option<String>,
+        /// Report interval, s of flight time.
+        #[arg(long, default_value_t = 10.0)]
+        every: f64,
+        /// Mode (radar, loose or tight).
+        #[arg(long, default_value = "tight")]
+        mode: String,
     },
     /// Merge shard outputs (their accumulators.json) into the statistics a
     /// single run gives.
@@ -220,6 +236,15 @@ fn main() -> ExitCode {
             out,
         }),
         Command::Merge { dirs, out } => montecarlo::merge(&dirs, &out),
+        Command::Stream {
+            scenario,
+            listen,
+            every,
+            mode,
+        } => mode
+            .parse::<ascent_track::Mode>()
+            .map_err(|e| format!("--mode: {e}"))
+            .and_then(|mode| stream::run(&scenario, listen.as_deref(), every, mode)),
         Command::Inspect { files } => inspect::run(&files),
         Command::Ephemeris {
             nav,

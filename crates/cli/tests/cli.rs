@@ -363,3 +363,74 @@ fn montecarlo_shards_merge_to_the_whole_run() {
     );
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
+    use std::io::Write;
+    let dir = std::env::temp_dir().join(format!("ascent-stream-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+    let data = dir.join("data");
+    let (code, _, err) = ascent(&[
+        "simulate",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        data.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let lines: Vec<String> = std::fs::read_to_string(data.join("stream.ndjson"))
+        .unwrap()
+        .lines()
+        .filter(|l| l.contains("\"radar\""))
+        .map(str::to_string)
+        .collect();
+    let port = std::net::TcpListener::bind("127.0.0.1:0")
+        .unwrap()
+        .local_addr()
+        .unwrap()
+        .port();
+    let addr = format!("127.0.0.1:{port}");
+    let child = std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args([
+            "stream",
+            "--scenario",
+            scenario.to_str().unwrap(),
+            "--listen",
+            &addr,
+            "--mode",
+            "radar",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut client = (0..200)
+        .find_map(|_| {
+            std::thread::sleep(std::time::Duration::from_millis(50));
+            std::net::TcpStream::connect(&addr).ok()
+        })
+        .expect("the stream listens");
+    for l in &lines {
+        writeln!(client, "{l}").unwrap();
+    }
+    writeln!(client, "not json").unwrap();
+    drop(client);
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let count = |t: &str| {
+        stdout
+            .lines()
+            .filter(|l| l.contains(&format!("\"type\":\"{t}\"")))
+            .count()
+    };
+    assert_eq!(count("disposition"), lines.len());
+    assert_eq!(count("error"), 1);
+    assert!(
+        count("report") >= 50 && count("summary") == 1,
+        "{}",
+        &stdout[stdout.len().saturating_sub(500)..]
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -223,10 +223,14 @@ impl<'a> StreamSession<'a> {
             }
             let p = entry.remove();
             self.released_until = Some(p.measurement.epoch);
-            if let Some(record) = self.tracker.push(&p.measurement) {
-                self.latencies_us
-                    .push(p.arrived.elapsed().as_secs_f64() * 1e6);
-                out.push(disposition(&record, &p.measurement));
+            match self.tracker.push(&p.measurement) {
+                Some(record) => {
+                    self.latencies_us.push(p.arrived.elapsed().as_secs_f64() * 1e6);
+                    out.push(disposition(&record, &p.measurement));
+                }
+                None => out.push(json!({ "type": "disposition", "line": line_of(&p.measurement),
+                    "t_s": (p.measurement.epoch - self.liftoff).to_seconds(), "kind": p.measurement.payload.kind(),
+                    "disposition": "rejected_stage1", "reason": "not_used_in_mode" })),
             }
             out.extend(self.new_reports());
         }
@@ -276,8 +280,16 @@ impl<'a> StreamSession<'a> {
     }
 }
 
+/// The input line a stream measurement came from.
+fn line_of(m: &Measurement) -> usize {
+    m.origin
+        .trim_start_matches("stream:")
+        .parse::<usize>()
+        .unwrap_or(0)
+}
+
 fn disposition(r: &MeasurementRecord, m: &Measurement) -> Value {
-    json!({ "type": "disposition", "line": m.origin.trim_start_matches("stream:").parse::<usize>().unwrap_or(0),
+    json!({ "type": "disposition", "line": line_of(m),
         "t_s": r.t_s, "channel": r.channel, "kind": r.kind, "disposition": r.disposition.as_str(),
         "reason": r.reason, "innovation": r.innovation, "innovation_sigma": r.innovation_sigma })
 }
