@@ -432,5 +432,45 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
         "{}",
         &stdout[stdout.len().saturating_sub(500)..]
     );
+    // The same radar data through `process` (batch) ends in the same state.
+    let report = dir.join("batch");
+    let p = |f: &str| data.join(f).to_str().unwrap().to_string();
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        &p("nominal.csv"),
+        "--stations",
+        &p("stations.csv"),
+        "--radar",
+        &p("radar.csv"),
+        "--mode",
+        "radar",
+        "--out",
+        report.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let batch = std::fs::read_to_string(report.join("deviations_radar.csv")).unwrap();
+    let last_batch: Vec<f64> = batch
+        .lines()
+        .last()
+        .unwrap()
+        .split(',')
+        .take(4)
+        .map(|v| v.parse().unwrap())
+        .collect();
+    let last_stream = stdout
+        .lines()
+        .filter(|l| l.contains("\"type\":\"report\""))
+        .last()
+        .unwrap();
+    let v: serde_json::Value = serde_json::from_str(last_stream).unwrap();
+    assert_eq!(v["t_s"].as_f64().unwrap(), last_batch[0]);
+    for (k, key) in ["dx_m", "dy_m", "dz_m"].iter().enumerate() {
+        let (got, want) = (v[key].as_f64().unwrap(), last_batch[k + 1]);
+        assert!(
+            (got - want).abs() <= 1e-9 * want.abs().max(1.0),
+            "{key}: stream {got} batch {want}"
+        );
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
