@@ -460,8 +460,7 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
         .collect();
     let last_stream = stdout
         .lines()
-        .filter(|l| l.contains("\"type\":\"report\""))
-        .last()
+        .rfind(|l| l.contains("\"type\":\"report\""))
         .unwrap();
     let v: serde_json::Value = serde_json::from_str(last_stream).unwrap();
     assert_eq!(v["t_s"].as_f64().unwrap(), last_batch[0]);
