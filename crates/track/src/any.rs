@@ -60,6 +60,11 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.latest_state())
     }
 
+    /// See [`Tracker::channel_health`].
+    pub fn channel_health(&self) -> Vec<(String, ascent_fusion::ChannelStats)> {
+        each!(self, t => t.channel_health())
+    }
+
     /// See [`Tracker::finish`].
     pub fn finish(self) -> Result<TrackOutput, TrackError> {
         each!(self, t => t.finish())

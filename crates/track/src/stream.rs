@@ -247,6 +247,16 @@ impl<'a> StreamSession<'a> {
                 if let Some(state) = self.tracker.latest_state() {
                     v["state"] = serde_json::to_value(state).unwrap_or(Value::Null);
                 }
+                v["channels"] = self
+                    .tracker
+                    .channel_health()
+                    .iter()
+                    .filter(|(_, st)| st.used + st.rejected + st.failed > 0)
+                    .map(|(name, st)| {
+                        json!({ "channel": name, "used": st.used, "rejected": st.rejected, "failed": st.failed,
+                            "consecutive_rejections": st.consecutive_rejections })
+                    })
+                    .collect();
                 out.push(v);
                 self.next_report_s = row.t_s + self.every_s;
             }

@@ -264,6 +264,19 @@ impl<'a, const N: usize> Tracker<'a, N> {
         self.trajectory.last()
     }
 
+    /// Health of every channel so far: name and its filter statistics.
+    pub fn channel_health(&self) -> Vec<(String, ascent_fusion::ChannelStats)> {
+        (0..self.filter.channel_count())
+            .map(ascent_fusion::ChannelId)
+            .filter_map(|id| {
+                Some((
+                    self.filter.channel_name(id)?.to_string(),
+                    *self.filter.stats(id)?,
+                ))
+            })
+            .collect()
+    }
+
     /// The mode this tracker runs.
     pub fn mode(&self) -> Mode {
         self.mode
