@@ -81,6 +81,7 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
     let elapsed = start.elapsed().as_secs_f64();
     write_json(&args.out.join("accumulators.json"), &acc)?;
     write_outputs(&args.out, &acc, shard.count == 1)?;
+    print_summary(&acc);
     println!(
         "{total} launches (seeds {}..{}) in {elapsed:.1} s ({:.2} launches/s); written to {}",
         seeds.start,
@@ -111,6 +112,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
     })?;
     write_json(&out.join("accumulators.json"), &merged)?;
     write_outputs(out, &merged, true)?;
+    print_summary(&merged);
     println!(
         "{} shards, {} launches merged into {}",
         dirs.len(),
@@ -118,6 +120,34 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
         out.display()
     );
     Ok(())
+}
+
+/// One line per mode on stdout; failed seeds as a warning on stderr.
+fn print_summary(acc: &Accumulators) {
+    let s = stats(acc);
+    let num = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
+    for m in &acc.modes {
+        let r = &s[m.mode.as_str()];
+        println!(
+            "{}: {} runs, σ(H_max) {} km, cutoff RMS {} m / {} m/s, NEES {} (95 % band {} – {})",
+            m.mode,
+            m.runs,
+            num(&r["table6"]["std"]["hmax_km"]),
+            num(&r["cutoff"]["position_rms_m"]),
+            num(&r["cutoff"]["velocity_rms_mps"]),
+            num(&r["nees"]["mean"]),
+            num(&r["nees"]["lower95"]),
+            num(&r["nees"]["upper95"]),
+        );
+        if !m.failed_seeds.is_empty() {
+            eprintln!(
+                "warning: {} seed(s) failed in mode {} and are left out: {:?}",
+                m.failed_seeds.len(),
+                m.mode,
+                m.failed_seeds
+            );
+        }
+    }
 }
 
 fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), String> {
