@@ -111,7 +111,7 @@ impl Default for TrackConfig {
             acceleration_tau_s: 60.0,
             acceleration_sigma_mps2: 0.5,
             event_acceleration_sigma_mps2: 60.0,
-            event_window_s: 6.0,
+            event_window_s: 12.0,
             initial_sigma_pos_m: 5.0,
             initial_sigma_vel_mps: 0.5,
             initial_sigma_clock_bias_m: 3.0e5,
