@@ -8,23 +8,14 @@ use ascent_sim::launch::Prepared;
 use ascent_sim::scenario::Scenario;
 use ascent_track::export::stream_record;
 use ascent_track::stream::StreamSession;
-use ascent_track::{track, Mode, Setup};
+use ascent_track::{track, Mode};
 use serde_json::Value;
 
 #[test]
 fn stream_equals_batch_and_every_line_has_a_record() {
     let prepared = Prepared::new(&Scenario::default()).unwrap();
     let launch = prepared.simulate(4).unwrap();
-    let setup = Setup {
-        nominal: &prepared.nominal,
-        stations: &prepared.scenario.stations,
-        gnss: Some(&prepared.receiver),
-        config: &prepared.scenario.filter,
-        radar_options: Default::default(),
-        truth: None,
-        reference_orbit: None,
-        keep_records: true,
-    };
+    let setup = prepared.setup(None, true);
     let radar_only: Vec<_> = launch
         .measurements
         .iter()

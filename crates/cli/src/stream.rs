@@ -3,7 +3,7 @@
 
 use ascent_sim::launch::Prepared;
 use ascent_track::stream::{StreamSession, DEFAULT_WINDOW_S};
-use ascent_track::{Mode, Setup};
+use ascent_track::Mode;
 use std::io::{BufRead, BufReader, Write};
 use std::net::TcpListener;
 use std::path::Path;
@@ -20,16 +20,7 @@ const QUEUE_LINES: usize = 10_000;
 pub fn run(scenario: &Path, listen: Option<&str>, every_s: f64, mode: Mode) -> Result<(), String> {
     let scenario = crate::recorded::load_scenario(Some(scenario))?;
     let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
-    let setup = Setup {
-        nominal: &prepared.nominal,
-        stations: &prepared.scenario.stations,
-        gnss: Some(&prepared.receiver),
-        config: &prepared.scenario.filter,
-        radar_options: Default::default(),
-        truth: None,
-        reference_orbit: None,
-        keep_records: false,
-    };
+    let setup = prepared.setup(None, false);
     let mut session =
         StreamSession::new(mode, setup, DEFAULT_WINDOW_S, every_s).map_err(|e| e.to_string())?;
     let (tx, rx) = mpsc::sync_channel::<Result<String, String>>(QUEUE_LINES);

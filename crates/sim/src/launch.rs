@@ -172,17 +172,23 @@ impl Prepared {
         mode: Mode,
         keep_records: bool,
     ) -> Result<TrackOutput, LaunchError> {
-        let setup = Setup {
+        let setup = self.setup(Some(&launch.truth), keep_records);
+        Ok(track(mode, setup, &launch.measurements)?)
+    }
+
+    /// The pipeline's set-up for this scenario: its nominal, stations,
+    /// receiver model and filter tuning; `truth` when it is known.
+    pub fn setup<'a>(&'a self, truth: Option<&'a Nominal>, keep_records: bool) -> Setup<'a> {
+        Setup {
             nominal: &self.nominal,
             stations: &self.scenario.stations,
             gnss: Some(&self.receiver),
             config: &self.scenario.filter,
             radar_options: Default::default(),
-            truth: Some(&launch.truth),
+            truth,
             reference_orbit: None,
             keep_records,
-        };
-        Ok(track(mode, setup, &launch.measurements)?)
+        }
     }
 }
 
