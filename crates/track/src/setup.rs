@@ -71,10 +71,10 @@ pub struct ReceiverModel {
 impl Default for ReceiverModel {
     fn default() -> Self {
         Self {
-            pseudorange_sigma_m: 3.0,
+            pseudorange_sigma_m: 2.0,
             pseudorange_rate_sigma_mps: 0.1,
-            pvt_sigma_pos_m: 5.0,
-            pvt_sigma_vel_mps: 0.2,
+            pvt_sigma_pos_m: 2.5,
+            pvt_sigma_vel_mps: 0.1,
             ionosphere: true,
             troposphere: true,
         }
