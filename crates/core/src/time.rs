@@ -79,8 +79,15 @@ pub fn format_gpst(epoch: Epoch) -> String {
 }
 
 /// Seconds from `from` to `to` (scale-independent: hifitime counts TAI).
+/// Two epochs of one continuous time scale (GPST inside Ascent) are
+/// subtracted directly, without hifitime's scale conversion: hot paths call
+/// this. UTC, with its leap seconds, always goes through the conversion.
 pub fn seconds_between(from: Epoch, to: Epoch) -> f64 {
-    (to - from).to_seconds()
+    if from.time_scale == to.time_scale && from.time_scale != TimeScale::UTC {
+        (to.duration - from.duration).to_seconds()
+    } else {
+        (to - from).to_seconds()
+    }
 }
 
 #[cfg(test)]
@@ -94,6 +101,25 @@ mod tests {
         let gps = parse_epoch("2020-06-25T00:00:18 GPST").unwrap();
         assert_eq!(utc, gps);
         assert_eq!(format_gpst(utc), "2020-06-25T00:00:18 GPST");
+    }
+
+    #[test]
+    fn seconds_between_agrees_within_and_across_time_scales() {
+        let a = parse_epoch("2020-06-25T00:00:00 GPST").unwrap();
+        let b = a + Duration::from_seconds(12.25);
+        assert_eq!(seconds_between(a, b), 12.25);
+        let b_utc = b.to_time_scale(TimeScale::UTC);
+        assert_eq!(b_utc.time_scale, TimeScale::UTC);
+        assert!((seconds_between(a, b_utc) - 12.25).abs() < 1e-9);
+        assert!((seconds_between(b_utc, a) + 12.25).abs() < 1e-9);
+        // Across the 2016 leap second, both ends in UTC.
+        let before = parse_epoch("2016-12-31T23:59:59 UTC").unwrap();
+        let after = parse_epoch("2017-01-01T00:00:00 UTC").unwrap();
+        let (u0, u1) = (
+            before.to_time_scale(TimeScale::UTC),
+            after.to_time_scale(TimeScale::UTC),
+        );
+        assert_eq!(seconds_between(u0, u1), 2.0);
     }
 
     #[test]

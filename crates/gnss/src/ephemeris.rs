@@ -18,6 +18,14 @@ pub trait SatelliteSource: Send + Sync {
 
     /// GLONASS frequency channel of `sat`, when known.
     fn glonass_channel(&self, sat: SatId) -> Option<i8>;
+
+    /// Which smooth piece of the source's orbit of `sat` covers `t`: states
+    /// with the same segment lie on one smooth curve, so they may be
+    /// interpolated between ([`crate::table::SatelliteTable`]). A source that
+    /// is smooth everywhere keeps the default, one segment.
+    fn segment(&self, _sat: SatId, _t: Epoch) -> u64 {
+        0
+    }
 }
 
 /// One broadcast record of either kind.
@@ -123,13 +131,17 @@ impl Broadcast {
 }
 
 impl SatelliteSource for Broadcast {
+    /// Each record is one smooth piece: the segment is its reference time
+    /// (whole GPS seconds), `u64::MAX` where no record is valid.
+    fn segment(&self, sat: SatId, t: Epoch) -> u64 {
+        self.select(sat, t)
+            .map_or(u64::MAX, |r| r.reference().to_gpst_seconds().round() as u64)
+    }
+
     fn sat_state(&self, sat: SatId, t: Epoch) -> Result<SatState, EphemerisError> {
         let rec = self
             .select(sat, t)
-            .ok_or_else(|| EphemerisError::NoEphemeris {
-                sat: sat.to_string(),
-                epoch: ascent_core::time::format_gpst(t),
-            })?;
+            .ok_or(EphemerisError::NoEphemeris { sat, epoch: t })?;
         let s = rec.state_at(t);
         let finite = s
             .pos_m

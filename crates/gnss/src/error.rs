@@ -94,12 +94,14 @@ impl GnssError {
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum EphemerisError {
     /// No healthy record of that satellite covers the instant.
-    #[error("no valid ephemeris for {sat} at {epoch}")]
+    /// (Kept as values, formatted only when shown: sources answer this
+    /// often, e.g. for every satellite not in view of an ephemeris.)
+    #[error("no valid ephemeris for {sat} at {}", ascent_core::time::format_gpst(*epoch))]
     NoEphemeris {
         /// The satellite, e.g. `G05`.
-        sat: String,
-        /// The instant, ISO 8601 GPST.
-        epoch: String,
+        sat: crate::sat::SatId,
+        /// The instant.
+        epoch: hifitime::Epoch,
     },
     /// The orbit computation did not converge or gave a non-finite value.
     #[error("orbit computation failed for {0}")]

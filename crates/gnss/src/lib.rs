@@ -40,6 +40,7 @@ pub mod sp3;
 pub mod sp3_source;
 pub mod spp;
 pub mod state;
+pub mod table;
 pub mod text;
 pub mod tools;
 
@@ -48,3 +49,4 @@ pub use error::{EphemerisError, ErrorKind, GnssError};
 pub use sat::{SatId, System};
 pub use sp3_source::Sp3Source;
 pub use state::SatState;
+pub use table::SatelliteTable;

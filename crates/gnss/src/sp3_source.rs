@@ -201,10 +201,7 @@ impl Sp3Source {
 
 impl SatelliteSource for Sp3Source {
     fn sat_state(&self, sat: SatId, t: Epoch) -> Result<SatState, EphemerisError> {
-        let none = || EphemerisError::NoEphemeris {
-            sat: sat.to_string(),
-            epoch: ascent_core::time::format_gpst(t),
-        };
+        let none = || EphemerisError::NoEphemeris { sat, epoch: t };
         let tr = self.tracks.get(&sat).ok_or_else(none)?;
         let dt_s = (t - self.t0).to_seconds();
         let (pos_m, vel_mps) = self.pos_vel(tr, dt_s).ok_or_else(none)?;
@@ -222,6 +219,13 @@ impl SatelliteSource for Sp3Source {
 
     fn glonass_channel(&self, sat: SatId) -> Option<i8> {
         self.channels.get(&sat).copied()
+    }
+
+    /// The interpolating polynomials change only at the samples: the
+    /// segment is the sample interval holding `t`.
+    fn segment(&self, _sat: SatId, t: Epoch) -> u64 {
+        let dt_s = (t - self.t0).to_seconds();
+        self.t_s.partition_point(|&x| x <= dt_s) as u64
     }
 }
 

@@ -111,9 +111,40 @@ pub fn solve_position(
     cfg: &SppConfig,
     start: Vector3<f64>,
 ) -> Result<PositionSolution, SppError> {
+    let start = Receiver {
+        pos_m: start,
+        ..Receiver::default()
+    };
+    solve(src, obs, cfg, &start, false)
+}
+
+/// [`solve_position`] from a prior close to the answer (position, clock
+/// bias and GLONASS offset, e.g. the previous fix moved on by its
+/// velocity): the corrections apply from the first iteration, so a receiver
+/// tracking at 1 Hz converges in two iterations instead of four.
+pub fn solve_position_near(
+    src: &dyn SatelliteSource,
+    obs: &ObsEpoch,
+    cfg: &SppConfig,
+    prior: &Receiver,
+) -> Result<PositionSolution, SppError> {
+    solve(src, obs, cfg, prior, prior.pos_m.norm() > NEAR_EARTH_M)
+}
+
+/// A position this far from the centre is near the Earth's surface or
+/// above it, where the atmospheric corrections mean something, m.
+const NEAR_EARTH_M: f64 = 6.0e6;
+
+fn solve(
+    src: &dyn SatelliteSource,
+    obs: &ObsEpoch,
+    cfg: &SppConfig,
+    start: &Receiver,
+    warm: bool,
+) -> Result<PositionSolution, SppError> {
     let mut excluded = Vec::new();
     loop {
-        let sol = position_once(src, obs, cfg, start, &excluded)?;
+        let sol = position_once(src, obs, cfg, start, warm, &excluded)?;
         let (chi2, dof) = sol.0.chi2;
         if chi2 <= chi2_999(dof) || dof == 0 || excluded.len() >= cfg.max_exclusions {
             let mut s = sol.0;
@@ -141,7 +172,8 @@ fn position_once(
     src: &dyn SatelliteSource,
     obs: &ObsEpoch,
     cfg: &SppConfig,
-    start: Vector3<f64>,
+    start: &Receiver,
+    warm: bool,
     skip: &[SatId],
 ) -> Result<(PositionSolution, SatId), SppError> {
     let cands: Vec<&SatObs> = obs
@@ -153,11 +185,12 @@ fn position_once(
     let has_gps = cands.iter().any(|o| o.sat.system == System::Gps);
     let m = if has_glo && has_gps { 5 } else { 4 };
     let mut rx = Receiver {
-        pos_m: start,
-        ..Receiver::default()
+        vel_mps: Vector3::zeros(),
+        clock_drift_mps: 0.0,
+        ..*start
     };
     for iter in 0..15 {
-        let near = rx.pos_m.norm() > 6.0e6 && iter > 0;
+        let near = rx.pos_m.norm() > NEAR_EARTH_M && (iter > 0 || warm);
         let corr = if near {
             cfg.corrections
         } else {

@@ -4,22 +4,28 @@
 use crate::ascent::{Ascent, AscentError, Event, SteeringOffsets};
 use crate::gnss_data::{GnssTruth, GnssTruthError};
 use crate::scenario::Scenario;
-use crate::sensors::gnss::simulate_gnss;
+use crate::sensors::gnss::{simulate_gnss, Constellation};
 use crate::sensors::radar::simulate_radar;
 use crate::targeting::{target, TargetingError};
 use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_core::nominal::{Nominal, NominalBuildError};
+use ascent_gnss::{Broadcast, SatelliteTable, Sp3Source};
 use ascent_track::{
     merge_by_time, track, GnssSetup, Measurement, Mode, Setup, TrackError, TrackOutput,
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use std::sync::Arc;
 use thiserror::Error;
 
 /// Extra free flight of the truth beyond the nominal's coast, s: covers a
 /// cutoff up to this much earlier than the nominal's.
 const TRUTH_EXTRA_COAST_S: f64 = 60.0;
+
+/// Margin of the satellite tables around the nominal's span, s: covers the
+/// light time (< 0.1 s) and receiver clock offsets (µs) many times over.
+const SKY_TABLE_MARGIN_S: f64 = 10.0;
 
 /// Why a launch could not be simulated or tracked.
 #[derive(Debug, Error)]
@@ -57,7 +63,11 @@ pub struct Prepared {
     pub events: Vec<Event>,
     /// True and broadcast GNSS orbits.
     pub gnss: GnssTruth,
-    /// The filter's receiver set-up.
+    /// The true orbits tabulated over the flight (for speed; µm-exact).
+    pub truth_sats: Arc<SatelliteTable<Sp3Source>>,
+    /// The broadcast orbits tabulated over the flight.
+    pub broadcast_sats: Arc<SatelliteTable<Broadcast>>,
+    /// The filter's receiver set-up (on `broadcast_sats`).
     pub receiver: GnssSetup,
 }
 
@@ -108,21 +118,52 @@ impl Prepared {
         let flight = ascent.fly()?;
         let nominal = flight.to_nominal(ascent.launch_site())?;
         let gnss = GnssTruth::load(&scenario.gnss_data)?;
+        let (first_s, last_s) = nominal.span_s();
+        let at = |t_s: f64| nominal.liftoff() + hifitime::Duration::from_seconds(t_s);
+        let (start, end) = (
+            at(first_s - SKY_TABLE_MARGIN_S),
+            at(last_s + SKY_TABLE_MARGIN_S),
+        );
+        let step_s = ascent_gnss::table::DEFAULT_STEP_S;
+        let sats: Vec<_> = gnss.broadcast.sats().collect();
+        let truth_sats = Arc::new(SatelliteTable::new(
+            gnss.precise.clone(),
+            sats.iter().copied(),
+            start,
+            end,
+            step_s,
+        ));
+        let broadcast_sats = Arc::new(SatelliteTable::new(
+            gnss.broadcast.clone(),
+            sats,
+            start,
+            end,
+            step_s,
+        ));
         let receiver = scenario
             .receiver_model
-            .setup(gnss.broadcast.clone(), gnss.broadcast.klobuchar());
+            .setup(broadcast_sats.clone(), gnss.broadcast.klobuchar());
         Ok(Self {
             scenario: scenario.clone(),
             ascent,
             nominal,
             events: flight.events,
             gnss,
+            truth_sats,
+            broadcast_sats,
             receiver,
         })
     }
 
     /// Draws one launch: dispersed truth, radar and GNSS measurements.
     pub fn simulate(&self, seed: u64) -> Result<Launch, LaunchError> {
+        self.simulate_sensors(seed, true)
+    }
+
+    /// Draws one launch, its GNSS measurements only if `with_gnss` (a
+    /// radar-only study needs none). The truth and the radar measurements
+    /// are the same either way: GNSS draws come last from the seed's stream.
+    pub fn simulate_sensors(&self, seed: u64, with_gnss: bool) -> Result<Launch, LaunchError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let mut ascent = self.scenario.dispersion.apply(&self.ascent, &mut rng);
         // The truth flies on past the nominal's end, whenever its cutoff came.
@@ -142,18 +183,21 @@ impl Prepared {
             .filter(|e| e.name.contains("separation"))
             .map(|e| e.t_s)
             .collect();
-        let gnss = simulate_gnss(
-            &truth,
-            self.gnss.precise.as_ref(),
-            &self.gnss.broadcast,
-            &self.scenario.gnss,
-            &staging_s,
-            &mut rng,
-        );
         // Sensors are simulated over the nominal's span: the truth flies on
         // only so that it can be compared at the nominal's end.
-        let end =
-            self.nominal.liftoff() + hifitime::Duration::from_seconds(self.nominal.span_s().1);
+        let end_s = self.nominal.span_s().1;
+        let sky = Constellation {
+            truth: self.truth_sats.as_ref(),
+            broadcast: &self.gnss.broadcast,
+            receiver: self.broadcast_sats.as_ref(),
+        };
+        let gnss = if with_gnss {
+            let cfg = &self.scenario.gnss;
+            simulate_gnss(&truth, &sky, cfg, &staging_s, end_s, &mut rng)
+        } else {
+            Vec::new()
+        };
+        let end = self.nominal.liftoff() + hifitime::Duration::from_seconds(end_s);
         let mut measurements = merge_by_time(vec![radar, gnss]);
         measurements.retain(|m| m.epoch <= end);
         Ok(Launch {

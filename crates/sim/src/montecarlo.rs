@@ -355,7 +355,8 @@ pub fn merge(a: &Accumulators, b: &Accumulators) -> Result<Accumulators, MergeEr
 fn one_seed(prepared: &Prepared, seed: u64, modes: &[Mode]) -> Accumulators {
     let mut acc = Accumulators::new(&prepared.scenario.name, modes);
     acc.seeds.push([seed, seed + 1]);
-    let launch = prepared.simulate(seed).ok();
+    let with_gnss = modes.iter().any(|m| *m != Mode::Radar);
+    let launch = prepared.simulate_sensors(seed, with_gnss).ok();
     for m in &mut acc.modes {
         let out = launch
             .as_ref()

@@ -12,7 +12,7 @@ use ascent_gnss::nav::read_nav;
 use ascent_gnss::sp3::read_sp3;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, Sp3Source, System};
 use ascent_sim::sensors::clock::ClockConfig;
-use ascent_sim::sensors::{simulate_gnss, GnssSimConfig};
+use ascent_sim::sensors::{simulate_gnss, Constellation, GnssSimConfig};
 use ascent_track::{Measurement, Payload};
 use hifitime::Duration;
 use nalgebra::{Matrix3, Vector3};
@@ -57,7 +57,8 @@ fn world() -> &'static World {
 fn run(cfg: &GnssSimConfig, seed: u64) -> Vec<Measurement> {
     let w = world();
     let mut rng = ChaCha8Rng::seed_from_u64(seed);
-    simulate_gnss(w.truth, &w.sp3, &w.broadcast, cfg, &w.events_s, &mut rng)
+    let sky = Constellation::new(&w.sp3, &w.broadcast);
+    simulate_gnss(w.truth, &sky, cfg, &w.events_s, f64::INFINITY, &mut rng)
 }
 
 /// Earth rotation rate, rad/s (IS-GPS-200).

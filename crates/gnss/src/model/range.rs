@@ -106,26 +106,44 @@ fn rot_z(angle_rad: f64) -> Matrix3<f64> {
 }
 
 /// Light-time solution: (τ, satellite state at t_r − τ, R₃(ωτ)).
+///
+/// Newton's method on h(τ) = |R₃(ωτ) r_s(t_r − τ) − r_r| / c − τ, with
+/// h'(τ) = û·f'(τ)/c − 1 from the satellite's velocity: from the 75-ms
+/// start it meets the 1e-12-s tolerance in two or three satellite
+/// evaluations (the plain fixed-point iteration needs four or five).
 fn light_time(
     src: &dyn SatelliteSource,
     sat: SatId,
     t_r: Epoch,
     r_r: &Vector3<f64>,
 ) -> Result<(f64, SatState, Matrix3<f64>), EphemerisError> {
+    const MAX_ITERATIONS: usize = 10;
+    const TOLERANCE_S: f64 = 1e-12;
     let mut tau = 0.075;
-    for _ in 0..10 {
+    for _ in 0..MAX_ITERATIONS {
         let s = src.sat_state(sat, t_r - Duration::from_seconds(tau))?;
         let rot = rot_z(OMEGA_E_RADPS * tau);
-        let next = (rot * s.pos_m - r_r).norm() / C;
-        if (next - tau).abs() < 1e-12 {
-            let s = src.sat_state(sat, t_r - Duration::from_seconds(next))?;
-            return Ok((next, s, rot_z(OMEGA_E_RADPS * next)));
+        let los = rot * s.pos_m - r_r;
+        let g = los.norm();
+        let df_dtau = d_rot_z(&rot) * s.pos_m * OMEGA_E_RADPS - rot * s.vel_mps;
+        let slope = los.dot(&df_dtau) / (g * C) - 1.0;
+        let step = (g / C - tau) / slope;
+        if step.abs() < TOLERANCE_S {
+            // τ solves the equation to 1e-12 s: keep the state evaluated
+            // there, and report the light time of its range (they differ by
+            // less than the tolerance).
+            return Ok((g / C, s, rot));
         }
-        tau = next;
+        tau -= step;
     }
     Err(EphemerisError::Numerical(format!(
         "{sat}: light time did not converge"
     )))
+}
+
+/// dR₃(θ)/dθ, from R₃(θ).
+fn d_rot_z(rot: &Matrix3<f64>) -> Matrix3<f64> {
+    Matrix3::new(0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0) * rot
 }
 
 fn north_up_east(g: &Geodetic) -> [Vector3<f64>; 3] {
@@ -172,8 +190,7 @@ pub fn predict(
     }
     let u = los / g;
     // ∂f/∂τ = ω R₃'(ωτ) r_s − R₃ v_s, with R₃' = dR₃/dθ.
-    let d_rot = Matrix3::new(0.0, 1.0, 0.0, -1.0, 0.0, 0.0, 0.0, 0.0, 0.0) * rot;
-    let df_dtau = d_rot * s.pos_m * OMEGA_E_RADPS - rot * s.vel_mps;
+    let df_dtau = d_rot_z(&rot) * s.pos_m * OMEGA_E_RADPS - rot * s.vel_mps;
     let k = 1.0 / (1.0 - u.dot(&df_dtau) / C);
     let v_s = rot * s.vel_mps;
     let dg_dr = -u * k;

@@ -35,7 +35,6 @@ use ascent_gnss::spp::SppConfig;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, System};
 use ascent_track::{Measurement, Payload};
 use hifitime::{Duration, Epoch};
-use nalgebra::Vector3;
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
@@ -214,31 +213,57 @@ impl GnssSimConfig {
     }
 }
 
-/// Simulates the receiver over the truth: at `rate_hz` (tags k / rate from
-/// lift-off, GPST), every visible satellite's pseudorange and
-/// pseudorange-rate, and at `pvt_rate_hz` the receiver's solution from them
-/// with the broadcast ephemeris. `truth_sats` gives the true satellite
-/// states (precise orbit); `broadcast` decides which satellites the
-/// receiver tracks and gives the Klobuchar coefficients and GLONASS
-/// channels. No measurement for `lock_loss_s` after each of `events_s`.
-/// Time-ordered by tag. Never fails (unusable settings are clamped or
-/// ignored; see [`GnssSimConfig::validate`]).
+/// The satellites a receiver simulation sees.
+#[derive(Clone, Copy)]
+pub struct Constellation<'a> {
+    /// The true satellite states (a precise orbit, or a table of one).
+    pub truth: &'a dyn SatelliteSource,
+    /// The broadcast file: which satellites the receiver tracks, the
+    /// Klobuchar coefficients and the GLONASS channels.
+    pub broadcast: &'a Broadcast,
+    /// The receiver's ephemeris: `broadcast` itself, or a
+    /// [`ascent_gnss::SatelliteTable`] of it for speed.
+    pub receiver: &'a dyn SatelliteSource,
+}
+
+impl<'a> Constellation<'a> {
+    /// Truth from `truth`, the receiver's ephemeris straight from `broadcast`.
+    pub fn new(truth: &'a dyn SatelliteSource, broadcast: &'a Broadcast) -> Self {
+        Self {
+            truth,
+            broadcast,
+            receiver: broadcast,
+        }
+    }
+}
+
+/// Simulates the receiver over the truth up to `until_s` from lift-off: at
+/// `rate_hz` (tags k / rate from lift-off, GPST), every visible satellite's
+/// pseudorange and pseudorange-rate, and at `pvt_rate_hz` the receiver's
+/// solution from them with the receiver's ephemeris. The satellites are
+/// measured from `sky.truth`; `sky.receiver` decides which satellites the
+/// receiver tracks (those it has an ephemeris for). No measurement for
+/// `lock_loss_s` after each of `events_s`. Time-ordered by tag. Never fails
+/// (unusable settings are clamped or ignored; see
+/// [`GnssSimConfig::validate`]).
 pub fn simulate_gnss(
     truth: &Nominal,
-    truth_sats: &dyn SatelliteSource,
-    broadcast: &Broadcast,
+    sky: &Constellation,
     cfg: &GnssSimConfig,
     events_s: &[f64],
+    until_s: f64,
     rng: &mut ChaCha8Rng,
 ) -> Vec<Measurement> {
     let (start_s, end_s) = truth.span_s();
+    let end_s = end_s.min(until_s);
+    let broadcast = sky.broadcast;
     let systems = cfg.system_list();
     let sats: Vec<SatId> = broadcast
         .sats()
         .filter(|s| systems.contains(&s.system))
         .collect();
     let mut clock = ReceiverClock::new(&cfg.clock, start_s);
-    let mut last_fix = Vector3::zeros();
+    let mut last_fix: Option<super::pvt::ReceiverSolution> = None;
     let mut out = Vec::new();
     for t_s in super::sample_times_s(start_s, end_s, cfg.rate_hz) {
         clock.advance_to(t_s, rng);
@@ -259,19 +284,19 @@ pub fn simulate_gnss(
             glonass_offset_m: cfg.glonass_offset_m,
         };
         let epoch = truth.liftoff() + Duration::from_seconds(t_s);
-        let sky = Sky {
-            truth_sats,
-            broadcast,
+        let seen = Sky {
+            sky,
             cfg,
             sats: &sats,
         };
-        let (obs, gross_sats) = sky.observe(epoch, &rx, rng, &mut out);
+        let (obs, gross_sats) = seen.observe(epoch, &rx, rng, &mut out);
         if cfg.is_pvt_epoch(t_s) {
-            let fix = receiver_solution(broadcast, &obs, &cfg.spp(broadcast), last_fix);
+            let prior = last_fix.as_ref().map(|f| f.prior_at(epoch));
+            let spp = cfg.spp(broadcast);
+            let fix = receiver_solution(sky.receiver, &obs, &spp, prior.as_ref());
             // A fix for an instant before the truth starts (the clock bias
             // moves it back) describes no part of the flight: dropped.
             if let Some(fix) = fix.filter(|f| truth.state_at(f.epoch).is_ok()) {
-                last_fix = fix.r_ecef_m;
                 let fault = fix.used.iter().any(|s| gross_sats.contains(s));
                 out.push(Measurement {
                     epoch: fix.epoch,
@@ -284,6 +309,7 @@ pub fn simulate_gnss(
                     origin: SIM_ORIGIN.to_string(),
                     fault: Some(fault),
                 });
+                last_fix = Some(fix);
             }
         }
     }
@@ -293,8 +319,7 @@ pub fn simulate_gnss(
 
 /// What the receiver sees at one epoch.
 struct Sky<'a> {
-    truth_sats: &'a dyn SatelliteSource,
-    broadcast: &'a Broadcast,
+    sky: &'a Constellation<'a>,
     cfg: &'a GnssSimConfig,
     sats: &'a [SatId],
 }
@@ -311,7 +336,7 @@ impl Sky<'_> {
         out: &mut Vec<Measurement>,
     ) -> (ObsEpoch, Vec<SatId>) {
         let cfg = self.cfg;
-        let corr = cfg.corrections(self.broadcast);
+        let corr = cfg.corrections(self.sky.broadcast);
         let mask_rad = cfg.elevation_mask_deg.to_radians();
         let mut obs = ObsEpoch {
             epoch,
@@ -321,10 +346,10 @@ impl Sky<'_> {
         };
         let mut gross_sats = Vec::new();
         for &sat in self.sats {
-            if self.broadcast.sat_state(sat, epoch).is_err() {
+            if self.sky.receiver.sat_state(sat, epoch).is_err() {
                 continue;
             }
-            let Ok(p) = predict(self.truth_sats, sat, epoch, rx, &corr) else {
+            let Ok(p) = predict(self.sky.truth, sat, epoch, rx, &corr) else {
                 continue;
             };
             if !satellite_visible(
@@ -345,7 +370,7 @@ impl Sky<'_> {
             if gross.is_some() {
                 gross_sats.push(sat);
             }
-            let lambda = wavelength_m(sat, self.broadcast.glonass_channel(sat));
+            let lambda = wavelength_m(sat, self.sky.broadcast.glonass_channel(sat));
             obs.sats.push(SatObs {
                 sat,
                 c1c_m: Some(pr_m),

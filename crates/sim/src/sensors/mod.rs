@@ -21,7 +21,7 @@ pub mod pvt;
 pub mod radar;
 pub mod visibility;
 
-pub use gnss::{simulate_gnss, GnssSimConfig};
+pub use gnss::{simulate_gnss, Constellation, GnssSimConfig};
 pub use radar::{simulate_radar, Dropout, RadarSimConfig, TimeTagFault};
 
 use ascent_track::Measurement;

@@ -3,8 +3,9 @@
 //! ephemeris, as a real receiver computes it.
 
 use ascent_core::earth::SPEED_OF_LIGHT_MPS as C;
+use ascent_gnss::model::Receiver;
 use ascent_gnss::obs::ObsEpoch;
-use ascent_gnss::spp::{solve_position, solve_velocity, SppConfig};
+use ascent_gnss::spp::{solve_position, solve_position_near, solve_velocity, SppConfig};
 use ascent_gnss::{SatId, SatelliteSource};
 use hifitime::{Duration, Epoch};
 use nalgebra::Vector3;
@@ -26,21 +27,43 @@ pub struct ReceiverSolution {
     pub sigma_vel_mps: f64,
     /// Solved receiver clock bias, m.
     pub clock_bias_m: f64,
+    /// Solved GLONASS − GPS offset, m, when both systems were used.
+    pub glonass_offset_m: Option<f64>,
     /// Satellites the position solution used (after χ² exclusions).
     pub used: Vec<SatId>,
 }
 
+impl ReceiverSolution {
+    /// This fix moved on to the tag `t` (GPST) by its velocity: the prior of
+    /// the next epoch's solution.
+    pub fn prior_at(&self, t: Epoch) -> Receiver {
+        let dt_s = ascent_core::time::seconds_between(self.epoch, t);
+        Receiver {
+            pos_m: self.r_ecef_m + self.v_ecef_mps * dt_s,
+            vel_mps: self.v_ecef_mps,
+            clock_bias_m: self.clock_bias_m,
+            clock_drift_mps: 0.0,
+            glonass_offset_m: self.glonass_offset_m.unwrap_or(0.0),
+        }
+    }
+}
+
 /// Solves position, clock, velocity and drift of one epoch of observations
-/// with `broadcast` (the receiver's ephemeris), starting from `start`
-/// (e.g. the previous fix; the Earth's centre works). `None` when either
-/// solution fails (too few satellites, divergence).
+/// with `broadcast` (the receiver's ephemeris), from `prior` (e.g. the
+/// previous fix moved on, [`ReceiverSolution::prior_at`]) or, without one,
+/// from the Earth's centre. `None` when either solution fails (too few
+/// satellites, divergence).
 pub fn receiver_solution(
     broadcast: &dyn SatelliteSource,
     obs: &ObsEpoch,
     spp: &SppConfig,
-    start: Vector3<f64>,
+    prior: Option<&Receiver>,
 ) -> Option<ReceiverSolution> {
-    let pos = solve_position(broadcast, obs, spp, start).ok()?;
+    let pos = match prior {
+        Some(p) => solve_position_near(broadcast, obs, spp, p),
+        None => solve_position(broadcast, obs, spp, Vector3::zeros()),
+    }
+    .ok()?;
     let vel = solve_velocity(broadcast, obs, spp, &pos).ok()?;
     let rms = |trace: f64| (trace.max(0.0) / 3.0).sqrt();
     Some(ReceiverSolution {
@@ -50,6 +73,7 @@ pub fn receiver_solution(
         sigma_pos_m: rms(pos.pos_cov_m2.trace()),
         sigma_vel_mps: rms(vel.vel_cov_m2ps2.trace()),
         clock_bias_m: pos.clock_bias_m,
+        glonass_offset_m: pos.glonass_offset_m,
         used: pos.used,
     })
 }
