@@ -369,32 +369,43 @@ fn one_seed(prepared: &Prepared, seed: u64, modes: &[Mode]) -> Accumulators {
     acc
 }
 
+/// Launches tracked in parallel before their accumulators are folded into
+/// the total: bounds memory whatever the number of runs, and, being fixed,
+/// keeps the fold order (seed order) independent of the thread count.
+const CHUNK_SEEDS: u64 = 64;
+
 /// Runs the launches of `seeds` in parallel (rayon's pool) and tracks each
 /// in `modes`; `on_done` is called after each launch (for progress). The
-/// result does not depend on the number of threads.
+/// result does not depend on the number of threads: each seed's
+/// accumulators are folded into the total in seed order. Memory stays flat
+/// in the number of seeds (a chunk of [`CHUNK_SEEDS`] at a time).
 pub fn run(
     prepared: &Prepared,
     seeds: Range<u64>,
     modes: &[Mode],
     on_done: &(dyn Fn() + Sync),
 ) -> Accumulators {
-    let partials: Vec<Accumulators> = seeds
-        .clone()
-        .into_par_iter()
-        .map(|seed| {
-            let acc = one_seed(prepared, seed, modes);
-            on_done();
-            acc
-        })
-        .collect();
     let mut acc = Accumulators::new(&prepared.scenario.name, modes);
     if !seeds.is_empty() {
         acc.seeds.push([seeds.start, seeds.end]);
     }
-    for p in &partials {
-        for (m, o) in acc.modes.iter_mut().zip(&p.modes) {
-            m.merge(o);
+    let mut from = seeds.start;
+    while from < seeds.end {
+        let to = from.saturating_add(CHUNK_SEEDS).min(seeds.end);
+        let partials: Vec<Accumulators> = (from..to)
+            .into_par_iter()
+            .map(|seed| {
+                let one = one_seed(prepared, seed, modes);
+                on_done();
+                one
+            })
+            .collect();
+        for p in &partials {
+            for (m, o) in acc.modes.iter_mut().zip(&p.modes) {
+                m.merge(o);
+            }
         }
+        from = to;
     }
     acc
 }

@@ -78,11 +78,17 @@ fn two_shards_of_four_merge_to_one_run_of_eight() {
     check_merge(8, 2, &[Mode::Radar]);
 }
 
-/// The brief's full check (4 × 10 seeds, every mode): minutes in the test
-/// profile, so run with `cargo test --release -- --ignored`.
+/// The check, 4 × 10 seeds, radar-only (no GNSS simulated: seconds).
+#[test]
+fn four_shards_of_ten_merge_to_one_run_of_forty() {
+    check_merge(40, 4, &[Mode::Radar]);
+}
+
+/// The same in every mode: a minute in the test profile, so run with
+/// `cargo test --release -- --ignored`.
 #[test]
 #[ignore]
-fn four_shards_of_ten_merge_to_one_run_of_forty() {
+fn four_shards_of_ten_merge_to_one_run_of_forty_every_mode() {
     check_merge(40, 4, &Mode::ALL);
 }
 
