@@ -15,7 +15,15 @@ pub const DEVIATION_COLUMNS: [&str; 13] = [
 ];
 
 /// Columns appended to `deviations_<mode>.csv` when a truth exists.
-pub const TRUTH_COLUMNS: [&str; 3] = ["true_dx_m", "true_dy_m", "true_dz_m"];
+pub const TRUTH_COLUMNS: [&str; 7] = [
+    "true_dx_m",
+    "true_dy_m",
+    "true_dz_m",
+    "true_dvx_mps",
+    "true_dvy_mps",
+    "true_dvz_mps",
+    "nees",
+];
 
 /// Columns of `trajectory_<mode>.csv`, in order.
 pub const TRAJECTORY_COLUMNS: [&str; 9] = [
@@ -78,7 +86,16 @@ pub fn deviations_csv(rows: &[DeviationRow], truth: bool) -> String {
             num(&mut out, *v);
         }
         if truth {
-            for v in [r.true_dx_m, r.true_dy_m, r.true_dz_m] {
+            let truths = [
+                r.true_dx_m,
+                r.true_dy_m,
+                r.true_dz_m,
+                r.true_dvx_mps,
+                r.true_dvy_mps,
+                r.true_dvz_mps,
+                r.nees,
+            ];
+            for v in truths {
                 out.push(',');
                 opt(&mut out, v);
             }

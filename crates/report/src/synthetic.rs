@@ -75,6 +75,10 @@ pub fn deviations(mode: Mode, truth: bool) -> Vec<DeviationRow> {
                 true_dx_m: truth.then_some(tr[0]),
                 true_dy_m: truth.then_some(tr[1]),
                 true_dz_m: truth.then_some(tr[2]),
+                true_dvx_mps: truth.then_some(v[0]),
+                true_dvy_mps: truth.then_some(v[1]),
+                true_dvz_mps: truth.then_some(v[2]),
+                nees: truth.then_some(6.0),
             }
         })
         .collect()

@@ -94,7 +94,13 @@ fn every_file_is_written_with_the_exact_headers() {
         for mode in ["radar", "loose", "tight"] {
             let dev = first_line(&dir.0.join(format!("deviations_{mode}.csv")));
             if truth {
-                assert_eq!(dev, format!("{DEV},true_dx_m,true_dy_m,true_dz_m"));
+                assert_eq!(
+                    dev,
+                    format!(
+                        "{DEV},true_dx_m,true_dy_m,true_dz_m,\
+                         true_dvx_mps,true_dvy_mps,true_dvz_mps,nees"
+                    )
+                );
             } else {
                 assert_eq!(dev, DEV);
             }
@@ -146,6 +152,8 @@ fn csv_files_read_back_to_the_same_numbers() {
             assert_eq!(of(&r[13]), d.true_dx_m);
             assert_eq!(of(&r[14]), d.true_dy_m);
             assert_eq!(of(&r[15]), d.true_dz_m);
+            assert_eq!(of(&r[16]), d.true_dvx_mps);
+            assert_eq!(of(&r[19]), d.nees);
         }
 
         let (_, rows) = read_csv(&dir.0.join(format!("trajectory_{mode}.csv")));

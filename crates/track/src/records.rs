@@ -40,6 +40,16 @@ pub struct DeviationRow {
     pub true_dy_m: Option<f64>,
     /// True deviation along NSSK Z, m (simulation only).
     pub true_dz_m: Option<f64>,
+    /// True velocity deviation along NSSK X, m/s (simulation only).
+    pub true_dvx_mps: Option<f64>,
+    /// True velocity deviation along NSSK Y, m/s (simulation only).
+    pub true_dvy_mps: Option<f64>,
+    /// True velocity deviation along NSSK Z, m/s (simulation only).
+    pub true_dvz_mps: Option<f64>,
+    /// NEES of the position-velocity error with the filter's full 6×6
+    /// covariance (simulation only; χ² with 6 degrees of freedom when the
+    /// filter is consistent).
+    pub nees: Option<f64>,
 }
 
 /// One row of `trajectory_<mode>.csv`: the ECEF estimate after a

@@ -58,10 +58,15 @@ pub fn deviation_row<const N: usize>(
     let s = (j * p * j.transpose())
         .diagonal()
         .map(|v| v.max(0.0).sqrt());
-    let truth_nssk = match truth {
-        Some(t) => Some(j * true_deviation_ssk(nominal, t, t_s)?),
+    let truth_ssk = match truth {
+        Some(t) => Some(true_deviation_ssk(nominal, t, t_s)?),
         None => None,
     };
+    let truth_nssk = truth_ssk.map(|t| j * t);
+    let nees = truth_ssk.and_then(|t| {
+        let e = x - t;
+        Some(e.dot(&p.cholesky()?.solve(&e)))
+    });
     Ok(DeviationRow {
         t_s,
         dx_m: d[0],
@@ -79,6 +84,10 @@ pub fn deviation_row<const N: usize>(
         true_dx_m: truth_nssk.map(|t| t[0]),
         true_dy_m: truth_nssk.map(|t| t[1]),
         true_dz_m: truth_nssk.map(|t| t[2]),
+        true_dvx_mps: truth_nssk.map(|t| t[3]),
+        true_dvy_mps: truth_nssk.map(|t| t[4]),
+        true_dvz_mps: truth_nssk.map(|t| t[5]),
+        nees,
     })
 }
 
@@ -128,19 +137,6 @@ pub fn trajectory_row<const N: usize>(
         sigma_pos_m: trace_sigma(&p, 0),
         sigma_vel_mps: trace_sigma(&p, 3),
     }
-}
-
-/// NEES of the position-velocity deviation against the truth at `t_s`.
-pub fn nees_pos_vel<const N: usize>(
-    filter: &Filter<N>,
-    nominal: &Nominal,
-    truth: &Nominal,
-    t_s: f64,
-) -> Option<f64> {
-    let (x, p) = pos_vel(filter);
-    let e = x - true_deviation_ssk(nominal, truth, t_s).ok()?;
-    let chol = p.cholesky()?;
-    Some(e.dot(&chol.solve(&e)))
 }
 
 /// The state at the orbit epoch `t_s`: accuracy against the truth, and the

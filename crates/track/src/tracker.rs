@@ -8,7 +8,7 @@ use crate::output::{Consistency, Timing, TrackOutput};
 use crate::records::{
     DeviationRow, DispositionKind, MeasurementCounts, MeasurementRecord, TrajectoryRow,
 };
-use crate::report::{cutoff_and_orbit, deviation_row, nees_pos_vel, trajectory_row};
+use crate::report::{cutoff_and_orbit, deviation_row, trajectory_row};
 use crate::setup::Setup;
 use crate::stage1::{check_order, check_values, Stage1Reject};
 use crate::tuning::Tuning;
@@ -245,11 +245,9 @@ impl<'a, const N: usize> Tracker<'a, N> {
         let Ok(row) = deviation_row(&self.filter, self.setup.nominal, self.setup.truth, t_s) else {
             return;
         };
-        if let Some(truth) = self.setup.truth {
-            if let Some(nees) = nees_pos_vel(&self.filter, self.setup.nominal, truth, t_s) {
-                self.nees.0 += nees;
-                self.nees.1 += 1;
-            }
+        if let Some(nees) = row.nees {
+            self.nees.0 += nees;
+            self.nees.1 += 1;
         }
         self.deviations.push(row);
     }
