@@ -93,9 +93,11 @@ pub fn skew(w: &Vector3<f64>) -> Matrix3<f64> {
     Matrix3::new(0.0, -w.z, w.y, w.z, 0.0, -w.x, -w.y, w.x, 0.0)
 }
 
-/// Continuous A and L Q_c Lᵀ of the kinematic block (K = 3 · chain length).
+/// Continuous A and L Q_c Lᵀ of the kinematic block (K = 3 · chain length);
+/// the driving noise is `kin.q()` · `shape` across the axes.
 pub fn continuous_kinematics<const K: usize>(
     kin: &Kinematics,
+    shape: &[[f64; 3]; 3],
     dynamics: &Dynamics,
 ) -> (SMatrix<f64, K, K>, SMatrix<f64, K, K>) {
     let len = kin.chain_len();
@@ -114,8 +116,10 @@ pub fn continuous_kinematics<const K: usize>(
             set(&mut a, 3 + i, 6 + i, 1.0);
             set(&mut a, 6 + i, 6 + i, -kin.beta());
         }
-        let driven = 3 * (len - 1) + i;
-        set(&mut lqlt, driven, driven, kin.q());
+        let driven = 3 * (len - 1);
+        for (j, s) in shape[i].iter().enumerate() {
+            set(&mut lqlt, driven + i, driven + j, kin.q() * s);
+        }
     }
     (a, lqlt)
 }
@@ -134,11 +138,19 @@ impl ProcessModel {
         phi.fill_with_identity();
         q.fill(0.0);
         if self.kinematics.chain_len() == 3 {
-            let (a, l) = continuous_kinematics::<9>(&self.kinematics, dynamics);
+            let (a, l) = continuous_kinematics::<9>(
+                &self.kinematics,
+                &self.acceleration_shape_ssk,
+                dynamics,
+            );
             let (pk, qk) = van_loan::<9, 18>(&a, &l, dt_s);
             embed(&pk, &qk, phi, q);
         } else {
-            let (a, l) = continuous_kinematics::<6>(&self.kinematics, dynamics);
+            let (a, l) = continuous_kinematics::<6>(
+                &self.kinematics,
+                &self.acceleration_shape_ssk,
+                dynamics,
+            );
             let (pk, qk) = van_loan::<6, 12>(&a, &l, dt_s);
             embed(&pk, &qk, phi, q);
         }

@@ -130,6 +130,17 @@ pub struct ProcessModel {
     pub q_glonass_offset_m2ps: f64,
     /// The GNSS position bias per axis, a first-order Gauss–Markov process.
     pub gnss_bias: GaussMarkov,
+    /// Shape Σ of the kinematic driving noise across the SSK axes: the
+    /// noise density is `kinematics.q()` · Σ (identity: the same on every
+    /// axis). A vehicle's acceleration errors lie mostly along its thrust,
+    /// so the caller may orient Σ along it (symmetric, positive
+    /// semi-definite; rows x, y, z).
+    #[serde(default = "identity3")]
+    pub acceleration_shape_ssk: [[f64; 3]; 3],
+}
+
+fn identity3() -> [[f64; 3]; 3] {
+    [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]]
 }
 
 /// A first-order Gauss–Markov process ẋ = −x/τ + w of steady-state σ.
@@ -162,7 +173,17 @@ impl ProcessModel {
                 tau_s: 3600.0,
                 sigma: 2.0,
             },
+            acceleration_shape_ssk: identity3(),
         }
+    }
+
+    /// Whether the acceleration shape is symmetric, finite and positive
+    /// semi-definite (its leading minors and diagonal are ≥ 0).
+    fn shape_is_valid(&self) -> bool {
+        let m = Matrix3::from_fn(|i, j| self.acceleration_shape_ssk[i][j]);
+        let symmetric = (m - m.transpose()).abs().max() <= 1e-12 * m.abs().max();
+        let eig = m.symmetric_eigenvalues();
+        m.iter().all(|v| v.is_finite()) && symmetric && eig.min() >= -1e-12 * eig.max().abs()
     }
 
     /// Checks that the model fits `layout` and its parameters are valid.
@@ -189,6 +210,12 @@ impl ProcessModel {
                 return Err(FusionError::Config { what, value });
             }
         }
+        if !self.shape_is_valid() {
+            return Err(FusionError::Config {
+                what: "acceleration shape (symmetric, positive semi-definite)",
+                value: self.acceleration_shape_ssk[0][0],
+            });
+        }
         Ok(())
     }
 
@@ -204,11 +231,15 @@ impl ProcessModel {
         q.fill(0.0);
         let (phi_axis, q_axis) = self.kinematics.axis_transition(dt_s);
         let len = self.kinematics.chain_len();
-        for axis in 0..3 {
+        let shape = &self.acceleration_shape_ssk;
+        for (axis, row) in shape.iter().enumerate() {
             for j in 0..len {
                 for l in 0..len {
                     set(phi, 3 * j + axis, 3 * l + axis, phi_axis[(j, l)]);
-                    set(q, 3 * j + axis, 3 * l + axis, q_axis[(j, l)]);
+                    // The axes share one dynamics, so Q is Q_axis ⊗ Σ.
+                    for (other, s) in row.iter().enumerate() {
+                        set(q, 3 * j + axis, 3 * l + other, q_axis[(j, l)] * s);
+                    }
                 }
             }
         }

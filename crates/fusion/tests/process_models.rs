@@ -122,7 +122,7 @@ fn model_c_matches_fine_step_integration() {
             sigma_mps2: 0.5,
         },
     ] {
-        let (a, lql) = continuous_kinematics::<9>(&kin, &d);
+        let (a, lql) = continuous_kinematics::<9>(&kin, &I3, &d);
         for dt in [1.0, 10.0] {
             let (pv, qv) = van_loan::<9, 18>(&a, &lql, dt);
             let (pi, qi) = integrate(&a, &lql, dt, 20_000);
@@ -146,17 +146,66 @@ fn model_c_matches_fine_step_integration() {
         }
     }
     let kin = Kinematics::WhiteAcceleration { q_m2ps3: 2.0 };
-    let (a, lql) = continuous_kinematics::<6>(&kin, &d);
+    let (a, lql) = continuous_kinematics::<6>(&kin, &I3, &d);
     let (pv, qv) = van_loan::<6, 12>(&a, &lql, 5.0);
     let (pi, qi) = integrate(&a, &lql, 5.0, 20_000);
     assert!(rel((pv - pi).norm(), pi.norm()) < 1e-11 && rel((qv - qi).norm(), qi.norm()) < 1e-11);
+}
+
+/// The isotropic shape.
+const I3: [[f64; 3]; 3] = [[1.0, 0.0, 0.0], [0.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+
+/// A noise shaped along a thrust direction (Σ = û ûᵀ σ∥² + …): the closed
+/// form (Q_axis ⊗ Σ) against the fine-step integration of the same
+/// continuous model without gravity gradient or rotation, and against the
+/// isotropic Q rotated into the thrust axes.
+#[test]
+fn shaped_acceleration_noise_matches_integration_and_rotation() {
+    let u = Vector3::new(0.6, 0.8, 0.0);
+    let n = Vector3::new(-0.8, 0.6, 0.0);
+    let z = Vector3::z();
+    let shape_m = u * u.transpose() * 4.0 + n * n.transpose() * 0.25 + z * z.transpose() * 0.01;
+    let shape: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|j| shape_m[(i, j)]));
+    let kin = Kinematics::GaussMarkovAcceleration {
+        tau_s: 30.0,
+        sigma_mps2: 0.3,
+    };
+    let mut model = ProcessModel::new(kin);
+    model.acceleration_shape_ssk = shape;
+    let dt = 7.0;
+    let (mut phi, mut q) = (SMatrix::<f64, 9, 9>::zeros(), SMatrix::<f64, 9, 9>::zeros());
+    model.discretize(&StateLayout::PVA, dt, &mut phi, &mut q);
+    let (a, lql) = continuous_kinematics::<9>(&kin, &shape, &Dynamics::none());
+    let (_, qi) = integrate(&a, &lql, dt, 20_000);
+    assert!(
+        rel((q - qi).norm(), qi.norm()) < 1e-11,
+        "{:e}",
+        rel((q - qi).norm(), qi.norm())
+    );
+    // In thrust axes (u, n, z) the blocks are the isotropic ones scaled.
+    let (mut phi1, mut q1) = (SMatrix::<f64, 9, 9>::zeros(), SMatrix::<f64, 9, 9>::zeros());
+    ProcessModel::new(kin).discretize(&StateLayout::PVA, dt, &mut phi1, &mut q1);
+    assert_eq!(phi, phi1);
+    let r = nalgebra::Matrix3::from_rows(&[u.transpose(), n.transpose(), z.transpose()]);
+    for (j, l) in [(0, 0), (1, 2), (2, 2)] {
+        let block = r * q.fixed_view::<3, 3>(3 * j, 3 * l) * r.transpose();
+        let iso = q1[(3 * j, 3 * l)];
+        for (k, w) in [4.0, 0.25, 0.01].iter().enumerate() {
+            assert!((block[(k, k)] - iso * w).abs() < 1e-12 * iso.abs().max(1e-300));
+        }
+        assert!(block[(0, 1)].abs() < 1e-12 * iso.abs().max(1e-300));
+    }
+    // An asymmetric or indefinite shape is refused.
+    let mut bad = ProcessModel::new(kin);
+    bad.acceleration_shape_ssk = [[1.0, 2.0, 0.0], [2.0, 1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert!(bad.check(&StateLayout::PVA).is_err());
 }
 
 #[test]
 fn model_c_structure_is_coriolis_and_centrifugal() {
     let d = strong_dynamics();
     let kin = Kinematics::RandomWalkAcceleration { q_m2ps5: 0.1 };
-    let (a, _) = continuous_kinematics::<9>(&kin, &d);
+    let (a, _) = continuous_kinematics::<9>(&kin, &I3, &d);
     let w = d.omega_ssk_radps;
     let r = Vector3::new(100.0, -50.0, 30.0);
     let v = Vector3::new(1.0, 2.0, -3.0);

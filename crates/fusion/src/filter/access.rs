@@ -71,6 +71,31 @@ impl<const N: usize> Filter<N> {
         &self.guard_state.events
     }
 
+    /// A discrete process step at the current epoch, x ← Φx and
+    /// P ← ΦPΦᵀ + Q: an event the continuous model does not hold (a
+    /// staging, a change of scale of a state). Unlike [`Filter::reset`] the
+    /// guard's windows and the history go on. Refused, with the filter
+    /// unchanged, when the result is not positive definite or not finite.
+    pub fn apply_step(
+        &mut self,
+        phi: &SMatrix<f64, N, N>,
+        q: &SMatrix<f64, N, N>,
+    ) -> Result<(), FusionError> {
+        let x = phi * self.x;
+        let p = phi * self.p * phi.transpose() + q;
+        let p = (p + p.transpose()) * 0.5;
+        if !crate::update::is_spd(&p) || !x.iter().all(|v| v.is_finite()) {
+            return Err(FusionError::NotSpd("process step covariance"));
+        }
+        self.x = x;
+        self.p = p;
+        let epoch = self.epoch;
+        if let Some(h) = &mut self.history {
+            h.push_predicted(epoch, phi, &x, &p);
+        }
+        Ok(())
+    }
+
     /// Restarts the estimate at `epoch` with `x` and `p` (e.g. from a first
     /// fix, or by an operator); channels, statistics and guard events stay,
     /// the guard's windows restart. A recorded history restarts too (no
