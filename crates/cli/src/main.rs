@@ -8,8 +8,10 @@ mod demo;
 mod ephemeris;
 mod inspect;
 mod montecarlo;
+mod progress;
 mod recorded;
 mod stream;
+mod sweep;
 
 use clap::{Parser, Subcommand};
 use std::path::PathBuf;
@@ -111,6 +113,36 @@ enum Command {
         #[arg(long)]
         out: PathBuf,
     },
+    /// A fusion study: one scenario parameter varied over a list of
+    /// values, a Monte Carlo at each value in each mode; `sweep.json` and
+    /// `figures/sweep_<KEY>.svg` / `.png`.
+    Sweep {
+        /// Scenario TOML (default: the built-in default scenario).
+        #[arg(long)]
+        scenario: Option<PathBuf>,
+        /// KEY=V1,V2,…: a dotted key of the scenario TOML (e.g.
+        /// gnss.pseudorange_sigma_m=0.5,1,2,5,10, gnss.systems=G,GR,
+        /// stations.3.sigma_range_m=30,60) or drop_station=none,NAME; each
+        /// value is read as the type at that key. Given again, the keys
+        /// vary together (same number of values).
+        #[arg(long = "param", required = true)]
+        params: Vec<String>,
+        /// Launches per value (over all shards).
+        #[arg(long, value_parser = clap::value_parser!(u64).range(1..))]
+        runs: u64,
+        /// Modes to track, comma-separated.
+        #[arg(long, value_delimiter = ',', default_value = "radar,loose,tight")]
+        modes: Vec<ascent_track::Mode>,
+        /// First seed: every value uses seeds S, S+1, … (common random numbers).
+        #[arg(long, default_value_t = 1)]
+        seed: u64,
+        /// Run only shard I of K (from 0) of the seeds, at every value.
+        #[arg(long, value_parser = montecarlo::parse_shard)]
+        shard: Option<montecarlo::Shard>,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Real-time mode: NDJSON measurements in (stdin or TCP), NDJSON records out.
     Stream {
         /// Scenario TOML: epoch, stations and nominal.
@@ -126,8 +158,8 @@ enum Command {
         #[arg(long, default_value = "tight")]
         mode: String,
     },
-    /// Merge shard outputs (their accumulators.json) into the statistics a
-    /// single run gives.
+    /// Merge shard outputs (their accumulators.json, or a sweep's
+    /// sweep_accumulators.json) into the statistics a single run gives.
     Merge {
         /// Shard output directories.
         #[arg(required = true)]
@@ -235,6 +267,26 @@ fn main() -> ExitCode {
             shard,
             out,
         }),
+        Command::Sweep {
+            scenario,
+            params,
+            runs,
+            modes,
+            seed,
+            shard,
+            out,
+        } => sweep::run(sweep::SweepArgs {
+            scenario,
+            params,
+            runs,
+            modes,
+            seed,
+            shard,
+            out,
+        }),
+        Command::Merge { dirs, out } if dirs.first().is_some_and(|d| sweep::is_sweep_dir(d)) => {
+            sweep::merge(&dirs, &out)
+        }
         Command::Merge { dirs, out } => montecarlo::merge(&dirs, &out),
         Command::Stream {
             scenario,

@@ -1,13 +1,12 @@
 //! `ascent montecarlo` and `ascent merge`.
 
+use crate::progress::Progress;
 use crate::recorded::load_scenario;
 use ascent_report::{envelope_figure, EnvelopeSeries};
 use ascent_sim::launch::Prepared;
 use ascent_sim::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
 use ascent_track::Mode;
-use std::io::IsTerminal;
 use std::path::{Path, PathBuf};
-use std::sync::atomic::{AtomicU64, Ordering};
 use std::time::Instant;
 
 /// A shard `I/K`: the I-th (from 0) of K.
@@ -66,18 +65,9 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
     let start = Instant::now();
     let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
     let total = seeds.end - seeds.start;
-    let done = AtomicU64::new(0);
-    let progress = std::io::stderr().is_terminal();
-    let on_done = || {
-        let n = done.fetch_add(1, Ordering::Relaxed) + 1;
-        if progress {
-            eprint!("\r{n}/{total} launches");
-        }
-    };
-    let acc = montecarlo::run(&prepared, seeds.clone(), &modes, &on_done);
-    if progress {
-        eprintln!();
-    }
+    let progress = Progress::new(total);
+    let acc = montecarlo::run(&prepared, seeds.clone(), &modes, &|| progress.tick());
+    progress.finish();
     let elapsed = start.elapsed().as_secs_f64();
     write_json(&args.out.join("accumulators.json"), &acc)?;
     write_outputs(&args.out, &acc, shard.count == 1)?;

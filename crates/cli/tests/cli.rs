@@ -473,3 +473,88 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
     }
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn sweep_writes_the_contract_json_and_figures_and_its_shards_merge() {
+    let dir = std::env::temp_dir().join(format!("ascent-sweep-test-{}", std::process::id()));
+    let sub = |name: &str| dir.join(name).to_str().unwrap().to_string();
+    let sweep = |extra: &[&str], out: &str| {
+        let mut args = vec![
+            "sweep",
+            "--param",
+            "stations.0.sigma_range_m=30,120",
+            "--runs",
+            "2",
+            "--modes",
+            "radar",
+        ];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", out]);
+        let (code, stdout, err) = ascent(&args);
+        assert_eq!(code, 0, "{err}");
+        assert!(err.is_empty(), "progress only on a terminal: {err}");
+        stdout
+    };
+    let out = sweep(&[], &sub("whole"));
+    assert!(
+        out.contains("stations.0.sigma_range_m") && out.contains("σ(H_max)"),
+        "{out}"
+    );
+    let read = |name: &str| -> serde_json::Value {
+        let text = std::fs::read_to_string(dir.join(name).join("sweep.json")).unwrap();
+        serde_json::from_str(&text).unwrap()
+    };
+    let whole = read("whole");
+    assert_eq!(whole["param"], "stations.0.sigma_range_m");
+    assert_eq!(whole["values"], serde_json::json!([30.0, 120.0]));
+    let radar = whole["modes"]["radar"].as_array().unwrap();
+    assert_eq!(radar.len(), 2);
+    for s in radar {
+        assert_eq!(s["runs"], 2);
+        assert!(s["cutoff"]["position_rms_m"].is_number(), "{s}");
+        assert!(s["table6"]["std"]["hmax_km"].is_number(), "{s}");
+        assert!(s["nees"]["mean"].is_number(), "{s}");
+    }
+    assert!(whole["modes"].get("tight").is_none());
+    for ext in ["svg", "png"] {
+        let f = dir
+            .join("whole")
+            .join(format!("figures/sweep_stations.0.sigma_range_m.{ext}"));
+        assert!(f.is_file(), "{f:?} missing");
+    }
+    // Shards at every value merge to the whole sweep.
+    sweep(&["--shard", "1/2"], &sub("s1"));
+    sweep(&["--shard", "0/2"], &sub("s0"));
+    assert!(!dir.join("s0/figures").exists());
+    let (code, _, err) = ascent(&["merge", &sub("s0"), &sub("s1"), "--out", &sub("merged")]);
+    assert_eq!(code, 0, "{err}");
+    assert_json_close(&whole, &read("merged"), 1e-12, "sweep");
+    assert!(dir
+        .join("merged/figures/sweep_stations.0.sigma_range_m.png")
+        .is_file());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn sweep_refuses_bad_keys_and_values_before_any_run() {
+    let dir = std::env::temp_dir().join(format!("ascent-sweep-bad-{}", std::process::id()));
+    let out = dir.to_str().unwrap();
+    let run = |param: &str| ascent(&["sweep", "--param", param, "--runs", "1", "--out", out]);
+    let (code, stdout, err) = run("gnss.pseudorange_sigma=1,2");
+    assert_eq!(code, 1);
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(
+        err.starts_with("error: --param gnss.pseudorange_sigma: no key")
+            && err.contains("pseudorange_sigma_m"),
+        "{err}"
+    );
+    let (code, _, err) = run("gnss.pseudorange_sigma_m=1,2,big");
+    assert_eq!(code, 1);
+    assert!(err.contains("big") && err.contains("number"), "{err}");
+    let (code, _, err) = run("gnss.lock_loss_s");
+    assert_eq!(code, 1);
+    assert!(err.contains("KEY=V1,V2"), "{err}");
+    assert!(!dir.exists(), "nothing written");
+    // No --param at all is a usage error.
+    assert_eq!(ascent(&["sweep", "--runs", "1", "--out", out]).0, 2);
+}

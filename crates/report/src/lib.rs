@@ -28,6 +28,7 @@ mod error;
 mod figure;
 mod html;
 mod summary;
+mod sweep;
 pub mod synthetic;
 mod table;
 
@@ -39,6 +40,7 @@ pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
 pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
 pub use crate::summary::summary_json;
+pub use crate::sweep::{sweep_figure, SweepLine, SweepSeries};
 pub use crate::table::summary_table;
 
 use ascent_track::TrackOutput;

@@ -15,5 +15,6 @@ mod montecarlo_stats;
 pub mod scenario;
 pub mod sensors;
 pub mod stations;
+pub mod sweep;
 pub mod targeting;
 pub mod vehicle;
