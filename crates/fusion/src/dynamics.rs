@@ -8,9 +8,23 @@
 //! A = [[0, I, 0], [G − [ω×]², −2[ω×], I], [0, 0, −β I]].
 //!
 //! Van Loan (1978): with M = [[−A, L Q_c Lᵀ], [0, Aᵀ]]·T and
-//! e^M = [[·, E₁₂], [0, E₂₂]], Φ = E₂₂ᵀ and Q = Φ E₁₂. The exponential is
-//! computed by scaling and squaring with a degree-14 Taylor polynomial on the
-//! fixed-size 2K × 2K matrix (K = 6 or 9), no allocation.
+//! e^M = [[·, E₁₂], [0, E₂₂]], Φ = E₂₂ᵀ and Q = Φ E₁₂. [`van_loan`] computes
+//! that exponential by scaling and squaring with a degree-14 Taylor
+//! polynomial on the fixed-size 2K × 2K matrix (K = 6 or 9), no allocation;
+//! it is kept as the reference.
+//!
+//! The filter uses [`kinematic_transition`], the same Φ and Q without the
+//! 2K × 2K matrix: Taylor series of Φ(h) = e^{Ah} and of
+//! Q(h) = Σ_{k≥1} h^k/k! D_k (D₁ = L Q_c Lᵀ, D_{k+1} = A D_k + D_k Aᵀ, the
+//! derivatives at 0 of Q̇ = AQ + QAᵀ + L Q_c Lᵀ) over h = T/2^s, then s
+//! doublings Φ(2h) = Φ(h)², Q(2h) = Φ(h) Q(h) Φ(h)ᵀ + Q(h). A is applied
+//! through its 3 × 3 block structure (an identity, G − [ω×]², −2[ω×], −β),
+//! so a series term costs ≈ 6K² multiply-adds instead of K³; the series
+//! stops when two terms in a row are below 2⁻⁶⁰ of the sum (Frobenius) (a zero term
+//! ends it exactly: the kinematic chain is nilpotent). The scaling only has
+//! to tame the rates of A besides the chain — β, ‖G − [ω×]²‖^½, ‖2[ω×]‖ —
+//! which are small in flight (1/τ, ≈ 1e−3 /s, ≈ 1.5e−4 /s), so one step of
+//! up to tens of seconds usually needs no doubling at all.
 
 use crate::process::{set, Kinematics, ProcessModel};
 use crate::state::StateLayout;
@@ -120,9 +134,140 @@ pub fn continuous_kinematics<const K: usize>(
     (a, lqlt)
 }
 
+/// The continuous kinematic block of model (c) by its 3 × 3 blocks:
+/// A = [[0, I, 0], [F, V, I], [0, 0, −β I]] with F = G − [ω×]², V = −2[ω×]
+/// (K = 6: the leading [[0, I], [F, V]]); q drives the last block.
+#[derive(Debug, Clone, Copy)]
+struct BlockA {
+    f: Matrix3<f64>,
+    v: Matrix3<f64>,
+    beta: f64,
+    q: f64,
+}
+
+impl BlockA {
+    fn new(kin: &Kinematics, dynamics: &Dynamics) -> Self {
+        let w = skew(&dynamics.omega_ssk_radps);
+        Self {
+            f: dynamics.gravity_gradient_ssk - w * w,
+            v: -2.0 * w,
+            beta: kin.beta(),
+            q: kin.q(),
+        }
+    }
+
+    /// out = A x for a K × K x (K = 6 or 9), block by block.
+    fn apply<const K: usize>(&self, x: &SMatrix<f64, K, K>, out: &mut SMatrix<f64, K, K>) {
+        let x0 = x.fixed_rows::<3>(0);
+        let x1 = x.fixed_rows::<3>(3);
+        let mut mid = self.f * x0 + self.v * x1;
+        if K == 9 {
+            mid += x.fixed_rows::<3>(6);
+            let x2 = x.fixed_rows::<3>(6) * -self.beta;
+            out.fixed_rows_mut::<3>(6).copy_from(&x2);
+        }
+        out.fixed_rows_mut::<3>(0).copy_from(&x1);
+        out.fixed_rows_mut::<3>(3).copy_from(&mid);
+    }
+
+    /// The rate that sets the step of the series (the chain itself is
+    /// nilpotent and needs no scaling), 1/s.
+    fn rate(&self) -> f64 {
+        let inf = |m: &Matrix3<f64>| m.row_iter().map(|r| r.abs().sum()).fold(0.0, f64::max);
+        self.beta.abs().max(inf(&self.f).sqrt()).max(inf(&self.v))
+    }
+}
+
+/// Squared Frobenius norm, with four partial sums (not latency-bound).
+fn norm2<const K: usize>(m: &SMatrix<f64, K, K>) -> f64 {
+    let mut acc = [0.0f64; 4];
+    let chunks = m.as_slice().chunks_exact(4);
+    let rest: f64 = chunks.remainder().iter().map(|v| v * v).sum();
+    for c in chunks {
+        for (a, v) in acc.iter_mut().zip(c) {
+            *a += v * v;
+        }
+    }
+    acc.iter().sum::<f64>() + rest
+}
+
+/// Φ and Q over `dt` of the kinematic block of model (c) (K = 6 for (r, v),
+/// 9 for (r, v, a)): the same matrices as [`van_loan`] on
+/// [`continuous_kinematics`], by series on the K × K block with scaling
+/// and doubling (see the module documentation). No allocation.
+pub fn kinematic_transition<const K: usize>(
+    kin: &Kinematics,
+    dynamics: &Dynamics,
+    dt: f64,
+) -> (SMatrix<f64, K, K>, SMatrix<f64, K, K>) {
+    const { assert!(K == 6 || K == 9, "kinematic_transition needs K = 6 or 9") };
+    const MAX_TERMS: usize = 40;
+    const TOL2: f64 = 7.52316384526264e-37; // (2⁻⁶⁰)²
+    let a = BlockA::new(kin, dynamics);
+    // h · rate ≤ 1/2: the terms then fall at least like 2^−k/k!.
+    let x = a.rate() * dt.abs();
+    let doublings = if x.is_finite() && x > 0.5 {
+        ((x / 0.5).log2().ceil() as i32).min(1100)
+    } else {
+        0
+    };
+    let h = dt / 2f64.powi(doublings);
+
+    let mut phi = SMatrix::<f64, K, K>::identity();
+    let mut term = phi;
+    let mut next = SMatrix::<f64, K, K>::zeros();
+    let mut small = 0;
+    for k in 1..=MAX_TERMS {
+        a.apply(&term, &mut next);
+        term = next * (h / k as f64);
+        phi += term;
+        small = if norm2(&term) <= TOL2 * norm2(&phi) {
+            small + 1
+        } else {
+            0
+        };
+        if small == 2 {
+            break;
+        }
+    }
+
+    let mut term = SMatrix::<f64, K, K>::zeros();
+    term[(K - 1, K - 1)] = a.q * h;
+    term[(K - 2, K - 2)] = a.q * h;
+    term[(K - 3, K - 3)] = a.q * h;
+    let mut q = term;
+    small = 0;
+    for k in 1..MAX_TERMS {
+        a.apply(&term, &mut next);
+        // U_{k+1} = h/(k+1) (A U_k + U_k Aᵀ); U_k is symmetric.
+        let c = h / (k + 1) as f64;
+        for i in 0..K {
+            for j in 0..K {
+                term[(i, j)] = (next[(i, j)] + next[(j, i)]) * c;
+            }
+        }
+        q += term;
+        small = if norm2(&term) <= TOL2 * norm2(&q) {
+            small + 1
+        } else {
+            0
+        };
+        if small == 2 {
+            break;
+        }
+    }
+
+    for _ in 0..doublings {
+        q += phi * q * phi.transpose();
+        phi *= phi;
+    }
+    (phi, (q + q.transpose()) * 0.5)
+}
+
 impl ProcessModel {
-    /// Φ and Q over `dt_s` for model (c): the kinematic block by Van Loan
-    /// with `dynamics`, the clock blocks in closed form.
+    /// Φ and Q over `dt_s` for model (c): the kinematic block by
+    /// [`kinematic_transition`] with `dynamics`, the clock blocks in closed
+    /// form.
     pub fn discretize_with<const N: usize>(
         &self,
         layout: &StateLayout,
@@ -134,12 +279,10 @@ impl ProcessModel {
         phi.fill_with_identity();
         q.fill(0.0);
         if self.kinematics.chain_len() == 3 {
-            let (a, l) = continuous_kinematics::<9>(&self.kinematics, dynamics);
-            let (pk, qk) = van_loan::<9, 18>(&a, &l, dt_s);
+            let (pk, qk) = kinematic_transition::<9>(&self.kinematics, dynamics, dt_s);
             embed(&pk, &qk, phi, q);
         } else {
-            let (a, l) = continuous_kinematics::<6>(&self.kinematics, dynamics);
-            let (pk, qk) = van_loan::<6, 12>(&a, &l, dt_s);
+            let (pk, qk) = kinematic_transition::<6>(&self.kinematics, dynamics, dt_s);
             embed(&pk, &qk, phi, q);
         }
         self.discretize_receiver(layout, dt_s, phi, q);

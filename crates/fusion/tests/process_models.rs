@@ -134,14 +134,16 @@ fn model_c_matches_fine_step_integration() {
                 dp < 1e-11 && dq < 1e-11,
                 "{kin:?} dt={dt}: Φ {dp:e}, Q {dq:e}"
             );
-            // The full-state version embeds the same block and keeps the clock.
+            // The full-state version embeds the same block (by the series
+            // of `kinematic_transition`, equal to Van Loan's to rounding)
+            // and keeps the clock.
             let model = ProcessModel::new(kin);
             let (mut phi, mut q) = (
                 SMatrix::<f64, 12, 12>::zeros(),
                 SMatrix::<f64, 12, 12>::zeros(),
             );
             model.discretize_with(&StateLayout::PVA_CLOCK, dt, &d, &mut phi, &mut q);
-            assert!((phi.fixed_view::<9, 9>(0, 0) - pv).norm() == 0.0);
+            assert!((phi.fixed_view::<9, 9>(0, 0) - pv).norm() < 1e-13 * pv.norm());
             assert_eq!(phi[(9, 10)], dt);
         }
     }

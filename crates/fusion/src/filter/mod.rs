@@ -163,7 +163,7 @@ impl<const N: usize> Filter<N> {
                 .discretize_with(&self.layout, dt, d, &mut phi, &mut q),
         }
         let x = phi * self.x;
-        let p = phi * self.p * phi.transpose() + q;
+        let p = sandwich(&phi, &self.p) + q;
         let p = (p + p.transpose()) * 0.5;
         if !all_finite(p.as_slice()) || !all_finite(x.as_slice()) {
             return Err(FusionError::NotSpd("prediction is not finite"));
@@ -293,6 +293,39 @@ impl<const N: usize> Filter<N> {
         self.slots[i].stats.recoveries += 1;
         true
     }
+}
+
+/// (Φ P Φᵀ)ᵀ for a symmetric P, over the nonzeros of Φ only: most of Φ is
+/// zero (the receiver blocks are diagonal or 2 × 2; in the closed forms
+/// each axis is its own chain), so this costs 2 N·nnz(Φ) multiply-adds
+/// instead of 2 N³. Not symmetrized (the caller does).
+fn sandwich<const N: usize>(
+    phi: &SMatrix<f64, N, N>,
+    p: &SMatrix<f64, N, N>,
+) -> SMatrix<f64, N, N> {
+    let y = times_transpose(p, phi); // P Φᵀ
+    times_transpose(&y.transpose(), phi) // (P Φᵀ)ᵀ Φᵀ = (Φ P Φᵀ)ᵀ
+}
+
+/// A Φᵀ: column i is Σ_l Φ_il A[:, l] over the nonzero Φ_il (contiguous
+/// column axpys). A NaN in Φ is not skipped, so it still propagates.
+fn times_transpose<const N: usize>(
+    a: &SMatrix<f64, N, N>,
+    phi: &SMatrix<f64, N, N>,
+) -> SMatrix<f64, N, N> {
+    let mut out = SMatrix::<f64, N, N>::zeros();
+    let src = a.as_slice();
+    for (i, col) in out.as_mut_slice().chunks_exact_mut(N).enumerate() {
+        for (l, a_l) in src.chunks_exact(N).enumerate() {
+            let f = phi[(i, l)];
+            if f != 0.0 {
+                for (o, x) in col.iter_mut().zip(a_l) {
+                    *o += f * x;
+                }
+            }
+        }
+    }
+    out
 }
 
 fn linearization_is_finite<const N: usize>(lin: &Linearization<N>) -> bool {
