@@ -2,6 +2,15 @@
 //!
 //! Exit codes (CONTRACT): 0 success; 1 bad input or a failed run, with
 //! `error: FILE:LINE: what is wrong` on stderr; 2 bad command-line usage.
+//!
+//! ```text
+//! ascent demo                                   # the default launch, every mode
+//! ascent montecarlo --runs 200 --out mc         # statistics over launches
+//! ascent sweep --param gnss.pseudorange_sigma_m=0.5,1,2,5,10 --runs 20 --out study
+//! ascent process --nominal N.csv --stations S.csv --radar R.tdm --out run
+//! ```
+//!
+//! `docs/guide.md` walks through them.
 #![forbid(unsafe_code)]
 
 mod demo;

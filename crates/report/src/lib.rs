@@ -5,7 +5,9 @@
 //! `measurements_<mode>.csv`, `summary.json`, the paper's figure 1 per mode
 //! as `figures/deviation_<mode>.svg` and `.png`, and one self-contained
 //! `report.html`. It also draws the Monte Carlo envelope figures
-//! (`figures/envelope_<mode>_{x,y,z}.svg`, the paper's figures 2–6).
+//! (`figures/envelope_<mode>_{x,y,z}.svg`, the paper's figures 2–6,
+//! [`envelope_figure`]) and the figure of a fusion study
+//! (`figures/sweep_<param>.svg`, [`sweep_figure`]).
 //!
 //! Everything is drawn with an embedded DejaVu Sans font: no system font
 //! or font library is used.

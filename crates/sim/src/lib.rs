@@ -1,7 +1,50 @@
 //! # ascent-sim
 //!
 //! Simulation for Ascent: a 3-degree-of-freedom ascent model that gives the
-//! default nominal trajectory and, with dispersed parameters, the truth.
+//! default nominal trajectory and, with dispersed parameters, the truth;
+//! the radar and GNSS receiver measurements of that truth; and the studies
+//! built on them.
+//!
+//! - [`scenario`]: everything one launch depends on, as TOML
+//!   (`ascent scenario default`); [`scenario::Scenario::default`] is the
+//!   brief's Soyuz-type launch from Baikonur with eight stations and GPS +
+//!   GLONASS of 2020-06-25.
+//! - [`launch`]: [`launch::Prepared`] targets a scenario's nominal once;
+//!   [`launch::Prepared::simulate`] draws a launch from a seed and
+//!   [`launch::Prepared::track`] runs the pipeline of `ascent-track` on it.
+//! - [`montecarlo`]: many launches in parallel, reduced to mergeable
+//!   accumulators and the contract's `stats.json`.
+//! - [`sweep`]: fusion studies, one scenario key varied over a list of
+//!   values with a Monte Carlo at each.
+//! - [`export`]: a launch written as the files `ascent simulate` writes
+//!   (nominal CSV, stations, radar CSV and TDM, RINEX, receiver solutions).
+//! - [`ascent`], [`vehicle`], [`targeting`], [`dispersion`], [`atmosphere`],
+//!   [`sensors`], [`stations`], [`gnss_data`]: the models underneath.
+//!
+//! One launch of a scenario changed in code, tracked radar only and
+//! tightly coupled:
+//!
+//! ```
+//! use ascent_sim::launch::Prepared;
+//! use ascent_sim::scenario::Scenario;
+//! use ascent_track::Mode;
+//!
+//! let mut scenario = Scenario::default();
+//! scenario.gnss.lock_loss_s = 30.0; // a longer loss of lock at staging
+//! scenario.validate()?;
+//! let prepared = Prepared::new(&scenario)?;
+//! let launch = prepared.simulate(1)?;
+//! let radar = prepared.track(&launch, Mode::Radar, false)?;
+//! let tight = prepared.track(&launch, Mode::Tight, false)?;
+//! let err = |o: &ascent_track::TrackOutput| o.cutoff.position_error_m.unwrap_or(f64::NAN);
+//! assert!(err(&tight) < err(&radar)); // metres against hundreds of metres
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+//!
+//! Examples: `cargo run --release -p ascent-sim --example table6` (a small
+//! Monte Carlo, radar against tight, beside the paper's table 6) and
+//! `--example process_tdm` (a radar TDM processed against a nominal
+//! table); `docs/guide.md` walks through the rest.
 #![forbid(unsafe_code)]
 
 pub mod ascent;

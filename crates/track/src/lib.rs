@@ -11,6 +11,30 @@
 //! broadcast orbit and clock errors, nearly constant over a launch; 12
 //! states); tight adds to that the receiver clock bias, drift and the
 //! GLONASS − GPS offset (15 states).
+//!
+//! Recorded files through the pipeline (what `ascent process` does): a
+//! nominal table, stations and radar measurements, radar only. Every
+//! measurement ends with a disposition; lines that are not measurements
+//! at all come back as notes naming `file:line`.
+//!
+//! ```
+//! use ascent_track::process::{process_files, FileInputs};
+//! use ascent_track::{Mode, ReceiverModel, TrackConfig};
+//! let data = std::path::Path::new(env!("CARGO_MANIFEST_DIR")).join("../../testdata");
+//! let inputs = FileInputs {
+//!     nominal: data.join("nominal/two_cubic_arcs_ssk.csv"),
+//!     stations: data.join("radar/stations.csv"),
+//!     radar: vec![data.join("radar/radar_small.csv")],
+//!     ..FileInputs::default()
+//! };
+//! let out = process_files(&inputs, &[Mode::Radar], &TrackConfig::default(), &ReceiverModel::default())?;
+//! let radar = &out.outputs[0];
+//! let c = radar.counts;
+//! assert_eq!(c.received, c.used + c.rejected_stage1 + c.rejected_stage2);
+//! assert!(c.rejected_stage1 > 0); // the file's bad rows, each with its reason
+//! assert!(!radar.deviations.is_empty()); // the deviation every 10 s
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
 #![forbid(unsafe_code)]
 
 pub mod any;
