@@ -378,7 +378,7 @@ const CHUNK_SEEDS: u64 = 64;
 /// in `modes`; `on_done` is called after each launch (for progress). The
 /// result does not depend on the number of threads: each seed's
 /// accumulators are folded into the total in seed order. Memory stays flat
-/// in the number of seeds (a chunk of [`CHUNK_SEEDS`] at a time).
+/// in the number of seeds (64 seeds at a time).
 pub fn run(
     prepared: &Prepared,
     seeds: Range<u64>,
