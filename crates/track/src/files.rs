@@ -60,16 +60,32 @@ pub fn load_radar(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Load
             })
             .collect();
         return Ok(Loaded {
-            measurements: data.measurements.into_iter().map(from_radar).collect(),
+            measurements: by_station_in_time(data.measurements),
             notes,
         });
     }
     let csv = ascent_radar::csv::read_radar_csv(text, source, epoch)
         .map_err(|e| FileError(e.to_string()))?;
     Ok(Loaded {
-        measurements: csv.measurements.into_iter().map(from_radar).collect(),
+        measurements: by_station_in_time(csv.measurements),
         notes: Vec::new(),
     })
+}
+
+/// One file may hold several stations one after another (a TDM writes a
+/// segment per station): each station's measurements, in the file's own
+/// order, merged into one stream by time, so that a station's later
+/// segment is not refused as going back in time while a station whose own
+/// tags go backwards still is.
+fn by_station_in_time(measurements: Vec<RadarMeasurement>) -> Vec<Measurement> {
+    let mut stations: Vec<(String, Vec<Measurement>)> = Vec::new();
+    for m in measurements {
+        match stations.iter_mut().find(|(name, _)| *name == m.station) {
+            Some((_, list)) => list.push(from_radar(m)),
+            None => stations.push((m.station.clone(), vec![from_radar(m)])),
+        }
+    }
+    crate::run::merge_by_time(stations.into_iter().map(|(_, list)| list).collect())
 }
 
 /// Reads a RINEX 3 observation file: C1C as pseudoranges and −λ·D1C as

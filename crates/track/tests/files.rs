@@ -70,3 +70,47 @@ fn pvt_csv_reads_and_refuses_with_line_numbers() {
         assert!(e.starts_with(&format!("pvt.csv:{line}:")), "{e}");
     }
 }
+
+/// A TDM with one segment per station, as `ascent simulate` writes it: the
+/// second station's segment starts back in time. The loader interleaves the
+/// stations by time (a filter fed segment by segment would refuse most of
+/// the second one as going back in time), each station in its own order.
+#[test]
+fn tdm_segments_of_several_stations_come_out_in_time_order() {
+    let segment = |station: &str, seconds: &[u32]| {
+        let rows: String = seconds
+            .iter()
+            .map(|s| {
+                format!(
+                    "RANGE = 2020-06-25T06:00:{s:02} 1000.0\n\
+                     ANGLE_1 = 2020-06-25T06:00:{s:02} 10.0\n\
+                     ANGLE_2 = 2020-06-25T06:00:{s:02} 20.0\n"
+                )
+            })
+            .collect();
+        format!(
+            "META_START\nTIME_SYSTEM = GPS\nPARTICIPANT_1 = {station}\nPARTICIPANT_2 = LV\n\
+             MODE = SEQUENTIAL\nPATH = 1,2,1\nRANGE_UNITS = km\nANGLE_TYPE = AZEL\n\
+             META_STOP\nDATA_START\n{rows}DATA_STOP\n"
+        )
+    };
+    let text = format!(
+        "CCSDS_TDM_VERS = 1.0\nCREATION_DATE = 2020-06-25T07:00:00\nORIGINATOR = TEST\n{}{}",
+        segment("A", &[0, 2, 4]),
+        segment("B", &[1, 3, 5])
+    );
+    let loaded = load_radar(&text, "two.tdm", None).unwrap();
+    let stations: Vec<&str> = loaded
+        .measurements
+        .iter()
+        .map(|m| match &m.payload {
+            Payload::Radar(r) => r.station.as_str(),
+            _ => "?",
+        })
+        .collect();
+    assert_eq!(stations, ["A", "B", "A", "B", "A", "B"]);
+    assert!(loaded
+        .measurements
+        .windows(2)
+        .all(|w| w[0].epoch < w[1].epoch));
+}
