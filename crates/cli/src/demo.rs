@@ -1,5 +1,6 @@
 //! `ascent demo` and `ascent scenario default`.
 
+use crate::say::say;
 use ascent_report::{summary_table, write_report_set, ReportSet};
 use ascent_sim::launch::simulate_and_track;
 use ascent_sim::scenario::Scenario;
@@ -19,8 +20,8 @@ pub fn run(out: &Path, seed: u64) -> Result<(), String> {
         truth: true,
     };
     let written = write_report_set(out, &set).map_err(|e| e.to_string())?;
-    println!("{}", summary_table(&set));
-    println!(
+    say!("{}", summary_table(&set));
+    say!(
         "report set written to {} ({} files)",
         out.display(),
         written.files.len()
@@ -31,6 +32,6 @@ pub fn run(out: &Path, seed: u64) -> Result<(), String> {
 /// Prints the default scenario as TOML.
 pub fn print_default_scenario() -> Result<(), String> {
     let text = Scenario::default().to_toml().map_err(|e| e.to_string())?;
-    print!("{text}");
+    crate::say::text(&text);
     Ok(())
 }

@@ -27,7 +27,7 @@ pub fn run(
         sats,
     };
     let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut out = std::io::BufWriter::new(crate::say::QuietPipe(stdout.lock()));
     write_ephemeris_csv(&broadcast, &request, &mut out).map_err(|e| e.to_string())?;
     Ok(())
 }

@@ -1,5 +1,6 @@
 //! `ascent inspect`: hand each file to the readers and print what they found.
 
+use crate::say::say;
 use ascent_core::nominal::Nominal;
 use std::path::Path;
 
@@ -10,7 +11,7 @@ pub fn run(files: &[impl AsRef<Path>]) -> Result<(), String> {
         let name = path.display().to_string();
         let bytes = std::fs::read(path).map_err(|e| format!("{name}: {e}"))?;
         let description = describe(&bytes, &name)?;
-        println!("{name}:\n{description}");
+        say!("{name}:\n{description}");
     }
     Ok(())
 }

@@ -19,6 +19,7 @@ mod inspect;
 mod montecarlo;
 mod progress;
 mod recorded;
+mod say;
 mod stream;
 mod sweep;
 

@@ -2,6 +2,7 @@
 
 use crate::progress::Progress;
 use crate::recorded::load_scenario;
+use crate::say::say;
 use ascent_report::{envelope_figure, EnvelopeSeries};
 use ascent_sim::launch::Prepared;
 use ascent_sim::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
@@ -72,7 +73,7 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
     write_json(&args.out.join("accumulators.json"), &acc)?;
     write_outputs(&args.out, &acc, shard.count == 1)?;
     print_summary(&acc);
-    println!(
+    say!(
         "{total} launches (seeds {}..{}) in {elapsed:.1} s ({:.2} launches/s); written to {}",
         seeds.start,
         seeds.end,
@@ -103,7 +104,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
     write_json(&out.join("accumulators.json"), &merged)?;
     write_outputs(out, &merged, true)?;
     print_summary(&merged);
-    println!(
+    say!(
         "{} shards, {} launches merged into {}",
         dirs.len(),
         merged.seed_count(),
@@ -118,7 +119,7 @@ fn print_summary(acc: &Accumulators) {
     let num = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
     for m in &acc.modes {
         let r = &s[m.mode.as_str()];
-        println!(
+        say!(
             "{}: {} runs, σ(H_max) {} km, cutoff RMS {} m / {} m/s, NEES {} (95 % band {} – {})",
             m.mode,
             m.runs,

@@ -1,5 +1,6 @@
 //! `ascent simulate` and `ascent process`.
 
+use crate::say::say;
 use ascent_report::{summary_table, write_report_set, ReportSet};
 use ascent_sim::export::write_simulation;
 use ascent_sim::launch::Prepared;
@@ -25,7 +26,7 @@ pub fn simulate(scenario: &Path, out: &Path, seed: u64) -> Result<(), String> {
     let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
     let launch = prepared.simulate(seed).map_err(|e| e.to_string())?;
     let written = write_simulation(&prepared, &launch, out)?;
-    println!(
+    say!(
         "{} measurements of seed {seed} written to {} ({} files)",
         launch.measurements.len(),
         out.display(),
@@ -70,6 +71,6 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         truth: false,
     };
     write_report_set(&args.out, &set).map_err(|e| e.to_string())?;
-    println!("{}", summary_table(&set));
+    say!("{}", summary_table(&set));
     Ok(())
 }

@@ -34,7 +34,7 @@ pub fn run(scenario: &Path, listen: Option<&str>, every_s: f64, mode: Mode) -> R
         }
     }
     let stdout = std::io::stdout();
-    let mut out = std::io::BufWriter::new(stdout.lock());
+    let mut out = std::io::BufWriter::new(crate::say::QuietPipe(stdout.lock()));
     let mut line_no = 0;
     let emit =
         |out: &mut std::io::BufWriter<_>, records: Vec<serde_json::Value>| -> Result<(), String> {

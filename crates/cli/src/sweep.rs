@@ -4,6 +4,7 @@
 use crate::montecarlo::Shard;
 use crate::progress::Progress;
 use crate::recorded::load_scenario;
+use crate::say::say;
 use ascent_report::{sweep_figure, SweepLine, SweepSeries};
 use ascent_sim::montecarlo::shard_seeds;
 use ascent_sim::sweep::{self, plan, SweepAccumulators, SweepParam};
@@ -57,7 +58,7 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
     let elapsed = start.elapsed().as_secs_f64();
     write_outputs(&args.out, &result, shard.count == 1)?;
     print_table(&result);
-    println!(
+    say!(
         "{} values × {} launches (seeds {}..{} at every value) in {elapsed:.1} s; written to {}",
         points.len(),
         seeds.end - seeds.start,
@@ -92,7 +93,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
     })?;
     write_outputs(out, &merged, true)?;
     print_table(&merged);
-    println!(
+    say!(
         "{} shards, {} launches per value merged into {}",
         dirs.len(),
         merged.runs(),
@@ -163,7 +164,7 @@ fn print_table(acc: &SweepAccumulators) {
         .chain([acc.key().chars().count()])
         .max()
         .unwrap_or(0);
-    println!(
+    say!(
         "{:<width$}  {:<5}  {:>16}  {:>14}  {:>14}",
         acc.key(),
         "mode",
@@ -174,7 +175,7 @@ fn print_table(acc: &SweepAccumulators) {
     for mode in acc.modes() {
         let c = acc.curve(mode);
         for (i, label) in labels.iter().enumerate() {
-            println!(
+            say!(
                 "{label:<width$}  {:<5}  {:>16}  {:>14}  {:>14}",
                 mode.as_str(),
                 num(c.position_rms_m[i], 1),

@@ -558,3 +558,38 @@ fn sweep_refuses_bad_keys_and_values_before_any_run() {
     // No --param at all is a usage error.
     assert_eq!(ascent(&["sweep", "--runs", "1", "--out", out]).0, 2);
 }
+
+/// A reader that stops early (`ascent ephemeris … | head -1`): the program
+/// ends with success, without a panic (Rust's 101) or an error message.
+#[test]
+fn a_closed_pipe_ends_quietly() {
+    use std::io::{BufRead, BufReader};
+    use std::process::Stdio;
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .current_dir(concat!(env!("CARGO_MANIFEST_DIR"), "/../.."))
+        .args([
+            "ephemeris",
+            "--nav",
+            "testdata/gnss/ESBC00DNK_R_20201770000_01D_MN.rnx.gz",
+            "--from",
+            "2020-06-25T00:00:00 GPST",
+            "--to",
+            "2020-06-25T23:00:00 GPST",
+            "--step",
+            "1",
+        ])
+        .stdout(Stdio::piped())
+        .stderr(Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut first = String::new();
+    BufReader::new(child.stdout.take().unwrap())
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with("sat,epoch"), "{first}");
+    // The reader is dropped here: the pipe closes with megabytes unwritten.
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(0), "{err}");
+    assert!(err.is_empty(), "{err}");
+}
