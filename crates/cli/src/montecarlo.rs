@@ -3,7 +3,7 @@
 use crate::progress::Progress;
 use crate::recorded::load_scenario;
 use crate::say::say;
-use ascent_report::{envelope_figure, EnvelopeSeries};
+use ascent_report::{envelope_figure, montecarlo_page, EnvelopeSeries, ModeStats};
 use ascent_sim::launch::Prepared;
 use ascent_sim::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
 use ascent_track::Mode;
@@ -149,12 +149,33 @@ fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), String>
     std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// Writes `stats.json` and, when `figures`, the envelope figures.
+/// One mode's figures of `stats.json` for the page.
+fn mode_stats(mode: &str, v: &serde_json::Value) -> ModeStats {
+    let f = |path: &[&str]| path.iter().fold(v, |v, k| &v[*k]).as_f64();
+    let u = |path: &[&str]| path.iter().fold(v, |v, k| &v[*k]).as_u64().unwrap_or(0);
+    let keys = ["hmin_km", "hmax_km", "period_min", "incl_deg"];
+    ModeStats {
+        mode: mode.to_string(),
+        runs: u(&["runs"]),
+        table6_mean: keys.map(|k| f(&["table6", "mean", k])),
+        table6_std: keys.map(|k| f(&["table6", "std", k])),
+        cutoff_position_rms_m: f(&["cutoff", "position_rms_m"]),
+        cutoff_velocity_rms_mps: f(&["cutoff", "velocity_rms_mps"]),
+        nees: ["mean", "lower95", "upper95"].map(|k| f(&["nees", k])),
+        gross: [u(&["gross", "injected"]), u(&["gross", "rejected"])],
+        good_rejected_fraction: f(&["good_rejected_fraction"]),
+    }
+}
+
+/// Writes `stats.json` and, when `figures`, the envelope figures and
+/// `report.html`.
 fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), String> {
-    write_json(&out.join("stats.json"), &stats(acc))?;
+    let stats = stats(acc);
+    write_json(&out.join("stats.json"), &stats)?;
     if !figures {
         return Ok(());
     }
+    let mut images = Vec::new();
     for m in &acc.modes {
         for (k, axis) in ["x", "y", "z"].iter().enumerate() {
             let e = envelope(m, k);
@@ -179,7 +200,19 @@ fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), St
                 m.mode, m.runs
             );
             envelope_figure(&path, &title, &series).map_err(|e| e.to_string())?;
+            images.push((
+                format!("figures/envelope_{}_{axis}.svg", m.mode),
+                format!("{}, NSSK {}", m.mode, axis.to_uppercase()),
+            ));
         }
     }
-    Ok(())
+    let modes: Vec<ModeStats> = acc
+        .modes
+        .iter()
+        .map(|m| mode_stats(&m.mode.to_string(), &stats[m.mode.to_string()]))
+        .collect();
+    let title = format!("{}: {} launches", acc.scenario, acc.seed_count());
+    let page = montecarlo_page(&title, &modes, &images);
+    let path = out.join("report.html");
+    std::fs::write(&path, page).map_err(|e| format!("{}: {e}", path.display()))
 }

@@ -333,6 +333,13 @@ fn montecarlo_shards_merge_to_the_whole_run() {
     }
     assert!(radar["gross"]["injected"].is_u64() && radar["gross"]["rejected"].is_u64());
     assert!(radar["good_rejected_fraction"].is_number());
+    // The page: table 6 with the paper's row, the envelopes beside it; a
+    // shard writes none, its merge does.
+    let page = std::fs::read_to_string(dir.join("whole").join("report.html")).unwrap();
+    assert!(page.contains("paper, radar 1988–1998") && page.contains("<td>11.335</td>"));
+    assert!(page.contains("figures/envelope_radar_x.svg"));
+    assert!(!dir.join("s0").join("report.html").exists());
+    assert!(dir.join("merged").join("report.html").exists());
     assert!(whole.get("loose").is_none());
     assert_json_close(&whole, &merged, 1e-12, "stats");
     for name in ["whole", "merged"] {

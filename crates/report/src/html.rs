@@ -7,7 +7,7 @@ use ascent_orbit::FirstOrbit;
 use ascent_track::TrackOutput;
 use std::fmt::Write as _;
 
-const STYLE: &str = "body{font-family:'DejaVu Sans',Verdana,sans-serif;margin:2em auto;max-width:1250px;color:#222;padding:0 1em}\
+pub(crate) const STYLE: &str = "body{font-family:'DejaVu Sans',Verdana,sans-serif;margin:2em auto;max-width:1250px;color:#222;padding:0 1em}\
 h1{font-size:1.6em}h2{border-bottom:2px solid #1f5ab4;padding-bottom:.2em;margin-top:2em}\
 table{border-collapse:collapse;margin:.6em 0 1.2em}th,td{border:1px solid #bbb;padding:.25em .7em;text-align:right}\
 th{background:#eef2f8}td.l,th.l{text-align:left}caption{text-align:left;font-weight:bold;padding:.3em 0}\
@@ -15,7 +15,7 @@ figure{margin:1em 0}figure svg{width:100%;height:auto;border:1px solid #ddd}figc
 .note{font-size:.9em;color:#555}";
 
 /// Escapes text for HTML.
-fn esc(s: &str) -> String {
+pub(crate) fn esc(s: &str) -> String {
     s.replace('&', "&amp;")
         .replace('<', "&lt;")
         .replace('>', "&gt;")
@@ -23,7 +23,7 @@ fn esc(s: &str) -> String {
 }
 
 /// A number with `d` decimals, or a dash when absent or not finite.
-fn num(x: Option<f64>, d: usize) -> String {
+pub(crate) fn num(x: Option<f64>, d: usize) -> String {
     match x {
         Some(x) if x.is_finite() => format!("{x:.d$}"),
         _ => "—".into(),

@@ -29,6 +29,7 @@ mod envelope;
 mod error;
 mod figure;
 mod html;
+mod montecarlo;
 mod summary;
 mod sweep;
 pub mod synthetic;
@@ -41,6 +42,7 @@ pub use crate::csv::{
 pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
 pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
+pub use crate::montecarlo::{montecarlo_page, ModeStats, PAPER_TABLE6_MEAN, PAPER_TABLE6_STD};
 pub use crate::summary::summary_json;
 pub use crate::sweep::{sweep_figure, SweepLine, SweepSeries};
 pub use crate::table::summary_table;
