@@ -200,10 +200,9 @@ fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), St
                 m.mode, m.runs
             );
             envelope_figure(&path, &title, &series).map_err(|e| e.to_string())?;
-            images.push((
-                format!("figures/envelope_{}_{axis}.svg", m.mode),
-                format!("{}, NSSK {}", m.mode, axis.to_uppercase()),
-            ));
+            let svg =
+                std::fs::read_to_string(&path).map_err(|e| format!("{}: {e}", path.display()))?;
+            images.push((svg, format!("{}, NSSK {}", m.mode, axis.to_uppercase())));
         }
     }
     let modes: Vec<ModeStats> = acc

@@ -337,7 +337,7 @@ fn montecarlo_shards_merge_to_the_whole_run() {
     // shard writes none, its merge does.
     let page = std::fs::read_to_string(dir.join("whole").join("report.html")).unwrap();
     assert!(page.contains("paper, radar 1988–1998") && page.contains("<td>11.335</td>"));
-    assert!(page.contains("figures/envelope_radar_x.svg"));
+    assert!(page.contains("<svg role=\"img\" aria-label=\"radar, NSSK X\""));
     assert!(!dir.join("s0").join("report.html").exists());
     assert!(dir.join("merged").join("report.html").exists());
     assert!(whole.get("loose").is_none());

@@ -32,7 +32,7 @@ pub(crate) fn num(x: Option<f64>, d: usize) -> String {
 
 /// An SVG document made fit to sit inside the page: no XML declaration,
 /// no namespace URL (HTML knows `<svg>`), labelled for screen readers.
-fn inline_svg(svg: &str, label: &str) -> String {
+pub(crate) fn inline_svg(svg: &str, label: &str) -> String {
     let start = svg.find("<svg").unwrap_or(0);
     svg[start..]
         .replacen(" xmlns=\"http://www.w3.org/2000/svg\"", "", 1)

@@ -2,7 +2,7 @@
 //! paper's own figures beside, the accuracy at cutoff, consistency (NEES
 //! against its 95 % band), the gross errors, and the envelope figures.
 
-use crate::html::{esc, num, STYLE};
+use crate::html::{esc, inline_svg, num, STYLE};
 use std::fmt::Write as _;
 
 /// Table 6 of the paper (Soyuz/Progress launches 1988–1998, radar only):
@@ -106,8 +106,8 @@ fn accuracy(page: &mut String, modes: &[ModeStats]) {
     page.push_str("</table>\n");
 }
 
-/// The page: `title`, the tables, and `figures` (relative paths of images
-/// beside the page, e.g. `figures/envelope_radar_x.svg`, with captions).
+/// The page, self-contained like the run's `report.html`: `title`, the
+/// tables, and `figures` (SVG documents with their captions) inline.
 pub fn montecarlo_page(title: &str, modes: &[ModeStats], figures: &[(String, String)]) -> String {
     let mut page = format!(
         "<!DOCTYPE html>\n<html lang=en><head><meta charset=utf-8><title>{t}</title>\
@@ -121,12 +121,12 @@ pub fn montecarlo_page(title: &str, modes: &[ModeStats], figures: &[(String, Str
     );
     accuracy(&mut page, modes);
     page.push_str("<h2>Envelopes (the paper's figures 2–6)</h2>\n");
-    for (path, caption) in figures {
+    for (svg, caption) in figures {
         let _ = writeln!(
             page,
-            "<figure><img src=\"{}\" alt=\"{c}\" style=\"width:100%\"><figcaption>{c}</figcaption></figure>",
-            esc(path),
-            c = esc(caption)
+            "<figure>{}<figcaption>{}</figcaption></figure>",
+            inline_svg(svg, caption),
+            esc(caption)
         );
     }
     page.push_str("</body></html>\n");
@@ -153,16 +153,18 @@ mod tests {
             nees: [Some(6.0), Some(5.53), Some(6.49)],
             ..radar.clone()
         };
-        let figs = [(
-            "figures/envelope_radar_x.svg".to_string(),
-            "radar X".to_string(),
-        )];
+        let svg = "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>";
+        let figs = [(svg.to_string(), "radar X".to_string())];
         let page = montecarlo_page("MC <default>", &[radar, tight], &figs);
         assert!(page.contains("<h1>MC &lt;default&gt;</h1>"));
         assert!(page.contains("<td>28.800</td>"));
         assert!(page.contains("<td>11.335</td>") && page.contains("<td>-0.661</td>"));
         assert!(page.contains("<td>—</td>"));
         assert_eq!(page.matches("(outside)").count(), 1);
-        assert!(page.contains("<img src=\"figures/envelope_radar_x.svg\""));
+        assert!(
+            page.contains("<figure><svg role=\"img\" aria-label=\"radar X\"></svg>"),
+            "{page}"
+        );
+        assert!(!page.contains("<?xml"));
     }
 }
