@@ -64,7 +64,7 @@ fn radar_case() -> (Filter<9>, ascent_fusion::ChannelId, Observation) {
         .expect("a radar measurement");
     let tuning = Tuning::new(&p.scenario.filter, &p.nominal);
     let mut f = tuning
-        .initial_filter::<9>(StateLayout::PVA, p.nominal.liftoff())
+        .initial_filter::<9>(StateLayout::PVA, &p.nominal)
         .expect("filter");
     let channel = RadarChannel::new(station, ModelOptions::default());
     let obs = channel.observation(m);
@@ -89,7 +89,7 @@ fn pseudorange_case() -> (Filter<15>, ascent_fusion::ChannelId, Observation) {
         .expect("a pseudorange");
     let tuning = Tuning::new(&p.scenario.filter, &p.nominal);
     let mut f = tuning
-        .initial_filter::<15>(StateLayout::PVA_CLOCK_BIAS, p.nominal.liftoff())
+        .initial_filter::<15>(StateLayout::PVA_CLOCK_BIAS, &p.nominal)
         .expect("filter");
     let g = &p.receiver;
     let channel =

@@ -22,8 +22,8 @@
 //! `cargo run --release -p ascent-track --example peer_replay -- dump …`
 
 use ascent_fusion::{
-    Channel, ChannelError, Context, Filter, Gate, GateConfig, Linearization, Observation,
-    StateLayout,
+    Channel, ChannelError, Context, Filter, Gate, GateConfig, Kinematics, Linearization,
+    Observation, ProcessModel, StateLayout,
 };
 use ascent_radar::channel::RadarChannel;
 use ascent_radar::model::ModelOptions;
@@ -98,10 +98,12 @@ fn dump(dir: &str, out: &str) -> Res<()> {
 
     let config = TrackConfig::default();
     let layout = StateLayout::PVA;
-    let mut f: Filter<N> =
-        Tuning::new(&config, &nominal).initial_filter(layout, nominal.liftoff())?;
+    let mut f: Filter<N> = Tuning::new(&config, &nominal).initial_filter(layout, &nominal)?;
     f.set_guard(None);
-    let model = *f.model();
+    // One fixed model for the whole replay (the pipeline's changes with the
+    // flight): both peers then do the same arithmetic.
+    let model = peer_model(&config);
+    f.set_model(model)?;
     let mut channels = Vec::new();
     for s in stations.iter().filter(|s| s.measures.mask() == 0b111) {
         let c = RadarChannel::new(s, ModelOptions::default());
@@ -252,6 +254,19 @@ impl Channel<N> for Replay {
     }
 }
 
+/// The 9-state model both peers run: Gauss–Markov acceleration deviation
+/// with the configured τ and a fixed isotropic σ.
+fn peer_model(config: &TrackConfig) -> ProcessModel {
+    ProcessModel::new(Kinematics::GaussMarkovAcceleration {
+        tau_s: config.acceleration_tau_s,
+        sigma_mps2: PEER_SIGMA_MPS2,
+    })
+}
+
+/// σ of the peers' acceleration deviation, m/s² (the pipeline's former
+/// isotropic value; the comparison needs one fixed model, not a tuning).
+const PEER_SIGMA_MPS2: f64 = 0.3;
+
 fn replay(problem: &str, states: &str, repeats: usize) -> Res<()> {
     let (p0, rows) = parse(&read(problem)?)?;
     let rows = Arc::new(rows);
@@ -275,9 +290,7 @@ fn replay(problem: &str, states: &str, repeats: usize) -> Res<()> {
         layout: &layout,
     };
     let config = TrackConfig::default();
-    let model = *Tuning::new(&config, &nominal)
-        .initial_filter::<N>(layout, t0)?
-        .model();
+    let model = peer_model(&config);
     let mut epochs = Vec::with_capacity(rows.len());
     let mut t = t0;
     for r in rows.iter() {

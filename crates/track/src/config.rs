@@ -66,8 +66,34 @@ pub enum GateChoice {
     },
 }
 
+/// Default floor of the deviation-acceleration σ, m/s² (Ascent choice:
+/// well below the thrust-scaled part in powered flight).
+pub const DEFAULT_ACCELERATION_FLOOR_MPS2: f64 = 0.02;
+/// Default relative σ of the deviation acceleration (along the thrust, in
+/// plane normal, across), from 80 dispersed launches of the default
+/// scenario: along 0.8–4.4 %, normal 0.4–1.3 %, across 0.3 % of |f|
+/// (docs/scenario.md).
+pub const DEFAULT_ACCELERATION_SIGMA_REL: [f64; 3] = [0.025, 0.007, 0.003];
+/// Default correlation time of the deviation acceleration, s. The relative
+/// deviation of the same launches keeps 0.95 of its correlation over 80 s
+/// (τ ≈ 1500 s); 60-launch NEES at τ = 150 / 600 / 1500 s: radar 4.7 /
+/// 5.8 / 7.9, loose 5.8 / 6.0 / 7.3, tight 5.1 / 5.2 / 5.5 (docs/scenario.md).
+pub const DEFAULT_ACCELERATION_TAU_S: f64 = 600.0;
+/// Default half-width of the inflation window around each discontinuity,
+/// s: a receiver may measure between the nominal and the real event (σ up
+/// to 3.8 s), so the uncertainty stays open over the whole spread of event
+/// times, and the event's step is taken at the window's end.
+pub const DEFAULT_EVENT_WINDOW_S: f64 = 12.0;
+/// Default σ of the staging and cutoff instants, s: 0, so an event only
+/// restarts the acceleration deviation; the window's inflation covers the
+/// timing spread (1.3 s strap-on separation, 3.1 s core separation, 3.8 s
+/// cutoff in the same launches). A jump taken at the nominal instant was
+/// pinned by GNSS fixes before the real event, which then went unmodelled
+/// (NEES ≈ 1000 after staging, loose mode).
+pub const DEFAULT_EVENT_TIME_SIGMA_S: f64 = 0.0;
+
 /// Filter tuning. Defaults are the ones the default scenario is validated with
-/// (docs/tracking.md says why).
+/// (docs/scenario.md says why).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct TrackConfig {
@@ -75,11 +101,23 @@ pub struct TrackConfig {
     pub report_interval_s: f64,
     /// Correlation time of the deviation acceleration, s.
     pub acceleration_tau_s: f64,
-    /// Steady-state σ of the deviation acceleration in smooth flight, m/s².
+    /// Floor of the steady-state σ of the deviation acceleration on every
+    /// axis, m/s² (added in quadrature to the thrust-scaled part; what
+    /// remains in coast).
     pub acceleration_sigma_mps2: f64,
-    /// σ of the deviation acceleration within `event_window_s` of a
-    /// discontinuity of the nominal (staging, cutoff), m/s²: the real
-    /// vehicle stages at a slightly different instant.
+    /// σ of the deviation acceleration relative to the nominal specific
+    /// force |f|, along the thrust, normal to it in the trajectory plane,
+    /// and across the plane: thrust, Isp and mass errors scale the
+    /// acceleration; steering errors turn it (docs/scenario.md).
+    pub acceleration_sigma_rel: [f64; 3],
+    /// σ of the instant of each staging and of cutoff, s: the nominal's
+    /// acceleration jump Δa there, met δt earlier or later, is a velocity
+    /// jump Δa·δt (and ½Δa·δt² of position); the acceleration deviation of
+    /// the new stage starts afresh.
+    pub event_time_sigma_s: f64,
+    /// Within `event_window_s` of a discontinuity, a jerk density that lets
+    /// the acceleration uncertainty grow by this σ over the window (2w),
+    /// m/s², whatever τ: the real event comes at an unknown instant in it.
     pub event_acceleration_sigma_mps2: f64,
     /// Half-width of the window around each nominal discontinuity, s.
     pub event_window_s: f64,
@@ -108,10 +146,12 @@ impl Default for TrackConfig {
     fn default() -> Self {
         Self {
             report_interval_s: 10.0,
-            acceleration_tau_s: 60.0,
-            acceleration_sigma_mps2: 0.3,
+            acceleration_tau_s: DEFAULT_ACCELERATION_TAU_S,
+            acceleration_sigma_mps2: DEFAULT_ACCELERATION_FLOOR_MPS2,
+            acceleration_sigma_rel: DEFAULT_ACCELERATION_SIGMA_REL,
+            event_time_sigma_s: DEFAULT_EVENT_TIME_SIGMA_S,
             event_acceleration_sigma_mps2: 25.0,
-            event_window_s: 12.0,
+            event_window_s: DEFAULT_EVENT_WINDOW_S,
             initial_sigma_pos_m: 5.0,
             initial_sigma_vel_mps: 0.5,
             initial_sigma_clock_bias_m: 3.0e5,

@@ -43,7 +43,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
     /// A tracker at lift-off with the deviation known to the initial σ.
     pub fn new(mode: Mode, setup: Setup<'a>, layout: StateLayout) -> Result<Self, TrackError> {
         let tuning = Tuning::new(setup.config, setup.nominal);
-        let filter = tuning.initial_filter::<N>(layout, setup.nominal.liftoff())?;
+        let filter = tuning.initial_filter::<N>(layout, setup.nominal)?;
         let mut tracker = Self {
             mode,
             setup,
@@ -152,7 +152,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         };
         let obs = self.channels.observation(key, m);
         let t_s = self.setup.nominal.t_s(m.epoch);
-        self.tuning.apply(&mut self.filter, t_s);
+        self.tuning.apply(&mut self.filter, self.setup.nominal, t_s);
         let ctx = Context {
             nominal: self.setup.nominal,
             layout: &self.layout,
@@ -228,7 +228,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             let t = self.next_report_s;
             let epoch = self.setup.nominal.liftoff() + Duration::from_seconds(t);
             if epoch >= self.filter.epoch() {
-                self.tuning.apply(&mut self.filter, t);
+                self.tuning.apply(&mut self.filter, self.setup.nominal, t);
                 let predicted = match self.tuning.dynamics(self.setup.nominal, t) {
                     Some(dynamics) => self.filter.predict_to_with(epoch, &dynamics),
                     None => self.filter.predict_to(epoch),
@@ -288,7 +288,8 @@ impl<'a, const N: usize> Tracker<'a, N> {
         self.report_until(end_s, true);
         let end = self.setup.nominal.liftoff() + Duration::from_seconds(end_s);
         if self.filter.epoch() < end {
-            self.tuning.apply(&mut self.filter, end_s);
+            self.tuning
+                .apply(&mut self.filter, self.setup.nominal, end_s);
             match self.tuning.dynamics(self.setup.nominal, end_s) {
                 Some(dynamics) => self.filter.predict_to_with(end, &dynamics)?,
                 None => self.filter.predict_to(end)?,

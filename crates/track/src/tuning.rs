@@ -1,46 +1,107 @@
-//! The filter's process model over the flight: the deviation acceleration
-//! is a Gauss–Markov process whose σ is raised near every discontinuity of
-//! the nominal (staging, cutoff), where the real vehicle's event comes a
-//! little earlier or later than the table's; and the gravity-gradient and
-//! Earth-rotation terms of model (c).
+//! The filter's process model over the flight.
+//!
+//! - The deviation acceleration is a Gauss–Markov process whose covariance
+//!   follows the nominal specific force f: thrust, Isp and mass errors
+//!   scale the acceleration (σ along f), steering errors turn it (σ normal
+//!   to f in the trajectory plane, and across it), each a fraction of |f|
+//!   (`acceleration_sigma_rel`), with a floor for coast.
+//! - At each discontinuity of the nominal (staging, cutoff) the real event
+//!   comes δt earlier or later (σ `event_time_sigma_s`): the nominal's
+//!   acceleration jump Δa met δt off is a velocity jump Δa·δt and a position
+//!   jump ½Δa·δt², and the acceleration deviation of the next stage starts
+//!   afresh. The filter takes this as a discrete process step there.
+//! - Model (c)'s gravity-gradient and Earth-rotation terms.
 
 use crate::config::TrackConfig;
 use crate::TrackError;
 use ascent_core::earth::WGS84;
-use ascent_core::gravity::gradient_point_mass;
+use ascent_core::gravity::{acceleration_j2, gradient_point_mass};
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{Dynamics, Filter, GaussMarkov, Kinematics, ProcessModel, StateLayout};
-use hifitime::Epoch;
-use nalgebra::{SMatrix, SVector};
+use hifitime::Duration;
+use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+
+/// The acceleration covariance is re-set when |f| has moved this much
+/// (relative) since it was last set: a few dozen changes per flight.
+const SHAPE_UPDATE_REL: f64 = 0.02;
+/// Offset either side of a discontinuity to read the two arcs, s.
+const EVENT_SIDE_S: f64 = 1e-6;
+
+/// One discontinuity of the nominal.
+#[derive(Debug, Clone, Copy)]
+struct Event {
+    t_s: f64,
+    /// Acceleration after − before, SSK, m/s².
+    jump_ssk_mps2: Vector3<f64>,
+}
 
 /// The process-model schedule of a run.
 #[derive(Debug, Clone)]
 pub struct Tuning {
     config: TrackConfig,
-    events_s: Vec<f64>,
-    in_event: Option<bool>,
+    events: Vec<Event>,
+    next_event: usize,
+    /// (in an event window, |f|) of the model last set.
+    current: Option<(bool, f64)>,
 }
 
 impl Tuning {
     /// The schedule for a nominal's discontinuities.
     pub fn new(config: &TrackConfig, nominal: &Nominal) -> Self {
+        let events = nominal
+            .discontinuities_s()
+            .into_iter()
+            .filter_map(|t_s| {
+                let before = nominal.state_ssk(t_s - EVENT_SIDE_S).ok()?.2;
+                let after = nominal.state_ssk(t_s).ok()?.2;
+                Some(Event {
+                    t_s,
+                    jump_ssk_mps2: after - before,
+                })
+            })
+            .collect();
         Self {
             config: *config,
-            events_s: nominal.discontinuities_s(),
-            in_event: None,
+            events,
+            next_event: 0,
+            current: None,
         }
     }
 
-    fn model(&self, near_event: bool) -> ProcessModel {
-        let sigma = if near_event {
-            self.config.event_acceleration_sigma_mps2
-        } else {
-            self.config.acceleration_sigma_mps2
+    /// Steady-state covariance of the deviation acceleration at `t_s`, SSK.
+    fn acceleration_cov(&self, nominal: &Nominal, t_s: f64) -> Matrix3<f64> {
+        let floor = self.config.acceleration_sigma_mps2.powi(2) * Matrix3::identity();
+        let Some(f) = specific_force_ssk(nominal, t_s) else {
+            return floor;
         };
+        let along = f.try_normalize(1e-9).unwrap_or_else(Vector3::y);
+        let across = Vector3::z();
+        let normal = across
+            .cross(&along)
+            .try_normalize(1e-9)
+            .unwrap_or_else(Vector3::x);
+        let [k_along, k_normal, k_across] = self.config.acceleration_sigma_rel;
+        let f2 = f.norm_squared();
+        let part = |k: f64, u: &Vector3<f64>| u * u.transpose() * (k * k * f2);
+        floor + part(k_along, &along) + part(k_normal, &normal) + part(k_across, &across)
+    }
+
+    fn model(&self, nominal: &Nominal, t_s: f64, near_event: bool) -> ProcessModel {
+        let mut shape = self.acceleration_cov(nominal, t_s);
+        let window_s = self.config.event_window_s;
+        if near_event && window_s > 0.0 {
+            // A jerk density that lets the acceleration uncertainty grow by
+            // σ_e² over the window (2w), whatever τ: Q_c = 2·shape/τ.
+            let density = self.config.event_acceleration_sigma_mps2.powi(2) / (2.0 * window_s);
+            shape += density * self.config.acceleration_tau_s / 2.0 * Matrix3::identity();
+        }
+        // Unit σ: the shape carries the covariance (m²/s⁴).
         let mut model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
             tau_s: self.config.acceleration_tau_s,
-            sigma_mps2: sigma,
+            sigma_mps2: 1.0,
         });
+        model.acceleration_shape_ssk =
+            std::array::from_fn(|i| std::array::from_fn(|j| shape[(i, j)]));
         model.gnss_bias = GaussMarkov {
             tau_s: self.config.gnss_bias_tau_s,
             sigma: self.config.gnss_bias_sigma_m,
@@ -49,20 +110,99 @@ impl Tuning {
     }
 
     fn near_event(&self, t_s: f64) -> bool {
-        self.events_s
+        self.events
             .iter()
-            .any(|e| (t_s - e).abs() <= self.config.event_window_s)
+            .any(|e| (t_s - e.t_s).abs() <= self.config.event_window_s)
     }
 
-    /// Sets the model for the step that ends at `t_s`.
-    pub fn apply<const N: usize>(&mut self, filter: &mut Filter<N>, t_s: f64) {
-        let near = self.near_event(t_s);
-        if self.in_event != Some(near) {
-            // The model always fits the layout it was built for.
-            if filter.set_model(self.model(near)).is_ok() {
-                self.in_event = Some(near);
+    /// Prepares the filter for a step that ends at `t_s`: crosses the
+    /// events before it (predicting to each and applying its jump) and sets
+    /// the model for the step.
+    pub fn apply<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, t_s: f64) {
+        while let Some(e) = self.events.get(self.next_event).copied() {
+            // The event has surely happened by the end of its window: the
+            // step is taken there, after the window kept the uncertainty open
+            // over the spread of real event times.
+            let settled_s = e.t_s + self.config.event_window_s.max(0.0);
+            if settled_s > t_s {
+                break;
+            }
+            self.next_event += 1;
+            let at = nominal.liftoff() + Duration::from_seconds(settled_s);
+            if at < filter.epoch() {
+                continue;
+            }
+            self.set_model(filter, nominal, settled_s - EVENT_SIDE_S);
+            let predicted = match self.dynamics(nominal, settled_s) {
+                Some(d) => filter.predict_to_with(at, &d),
+                None => filter.predict_to(at),
+            };
+            if predicted.is_ok() {
+                self.jump(filter, nominal, &e);
             }
         }
+        self.set_model(filter, nominal, t_s);
+    }
+
+    fn set_model<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, t_s: f64) {
+        let near = self.near_event(t_s);
+        let f = specific_force_ssk(nominal, t_s).map_or(0.0, |f| f.norm());
+        let stale = match self.current {
+            Some((was_near, was_f)) => {
+                was_near != near || (f - was_f).abs() > SHAPE_UPDATE_REL * was_f.max(1e-9)
+            }
+            None => true,
+        };
+        if !stale {
+            return;
+        }
+        // Within an event window the acceleration is the event's, not a
+        // fraction of |f|: no rescaling there.
+        if let Some((false, was_f)) = self.current {
+            if !near {
+                self.rescale(filter, was_f, f);
+            }
+        }
+        // The model always fits the layout it was built for.
+        if filter.set_model(self.model(nominal, t_s, near)).is_ok() {
+            self.current = Some((near, f));
+        }
+    }
+
+    /// The event's discrete step: x_a ← 0, P gains the velocity and
+    /// position jumps of a δt ~ N(0, σ²) timing error and the fresh
+    /// acceleration covariance of the next stage.
+    fn jump<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, e: &Event) {
+        let s2 = self.config.event_time_sigma_s.powi(2);
+        let dd = e.jump_ssk_mps2 * e.jump_ssk_mps2.transpose();
+        let mut phi = SMatrix::<f64, N, N>::identity();
+        let mut q = SMatrix::<f64, N, N>::zeros();
+        // var(½ δt²) = σ⁴/2 for a Gaussian δt; cov(δt, δt²) = 0.
+        add_block(&mut q, 3, &(dd * s2));
+        add_block(&mut q, 0, &(dd * (0.5 * s2 * s2)));
+        if let Some(a) = filter.layout().acc() {
+            set_block(&mut phi, a, 0.0);
+            let settled_s = e.t_s + self.config.event_window_s.max(0.0);
+            add_block(&mut q, a, &self.acceleration_cov(nominal, settled_s));
+        }
+        // A jump that would not keep P positive definite is not taken.
+        let _ = filter.apply_step(&phi, &q);
+        self.current = None;
+    }
+
+    /// The acceleration deviation is a fraction of |f| (thrust and mass
+    /// errors scale it): when |f| moves from `from` to `to` within a stage,
+    /// the acceleration state and its covariance scale with it.
+    fn rescale<const N: usize>(&self, filter: &mut Filter<N>, from: f64, to: f64) {
+        let Some(a) = filter.layout().acc() else {
+            return;
+        };
+        if !(from > 0.0 && to > 0.0) {
+            return;
+        }
+        let mut phi = SMatrix::<f64, N, N>::identity();
+        set_block(&mut phi, a, to / from);
+        let _ = filter.apply_step(&phi, &SMatrix::zeros());
     }
 
     /// Model (c)'s terms at the nominal position at `t_s`, when enabled.
@@ -82,15 +222,19 @@ impl Tuning {
     pub fn initial_filter<const N: usize>(
         &self,
         layout: StateLayout,
-        liftoff: Epoch,
+        nominal: &Nominal,
     ) -> Result<Filter<N>, TrackError> {
+        let liftoff = nominal.liftoff();
         let c = &self.config;
+        let acc0 = self.acceleration_cov(nominal, 0.0);
         let mut p0 = SMatrix::<f64, N, N>::zeros();
         for k in 0..3 {
             p0[(k, k)] = c.initial_sigma_pos_m.powi(2);
             p0[(k + 3, k + 3)] = c.initial_sigma_vel_mps.powi(2);
             if let Some(a) = layout.acc() {
-                p0[(a + k, a + k)] = c.acceleration_sigma_mps2.powi(2);
+                for j in 0..3 {
+                    p0[(a + k, a + j)] = acc0[(k, j)];
+                }
             }
         }
         let mut set = |index: Option<usize>, sigma: f64| {
@@ -104,8 +248,40 @@ impl Tuning {
         for k in 0..3 {
             set(layout.gnss_bias().map(|b| b + k), c.gnss_bias_sigma_m);
         }
-        let mut filter = Filter::new(layout, self.model(false), liftoff, SVector::zeros(), p0)?;
+        let model = self.model(nominal, 0.0, self.near_event(0.0));
+        let mut filter = Filter::new(layout, model, liftoff, SVector::zeros(), p0)?;
         filter.set_guard(Some(ascent_fusion::LockoutGuard::default()));
         Ok(filter)
     }
+}
+
+/// Sets the diagonal of the 3×3 block at (`at`, `at`) to `v`.
+fn set_block<const N: usize>(m: &mut SMatrix<f64, N, N>, at: usize, v: f64) {
+    for i in at..at + 3 {
+        if let Some(e) = m.get_mut((i, i)) {
+            *e = v;
+        }
+    }
+}
+
+/// Adds a 3×3 block at (`at`, `at`) when it fits.
+fn add_block<const N: usize>(p: &mut SMatrix<f64, N, N>, at: usize, block: &Matrix3<f64>) {
+    for i in 0..3 {
+        for j in 0..3 {
+            if let Some(v) = p.get_mut((at + i, at + j)) {
+                *v += block[(i, j)];
+            }
+        }
+    }
+}
+
+/// The nominal specific force (thrust and drag per mass) at `t_s`, SSK,
+/// m/s²: f = a + 2ω×v + ω×(ω×r) − g, from the table's Earth-relative
+/// acceleration and J2 gravity.
+fn specific_force_ssk(nominal: &Nominal, t_s: f64) -> Option<Vector3<f64>> {
+    let s = nominal.state_at_s(t_s).ok()?;
+    let w = WGS84.omega_ecef_radps();
+    let f = s.a_ecef_mps2 + 2.0 * w.cross(&s.v_ecef_mps) + w.cross(&w.cross(&s.r_ecef_m))
+        - acceleration_j2(&s.r_ecef_m, &WGS84);
+    Some(nominal.ssk().vector_from_ecef(&f))
 }
