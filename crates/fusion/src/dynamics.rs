@@ -248,12 +248,7 @@ pub fn kinematic_transition<const K: usize>(
     for k in 1..MAX_TERMS {
         a.apply(&term, &mut next);
         // U_{k+1} = h/(k+1) (A U_k + U_k Aᵀ); U_k is symmetric.
-        let c = h / (k + 1) as f64;
-        for i in 0..K {
-            for j in 0..K {
-                term[(i, j)] = (next[(i, j)] + next[(j, i)]) * c;
-            }
-        }
+        term = (next + next.transpose()) * (h / (k + 1) as f64);
         q += term;
         small = if norm2(&term) <= TOL2 * norm2(&q) {
             small + 1

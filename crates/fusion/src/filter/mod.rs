@@ -225,28 +225,29 @@ impl<const N: usize> Filter<N> {
     /// Gates the linearization in `scratch` on an M-row kernel and, if it
     /// passes, updates; the lock-out guard may inflate P and gate again.
     fn gate_and_update<const M: usize>(&mut self, i: usize, epoch: Epoch) -> Disposition {
-        let lin = self.scratch;
+        // The linearization stays in `scratch` (not copied: ≈ 1 KB at N = 15).
+        let dim = self.scratch.dim;
         let mut disposition =
             Disposition::failed(ChannelId(i), epoch, RejectReason::UnknownChannel);
-        disposition.dim = lin.dim;
-        disposition.component = lin.component;
-        disposition.innovation = lin.innovation;
-        for r in lin.dim..lin.innovation.len() {
+        disposition.dim = dim;
+        disposition.component = self.scratch.component;
+        disposition.innovation = self.scratch.innovation;
+        for r in dim..disposition.innovation.len() {
             disposition.innovation[r] = 0.0;
         }
-        let mut prep = match prepare::<N, M>(&self.p, &lin) {
+        let mut prep = match prepare::<N, M>(&self.p, &self.scratch) {
             Ok(p) => p,
             Err(reason) => return self.fail_with(i, disposition, reason),
         };
         let gate = self.slots[i].gate;
-        let mut verdict = gate.test(lin.dim, &prep.normalized, prep.nis);
+        let mut verdict = gate.test(dim, &prep.normalized, prep.nis);
         if verdict.is_err() && self.guard_fires(i, epoch) {
             disposition.recovered = true;
-            prep = match prepare::<N, M>(&self.p, &lin) {
+            prep = match prepare::<N, M>(&self.p, &self.scratch) {
                 Ok(p) => p,
                 Err(reason) => return self.fail_with(i, disposition, reason),
             };
-            verdict = gate.test(lin.dim, &prep.normalized, prep.nis);
+            verdict = gate.test(dim, &prep.normalized, prep.nis);
         }
         disposition.sigma = prep.sigma;
         disposition.nis = prep.nis;
@@ -258,7 +259,7 @@ impl<const N: usize> Filter<N> {
             }
             Ok(()) => match prep.apply(&mut self.x, &mut self.p) {
                 Ok(()) => {
-                    stats.record_used(prep.nis, lin.dim);
+                    stats.record_used(prep.nis, dim);
                     self.guard_state.used(i, epoch);
                     if let Some(h) = &mut self.history {
                         h.set_filtered(&self.x, &self.p);
