@@ -80,19 +80,32 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
         let k = self.chol.right_solve(&self.pht);
         // Joseph form with A = I − KH applied through its rank-M structure:
         // B = A P = P − K (H P); A P Aᵀ + K R Kᵀ = B − (B Hᵀ − K R) Kᵀ.
-        let mut b = *p;
-        sub_outer(&mut b, &k, &self.pht);
-        let c = b * self.h.transpose() - k * self.r;
-        let mut joseph = b;
+        // One working copy of P, updated in place (B, then the Joseph form,
+        // then symmetrized): P itself is only written once it passed.
+        let mut joseph = *p;
+        sub_outer(&mut joseph, &k, &self.pht);
+        let c = joseph * self.h.transpose() - k * self.r;
         sub_outer(&mut joseph, &c, &k);
-        let updated = (joseph + joseph.transpose()) * 0.5;
+        symmetrize(&mut joseph);
         let dx = k * self.nu;
-        if !is_spd(&updated) || !all_finite(dx.as_slice()) {
+        if !is_spd(&joseph) || !all_finite(dx.as_slice()) {
             return Err(RejectReason::CovarianceNotSpd);
         }
         *x += dx;
-        *p = updated;
+        *p = joseph;
         Ok(())
+    }
+}
+
+/// m ← (m + mᵀ)/2 in place, entry for entry the same numbers as the
+/// expression (the sum is commutative; the diagonal is (a + a)/2 too).
+fn symmetrize<const N: usize>(m: &mut SMatrix<f64, N, N>) {
+    for j in 0..N {
+        for i in j..N {
+            let s = (m[(i, j)] + m[(j, i)]) * 0.5;
+            m[(i, j)] = s;
+            m[(j, i)] = s;
+        }
     }
 }
 
