@@ -27,6 +27,7 @@ for mode in "${modes[@]}"; do
     callgrind_annotate --inclusive=yes "$out/callgrind.$mode" 2>/dev/null \
         | grep -E '^ *[0-9,]+ \( *[0-9.]+%\)  [^ ]*crates/' \
         | sed -E 's| \[[^]]*\]$||; s|/[^ ]*/crates/|crates/|' \
-        | grep -v 'benches/' | awk '!seen[$NF]++' \
+        | grep -v 'benches/' \
+        | awk '{ k = $0; sub(/^ *[0-9,]+ \( *[0-9.]+%\) +/, "", k); if (!seen[k]++) print }' \
         | head -${TOP:-25}
 done
