@@ -213,3 +213,27 @@ fn series_equals_closed_forms_without_gravity() {
         }
     }
 }
+
+/// A prediction to the filter's own epoch is a no-op (the fast path that
+/// every measurement sharing an epoch takes): state, covariance and the
+/// recorded history are untouched, with model (c) and without.
+#[test]
+fn predict_at_dt_zero_changes_nothing() {
+    use ascent_fusion::Filter;
+    use hifitime::{Duration, Epoch};
+    let t0 = Epoch::from_gregorian_utc_at_midnight(2025, 6, 1);
+    let model = ProcessModel::new(kinematics()[0]);
+    let p0 = SMatrix::<f64, 9, 9>::identity() * 100.0;
+    let mut f =
+        Filter::<9>::new(StateLayout::PVA, model, t0, SMatrix::zeros(), p0).expect("filter");
+    f.record_history(8);
+    let t1 = t0 + Duration::from_seconds(1.5);
+    f.predict_to_with(t1, &flight_dynamics()).expect("predict");
+    let (x, p) = (*f.state(), *f.covariance());
+    f.predict_to_with(t1, &flight_dynamics())
+        .expect("predict at dt = 0");
+    f.predict_to(t1).expect("predict at dt = 0");
+    assert_eq!((*f.state(), *f.covariance()), (x, p));
+    let h = f.take_history().expect("history");
+    assert_eq!(h.steps.len(), 2);
+}
