@@ -4,6 +4,7 @@ use crate::config::Mode;
 use crate::input::Measurement;
 use crate::output::TrackOutput;
 use crate::setup::Setup;
+use crate::stage1::Reorder;
 use crate::tracker::Tracker;
 use crate::TrackError;
 use ascent_fusion::StateLayout;
@@ -16,9 +17,17 @@ pub const N_LOOSE: usize = 12;
 /// the GNSS position bias.
 pub const N_TIGHT: usize = 15;
 
+/// Reordering window of the batch pipeline, s of tag time: the stream's
+/// default ([`crate::stream::DEFAULT_WINDOW_S`]), so that a batch and a
+/// stream of the same lines give the same result.
+pub const REORDER_WINDOW_S: f64 = crate::stream::DEFAULT_WINDOW_S;
+
 /// Tracks one flight in one mode: every measurement of a kind the mode
 /// fuses gets a disposition; the output holds the report set's rows.
-/// Measurements are taken in the order given (see [`merge_by_time`]).
+/// Measurements are taken in the order given (see [`merge_by_time`]),
+/// except that those out of tag order by up to [`REORDER_WINDOW_S`] are
+/// put back in order first (a measurement whose tag is a little ahead waits
+/// for the others); records come in processing order.
 pub fn track(
     mode: Mode,
     setup: Setup<'_>,
@@ -38,7 +47,16 @@ fn run<const N: usize>(
     measurements: &[Measurement],
 ) -> Result<TrackOutput, TrackError> {
     let mut tracker = Tracker::<N>::new(mode, setup, layout)?;
+    let mut order = Reorder::new(REORDER_WINDOW_S);
+    let mut due = Vec::new();
     for m in measurements {
+        order.push(m.epoch, m, &mut due);
+        for m in due.drain(..) {
+            tracker.push(m);
+        }
+    }
+    order.finish(&mut due);
+    for m in due {
         tracker.push(m);
     }
     tracker.finish()

@@ -6,7 +6,8 @@ use crate::input::{Measurement, Payload};
 use ascent_core::earth::WGS84;
 use ascent_radar::edit::{check_measurement, Disposition, FlightWindow};
 use ascent_radar::station::Station;
-use hifitime::Epoch;
+use hifitime::{Duration, Epoch};
+use std::collections::BTreeMap;
 
 /// Shortest pseudorange accepted, m: a GNSS satellite (≥ 19,100 km up)
 /// seen from low Earth orbit, less a generous clock bias.
@@ -117,9 +118,98 @@ pub fn check_order(epoch: Epoch, last: Option<Epoch>) -> Result<(), Stage1Reject
     }
 }
 
+/// Time-tag order across sources, before the filter sees anything: puts
+/// items that arrive out of tag order by up to `window_s` back in order
+/// (equal tags in arrival order), as the stream session does.
+///
+/// Without it, one wrongly tagged measurement (a station clock 1 s ahead,
+/// its measurement arriving among the others' of the right time) moves the
+/// filter ahead, and every good measurement tagged between the true and the
+/// wrong time is then rejected as `time_reversed`. An item is held until a
+/// tag `window_s` newer has arrived; one older than what has already been
+/// released is handed on at once, for the order checks to reject.
+#[derive(Debug)]
+pub struct Reorder<T> {
+    window: Duration,
+    pending: BTreeMap<(Epoch, u64), T>,
+    arrivals: u64,
+    newest: Option<Epoch>,
+    released_until: Option<Epoch>,
+}
+
+impl<T> Reorder<T> {
+    /// A window of `window_s` seconds of tag time.
+    pub fn new(window_s: f64) -> Self {
+        Self {
+            window: Duration::from_seconds(window_s),
+            pending: BTreeMap::new(),
+            arrivals: 0,
+            newest: None,
+            released_until: None,
+        }
+    }
+
+    /// Takes one item tagged `epoch`; appends to `out` those now due, in
+    /// tag order.
+    pub fn push(&mut self, epoch: Epoch, item: T, out: &mut Vec<T>) {
+        if self.released_until.is_some_and(|r| epoch < r) {
+            out.push(item);
+            return;
+        }
+        let newest = self.newest.map_or(epoch, |n| n.max(epoch));
+        self.newest = Some(newest);
+        self.arrivals += 1;
+        self.pending.insert((epoch, self.arrivals), item);
+        self.release(Some(newest - self.window), out);
+    }
+
+    /// Appends every item still waiting, in tag order.
+    pub fn finish(mut self, out: &mut Vec<T>) {
+        self.release(None, out);
+    }
+
+    fn release(&mut self, until: Option<Epoch>, out: &mut Vec<T>) {
+        while let Some(entry) = self.pending.first_entry() {
+            if until.is_some_and(|u| entry.key().0 > u) {
+                break;
+            }
+            self.released_until = Some(entry.key().0);
+            out.push(entry.remove());
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    fn reordered(tags: &[f64], window_s: f64) -> Vec<usize> {
+        let t0 = Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
+        let mut r = Reorder::new(window_s);
+        let mut out = Vec::new();
+        for (i, t) in tags.iter().enumerate() {
+            r.push(t0 + Duration::from_seconds(*t), i, &mut out);
+        }
+        r.finish(&mut out);
+        out
+    }
+
+    #[test]
+    fn a_tag_one_second_ahead_waits_for_the_others() {
+        // Four stations at 0.5 Hz; the first one's tag at 10 s says 11 s.
+        let tags = [8.0, 8.0, 8.0, 8.0, 11.0, 10.0, 10.0, 10.0, 12.0, 12.0];
+        assert_eq!(reordered(&tags, 2.0), [0, 1, 2, 3, 5, 6, 7, 4, 8, 9]);
+    }
+
+    #[test]
+    fn in_order_input_is_unchanged_and_late_items_pass_at_once() {
+        let tags = [1.0, 2.0, 2.0, 3.0, 7.0];
+        assert_eq!(reordered(&tags, 2.0), [0, 1, 2, 3, 4]);
+        // 2 s arrives after 7 s: older than what was released (3 s), so it
+        // goes on at once, for stage 1 to reject.
+        let tags = [1.0, 3.0, 7.0, 2.0, 8.0];
+        assert_eq!(reordered(&tags, 2.0), [0, 1, 3, 2, 4]);
+    }
 
     #[test]
     fn pvt_limits_admit_a_launch_and_refuse_nonsense() {
