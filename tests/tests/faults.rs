@@ -357,10 +357,12 @@ fn a_station_with_a_1_km_range_bias_among_others() {
 /// Baikonur's ranges are 1 km long over the whole flight. For the first
 /// tens of seconds it alone sees the vehicle, and a bias along its line of
 /// sight is unobservable: the estimate follows it outside 3σ until other
-/// stations disagree. Recovery within 240 s of lift-off asserted.
+/// stations disagree. Measured 177 s with the isotropic 0.3 m/s², τ = 60 s
+/// model, 264 s with the thrust-scaled one (less process noise: the wrong
+/// estimate is held longer); recovery within 300 s of lift-off asserted.
 #[test]
 fn a_station_with_a_1_km_range_bias_alone_at_liftoff() {
-    range_bias("Baikonur", 0.0, 240.0);
+    range_bias("Baikonur", 0.0, 300.0);
 }
 
 /// One station's time tags are 1 s late for 30 s (250–280 s): a station
