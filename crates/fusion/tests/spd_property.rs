@@ -10,9 +10,9 @@
 //! with random correlations; random-walk or Gauss–Markov acceleration.
 //!
 //! The property holds with each row's σ floored at 10⁻⁵ of its prior σ
-//! (H P Hᵀ / R ≤ 10¹⁰ per update). Without the floor, or with initial σ
-//! spread over 10⁻² … 10⁵, it fails: see the two ignored tests and
-//! docs/reliability.md.
+//! (H P Hᵀ / R ≤ 10¹⁰ per update), and — since the predict restores
+//! definiteness lost to rounding — without the floor and with initial σ
+//! spread over 10⁻² … 10⁵ too (the last two tests: both failed before).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
@@ -288,13 +288,11 @@ proptest! {
         ..ProptestConfig::default()
     })]
 
-    /// FAILS (a finding; run with `--ignored`): an initial P with σ spread
-    /// over 10⁻² … 10⁵ (variance ratio 10¹⁴; Cholesky succeeds, `Filter::new`
-    /// accepts it) and one predict (e.g. 16 s or 720 s) gives a P whose
-    /// Cholesky fails: Φ P Φᵀ + Q in this form loses definiteness to
-    /// rounding, and `predict_to` checks finiteness only.
+    /// An initial P with σ spread over 10⁻² … 10⁵ (variance ratio 10¹⁴):
+    /// one predict used to give a P whose Cholesky failed (Φ P Φᵀ + Q loses
+    /// definiteness to rounding); the predict now restores it with the
+    /// smallest relative inflation of the diagonal that does (≤ 10⁻⁹).
     #[test]
-    #[ignore = "finding: one predict from a P with a 1e14 variance spread loses definiteness"]
     fn covariance_stays_spd_with_a_wide_initial_spread(
         model in model(),
         p0 in p0(-2.0, 5.0),
@@ -303,15 +301,11 @@ proptest! {
         run(model, p0, &steps, 1e-5)?;
     }
 
-    /// FAILS (kept as the record of a finding; run with `--ignored`): with
-    /// no floor on R against H P Hᵀ, an update with H P Hᵀ / R ≈ 10¹⁵ is
+    /// No floor on R against H P Hᵀ: an update with H P Hᵀ / R ≈ 10¹⁵ is
     /// accepted (Cholesky of P⁺ succeeds, just), and a following predict —
-    /// even over 1 ns — leaves a P whose Cholesky fails: `predict_to` checks
-    /// that P is finite, not that it is positive definite, so the filter
-    /// goes on with an indefinite P (later updates are then refused as
-    /// `innovation_not_spd` / `covariance_not_spd`). See docs/reliability.md.
+    /// even over 1 ns — used to leave P indefinite, the filter carrying on
+    /// with it; the predict now restores definiteness (docs/reliability.md).
     #[test]
-    #[ignore = "finding: predict after an update with H P Hᵀ / R ≈ 1e15 loses definiteness"]
     fn covariance_stays_spd_with_no_floor_on_r(
         model in model(),
         p0 in p0(-1.0, 3.0),

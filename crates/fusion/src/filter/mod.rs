@@ -168,6 +168,7 @@ impl<const N: usize> Filter<N> {
         if !all_finite(p.as_slice()) || !all_finite(x.as_slice()) {
             return Err(FusionError::NotSpd("prediction is not finite"));
         }
+        let p = restore_definiteness(p).ok_or(FusionError::NotSpd("prediction"))?;
         self.x = x;
         self.p = p;
         self.epoch = epoch;
@@ -333,4 +334,25 @@ fn linearization_is_finite<const N: usize>(lin: &Linearization<N>) -> bool {
     let d = lin.dim.min(lin.innovation.len());
     let rows = (0..d).map(|i| lin.innovation[i] + lin.h.row(i).sum() + lin.r.row(i).sum());
     rows.sum::<f64>().is_finite()
+}
+
+/// Relative inflations of the diagonal tried, smallest first, when rounding
+/// in Φ P Φᵀ + Q has left P slightly indefinite (a P whose variances span
+/// 1e14, or one an extremely precise update has made near-singular).
+const DIAGONAL_INFLATIONS: [f64; 6] = [1e-14, 1e-13, 1e-12, 1e-11, 1e-10, 1e-9];
+
+/// `p` itself when positive definite, else `p` with the smallest relative
+/// inflation of its diagonal that makes it so; `None` when even the largest
+/// does not (a real loss of definiteness, not rounding).
+fn restore_definiteness<const N: usize>(p: SMatrix<f64, N, N>) -> Option<SMatrix<f64, N, N>> {
+    if crate::update::is_spd(&p) {
+        return Some(p);
+    }
+    DIAGONAL_INFLATIONS.iter().find_map(|eps| {
+        let mut q = p;
+        for i in 0..N {
+            q[(i, i)] += eps * p[(i, i)].abs();
+        }
+        crate::update::is_spd(&q).then_some(q)
+    })
 }
