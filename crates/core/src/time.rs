@@ -29,6 +29,8 @@ const UTC_PLUS_3H: [&str; 4] = ["GLONASST", "GLST", "MSK", "MSD"];
 /// Parses an ISO 8601 epoch with a time-scale suffix (`UTC`, `GPST`, `TAI`,
 /// `TT`, `GST`, `BDT`, or `GLONASST`/`MSK` for UTC + 3 h) and returns it in
 /// GPST. With no suffix the epoch is taken as UTC, as hifitime does.
+/// Only calendar dates: hifitime's numeric forms (`JD …`, `MJD …`, `SEC …`)
+/// are refused, as they panic inside hifitime on a non-finite number.
 ///
 /// ```
 /// use ascent_core::time::parse_epoch;
@@ -42,6 +44,11 @@ pub fn parse_epoch(text: &str) -> Result<Epoch, EpochError> {
         text: text.to_string(),
         reason,
     };
+    if !trimmed.starts_with(|c: char| c.is_ascii_digit()) {
+        return Err(fail(
+            "not an ISO 8601 date (want e.g. 2024-03-20T12:00:00 UTC)".into(),
+        ));
+    }
     let (body, suffix) = match trimmed.rsplit_once(' ') {
         Some((b, s)) => (b.trim(), s.trim()),
         None => (trimmed, ""),
@@ -148,6 +155,24 @@ mod tests {
             "2020-06-25T00:00:00 MARS",
         ] {
             assert!(parse_epoch(bad).is_err(), "{bad}");
+        }
+    }
+
+    #[test]
+    fn numeric_epoch_forms_are_refused_not_a_panic() {
+        // Found by cargo fuzz (target radar_csv, 2026-12-14): hifitime's
+        // `JD`/`MJD`/`SEC` forms panic on a non-finite number.
+        for bad in [
+            "JD 19e23018UTC",
+            "JD 1e400 UTC",
+            "MJD inf UTC",
+            "SEC NaN TAI",
+            "SEC 1e999 GPST",
+            "JD 1e400 MSK",
+            "JD 2451545.0 UTC",
+        ] {
+            let e = parse_epoch(bad).unwrap_err();
+            assert!(e.reason.contains("ISO 8601"), "{bad}: {e}");
         }
     }
 }
