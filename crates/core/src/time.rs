@@ -29,8 +29,10 @@ const UTC_PLUS_3H: [&str; 4] = ["GLONASST", "GLST", "MSK", "MSD"];
 /// Parses an ISO 8601 epoch with a time-scale suffix (`UTC`, `GPST`, `TAI`,
 /// `TT`, `GST`, `BDT`, or `GLONASST`/`MSK` for UTC + 3 h) and returns it in
 /// GPST. With no suffix the epoch is taken as UTC, as hifitime does.
-/// Only calendar dates: hifitime's numeric forms (`JD …`, `MJD …`, `SEC …`)
-/// are refused, as they panic inside hifitime on a non-finite number.
+/// Only calendar dates with a four-digit year: hifitime's numeric forms
+/// (`JD …`, `MJD …`, `SEC …`) are refused, as they panic inside hifitime on
+/// a non-finite number. Fractional seconds beyond nanoseconds (more than
+/// nine digits, which overflow hifitime's parser) are cut to nanoseconds.
 ///
 /// ```
 /// use ascent_core::time::parse_epoch;
@@ -44,11 +46,16 @@ pub fn parse_epoch(text: &str) -> Result<Epoch, EpochError> {
         text: text.to_string(),
         reason,
     };
-    if !trimmed.starts_with(|c: char| c.is_ascii_digit()) {
+    // hifitime reads the year as the leading run of numeric characters.
+    let year: String = trimmed.chars().take_while(|c| c.is_numeric()).collect();
+    if !(year.len() == 4 && year.bytes().all(|b| b.is_ascii_digit())) {
         return Err(fail(
-            "not an ISO 8601 date (want e.g. 2024-03-20T12:00:00 UTC)".into(),
+            "not an ISO 8601 date with a four-digit year (want e.g. 2024-03-20T12:00:00 UTC)"
+                .into(),
         ));
     }
+    let cut = cut_fraction(trimmed);
+    let trimmed = cut.as_str();
     let (body, suffix) = match trimmed.rsplit_once(' ') {
         Some((b, s)) => (b.trim(), s.trim()),
         None => (trimmed, ""),
@@ -60,6 +67,33 @@ pub fn parse_epoch(text: &str) -> Result<Epoch, EpochError> {
         Epoch::from_str(trimmed).map_err(|e| fail(e.to_string()))?
     };
     Ok(to_gpst(epoch))
+}
+
+/// Most digits of fractional seconds hifitime's parser takes (nanoseconds).
+const MAX_FRACTION_DIGITS: usize = 9;
+
+/// `text` with every run of digits after a `.` cut to
+/// [`MAX_FRACTION_DIGITS`] (truncation, at most 1 ns).
+fn cut_fraction(text: &str) -> String {
+    let mut out = String::with_capacity(text.len());
+    let mut digits: Option<usize> = None;
+    for c in text.chars() {
+        match digits {
+            Some(n) if c.is_ascii_digit() => {
+                if n < MAX_FRACTION_DIGITS {
+                    out.push(c);
+                }
+                digits = Some(n + 1);
+                continue;
+            }
+            _ => digits = None,
+        }
+        if c == '.' {
+            digits = Some(0);
+        }
+        out.push(c);
+    }
+    out
 }
 
 /// The same instant, labelled in GPST.
@@ -170,6 +204,36 @@ mod tests {
             "SEC 1e999 GPST",
             "JD 1e400 MSK",
             "JD 2451545.0 UTC",
+        ] {
+            let e = parse_epoch(bad).unwrap_err();
+            assert!(e.reason.contains("ISO 8601"), "{bad}: {e}");
+        }
+    }
+
+    #[test]
+    fn long_fractions_are_cut_to_nanoseconds_not_a_panic() {
+        // Found by cargo fuzz (target opm, 2026-12-14): ten or more digits
+        // of fractional seconds overflow hifitime's Gregorian parser.
+        let cut = parse_epoch("5999-12-18T14:28:15.110000000 UTC").unwrap();
+        assert_eq!(parse_epoch("5999-12-18T14:28:15.1100000007 UTC"), Ok(cut));
+        let ns = parse_epoch("2020-06-25T00:00:00.123456789 GPST").unwrap();
+        for long in [
+            "2020-06-25T00:00:00.1234567890 GPST",
+            "2020-06-25T00:00:00.123456789999999999999999 GPST",
+        ] {
+            assert_eq!(parse_epoch(long), Ok(ns), "{long}");
+        }
+        let msk = parse_epoch("1998-01-29T19:33:42.0000000001 MSK").unwrap();
+        assert_eq!(msk, parse_epoch("1998-01-29T16:33:42 UTC").unwrap());
+    }
+
+    #[test]
+    fn years_must_have_four_digits() {
+        for bad in [
+            "20200-01-01T00:00:00 UTC",
+            "2147483647-01-01T00:00:00 UTC",
+            "99999999999-01-01T00:00:00 UTC",
+            "202-01-01T00:00:00 UTC",
         ] {
             let e = parse_epoch(bad).unwrap_err();
             assert!(e.reason.contains("ISO 8601"), "{bad}: {e}");
