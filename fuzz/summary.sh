@@ -7,13 +7,13 @@ set -uo pipefail
 root="$(cd "$(dirname "$0")/.." && pwd)"
 logs="$root/fuzz/logs"
 if [ $# -eq 0 ]; then
-  set -- $(cd "$logs" && ls -- *.log | sed 's/\.log$//')
+  set -- $(cd "$logs" && ls -- *.log | sed 's/\.log$//' | grep -v '^load$')
 fi
 for t in "$@"; do
   run="$logs/$t.log"
   job="$logs/$t/fuzz-0.log"
-  start=$(sed -n 's/^== .* start \([^ ]*\).*/\1/p' "$run")
-  rc=$(sed -n 's/^== .* rc=\([0-9]*\).*/\1/p' "$run")
+  start=$(sed -n 's/^== .* start \([^ ]*\).*/\1/p' "$run" | tail -1)
+  rc=$(sed -n 's/^== .* rc=\([0-9]*\).*/\1/p' "$run" | tail -1)
   secs=$(sed -n 's/^Done [0-9]* runs in \([0-9]*\) second.*/\1/p' "$job" | tail -1)
   last=$(grep -E '^#[0-9]+' "$job" | tail -1)
   execs=$(echo "$last" | sed -n 's/^#\([0-9]*\).*/\1/p')
