@@ -200,15 +200,12 @@ mod tests {
         w
     }
 
-    #[test]
-    fn table_of_broadcast_orbits_agrees_with_them_to_a_micrometre() {
-        let nav = read_nav(&data("ESBC00DNK_R_20201770000_01D_MN.rnx.gz")).unwrap();
-        let b = Arc::new(Broadcast::new(&nav));
-        let sats: Vec<SatId> = b.sats().collect();
-        // 06:10 – 06:20 crosses GLONASS record changes (every 30 min at
-        // hh:15/hh:45) and GPS ones at 06:00/08:00 lie outside.
+    /// Tabulates every satellite of `src` over 06:10–06:19, which crosses
+    /// GLONASS record changes (every 30 min at hh:15/hh:45; GPS ones at
+    /// 06:00/08:00 lie outside), and checks it against `src` off the nodes.
+    fn assert_tabulates_to_a_micrometre<S: SatelliteSource>(src: Arc<S>, sats: Vec<SatId>) {
         let table = SatelliteTable::new(
-            b.clone(),
+            src,
             sats.clone(),
             t("2020-06-25T06:10:00 GPST"),
             t("2020-06-25T06:19:00 GPST"),
@@ -222,22 +219,19 @@ mod tests {
     }
 
     #[test]
+    fn table_of_broadcast_orbits_agrees_with_them_to_a_micrometre() {
+        let nav = read_nav(&data("ESBC00DNK_R_20201770000_01D_MN.rnx.gz")).unwrap();
+        let b = Broadcast::new(&nav);
+        let sats = b.sats().collect();
+        assert_tabulates_to_a_micrometre(Arc::new(b), sats);
+    }
+
+    #[test]
     fn table_of_precise_orbits_agrees_with_them_to_a_micrometre() {
         let sp3 = read_sp3(&data("GRG0MGXFIN_20201770000_01D_15M_ORB.SP3.gz")).unwrap();
-        let src = Arc::new(Sp3Source::new(&sp3));
-        let sats: Vec<SatId> = src.sats().collect();
-        let table = SatelliteTable::new(
-            src.clone(),
-            sats.clone(),
-            t("2020-06-25T06:10:00 GPST"),
-            t("2020-06-25T06:19:00 GPST"),
-            DEFAULT_STEP_S,
-        );
-        let [dp, dv, dc] = worst(&table, &sats);
-        assert!(
-            dp < 1e-6 && dv < 3e-7 && dc < 1e-14,
-            "{dp} m, {dv} m/s, {dc} s"
-        );
+        let src = Sp3Source::new(&sp3);
+        let sats = src.sats().collect();
+        assert_tabulates_to_a_micrometre(Arc::new(src), sats);
     }
 
     #[test]

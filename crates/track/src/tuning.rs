@@ -43,6 +43,9 @@ pub struct Tuning {
     next_event: usize,
     /// (in an event window, |f|) of the model last set.
     current: Option<(bool, f64)>,
+    /// The step end last looked at: measurements of one epoch share it, so
+    /// the specific force is evaluated once per epoch, not per measurement.
+    checked_s: Option<f64>,
 }
 
 impl Tuning {
@@ -65,6 +68,7 @@ impl Tuning {
             events,
             next_event: 0,
             current: None,
+            checked_s: None,
         }
     }
 
@@ -145,6 +149,10 @@ impl Tuning {
     }
 
     fn set_model<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, t_s: f64) {
+        if self.current.is_some() && self.checked_s == Some(t_s) {
+            return;
+        }
+        self.checked_s = Some(t_s);
         let near = self.near_event(t_s);
         let f = specific_force_ssk(nominal, t_s).map_or(0.0, |f| f.norm());
         let stale = match self.current {
