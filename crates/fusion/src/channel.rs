@@ -30,6 +30,11 @@ pub struct Observation {
     /// Per-component 1σ given with the measurement (e.g. a receiver
     /// solution's own accuracy), overriding the channel's configured σ.
     pub sigma: Option<SVector<f64, MAX_OBS_DIM>>,
+    /// Full covariance given with the measurement, in the components'
+    /// order (e.g. a receiver fix's own least-squares covariance, whose
+    /// axes are correlated); takes precedence over `sigma` for channels
+    /// that use it.
+    pub covariance: Option<SMatrix<f64, MAX_OBS_DIM, MAX_OBS_DIM>>,
 }
 
 impl Observation {
@@ -43,6 +48,7 @@ impl Observation {
             value,
             present: ((1u16 << n) - 1) as u8,
             sigma: None,
+            covariance: None,
         }
     }
 

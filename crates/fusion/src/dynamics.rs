@@ -290,6 +290,7 @@ impl ProcessModel {
             let (pk, qk) = kinematic_transition::<6>(&self.kinematics, shape, dynamics, dt_s);
             embed(&pk, &qk, phi, q);
         }
+        self.add_velocity_noise(dt_s, q);
         self.discretize_receiver(layout, dt_s, phi, q);
     }
 }

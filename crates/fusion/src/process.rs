@@ -137,6 +137,23 @@ pub struct ProcessModel {
     /// semi-definite; rows x, y, z).
     #[serde(default = "identity3")]
     pub acceleration_shape_ssk: [[f64; 3]; 3],
+    /// Factor on `gnss_bias.sigma` per SSK axis (x, y, z): a fix's errors
+    /// are larger vertically than horizontally (ones: the same on every
+    /// axis).
+    #[serde(default = "ones3")]
+    pub gnss_bias_axis_ratio: [f64; 3],
+    /// Spectral density of a white acceleration acting straight on the
+    /// velocity, SSK, m²/s³ (zeros: none). Short pulses of acceleration,
+    /// such as a stage burning a moment longer or shorter than the nominal,
+    /// are velocity kicks rather than a persisting acceleration; over the
+    /// short prediction steps the gravity gradient's effect on it is
+    /// neglected.
+    #[serde(default)]
+    pub velocity_noise_ssk_m2ps3: [[f64; 3]; 3],
+}
+
+fn ones3() -> [f64; 3] {
+    [1.0; 3]
 }
 
 fn identity3() -> [[f64; 3]; 3] {
@@ -174,16 +191,15 @@ impl ProcessModel {
                 sigma: 2.0,
             },
             acceleration_shape_ssk: identity3(),
+            gnss_bias_axis_ratio: ones3(),
+            velocity_noise_ssk_m2ps3: [[0.0; 3]; 3],
         }
     }
 
     /// Whether the acceleration shape is symmetric, finite and positive
     /// semi-definite (its leading minors and diagonal are ≥ 0).
     fn shape_is_valid(&self) -> bool {
-        let m = Matrix3::from_fn(|i, j| self.acceleration_shape_ssk[i][j]);
-        let symmetric = (m - m.transpose()).abs().max() <= 1e-12 * m.abs().max();
-        let eig = m.symmetric_eigenvalues();
-        m.iter().all(|v| v.is_finite()) && symmetric && eig.min() >= -1e-12 * eig.max().abs()
+        is_covariance(&self.acceleration_shape_ssk) && is_covariance(&self.velocity_noise_ssk_m2ps3)
     }
 
     /// Checks that the model fits `layout` and its parameters are valid.
@@ -204,6 +220,9 @@ impl ProcessModel {
             ("decay rate 1/τ", self.kinematics.beta()),
             ("GNSS bias σ", self.gnss_bias.sigma),
             ("GNSS bias 1/τ", 1.0 / self.gnss_bias.tau_s),
+            ("GNSS bias ratio x", self.gnss_bias_axis_ratio[0]),
+            ("GNSS bias ratio y", self.gnss_bias_axis_ratio[1]),
+            ("GNSS bias ratio z", self.gnss_bias_axis_ratio[2]),
         ];
         for (what, value) in checks {
             if !(value.is_finite() && value >= 0.0) {
@@ -212,7 +231,7 @@ impl ProcessModel {
         }
         if !self.shape_is_valid() {
             return Err(FusionError::Config {
-                what: "acceleration shape (symmetric, positive semi-definite)",
+                what: "acceleration shape or velocity noise (symmetric, positive semi-definite)",
                 value: self.acceleration_shape_ssk[0][0],
             });
         }
@@ -243,7 +262,27 @@ impl ProcessModel {
                 }
             }
         }
+        self.add_velocity_noise(dt_s, q);
         self.discretize_receiver(layout, dt_s, phi, q);
+    }
+
+    /// Adds the white velocity noise S over `dt_s`: Q_vv += S·T,
+    /// Q_pv += S·T²/2, Q_pp += S·T³/3.
+    pub(crate) fn add_velocity_noise<const N: usize>(&self, dt_s: f64, q: &mut SMatrix<f64, N, N>) {
+        let s = &self.velocity_noise_ssk_m2ps3;
+        if s.iter().flatten().all(|v| *v == 0.0) {
+            return;
+        }
+        let (t1, t2, t3) = (dt_s, dt_s * dt_s / 2.0, dt_s.powi(3) / 3.0);
+        for (i, row) in s.iter().enumerate() {
+            for (j, v) in row.iter().enumerate() {
+                for (r, c, k) in [(0, 0, t3), (0, 3, t2), (3, 0, t2), (3, 3, t1)] {
+                    if let Some(e) = q.get_mut((r + i, c + j)) {
+                        *e += v * k;
+                    }
+                }
+            }
+        }
     }
 
     /// Writes the clock and GLONASS-offset blocks of Φ and Q.
@@ -269,12 +308,20 @@ impl ProcessModel {
         }
         if let Some(b) = layout.gnss_bias() {
             let (p, qv) = self.gnss_bias.transition(dt_s);
-            for k in b..b + 3 {
+            for (k, r) in (b..b + 3).zip(self.gnss_bias_axis_ratio) {
                 set(phi, k, k, p);
-                set(q, k, k, qv);
+                set(q, k, k, qv * r * r);
             }
         }
     }
+}
+
+/// Whether `m` is symmetric, finite and positive semi-definite.
+fn is_covariance(m: &[[f64; 3]; 3]) -> bool {
+    let m = Matrix3::from_fn(|i, j| m[i][j]);
+    let symmetric = (m - m.transpose()).abs().max() <= 1e-12 * m.abs().max();
+    let eig = m.symmetric_eigenvalues();
+    m.iter().all(|v| v.is_finite()) && symmetric && eig.min() >= -1e-12 * eig.max().abs()
 }
 
 /// Sets m[(i, j)] when inside the matrix (never panics).

@@ -284,7 +284,8 @@ impl PvtChannel {
     }
 
     /// A channel with a full 6×6 covariance (e.g. from the receiver's own
-    /// least squares); an observation's `sigma` replaces it by a diagonal.
+    /// least squares); an observation's `covariance` replaces it, or else
+    /// its `sigma` by a diagonal.
     pub fn with_covariance(name: &str, covariance: nalgebra::Matrix6<f64>) -> Self {
         Self {
             name: name.to_string(),
@@ -326,12 +327,14 @@ impl<const N: usize> Channel<N> for PvtChannel {
         }
         for a in 0..out.dim {
             for b in 0..out.dim {
-                out.r[(a, b)] = match obs.sigma {
-                    Some(_) if a == b => {
-                        sigma_of(obs, rows[a], self.covariance[(rows[a], rows[a])].sqrt()).powi(2)
+                let (ka, kb) = (rows[a], rows[b]);
+                out.r[(a, b)] = match (&obs.covariance, obs.sigma) {
+                    (Some(c), _) => c[(ka, kb)],
+                    (None, Some(_)) if a == b => {
+                        sigma_of(obs, ka, self.covariance[(ka, ka)].sqrt()).powi(2)
                     }
-                    Some(_) => 0.0,
-                    None => self.covariance[(rows[a], rows[b])],
+                    (None, Some(_)) => 0.0,
+                    (None, None) => self.covariance[(ka, kb)],
                 };
             }
         }

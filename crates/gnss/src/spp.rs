@@ -1,6 +1,6 @@
 //! Single-point positioning and velocity from C1C pseudoranges and D1C
 //! Dopplers of GPS and GLONASS: iterated weighted least squares with
-//! elevation-dependent weights, a χ² test of the residuals and exclusion of
+//! elevation-dependent (or uniform) weights, a χ² test of the residuals and exclusion of
 //! the worst satellite while it fails.
 
 use crate::ephemeris::SatelliteSource;
@@ -16,7 +16,8 @@ use thiserror::Error;
 pub struct SppConfig {
     /// Elevation mask, rad.
     pub elevation_mask_rad: f64,
-    /// Pseudorange σ = √(a² + (a / sin E)²) with this a, m (GPS).
+    /// Pseudorange σ = √(a² + (a / sin E)²) with this a, m (GPS); just a
+    /// when `elevation_weighting` is off.
     pub sigma_pr_m: f64,
     /// Pseudorange-rate σ, the same form, m/s.
     pub sigma_prr_mps: f64,
@@ -26,6 +27,10 @@ pub struct SppConfig {
     pub corrections: Corrections,
     /// Most satellites excluded by the χ² test.
     pub max_exclusions: usize,
+    /// Weight by elevation (real receivers: multipath and troposphere grow
+    /// towards the horizon); off for a receiver whose errors do not depend
+    /// on it, as the simulator's.
+    pub elevation_weighting: bool,
 }
 
 impl Default for SppConfig {
@@ -37,6 +42,7 @@ impl Default for SppConfig {
             glonass_factor: 1.5,
             corrections: Corrections::default(),
             max_exclusions: 3,
+            elevation_weighting: true,
         }
     }
 }
@@ -162,6 +168,9 @@ fn sigma(cfg: &SppConfig, sat: SatId, el: f64, a: f64) -> f64 {
     } else {
         1.0
     };
+    if !cfg.elevation_weighting {
+        return f * a;
+    }
     let s = el.sin().max(0.1);
     f * (a * a + (a / s).powi(2)).sqrt()
 }

@@ -71,6 +71,7 @@ impl RadarMeasurement {
             value,
             present,
             sigma: None,
+            covariance: None,
         }
     }
 }

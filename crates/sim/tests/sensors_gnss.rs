@@ -305,6 +305,7 @@ fn sensors_gnss_receiver_solutions_are_within_metres_of_the_truth() {
             v_ecef_mps,
             sigma_pos_m,
             sigma_vel_mps,
+            ..
         } = &m.payload
         {
             let s = w.truth.state_at(m.epoch).unwrap();
@@ -325,6 +326,53 @@ fn sensors_gnss_receiver_solutions_are_within_metres_of_the_truth() {
     assert!(n > 480, "{n}");
     assert!(p50 < 5.0 && p95 < 10.0 && pmax < 30.0);
     assert!(v95 < 0.3);
+}
+
+/// The fix covariance is that of the receiver noise: the difference of two
+/// consecutive fixes' errors against the truth (the slow broadcast-orbit
+/// part cancels) has covariance C₁ + C₂, so its Mahalanobis square has
+/// mean 3 for position and for velocity.
+#[test]
+fn sensors_gnss_fix_covariance_matches_the_noise_of_the_fixes() {
+    let w = world();
+    let mut fixes = Vec::new();
+    for m in default_run() {
+        if let Payload::Pvt {
+            r_ecef_m,
+            v_ecef_mps,
+            covariance: Some(c),
+            ..
+        } = &m.payload
+        {
+            let s = w.truth.state_at(m.epoch).unwrap();
+            fixes.push((
+                m.epoch,
+                r_ecef_m - s.r_ecef_m,
+                v_ecef_mps - s.v_ecef_mps,
+                c.clone(),
+            ));
+        }
+    }
+    let (mut d2_pos, mut d2_vel, mut n) = (0.0, 0.0, 0.0);
+    for pair in fixes.windows(2) {
+        let (a, b) = (&pair[0], &pair[1]);
+        if (b.0 - a.0).to_seconds() > 1.5 || (b.1 - a.1).norm() > 20.0 {
+            continue; // lock loss, or a fix with a gross error in it
+        }
+        let mahalanobis = |d: nalgebra::Vector3<f64>, c: nalgebra::Matrix3<f64>| {
+            (d.transpose() * c.try_inverse().unwrap() * d)[0]
+        };
+        d2_pos += mahalanobis(b.1 - a.1, a.3.pos_m2 + b.3.pos_m2);
+        d2_vel += mahalanobis(b.2 - a.2, a.3.vel_m2ps2 + b.3.vel_m2ps2);
+        n += 1.0;
+    }
+    let (p, v) = (d2_pos / n, d2_vel / n);
+    eprintln!("{n} fix pairs: mean Mahalanobis² of the difference: position {p:.2}, velocity {v:.2} (expected 3)");
+    assert!(n > 450.0, "{n}");
+    assert!(
+        (2.6..3.4).contains(&p) && (2.6..3.4).contains(&v),
+        "{p} {v}"
+    );
 }
 
 #[test]

@@ -143,10 +143,12 @@ impl Channels {
                     v_ecef_mps: v,
                     sigma_pos_m,
                     sigma_vel_mps,
+                    covariance,
                 },
                 _,
             ) => {
                 let mut obs = Observation::full(m.epoch, &[r.x, r.y, r.z, v.x, v.y, v.z]);
+                obs.covariance = covariance.as_ref().map(|c| c.matrix());
                 if let (Some(sp), Some(sv)) = (sigma_pos_m, sigma_vel_mps) {
                     obs.sigma = Some(SVector::<f64, 6>::from_column_slice(&[
                         *sp, *sp, *sp, *sv, *sv, *sv,

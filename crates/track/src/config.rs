@@ -78,19 +78,38 @@ pub const DEFAULT_ACCELERATION_SIGMA_REL: [f64; 3] = [0.025, 0.007, 0.003];
 /// deviation of the same launches keeps 0.95 of its correlation over 80 s
 /// (τ ≈ 1500 s); 60-launch NEES at τ = 150 / 600 / 1500 s: radar 4.7 /
 /// 5.8 / 7.9, loose 5.8 / 6.0 / 7.3, tight 5.1 / 5.2 / 5.5 (docs/scenario.md).
-pub const DEFAULT_ACCELERATION_TAU_S: f64 = 600.0;
+pub const DEFAULT_ACCELERATION_TAU_S: f64 = 900.0;
+/// Default growth exponent of the deviation acceleration with |f|: in the
+/// default scenario's dispersed launches the relative deviation grows with
+/// |f| through each stage (stage 3: |f| 9.0 → 28.0 m/s², along-thrust σ
+/// 1.5 → 4.4 %; p = 1.9, stage 2 1.8, stage 1 1.9): mass errors dominate.
+pub const DEFAULT_ACCELERATION_SCALE_EXPONENT: f64 = 2.0;
 /// Default half-width of the inflation window around each discontinuity,
 /// s: a receiver may measure between the nominal and the real event (σ up
 /// to 3.8 s), so the uncertainty stays open over the whole spread of event
 /// times, and the event's step is taken at the window's end.
 pub const DEFAULT_EVENT_WINDOW_S: f64 = 12.0;
-/// Default σ of the staging and cutoff instants, s: 0, so an event only
-/// restarts the acceleration deviation; the window's inflation covers the
-/// timing spread (1.3 s strap-on separation, 3.1 s core separation, 3.8 s
-/// cutoff in the same launches). A jump taken at the nominal instant was
-/// pinned by GNSS fixes before the real event, which then went unmodelled
-/// (NEES ≈ 1000 after staging, loose mode).
-pub const DEFAULT_EVENT_TIME_SIGMA_S: f64 = 0.0;
+/// Default σ of the staging and cutoff instants, s: the largest spread of
+/// the default scenario's events (1.3 s strap-on separation, 3.1 s core
+/// separation, 3.8 s cutoff; docs/scenario.md).
+pub const DEFAULT_EVENT_TIME_SIGMA_S: f64 = 3.8;
+/// Default σ by which the window's jerk density lets the acceleration
+/// uncertainty grow on every axis, m/s²: about the steady σ of the next
+/// stage's deviation (2.5 % of |f| ≈ 0.75 m/s² at upper-stage ignition),
+/// which begins at the real event, not at the window's end. Without it
+/// the loose NEES is 26 (100 launches).
+pub const DEFAULT_EVENT_ACCELERATION_SIGMA_MPS2: f64 = 1.0;
+/// Default RMS over the three axes of the GNSS position bias, m. The slow
+/// part (30-s means, constant over a flight) of the simulated receiver's
+/// fix errors is 1.61 m, from the broadcast − precise orbit and clock
+/// differences of 2020-06-25; the bias each filter sees is that error
+/// through its own estimator (tight mode carries the clock from epoch to
+/// epoch, which holds the vertical). 1.4 m serves both: 200-launch NEES
+/// in docs/scenario.md.
+pub const DEFAULT_GNSS_BIAS_SIGMA_M: f64 = 1.4;
+/// Default per-axis factor of the GNSS bias σ: the same fixes' slow error
+/// is 0.86 / 2.20 / 1.48 m on SSK x / y / z (RMS 1.61).
+pub const DEFAULT_GNSS_BIAS_AXIS_RATIO: [f64; 3] = [0.53, 1.37, 0.92];
 
 /// Filter tuning. Defaults are the ones the default scenario is validated with
 /// (docs/scenario.md says why).
@@ -110,14 +129,16 @@ pub struct TrackConfig {
     /// and across the plane: thrust, Isp and mass errors scale the
     /// acceleration; steering errors turn it (docs/scenario.md).
     pub acceleration_sigma_rel: [f64; 3],
+    /// Exponent p of the deviation acceleration's growth with |f| within a
+    /// stage (1: thrust errors, 2: mass errors).
+    pub acceleration_scale_exponent: f64,
     /// σ of the instant of each staging and of cutoff, s: the nominal's
-    /// acceleration jump Δa there, met δt earlier or later, is a velocity
-    /// jump Δa·δt (and ½Δa·δt² of position); the acceleration deviation of
-    /// the new stage starts afresh.
+    /// acceleration jump J, met δt earlier or later, is a velocity kick
+    /// J·δt somewhere in the event's window.
     pub event_time_sigma_s: f64,
     /// Within `event_window_s` of a discontinuity, a jerk density that lets
     /// the acceleration uncertainty grow by this σ over the window (2w),
-    /// m/s², whatever τ: the real event comes at an unknown instant in it.
+    /// m/s², whatever τ.
     pub event_acceleration_sigma_mps2: f64,
     /// Half-width of the window around each nominal discontinuity, s.
     pub event_window_s: f64,
@@ -134,6 +155,9 @@ pub struct TrackConfig {
     /// Steady-state σ per axis of the GNSS position bias, m (broadcast
     /// orbit and clock errors seen through the geometry).
     pub gnss_bias_sigma_m: f64,
+    /// Factor on `gnss_bias_sigma_m` per SSK axis (x downrange, y up, z
+    /// across): the fix errors that the bias carries are larger vertically.
+    pub gnss_bias_axis_ratio: [f64; 3],
     /// Correlation time of the GNSS position bias, s.
     pub gnss_bias_tau_s: f64,
     /// The stage-2 test.
@@ -149,15 +173,17 @@ impl Default for TrackConfig {
             acceleration_tau_s: DEFAULT_ACCELERATION_TAU_S,
             acceleration_sigma_mps2: DEFAULT_ACCELERATION_FLOOR_MPS2,
             acceleration_sigma_rel: DEFAULT_ACCELERATION_SIGMA_REL,
+            acceleration_scale_exponent: DEFAULT_ACCELERATION_SCALE_EXPONENT,
             event_time_sigma_s: DEFAULT_EVENT_TIME_SIGMA_S,
-            event_acceleration_sigma_mps2: 25.0,
+            event_acceleration_sigma_mps2: DEFAULT_EVENT_ACCELERATION_SIGMA_MPS2,
             event_window_s: DEFAULT_EVENT_WINDOW_S,
             initial_sigma_pos_m: 5.0,
             initial_sigma_vel_mps: 0.5,
             initial_sigma_clock_bias_m: 3.0e5,
             initial_sigma_clock_drift_mps: 100.0,
             initial_sigma_glonass_offset_m: 50.0,
-            gnss_bias_sigma_m: 1.2,
+            gnss_bias_sigma_m: DEFAULT_GNSS_BIAS_SIGMA_M,
+            gnss_bias_axis_ratio: DEFAULT_GNSS_BIAS_AXIS_RATIO,
             gnss_bias_tau_s: 3600.0,
             gate: GateChoice::Component { k: 3.0 },
             gravity_gradient: true,

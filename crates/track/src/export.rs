@@ -18,6 +18,7 @@ pub fn pvt_csv(measurements: &[Measurement], epoch: Epoch) -> String {
             v_ecef_mps: v,
             sigma_pos_m,
             sigma_vel_mps,
+            ..
         } = &m.payload
         {
             let t = (m.epoch - epoch).to_seconds();

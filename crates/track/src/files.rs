@@ -234,6 +234,7 @@ fn pvt_row(
         v_ecef_mps: Vector3::new(req("vx_mps")?, req("vy_mps")?, req("vz_mps")?),
         sigma_pos_m: get("sigma_pos_m")?,
         sigma_vel_mps: get("sigma_vel_mps")?,
+        covariance: None,
     };
     let t_s = req("time_s")?;
     if !t_s.is_finite() {

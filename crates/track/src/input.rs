@@ -4,7 +4,7 @@
 use ascent_gnss::SatId;
 use ascent_radar::measurement::RadarMeasurement;
 use hifitime::Epoch;
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Matrix6, Vector3};
 
 /// What was measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -35,7 +35,42 @@ pub enum Payload {
         sigma_pos_m: Option<f64>,
         /// 1σ per velocity axis, m/s, if the receiver gives it.
         sigma_vel_mps: Option<f64>,
+        /// The fix's full covariance, if the receiver gives it (it then
+        /// replaces the σ above: a fix's vertical error is larger than its
+        /// horizontal, and its ECEF axes are correlated).
+        covariance: Option<Box<FixCovariance>>,
     },
+}
+
+/// A receiver fix's covariance, ECEF, as receivers report it (e.g. u-blox
+/// UBX-NAV-COV, there in NED): position and velocity blocks, their cross
+/// terms taken as zero.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct FixCovariance {
+    /// Position covariance, m².
+    pub pos_m2: Matrix3<f64>,
+    /// Velocity covariance, m²/s².
+    pub vel_m2ps2: Matrix3<f64>,
+}
+
+impl FixCovariance {
+    /// The 6×6 covariance of (position, velocity).
+    pub fn matrix(&self) -> Matrix6<f64> {
+        let mut m = Matrix6::zeros();
+        m.fixed_view_mut::<3, 3>(0, 0).copy_from(&self.pos_m2);
+        m.fixed_view_mut::<3, 3>(3, 3).copy_from(&self.vel_m2ps2);
+        m
+    }
+
+    /// Whether both blocks are finite, symmetric and positive definite.
+    pub fn is_valid(&self) -> bool {
+        let ok = |m: &Matrix3<f64>| {
+            m.iter().all(|v| v.is_finite())
+                && (m - m.transpose()).abs().max() <= 1e-9 * m.abs().max()
+                && m.cholesky().is_some()
+        };
+        ok(&self.pos_m2) && ok(&self.vel_m2ps2)
+    }
 }
 
 impl Payload {

@@ -55,7 +55,7 @@ pub mod tracker;
 pub mod tuning;
 
 pub use config::{GateChoice, Mode, TrackConfig};
-pub use input::{Measurement, Payload};
+pub use input::{FixCovariance, Measurement, Payload};
 pub use output::{Consistency, Timing, TrackOutput};
 pub use run::{merge_by_time, track};
 pub use setup::{GnssSetup, ReceiverModel, Setup};

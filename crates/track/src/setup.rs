@@ -69,10 +69,15 @@ pub struct ReceiverModel {
 }
 
 impl Default for ReceiverModel {
+    /// Pseudorange 1.2 m (1 m code noise with the per-satellite part of the
+    /// broadcast errors the GNSS bias does not carry: at 2 m the tight
+    /// filter's pseudorange NIS was 0.34 over 60 launches), pseudorange-rate
+    /// 0.05 m/s (the code loop's Doppler noise: the broadcast orbit adds
+    /// mm/s), fixes 2.5 m / 0.1 m/s when they come without a σ.
     fn default() -> Self {
         Self {
-            pseudorange_sigma_m: 2.0,
-            pseudorange_rate_sigma_mps: 0.1,
+            pseudorange_sigma_m: 1.2,
+            pseudorange_rate_sigma_mps: 0.05,
             pvt_sigma_pos_m: 2.5,
             pvt_sigma_vel_mps: 0.1,
             ionosphere: true,

@@ -69,6 +69,7 @@ pub fn check_values(
             v_ecef_mps,
             sigma_pos_m,
             sigma_vel_mps,
+            covariance,
         } => {
             let all_finite = r_ecef_m
                 .iter()
@@ -81,6 +82,12 @@ pub fn check_values(
                 return Err(reject(
                     "not_finite",
                     "a position, velocity or σ is not a finite positive number".into(),
+                ));
+            }
+            if covariance.as_ref().is_some_and(|c| !c.is_valid()) {
+                return Err(reject(
+                    "bad_covariance",
+                    "the fix covariance is not finite, symmetric and positive definite".into(),
                 ));
             }
             in_range(

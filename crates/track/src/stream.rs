@@ -118,6 +118,7 @@ pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurem
                 v_ecef_mps: Vector3::new(v("vx_mps")?, v("vy_mps")?, v("vz_mps")?),
                 sigma_pos_m: number(obj, "sigma_pos_m")?,
                 sigma_vel_mps: number(obj, "sigma_vel_mps")?,
+                covariance: None,
             }
         }
         other => return Err(format!("unknown kind {other:?}")),

@@ -4,12 +4,15 @@
 //!   follows the nominal specific force f: thrust, Isp and mass errors
 //!   scale the acceleration (σ along f), steering errors turn it (σ normal
 //!   to f in the trajectory plane, and across it), each a fraction of |f|
-//!   (`acceleration_sigma_rel`), with a floor for coast.
+//!   (`acceleration_sigma_rel`), with a floor for coast; within a stage the
+//!   acceleration state grows as |f|^p (`acceleration_scale_exponent`).
 //! - At each discontinuity of the nominal (staging, cutoff) the real event
-//!   comes δt earlier or later (σ `event_time_sigma_s`): the nominal's
-//!   acceleration jump Δa met δt off is a velocity jump Δa·δt and a position
-//!   jump ½Δa·δt², and the acceleration deviation of the next stage starts
-//!   afresh. The filter takes this as a discrete process step there.
+//!   comes δt earlier or later (σ `event_time_sigma_s`): until it has come
+//!   the deviation acceleration along the nominal's jump J is 0 or ±J, a
+//!   velocity kick J·δt at an unknown instant. Over the ±w window it is
+//!   white velocity noise along J of total variance J·Jᵀ·σ_t², with a jerk
+//!   density on every axis on top; at the window's end the acceleration
+//!   deviation of the next stage starts afresh.
 //! - Model (c)'s gravity-gradient and Earth-rotation terms.
 
 use crate::config::TrackConfig;
@@ -41,8 +44,8 @@ pub struct Tuning {
     config: TrackConfig,
     events: Vec<Event>,
     next_event: usize,
-    /// (in an event window, |f|) of the model last set.
-    current: Option<(bool, f64)>,
+    /// (the event whose window it is in, |f|) of the model last set.
+    current: Option<(Option<usize>, f64)>,
     /// The step end last looked at: measurements of one epoch share it, so
     /// the specific force is evaluated once per epoch, not per measurement.
     checked_s: Option<f64>,
@@ -90,33 +93,47 @@ impl Tuning {
         floor + part(k_along, &along) + part(k_normal, &normal) + part(k_across, &across)
     }
 
-    fn model(&self, nominal: &Nominal, t_s: f64, near_event: bool) -> ProcessModel {
+    fn model(&self, nominal: &Nominal, t_s: f64, near: Option<usize>) -> ProcessModel {
         let mut shape = self.acceleration_cov(nominal, t_s);
-        let window_s = self.config.event_window_s;
-        if near_event && window_s > 0.0 {
+        let mut velocity_noise = Matrix3::zeros();
+        if let Some(e) = near.and_then(|i| self.events.get(i)) {
+            let two_w = 2.0 * self.config.event_window_s;
             // A jerk density that lets the acceleration uncertainty grow by
-            // σ_e² over the window (2w), whatever τ: Q_c = 2·shape/τ.
-            let density = self.config.event_acceleration_sigma_mps2.powi(2) / (2.0 * window_s);
+            // σ_e² over the window, whatever τ: Q_c = 2·shape/τ.
+            let density = self.config.event_acceleration_sigma_mps2.powi(2) / two_w;
             shape += density * self.config.acceleration_tau_s / 2.0 * Matrix3::identity();
+            // Until the real event has come, the deviation acceleration along
+            // the jump J is 0 or ±J: a velocity kick J·δt at an unknown
+            // instant in the window, taken as white velocity noise along J
+            // whose variance over the window is J·Jᵀ·σ_t².
+            let j = e.jump_ssk_mps2;
+            velocity_noise = j * j.transpose() * (self.config.event_time_sigma_s.powi(2) / two_w);
         }
         // Unit σ: the shape carries the covariance (m²/s⁴).
         let mut model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
             tau_s: self.config.acceleration_tau_s,
             sigma_mps2: 1.0,
         });
+        model.velocity_noise_ssk_m2ps3 =
+            std::array::from_fn(|i| std::array::from_fn(|j| velocity_noise[(i, j)]));
         model.acceleration_shape_ssk =
             std::array::from_fn(|i| std::array::from_fn(|j| shape[(i, j)]));
         model.gnss_bias = GaussMarkov {
             tau_s: self.config.gnss_bias_tau_s,
             sigma: self.config.gnss_bias_sigma_m,
         };
+        model.gnss_bias_axis_ratio = self.config.gnss_bias_axis_ratio;
         model
     }
 
-    fn near_event(&self, t_s: f64) -> bool {
+    /// The event whose window holds `t_s`, by index.
+    fn event_near(&self, t_s: f64) -> Option<usize> {
+        if self.config.event_window_s <= 0.0 {
+            return None;
+        }
         self.events
             .iter()
-            .any(|e| (t_s - e.t_s).abs() <= self.config.event_window_s)
+            .position(|e| (t_s - e.t_s).abs() <= self.config.event_window_s)
     }
 
     /// Prepares the filter for a step that ends at `t_s`: crosses the
@@ -153,7 +170,7 @@ impl Tuning {
             return;
         }
         self.checked_s = Some(t_s);
-        let near = self.near_event(t_s);
+        let near = self.event_near(t_s);
         let f = specific_force_ssk(nominal, t_s).map_or(0.0, |f| f.norm());
         let stale = match self.current {
             Some((was_near, was_f)) => {
@@ -166,8 +183,8 @@ impl Tuning {
         }
         // Within an event window the acceleration is the event's, not a
         // fraction of |f|: no rescaling there.
-        if let Some((false, was_f)) = self.current {
-            if !near {
+        if let Some((None, was_f)) = self.current {
+            if near.is_none() {
                 self.rescale(filter, was_f, f);
             }
         }
@@ -177,17 +194,12 @@ impl Tuning {
         }
     }
 
-    /// The event's discrete step: x_a ← 0, P gains the velocity and
-    /// position jumps of a δt ~ N(0, σ²) timing error and the fresh
-    /// acceleration covariance of the next stage.
+    /// The event's discrete step at its window's end: the acceleration
+    /// deviation of the next stage starts afresh (x_a ← 0, its covariance
+    /// the next stage's).
     fn jump<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, e: &Event) {
-        let s2 = self.config.event_time_sigma_s.powi(2);
-        let dd = e.jump_ssk_mps2 * e.jump_ssk_mps2.transpose();
         let mut phi = SMatrix::<f64, N, N>::identity();
         let mut q = SMatrix::<f64, N, N>::zeros();
-        // var(½ δt²) = σ⁴/2 for a Gaussian δt; cov(δt, δt²) = 0.
-        add_block(&mut q, 3, &(dd * s2));
-        add_block(&mut q, 0, &(dd * (0.5 * s2 * s2)));
         if let Some(a) = filter.layout().acc() {
             set_block(&mut phi, a, 0.0);
             let settled_s = e.t_s + self.config.event_window_s.max(0.0);
@@ -198,9 +210,10 @@ impl Tuning {
         self.current = None;
     }
 
-    /// The acceleration deviation is a fraction of |f| (thrust and mass
-    /// errors scale it): when |f| moves from `from` to `to` within a stage,
-    /// the acceleration state and its covariance scale with it.
+    /// The acceleration deviation follows |f|: a thrust error scales it with
+    /// |f|, a mass error δm with |f|² (δa/a = −δm/m, and m ∝ 1/|f| at
+    /// constant thrust). When |f| moves from `from` to `to` within a stage
+    /// the acceleration state and its covariance scale by (to/from)^p.
     fn rescale<const N: usize>(&self, filter: &mut Filter<N>, from: f64, to: f64) {
         let Some(a) = filter.layout().acc() else {
             return;
@@ -209,7 +222,8 @@ impl Tuning {
             return;
         }
         let mut phi = SMatrix::<f64, N, N>::identity();
-        set_block(&mut phi, a, to / from);
+        let p = self.config.acceleration_scale_exponent;
+        set_block(&mut phi, a, (to / from).powf(p));
         let _ = filter.apply_step(&phi, &SMatrix::zeros());
     }
 
@@ -253,10 +267,10 @@ impl Tuning {
         set(layout.clock_bias(), c.initial_sigma_clock_bias_m);
         set(layout.clock_drift(), c.initial_sigma_clock_drift_mps);
         set(layout.glonass_offset(), c.initial_sigma_glonass_offset_m);
-        for k in 0..3 {
-            set(layout.gnss_bias().map(|b| b + k), c.gnss_bias_sigma_m);
+        for (k, r) in c.gnss_bias_axis_ratio.iter().enumerate() {
+            set(layout.gnss_bias().map(|b| b + k), c.gnss_bias_sigma_m * r);
         }
-        let model = self.model(nominal, 0.0, self.near_event(0.0));
+        let model = self.model(nominal, 0.0, self.event_near(0.0));
         let mut filter = Filter::new(layout, model, liftoff, SVector::zeros(), p0)?;
         filter.set_guard(Some(ascent_fusion::LockoutGuard::default()));
         Ok(filter)

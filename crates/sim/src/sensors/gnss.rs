@@ -33,7 +33,7 @@ use ascent_gnss::model::{predict, wavelength_m, Corrections, Receiver};
 use ascent_gnss::obs::{ObsEpoch, SatObs};
 use ascent_gnss::spp::SppConfig;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, System};
-use ascent_track::{Measurement, Payload};
+use ascent_track::{FixCovariance, Measurement, Payload};
 use hifitime::{Duration, Epoch};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -198,11 +198,19 @@ impl GnssSimConfig {
         }
     }
 
-    /// The receiver's single-point settings: this mask and corrections.
+    /// The receiver's single-point settings: this mask and corrections,
+    /// weights from its own tracking noise, which here is the same for
+    /// every satellite. Its fix covariance is then that of the noise alone:
+    /// like a real receiver's, it cannot contain the broadcast orbit and
+    /// clock errors it does not know (the filter's GNSS bias carries them).
     fn spp(&self, broadcast: &Broadcast) -> SppConfig {
         SppConfig {
             elevation_mask_rad: self.elevation_mask_deg.to_radians(),
             corrections: self.corrections(broadcast),
+            sigma_pr_m: self.pseudorange_sigma_m,
+            sigma_prr_mps: self.pseudorange_rate_sigma_mps,
+            glonass_factor: 1.0,
+            elevation_weighting: false,
             ..SppConfig::default()
         }
     }
@@ -305,6 +313,10 @@ pub fn simulate_gnss(
                         v_ecef_mps: fix.v_ecef_mps,
                         sigma_pos_m: Some(fix.sigma_pos_m),
                         sigma_vel_mps: Some(fix.sigma_vel_mps),
+                        covariance: Some(Box::new(FixCovariance {
+                            pos_m2: fix.pos_cov_m2,
+                            vel_m2ps2: fix.vel_cov_m2ps2,
+                        })),
                     },
                     origin: SIM_ORIGIN.to_string(),
                     fault: Some(fault),

@@ -8,7 +8,7 @@ use ascent_gnss::obs::ObsEpoch;
 use ascent_gnss::spp::{solve_position, solve_position_near, solve_velocity, SppConfig};
 use ascent_gnss::{SatId, SatelliteSource};
 use hifitime::{Duration, Epoch};
-use nalgebra::Vector3;
+use nalgebra::{Matrix3, Vector3};
 
 /// One receiver solution.
 #[derive(Debug, Clone, PartialEq)]
@@ -25,6 +25,10 @@ pub struct ReceiverSolution {
     pub sigma_pos_m: f64,
     /// RMS of the velocity σ over the three axes, m/s.
     pub sigma_vel_mps: f64,
+    /// ECEF position covariance, m² (the solution's, from its weights).
+    pub pos_cov_m2: Matrix3<f64>,
+    /// ECEF velocity covariance, m²/s².
+    pub vel_cov_m2ps2: Matrix3<f64>,
     /// Solved receiver clock bias, m.
     pub clock_bias_m: f64,
     /// Solved GLONASS − GPS offset, m, when both systems were used.
@@ -72,6 +76,8 @@ pub fn receiver_solution(
         v_ecef_mps: vel.vel_mps,
         sigma_pos_m: rms(pos.pos_cov_m2.trace()),
         sigma_vel_mps: rms(vel.vel_cov_m2ps2.trace()),
+        pos_cov_m2: pos.pos_cov_m2,
+        vel_cov_m2ps2: vel.vel_cov_m2ps2,
         clock_bias_m: pos.clock_bias_m,
         glonass_offset_m: pos.glonass_offset_m,
         used: pos.used,
