@@ -7,7 +7,7 @@ use ascent_core::earth::WGS84;
 use ascent_radar::edit::{check_measurement, Disposition, FlightWindow};
 use ascent_radar::station::Station;
 use hifitime::{Duration, Epoch};
-use std::collections::BTreeMap;
+use std::collections::VecDeque;
 
 /// Shortest pseudorange accepted, m: a GNSS satellite (≥ 19,100 km up)
 /// seen from low Earth orbit, less a generous clock bias.
@@ -138,10 +138,12 @@ pub fn check_order(epoch: Epoch, last: Option<Epoch>) -> Result<(), Stage1Reject
 #[derive(Debug)]
 pub struct Reorder<T> {
     window: Duration,
-    pending: BTreeMap<(Epoch, u64), T>,
-    arrivals: u64,
-    newest: Option<Epoch>,
-    released_until: Option<Epoch>,
+    /// Waiting items by tag (as a TAI duration: one time-scale conversion
+    /// per item, not one per comparison), kept sorted; input is nearly in
+    /// order, so an item almost always goes to the back.
+    pending: VecDeque<(Duration, T)>,
+    newest: Option<Duration>,
+    released_until: Option<Duration>,
 }
 
 impl<T> Reorder<T> {
@@ -149,8 +151,7 @@ impl<T> Reorder<T> {
     pub fn new(window_s: f64) -> Self {
         Self {
             window: Duration::from_seconds(window_s),
-            pending: BTreeMap::new(),
-            arrivals: 0,
+            pending: VecDeque::new(),
             newest: None,
             released_until: None,
         }
@@ -159,14 +160,17 @@ impl<T> Reorder<T> {
     /// Takes one item tagged `epoch`; appends to `out` those now due, in
     /// tag order.
     pub fn push(&mut self, epoch: Epoch, item: T, out: &mut Vec<T>) {
-        if self.released_until.is_some_and(|r| epoch < r) {
+        let tag = epoch.to_tai_duration();
+        if self.released_until.is_some_and(|r| tag < r) {
             out.push(item);
             return;
         }
-        let newest = self.newest.map_or(epoch, |n| n.max(epoch));
+        let newest = self.newest.map_or(tag, |n| n.max(tag));
         self.newest = Some(newest);
-        self.arrivals += 1;
-        self.pending.insert((epoch, self.arrivals), item);
+        // After every item with a tag ≤ this one: equal tags keep their
+        // arrival order.
+        let at = self.pending.partition_point(|(t, _)| *t <= tag);
+        self.pending.insert(at, (tag, item));
         self.release(Some(newest - self.window), out);
     }
 
@@ -175,13 +179,15 @@ impl<T> Reorder<T> {
         self.release(None, out);
     }
 
-    fn release(&mut self, until: Option<Epoch>, out: &mut Vec<T>) {
-        while let Some(entry) = self.pending.first_entry() {
-            if until.is_some_and(|u| entry.key().0 > u) {
+    fn release(&mut self, until: Option<Duration>, out: &mut Vec<T>) {
+        while let Some((tag, _)) = self.pending.front() {
+            if until.is_some_and(|u| *tag > u) {
                 break;
             }
-            self.released_until = Some(entry.key().0);
-            out.push(entry.remove());
+            self.released_until = Some(*tag);
+            if let Some((_, item)) = self.pending.pop_front() {
+                out.push(item);
+            }
         }
     }
 }

@@ -139,5 +139,7 @@ pub(crate) fn check_positive(field: &str, value: f64) -> Result<(), SensorConfig
 
 /// Sorts measurements by time tag; ties keep their order (stable).
 pub(crate) fn sort_by_epoch(measurements: &mut [Measurement]) {
-    measurements.sort_by_key(|m| m.epoch);
+    // Stable; compares TAI durations, as comparing epochs converts their
+    // time scale at every comparison.
+    measurements.sort_by_cached_key(|m| m.epoch.to_tai_duration());
 }
