@@ -3,14 +3,18 @@
 //! `ascent stream` reads (CONTRACT, "Stream records").
 
 use crate::input::{Measurement, Payload};
+use crate::pvt_csv::{upper_triangle, PVT_COVARIANCE};
 use hifitime::Epoch;
 use serde_json::{json, Value};
 
 /// Receiver solutions as `time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m,sigma_vel_mps`
-/// with times in s from `epoch` (written as `# epoch:`).
+/// and the twelve covariance columns ([`PVT_COVARIANCE`], empty for a fix
+/// without one), with times in s from `epoch` (written as `# epoch:`).
 pub fn pvt_csv(measurements: &[Measurement], epoch: Epoch) -> String {
     let mut out = format!("# epoch: {}\n", ascent_core::time::format_gpst(epoch));
-    out += "time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m,sigma_vel_mps\n";
+    out += "time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m,sigma_vel_mps,";
+    out += &PVT_COVARIANCE.join(",");
+    out.push('\n');
     let opt = |v: &Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for m in measurements {
         if let Payload::Pvt {
@@ -18,12 +22,20 @@ pub fn pvt_csv(measurements: &[Measurement], epoch: Epoch) -> String {
             v_ecef_mps: v,
             sigma_pos_m,
             sigma_vel_mps,
-            ..
+            covariance,
         } = &m.payload
         {
             let t = (m.epoch - epoch).to_seconds();
+            let cov: Vec<String> = match covariance {
+                Some(c) => upper_triangle(&c.pos_m2)
+                    .iter()
+                    .chain(&upper_triangle(&c.vel_m2ps2))
+                    .map(f64::to_string)
+                    .collect(),
+                None => vec![String::new(); PVT_COVARIANCE.len()],
+            };
             out += &format!(
-                "{t},{},{},{},{},{},{},{},{}\n",
+                "{t},{},{},{},{},{},{},{},{},{}\n",
                 r.x,
                 r.y,
                 r.z,
@@ -31,7 +43,8 @@ pub fn pvt_csv(measurements: &[Measurement], epoch: Epoch) -> String {
                 v.y,
                 v.z,
                 opt(sigma_pos_m),
-                opt(sigma_vel_mps)
+                opt(sigma_vel_mps),
+                cov.join(",")
             );
         }
     }

@@ -7,8 +7,7 @@ use crate::input::{Measurement, Payload};
 use ascent_gnss::model::wavelength_m;
 use ascent_gnss::{SatelliteSource, System};
 use ascent_radar::measurement::RadarMeasurement;
-use hifitime::{Duration, Epoch};
-use nalgebra::Vector3;
+use hifitime::Epoch;
 use thiserror::Error;
 
 /// A file that could not be read, with where.
@@ -144,106 +143,4 @@ pub fn load_obs(
     Ok(out)
 }
 
-/// Reads receiver solutions: CSV `time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps`
-/// (ECEF) with optional `sigma_pos_m,sigma_vel_mps`, times from `# epoch:`
-/// or `epoch`.
-pub fn load_pvt(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Loaded, FileError> {
-    let err = |line: usize, what: String| FileError(format!("{source}:{line}: {what}"));
-    let mut file_epoch = None;
-    let mut columns: Option<Vec<String>> = None;
-    let mut out = Loaded::default();
-    for (i, raw) in text.lines().enumerate() {
-        let (line, t) = (i + 1, raw.trim());
-        if t.is_empty() {
-            continue;
-        }
-        if let Some(c) = t.strip_prefix('#') {
-            if let Some(v) = c.trim().strip_prefix("epoch:") {
-                file_epoch =
-                    Some(ascent_core::time::parse_epoch(v).map_err(|e| err(line, e.to_string()))?);
-            }
-            continue;
-        }
-        let Some(cols) = &columns else {
-            columns = Some(pvt_columns(t).map_err(|w| err(line, w))?);
-            continue;
-        };
-        let t0 = epoch
-            .or(file_epoch)
-            .ok_or_else(|| err(line, "no `# epoch:` line and no --epoch".into()))?;
-        out.measurements
-            .push(pvt_row(t, cols, t0, source, line).map_err(|w| err(line, w))?);
-    }
-    if columns.is_none() {
-        return Err(err(
-            0,
-            "no column header (time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps)".into(),
-        ));
-    }
-    Ok(out)
-}
-
-const PVT_REQUIRED: [&str; 7] = ["time_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"];
-const PVT_OPTIONAL: [&str; 2] = ["sigma_pos_m", "sigma_vel_mps"];
-
-fn pvt_columns(header: &str) -> Result<Vec<String>, String> {
-    let cols: Vec<String> = header.split(',').map(|c| c.trim().to_string()).collect();
-    if let Some(bad) = cols
-        .iter()
-        .find(|c| !PVT_REQUIRED.contains(&c.as_str()) && !PVT_OPTIONAL.contains(&c.as_str()))
-    {
-        return Err(format!("unknown column `{bad}`"));
-    }
-    if let Some(missing) = PVT_REQUIRED
-        .iter()
-        .find(|r| cols.iter().filter(|c| c == r).count() != 1)
-    {
-        return Err(format!("column `{missing}` missing or duplicated"));
-    }
-    Ok(cols)
-}
-
-fn pvt_row(
-    text: &str,
-    cols: &[String],
-    t0: Epoch,
-    source: &str,
-    line: usize,
-) -> Result<Measurement, String> {
-    let fields: Vec<&str> = text.split(',').map(str::trim).collect();
-    if fields.len() != cols.len() {
-        return Err(format!(
-            "expected {} fields, found {}",
-            cols.len(),
-            fields.len()
-        ));
-    }
-    let get = |name: &str| -> Result<Option<f64>, String> {
-        match cols.iter().position(|c| c == name) {
-            None => Ok(None),
-            Some(i) if fields[i].is_empty() && PVT_OPTIONAL.contains(&name) => Ok(None),
-            Some(i) => fields[i]
-                .parse::<f64>()
-                .map(Some)
-                .map_err(|_| format!("column `{name}`: {:?} is not a number", fields[i])),
-        }
-    };
-    let req = |name: &str| get(name)?.ok_or_else(|| format!("column `{name}` is empty"));
-    let payload = Payload::Pvt {
-        r_ecef_m: Vector3::new(req("x_m")?, req("y_m")?, req("z_m")?),
-        v_ecef_mps: Vector3::new(req("vx_mps")?, req("vy_mps")?, req("vz_mps")?),
-        sigma_pos_m: get("sigma_pos_m")?,
-        sigma_vel_mps: get("sigma_vel_mps")?,
-        covariance: None,
-    };
-    let t_s = req("time_s")?;
-    if !t_s.is_finite() {
-        return Err(format!("time_s = {t_s} is not finite"));
-    }
-    Ok(Measurement {
-        epoch: t0 + Duration::from_seconds(t_s),
-        payload,
-        origin: format!("{source}:{line}"),
-        fault: None,
-    })
-}
+pub use crate::pvt_csv::load_pvt;

@@ -45,6 +45,7 @@ pub mod files;
 pub mod input;
 pub mod output;
 pub mod process;
+pub mod pvt_csv;
 pub mod records;
 pub mod report;
 pub mod run;

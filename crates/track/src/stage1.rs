@@ -241,6 +241,43 @@ mod tests {
     }
 
     #[test]
+    fn a_fix_covariance_that_is_not_positive_definite_is_refused() {
+        use crate::input::FixCovariance;
+        use nalgebra::{Matrix3, Vector3};
+        let t = Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
+        let window = FlightWindow {
+            start: t,
+            end: t + Duration::from_seconds(600.0),
+        };
+        let fix = |pos_m2: Matrix3<f64>| Measurement {
+            epoch: t + Duration::from_seconds(10.0),
+            payload: Payload::Pvt {
+                r_ecef_m: Vector3::new(WGS84.a_m + 10e3, 0.0, 0.0),
+                v_ecef_mps: Vector3::new(0.0, 500.0, 0.0),
+                sigma_pos_m: None,
+                sigma_vel_mps: None,
+                covariance: Some(Box::new(FixCovariance {
+                    pos_m2,
+                    vel_m2ps2: Matrix3::identity() * 1e-3,
+                })),
+            },
+            origin: "test".into(),
+            fault: None,
+        };
+        assert!(check_values(&fix(Matrix3::identity()), &[], &window).is_ok());
+        // Correlation 2 between x and y; an asymmetric one; a NaN.
+        let mut bad = [Matrix3::identity(); 3];
+        bad[0][(0, 1)] = 2.0;
+        bad[0][(1, 0)] = 2.0;
+        bad[1][(0, 1)] = 0.5;
+        bad[2][(2, 2)] = f64::NAN;
+        for m in bad {
+            let e = check_values(&fix(m), &[], &window).unwrap_err();
+            assert_eq!(e.code, "bad_covariance", "{m}");
+        }
+    }
+
+    #[test]
     fn order_rejects_duplicates_and_reversals() {
         let t = Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
         let later = t + hifitime::Duration::from_seconds(1.0);

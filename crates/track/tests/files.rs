@@ -114,3 +114,58 @@ fn tdm_segments_of_several_stations_come_out_in_time_order() {
         .windows(2)
         .all(|w| w[0].epoch < w[1].epoch));
 }
+
+/// A fix's covariance survives the CSV: written by `export::pvt_csv`, read
+/// back by `load_pvt`, bit for bit (shortest round-trip decimals); a file
+/// with some of the twelve columns, or a row with some of the fields, is
+/// refused at its line.
+#[test]
+fn pvt_csv_keeps_the_fix_covariance_and_refuses_a_partial_one() {
+    use ascent_track::export::pvt_csv;
+    use ascent_track::{FixCovariance, Measurement};
+    use nalgebra::{Matrix3, Vector3};
+    let epoch = ascent_core::time::parse_epoch("2020-06-25T06:00:00 GPST").unwrap();
+    let pos = Matrix3::new(0.61, 0.12, -0.2, 0.12, 1.7, 0.33, -0.2, 0.33, 0.9);
+    let vel = pos * 1e-3;
+    let fix = |t_s: f64, covariance: Option<Box<FixCovariance>>| Measurement {
+        epoch: epoch + hifitime::Duration::from_seconds(t_s),
+        payload: Payload::Pvt {
+            r_ecef_m: Vector3::new(1.0e6, 4.5e6, 4.4e6),
+            v_ecef_mps: Vector3::new(7.0e3, 1.0, 2.0),
+            sigma_pos_m: Some(1.0),
+            sigma_vel_mps: Some(0.03),
+            covariance,
+        },
+        origin: "sim".into(),
+        fault: None,
+    };
+    let cov = FixCovariance {
+        pos_m2: pos,
+        vel_m2ps2: vel,
+    };
+    let written = pvt_csv(&[fix(1.0, Some(Box::new(cov))), fix(2.0, None)], epoch);
+    let back = load_pvt(&written, "pvt.csv", None).unwrap().measurements;
+    let covariance_of = |m: &Measurement| match &m.payload {
+        Payload::Pvt { covariance, .. } => covariance.clone(),
+        other => panic!("{other:?}"),
+    };
+    assert_eq!(covariance_of(&back[0]).as_deref(), Some(&cov));
+    assert_eq!(covariance_of(&back[1]), None);
+
+    let header =
+        "# epoch: 2020-06-25T06:00:00 UTC\ntime_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,cov_xx_m2\n";
+    let e = load_pvt(header, "pvt.csv", None).unwrap_err().to_string();
+    assert!(
+        e.starts_with("pvt.csv:2:") && e.contains("1 of the 12"),
+        "{e}"
+    );
+    let mut lines: Vec<String> = written.lines().map(String::from).collect();
+    lines[2] = lines[2].rsplit_once(',').unwrap().0.to_string() + ",";
+    let e = load_pvt(&lines.join("\n"), "pvt.csv", None)
+        .unwrap_err()
+        .to_string();
+    assert!(
+        e.starts_with("pvt.csv:3:") && e.contains("11 of the 12"),
+        "{e}"
+    );
+}
