@@ -234,3 +234,43 @@ fn expm_of_a_rotation_generator_is_the_rotation() {
     assert!(rel((e[(0, 0)] - (-30f64).exp()).abs(), (-30f64).exp()) < 1e-12);
     assert!(rel((e[(1, 1)] - 4f64.exp()).abs(), 4f64.exp()) < 1e-13);
 }
+
+/// White velocity noise S (a velocity kick of unknown instant): Q gains
+/// S·T on velocity, S·T²/2 across and S·T³/3 on position. Checked against
+/// the fine-step integration of Q̇ = AQ + QAᵀ + LQcLᵀ with S entering at the
+/// velocity rows, for the closed forms and for model (c) without dynamics;
+/// an indefinite S is refused.
+#[test]
+fn velocity_noise_matches_integration() {
+    let j = Vector3::new(20.0, 12.0, -1.0);
+    let s_m = j * j.transpose() * 0.3 + Matrix3::identity() * 0.05;
+    let s: [[f64; 3]; 3] = std::array::from_fn(|i| std::array::from_fn(|k| s_m[(i, k)]));
+    let kin = Kinematics::GaussMarkovAcceleration {
+        tau_s: 900.0,
+        sigma_mps2: 0.4,
+    };
+    let mut model = ProcessModel::new(kin);
+    model.velocity_noise_ssk_m2ps3 = s;
+    assert!(model.check(&StateLayout::PVA).is_ok());
+    let (a, mut lql) = continuous_kinematics::<9>(&kin, &I3, &Dynamics::none());
+    for r in 0..3 {
+        for c in 0..3 {
+            lql[(3 + r, 3 + c)] += s_m[(r, c)];
+        }
+    }
+    for dt in [0.3, 1.0, 4.0] {
+        let (_, qi) = integrate(&a, &lql, dt, 20_000);
+        let (mut phi, mut q) = (SMatrix::<f64, 9, 9>::zeros(), SMatrix::<f64, 9, 9>::zeros());
+        model.discretize(&StateLayout::PVA, dt, &mut phi, &mut q);
+        let closed = rel((q - qi).norm(), qi.norm());
+        model.discretize_with(&StateLayout::PVA, dt, &Dynamics::none(), &mut phi, &mut q);
+        let series = rel((q - qi).norm(), qi.norm());
+        assert!(
+            closed < 1e-11 && series < 1e-11,
+            "dt={dt}: {closed:e} {series:e}"
+        );
+    }
+    let mut bad = ProcessModel::new(kin);
+    bad.velocity_noise_ssk_m2ps3 = [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]];
+    assert!(bad.check(&StateLayout::PVA).is_err());
+}

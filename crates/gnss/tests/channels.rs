@@ -181,6 +181,24 @@ fn pvt_channel_h_r_and_sigma_override() {
         .unwrap();
     assert_eq!((lin.dim, &lin.component[..3]), (3, &[0u8, 3, 5][..]));
     assert_eq!((lin.r[(0, 0)], lin.r[(1, 1)]), (4.0, 0.05 * 0.05));
+    // A full covariance with the observation wins over both: R is its
+    // rows and columns of the components present, in their order.
+    // Symmetric, every entry distinct.
+    let c = nalgebra::Matrix6::from_fn(|i, j| {
+        if i == j {
+            (i + 1) as f64
+        } else {
+            0.01 * (i * j + i + j) as f64
+        }
+    });
+    partial.covariance = Some(c);
+    ch.linearize(&partial, &ctx, &SVector::zeros(), &mut lin)
+        .unwrap();
+    for (a, ka) in [0usize, 3, 5].iter().enumerate() {
+        for (b, kb) in [0usize, 3, 5].iter().enumerate() {
+            assert_eq!(lin.r[(a, b)], c[(*ka, *kb)], "({a}, {b})");
+        }
+    }
 }
 
 #[test]

@@ -14,6 +14,9 @@ use nalgebra::Vector3;
 /// ESBC marker, IGb14 at 2022-11-23 (dk_bernese54.CRD); plate motion to
 /// 2020.48 is about 5 cm and the antenna reference point is 0.216 m up.
 const ESBC_IGB14_M: [f64; 3] = [3582104.73011, 532590.21597, 5232755.16261];
+/// IS-GPS-200 Earth rotation rate and speed of light.
+const OMEGA_E_RADPS: f64 = 7.292_115_146_7e-5;
+const C_MPS: f64 = 299_792_458.0;
 
 fn setup() -> (Broadcast, ascent_gnss::obs::ObsData, SppConfig) {
     let nav = read_nav(&data(NAV)).unwrap();
@@ -83,4 +86,65 @@ fn chi2_quantiles_against_tables() {
         let a = ascent_gnss::spp::chi2_999(k);
         assert!((a - q).abs() / q < 0.02, "{k}: {a}");
     }
+}
+
+/// Uniform weights (`elevation_weighting` off, σ = a on every satellite):
+/// the position covariance is a²·(HᵀH)⁻¹'s position block, H's rows the
+/// unit vectors to the satellites, 1 for the clock and 1 for a GLONASS
+/// satellite's offset: the classic PDOP, from the geometry alone. (Without
+/// the troposphere, whose delay falls with height by about 3e-4 per metre
+/// and so enters the vertical partials.)
+#[test]
+fn uniform_weights_give_the_geometry_covariance() {
+    use ascent_gnss::{SatelliteSource, System};
+    let (b, obs, cfg) = setup();
+    let a_m = 1.7;
+    let cfg = SppConfig {
+        corrections: Corrections::default(),
+        elevation_weighting: false,
+        sigma_pr_m: a_m,
+        glonass_factor: 1.0,
+        ..cfg
+    };
+    let ep = &obs.epochs[5];
+    let sol = solve_position(&b, ep, &cfg, Vector3::zeros()).unwrap();
+    let mut hth = nalgebra::Matrix5::<f64>::zeros();
+    for sat in &sol.used {
+        // The satellite at transmission (light time, twice), in the ECEF
+        // frame of reception (turned by the Earth's rotation meanwhile).
+        let mut tau_s = 0.075;
+        let mut pos = Vector3::zeros();
+        for _ in 0..3 {
+            let tx = ep.epoch - hifitime::Duration::from_seconds(tau_s);
+            let s = b.sat_state(*sat, tx).unwrap().pos_m;
+            let turn =
+                nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), -OMEGA_E_RADPS * tau_s);
+            pos = turn * s;
+            tau_s = (pos - sol.pos_m).norm() / C_MPS;
+        }
+        let u = (pos - sol.pos_m).normalize();
+        let glonass = if sat.system == System::Glonass {
+            1.0
+        } else {
+            0.0
+        };
+        let h = nalgebra::Vector5::new(-u.x, -u.y, -u.z, 1.0, glonass);
+        hth += h * h.transpose();
+    }
+    let cov = hth.try_inverse().unwrap() * (a_m * a_m);
+    let geometry = cov.fixed_view::<3, 3>(0, 0).into_owned();
+    let rel = (sol.pos_cov_m2 - geometry).norm() / geometry.norm();
+    assert!(rel < 1e-4, "{rel:e}\n{}\n{geometry}", sol.pos_cov_m2);
+    // With elevation weights the same epoch's covariance is another one.
+    let weighted = solve_position(
+        &b,
+        ep,
+        &SppConfig {
+            elevation_weighting: true,
+            ..cfg
+        },
+        Vector3::zeros(),
+    )
+    .unwrap();
+    assert!((weighted.pos_cov_m2 - geometry).norm() > 0.1 * geometry.norm());
 }

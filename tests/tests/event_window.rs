@@ -1,0 +1,69 @@
+//! The process model around a staging or cutoff: until the real event has
+//! come, the deviation acceleration along the nominal's jump J is 0 or ±J,
+//! a velocity kick J·δt. Over the event's window, with nothing measured,
+//! the velocity variance along J must grow by |J|²·σ_t² (pro rata of the
+//! window covered), and across J by nothing.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_fusion::{Filter, StateLayout};
+use ascent_sim::launch::Prepared;
+use ascent_sim::scenario::Scenario;
+use ascent_track::tuning::Tuning;
+use ascent_track::TrackConfig;
+use hifitime::Duration;
+use nalgebra::Matrix3;
+
+#[test]
+fn an_event_window_opens_the_velocity_along_the_jump_by_the_timing_sigma() {
+    let p = Prepared::new(&Scenario::default()).unwrap();
+    let nominal = &p.nominal;
+    let cutoff_s = *nominal.discontinuities_s().last().unwrap();
+    // Only the timing kick: no other acceleration noise, no gravity terms.
+    let config = TrackConfig {
+        event_acceleration_sigma_mps2: 0.0,
+        acceleration_sigma_mps2: 1e-9,
+        acceleration_sigma_rel: [1e-9; 3],
+        gravity_gradient: false,
+        ..TrackConfig::default()
+    };
+    let mut tuning = Tuning::new(&config, nominal);
+    let mut filter: Filter<9> = tuning.initial_filter(StateLayout::PVA, nominal).unwrap();
+    let p_vv =
+        |f: &Filter<9>| -> Matrix3<f64> { f.covariance().fixed_view::<3, 3>(3, 3).into_owned() };
+    let mut step_to = |f: &mut Filter<9>, t_s: f64| {
+        tuning.apply(f, nominal, t_s);
+        f.predict_to(nominal.liftoff() + Duration::from_seconds(t_s))
+            .unwrap();
+    };
+    let w = config.event_window_s;
+    step_to(&mut filter, cutoff_s - w - 1.0);
+    let before = p_vv(&filter);
+    // A step takes the model of the instant it ends at: steps ending in
+    // the window carry the kick for their whole length.
+    let (mut t_s, mut covered_s) = (cutoff_s - w - 1.0, 0.0);
+    while t_s < cutoff_s + w - 1.0 {
+        let end = (t_s + 0.7).min(cutoff_s + w - 0.5);
+        step_to(&mut filter, end);
+        if (end - cutoff_s).abs() <= w {
+            covered_s += end - t_s;
+        }
+        t_s = end;
+    }
+    let grown = p_vv(&filter) - before;
+    let jump =
+        nominal.state_ssk(cutoff_s).unwrap().2 - nominal.state_ssk(cutoff_s - 1e-6).unwrap().2;
+    let u = jump.normalize();
+    let along = (u.transpose() * grown * u)[0];
+    let expected = jump.norm_squared() * config.event_time_sigma_s.powi(2) * covered_s / (2.0 * w);
+    eprintln!(
+        "|J| {:.2} m/s², σ_t {} s: velocity variance along J grew {along:.1} m²/s², expected {expected:.1}",
+        jump.norm(),
+        config.event_time_sigma_s
+    );
+    assert!(
+        (along / expected - 1.0).abs() < 1e-6,
+        "{along} vs {expected}"
+    );
+    let across = grown - u * u.transpose() * along;
+    assert!(across.norm() < 1e-6 * expected, "{}", across.norm());
+}
