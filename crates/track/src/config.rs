@@ -74,10 +74,10 @@ pub const DEFAULT_ACCELERATION_FLOOR_MPS2: f64 = 0.02;
 /// scenario: along 0.8–4.4 %, normal 0.4–1.3 %, across 0.3 % of |f|
 /// (docs/scenario.md).
 pub const DEFAULT_ACCELERATION_SIGMA_REL: [f64; 3] = [0.025, 0.007, 0.003];
-/// Default correlation time of the deviation acceleration, s. The relative
-/// deviation of the same launches keeps 0.95 of its correlation over 80 s
-/// (τ ≈ 1500 s); 60-launch NEES at τ = 150 / 600 / 1500 s: radar 4.7 /
-/// 5.8 / 7.9, loose 5.8 / 6.0 / 7.3, tight 5.1 / 5.2 / 5.5 (docs/scenario.md).
+/// Default correlation time of the deviation acceleration, s. With the
+/// |f|² growth within a stage, 100-launch NEES at τ = 600 / 900 / 1200 s:
+/// radar 5.21 / 5.80 / 6.40, loose 5.81 / 5.95 / 6.25, tight 5.66 / 5.69 /
+/// 5.73 (docs/scenario.md).
 pub const DEFAULT_ACCELERATION_TAU_S: f64 = 900.0;
 /// Default growth exponent of the deviation acceleration with |f|: in the
 /// default scenario's dispersed launches the relative deviation grows with
