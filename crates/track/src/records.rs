@@ -184,14 +184,20 @@ impl MeasurementCounts {
 
     /// Counts one more record.
     pub fn add(&mut self, r: &MeasurementRecord) {
+        self.add_kind(r.disposition, r.gross);
+    }
+
+    /// Counts one measurement by its disposition and, in simulation,
+    /// whether a fault was injected into it.
+    pub fn add_kind(&mut self, disposition: DispositionKind, gross: Option<bool>) {
         self.received += 1;
-        match r.disposition {
+        match disposition {
             DispositionKind::Used => self.used += 1,
             DispositionKind::RejectedStage1 => self.rejected_stage1 += 1,
             DispositionKind::RejectedStage2 => self.rejected_stage2 += 1,
         }
-        let rejected = r.disposition != DispositionKind::Used;
-        match r.gross {
+        let rejected = disposition != DispositionKind::Used;
+        match gross {
             Some(true) => {
                 self.gross_injected += 1;
                 self.gross_rejected += rejected as usize;

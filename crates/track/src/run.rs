@@ -52,12 +52,12 @@ fn run<const N: usize>(
     for m in measurements {
         order.push(m.epoch, m, &mut due);
         for m in due.drain(..) {
-            tracker.push(m);
+            tracker.push_counted(m);
         }
     }
     order.finish(&mut due);
     for m in due {
-        tracker.push(m);
+        tracker.push_counted(m);
     }
     tracker.finish()
 }

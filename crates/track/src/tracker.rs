@@ -87,31 +87,44 @@ impl<'a, const N: usize> Tracker<'a, N> {
     /// Processes one measurement; `None` if this mode does not take its kind.
     /// Reports falling before it are emitted first.
     pub fn push(&mut self, m: &Measurement) -> Option<MeasurementRecord> {
+        let outcome = self.handle(m)?;
+        let record = self.record(m, &outcome);
+        if self.setup.keep_records {
+            self.records.push(record.clone());
+        }
+        Some(record)
+    }
+
+    /// As [`Self::push`], but forms the record only when the run keeps
+    /// records: a batch run without them (Monte Carlo) allocates nothing
+    /// per measurement here. Returns the disposition.
+    pub fn push_counted(&mut self, m: &Measurement) -> Option<DispositionKind> {
+        let outcome = self.handle(m)?;
+        if self.setup.keep_records {
+            let record = self.record(m, &outcome);
+            self.records.push(record);
+        }
+        Some(outcome.kind)
+    }
+
+    /// Stage 1, then stage 2; counts the disposition.
+    fn handle(&mut self, m: &Measurement) -> Option<Outcome> {
         if !self.takes(&m.payload) {
             return None;
         }
         let started = Instant::now();
         // Only a measurement that passed stage 1 moves time on: a bad time
         // tag must not push the reports, or the filter, into the future.
-        let record = match self.stage1(m) {
-            Err(rej) => self.record(
-                m,
-                "",
-                DispositionKind::RejectedStage1,
-                rej.code.to_string(),
-                None,
-            ),
+        let outcome = match self.stage1(m) {
+            Err(rej) => Outcome::refused(rej.code.to_string()),
             Ok(key) => {
                 self.report_until(self.setup.nominal.t_s(m.epoch), false);
                 self.stage2(m, key)
             }
         };
         self.busy_s += started.elapsed().as_secs_f64();
-        self.counts.add(&record);
-        if self.setup.keep_records {
-            self.records.push(record.clone());
-        }
-        Some(record)
+        self.counts.add_kind(outcome.kind, m.fault);
+        Some(outcome)
     }
 
     fn stage1(&mut self, m: &Measurement) -> Result<ChannelKey, Stage1Reject> {
@@ -134,21 +147,13 @@ impl<'a, const N: usize> Tracker<'a, N> {
         Ok(key)
     }
 
-    fn stage2(&mut self, m: &Measurement, key: ChannelKey) -> MeasurementRecord {
+    fn stage2(&mut self, m: &Measurement, key: ChannelKey) -> Outcome {
         let id = match self
             .channels
             .id(key, &mut self.filter, self.setup.gnss, self.setup.config)
         {
             Ok(id) => id,
-            Err(e) => {
-                return self.record(
-                    m,
-                    "",
-                    DispositionKind::RejectedStage1,
-                    format!("no_channel: {e}"),
-                    None,
-                )
-            }
+            Err(e) => return Outcome::refused(format!("no_channel: {e}")),
         };
         let obs = self.channels.observation(key, m);
         let t_s = self.setup.nominal.t_s(m.epoch);
@@ -161,7 +166,6 @@ impl<'a, const N: usize> Tracker<'a, N> {
             Some(dynamics) => self.filter.process_with(id, &obs, &ctx, &dynamics),
             None => self.filter.process(id, &obs, &ctx),
         };
-        let name = self.filter.channel_name(id).unwrap_or("").to_string();
         self.after_update(t_s);
         let (kind, reason) = match &d.outcome {
             Ok(()) => (DispositionKind::Used, String::new()),
@@ -174,7 +178,12 @@ impl<'a, const N: usize> Tracker<'a, N> {
             self.nis.0 += d.nis;
             self.nis.1 += d.dim;
         }
-        self.record(m, &name, kind, reason, Some(&d))
+        Outcome {
+            kind,
+            reason,
+            channel: Some(id),
+            disposition: Some(d),
+        }
     }
 
     fn after_update(&mut self, t_s: f64) {
@@ -185,26 +194,19 @@ impl<'a, const N: usize> Tracker<'a, N> {
         }
     }
 
-    fn record(
-        &self,
-        m: &Measurement,
-        channel: &str,
-        disposition: DispositionKind,
-        reason: String,
-        d: Option<&Disposition>,
-    ) -> MeasurementRecord {
+    fn record(&self, m: &Measurement, o: &Outcome) -> MeasurementRecord {
+        let d = o.disposition.as_ref();
         let dim = d.map_or(0, |d| d.dim);
-        let channel = if channel.is_empty() {
-            self.channels.default_name(&m.payload)
-        } else {
-            channel.to_string()
-        };
+        let channel = o
+            .channel
+            .and_then(|id| self.filter.channel_name(id))
+            .map_or_else(|| self.channels.default_name(&m.payload), str::to_string);
         MeasurementRecord {
             t_s: self.setup.nominal.t_s(m.epoch),
             channel,
             kind: m.payload.kind().to_string(),
-            disposition,
-            reason,
+            disposition: o.kind,
+            reason: o.reason.clone(),
             origin: m.origin.clone(),
             innovation: d
                 .map(|d| d.innovation.as_slice()[..dim].to_vec())
@@ -327,5 +329,28 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 measurements_per_s: self.counts.received as f64 / self.busy_s.max(1e-9),
             },
         })
+    }
+}
+
+/// What became of one measurement, before it is written up as a record.
+struct Outcome {
+    kind: DispositionKind,
+    /// The reason code of a rejection (empty when used).
+    reason: String,
+    /// The filter channel, once stage 1 has passed it.
+    channel: Option<ascent_fusion::ChannelId>,
+    /// The filter's disposition, from stage 2.
+    disposition: Option<Disposition>,
+}
+
+impl Outcome {
+    /// Refused before the filter (stage 1, or no channel for it).
+    fn refused(reason: String) -> Self {
+        Self {
+            kind: DispositionKind::RejectedStage1,
+            reason,
+            channel: None,
+            disposition: None,
+        }
     }
 }
