@@ -114,10 +114,8 @@ impl Tuning {
             tau_s: self.config.acceleration_tau_s,
             sigma_mps2: 1.0,
         });
-        model.velocity_noise_ssk_m2ps3 =
-            std::array::from_fn(|i| std::array::from_fn(|j| velocity_noise[(i, j)]));
-        model.acceleration_shape_ssk =
-            std::array::from_fn(|i| std::array::from_fn(|j| shape[(i, j)]));
+        model.velocity_noise_ssk_m2ps3 = rows(&velocity_noise);
+        model.acceleration_shape_ssk = rows(&shape);
         model.gnss_bias = GaussMarkov {
             tau_s: self.config.gnss_bias_tau_s,
             sigma: self.config.gnss_bias_sigma_m,
@@ -275,6 +273,11 @@ impl Tuning {
         filter.set_guard(Some(ascent_fusion::LockoutGuard::default()));
         Ok(filter)
     }
+}
+
+/// A 3×3 matrix as the rows the process model takes.
+fn rows(m: &Matrix3<f64>) -> [[f64; 3]; 3] {
+    std::array::from_fn(|i| std::array::from_fn(|j| m[(i, j)]))
 }
 
 /// Sets the diagonal of the 3×3 block at (`at`, `at`) to `v`.
