@@ -74,11 +74,12 @@ pub const DEFAULT_ACCELERATION_FLOOR_MPS2: f64 = 0.02;
 /// scenario: along 0.8–4.4 %, normal 0.4–1.3 %, across 0.3 % of |f|
 /// (docs/scenario.md).
 pub const DEFAULT_ACCELERATION_SIGMA_REL: [f64; 3] = [0.025, 0.007, 0.003];
-/// Default correlation time of the deviation acceleration, s. With the
-/// |f|² growth within a stage, 100-launch NEES at τ = 600 / 900 / 1200 s:
-/// radar 5.21 / 5.80 / 6.40, loose 5.81 / 5.95 / 6.25, tight 5.66 / 5.69 /
-/// 5.73 (docs/scenario.md).
-pub const DEFAULT_ACCELERATION_TAU_S: f64 = 900.0;
+/// Default correlation time of the deviation acceleration, s: the
+/// deviation is a random constant of each stage (in the thrust frame, grown
+/// with |f|²), so τ is long. 100-launch NEES at τ = 900 / 1800 / 3600 s:
+/// radar 4.5 / 4.9 / 5.7, loose 5.7 / 5.8 / 6.0, tight 5.7 / 5.8 / 5.9
+/// (docs/scenario.md).
+pub const DEFAULT_ACCELERATION_TAU_S: f64 = 3600.0;
 /// Default growth exponent of the deviation acceleration with |f|: in the
 /// default scenario's dispersed launches the relative deviation grows with
 /// |f| through each stage (stage 3: |f| 9.0 → 28.0 m/s², along-thrust σ

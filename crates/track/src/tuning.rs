@@ -22,10 +22,10 @@ use ascent_core::gravity::{acceleration_j2, gradient_point_mass};
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{Dynamics, Filter, GaussMarkov, Kinematics, ProcessModel, StateLayout};
 use hifitime::Duration;
-use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
+use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
 
-/// The acceleration covariance is re-set when |f| has moved this much
-/// (relative) since it was last set: a few dozen changes per flight.
+/// The acceleration covariance is re-set when f has moved this much
+/// (relative to |f|) since it was last set: a few dozen changes per flight.
 const SHAPE_UPDATE_REL: f64 = 0.02;
 /// Offset either side of a discontinuity to read the two arcs, s.
 const EVENT_SIDE_S: f64 = 1e-6;
@@ -44,8 +44,8 @@ pub struct Tuning {
     config: TrackConfig,
     events: Vec<Event>,
     next_event: usize,
-    /// (the event whose window it is in, |f|) of the model last set.
-    current: Option<(Option<usize>, f64)>,
+    /// (the event whose window it is in, f in SSK) of the model last set.
+    current: Option<(Option<usize>, Vector3<f64>)>,
     /// The step end last looked at: measurements of one epoch share it, so
     /// the specific force is evaluated once per epoch, not per measurement.
     checked_s: Option<f64>,
@@ -169,10 +169,10 @@ impl Tuning {
         }
         self.checked_s = Some(t_s);
         let near = self.event_near(t_s);
-        let f = specific_force_ssk(nominal, t_s).map_or(0.0, |f| f.norm());
+        let f = specific_force_ssk(nominal, t_s).unwrap_or_else(Vector3::zeros);
         let stale = match self.current {
             Some((was_near, was_f)) => {
-                was_near != near || (f - was_f).abs() > SHAPE_UPDATE_REL * was_f.max(1e-9)
+                was_near != near || (f - was_f).norm() > SHAPE_UPDATE_REL * was_f.norm().max(1e-9)
             }
             None => true,
         };
@@ -180,10 +180,10 @@ impl Tuning {
             return;
         }
         // Within an event window the acceleration is the event's, not a
-        // fraction of |f|: no rescaling there.
+        // fraction of f: no rescaling there.
         if let Some((None, was_f)) = self.current {
             if near.is_none() {
-                self.rescale(filter, was_f, f);
+                self.follow_force(filter, &was_f, &f);
             }
         }
         // The model always fits the layout it was built for.
@@ -208,20 +208,36 @@ impl Tuning {
         self.current = None;
     }
 
-    /// The acceleration deviation follows |f|: a thrust error scales it with
-    /// |f|, a mass error δm with |f|² (δa/a = −δm/m, and m ∝ 1/|f| at
-    /// constant thrust). When |f| moves from `from` to `to` within a stage
-    /// the acceleration state and its covariance scale by (to/from)^p.
-    fn rescale<const N: usize>(&self, filter: &mut Filter<N>, from: f64, to: f64) {
+    /// The acceleration deviation belongs to the thrust: a thrust error
+    /// scales it with |f|, a mass error δm with |f|² (δa/a = −δm/m, and
+    /// m ∝ 1/|f| at constant thrust), and it turns with f as the vehicle
+    /// pitches over. When f moves from `from` to `to` within a stage the
+    /// acceleration state and its covariance are turned with f and scaled
+    /// by (|to|/|from|)^p.
+    fn follow_force<const N: usize>(
+        &self,
+        filter: &mut Filter<N>,
+        from: &Vector3<f64>,
+        to: &Vector3<f64>,
+    ) {
         let Some(a) = filter.layout().acc() else {
             return;
         };
-        if !(from > 0.0 && to > 0.0) {
+        let (f0, f1) = (from.norm(), to.norm());
+        if !(f0 > 0.0 && f1 > 0.0) {
             return;
         }
+        let turn =
+            Rotation3::rotation_between(from, to).map_or_else(Matrix3::identity, |r| *r.matrix());
+        let scale = (f1 / f0).powf(self.config.acceleration_scale_exponent);
         let mut phi = SMatrix::<f64, N, N>::identity();
-        let p = self.config.acceleration_scale_exponent;
-        set_block(&mut phi, a, (to / from).powf(p));
+        for i in 0..3 {
+            for j in 0..3 {
+                if let Some(e) = phi.get_mut((a + i, a + j)) {
+                    *e = scale * turn[(i, j)];
+                }
+            }
+        }
         let _ = filter.apply_step(&phi, &SMatrix::zeros());
     }
 
