@@ -15,6 +15,7 @@
 //! ```
 #![forbid(unsafe_code)]
 
+pub mod atmosphere;
 pub mod earth;
 pub mod frames;
 pub mod geodetic;

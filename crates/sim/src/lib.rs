@@ -48,7 +48,8 @@
 #![forbid(unsafe_code)]
 
 pub mod ascent;
-pub mod atmosphere;
+/// The standard atmosphere, now in `ascent_core` (the filter uses it too).
+pub use ascent_core::atmosphere;
 pub mod dispersion;
 pub mod export;
 pub mod gnss_data;

@@ -75,16 +75,22 @@ pub const DEFAULT_ACCELERATION_FLOOR_MPS2: f64 = 0.02;
 /// (docs/scenario.md).
 pub const DEFAULT_ACCELERATION_SIGMA_REL: [f64; 3] = [0.025, 0.007, 0.003];
 /// Default correlation time of the deviation acceleration, s: the
-/// deviation is a random constant of each stage (in the thrust frame, grown
-/// with |f|²), so τ is long. 100-launch NEES at τ = 900 / 1800 / 3600 s:
-/// radar 4.5 / 4.9 / 5.7, loose 5.7 / 5.8 / 6.0, tight 5.7 / 5.8 / 5.9
-/// (docs/scenario.md).
+/// deviation is a random constant of each stage in the thrust frame (grown
+/// with |f|² along it, |f| across), so τ is long.
 pub const DEFAULT_ACCELERATION_TAU_S: f64 = 3600.0;
 /// Default growth exponent of the deviation acceleration with |f|: in the
 /// default scenario's dispersed launches the relative deviation grows with
 /// |f| through each stage (stage 3: |f| 9.0 → 28.0 m/s², along-thrust σ
 /// 1.5 → 4.4 %; p = 1.9, stage 2 1.8, stage 1 1.9): mass errors dominate.
 pub const DEFAULT_ACCELERATION_SCALE_EXPONENT: f64 = 2.0;
+/// Default correlation time of the deviation acceleration in the
+/// atmosphere, s: drag and nozzle back-pressure errors follow the dynamic
+/// pressure, not the thrust. 100-launch NEES at 1800 / 2400 / 3600 s: radar
+/// 5.5 / 5.9 / 6.6, loose 5.9 / 5.9 / 6.5, tight 5.8 / 5.8 / 5.9.
+pub const DEFAULT_ACCELERATION_TAU_ATMOSPHERE_S: f64 = 2400.0;
+/// Default dynamic pressure that bounds "in the atmosphere", Pa: 1 kPa, a
+/// fortieth of the default flight's maximum (40.7 kPa at 65 s).
+pub const DEFAULT_ATMOSPHERE_Q_PA: f64 = 1e3;
 /// Default half-width of the inflation window around each discontinuity,
 /// s: a receiver may measure between the nominal and the real event (σ up
 /// to 3.8 s), so the uncertainty stays open over the whole spread of event
@@ -130,8 +136,15 @@ pub struct TrackConfig {
     /// and across the plane: thrust, Isp and mass errors scale the
     /// acceleration; steering errors turn it (docs/scenario.md).
     pub acceleration_sigma_rel: [f64; 3],
-    /// Exponent p of the deviation acceleration's growth with |f| within a
-    /// stage (1: thrust errors, 2: mass errors).
+    /// Correlation time of the deviation acceleration in the atmosphere
+    /// (dynamic pressure above `atmosphere_q_pa`), s.
+    pub acceleration_tau_atmosphere_s: f64,
+    /// Dynamic pressure above which the flight counts as in the
+    /// atmosphere, Pa.
+    pub atmosphere_q_pa: f64,
+    /// Exponent p of the growth with |f| of the deviation acceleration along
+    /// the thrust within a stage (1: thrust errors, 2: mass errors); across
+    /// the thrust it grows as |f| (steering errors).
     pub acceleration_scale_exponent: f64,
     /// σ of the instant of each staging and of cutoff, s: the nominal's
     /// acceleration jump J, met δt earlier or later, is a velocity kick
@@ -175,6 +188,8 @@ impl Default for TrackConfig {
             acceleration_sigma_mps2: DEFAULT_ACCELERATION_FLOOR_MPS2,
             acceleration_sigma_rel: DEFAULT_ACCELERATION_SIGMA_REL,
             acceleration_scale_exponent: DEFAULT_ACCELERATION_SCALE_EXPONENT,
+            acceleration_tau_atmosphere_s: DEFAULT_ACCELERATION_TAU_ATMOSPHERE_S,
+            atmosphere_q_pa: DEFAULT_ATMOSPHERE_Q_PA,
             event_time_sigma_s: DEFAULT_EVENT_TIME_SIGMA_S,
             event_acceleration_sigma_mps2: DEFAULT_EVENT_ACCELERATION_SIGMA_MPS2,
             event_window_s: DEFAULT_EVENT_WINDOW_S,

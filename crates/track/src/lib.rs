@@ -42,6 +42,7 @@ pub mod channels;
 pub mod config;
 pub mod export;
 pub mod files;
+pub mod forces;
 pub mod input;
 pub mod output;
 pub mod process;

@@ -16,9 +16,10 @@
 //! - Model (c)'s gravity-gradient and Earth-rotation terms.
 
 use crate::config::TrackConfig;
+use crate::forces::{dynamic_pressure_pa, specific_force_ssk};
 use crate::TrackError;
 use ascent_core::earth::WGS84;
-use ascent_core::gravity::{acceleration_j2, gradient_point_mass};
+use ascent_core::gravity::gradient_point_mass;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{Dynamics, Filter, GaussMarkov, Kinematics, ProcessModel, StateLayout};
 use hifitime::Duration;
@@ -44,8 +45,9 @@ pub struct Tuning {
     config: TrackConfig,
     events: Vec<Event>,
     next_event: usize,
-    /// (the event whose window it is in, f in SSK) of the model last set.
-    current: Option<(Option<usize>, Vector3<f64>)>,
+    /// (the event whose window it is in, in the atmosphere, f in SSK) of
+    /// the model last set.
+    current: Option<(Option<usize>, bool, Vector3<f64>)>,
     /// The step end last looked at: measurements of one epoch share it, so
     /// the specific force is evaluated once per epoch, not per measurement.
     checked_s: Option<f64>,
@@ -93,7 +95,13 @@ impl Tuning {
         floor + part(k_along, &along) + part(k_normal, &normal) + part(k_across, &across)
     }
 
-    fn model(&self, nominal: &Nominal, t_s: f64, near: Option<usize>) -> ProcessModel {
+    fn model(
+        &self,
+        nominal: &Nominal,
+        t_s: f64,
+        near: Option<usize>,
+        in_air: bool,
+    ) -> ProcessModel {
         let mut shape = self.acceleration_cov(nominal, t_s);
         let mut velocity_noise = Matrix3::zeros();
         if let Some(e) = near.and_then(|i| self.events.get(i)) {
@@ -109,9 +117,17 @@ impl Tuning {
             let j = e.jump_ssk_mps2;
             velocity_noise = j * j.transpose() * (self.config.event_time_sigma_s.powi(2) / two_w);
         }
+        // In the atmosphere drag and back-pressure errors, which follow the
+        // dynamic pressure and not the thrust, make the deviation change
+        // faster.
+        let tau_s = if in_air {
+            self.config.acceleration_tau_atmosphere_s
+        } else {
+            self.config.acceleration_tau_s
+        };
         // Unit σ: the shape carries the covariance (m²/s⁴).
         let mut model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
-            tau_s: self.config.acceleration_tau_s,
+            tau_s,
             sigma_mps2: 1.0,
         });
         model.velocity_noise_ssk_m2ps3 = rows(&velocity_noise);
@@ -122,6 +138,12 @@ impl Tuning {
         };
         model.gnss_bias_axis_ratio = self.config.gnss_bias_axis_ratio;
         model
+    }
+
+    /// Whether the nominal is in the atmosphere at `t_s` (dynamic pressure
+    /// above `atmosphere_q_pa`).
+    fn in_air(&self, nominal: &Nominal, t_s: f64) -> bool {
+        dynamic_pressure_pa(nominal, t_s).is_some_and(|q| q > self.config.atmosphere_q_pa)
     }
 
     /// The event whose window holds `t_s`, by index.
@@ -169,10 +191,13 @@ impl Tuning {
         }
         self.checked_s = Some(t_s);
         let near = self.event_near(t_s);
+        let in_air = self.in_air(nominal, t_s);
         let f = specific_force_ssk(nominal, t_s).unwrap_or_else(Vector3::zeros);
         let stale = match self.current {
-            Some((was_near, was_f)) => {
-                was_near != near || (f - was_f).norm() > SHAPE_UPDATE_REL * was_f.norm().max(1e-9)
+            Some((was_near, was_in_air, was_f)) => {
+                was_near != near
+                    || was_in_air != in_air
+                    || (f - was_f).norm() > SHAPE_UPDATE_REL * was_f.norm().max(1e-9)
             }
             None => true,
         };
@@ -181,14 +206,17 @@ impl Tuning {
         }
         // Within an event window the acceleration is the event's, not a
         // fraction of f: no rescaling there.
-        if let Some((None, was_f)) = self.current {
+        if let Some((None, _, was_f)) = self.current {
             if near.is_none() {
                 self.follow_force(filter, &was_f, &f);
             }
         }
         // The model always fits the layout it was built for.
-        if filter.set_model(self.model(nominal, t_s, near)).is_ok() {
-            self.current = Some((near, f));
+        if filter
+            .set_model(self.model(nominal, t_s, near, in_air))
+            .is_ok()
+        {
+            self.current = Some((near, in_air, f));
         }
     }
 
@@ -229,12 +257,19 @@ impl Tuning {
         }
         let turn =
             Rotation3::rotation_between(from, to).map_or_else(Matrix3::identity, |r| *r.matrix());
-        let scale = (f1 / f0).powf(self.config.acceleration_scale_exponent);
+        // Along f the deviation grows as |f|^p; across it (a steering
+        // error, a fixed angle) as |f|.
+        let ratio = f1 / f0;
+        let along = from / f0;
+        let keep_along = along * along.transpose();
+        let grow = keep_along * ratio.powf(self.config.acceleration_scale_exponent)
+            + (Matrix3::identity() - keep_along) * ratio;
+        let m = turn * grow;
         let mut phi = SMatrix::<f64, N, N>::identity();
         for i in 0..3 {
             for j in 0..3 {
                 if let Some(e) = phi.get_mut((a + i, a + j)) {
-                    *e = scale * turn[(i, j)];
+                    *e = m[(i, j)];
                 }
             }
         }
@@ -284,7 +319,12 @@ impl Tuning {
         for (k, r) in c.gnss_bias_axis_ratio.iter().enumerate() {
             set(layout.gnss_bias().map(|b| b + k), c.gnss_bias_sigma_m * r);
         }
-        let model = self.model(nominal, 0.0, self.event_near(0.0));
+        let model = self.model(
+            nominal,
+            0.0,
+            self.event_near(0.0),
+            self.in_air(nominal, 0.0),
+        );
         let mut filter = Filter::new(layout, model, liftoff, SVector::zeros(), p0)?;
         filter.set_guard(Some(ascent_fusion::LockoutGuard::default()));
         Ok(filter)
@@ -314,15 +354,4 @@ fn add_block<const N: usize>(p: &mut SMatrix<f64, N, N>, at: usize, block: &Matr
             }
         }
     }
-}
-
-/// The nominal specific force (thrust and drag per mass) at `t_s`, SSK,
-/// m/s²: f = a + 2ω×v + ω×(ω×r) − g, from the table's Earth-relative
-/// acceleration and J2 gravity.
-fn specific_force_ssk(nominal: &Nominal, t_s: f64) -> Option<Vector3<f64>> {
-    let s = nominal.state_at_s(t_s).ok()?;
-    let w = WGS84.omega_ecef_radps();
-    let f = s.a_ecef_mps2 + 2.0 * w.cross(&s.v_ecef_mps) + w.cross(&w.cross(&s.r_ecef_m))
-        - acceleration_j2(&s.r_ecef_m, &WGS84);
-    Some(nominal.ssk().vector_from_ecef(&f))
 }

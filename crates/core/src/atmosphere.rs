@@ -40,8 +40,12 @@ pub struct Air {
 }
 
 fn layer_state(h_km: f64) -> (f64, f64) {
-    let i = LAYERS.iter().rposition(|l| h_km >= l.0).unwrap_or(0);
-    let (hb, lapse, tb, pb) = LAYERS[i];
+    let (hb, lapse, tb, pb) = LAYERS
+        .iter()
+        .rev()
+        .find(|l| h_km >= l.0)
+        .copied()
+        .unwrap_or(LAYERS[0]);
     let t = tb + lapse * (h_km - hb);
     let p = if lapse == 0.0 {
         pb * (-GMR_K_PER_KM * (h_km - hb) / tb).exp()
