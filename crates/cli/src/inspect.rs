@@ -65,7 +65,7 @@ fn looks_like_gnss(bytes: &[u8]) -> bool {
     let first_line = bytes.split(|b| *b == b'\n').next().unwrap_or(&[]);
     bytes.starts_with(&[0x1f, 0x8b])
         || first_line.windows(20).any(|w| w == b"RINEX VERSION / TYPE")
-        || (first_line.len() > 2 && first_line[0] == b'#' && matches!(first_line[1], b'c' | b'd'))
+        || matches!(first_line, [b'#', b'c' | b'd', _, ..])
 }
 
 /// A nominal CSV has `# frame:` among its leading comments or a `t_s,x_m` header.
@@ -74,4 +74,21 @@ fn looks_like_nominal(text: &str) -> bool {
         .map(str::trim)
         .take_while(|l| l.starts_with('#') || l.is_empty() || l.starts_with("t_s"))
         .any(|l| l.starts_with("# frame:") || l.starts_with("t_s,x_m"))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn gnss_by_first_line() {
+        assert!(looks_like_gnss(
+            b"#cP2020  6 25  0  0  0.00000000      96 ORBIT"
+        ));
+        assert!(looks_like_gnss(b"#dP\nrest"));
+        assert!(looks_like_gnss(&[0x1f, 0x8b, 8]));
+        for not in [&b""[..], b"#", b"#c", b"#c\nP", b"#aP2020", b"t_s,x_m"] {
+            assert!(!looks_like_gnss(not), "{not:?}");
+        }
+    }
 }

@@ -12,6 +12,9 @@
 //!
 //! `docs/guide.md` walks through them.
 #![forbid(unsafe_code)]
+// All of it handles arguments and files (issue #10): no indexing or string
+// slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
 
 mod demo;
 mod ephemeris;

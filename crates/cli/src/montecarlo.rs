@@ -116,19 +116,24 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
 /// One line per mode on stdout; failed seeds as a warning on stderr.
 fn print_summary(acc: &Accumulators) {
     let s = stats(acc);
-    let num = |v: &serde_json::Value| v.as_f64().map_or("-".to_string(), |x| format!("{x:.3}"));
     for m in &acc.modes {
-        let r = &s[m.mode.as_str()];
+        // A JSON pointer into this mode's statistics, as text.
+        let num = |pointer: &str| {
+            (s.get(m.mode.as_str()))
+                .and_then(|r| r.pointer(pointer))
+                .and_then(serde_json::Value::as_f64)
+                .map_or("-".to_string(), |x| format!("{x:.3}"))
+        };
         say!(
             "{}: {} runs, σ(H_max) {} km, cutoff RMS {} m / {} m/s, NEES {} (95 % band {} – {})",
             m.mode,
             m.runs,
-            num(&r["table6"]["std"]["hmax_km"]),
-            num(&r["cutoff"]["position_rms_m"]),
-            num(&r["cutoff"]["velocity_rms_mps"]),
-            num(&r["nees"]["mean"]),
-            num(&r["nees"]["lower95"]),
-            num(&r["nees"]["upper95"]),
+            num("/table6/std/hmax_km"),
+            num("/cutoff/position_rms_m"),
+            num("/cutoff/velocity_rms_mps"),
+            num("/nees/mean"),
+            num("/nees/lower95"),
+            num("/nees/upper95"),
         );
         if !m.failed_seeds.is_empty() {
             eprintln!(
@@ -208,7 +213,11 @@ fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), St
     let modes: Vec<ModeStats> = acc
         .modes
         .iter()
-        .map(|m| mode_stats(&m.mode.to_string(), &stats[m.mode.to_string()]))
+        .map(|m| {
+            let mode = m.mode.to_string();
+            let v = stats.get(&mode).unwrap_or(&serde_json::Value::Null);
+            mode_stats(&mode, v)
+        })
         .collect();
     let title = format!("{}: {} launches", acc.scenario, acc.seed_count());
     let page = montecarlo_page(&title, &modes, &images);

@@ -178,9 +178,9 @@ fn print_table(acc: &SweepAccumulators) {
             say!(
                 "{label:<width$}  {:<5}  {:>16}  {:>14}  {:>14}",
                 mode.as_str(),
-                num(c.position_rms_m[i], 1),
-                num(c.velocity_rms_mps[i], 3),
-                num(c.sigma_hmax_km[i], 3),
+                num(c.position_rms_m.get(i).copied().flatten(), 1),
+                num(c.velocity_rms_mps.get(i).copied().flatten(), 3),
+                num(c.sigma_hmax_km.get(i).copied().flatten(), 3),
             );
         }
     }

@@ -10,6 +10,9 @@
 //! without site keys gets a launch frame at the ground point below its first
 //! row, aimed along the first row's horizontal velocity (see docs/frames.md).
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::earth::WGS84;
 use crate::frames::{LaunchSite, LocalFrame};
 use crate::geodetic::Geodetic;
@@ -123,7 +126,9 @@ impl Reader<'_> {
             "frame" => header.frame = Some((value.to_string(), line)),
             "epoch" => header.epoch = Some((value.to_string(), line)),
             _ => {
-                if let Some(k) = SITE_KEYS.iter().position(|k| *k == key) {
+                if let Some((_, slot)) =
+                    (SITE_KEYS.iter().zip(header.site.iter_mut())).find(|(k, _)| **k == key)
+                {
                     let v = value
                         .parse::<f64>()
                         .ok()
@@ -137,7 +142,7 @@ impl Reader<'_> {
                                 },
                             )
                         })?;
-                    header.site[k] = Some((v, line));
+                    *slot = Some((v, line));
                 }
             }
         }
@@ -161,7 +166,10 @@ impl Reader<'_> {
                 .filter(|(_, n)| **n == want)
                 .map(|(i, _)| i)
                 .collect();
-            (found.len() == 1).then(|| found[0])
+            match found.as_slice() {
+                [i] => Some(*i),
+                _ => None,
+            }
         };
         let mut idx = Vec::new();
         for name in REQUIRED {
@@ -198,8 +206,17 @@ impl Reader<'_> {
             ));
         }
         let mut v = [0.0; 10];
-        for (k, &col) in idx.iter().enumerate() {
-            v[k] = fields[col]
+        for ((slot, &col), name) in v.iter_mut().zip(idx).zip(names) {
+            let text = *fields.get(col).ok_or_else(|| {
+                self.err(
+                    line,
+                    NominalReadErrorKind::FieldCount {
+                        expected: width,
+                        found: fields.len(),
+                    },
+                )
+            })?;
+            *slot = text
                 .parse::<f64>()
                 .ok()
                 .filter(|x| x.is_finite())
@@ -207,8 +224,8 @@ impl Reader<'_> {
                     self.err(
                         line,
                         NominalReadErrorKind::BadNumber {
-                            column: names[k].to_string(),
-                            text: fields[col].to_string(),
+                            column: name.to_string(),
+                            text: text.to_string(),
                         },
                     )
                 })?;
@@ -328,8 +345,8 @@ fn site_from_header(
     liftoff: Epoch,
 ) -> Result<LaunchSite, NominalReadError> {
     let mut v = [0.0; 4];
-    for (k, key) in SITE_KEYS.iter().enumerate() {
-        v[k] = header.site[k]
+    for ((slot, key), site) in v.iter_mut().zip(SITE_KEYS).zip(header.site) {
+        *slot = site
             .ok_or_else(|| rd.err(0, NominalReadErrorKind::MissingKey(key)))?
             .0;
     }

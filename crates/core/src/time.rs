@@ -6,6 +6,9 @@
 //! time, both UTC + 3 h (GLONASS ICD 5.1, section 3.3.3), the scale of the
 //! paper's launch times.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use hifitime::{Duration, Epoch, TimeScale};
 use std::str::FromStr;
 use thiserror::Error;

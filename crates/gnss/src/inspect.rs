@@ -1,5 +1,8 @@
 //! The per-format halves of `inspect`.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::error::GnssError;
 use crate::sat::System;
 use crate::tools::{count_sats, FileSummary};

@@ -6,6 +6,9 @@
 //! with blanks. GPS records must have 8 lines, GLONASS 4 (≤ 3.04) or 5
 //! (3.05, with the extra status line).
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::error::{ErrorKind, GnssError};
 use crate::glonass::GlonassEphemeris;
 use crate::gps::GpsEphemeris;

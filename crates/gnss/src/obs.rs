@@ -3,6 +3,9 @@
 //!
 //! Format: IGS/RTCM "RINEX 3.05", 2020, section 5 and tables A6–A9.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::error::{ErrorKind, GnssError};
 use crate::sat::{SatId, System};
 use crate::text::{calendar, col, int, real, Lines};

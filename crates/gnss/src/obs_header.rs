@@ -1,5 +1,8 @@
 //! The header of a RINEX 3 observation file.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::error::{ErrorKind, GnssError};
 use crate::obs::ObsHeader;
 use crate::sat::{SatId, System};

@@ -1,5 +1,8 @@
 //! Satellite systems and satellite identifiers as RINEX and SP3 write them.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use std::fmt;
 
 /// A GNSS constellation, by its RINEX system letter.

@@ -5,6 +5,9 @@
 //! records are skipped; a position of exactly 0.000000 km or a clock of
 //! 999999.999999 µs is "no value".
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::error::{ErrorKind, GnssError};
 use crate::sat::SatId;
 use crate::text::{calendar, col, int, real, req, Lines};

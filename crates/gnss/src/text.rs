@@ -1,6 +1,9 @@
 //! Text plumbing shared by the readers: loading (plain or gzip), a line
 //! cursor that knows the file name, and fixed-column field parsing.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::error::{ErrorKind, GnssError};
 use hifitime::{Epoch, TimeScale};
 use std::io::Read;

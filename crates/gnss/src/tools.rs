@@ -2,6 +2,9 @@
 //! and clocks as CSV, per the interface contract) and `inspect` (recognise
 //! a GNSS file, check it whole, say what it holds).
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::ephemeris::{Broadcast, SatelliteSource};
 use crate::error::{ErrorKind, GnssError};
 use crate::sat::{SatId, System};

@@ -6,6 +6,9 @@
 //! Other frames (EME2000, GCRF) would need precession and nutation and are
 //! refused with a message.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::first_orbit::{FirstOrbit, OrbitError};
 use ascent_core::earth::Ellipsoid;
 use hifitime::Epoch;
@@ -106,14 +109,14 @@ pub fn read_opm(text: &str, source: &str) -> Result<OpmState, OpmError> {
             _ if NUMERIC.contains(&key) => {
                 let v = value.parse::<f64>().ok().filter(|v| v.is_finite());
                 let v = v.ok_or_else(|| err(line, format!("{key}: {value:?} is not a number")))?;
-                if let Some(k) = STATE.iter().position(|s| *s == key) {
+                if let Some((_, slot)) = STATE.iter().zip(&mut state).find(|(s, _)| **s == key) {
                     if unit.is_some_and(|u| u != "km" && u != "km/s") {
                         return Err(err(
                             line,
                             format!("{key}: unit [{}] (expected km, km/s)", unit.unwrap_or("")),
                         ));
                     }
-                    state[k] = Some(v * 1e3);
+                    *slot = Some(v * 1e3);
                 }
             }
             _ => {}
@@ -149,8 +152,8 @@ pub fn read_opm(text: &str, source: &str) -> Result<OpmState, OpmError> {
         }
     };
     let mut s = [0.0; 6];
-    for (k, v) in state.iter().enumerate() {
-        s[k] = v.ok_or_else(|| err(0, format!("missing {}", STATE[k])))?;
+    for ((slot, v), name) in s.iter_mut().zip(state).zip(STATE) {
+        *slot = v.ok_or_else(|| err(0, format!("missing {name}")))?;
     }
     Ok(OpmState {
         object,

@@ -12,6 +12,9 @@
 //! assert_eq!(file.measurements[0].az_rad, None);
 //! ```
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::measurement::{Origin, RadarMeasurement, ReadError, ReadErrorKind};
 use crate::text::{cells, comment_key_value, excerpt};
 use ascent_core::time::{format_gpst, parse_epoch};
@@ -111,7 +114,7 @@ fn parse_header(line: &str) -> Result<Vec<&str>, ReadErrorKind> {
                 excerpt(c, 40)
             )));
         }
-        if columns[..i].contains(c) {
+        if columns.iter().take(i).any(|earlier| earlier == c) {
             return Err(ReadErrorKind::Header(format!("column {c} twice")));
         }
     }

@@ -10,6 +10,9 @@
 //! assert!(d.to_string().contains("2 stations"));
 //! ```
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::csv::{is_radar_header, read_radar_csv};
 use crate::measurement::{RadarMeasurement, ReadError};
 use crate::station::{read_stations_csv, StationError};
@@ -166,7 +169,7 @@ pub fn inspect(
         let per = |k: usize| {
             f.measurements
                 .iter()
-                .filter(|m| m.values()[k].is_some())
+                .filter(|m| m.values().get(k).is_some_and(Option::is_some))
                 .count()
         };
         let counts = vec![

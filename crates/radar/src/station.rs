@@ -7,6 +7,9 @@
 //! same keys for scenarios, read by [`stations_from_toml`] (scenario files
 //! may embed [`Station`] directly and call [`Station::validate`]).
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use ascent_core::earth::WGS84;
 use ascent_core::frames::LocalFrame;
 use ascent_core::geodetic::Geodetic;
@@ -350,5 +353,6 @@ pub(crate) fn first_duplicate(stations: &[Station]) -> Option<usize> {
 }
 
 #[cfg(test)]
+#[allow(clippy::indexing_slicing)]
 #[path = "station_tests.rs"]
 mod tests;

@@ -1,6 +1,9 @@
 //! The contract's stations CSV: `name,lat_deg,lon_deg,alt_m` and optional
 //! columns in any order after a header line; `#` lines are comments.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::station::{
     first_duplicate, Measures, Station, StationError, StationErrorKind, StationProblem,
 };
@@ -23,7 +26,7 @@ const OPTIONAL: [&str; 8] = [
 /// Whether a CSV header line is a stations header.
 pub(crate) fn is_stations_header(line: &str) -> bool {
     let c = cells(line);
-    c.len() >= 4 && c[..4] == REQUIRED
+    c.get(..REQUIRED.len()) == Some(REQUIRED.as_slice())
 }
 
 /// Reads the contract's stations CSV; `source` names the file in errors.
@@ -55,7 +58,7 @@ pub fn read_stations_csv(text: &str, source: &str) -> Result<Vec<Station>, Stati
             let kind = StationErrorKind::Header(format!("unknown column {:?}", excerpt(c, 40)));
             return Err(err(header_line, None, kind));
         }
-        if columns[..i].contains(c) {
+        if columns.iter().take(i).any(|earlier| earlier == c) {
             let kind = StationErrorKind::Header(format!("column {c} twice"));
             return Err(err(header_line, None, kind));
         }
@@ -72,8 +75,9 @@ pub fn read_stations_csv(text: &str, source: &str) -> Result<Vec<Station>, Stati
             return Err(err(line, None, kind));
         }
         let mut s = Station::new("", 0.0, 0.0, 0.0);
+        let first_cell = values.first().copied();
         for (&column, &cell) in columns.iter().zip(&values) {
-            apply_cell(&mut s, column, cell).map_err(|kind| err(line, Some(values[0]), kind))?;
+            apply_cell(&mut s, column, cell).map_err(|kind| err(line, first_cell, kind))?;
         }
         s.validate()
             .map_err(|p| err(line, Some(&s.name), StationErrorKind::Invalid(p)))?;
@@ -81,9 +85,10 @@ pub fn read_stations_csv(text: &str, source: &str) -> Result<Vec<Station>, Stati
         lines.push(line);
     }
     if let Some(i) = first_duplicate(&stations) {
-        let name = stations[i].name.clone();
+        let name = stations.get(i).map(|s| s.name.clone()).unwrap_or_default();
+        let line = lines.get(i).copied().unwrap_or(0);
         let kind = StationErrorKind::Invalid(StationProblem::Duplicate(name.clone()));
-        return Err(err(lines[i], Some(&name), kind));
+        return Err(err(line, Some(&name), kind));
     }
     if stations.is_empty() {
         return Err(err(header_line, None, StationErrorKind::Empty));

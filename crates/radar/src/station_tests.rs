@@ -118,6 +118,24 @@ fn toml_errors_have_lines() {
     let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
     assert!(e.to_string().contains("colour"), "{e}");
     assert!(stations_from_toml("", "e.toml").is_err());
+    // The second of two stations of one name, at its table's line.
+    let twice = TOML.replace("Kolpashevo", "Tyuratam");
+    let e = stations_from_toml(&twice, "sc.toml").unwrap_err();
+    assert_eq!(
+        (e.line, e.station.as_deref()),
+        (11, Some("Tyuratam")),
+        "{e}"
+    );
+    assert!(matches!(
+        e.kind,
+        StationErrorKind::Invalid(StationProblem::Duplicate(_))
+    ));
+    // Lines are counted in bytes past multi-byte names.
+    let cyrillic = TOML
+        .replace("Tyuratam", "Тюратам")
+        .replace("rate_hz", "colour");
+    let e = stations_from_toml(&cyrillic, "sc.toml").unwrap_err();
+    assert_eq!(e.line, 18, "{e}");
 }
 
 #[test]

@@ -1,6 +1,9 @@
 //! The TOML form of a station list: an array of `[[station]]` tables with
 //! [`Station`]'s keys (σ, mask, rate and bias optional).
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::station::{first_duplicate, Station, StationError, StationErrorKind, StationProblem};
 use serde::{Deserialize, Serialize};
 
@@ -40,9 +43,10 @@ pub fn stations_from_toml(text: &str, source: &str) -> Result<Vec<Station>, Stat
             .map_err(|p| err(line, Some(s.name.clone()), StationErrorKind::Invalid(p)))?;
     }
     if let Some(i) = first_duplicate(&stations) {
-        let name = stations[i].name.clone();
+        let name = stations.get(i).map(|s| s.name.clone()).unwrap_or_default();
+        let line = lines.get(i).copied().unwrap_or(0);
         let kind = StationErrorKind::Invalid(StationProblem::Duplicate(name.clone()));
-        return Err(err(lines[i], Some(name), kind));
+        return Err(err(line, Some(name), kind));
     }
     if stations.is_empty() {
         return Err(err(0, None, StationErrorKind::Empty));

@@ -1,13 +1,12 @@
 //! Small text helpers shared by the readers.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 /// 1-based line number of a byte offset in `text` (offsets past the end give
 /// the last line).
 pub(crate) fn line_of_offset(text: &str, offset: usize) -> usize {
-    let end = offset.min(text.len());
-    1 + text.as_bytes()[..end]
-        .iter()
-        .filter(|&&b| b == b'\n')
-        .count()
+    1 + text.bytes().take(offset).filter(|&b| b == b'\n').count()
 }
 
 /// Splits one CSV line on commas, trimming each cell (the contract's CSV

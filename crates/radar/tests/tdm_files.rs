@@ -196,6 +196,24 @@ fn metadata_overrides_units_time_systems_paths_and_tags() {
 }
 
 #[test]
+fn kvn_comment_forms() {
+    let text = TWO_SEGMENTS
+        .replacen(
+            "CCSDS_TDM_VERS = 2.0\n",
+            "CCSDS_TDM_VERS = 2.0\nCOMMENT\nCOMMENT  two  spaces\nCOMMENT\ttab\n",
+            1,
+        )
+        .replacen("DATA_START\n", "DATA_START\nCOMMENT data é\n", 1);
+    let tdm = read_tdm(&text, "c.tdm").unwrap();
+    assert_eq!(tdm.header.comments, ["", "two  spaces", "tab"]);
+    assert_eq!(tdm.segments[0].data_comments, ["data é"]);
+    // Only `COMMENT` as a whole word starts a comment.
+    let text = TWO_SEGMENTS.replacen("ORIGINATOR", "COMMENTARY = x\nORIGINATOR", 1);
+    let e = read_tdm(&text, "c.tdm").unwrap_err();
+    assert_eq!(e.line, 3, "{e}");
+}
+
+#[test]
 fn structural_errors_have_lines() {
     let cases: [(&str, &str, usize); 9] = [
         ("TIME_SYSTEM = GPS\n", "TIME_SYSTEM = TDB\n", 5),

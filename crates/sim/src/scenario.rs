@@ -1,6 +1,9 @@
 //! A scenario: everything one simulated launch depends on, as TOML
 //! (`ascent scenario default` prints the default, to copy and edit).
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::ascent::Guidance;
 use crate::dispersion::Dispersion;
 use crate::sensors::gnss::GnssSimConfig;
@@ -157,8 +160,9 @@ impl Scenario {
     pub fn from_toml(text: &str, source: &str) -> Result<Self, ScenarioError> {
         let scenario: Scenario = toml::from_str(text).map_err(|e| ScenarioError::Toml {
             source_name: source.to_string(),
+            // Counts bytes: no assumption that the span starts on a char boundary.
             line: e.span().map_or(0, |s| {
-                text[..s.start.min(text.len())].matches('\n').count() + 1
+                1 + text.bytes().take(s.start).filter(|&b| b == b'\n').count()
             }),
             message: e.message().to_string(),
         })?;
@@ -233,6 +237,11 @@ mod tests {
             e.starts_with(&format!("s.toml:{line}:")),
             "{e} (expected line {line})"
         );
+        // Lines are counted in bytes, past multi-byte text.
+        let text = format!("# Байконур, 1998\n{text}");
+        let e = Scenario::from_toml(&text, "s.toml").unwrap_err();
+        let next = line + 1;
+        assert!(e.to_string().starts_with(&format!("s.toml:{next}:")), "{e}");
         let text = Scenario::default()
             .to_toml()
             .unwrap()

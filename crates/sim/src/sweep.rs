@@ -31,6 +31,10 @@
 //! # Ok::<(), ascent_sim::sweep::SweepError>(())
 //! ```
 
+// Input path (issue #10): `--param` arguments and shard files reach it; no
+// indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::launch::{LaunchError, Prepared};
 use crate::montecarlo::{self, Accumulators, MergeError};
 use crate::scenario::Scenario;
@@ -77,7 +81,7 @@ impl FromStr for SweepParam {
             return Err(syntax("a value is empty"));
         }
         for (i, v) in values.iter().enumerate() {
-            if values[..i].contains(v) {
+            if values.iter().take(i).any(|earlier| earlier == v) {
                 return Err(syntax(&format!("value {v:?} is given twice")));
             }
         }
@@ -202,25 +206,27 @@ pub fn plan(base: &Scenario, params: &[SweepParam]) -> Result<Vec<SweepPoint>, S
             let mut doc = root.clone();
             let mut values = Vec::with_capacity(params.len());
             let mut drop = Vec::new();
+            let mut described = Vec::with_capacity(params.len());
             for p in params {
-                let v = &p.values[i];
+                // Every parameter has n values (checked above).
+                let v = p.values.get(i).ok_or_else(|| {
+                    SweepError::Params(format!("{} has no value {}", p.key, i + 1))
+                })?;
                 if p.key == DROP_STATION {
                     values.push(json!(v));
                     drop.push(v.as_str());
                 } else {
                     values.push(set_value(&mut doc, &p.key, v)?);
                 }
+                described.push(format!("{}={v}", p.key));
             }
-            let described = params
-                .iter()
-                .map(|p| format!("{}={}", p.key, p.values[i]))
-                .collect::<Vec<_>>()
-                .join(", ");
+            let described = described.join(", ");
+            let label = first.values.get(i).cloned().unwrap_or_default();
             let mut scenario: Scenario =
                 doc.try_into()
                     .map_err(|e: toml::de::Error| SweepError::Invalid {
                         key: first.key.clone(),
-                        value: first.values[i].clone(),
+                        value: label.clone(),
                         message: format!("{described}: {}", e.message()),
                     })?;
             for name in drop {
@@ -228,12 +234,12 @@ pub fn plan(base: &Scenario, params: &[SweepParam]) -> Result<Vec<SweepPoint>, S
             }
             scenario.validate().map_err(|message| SweepError::Invalid {
                 key: first.key.clone(),
-                value: first.values[i].clone(),
+                value: label.clone(),
                 message: format!("{described}: {message}"),
             })?;
             Ok(SweepPoint {
                 values,
-                label: first.values[i].clone(),
+                label,
                 scenario,
             })
         })
@@ -297,9 +303,8 @@ pub fn set_value(doc: &mut toml::Value, key: &str, text: &str) -> Result<Value, 
                 } else {
                     format!("an index 0 to {}", len - 1)
                 };
-                let index = part.parse::<usize>().ok().filter(|&i| i < len);
-                match index {
-                    Some(i) => &mut a[i],
+                match part.parse::<usize>().ok().and_then(|i| a.get_mut(i)) {
+                    Some(v) => v,
                     None => {
                         return Err(SweepError::UnknownKey {
                             key: key.into(),
@@ -494,12 +499,11 @@ impl SweepAccumulators {
         let mut c = Curve::default();
         for acc in &self.points {
             let s = montecarlo::stats(acc);
-            let m = &s["modes"][mode.as_str()];
-            c.position_rms_m
-                .push(m["cutoff"]["position_rms_m"].as_f64());
-            c.velocity_rms_mps
-                .push(m["cutoff"]["velocity_rms_mps"].as_f64());
-            c.sigma_hmax_km.push(m["table6"]["std"]["hmax_km"].as_f64());
+            let m = s.get("modes").and_then(|m| m.get(mode.as_str()));
+            let at = |pointer: &str| m.and_then(|m| m.pointer(pointer)).and_then(Value::as_f64);
+            c.position_rms_m.push(at("/cutoff/position_rms_m"));
+            c.velocity_rms_mps.push(at("/cutoff/velocity_rms_mps"));
+            c.sigma_hmax_km.push(at("/table6/std/hmax_km"));
         }
         c
     }
@@ -514,7 +518,11 @@ impl SweepAccumulators {
         for mode in self.modes() {
             let per_value: Vec<Value> = stats
                 .iter()
-                .map(|s| s["modes"][mode.as_str()].clone())
+                .map(|s| {
+                    (s.get("modes").and_then(|m| m.get(mode.as_str())))
+                        .cloned()
+                        .unwrap_or(Value::Null)
+                })
                 .collect();
             modes.insert(mode.as_str().to_string(), Value::Array(per_value));
         }
@@ -555,6 +563,7 @@ pub struct Curve {
 }
 
 #[cfg(test)]
+#[allow(clippy::indexing_slicing)]
 mod tests {
     use super::*;
 

@@ -3,6 +3,9 @@
 //! solutions (CSV). Lines a reader cannot use are returned as notes with
 //! their place and reason, never dropped silently.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::input::{Measurement, Payload};
 use ascent_gnss::model::wavelength_m;
 use ascent_gnss::{SatelliteSource, System};

@@ -1,6 +1,9 @@
 //! Measurements as the pipeline receives them, from files, streams or the
 //! simulator.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use ascent_gnss::SatId;
 use ascent_radar::measurement::RadarMeasurement;
 use hifitime::Epoch;

@@ -3,6 +3,9 @@
 //! full covariance as the twelve [`PVT_COVARIANCE`] columns; times in s
 //! from the `# epoch:` line.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::files::{FileError, Loaded};
 use crate::input::{FixCovariance, Measurement, Payload};
 use hifitime::{Duration, Epoch};

@@ -2,6 +2,9 @@
 //! estimate. Radar values are checked by `ascent_radar::edit`; GNSS values
 //! here; time-tag order per channel and against the filter for every kind.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::input::{Measurement, Payload};
 use ascent_core::earth::WGS84;
 use ascent_radar::edit::{check_measurement, Disposition, FlightWindow};
@@ -193,6 +196,7 @@ impl<T> Reorder<T> {
 }
 
 #[cfg(test)]
+#[allow(clippy::indexing_slicing)]
 mod tests {
     use super::*;
 

@@ -4,6 +4,9 @@
 //! line (a disposition or an error), a report every interval of flight
 //! time, the first orbit at the end and a summary with the latency.
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 use crate::any::AnyTracker;
 use crate::config::Mode;
 use crate::input::{Measurement, Payload};
@@ -241,14 +244,18 @@ impl<'a> StreamSession<'a> {
     fn new_reports(&mut self) -> Vec<Value> {
         let rows = self.tracker.deviations();
         let mut out = Vec::new();
-        for row in &rows[self.reports_sent..] {
+        for row in rows.iter().skip(self.reports_sent) {
             if row.t_s + 1e-9 >= self.next_report_s {
                 let mut v = serde_json::to_value(row).unwrap_or(Value::Null);
-                v["type"] = json!("report");
+                set(&mut v, "type", json!("report"));
                 if let Some(state) = self.tracker.latest_state() {
-                    v["state"] = serde_json::to_value(state).unwrap_or(Value::Null);
+                    set(
+                        &mut v,
+                        "state",
+                        serde_json::to_value(state).unwrap_or(Value::Null),
+                    );
                 }
-                v["channels"] = self
+                let channels = self
                     .tracker
                     .channel_health()
                     .iter()
@@ -258,6 +265,7 @@ impl<'a> StreamSession<'a> {
                             "consecutive_rejections": st.consecutive_rejections })
                     })
                     .collect();
+                set(&mut v, "channels", channels);
                 out.push(v);
                 self.next_report_s = row.t_s + self.every_s;
             }
@@ -272,14 +280,14 @@ impl<'a> StreamSession<'a> {
         let mut out = self.release(None);
         let sent = self.reports_sent;
         let output = self.tracker.finish()?;
-        for row in &output.deviations[sent..] {
+        for row in output.deviations.iter().skip(sent) {
             let mut v = serde_json::to_value(row).unwrap_or(Value::Null);
-            v["type"] = json!("report");
+            set(&mut v, "type", json!("report"));
             out.push(v);
         }
         if let Some(orbit) = &output.orbit {
             let mut v = serde_json::to_value(orbit).unwrap_or(Value::Null);
-            v["type"] = json!("orbit");
+            set(&mut v, "type", json!("orbit"));
             out.push(v);
         }
         let (p50, p99) = percentiles(&mut self.latencies_us);
@@ -288,6 +296,17 @@ impl<'a> StreamSession<'a> {
             "latency_p50_ms": p50 / 1e3, "latency_p99_ms": p99 / 1e3,
         }));
         Ok(out)
+    }
+}
+
+/// Sets `key` of a serialised record, as `v[key] = x` would (a null
+/// becomes an object) but without its panic on any other value.
+fn set(v: &mut Value, key: &str, x: Value) {
+    if v.is_null() {
+        *v = Value::Object(Map::new());
+    }
+    if let Some(obj) = v.as_object_mut() {
+        obj.insert(key.to_string(), x);
     }
 }
 
@@ -310,6 +329,9 @@ fn percentiles(v: &mut [f64]) -> (f64, f64) {
         return (0.0, 0.0);
     }
     v.sort_by(f64::total_cmp);
-    let at = |q: f64| v[((v.len() - 1) as f64 * q).round() as usize];
+    let at = |q: f64| {
+        let i = ((v.len() - 1) as f64 * q).round() as usize;
+        v.get(i).copied().unwrap_or(0.0)
+    };
     (at(0.5), at(0.99))
 }

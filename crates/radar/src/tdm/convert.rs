@@ -106,10 +106,11 @@ impl<'a> Rules<'a> {
 
     /// (component, value in m or rad) of a data line, or why it is skipped.
     fn map(&self, d: &DataLine) -> Result<(usize, f64), SkipReason> {
-        let k = match d.keyword.as_str() {
-            "RANGE" => RANGE,
-            "ANGLE_1" => AZIMUTH,
-            "ANGLE_2" => ELEVATION,
+        let [range, angle_1, angle_2] = self.correction;
+        let (k, correction) = match d.keyword.as_str() {
+            "RANGE" => (RANGE, range),
+            "ANGLE_1" => (AZIMUTH, angle_1),
+            "ANGLE_2" => (ELEVATION, angle_2),
             _ => return Err(SkipReason::UnsupportedDataType),
         };
         if self.station.is_none() {
@@ -117,7 +118,7 @@ impl<'a> Rules<'a> {
         }
         let corrected = d.value
             + if self.add_corrections {
-                self.correction[k]
+                correction
             } else {
                 0.0
             };
@@ -160,10 +161,11 @@ impl Tdm {
                         continue;
                     }
                 };
-                let slot = open
-                    .iter()
-                    .rev()
-                    .find(|(e, i)| *e == d.epoch && out.measurements[*i].values()[k].is_none());
+                // Measurement `i` exists and has no value for component `k` yet.
+                let free = |i: usize| {
+                    (out.measurements.get(i)).is_some_and(|m| m.values().get(k) == Some(&None))
+                };
+                let slot = open.iter().rev().find(|&&(e, i)| e == d.epoch && free(i));
                 let i = match slot {
                     Some(&(_, i)) => i,
                     None => {
@@ -182,14 +184,30 @@ impl Tdm {
                         out.measurements.len() - 1
                     }
                 };
-                let m = &mut out.measurements[i];
-                *[&mut m.range_m, &mut m.az_rad, &mut m.el_rad][k] = Some(value);
+                // Always some: `i` was found or pushed just now, `k` comes from `map`.
+                if let Some(v) = out
+                    .measurements
+                    .get_mut(i)
+                    .and_then(|m| component_mut(m, k))
+                {
+                    *v = Some(value);
+                }
             }
             if rules.transmit_tag {
                 move_to_reception(&mut out, first);
             }
         }
         out
+    }
+}
+
+/// Component `k` ([`RANGE`], [`AZIMUTH`] or [`ELEVATION`]) of a measurement, to set.
+fn component_mut(m: &mut RadarMeasurement, k: usize) -> Option<&mut Option<f64>> {
+    match k {
+        RANGE => Some(&mut m.range_m),
+        AZIMUTH => Some(&mut m.az_rad),
+        ELEVATION => Some(&mut m.el_rad),
+        _ => None,
     }
 }
 

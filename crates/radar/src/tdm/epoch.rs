@@ -64,11 +64,11 @@ fn month_day(year: i32, doy: u16) -> Option<(u8, u8)> {
     if doy == 0 || doy > days_in_year {
         return None;
     }
-    let month = (1..=12u8).rev().find(|&m| {
-        let before = DAYS_BEFORE_MONTH[usize::from(m - 1)] + if m > 2 { leap } else { 0 };
-        doy > before
-    })?;
-    let before = DAYS_BEFORE_MONTH[usize::from(month - 1)] + if month > 2 { leap } else { 0 };
+    let (month, before) = (1..=12u8)
+        .zip(DAYS_BEFORE_MONTH)
+        .map(|(m, before)| (m, before + if m > 2 { leap } else { 0 }))
+        .rev()
+        .find(|&(_, before)| doy > before)?;
     Some((month, u8::try_from(doy - before).ok()?))
 }
 
@@ -103,15 +103,17 @@ pub fn parse_tdm_epoch(text: &str, system: TimeSystem) -> Result<Epoch, String> 
     let sec_text = hms.next().ok_or_else(bad)?;
     let (whole, frac) = sec_text.split_once('.').unwrap_or((sec_text, ""));
     let second: u8 = digits(whole, 2).ok_or_else(bad)?;
-    // All ASCII digits first: only then is slicing at byte 9 safe.
+    // All ASCII digits, so byte 9 is digit 10.
     if !frac.bytes().all(|b| b.is_ascii_digit())
-        || (frac.len() > 9 && !frac[9..].bytes().all(|b| b == b'0'))
+        || frac
+            .get(9..)
+            .is_some_and(|tail| !tail.bytes().all(|b| b == b'0'))
     {
         return Err(format!(
             "fraction of a second {frac:?}: at most 9 digits (ns)"
         ));
     }
-    let frac9 = format!("{:0<9}", &frac[..frac.len().min(9)]);
+    let frac9 = format!("{:0<9}", frac.get(..9).unwrap_or(frac));
     let nanos: u32 = frac9.parse().map_err(|_| bad())?;
     if hour > 23 || minute > 59 || second > 60 {
         return Err(format!("time of day {time:?} out of range"));
@@ -139,6 +141,7 @@ pub fn format_tdm_epoch(epoch: Epoch, system: TimeSystem) -> String {
 mod tests {
     use super::*;
     use ascent_core::time::parse_epoch;
+    use hifitime::Duration;
 
     #[test]
     fn day_of_year_and_calendar_agree() {
@@ -152,6 +155,20 @@ mod tests {
         assert_eq!(c, parse_epoch("2024-02-29T00:00:00 UTC").unwrap());
         assert!(parse_tdm_epoch("2024-366T00:00:00", TimeSystem::Utc).is_ok());
         assert!(parse_tdm_epoch("2023-366T00:00:00", TimeSystem::Utc).is_err());
+    }
+
+    #[test]
+    fn every_day_of_year_is_the_calendar_day() {
+        for (year, days) in [(2023, 365), (2024, 366)] {
+            let jan1 = parse_epoch(&format!("{year}-01-01T00:00:00 UTC")).unwrap();
+            for doy in 1..=days {
+                let e = parse_tdm_epoch(&format!("{year}-{doy:03}T00:00:00"), TimeSystem::Utc);
+                let expected = jan1 + Duration::from_days(f64::from(doy - 1));
+                assert_eq!(e.unwrap(), expected, "{year} day {doy}");
+            }
+            let past = format!("{year}-{:03}T00:00:00", days + 1);
+            assert!(parse_tdm_epoch(&past, TimeSystem::Utc).is_err(), "{past}");
+        }
     }
 
     #[test]
@@ -172,6 +189,10 @@ mod tests {
         ] {
             assert!(parse_tdm_epoch(bad, TimeSystem::Utc).is_err(), "{bad}");
         }
+        // Digits past the ninth are accepted when zero.
+        let ns = parse_tdm_epoch("2020-06-25T00:00:00.123456789000", TimeSystem::Utc).unwrap();
+        let e = parse_tdm_epoch("2020-06-25T00:00:00.123456789", TimeSystem::Utc).unwrap();
+        assert_eq!(ns, e);
         let e = parse_tdm_epoch("1998-06-10T00:57:37.125", TimeSystem::Utc).unwrap();
         assert_eq!(
             format_tdm_epoch(e, TimeSystem::Utc),

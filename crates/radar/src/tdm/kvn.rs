@@ -28,14 +28,20 @@ pub fn read_tdm_kvn(text: &str, source: &str) -> Result<Tdm, ReadError> {
                 in_data = false;
                 Event::DataStop
             }
-            _ if t == "COMMENT" || t.starts_with("COMMENT ") || t.starts_with("COMMENT\t") => {
-                Event::Comment(t["COMMENT".len()..].trim().to_string())
-            }
-            _ => key_value(t, in_data).map_err(|kind| ReadError::new(source, line, kind))?,
+            _ => match comment_text(t) {
+                Some(text) => Event::Comment(text.trim().to_string()),
+                None => key_value(t, in_data).map_err(|kind| ReadError::new(source, line, kind))?,
+            },
         };
         builder.push(line, event)?;
     }
     builder.finish()
+}
+
+/// The text of a `COMMENT` line (`COMMENT` alone, or followed by a blank).
+fn comment_text(t: &str) -> Option<&str> {
+    let rest = t.strip_prefix("COMMENT")?;
+    (rest.is_empty() || rest.starts_with([' ', '\t'])).then_some(rest)
 }
 
 fn key_value(t: &str, in_data: bool) -> Result<Event, ReadErrorKind> {

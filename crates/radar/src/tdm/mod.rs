@@ -8,6 +8,9 @@
 //! Ascent does not use (Doppler, frequencies, …) are read, then skipped with
 //! a recorded reason by [`Tdm::radar_measurements`].
 
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
 mod build;
 mod convert;
 mod epoch;
