@@ -27,6 +27,12 @@ fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
     }
     if let Some(text) = std::str::from_utf8(bytes)
         .ok()
+        .filter(|t| looks_like_pvt(t))
+    {
+        return describe_pvt(text, name);
+    }
+    if let Some(text) = std::str::from_utf8(bytes)
+        .ok()
         .filter(|t| t.trim_start().starts_with("CCSDS_OPM_VERS"))
     {
         let s = ascent_orbit::opm::read_opm(text, name).map_err(|e| e.to_string())?;
@@ -55,7 +61,7 @@ fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
     }
     Err(format!(
         "{name}:1: not a file kind Ascent recognises (nominal trajectory CSV, stations CSV, radar CSV, \
-         CCSDS TDM, RINEX 3 NAV/OBS, SP3)"
+         receiver solutions CSV, CCSDS TDM, CCSDS OPM, RINEX 3 NAV/OBS, SP3)"
     ))
 }
 
@@ -66,6 +72,56 @@ fn looks_like_gnss(bytes: &[u8]) -> bool {
     bytes.starts_with(&[0x1f, 0x8b])
         || first_line.windows(20).any(|w| w == b"RINEX VERSION / TYPE")
         || matches!(first_line, [b'#', b'c' | b'd', _, ..])
+}
+
+/// Receiver solutions: a `time_s,x_m,...` header after the leading comments.
+fn looks_like_pvt(text: &str) -> bool {
+    text.lines()
+        .map(str::trim)
+        .find(|l| !l.starts_with('#') && !l.is_empty())
+        .is_some_and(|l| l.starts_with("time_s,x_m,y_m,z_m,vx_mps"))
+}
+
+/// How many fixes, over what span, with what σ or covariance.
+fn describe_pvt(text: &str, name: &str) -> Result<String, String> {
+    use ascent_track::Payload;
+    let loaded = ascent_track::files::load_pvt(text, name, None).map_err(|e| e.to_string())?;
+    let fixes = &loaded.measurements;
+    let (Some(first), Some(last)) = (fixes.first(), fixes.last()) else {
+        return Ok("receiver solutions (CSV): no fix".into());
+    };
+    let with_cov = fixes
+        .iter()
+        .filter(|m| {
+            matches!(
+                &m.payload,
+                Payload::Pvt {
+                    covariance: Some(_),
+                    ..
+                }
+            )
+        })
+        .count();
+    let with_sigma = fixes
+        .iter()
+        .filter(|m| {
+            matches!(
+                &m.payload,
+                Payload::Pvt {
+                    sigma_pos_m: Some(_),
+                    ..
+                }
+            )
+        })
+        .count();
+    Ok(format!(
+        "receiver solutions (CSV, ECEF): {} fixes from {} to {} ({:.0} s); {with_sigma} with σ, \
+         {with_cov} with a full covariance",
+        fixes.len(),
+        ascent_core::time::format_gpst(first.epoch),
+        ascent_core::time::format_gpst(last.epoch),
+        (last.epoch - first.epoch).to_seconds(),
+    ))
 }
 
 /// A nominal CSV has `# frame:` among its leading comments or a `t_s,x_m` header.
@@ -79,6 +135,22 @@ fn looks_like_nominal(text: &str) -> bool {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn receiver_solutions_are_recognised_and_counted() {
+        let text = "# epoch: 2020-06-25T06:00:00 GPST\ntime_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m\n\
+                    1,6.5e6,0,0,0,7500,0,3\n2,6.5e6,7500,0,0,7500,0,\n";
+        assert!(looks_like_pvt(text) && !looks_like_nominal(text));
+        let d = describe(text.as_bytes(), "pvt.csv").unwrap();
+        assert!(
+            d.contains("2 fixes") && d.contains("1 with σ, 0 with a full covariance"),
+            "{d}"
+        );
+        let bad = "time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps\n1,a,0,0,0,0,0\n";
+        assert!(describe(bad.as_bytes(), "pvt.csv")
+            .unwrap_err()
+            .starts_with("pvt.csv:2:"));
+    }
 
     #[test]
     fn gnss_by_first_line() {
