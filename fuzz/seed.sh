@@ -83,6 +83,14 @@ cargo run -q -p ascent-cli -- scenario default >"$tmp/default.toml"
 mkdir -p "$c/scenario_toml" "$c/stream_line"
 cp "$tmp/default.toml" "$c/scenario_toml/default.toml"
 cargo run -q -p ascent-cli -- simulate --scenario "$tmp/default.toml" --out "$tmp/sim" --seed 1 >/dev/null
+mkdir -p "$c/pvt_csv"
+head -n 40 "$tmp/sim/pvt.csv" >"$c/pvt_csv/sim_head.csv"
+cat >"$c/pvt_csv/sigmas_only.csv" <<'CSV'
+# epoch: 2020-06-25T06:00:00 UTC
+time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m
+1,6.5e6,0,0,0,7500,0,3
+2,6.5e6,7500,0,0,7500,0,
+CSV
 s="$tmp/sim/stream.ndjson"
 head -n 40 "$s" >"$c/stream_line/sim_head.ndjson"
 for k in radar pseudorange pseudorange_rate pvt; do

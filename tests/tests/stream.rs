@@ -86,3 +86,29 @@ fn stream_equals_batch_and_every_line_has_a_record() {
         );
     }
 }
+
+/// A receiver fix survives the stream record: σ and the full covariance
+/// (the twelve `cov_*` keys, as in pvt.csv) come back bit for bit, so a
+/// loose-mode stream fuses the same fixes as the batch run; some of the
+/// twelve keys alone are refused.
+#[test]
+fn receiver_fixes_keep_their_covariance_through_the_stream() {
+    use ascent_track::stream::parse_line;
+    let prepared = Prepared::new(&Scenario::default()).unwrap();
+    let launch = prepared.simulate(2).unwrap();
+    let liftoff = prepared.nominal.liftoff();
+    let fixes: Vec<_> = launch
+        .measurements
+        .iter()
+        .filter(|m| matches!(m.payload, ascent_track::Payload::Pvt { .. }))
+        .collect();
+    assert!(fixes.len() > 400);
+    for (i, m) in fixes.iter().enumerate() {
+        let line = stream_record(m, liftoff).to_string();
+        let back = parse_line(&line, i + 1, liftoff).unwrap();
+        assert_eq!(back.payload, m.payload, "{line}");
+    }
+    let partial = r#"{"kind":"pvt","t_s":21.0,"x_m":1.0e6,"y_m":4.0e6,"z_m":4.5e6,"vx_mps":100.0,"vy_mps":200.0,"vz_mps":300.0,"cov_xx_m2":1.0}"#;
+    let e = parse_line(partial, 7, liftoff).unwrap_err();
+    assert!(e.contains("1 of the 12"), "{e}");
+}

@@ -225,7 +225,7 @@ fn position_once(
                 pos_m: rx.pos_m,
                 clock_bias_m: rx.clock_bias_m,
                 glonass_offset_m: (m == 5).then_some(rx.glonass_offset_m),
-                pos_cov_m2: cov.fixed_view::<3, 3>(0, 0).into_owned(),
+                pos_cov_m2: symmetric_block(&cov),
                 used: rows.iter().map(|r| r.sat).collect(),
                 excluded: Vec::new(),
                 chi2: (chi2, rows.len() - m),
@@ -281,6 +281,13 @@ fn rows_pr(
         });
     }
     rows
+}
+
+/// The leading 3×3 block of a covariance, made exactly symmetric (the
+/// inverse of the normal matrix is so only to rounding).
+fn symmetric_block(cov: &DMatrix<f64>) -> Matrix3<f64> {
+    let b = cov.fixed_view::<3, 3>(0, 0);
+    (b + b.transpose()) * 0.5
 }
 
 /// Weighted least squares on the first `m` columns: correction, covariance,
@@ -339,7 +346,7 @@ pub fn solve_velocity(
             return Ok(VelocitySolution {
                 vel_mps: Vector3::new(dx[0], dx[1], dx[2]),
                 clock_drift_mps: dx[3],
-                vel_cov_m2ps2: cov.fixed_view::<3, 3>(0, 0).into_owned(),
+                vel_cov_m2ps2: symmetric_block(&cov),
                 used: rows.iter().map(|r| r.sat).collect(),
                 excluded,
             });

@@ -77,11 +77,34 @@ pub fn stream_record(m: &Measurement, liftoff: Epoch) -> Value {
         Payload::Pvt {
             r_ecef_m: r,
             v_ecef_mps: v,
-            ..
-        } => json!({
-            "kind": "pvt", "t_s": t_s,
-            "x_m": r.x, "y_m": r.y, "z_m": r.z, "vx_mps": v.x, "vy_mps": v.y, "vz_mps": v.z,
-        }),
+            sigma_pos_m,
+            sigma_vel_mps,
+            covariance,
+        } => {
+            let mut out = json!({
+                "kind": "pvt", "t_s": t_s,
+                "x_m": r.x, "y_m": r.y, "z_m": r.z, "vx_mps": v.x, "vy_mps": v.y, "vz_mps": v.z,
+            });
+            if let Value::Object(obj) = &mut out {
+                for (key, value) in [
+                    ("sigma_pos_m", sigma_pos_m),
+                    ("sigma_vel_mps", sigma_vel_mps),
+                ] {
+                    if let Some(x) = value {
+                        obj.insert(key.into(), json!(x));
+                    }
+                }
+                if let Some(c) = covariance {
+                    let values = upper_triangle(&c.pos_m2)
+                        .into_iter()
+                        .chain(upper_triangle(&c.vel_m2ps2));
+                    for (key, x) in PVT_COVARIANCE.iter().zip(values) {
+                        obj.insert((*key).into(), json!(x));
+                    }
+                }
+            }
+            out
+        }
     }
 }
 

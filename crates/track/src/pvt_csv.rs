@@ -135,22 +135,29 @@ impl Row<'_> {
 
     /// The covariance, if the row gives one (all twelve or none).
     fn covariance(&self) -> Result<Option<Box<FixCovariance>>, String> {
-        let mut v = [0.0; 12];
-        let mut given = 0;
-        for (slot, name) in v.iter_mut().zip(PVT_COVARIANCE) {
-            if let Some(x) = self.get(name)? {
-                *slot = x;
-                given += 1;
-            }
+        let mut values = [None; 12];
+        for (slot, name) in values.iter_mut().zip(PVT_COVARIANCE) {
+            *slot = self.get(name)?;
         }
-        match given {
-            0 => Ok(None),
-            12 => Ok(Some(Box::new(FixCovariance {
-                pos_m2: symmetric(&v[..6]),
-                vel_m2ps2: symmetric(&v[6..]),
-            }))),
-            n => Err(format!("{n} of the 12 covariance fields: give all or none")),
+        covariance_of(values)
+    }
+}
+
+/// The covariance of the twelve [`PVT_COVARIANCE`] values, in that order:
+/// none when none is given, an error when only some are (the CSV columns
+/// and the stream's keys alike).
+pub fn covariance_of(values: [Option<f64>; 12]) -> Result<Option<Box<FixCovariance>>, String> {
+    let given = values.iter().flatten().count();
+    match given {
+        0 => Ok(None),
+        12 => {
+            let v = values.map(|x| x.unwrap_or(f64::NAN));
+            Ok(Some(Box::new(FixCovariance {
+                pos_m2: symmetric(v.get(..6).unwrap_or(&[])),
+                vel_m2ps2: symmetric(v.get(6..).unwrap_or(&[])),
+            })))
         }
+        n => Err(format!("{n} of the 12 covariance fields: give all or none")),
     }
 }
 

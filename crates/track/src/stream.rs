@@ -10,6 +10,7 @@
 use crate::any::AnyTracker;
 use crate::config::Mode;
 use crate::input::{Measurement, Payload};
+use crate::pvt_csv::{covariance_of, PVT_COVARIANCE};
 use crate::records::MeasurementRecord;
 use crate::setup::Setup;
 use crate::TrackError;
@@ -114,14 +115,23 @@ pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurem
                 "sigma_pos_m",
                 "sigma_vel_mps",
             ];
-            check_keys(obj, &keys)?;
+            if let Some(k) = obj
+                .keys()
+                .find(|k| !keys.contains(&k.as_str()) && !PVT_COVARIANCE.contains(&k.as_str()))
+            {
+                return Err(format!("unknown key `{k}`"));
+            }
             let v = |k: &str| required(obj, k);
+            let mut cov = [None; 12];
+            for (slot, key) in cov.iter_mut().zip(PVT_COVARIANCE) {
+                *slot = number(obj, key)?;
+            }
             Payload::Pvt {
                 r_ecef_m: Vector3::new(v("x_m")?, v("y_m")?, v("z_m")?),
                 v_ecef_mps: Vector3::new(v("vx_mps")?, v("vy_mps")?, v("vz_mps")?),
                 sigma_pos_m: number(obj, "sigma_pos_m")?,
                 sigma_vel_mps: number(obj, "sigma_vel_mps")?,
-                covariance: None,
+                covariance: covariance_of(cov)?,
             }
         }
         other => return Err(format!("unknown kind {other:?}")),
