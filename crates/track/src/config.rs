@@ -91,6 +91,11 @@ pub const DEFAULT_ACCELERATION_TAU_ATMOSPHERE_S: f64 = 2400.0;
 /// Default dynamic pressure that bounds "in the atmosphere", Pa: 1 kPa, a
 /// fortieth of the default flight's maximum (40.7 kPa at 65 s).
 pub const DEFAULT_ATMOSPHERE_Q_PA: f64 = 1e3;
+/// Default aerodynamic error per kPa of dynamic pressure, relative to |f|:
+/// the default vehicle with its drag coefficient 10 % high decelerates by
+/// 0.232 m/s² more at 40.7 kPa (65 s, |f| ≈ 23 m/s²) and by 0.119 m/s² at
+/// 10.0 kPa (100 s, |f| 34.4 m/s²): 2.5e-4 to 3.5e-4 of |f| per kPa.
+pub const DEFAULT_AERO_SIGMA_REL_PER_KPA: f64 = 3e-4;
 /// Default half-width of the inflation window around each discontinuity,
 /// s: a receiver may measure between the nominal and the real event (σ up
 /// to 3.8 s), so the uncertainty stays open over the whole spread of event
@@ -142,6 +147,9 @@ pub struct TrackConfig {
     /// Dynamic pressure above which the flight counts as in the
     /// atmosphere, Pa.
     pub atmosphere_q_pa: f64,
+    /// σ of the aerodynamic acceleration error per kPa of dynamic pressure,
+    /// relative to |f| (a drag-coefficient error).
+    pub aero_sigma_rel_per_kpa: f64,
     /// Exponent p of the growth with |f| of the deviation acceleration along
     /// the thrust within a stage (1: thrust errors, 2: mass errors); across
     /// the thrust it grows as |f| (steering errors).
@@ -188,6 +196,7 @@ impl Default for TrackConfig {
             acceleration_sigma_mps2: DEFAULT_ACCELERATION_FLOOR_MPS2,
             acceleration_sigma_rel: DEFAULT_ACCELERATION_SIGMA_REL,
             acceleration_scale_exponent: DEFAULT_ACCELERATION_SCALE_EXPONENT,
+            aero_sigma_rel_per_kpa: DEFAULT_AERO_SIGMA_REL_PER_KPA,
             acceleration_tau_atmosphere_s: DEFAULT_ACCELERATION_TAU_ATMOSPHERE_S,
             atmosphere_q_pa: DEFAULT_ATMOSPHERE_Q_PA,
             event_time_sigma_s: DEFAULT_EVENT_TIME_SIGMA_S,

@@ -16,7 +16,7 @@
 //! - Model (c)'s gravity-gradient and Earth-rotation terms.
 
 use crate::config::TrackConfig;
-use crate::forces::{dynamic_pressure_pa, specific_force_ssk};
+use crate::forces::{aero_rate, aero_total_change, dynamic_pressure_pa, specific_force_ssk};
 use crate::TrackError;
 use ascent_core::earth::WGS84;
 use ascent_core::gravity::gradient_point_mass;
@@ -43,6 +43,9 @@ struct Event {
 #[derive(Debug, Clone)]
 pub struct Tuning {
     config: TrackConfig,
+    /// ∫ |d/dt σ_aero| dt over the nominal, m/s²: how far a drag error can
+    /// move the acceleration, there and back, through the atmosphere.
+    aero_jerk_mps2: f64,
     events: Vec<Event>,
     next_event: usize,
     /// (the event whose window it is in, in the atmosphere, f in SSK) of
@@ -69,6 +72,7 @@ impl Tuning {
             })
             .collect();
         Self {
+            aero_jerk_mps2: aero_total_change(nominal, config.aero_sigma_rel_per_kpa),
             config: *config,
             events,
             next_event: 0,
@@ -102,21 +106,6 @@ impl Tuning {
         near: Option<usize>,
         in_air: bool,
     ) -> ProcessModel {
-        let mut shape = self.acceleration_cov(nominal, t_s);
-        let mut velocity_noise = Matrix3::zeros();
-        if let Some(e) = near.and_then(|i| self.events.get(i)) {
-            let two_w = 2.0 * self.config.event_window_s;
-            // A jerk density that lets the acceleration uncertainty grow by
-            // σ_e² over the window, whatever τ: Q_c = 2·shape/τ.
-            let density = self.config.event_acceleration_sigma_mps2.powi(2) / two_w;
-            shape += density * self.config.acceleration_tau_s / 2.0 * Matrix3::identity();
-            // Until the real event has come, the deviation acceleration along
-            // the jump J is 0 or ±J: a velocity kick J·δt at an unknown
-            // instant in the window, taken as white velocity noise along J
-            // whose variance over the window is J·Jᵀ·σ_t².
-            let j = e.jump_ssk_mps2;
-            velocity_noise = j * j.transpose() * (self.config.event_time_sigma_s.powi(2) / two_w);
-        }
         // In the atmosphere drag and back-pressure errors, which follow the
         // dynamic pressure and not the thrust, make the deviation change
         // faster.
@@ -125,6 +114,30 @@ impl Tuning {
         } else {
             self.config.acceleration_tau_s
         };
+        let mut shape = self.acceleration_cov(nominal, t_s);
+        let mut velocity_noise = Matrix3::zeros();
+        if let Some(e) = near.and_then(|i| self.events.get(i)) {
+            let two_w = 2.0 * self.config.event_window_s;
+            // A jerk density that lets the acceleration uncertainty grow by
+            // σ_e² over the window, whatever τ (Q_c = 2·shape/τ).
+            let density = self.config.event_acceleration_sigma_mps2.powi(2) / two_w;
+            shape += density * tau_s / 2.0 * Matrix3::identity();
+            // Until the real event has come, the deviation acceleration along
+            // the jump J is 0 or ±J: a velocity kick J·δt at an unknown
+            // instant in the window, taken as white velocity noise along J
+            // whose variance over the window is J·Jᵀ·σ_t².
+            let j = e.jump_ssk_mps2;
+            velocity_noise = j * j.transpose() * (self.config.event_time_sigma_s.powi(2) / two_w);
+        }
+        // A drag-coefficient error is a random constant b times the known
+        // profile g = k·q·|f|: its acceleration changes as b·ġ. Taken as a
+        // jerk density along the velocity, |ġ|·∫|ġ|dt (the variance of the
+        // change it has built up by the end of the atmosphere is then
+        // (∫|ġ|dt)², a constant b's).
+        if let Some((rate, back)) = aero_rate(nominal, t_s, self.config.aero_sigma_rel_per_kpa) {
+            let density = rate.abs() * self.aero_jerk_mps2;
+            shape += back * back.transpose() * (density * tau_s / 2.0);
+        }
         // Unit σ: the shape carries the covariance (m²/s⁴).
         let mut model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
             tau_s,
