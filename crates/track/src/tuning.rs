@@ -4,8 +4,13 @@
 //!   follows the nominal specific force f: thrust, Isp and mass errors
 //!   scale the acceleration (σ along f), steering errors turn it (σ normal
 //!   to f in the trajectory plane, and across it), each a fraction of |f|
-//!   (`acceleration_sigma_rel`), with a floor for coast; within a stage the
-//!   acceleration state grows as |f|^p (`acceleration_scale_exponent`).
+//!   (`acceleration_sigma_rel`), with a floor for coast. The state belongs
+//!   to the thrust: it turns with f, and within a stage grows as |f|^p
+//!   along f (`acceleration_scale_exponent`) and as |f| across it; its τ is
+//!   shorter in the atmosphere (`acceleration_tau_atmosphere_s`).
+//! - A drag-coefficient error (`aero_sigma_rel_per_kpa`) changes the
+//!   acceleration as the q·|f| profile does: a jerk density along the
+//!   velocity.
 //! - At each discontinuity of the nominal (staging, cutoff) the real event
 //!   comes δt earlier or later (σ `event_time_sigma_s`): until it has come
 //!   the deviation acceleration along the nominal's jump J is 0 or ±J, a
