@@ -28,16 +28,7 @@ fn truth_within_3_sigma_at_97_percent_of_reports_in_every_mode() {
         let inside = o
             .deviations
             .iter()
-            .filter(|r| {
-                let e = [
-                    r.dx_m - r.true_dx_m.unwrap(),
-                    r.dy_m - r.true_dy_m.unwrap(),
-                    r.dz_m - r.true_dz_m.unwrap(),
-                ];
-                e.iter()
-                    .zip([r.sx_m, r.sy_m, r.sz_m])
-                    .all(|(e, s)| e.abs() <= 3.0 * s)
-            })
+            .filter(|r| r.truth_within_sigmas(3.0).unwrap())
             .count();
         let n = o.deviations.len();
         assert!(n >= 50, "{}: {n} reports", o.mode);

@@ -158,14 +158,7 @@ fn track_run(mode: Mode, launch: &Launch, inputs: &[Measurement]) -> Run {
 }
 
 fn inside_3_sigma(r: &DeviationRow) -> bool {
-    let e = [
-        r.dx_m - r.true_dx_m.unwrap(),
-        r.dy_m - r.true_dy_m.unwrap(),
-        r.dz_m - r.true_dz_m.unwrap(),
-    ];
-    e.iter()
-        .zip([r.sx_m, r.sy_m, r.sz_m])
-        .all(|(e, s)| e.abs() <= 3.0 * s)
+    r.truth_within_sigmas(3.0).unwrap()
 }
 
 /// Seconds from `from_s` to the first report at or after it that is

@@ -52,6 +52,22 @@ pub struct DeviationRow {
     pub nees: Option<f64>,
 }
 
+impl DeviationRow {
+    /// Whether the true position deviation lies within `k` σ of the
+    /// estimate on every NSSK axis; `None` without a truth.
+    pub fn truth_within_sigmas(&self, k: f64) -> Option<bool> {
+        let axes = [
+            (self.dx_m, self.true_dx_m?, self.sx_m),
+            (self.dy_m, self.true_dy_m?, self.sy_m),
+            (self.dz_m, self.true_dz_m?, self.sz_m),
+        ];
+        Some(
+            axes.iter()
+                .all(|(est, truth, s)| (est - truth).abs() <= k * s),
+        )
+    }
+}
+
 /// One row of `trajectory_<mode>.csv`: the ECEF estimate after a
 /// measurement epoch.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -205,5 +221,49 @@ impl MeasurementCounts {
             Some(false) => self.good_rejected += rejected as usize,
             None => {}
         }
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn truth_within_sigmas_checks_every_axis_and_needs_a_truth() {
+        let row = DeviationRow {
+            t_s: 10.0,
+            dx_m: 100.0,
+            dy_m: -50.0,
+            dz_m: 0.0,
+            sx_m: 10.0,
+            sy_m: 5.0,
+            sz_m: 1.0,
+            dvx_mps: 0.0,
+            dvy_mps: 0.0,
+            dvz_mps: 0.0,
+            svx_mps: 1.0,
+            svy_mps: 1.0,
+            svz_mps: 1.0,
+            true_dx_m: Some(129.0),
+            true_dy_m: Some(-50.0),
+            true_dz_m: Some(2.9),
+            true_dvx_mps: None,
+            true_dvy_mps: None,
+            true_dvz_mps: None,
+            nees: None,
+        };
+        assert_eq!(row.truth_within_sigmas(3.0), Some(true));
+        // x is 2.9 σ off: inside 3 σ, outside 2 σ.
+        assert_eq!(row.truth_within_sigmas(2.0), Some(false));
+        let far_z = DeviationRow {
+            true_dz_m: Some(3.1),
+            ..row
+        };
+        assert_eq!(far_z.truth_within_sigmas(3.0), Some(false));
+        let no_truth = DeviationRow {
+            true_dy_m: None,
+            ..row
+        };
+        assert_eq!(no_truth.truth_within_sigmas(3.0), None);
     }
 }

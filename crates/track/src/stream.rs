@@ -115,12 +115,8 @@ pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurem
                 "sigma_pos_m",
                 "sigma_vel_mps",
             ];
-            if let Some(k) = obj
-                .keys()
-                .find(|k| !keys.contains(&k.as_str()) && !PVT_COVARIANCE.contains(&k.as_str()))
-            {
-                return Err(format!("unknown key `{k}`"));
-            }
+            let allowed: Vec<&str> = keys.iter().chain(&PVT_COVARIANCE).copied().collect();
+            check_keys(obj, &allowed)?;
             let v = |k: &str| required(obj, k);
             let mut cov = [None; 12];
             for (slot, key) in cov.iter_mut().zip(PVT_COVARIANCE) {
