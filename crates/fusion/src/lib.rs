@@ -9,6 +9,7 @@
 //! * [`process`] and [`dynamics`] — process models (a), (b), (c);
 //! * [`gate`] — per-channel rejection and the [`gate::Disposition`] every
 //!   measurement ends with; [`guard`] — recovery from lock-out;
+//! * [`imm`] — an interacting multiple model over process-noise levels;
 //! * [`smoother`] — RTS over a recorded [`history::History`];
 //! * [`consistency`] and [`chi2`] — NEES/NIS and χ² quantiles.
 //!
@@ -67,6 +68,7 @@ pub mod filter;
 pub mod gate;
 pub mod guard;
 pub mod history;
+pub mod imm;
 mod kinematics;
 pub mod process;
 mod small_chol;
@@ -82,6 +84,7 @@ pub use filter::Filter;
 pub use gate::{ChannelId, Disposition, Gate, GateConfig, RejectReason};
 pub use guard::{LockoutGuard, Recovery, RecoveryRule};
 pub use history::History;
+pub use imm::{ModelVariant, MultipleModel};
 pub use process::{ClockModel, GaussMarkov, Kinematics, ProcessModel};
 pub use smoother::{Smoothed, Smoother};
 pub use state::StateLayout;

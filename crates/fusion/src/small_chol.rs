@@ -61,6 +61,11 @@ impl<const M: usize> SmallCholesky<M> {
         }
     }
 
+    /// ln det V = 2 Σ ln Lᵢᵢ.
+    pub(crate) fn log_det(&self) -> f64 {
+        2.0 * (0..M).map(|i| self.l[i][i].ln()).sum::<f64>()
+    }
+
     /// ‖L⁻¹ ν‖² = νᵀ V⁻¹ ν.
     pub(crate) fn mahalanobis(&self, nu: &SVector<f64, M>) -> f64 {
         let mut y = [0.0; M];
@@ -100,6 +105,7 @@ mod tests {
         };
         let nu = Vector3::new(1.0, -2.0, 0.5);
         let direct = nu.dot(&v.lu().solve(&nu).unwrap_or_default());
+        assert!((c.log_det() - v.determinant().ln()).abs() < 1e-14);
         assert!((c.mahalanobis(&nu) - direct).abs() < 1e-14);
         let b = SMatrix::<f64, 4, 3>::from_fn(|i, j| (i * 3 + j) as f64 - 4.0);
         let k = c.right_solve(&b);

@@ -16,8 +16,10 @@ use nalgebra::{Cholesky, SMatrix, SVector};
 pub(crate) struct Prepared<const N: usize, const M: usize> {
     h: SMatrix<f64, M, N>,
     r: SMatrix<f64, M, M>,
-    nu: SVector<f64, M>,
+    pub(crate) nu: SVector<f64, M>,
     pht: SMatrix<f64, N, M>,
+    /// V = H P Hᵀ + R (rows ≥ dim: identity).
+    pub(crate) v: SMatrix<f64, M, M>,
     chol: SmallCholesky<M>,
     /// √V_qq per row (rows ≥ dim are 0).
     pub(crate) sigma: SVector<f64, MAX_OBS_DIM>,
@@ -60,6 +62,7 @@ pub(crate) fn prepare<const N: usize, const M: usize>(
         r,
         nu,
         pht,
+        v,
         chol,
         sigma,
         normalized,
@@ -68,6 +71,12 @@ pub(crate) fn prepare<const N: usize, const M: usize>(
 }
 
 impl<const N: usize, const M: usize> Prepared<N, M> {
+    /// ln N(ν; 0, V) up to the constant −(dim/2)·ln 2π, which every
+    /// member of a bank shares: −(νᵀV⁻¹ν + ln det V)/2.
+    pub(crate) fn log_likelihood(&self) -> f64 {
+        -0.5 * (self.nis + self.chol.log_det())
+    }
+
     /// Applies the update to (x, P) in Joseph form. On a covariance that is
     /// not symmetric positive definite (or not finite) x and P are left
     /// unchanged and the reason is returned.

@@ -26,7 +26,7 @@ pub const TRUTH_COLUMNS: [&str; 7] = [
 ];
 
 /// Columns of `trajectory_<mode>.csv`, in order.
-pub const TRAJECTORY_COLUMNS: [&str; 9] = [
+pub const TRAJECTORY_COLUMNS: [&str; 10] = [
     "t_s",
     "x_m",
     "y_m",
@@ -36,6 +36,7 @@ pub const TRAJECTORY_COLUMNS: [&str; 9] = [
     "vz_mps",
     "sigma_pos_m",
     "sigma_vel_mps",
+    "p_manoeuvre",
 ];
 
 /// Innovation components a row of `measurements_<mode>.csv` holds
@@ -120,6 +121,7 @@ pub fn trajectory_csv(rows: &[TrajectoryRow]) -> String {
             r.vz_mps,
             r.sigma_pos_m,
             r.sigma_vel_mps,
+            r.p_manoeuvre,
         ];
         for (i, v) in values.iter().enumerate() {
             if i > 0 {

@@ -106,6 +106,7 @@ pub fn trajectory(mode: Mode) -> Vec<TrajectoryRow> {
                 vz_mps: 0.7 * vel_up + 0.3 * vel_down,
                 sigma_pos_m: sp * (0.5 + t / CUTOFF_S),
                 sigma_vel_mps: sv * (0.5 + t / CUTOFF_S),
+                p_manoeuvre: 0.0,
             }
         })
         .collect()

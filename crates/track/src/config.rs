@@ -123,6 +123,39 @@ pub const DEFAULT_GNSS_BIAS_SIGMA_M: f64 = 1.4;
 /// is 0.86 / 2.20 / 1.48 m on SSK x / y / z (RMS 1.61).
 pub const DEFAULT_GNSS_BIAS_AXIS_RATIO: [f64; 3] = [0.53, 1.37, 0.92];
 
+/// The second member of the filter's multiple-model bank
+/// ([`ascent_fusion::imm`]): a manoeuvring mode whose deviation
+/// acceleration is `noise_scale` times larger and decorrelates in `tau_s`,
+/// for flights that depart from the nominal more than the dispersions the
+/// process model was built from (docs/fusion.md).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct ManoeuvreConfig {
+    /// Factor on the σ of the deviation acceleration in the manoeuvring
+    /// mode (0: no bank, the process model alone).
+    pub noise_scale: f64,
+    /// Correlation time of the deviation acceleration in that mode, s.
+    pub tau_s: f64,
+    /// Mean time spent in the manoeuvring mode before switching back, s.
+    pub sojourn_s: f64,
+    /// Mean time spent following the nominal before switching, s.
+    pub nominal_sojourn_s: f64,
+    /// Probability of the manoeuvring mode at lift-off.
+    pub initial_probability: f64,
+}
+
+impl Default for ManoeuvreConfig {
+    fn default() -> Self {
+        Self {
+            noise_scale: 10.0,
+            tau_s: 20.0,
+            sojourn_s: 30.0,
+            nominal_sojourn_s: 60.0,
+            initial_probability: 0.1,
+        }
+    }
+}
+
 /// Filter tuning. Defaults are the ones the default scenario is validated with
 /// (docs/scenario.md says why).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -186,6 +219,8 @@ pub struct TrackConfig {
     pub gate: GateChoice,
     /// Model (c): gravity gradient and Earth-rotation terms in the prediction.
     pub gravity_gradient: bool,
+    /// The manoeuvring member of the multiple-model bank.
+    pub manoeuvre: ManoeuvreConfig,
 }
 
 impl Default for TrackConfig {
@@ -212,6 +247,7 @@ impl Default for TrackConfig {
             gnss_bias_tau_s: 3600.0,
             gate: GateChoice::Component { k: 3.0 },
             gravity_gradient: true,
+            manoeuvre: ManoeuvreConfig::default(),
         }
     }
 }

@@ -90,6 +90,9 @@ pub struct TrajectoryRow {
     pub sigma_pos_m: f64,
     /// √trace of the velocity covariance, m/s.
     pub sigma_vel_mps: f64,
+    /// Probability of the manoeuvring mode of the multiple-model bank
+    /// (0 without a bank).
+    pub p_manoeuvre: f64,
 }
 
 /// How a measurement ended.

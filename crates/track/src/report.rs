@@ -136,6 +136,9 @@ pub fn trajectory_row<const N: usize>(
         vz_mps: v.z,
         sigma_pos_m: trace_sigma(&p, 0),
         sigma_vel_mps: trace_sigma(&p, 3),
+        p_manoeuvre: filter
+            .model_probabilities()
+            .map_or(0.0, |mu| mu[1..].iter().sum()),
     }
 }
 

@@ -26,7 +26,10 @@ use crate::TrackError;
 use ascent_core::earth::WGS84;
 use ascent_core::gravity::gradient_point_mass;
 use ascent_core::nominal::Nominal;
-use ascent_fusion::{Dynamics, Filter, GaussMarkov, Kinematics, ProcessModel, StateLayout};
+use ascent_fusion::{
+    Dynamics, Filter, GaussMarkov, Kinematics, ModelVariant, MultipleModel, ProcessModel,
+    StateLayout,
+};
 use hifitime::Duration;
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
 
@@ -345,7 +348,27 @@ impl Tuning {
         );
         let mut filter = Filter::new(layout, model, liftoff, SVector::zeros(), p0)?;
         filter.set_guard(Some(ascent_fusion::LockoutGuard::default()));
+        if let Some(models) = self.bank() {
+            filter.set_models(models)?;
+        }
         Ok(filter)
+    }
+
+    /// The multiple-model bank: the process model, and the manoeuvring mode
+    /// (none when its noise scale is 0).
+    fn bank(&self) -> Option<MultipleModel> {
+        let m = &self.config.manoeuvre;
+        (m.noise_scale > 0.0).then(|| {
+            MultipleModel::new(vec![
+                ModelVariant::base(m.nominal_sojourn_s, 1.0 - m.initial_probability),
+                ModelVariant {
+                    noise_scale: m.noise_scale,
+                    tau_s: Some(m.tau_s),
+                    sojourn_s: m.sojourn_s,
+                    initial_probability: m.initial_probability,
+                },
+            ])
+        })
     }
 }
 

@@ -74,19 +74,36 @@ impl<const N: usize> Filter<N> {
     /// A discrete process step at the current epoch, x ← Φx and
     /// P ← ΦPΦᵀ + Q: an event the continuous model does not hold (a
     /// staging, a change of scale of a state). Unlike [`Filter::reset`] the
-    /// guard's windows and the history go on. Refused, with the filter
+    /// guard's windows and the history go on. Q is taken as kinematic
+    /// noise: each member of a multiple-model bank takes it times its
+    /// noise scale squared. Refused, with the filter
     /// unchanged, when the result is not positive definite or not finite.
     pub fn apply_step(
         &mut self,
         phi: &SMatrix<f64, N, N>,
         q: &SMatrix<f64, N, N>,
     ) -> Result<(), FusionError> {
-        let x = phi * self.x;
-        let p = phi * self.p * phi.transpose() + q;
-        let p = (p + p.transpose()) * 0.5;
-        if !crate::update::is_spd(&p) || !x.iter().all(|v| v.is_finite()) {
-            return Err(FusionError::NotSpd("process step covariance"));
-        }
+        let step = |x: &SVector<f64, N>, p: &SMatrix<f64, N, N>, q: &SMatrix<f64, N, N>| {
+            let x = phi * x;
+            let p = phi * p * phi.transpose() + q;
+            let p = (p + p.transpose()) * 0.5;
+            if !crate::update::is_spd(&p) || !x.iter().all(|v| v.is_finite()) {
+                return Err(FusionError::NotSpd("process step covariance"));
+            }
+            Ok((x, p))
+        };
+        let (x, p) = match &mut self.bank {
+            Some(bank) => {
+                let (mut xs, mut ps) = (bank.x, bank.p);
+                for j in 0..bank.k() {
+                    let s = bank.config.variants[j].noise_scale;
+                    (xs[j], ps[j]) = step(&bank.x[j], &(bank.p[j]), &(q * (s * s)))?;
+                }
+                (bank.x, bank.p) = (xs, ps);
+                bank.combined()
+            }
+            None => step(&self.x, &self.p, q)?,
+        };
         self.x = x;
         self.p = p;
         let epoch = self.epoch;
@@ -120,6 +137,9 @@ impl<const N: usize> Filter<N> {
         self.epoch = epoch;
         self.x = x;
         self.p = p;
+        if let Some(bank) = &mut self.bank {
+            bank.reset(&x, &p);
+        }
         self.guard_state.restart(epoch);
         if let Some(h) = &mut self.history {
             h.steps.clear();
@@ -156,6 +176,9 @@ impl<const N: usize> Filter<N> {
             put3(&mut dx, acc, &(a0 - a1));
         }
         self.x += dx;
+        if let Some(bank) = &mut self.bank {
+            bank.x.iter_mut().for_each(|x| *x += dx);
+        }
         if let Some(h) = &mut self.history {
             h.shift_last(&dx);
         }

@@ -8,12 +8,16 @@ use crate::error::FusionError;
 use crate::gate::{ChannelId, CompiledGate, Disposition, GateConfig, RejectReason};
 use crate::guard::{GuardState, LockoutGuard};
 use crate::history::History;
+use crate::imm::MultipleModel;
 use crate::process::ProcessModel;
 use crate::state::StateLayout;
 use crate::stats::ChannelStats;
 use crate::update::{all_finite, is_spd, prepare};
 
 mod access;
+mod bank;
+mod bank_update;
+use bank::Bank;
 use hifitime::Epoch;
 use nalgebra::{SMatrix, SVector};
 
@@ -39,6 +43,9 @@ pub struct Filter<const N: usize> {
     guard_state: GuardState,
     history: Option<History<N>>,
     scratch: Linearization<N>,
+    /// The interacting-multiple-model bank, when one is set; `x`, `p` are
+    /// then its mixture.
+    bank: Option<Box<Bank<N>>>,
 }
 
 impl<const N: usize> Filter<N> {
@@ -73,7 +80,24 @@ impl<const N: usize> Filter<N> {
             guard_state: GuardState::new(epoch),
             history: None,
             scratch: Linearization::default(),
+            bank: None,
         })
+    }
+
+    /// Runs the filter from now on as an interacting multiple model over
+    /// `models` ([`crate::imm`]); every member starts at the current
+    /// estimate. A bank of one member is the plain filter.
+    pub fn set_models(&mut self, models: MultipleModel) -> Result<(), FusionError> {
+        models.check()?;
+        self.bank =
+            (models.variants.len() > 1).then(|| Box::new(Bank::new(models, &self.x, &self.p)));
+        Ok(())
+    }
+
+    /// The mode probabilities of the multiple-model bank, in the order of
+    /// its members (`None` for a single model).
+    pub fn model_probabilities(&self) -> Option<&[f64]> {
+        self.bank.as_ref().map(|b| &b.mu.as_slice()[..b.k()])
     }
 
     /// Replaces the lock-out guard (`None` disables it).
@@ -154,21 +178,20 @@ impl<const N: usize> Filter<N> {
         if dt == 0.0 {
             return Ok(());
         }
-        let mut phi = SMatrix::<f64, N, N>::zeros();
-        let mut q = SMatrix::<f64, N, N>::zeros();
-        match dynamics {
-            None => self.model.discretize(&self.layout, dt, &mut phi, &mut q),
-            Some(d) => self
-                .model
-                .discretize_with(&self.layout, dt, d, &mut phi, &mut q),
-        }
-        let x = phi * self.x;
-        let p = sandwich(&phi, &self.p) + q;
-        let p = (p + p.transpose()) * 0.5;
-        if !all_finite(p.as_slice()) || !all_finite(x.as_slice()) {
-            return Err(FusionError::NotSpd("prediction is not finite"));
-        }
-        let p = restore_definiteness(p).ok_or(FusionError::NotSpd("prediction"))?;
+        let (phi, x, p) = match &mut self.bank {
+            Some(bank) => {
+                let phi = bank.predict(&self.model, &self.layout, dt, dynamics)?;
+                let (x, p) = bank.combined();
+                (phi, x, p)
+            }
+            None => {
+                let mut phi = SMatrix::<f64, N, N>::zeros();
+                let mut q = SMatrix::<f64, N, N>::zeros();
+                discretize(&self.model, &self.layout, dt, dynamics, &mut phi, &mut q);
+                let (x, p) = propagate(&phi, &q, &self.x, &self.p)?;
+                (phi, x, p)
+            }
+        };
         self.x = x;
         self.p = p;
         self.epoch = epoch;
@@ -199,13 +222,17 @@ impl<const N: usize> Filter<N> {
             };
             return self.fail(i, obs.epoch, reason);
         }
-        self.scratch = Linearization::default();
-        let slot = &self.slots[i];
-        if let Err(e) = slot.channel.linearize(obs, ctx, &self.x, &mut self.scratch) {
-            return self.fail(i, obs.epoch, RejectReason::Channel(e));
+        if let Err(reason) = self.linearize(i, obs, ctx) {
+            return self.fail(i, obs.epoch, reason);
         }
-        if !linearization_is_finite(&self.scratch) {
-            return self.fail(i, obs.epoch, RejectReason::NotFinite);
+        if self.bank.is_some() {
+            return match self.scratch.dim {
+                1 => self.bank_gate_and_update::<1>(i, obs.epoch),
+                2 => self.bank_gate_and_update::<2>(i, obs.epoch),
+                3 => self.bank_gate_and_update::<3>(i, obs.epoch),
+                4..=6 => self.bank_gate_and_update::<6>(i, obs.epoch),
+                d => self.fail(i, obs.epoch, RejectReason::BadDimension(d)),
+            };
         }
         match self.scratch.dim {
             1 => self.gate_and_update::<1>(i, obs.epoch),
@@ -214,6 +241,41 @@ impl<const N: usize> Filter<N> {
             4..=6 => self.gate_and_update::<6>(i, obs.epoch),
             d => self.fail(i, obs.epoch, RejectReason::BadDimension(d)),
         }
+    }
+
+    /// Linearizes the observation at the estimate into `scratch`, and with
+    /// a bank at each member's estimate too (all must agree on the rows).
+    fn linearize(
+        &mut self,
+        i: usize,
+        obs: &Observation,
+        ctx: &Context<'_>,
+    ) -> Result<(), RejectReason> {
+        let channel = &self.slots[i].channel;
+        self.scratch = Linearization::default();
+        channel
+            .linearize(obs, ctx, &self.x, &mut self.scratch)
+            .map_err(RejectReason::Channel)?;
+        if !linearization_is_finite(&self.scratch) {
+            return Err(RejectReason::NotFinite);
+        }
+        let Some(bank) = &mut self.bank else {
+            return Ok(());
+        };
+        for j in 0..bank.k() {
+            let lin = &mut bank.lin[j];
+            *lin = Linearization::default();
+            channel
+                .linearize(obs, ctx, &bank.x[j], lin)
+                .map_err(RejectReason::Channel)?;
+            if !linearization_is_finite(lin) {
+                return Err(RejectReason::NotFinite);
+            }
+            if lin.dim != self.scratch.dim || lin.component != self.scratch.component {
+                return Err(RejectReason::BadDimension(lin.dim));
+            }
+        }
+        Ok(())
     }
 
     fn fail(&mut self, i: usize, epoch: Epoch, reason: RejectReason) -> Disposition {
@@ -287,7 +349,13 @@ impl<const N: usize> Filter<N> {
         if self.guard_state.rejected(&cfg, i, epoch).is_none() {
             return false;
         }
-        let inflated = self.p * cfg.inflation;
+        let inflated = match &mut self.bank {
+            Some(bank) => {
+                bank.p.iter_mut().for_each(|p| *p *= cfg.inflation);
+                bank.combined().1
+            }
+            None => self.p * cfg.inflation,
+        };
         if let Some(h) = &mut self.history {
             h.inflate_last(&(inflated - self.p), &inflated);
         }
@@ -295,6 +363,39 @@ impl<const N: usize> Filter<N> {
         self.slots[i].stats.recoveries += 1;
         true
     }
+}
+
+/// Φ and Q of `model` over `dt_s`: closed form, or model (c) with `dynamics`.
+fn discretize<const N: usize>(
+    model: &ProcessModel,
+    layout: &StateLayout,
+    dt_s: f64,
+    dynamics: Option<&Dynamics>,
+    phi: &mut SMatrix<f64, N, N>,
+    q: &mut SMatrix<f64, N, N>,
+) {
+    match dynamics {
+        None => model.discretize(layout, dt_s, phi, q),
+        Some(d) => model.discretize_with(layout, dt_s, d, phi, q),
+    }
+}
+
+/// x⁻ = Φx, P⁻ = ΦPΦᵀ + Q, symmetrized, checked finite and positive
+/// definite (restored when rounding alone broke it).
+fn propagate<const N: usize>(
+    phi: &SMatrix<f64, N, N>,
+    q: &SMatrix<f64, N, N>,
+    x: &SVector<f64, N>,
+    p: &SMatrix<f64, N, N>,
+) -> Result<(SVector<f64, N>, SMatrix<f64, N, N>), FusionError> {
+    let x = phi * x;
+    let p = sandwich(phi, p) + q;
+    let p = (p + p.transpose()) * 0.5;
+    if !all_finite(p.as_slice()) || !all_finite(x.as_slice()) {
+        return Err(FusionError::NotSpd("prediction is not finite"));
+    }
+    let p = restore_definiteness(p).ok_or(FusionError::NotSpd("prediction"))?;
+    Ok((x, p))
 }
 
 /// (Φ P Φᵀ)ᵀ for a symmetric P, over the nonzeros of Φ only: most of Φ is

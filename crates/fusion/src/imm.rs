@@ -1,0 +1,293 @@
+//! Interacting multiple models (Blom & Bar-Shalom, IEEE TAC 33(8), 1988):
+//! the filter runs a small bank of process models side by side and weighs
+//! them by how well each predicted the measurements.
+//!
+//! A launch vehicle follows its nominal closely on most flights, but a real
+//! flight of the same vehicle may throttle differently, steer several
+//! degrees off or stage seconds early: no single process-noise level fits
+//! both. Each member of the bank is the filter's process model (as the
+//! caller sets it, schedule and all) with its kinematic driving noise
+//! scaled and its correlation time shortened ([`ModelVariant`]). Between
+//! measurements the modes switch as a continuous-time Markov chain with a
+//! mean sojourn time per mode; at each prediction the members' estimates
+//! are mixed by the switching probabilities, and at each used measurement
+//! each member's probability is multiplied by its innovation likelihood.
+//! The filter's estimate is the members' moment-matched mixture, and the
+//! gate tests the mixture's innovation against the mixture's covariance
+//! (the members' V plus the spread of their predictions).
+
+use crate::dynamics::expm;
+use crate::error::FusionError;
+use crate::process::{Kinematics, ProcessModel};
+use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
+
+/// Most members a bank may hold.
+pub const MAX_MODELS: usize = 3;
+
+/// One member of a bank: the filter's process model with its kinematic
+/// driving noise scaled by `noise_scale` (in σ) and, for a Gauss–Markov
+/// acceleration, its correlation time cut to `tau_s`.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct ModelVariant {
+    /// Factor on the σ of the kinematic driving noise (1: the model as set).
+    pub noise_scale: f64,
+    /// Correlation time of a Gauss–Markov acceleration in this mode, s,
+    /// when shorter than the model's own (`None`: the model's).
+    pub tau_s: Option<f64>,
+    /// Mean time the flight stays in this mode before switching, s.
+    pub sojourn_s: f64,
+    /// Probability of this mode at the start (normalized over the bank).
+    pub initial_probability: f64,
+}
+
+impl ModelVariant {
+    /// The member that is the model as set.
+    pub fn base(sojourn_s: f64, initial_probability: f64) -> Self {
+        Self {
+            noise_scale: 1.0,
+            tau_s: None,
+            sojourn_s,
+            initial_probability,
+        }
+    }
+
+    /// This member's process model, derived from the one the filter holds.
+    pub fn apply(&self, base: &ProcessModel) -> ProcessModel {
+        let s = self.noise_scale;
+        let mut model = *base;
+        model.kinematics = match base.kinematics {
+            Kinematics::WhiteAcceleration { q_m2ps3 } => Kinematics::WhiteAcceleration {
+                q_m2ps3: q_m2ps3 * s * s,
+            },
+            Kinematics::RandomWalkAcceleration { q_m2ps5 } => Kinematics::RandomWalkAcceleration {
+                q_m2ps5: q_m2ps5 * s * s,
+            },
+            Kinematics::GaussMarkovAcceleration { tau_s, sigma_mps2 } => {
+                Kinematics::GaussMarkovAcceleration {
+                    tau_s: self.tau_s.map_or(tau_s, |t| t.min(tau_s)),
+                    sigma_mps2: sigma_mps2 * s,
+                }
+            }
+        };
+        model
+    }
+}
+
+/// The bank's configuration: 1 to [`MAX_MODELS`] members.
+///
+/// A member's likelihood of a measurement is that of the ε-contaminated
+/// normal of robust statistics (Huber 1964): good with probability 1 − ε,
+/// ν ~ N(0, Vⱼ); gross with probability ε, ν ~ N(0, s² V̄) around the
+/// mixture's V̄, the same for every member. A gross error then says
+/// nothing about the modes, while an innovation of a few σ of the quiet
+/// member still speaks fully for the manoeuvring one, even when the gate
+/// rejects it.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct MultipleModel {
+    /// The members; the first is usually [`ModelVariant::base`].
+    pub variants: Vec<ModelVariant>,
+    /// ε, the prior probability that a measurement is gross.
+    #[serde(default = "default_gross_probability")]
+    pub gross_probability: f64,
+    /// s, the spread of gross errors in σ of a good measurement.
+    #[serde(default = "default_gross_scale")]
+    pub gross_scale: f64,
+}
+
+/// Default ε: the 1 % gross-error rate of the default scenario's radars.
+pub const DEFAULT_GROSS_PROBABILITY: f64 = 0.01;
+/// Default s: gross errors of tens of σ (the default scenario draws them
+/// from 30 to 100 σ; real ones start lower).
+pub const DEFAULT_GROSS_SCALE: f64 = 30.0;
+
+fn default_gross_probability() -> f64 {
+    DEFAULT_GROSS_PROBABILITY
+}
+
+fn default_gross_scale() -> f64 {
+    DEFAULT_GROSS_SCALE
+}
+
+impl MultipleModel {
+    /// A bank of `variants` with the default gross-error model.
+    pub fn new(variants: Vec<ModelVariant>) -> Self {
+        Self {
+            variants,
+            gross_probability: DEFAULT_GROSS_PROBABILITY,
+            gross_scale: DEFAULT_GROSS_SCALE,
+        }
+    }
+
+    /// ln of a member's ε-contaminated likelihood, from its Gaussian
+    /// log-likelihood `member` and the gross-error one `gross`.
+    pub fn contaminated(&self, member: f64, gross: f64) -> f64 {
+        let good = (1.0 - self.gross_probability).ln() + member;
+        let bad = self.gross_probability.ln() + gross;
+        let top = good.max(bad);
+        top + ((good - top).exp() + (bad - top).exp()).ln()
+    }
+
+    /// Checks the members' count and values.
+    pub fn check(&self) -> Result<(), FusionError> {
+        let k = self.variants.len();
+        if !(1..=MAX_MODELS).contains(&k) {
+            return Err(FusionError::Config {
+                what: "number of models in the bank (1 to 3)",
+                value: k as f64,
+            });
+        }
+        for v in &self.variants {
+            let checks = [
+                ("model noise scale", v.noise_scale, v.noise_scale > 0.0),
+                ("model sojourn time", v.sojourn_s, v.sojourn_s > 0.0),
+                (
+                    "model τ",
+                    v.tau_s.unwrap_or(1.0),
+                    v.tau_s.unwrap_or(1.0) > 0.0,
+                ),
+                (
+                    "model initial probability",
+                    v.initial_probability,
+                    v.initial_probability >= 0.0,
+                ),
+            ];
+            for (what, value, ok) in checks {
+                if !(ok && value.is_finite()) {
+                    return Err(FusionError::Config { what, value });
+                }
+            }
+        }
+        let eps = self.gross_probability;
+        if !(eps > 0.0 && eps < 1.0) || !(self.gross_scale > 1.0 && self.gross_scale.is_finite()) {
+            return Err(FusionError::Config {
+                what: "gross-error probability (0, 1) or scale (> 1)",
+                value: if eps > 0.0 && eps < 1.0 {
+                    self.gross_scale
+                } else {
+                    eps
+                },
+            });
+        }
+        let total: f64 = self.variants.iter().map(|v| v.initial_probability).sum();
+        if !(total > 0.0) {
+            return Err(FusionError::Config {
+                what: "sum of the models' initial probabilities",
+                value: total,
+            });
+        }
+        Ok(())
+    }
+
+    /// The initial mode probabilities, normalized (unused slots 0).
+    pub fn initial_probabilities(&self) -> SVector<f64, MAX_MODELS> {
+        let mut mu = SVector::<f64, MAX_MODELS>::zeros();
+        for (m, v) in mu.iter_mut().zip(&self.variants) {
+            *m = v.initial_probability;
+        }
+        mu / mu.sum()
+    }
+
+    /// Π(dt): row i, column j = P(mode j at t + dt | mode i at t), for the
+    /// chain that leaves mode i at rate 1/sojourn_i, to each other mode
+    /// alike (the exact exponential of its generator; unused slots stay).
+    pub fn transition(&self, dt_s: f64) -> SMatrix<f64, MAX_MODELS, MAX_MODELS> {
+        let k = self.variants.len();
+        let mut generator = SMatrix::<f64, MAX_MODELS, MAX_MODELS>::zeros();
+        if k > 1 {
+            for (i, v) in self.variants.iter().enumerate() {
+                let rate = 1.0 / v.sojourn_s;
+                for j in 0..k {
+                    generator[(i, j)] = if i == j { -rate } else { rate / (k - 1) as f64 };
+                }
+            }
+        }
+        expm(&(generator * dt_s))
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    fn two() -> MultipleModel {
+        MultipleModel::new(vec![
+            ModelVariant::base(60.0, 0.9),
+            ModelVariant {
+                noise_scale: 10.0,
+                tau_s: Some(120.0),
+                sojourn_s: 30.0,
+                initial_probability: 0.1,
+            },
+        ])
+    }
+
+    /// The two-state chain has the closed form
+    /// p₀₁(t) = a/(a+b)·(1 − e^{−(a+b)t}), a = 1/T₀, b = 1/T₁.
+    #[test]
+    fn transition_matches_the_two_state_closed_form() {
+        let mm = two();
+        let (a, b, t) = (1.0 / 60.0, 1.0 / 30.0, 7.5);
+        let pi = mm.transition(t);
+        let p01 = a / (a + b) * (1.0 - (-(a + b) * t).exp());
+        let p10 = b / (a + b) * (1.0 - (-(a + b) * t).exp());
+        assert!((pi[(0, 1)] - p01).abs() < 1e-14, "{}", pi[(0, 1)]);
+        assert!((pi[(1, 0)] - p10).abs() < 1e-14);
+        for i in 0..2 {
+            assert!((pi.row(i).sum() - 1.0).abs() < 1e-14);
+        }
+        // Composing two half steps is one whole step (a Markov chain).
+        let half = mm.transition(t / 2.0);
+        assert!((half * half - pi).abs().max() < 1e-14);
+        assert_eq!(pi[(2, 2)], 1.0);
+    }
+
+    #[test]
+    fn a_variant_scales_the_noise_and_cuts_tau() {
+        let base = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
+            tau_s: 2400.0,
+            sigma_mps2: 1.0,
+        });
+        let m = two().variants[1].apply(&base);
+        assert_eq!(
+            m.kinematics,
+            Kinematics::GaussMarkovAcceleration {
+                tau_s: 120.0,
+                sigma_mps2: 10.0
+            }
+        );
+        assert_eq!(two().variants[0].apply(&base), base);
+        let p = two().initial_probabilities();
+        assert!((p[0] - 0.9).abs() < 1e-15 && p[2] == 0.0);
+    }
+
+    /// Far out, every member's likelihood is the gross-error one; near
+    /// the centre, the member's own (ln(1 − ε) below it).
+    #[test]
+    fn contaminated_likelihood_has_both_limits() {
+        let mm = two();
+        let gross = -3.0;
+        assert!((mm.contaminated(-1e6, gross) - (0.01f64.ln() + gross)).abs() < 1e-12);
+        assert!((mm.contaminated(0.0, gross) - 0.99f64.ln()).abs() < 1e-4);
+    }
+
+    #[test]
+    fn bad_banks_are_refused() {
+        let mut mm = two();
+        mm.variants[1].sojourn_s = 0.0;
+        assert!(mm.check().is_err());
+        let mut mm = two();
+        mm.variants[0].noise_scale = f64::NAN;
+        assert!(mm.check().is_err());
+        assert!(MultipleModel::new(vec![]).check().is_err());
+        let mut mm = two();
+        mm.gross_probability = 1.0;
+        assert!(mm.check().is_err());
+        let mut mm = two();
+        mm.variants
+            .iter_mut()
+            .for_each(|v| v.initial_probability = 0.0);
+        assert!(mm.check().is_err());
+        assert!(two().check().is_ok());
+    }
+}
