@@ -16,6 +16,13 @@ use hifitime::Epoch;
 use nalgebra::Vector3;
 use thiserror::Error;
 
+/// How far beyond either end of the table [`Nominal::state_ssk_extended`]
+/// extrapolates, s: light time to a vehicle in low orbit is at most a few
+/// tens of milliseconds, so 1 s covers every echo time-tagged inside the
+/// table with room to spare, while the end polynomial's error over it
+/// stays below the table's own (a third derivative times 1 s³/6).
+pub const EDGE_EXTRAPOLATION_S: f64 = 1.0;
+
 pub use crate::nominal_csv::{NominalReadError, NominalReadErrorKind};
 
 /// The nominal state at one instant, in ECEF.
@@ -185,8 +192,27 @@ impl Nominal {
 
     /// Position, velocity and acceleration in SSK at `t_s` from lift-off.
     pub fn state_ssk(&self, t_s: f64) -> Result<PosVelAcc, OutsideNominal> {
+        self.state_ssk_within(t_s, 0.0)
+    }
+
+    /// As [`Self::state_ssk`], but up to [`EDGE_EXTRAPOLATION_S`] beyond
+    /// either end of the table the end interval's polynomial is extrapolated: a
+    /// radar echo received at the table's first instant left the vehicle a
+    /// few milliseconds before it.
+    pub fn state_ssk_extended(&self, t_s: f64) -> Result<PosVelAcc, OutsideNominal> {
+        self.state_ssk_within(t_s, EDGE_EXTRAPOLATION_S)
+    }
+
+    /// The nominal state in ECEF at `t_s`, extrapolated as
+    /// [`Self::state_ssk_extended`] just outside the table.
+    pub fn state_at_s_extended(&self, t_s: f64) -> Result<NominalState, OutsideNominal> {
+        let (r, v, a) = self.state_ssk_extended(t_s)?;
+        Ok(self.to_ecef(t_s, r, v, a))
+    }
+
+    fn state_ssk_within(&self, t_s: f64, margin_s: f64) -> Result<PosVelAcc, OutsideNominal> {
         let (start_s, end_s) = self.span_s();
-        if !(t_s >= start_s && t_s <= end_s) {
+        if !(t_s >= start_s - margin_s && t_s <= end_s + margin_s) {
             return Err(OutsideNominal {
                 t_s,
                 start_s,
@@ -215,12 +241,16 @@ impl Nominal {
     /// The nominal state in ECEF at `t_s` from lift-off.
     pub fn state_at_s(&self, t_s: f64) -> Result<NominalState, OutsideNominal> {
         let (r, v, a) = self.state_ssk(t_s)?;
-        Ok(NominalState {
+        Ok(self.to_ecef(t_s, r, v, a))
+    }
+
+    fn to_ecef(&self, t_s: f64, r: Vector3<f64>, v: Vector3<f64>, a: Vector3<f64>) -> NominalState {
+        NominalState {
             t_s,
             r_ecef_m: self.ssk.position_to_ecef(&r),
             v_ecef_mps: self.ssk.vector_to_ecef(&v),
             a_ecef_mps2: self.ssk.vector_to_ecef(&a),
-        })
+        }
     }
 }
 

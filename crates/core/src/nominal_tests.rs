@@ -173,3 +173,26 @@ fn written_csv_reads_back_to_the_same_table() {
         assert!((back.site().azimuth_rad - n.site().azimuth_rad).abs() < 1e-15);
     }
 }
+
+/// Just outside the table the end arc's cubic is extrapolated: the arcs
+/// are cubics, so the closed form holds there too; beyond the margin the
+/// table refuses, and the plain accessor never extrapolates.
+#[test]
+fn extends_the_end_arcs_by_the_margin_only() {
+    let n = shipped();
+    for t in [-0.4, -EDGE_EXTRAPOLATION_S, 100.7] {
+        let (r, v, _) = n.state_ssk_extended(t).unwrap();
+        let (r_true, v_true) = arcs(t);
+        assert!(
+            (r - r_true).norm() < 1e-9,
+            "t = {t}: {}",
+            (r - r_true).norm()
+        );
+        assert!((v - v_true).norm() < 1e-9);
+        assert!(n.state_ssk(t).is_err());
+        let e = n.state_at_s_extended(t).unwrap();
+        assert!((e.r_ecef_m - n.ssk().position_to_ecef(&r_true)).norm() < 1e-6);
+    }
+    assert!(n.state_ssk_extended(-1.01).is_err());
+    assert!(n.state_ssk_extended(101.5).is_err());
+}

@@ -116,7 +116,7 @@ impl RadarModel {
         );
         let outside = std::cell::Cell::new(None);
         let vehicle = |tau: f64| -> Option<VehicleState> {
-            match nominal.state_at_s(t_s - tau) {
+            match nominal.state_at_s_extended(t_s - tau) {
                 Ok(n) => Some(VehicleState {
                     r_ecef_m: n.r_ecef_m + m * (dr - dv * tau + da * (0.5 * tau * tau)),
                     v_ecef_mps: n.v_ecef_mps + m * (dv - da * tau),

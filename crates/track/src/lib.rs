@@ -37,6 +37,7 @@
 //! ```
 #![forbid(unsafe_code)]
 
+pub mod acquisition;
 pub mod any;
 pub mod channels;
 pub mod config;

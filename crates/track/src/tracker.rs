@@ -1,6 +1,7 @@
 //! The tracking pipeline for one mode: measurements in, one at a time, in
 //! time order; dispositions, reports and the final state out.
 
+use crate::acquisition::Acquisition;
 use crate::channels::{ChannelKey, Channels};
 use crate::config::Mode;
 use crate::input::{Measurement, Payload};
@@ -29,6 +30,7 @@ pub struct Tracker<'a, const N: usize> {
     last_epoch: HashMap<ChannelKey, Epoch>,
     window: FlightWindow,
     tuning: Tuning,
+    acquisition: Acquisition,
     next_report_s: f64,
     deviations: Vec<DeviationRow>,
     trajectory: Vec<TrajectoryRow>,
@@ -53,6 +55,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             last_epoch: HashMap::new(),
             window: FlightWindow::of_nominal(setup.nominal),
             tuning,
+            acquisition: Acquisition::default(),
             next_report_s: 0.0,
             deviations: Vec::new(),
             trajectory: Vec::new(),
@@ -162,10 +165,16 @@ impl<'a, const N: usize> Tracker<'a, N> {
             nominal: self.setup.nominal,
             layout: &self.layout,
         };
-        let d = match self.tuning.dynamics(self.setup.nominal, t_s) {
+        let mut d = match self.tuning.dynamics(self.setup.nominal, t_s) {
             Some(dynamics) => self.filter.process_with(id, &obs, &ctx, &dynamics),
             None => self.filter.process(id, &obs, &ctx),
         };
+        if self.acquisition.widen(&mut self.filter, &d) {
+            // The prior was contradicted: the same measurement again, at
+            // the same epoch, against the widened covariance.
+            d = self.filter.process(id, &obs, &ctx);
+        }
+        self.acquisition.count(&d);
         self.after_update(t_s);
         let (kind, reason) = match &d.outcome {
             Ok(()) => (DispositionKind::Used, String::new()),
