@@ -66,9 +66,15 @@ pub enum GateChoice {
     },
 }
 
-/// Default floor of the deviation-acceleration σ, m/s² (Ascent choice:
-/// well below the thrust-scaled part in powered flight).
-pub const DEFAULT_ACCELERATION_FLOOR_MPS2: f64 = 0.02;
+/// Default floor of the deviation-acceleration σ, m/s²: what remains when
+/// the nominal coasts (|f| ≈ 0), where the gravity model of the
+/// prediction leaves only micro-g errors (the point-mass gradient's
+/// second-order and J2 terms over a few km of deviation: ~1e-5 m/s²,
+/// smooth, and largely absorbed by the acceleration state). On Orekit's
+/// coasting arc (testdata/peer-ballistic) 0.02 gave 8.8 m / 0.74 m/s RMS,
+/// 1e-5 gave 1.24 m / 0.0086 m/s, 1e-6 1.27 m / 0.0063 m/s (docs/fusion.md);
+/// in powered flight the thrust-scaled part is 1e5 times larger.
+pub const DEFAULT_ACCELERATION_FLOOR_MPS2: f64 = 1e-6;
 /// Default relative σ of the deviation acceleration (along the thrust, in
 /// plane normal, across), from 80 dispersed launches of the default
 /// scenario: along 0.8–4.4 %, normal 0.4–1.3 %, across 0.3 % of |f|
