@@ -266,9 +266,12 @@ mod tests {
     #[test]
     fn contaminated_likelihood_has_both_limits() {
         let mm = two();
-        let gross = -3.0;
+        let gross = -30.0;
         assert!((mm.contaminated(-1e6, gross) - (0.01f64.ln() + gross)).abs() < 1e-12);
-        assert!((mm.contaminated(0.0, gross) - 0.99f64.ln()).abs() < 1e-4);
+        assert!((mm.contaminated(0.0, gross) - 0.99f64.ln()).abs() < 1e-12);
+        // Where both weigh equally: ln(2·0.99·e⁰) at member = ln(0.01/0.99) + gross.
+        let tie = (0.01f64 / 0.99).ln() + gross;
+        assert!((mm.contaminated(tie, gross) - (tie + (2.0f64 * 0.99).ln())).abs() < 1e-12);
     }
 
     #[test]
