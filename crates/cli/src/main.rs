@@ -68,7 +68,8 @@ enum Command {
         #[arg(long, default_value_t = 1)]
         seed: u64,
     },
-    /// Process recorded measurements: the report set, without truth columns.
+    /// Process recorded measurements: the report set, with truth columns
+    /// and consistency when `--truth` gives the true trajectory.
     Process {
         /// Scenario TOML for the filter tuning (default: the default scenario's).
         #[arg(long)]
@@ -100,6 +101,10 @@ enum Command {
         /// Reference state for the first orbit (CCSDS OPM, ITRF or TOD).
         #[arg(long)]
         reference: Option<PathBuf>,
+        /// True trajectory: a nominal-style CSV (`# frame:` SSK or ECEF) or
+        /// `t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps` in ECEF.
+        #[arg(long)]
+        truth: Option<PathBuf>,
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
@@ -251,6 +256,7 @@ fn main() -> ExitCode {
             epoch,
             mode,
             reference,
+            truth,
             out,
         } => {
             let inputs = ascent_track::process::FileInputs {
@@ -262,6 +268,7 @@ fn main() -> ExitCode {
                 pvt,
                 epoch: None,
                 reference,
+                truth,
             };
             process_command(scenario, inputs, epoch, mode, out)
         }

@@ -47,7 +47,8 @@ pub struct ProcessArgs {
     pub out: PathBuf,
 }
 
-/// Processes recorded measurements and writes the report set (no truth).
+/// Processes recorded measurements and writes the report set (with the
+/// truth columns when `--truth` gave one).
 pub fn process(args: ProcessArgs) -> Result<(), String> {
     let scenario = load_scenario(args.scenario.as_deref())?;
     let modes = match args.mode {
@@ -68,7 +69,7 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         scenario: scenario.name.clone(),
         seed: None,
         outputs: processed.outputs,
-        truth: false,
+        truth: args.inputs.truth.is_some(),
     };
     write_report_set(&args.out, &set).map_err(|e| e.to_string())?;
     say!("{}", summary_table(&set));

@@ -59,6 +59,8 @@ fn mode(out: &TrackOutput) -> Value {
         "consistency": {
             "nees_mean": num(out.consistency.nees_mean),
             "nis_mean": num(out.consistency.nis_mean),
+            "beyond_3sigma_share": num(out.consistency.beyond_3sigma_share),
+            "axis_z2_mean": out.consistency.axis_z2_mean.map(|a| a.to_vec()),
         },
         "timing": {
             "process_s": num(Some(out.timing.process_s)),

@@ -261,6 +261,8 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
         consistency: Consistency {
             nees_mean: truth.then_some(6.3),
             nis_mean: Some(1.04),
+            beyond_3sigma_share: truth.then_some(0.02),
+            axis_z2_mean: truth.then_some([1.1, 0.9, 1.0, 1.05, 0.95, 1.0]),
         },
         recoveries_s: vec![],
         timing: Timing {

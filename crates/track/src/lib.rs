@@ -55,6 +55,7 @@ pub mod setup;
 pub mod stage1;
 pub mod stream;
 pub mod tracker;
+pub mod truth_csv;
 pub mod tuning;
 
 pub use config::{GateChoice, Mode, TrackConfig};

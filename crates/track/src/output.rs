@@ -14,6 +14,14 @@ pub struct Consistency {
     pub nees_mean: Option<f64>,
     /// Mean NIS per degree of freedom over used measurements.
     pub nis_mean: Option<f64>,
+    /// Share of the reports with the error beyond 3σ on any NSSK axis
+    /// (position or velocity; with a truth).
+    #[serde(default)]
+    pub beyond_3sigma_share: Option<f64>,
+    /// Mean (error/σ)² per NSSK axis over the reports, x, y, z, vx, vy,
+    /// vz (1 each when consistent; with a truth).
+    #[serde(default)]
+    pub axis_z2_mean: Option<[f64; 6]>,
 }
 
 /// Wall-clock cost of the run (not part of any test).

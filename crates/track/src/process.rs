@@ -32,6 +32,9 @@ pub struct FileInputs {
     pub epoch: Option<Epoch>,
     /// A reference state (CCSDS OPM) whose first orbit the estimate is compared with.
     pub reference: Option<PathBuf>,
+    /// The true trajectory ([`crate::truth_csv`]): errors, error/σ and NEES
+    /// in every report.
+    pub truth: Option<PathBuf>,
 }
 
 /// A file that could not be used, or a mode that lacks its inputs.
@@ -123,13 +126,20 @@ pub fn process_files(
         }
         None => None,
     };
+    let truth = match &inputs.truth {
+        Some(path) => Some(
+            crate::truth_csv::read_truth(&read(path)?, &name(path), &nominal)
+                .map_err(|e| ProcessError(e.0))?,
+        ),
+        None => None,
+    };
     let setup = Setup {
         nominal: &nominal,
         stations: &stations,
         gnss: gnss.as_ref(),
         config,
         radar_options: Default::default(),
-        truth: None,
+        truth: truth.as_ref(),
         reference_orbit,
         keep_records: true,
     };

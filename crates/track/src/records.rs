@@ -53,6 +53,20 @@ pub struct DeviationRow {
 }
 
 impl DeviationRow {
+    /// (estimate − truth)/σ on each NSSK axis, position then velocity;
+    /// `None` without a full truth.
+    pub fn error_over_sigma(&self) -> Option<[f64; 6]> {
+        let axes = [
+            (self.dx_m, self.true_dx_m?, self.sx_m),
+            (self.dy_m, self.true_dy_m?, self.sy_m),
+            (self.dz_m, self.true_dz_m?, self.sz_m),
+            (self.dvx_mps, self.true_dvx_mps?, self.svx_mps),
+            (self.dvy_mps, self.true_dvy_mps?, self.svy_mps),
+            (self.dvz_mps, self.true_dvz_mps?, self.svz_mps),
+        ];
+        Some(axes.map(|(est, truth, s)| (est - truth) / s))
+    }
+
     /// Whether the true position deviation lies within `k` σ of the
     /// estimate on every NSSK axis; `None` without a truth.
     pub fn truth_within_sigmas(&self, k: f64) -> Option<bool> {

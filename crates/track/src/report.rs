@@ -58,10 +58,8 @@ pub fn deviation_row<const N: usize>(
     let s = (j * p * j.transpose())
         .diagonal()
         .map(|v| v.max(0.0).sqrt());
-    let truth_ssk = match truth {
-        Some(t) => Some(true_deviation_ssk(nominal, t, t_s)?),
-        None => None,
-    };
+    // A truth that does not cover the report time leaves its columns empty.
+    let truth_ssk = truth.and_then(|t| true_deviation_ssk(nominal, t, t_s).ok());
     let truth_nssk = truth_ssk.map(|t| j * t);
     let nees = truth_ssk.and_then(|t| {
         let e = x - t;
@@ -152,10 +150,7 @@ pub fn cutoff_and_orbit<const N: usize>(
     t_s: f64,
 ) -> Result<(CutoffSummary, Option<OrbitSummary>), TrackError> {
     let (r, v, p) = ecef_estimate(filter, nominal, t_s)?;
-    let true_state = match truth {
-        Some(t) => Some(t.state_at_s(t_s)?),
-        None => None,
-    };
+    let true_state = truth.and_then(|t| t.state_at_s(t_s).ok());
     let cutoff = CutoffSummary {
         t_s,
         position_error_m: true_state.map(|s| (r - s.r_ecef_m).norm()),

@@ -37,6 +37,7 @@ pub struct Tracker<'a, const N: usize> {
     records: Vec<MeasurementRecord>,
     counts: MeasurementCounts,
     nees: (f64, usize),
+    scored: ScoredReports,
     nis: (f64, usize),
     busy_s: f64,
 }
@@ -62,6 +63,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             records: Vec::new(),
             counts: MeasurementCounts::default(),
             nees: (0.0, 0),
+            scored: ScoredReports::default(),
             nis: (0.0, 0),
             busy_s: 0.0,
         };
@@ -260,6 +262,9 @@ impl<'a, const N: usize> Tracker<'a, N> {
             self.nees.0 += nees;
             self.nees.1 += 1;
         }
+        if let Some(z) = row.error_over_sigma() {
+            self.scored.add(&z);
+        }
         self.deviations.push(row);
     }
 
@@ -331,6 +336,8 @@ impl<'a, const N: usize> Tracker<'a, N> {
             consistency: Consistency {
                 nees_mean: (self.nees.1 > 0).then(|| self.nees.0 / self.nees.1 as f64),
                 nis_mean: (self.nis.1 > 0).then(|| self.nis.0 / self.nis.1 as f64),
+                beyond_3sigma_share: self.scored.beyond_share(),
+                axis_z2_mean: self.scored.axis_mean(),
             },
             recoveries_s,
             timing: Timing {
@@ -361,5 +368,32 @@ impl Outcome {
             channel: None,
             disposition: None,
         }
+    }
+}
+
+/// Reports scored against a truth: (error/σ)² sums per axis, and how many
+/// had an axis beyond 3σ.
+#[derive(Debug, Clone, Copy, Default)]
+struct ScoredReports {
+    z2: [f64; 6],
+    beyond: usize,
+    count: usize,
+}
+
+impl ScoredReports {
+    fn add(&mut self, z: &[f64; 6]) {
+        for (sum, v) in self.z2.iter_mut().zip(z) {
+            *sum += v * v;
+        }
+        self.beyond += z.iter().any(|v| v.abs() > 3.0) as usize;
+        self.count += 1;
+    }
+
+    fn beyond_share(&self) -> Option<f64> {
+        (self.count > 0).then(|| self.beyond as f64 / self.count as f64)
+    }
+
+    fn axis_mean(&self) -> Option<[f64; 6]> {
+        (self.count > 0).then(|| self.z2.map(|s| s / self.count as f64))
     }
 }

@@ -1,0 +1,207 @@
+//! Data no one here made, through `ascent process` with the defaults:
+//! a real Falcon 9 ascent (CRS-9) tracked against another real flight as
+//! its nominal (CRS-8), and Orekit's coasting arc scored against Orekit's
+//! own truth and result (testdata/realascent, testdata/peer-ballistic).
+//! The bounds are what the filter achieves now with a margin; where the
+//! goal of issue 16 is tighter, the comment says so.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_track::process::{process_files, FileInputs};
+use ascent_track::records::DispositionKind;
+use ascent_track::{Mode, ReceiverModel, TrackConfig, TrackOutput};
+use std::collections::HashSet;
+use std::path::PathBuf;
+
+fn data(case: &str, file: &str) -> PathBuf {
+    PathBuf::from(env!("CARGO_MANIFEST_DIR"))
+        .join("../testdata")
+        .join(case)
+        .join(file)
+}
+
+fn rows(path: &PathBuf) -> Vec<Vec<String>> {
+    std::fs::read_to_string(path)
+        .unwrap()
+        .lines()
+        .filter(|l| !l.starts_with('#'))
+        .skip(1)
+        .map(|l| l.split(',').map(str::to_string).collect())
+        .collect()
+}
+
+fn crs9(mode: Mode) -> TrackOutput {
+    let case = "realascent/crs8_crs9";
+    let inputs = FileInputs {
+        nominal: data(case, "nominal.csv"),
+        stations: data(case, "stations.csv"),
+        radar: vec![data(case, "radar.csv")],
+        pvt: (mode == Mode::Loose).then(|| data(case, "pvt.csv")),
+        truth: Some(data(case, "truth.csv")),
+        ..FileInputs::default()
+    };
+    let config = TrackConfig::default();
+    let mut out = process_files(&inputs, &[mode], &config, &ReceiverModel::default()).unwrap();
+    out.outputs.remove(0)
+}
+
+/// (time, station) of every injected gross error.
+fn gross() -> HashSet<(i64, String)> {
+    rows(&data("realascent/crs8_crs9", "gross.csv"))
+        .into_iter()
+        .map(|r| {
+            (
+                (r[0].parse::<f64>().unwrap() * 1e3).round() as i64,
+                r[1].clone(),
+            )
+        })
+        .collect()
+}
+
+/// Good measurements rejected and the longest run of them on one channel,
+/// per kind (radar, pvt); gross errors used.
+fn rejections(out: &TrackOutput) -> ([(usize, usize, usize); 2], usize) {
+    let gross = gross();
+    let mut counts = [(0, 0, 0); 2];
+    let mut runs: std::collections::HashMap<String, usize> = Default::default();
+    let mut gross_used = 0;
+    for m in &out.measurements {
+        let station = m.channel.strip_prefix("radar:");
+        let key = (
+            (m.t_s * 1e3).round() as i64,
+            station.unwrap_or("").to_string(),
+        );
+        if station.is_some() && gross.contains(&key) {
+            gross_used += (m.disposition == DispositionKind::Used) as usize;
+            continue;
+        }
+        if m.disposition == DispositionKind::RejectedStage1 {
+            continue;
+        }
+        let c = &mut counts[station.is_none() as usize];
+        let rejected = m.disposition != DispositionKind::Used;
+        c.0 += 1;
+        c.1 += rejected as usize;
+        let run = runs.entry(m.channel.clone()).or_default();
+        *run = if rejected { *run + 1 } else { 0 };
+        c.2 = c.2.max(*run);
+    }
+    (counts, gross_used)
+}
+
+/// Radar only on CRS-9: consistent (the issue's goal NEES ≤ 9 on the six
+/// NSSK axes; the full 6 × 6 NEES here is 6.1), good radar data kept
+/// (goal ≤ 1.5 %: 0.9 %), no lock-out, every gross error rejected.
+#[test]
+fn radar_tracks_a_real_flight_it_was_not_tuned_on() {
+    let out = crs9(Mode::Radar);
+    let c = out.consistency;
+    let nees = c.nees_mean.unwrap();
+    let beyond = c.beyond_3sigma_share.unwrap();
+    let ([(good, rejected, run), _], gross_used) = rejections(&out);
+    eprintln!("CRS-9 radar: NEES {nees:.2}, beyond 3σ {beyond:.3}, {rejected} of {good} good rejected, longest run {run}");
+    assert!(nees < 9.0, "NEES {nees}");
+    assert!(beyond <= 0.07, "{beyond}");
+    assert!((rejected as f64) < 0.015 * good as f64);
+    assert!(run < 10 && gross_used == 0);
+}
+
+/// Radar and receiver fixes on CRS-9: no lock-out of the receiver (the
+/// fixed model rejected 81 % of the fixes), every gross error rejected.
+/// Short of the goal: NEES 11.2 (goal 9), 16 % of reports beyond 3σ (goal
+/// 5 %), 2.3 % of fixes rejected (goal 2 %), mostly the receiver's
+/// cross-plane bias (docs/fusion.md).
+#[test]
+fn loose_does_not_lock_out_the_receiver_on_a_real_flight() {
+    let out = crs9(Mode::Loose);
+    let nees = out.consistency.nees_mean.unwrap();
+    let ([_, (fixes, rejected, run)], gross_used) = rejections(&out);
+    eprintln!(
+        "CRS-9 loose: NEES {nees:.2}, {rejected} of {fixes} fixes rejected, longest run {run}"
+    );
+    assert!(nees < 14.0, "NEES {nees}");
+    assert!(
+        (rejected as f64) < 0.03 * fixes as f64,
+        "{rejected} of {fixes}"
+    );
+    assert!(run < 10 && gross_used == 0);
+}
+
+/// Orekit's coasting arc, radar only: at least as accurate as Orekit's
+/// own EKF over 300–600 s (1.277 m, 0.00718 m/s), and no good row lost
+/// at acquisition though the nominal starts 509 m and 9 m/s off.
+#[test]
+fn a_coasting_arc_is_tracked_as_well_as_orekit_does() {
+    let case = "peer-ballistic";
+    let inputs = FileInputs {
+        nominal: data(case, "nominal.csv"),
+        stations: data(case, "stations.csv"),
+        radar: vec![data(case, "radar.csv")],
+        ..FileInputs::default()
+    };
+    let out = process_files(
+        &inputs,
+        &[Mode::Radar],
+        &TrackConfig::default(),
+        &ReceiverModel::default(),
+    )
+    .unwrap()
+    .outputs
+    .remove(0);
+    let truth: Vec<[f64; 7]> = rows(&data(case, "truth.csv"))
+        .iter()
+        .map(|r| std::array::from_fn(|k| r[k].parse().unwrap()))
+        .collect();
+    let (mut ep, mut ev, mut n) = (0.0, 0.0, 0);
+    for row in out
+        .trajectory
+        .iter()
+        .filter(|r| (300.0..=600.0).contains(&r.t_s))
+    {
+        let t = truth
+            .iter()
+            .find(|t| (t[0] - row.t_s).abs() < 1e-6)
+            .unwrap();
+        let dp = [row.x_m - t[1], row.y_m - t[2], row.z_m - t[3]];
+        let dv = [row.vx_mps - t[4], row.vy_mps - t[5], row.vz_mps - t[6]];
+        ep += dp.iter().map(|v| v * v).sum::<f64>();
+        ev += dv.iter().map(|v| v * v).sum::<f64>();
+        n += 1;
+    }
+    let (pos_rms, vel_rms) = ((ep / n as f64).sqrt(), (ev / n as f64).sqrt());
+    // Gross flags from Orekit's own file: (time, station) → range or angles gross.
+    let flagged: HashSet<(i64, String)> = rows(&data(case, "meas_clean.csv"))
+        .into_iter()
+        .filter(|r| r[8] == "1" || r[9] == "1" || r[8] == "True" || r[9] == "True")
+        .map(|r| {
+            (
+                (r[0].parse::<f64>().unwrap() * 1e3).round() as i64,
+                r[1].clone(),
+            )
+        })
+        .collect();
+    let good_rejected: Vec<f64> = out
+        .measurements
+        .iter()
+        .filter(|m| m.disposition != DispositionKind::Used)
+        .filter(|m| {
+            let station = m.channel.trim_start_matches("radar:").to_string();
+            !flagged.contains(&((m.t_s * 1e3).round() as i64, station))
+        })
+        .map(|m| m.t_s)
+        .collect();
+    eprintln!(
+        "peer arc: {pos_rms:.3} m, {vel_rms:.5} m/s RMS; {} good rows rejected, first at {:?} s",
+        good_rejected.len(),
+        good_rejected.first()
+    );
+    assert_eq!(flagged.len(), 36, "Orekit's file flags 36 gross rows");
+    assert!(
+        pos_rms <= 1.277 && vel_rms <= 0.00718,
+        "{pos_rms} {vel_rms}"
+    );
+    assert!(
+        good_rejected.iter().all(|&t| t >= 10.0),
+        "{good_rejected:?}"
+    );
+    assert!(good_rejected.len() <= 20, "{}", good_rejected.len());
+}
