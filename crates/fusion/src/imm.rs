@@ -159,7 +159,8 @@ impl MultipleModel {
             }
         }
         let eps = self.gross_probability;
-        if !(eps > 0.0 && eps < 1.0) || !(self.gross_scale > 1.0 && self.gross_scale.is_finite()) {
+        let eps_ok = eps > 0.0 && eps < 1.0;
+        if !(eps_ok && self.gross_scale > 1.0 && self.gross_scale.is_finite()) {
             return Err(FusionError::Config {
                 what: "gross-error probability (0, 1) or scale (> 1)",
                 value: if eps > 0.0 && eps < 1.0 {
@@ -170,7 +171,7 @@ impl MultipleModel {
             });
         }
         let total: f64 = self.variants.iter().map(|v| v.initial_probability).sum();
-        if !(total > 0.0) {
+        if total.is_nan() || total <= 0.0 {
             return Err(FusionError::Config {
                 what: "sum of the models' initial probabilities",
                 value: total,

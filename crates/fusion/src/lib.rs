@@ -10,6 +10,7 @@
 //! * [`gate`] — per-channel rejection and the [`gate::Disposition`] every
 //!   measurement ends with; [`guard`] — recovery from lock-out;
 //! * [`imm`] — an interacting multiple model over process-noise levels;
+//! * [`noise`] — measurement noise estimated from the innovations;
 //! * [`smoother`] — RTS over a recorded [`history::History`];
 //! * [`consistency`] and [`chi2`] — NEES/NIS and χ² quantiles.
 //!
@@ -70,6 +71,7 @@ pub mod guard;
 pub mod history;
 pub mod imm;
 mod kinematics;
+pub mod noise;
 pub mod process;
 mod small_chol;
 pub mod smoother;
@@ -85,6 +87,7 @@ pub use gate::{ChannelId, Disposition, Gate, GateConfig, RejectReason};
 pub use guard::{LockoutGuard, Recovery, RecoveryRule};
 pub use history::History;
 pub use imm::{ModelVariant, MultipleModel};
+pub use noise::NoiseAdaptation;
 pub use process::{ClockModel, GaussMarkov, Kinematics, ProcessModel};
 pub use smoother::{Smoothed, Smoother};
 pub use state::StateLayout;

@@ -227,6 +227,10 @@ pub struct TrackConfig {
     pub gravity_gradient: bool,
     /// The manoeuvring member of the multiple-model bank.
     pub manoeuvre: ManoeuvreConfig,
+    /// Estimate each channel's measurement noise from its innovations and
+    /// scale R where it was given more than 2× too small
+    /// ([`ascent_fusion::noise`]).
+    pub adapt_measurement_noise: bool,
 }
 
 impl Default for TrackConfig {
@@ -254,6 +258,7 @@ impl Default for TrackConfig {
             gate: GateChoice::Component { k: 3.0 },
             gravity_gradient: true,
             manoeuvre: ManoeuvreConfig::default(),
+            adapt_measurement_noise: true,
         }
     }
 }

@@ -351,6 +351,11 @@ impl Tuning {
         if let Some(models) = self.bank() {
             filter.set_models(models)?;
         }
+        filter.set_noise_adaptation(
+            self.config
+                .adapt_measurement_noise
+                .then(ascent_fusion::NoiseAdaptation::default),
+        );
         Ok(filter)
     }
 

@@ -117,8 +117,8 @@ impl<const N: usize> Bank<N> {
         if !best.is_finite() {
             return;
         }
-        for j in 0..k {
-            self.mu[j] = (self.mu[j] * (log_likelihood[j] - best).exp()).max(MU_FLOOR);
+        for (mu, l) in self.mu.iter_mut().zip(log_likelihood).take(k) {
+            *mu = (*mu * (l - best).exp()).max(MU_FLOOR);
         }
         let total = self.mu.sum();
         self.mu /= total;

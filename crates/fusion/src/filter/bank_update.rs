@@ -90,10 +90,10 @@ impl<const N: usize> Filter<N> {
         };
         let mut members: [Option<Prepared<N, M>>; MAX_MODELS] = [None, None, None];
         let mut nu = SVector::<f64, M>::zeros();
-        for j in 0..bank.k() {
+        for (j, member) in members.iter_mut().enumerate().take(bank.k()) {
             let prep = prepare::<N, M>(&bank.p[j], &bank.lin[j])?;
             nu += prep.nu * bank.mu[j];
-            members[j] = Some(prep);
+            *member = Some(prep);
         }
         let mut v = SMatrix::<f64, M, M>::zeros();
         for (prep, mu) in members.iter().flatten().zip(bank.mu.iter()) {

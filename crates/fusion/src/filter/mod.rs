@@ -9,6 +9,7 @@ use crate::gate::{ChannelId, CompiledGate, Disposition, GateConfig, RejectReason
 use crate::guard::{GuardState, LockoutGuard};
 use crate::history::History;
 use crate::imm::MultipleModel;
+use crate::noise::{NoiseAdaptation, NoiseEstimate};
 use crate::process::ProcessModel;
 use crate::state::StateLayout;
 use crate::stats::ChannelStats;
@@ -25,6 +26,7 @@ struct Slot<const N: usize> {
     channel: Box<dyn Channel<N>>,
     gate: CompiledGate,
     stats: ChannelStats,
+    noise: NoiseEstimate,
 }
 
 /// The estimator of the deviation state, N = `layout.dim()`.
@@ -46,6 +48,8 @@ pub struct Filter<const N: usize> {
     /// The interacting-multiple-model bank, when one is set; `x`, `p` are
     /// then its mixture.
     bank: Option<Box<Bank<N>>>,
+    /// Measurement noise from the innovations ([`crate::noise`]), if on.
+    noise: Option<NoiseAdaptation>,
 }
 
 impl<const N: usize> Filter<N> {
@@ -81,7 +85,21 @@ impl<const N: usize> Filter<N> {
             history: None,
             scratch: Linearization::default(),
             bank: None,
+            noise: None,
         })
+    }
+
+    /// Estimates each channel's measurement noise from its innovations
+    /// and scales R where it was given too small ([`crate::noise`]);
+    /// `None` (the default) keeps R as the channels give it.
+    pub fn set_noise_adaptation(&mut self, adaptation: Option<NoiseAdaptation>) {
+        self.noise = adaptation;
+    }
+
+    /// The factor on R of observation component `component` of channel
+    /// `id` (1 when R is as the channel gives it).
+    pub fn noise_scale(&self, id: ChannelId, component: usize) -> Option<f64> {
+        self.slots.get(id.0).map(|s| s.noise.scale(component))
     }
 
     /// Runs the filter from now on as an interacting multiple model over
@@ -117,6 +135,7 @@ impl<const N: usize> Filter<N> {
             channel,
             gate,
             stats: ChannelStats::default(),
+            noise: NoiseEstimate::default(),
         });
         self.guard_state.add_channel();
         Ok(ChannelId(self.slots.len() - 1))
@@ -251,7 +270,8 @@ impl<const N: usize> Filter<N> {
         obs: &Observation,
         ctx: &Context<'_>,
     ) -> Result<(), RejectReason> {
-        let channel = &self.slots[i].channel;
+        let slot = &mut self.slots[i];
+        let channel = &slot.channel;
         self.scratch = Linearization::default();
         channel
             .linearize(obs, ctx, &self.x, &mut self.scratch)
@@ -259,6 +279,16 @@ impl<const N: usize> Filter<N> {
         if !linearization_is_finite(&self.scratch) {
             return Err(RejectReason::NotFinite);
         }
+        let noise = match self.noise {
+            Some(cfg) => {
+                // The innovation differences and R as the channel gives them.
+                let p = prediction_variances(&self.p, &self.scratch);
+                slot.noise.record(&cfg, obs.epoch, &self.scratch, &p);
+                slot.noise.apply(&mut self.scratch);
+                Some(&slot.noise)
+            }
+            None => None,
+        };
         let Some(bank) = &mut self.bank else {
             return Ok(());
         };
@@ -273,6 +303,9 @@ impl<const N: usize> Filter<N> {
             }
             if lin.dim != self.scratch.dim || lin.component != self.scratch.component {
                 return Err(RejectReason::BadDimension(lin.dim));
+            }
+            if let Some(noise) = noise {
+                noise.apply(lin);
             }
         }
         Ok(())
@@ -429,6 +462,21 @@ fn times_transpose<const N: usize>(
         }
     }
     out
+}
+
+/// H P Hᵀ of each row of `lin` (rows ≥ dim: 0).
+fn prediction_variances<const N: usize>(
+    p: &SMatrix<f64, N, N>,
+    lin: &Linearization<N>,
+) -> [f64; crate::channel::MAX_OBS_DIM] {
+    std::array::from_fn(|q| {
+        if q < lin.dim {
+            let h = lin.h.row(q);
+            (h * p * h.transpose())[(0, 0)]
+        } else {
+            0.0
+        }
+    })
 }
 
 fn linearization_is_finite<const N: usize>(lin: &Linearization<N>) -> bool {
