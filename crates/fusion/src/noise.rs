@@ -33,9 +33,13 @@ const MEDIAN_TO_VARIANCE: f64 = 1.0 / (0.674_489_750_196_081_7 * 0.674_489_750_1
 /// Parameters of the adaptation.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct NoiseAdaptation {
-    /// λ above which R is scaled: 4 (σ more than twice too small; a
+    /// λ above which R is scaled: 10 (σ more than 3.2× too small). A
     /// channel that dominates the estimate makes its successive
-    /// innovations correlated, which can read as up to 3).
+    /// innovations correlated, which can read as up to 3; and while the
+    /// filter is wrong and being pulled between stations their
+    /// innovations jump too: at 4, the default launch with Baikonur's
+    /// ranges 1 km long from lift-off recovered at 320 s instead of 212 s.
+    /// A σ up to 3× too small is left to the gate and the guard.
     pub threshold: f64,
     /// Largest factor on R (400: σ × 20).
     pub max_scale: f64,
@@ -47,7 +51,7 @@ pub struct NoiseAdaptation {
 impl Default for NoiseAdaptation {
     fn default() -> Self {
         Self {
-            threshold: 4.0,
+            threshold: 10.0,
             max_scale: 400.0,
             max_gap_s: 5.0,
         }
@@ -142,8 +146,10 @@ mod tests {
     use rand_distr::{Distribution, Normal};
 
     fn lin(nu: f64, r: f64) -> Linearization<6> {
-        let mut l = Linearization::<6>::default();
-        l.dim = 1;
+        let mut l = Linearization::<6> {
+            dim: 1,
+            ..Default::default()
+        };
         l.innovation[0] = nu;
         l.r[(0, 0)] = r;
         l
@@ -198,9 +204,11 @@ mod tests {
         let mut e = NoiseEstimate::default();
         e.scale[0] = 4.0;
         e.scale[1] = 9.0;
-        let mut l = Linearization::<6>::default();
-        l.dim = 2;
-        l.component = [0, 1, 0, 0, 0, 0];
+        let mut l = Linearization::<6> {
+            dim: 2,
+            component: [0, 1, 0, 0, 0, 0],
+            ..Default::default()
+        };
         l.r[(0, 0)] = 1.0;
         l.r[(1, 1)] = 1.0;
         l.r[(0, 1)] = 0.5;

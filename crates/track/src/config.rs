@@ -228,7 +228,7 @@ pub struct TrackConfig {
     /// The manoeuvring member of the multiple-model bank.
     pub manoeuvre: ManoeuvreConfig,
     /// Estimate each channel's measurement noise from its innovations and
-    /// scale R where it was given more than 2× too small
+    /// scale R where its σ was given more than 3.2× too small
     /// ([`ascent_fusion::noise`]).
     pub adapt_measurement_noise: bool,
 }
