@@ -7,7 +7,7 @@
 //! Per channel and observation component, the filter keeps the last
 //! [`WINDOW`] differences of successive innovations. A difference cancels
 //! what the innovations share from one epoch to the next (the state's
-//! error, a bias) and keeps the white part: E[Δν²] ≈ 2R + p, p the two
+//! error, a bias) and keeps the white part: the mean of Δν² is ≈ 2R + p, p the two
 //! epochs' prediction variances H P⁻ Hᵀ (a consistent filter's
 //! innovations are white). The robust mean (median, so gross errors do
 //! not count) of Δν²/(2R + p) is ρ; R too small by λ gives

@@ -6,6 +6,7 @@
 //! end exactly on every event); the result is written in ECEF.
 
 use crate::atmosphere::air;
+use crate::variation::{Burner, Variation};
 use crate::vehicle::{Stage, Vehicle};
 use ascent_core::earth::{Ellipsoid, WGS84};
 use ascent_core::frames::{LaunchSite, LiftoffInertial};
@@ -100,6 +101,9 @@ pub struct Ascent {
     pub guidance: Guidance,
     /// Steering errors (zero for the nominal).
     pub offsets: SteeringOffsets,
+    /// Throttle and steering that vary within the flight (zero for the
+    /// nominal).
+    pub variation: Variation,
     /// Cutoff when the osculating semi-major axis reaches this, m.
     pub cutoff_semi_major_axis_m: f64,
     /// Launch site and lift-off epoch; its azimuth is the guidance's.
@@ -111,7 +115,7 @@ pub struct Ascent {
 /// Which stages burn and what the vehicle weighs over one step.
 #[derive(Debug, Clone, Copy)]
 struct Phase {
-    burning: [Option<Stage>; 2],
+    burning: [Option<(Burner, Stage)>; 2],
 }
 
 /// Pitch of the thrust above the NSSK horizontal, rad, at t (t₁ = strap-on burnout).
@@ -141,15 +145,30 @@ struct Model<'a> {
 
 impl Model<'_> {
     fn thrust_direction(&self, t_s: f64) -> Vector3<f64> {
+        let (d_pitch, d_yaw) = self.ascent.variation.steering_rad(t_s);
         let theta = pitch_rad(&self.ascent.guidance, t_s, self.t1_s)
-            + self.ascent.offsets.pitch_deg.to_radians();
-        let psi = self.ascent.offsets.yaw_deg.to_radians();
+            + self.ascent.offsets.pitch_deg.to_radians()
+            + d_pitch;
+        let psi = self.ascent.offsets.yaw_deg.to_radians() + d_yaw;
         let u_nssk = Vector3::new(
             theta.cos() * psi.cos(),
             theta.sin(),
             theta.cos() * psi.sin(),
         );
         self.inertial_from_nssk * u_nssk
+    }
+
+    /// The throttle factor of `burner` at `t_s` over its burn.
+    fn throttle(&self, burner: Burner, t_s: f64) -> f64 {
+        let v = &self.ascent.vehicle;
+        let (start_s, stage) = match burner {
+            Burner::Boosters => (0.0, &v.boosters),
+            Burner::Core => (0.0, &v.core),
+            Burner::Upper => (v.core.burn_time_s(), &v.upper),
+        };
+        self.ascent
+            .variation
+            .throttle(burner, t_s, start_s, stage.burn_time_s())
     }
 
     fn altitude_m(&self, t_s: f64, r_i: &Vector3<f64>) -> f64 {
@@ -162,18 +181,13 @@ impl Model<'_> {
     fn derivative(&self, t_s: f64, x: &State, phase: &Phase) -> State {
         let (r, v, m) = x;
         let air = air(self.altitude_m(t_s, r));
-        let thrust: f64 = phase
-            .burning
-            .iter()
-            .flatten()
-            .map(|s| s.thrust_n(air.pressure_pa))
-            .sum();
-        let flow: f64 = phase
-            .burning
-            .iter()
-            .flatten()
-            .map(Stage::mass_flow_kgps)
-            .sum();
+        let (mut thrust, mut flow) = (0.0, 0.0);
+        for (burner, stage) in phase.burning.iter().flatten() {
+            // The mass flow follows the throttle: the engine's Isp holds.
+            let k = self.throttle(*burner, t_s);
+            thrust += k * stage.thrust_n(air.pressure_pa);
+            flow += k * stage.mass_flow_kgps();
+        }
         let v_air = v - self.ell.omega_ecef_radps().cross(r);
         let veh = &self.ascent.vehicle;
         let drag =

@@ -2,6 +2,7 @@
 //! separations, cutoff found by bisection inside its step.
 
 use super::{Ascent, AscentError, Event, Flight, Model, Phase, State, CUTOFF_BISECTIONS, STEP_S};
+use crate::variation::Burner;
 use ascent_core::earth::WGS84;
 
 /// Fixed events: (time, name, mass dropped there).
@@ -28,9 +29,9 @@ fn schedule(a: &Ascent) -> Vec<(f64, &'static str, f64)> {
 /// Stages burning just after `t_s` (before cutoff).
 fn phase_at(a: &Ascent, t_s: f64, cut_off: bool) -> Phase {
     let v = &a.vehicle;
-    let boosters = (t_s < v.boosters.burn_time_s()).then_some(v.boosters);
-    let core = (t_s < v.core.burn_time_s()).then_some(v.core);
-    let upper = (!cut_off && t_s >= v.core.burn_time_s()).then_some(v.upper);
+    let boosters = (t_s < v.boosters.burn_time_s()).then_some((Burner::Boosters, v.boosters));
+    let core = (t_s < v.core.burn_time_s()).then_some((Burner::Core, v.core));
+    let upper = (!cut_off && t_s >= v.core.burn_time_s()).then_some((Burner::Upper, v.upper));
     Phase {
         burning: if core.is_some() {
             [boosters, core]

@@ -1,7 +1,8 @@
 //! One simulated launch from a scenario: the targeted nominal, a dispersed
 //! truth, the sensors' measurements, and the tracking of it in every mode.
 
-use crate::ascent::{Ascent, AscentError, Event, SteeringOffsets};
+use crate::ascent::{Ascent, AscentError, Event, Flight, SteeringOffsets};
+use crate::dispersion::DispersionFamily;
 use crate::gnss_data::{GnssTruth, GnssTruthError};
 use crate::scenario::Scenario;
 use crate::sensors::gnss::{simulate_gnss, Constellation};
@@ -22,6 +23,12 @@ use thiserror::Error;
 /// Extra free flight of the truth beyond the nominal's coast, s: covers a
 /// cutoff up to this much earlier than the nominal's.
 const TRUTH_EXTRA_COAST_S: f64 = 60.0;
+/// The same for the flight-to-flight family, whose cutoffs spread by
+/// minutes, s.
+const FLIGHT_TO_FLIGHT_EXTRA_COAST_S: f64 = 300.0;
+/// Draws of a flight-to-flight truth before its failure to reach orbit is
+/// the scenario's, not the draw's.
+pub const FLIGHT_DRAWS: usize = 20;
 
 /// Margin of the satellite tables around the nominal's span, s: covers the
 /// light time (< 0.1 s) and receiver clock offsets (µs) many times over.
@@ -104,6 +111,7 @@ pub fn targeted_ascent(scenario: &Scenario) -> Result<Ascent, LaunchError> {
         vehicle: scenario.vehicle,
         guidance: scenario.guidance,
         offsets: SteeringOffsets::default(),
+        variation: crate::variation::Variation::default(),
         cutoff_semi_major_axis_m: scenario.target.semi_major_axis_m(),
         site,
         coast_s: scenario.coast_s,
@@ -155,6 +163,35 @@ impl Prepared {
         })
     }
 
+    /// The dispersed truth and its flight. In the flight-to-flight family
+    /// a draw whose third stage runs dry short of orbit is drawn again (up
+    /// to [`FLIGHT_DRAWS`] times): a tracker sees the flights that flew.
+    fn fly_truth(&self, rng: &mut ChaCha8Rng) -> Result<(Ascent, Flight), LaunchError> {
+        let dispersion = &self.scenario.dispersion;
+        let redraw = dispersion.family == DispersionFamily::FlightToFlight;
+        let mut draws = 0;
+        loop {
+            let mut ascent = dispersion.apply(&self.ascent, rng);
+            // The truth flies on past the nominal's end, whenever its cutoff
+            // came (a flight-to-flight third stage may cut off a minute or
+            // more early).
+            ascent.coast_s += if redraw {
+                FLIGHT_TO_FLIGHT_EXTRA_COAST_S
+            } else {
+                TRUTH_EXTRA_COAST_S
+            };
+            draws += 1;
+            match ascent.fly() {
+                Err(AscentError::Underburn { .. } | AscentError::Crashed(_))
+                    if redraw && draws < FLIGHT_DRAWS =>
+                {
+                    continue
+                }
+                other => return Ok((ascent, other?)),
+            }
+        }
+    }
+
     /// Draws one launch: dispersed truth, radar and GNSS measurements.
     pub fn simulate(&self, seed: u64) -> Result<Launch, LaunchError> {
         self.simulate_sensors(seed, true)
@@ -165,10 +202,7 @@ impl Prepared {
     /// are the same either way: GNSS draws come last from the seed's stream.
     pub fn simulate_sensors(&self, seed: u64, with_gnss: bool) -> Result<Launch, LaunchError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
-        let mut ascent = self.scenario.dispersion.apply(&self.ascent, &mut rng);
-        // The truth flies on past the nominal's end, whenever its cutoff came.
-        ascent.coast_s += TRUTH_EXTRA_COAST_S;
-        let flight = ascent.fly()?;
+        let (ascent, flight) = self.fly_truth(&mut rng)?;
         let truth = flight.to_nominal(ascent.launch_site())?;
         let radar = simulate_radar(
             &truth,

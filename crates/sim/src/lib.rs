@@ -61,4 +61,5 @@ pub mod sensors;
 pub mod stations;
 pub mod sweep;
 pub mod targeting;
+pub mod variation;
 pub mod vehicle;
