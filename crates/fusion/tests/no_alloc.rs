@@ -9,7 +9,10 @@
 mod common;
 
 use ascent_fusion::state::StateLayout;
-use ascent_fusion::{Context, Dynamics, Filter, GateConfig, Kinematics, Observation, ProcessModel};
+use ascent_fusion::{
+    Context, Dynamics, Filter, GateConfig, Kinematics, ModelVariant, MultipleModel,
+    NoiseAdaptation, Observation, ProcessModel,
+};
 use common::{at, liftoff, toy_nominal, AbsolutePosition, LinearChannel};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
@@ -22,11 +25,14 @@ const N: usize = 12;
 const STEPS: usize = 2_000;
 
 fn main() {
-    predict_and_process_do_not_allocate();
-    println!("no_alloc: 1 passed, 0 failed");
+    predict_and_process_do_not_allocate(false);
+    // A two-member bank and the noise adaptation: both live in buffers
+    // made once, when they are set.
+    predict_and_process_do_not_allocate(true);
+    println!("no_alloc: 2 passed, 0 failed");
 }
 
-fn predict_and_process_do_not_allocate() {
+fn predict_and_process_do_not_allocate(bank: bool) {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA_CLOCK;
     let ctx = Context {
@@ -39,6 +45,17 @@ fn predict_and_process_do_not_allocate() {
     });
     let p0 = SMatrix::<f64, N, N>::identity() * 100.0;
     let mut f = Filter::<N>::new(layout, model, liftoff(), SVector::zeros(), p0).unwrap();
+    if bank {
+        let manoeuvre = ModelVariant {
+            noise_scale: 10.0,
+            tau_s: Some(5.0),
+            sojourn_s: 30.0,
+            initial_probability: 0.1,
+        };
+        let models = MultipleModel::new(vec![ModelVariant::base(60.0, 0.9), manoeuvre]);
+        f.set_models(models).unwrap();
+        f.set_noise_adaptation(Some(NoiseAdaptation::default()));
+    }
     let pos = f
         .add_channel(
             Box::new(LinearChannel::<N>::position(5.0)),
@@ -97,7 +114,7 @@ fn predict_and_process_do_not_allocate() {
         step(&mut f, k);
     }
     let change = region.change();
-    println!("{used} measurements used; allocations during {STEPS} steps: {change:?}");
+    println!("bank {bank}: {used} measurements used; allocations during {STEPS} steps: {change:?}");
     assert!(f.recoveries().is_empty());
     assert_eq!(change.allocations, 0);
     assert_eq!(change.reallocations, 0);

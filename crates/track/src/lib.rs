@@ -41,6 +41,7 @@ pub mod acquisition;
 pub mod any;
 pub mod channels;
 pub mod config;
+pub mod cutoff;
 pub mod export;
 pub mod files;
 pub mod forces;

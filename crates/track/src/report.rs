@@ -93,7 +93,7 @@ pub fn deviation_row<const N: usize>(
 type EcefEstimate = (Vector3<f64>, Vector3<f64>, Matrix6<f64>);
 
 /// The ECEF estimate (nominal + deviation) and its covariance.
-fn ecef_estimate<const N: usize>(
+pub(crate) fn ecef_estimate<const N: usize>(
     filter: &Filter<N>,
     nominal: &Nominal,
     t_s: f64,

@@ -21,6 +21,7 @@
 //! - Model (c)'s gravity-gradient and Earth-rotation terms.
 
 use crate::config::TrackConfig;
+use crate::cutoff::{CutoffState, CutoffWatch};
 use crate::forces::{aero_rate, aero_total_change, dynamic_pressure_pa, specific_force_ssk};
 use crate::TrackError;
 use ascent_core::earth::WGS84;
@@ -32,6 +33,9 @@ use ascent_fusion::{
 };
 use hifitime::Duration;
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
+
+#[path = "tuning_cutoff.rs"]
+mod cutoff_watch;
 
 /// The acceleration covariance is re-set when f has moved this much
 /// (relative to |f|) since it was last set: a few dozen changes per flight.
@@ -62,6 +66,8 @@ pub struct Tuning {
     /// The step end last looked at: measurements of one epoch share it, so
     /// the specific force is evaluated once per epoch, not per measurement.
     checked_s: Option<f64>,
+    /// The watch on the real engine cutoff (the nominal's last event).
+    cutoff: Option<CutoffWatch>,
 }
 
 impl Tuning {
@@ -78,7 +84,11 @@ impl Tuning {
                     jump_ssk_mps2: after - before,
                 })
             })
-            .collect();
+            .collect::<Vec<_>>();
+        let cutoff = events.last().and_then(|e: &Event| {
+            let before = specific_force_ssk(nominal, e.t_s - EVENT_SIDE_S)?;
+            CutoffWatch::new(nominal, e.t_s, before)
+        });
         Self {
             aero_jerk_mps2: aero_total_change(nominal, config.aero_sigma_rel_per_kpa),
             config: *config,
@@ -86,13 +96,29 @@ impl Tuning {
             next_event: 0,
             current: None,
             checked_s: None,
+            cutoff,
+        }
+    }
+
+    /// Whether event `i` is the nominal's cutoff taken exactly at its time.
+    fn exact(&self, i: usize) -> bool {
+        i + 1 == self.events.len() && self.cutoff.is_some_and(|c| c.exact())
+    }
+
+    /// The specific force the deviation acceleration scales with: the
+    /// nominal's, or its last powered one while the real engine burns on
+    /// past the nominal's cutoff.
+    fn force_ssk(&self, nominal: &Nominal, t_s: f64) -> Option<Vector3<f64>> {
+        match self.cutoff {
+            Some(c) if c.state == CutoffState::BurningLate => Some(c.f_before_ssk),
+            _ => specific_force_ssk(nominal, t_s),
         }
     }
 
     /// Steady-state covariance of the deviation acceleration at `t_s`, SSK.
     fn acceleration_cov(&self, nominal: &Nominal, t_s: f64) -> Matrix3<f64> {
         let floor = self.config.acceleration_sigma_mps2.powi(2) * Matrix3::identity();
-        let Some(f) = specific_force_ssk(nominal, t_s) else {
+        let Some(f) = self.force_ssk(nominal, t_s) else {
             return floor;
         };
         let along = f.try_normalize(1e-9).unwrap_or_else(Vector3::y);
@@ -174,18 +200,27 @@ impl Tuning {
         }
         self.events
             .iter()
-            .position(|e| (t_s - e.t_s).abs() <= self.config.event_window_s)
+            .enumerate()
+            .position(|(i, e)| !self.exact(i) && (t_s - e.t_s).abs() <= self.config.event_window_s)
     }
 
     /// Prepares the filter for a step that ends at `t_s`: crosses the
     /// events before it (predicting to each and applying its jump) and sets
     /// the model for the step.
     pub fn apply<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, t_s: f64) {
+        self.watch_cutoff(filter, nominal);
         while let Some(e) = self.events.get(self.next_event).copied() {
             // The event has surely happened by the end of its window: the
             // step is taken there, after the window kept the uncertainty open
-            // over the spread of real event times.
-            let settled_s = e.t_s + self.config.event_window_s.max(0.0);
+            // over the spread of real event times. A cutoff known to be off
+            // its window is taken at its exact time.
+            let exact = self.exact(self.next_event);
+            let settled_s = e.t_s
+                + if exact {
+                    0.0
+                } else {
+                    self.config.event_window_s.max(0.0)
+                };
             if settled_s > t_s {
                 break;
             }
@@ -200,7 +235,11 @@ impl Tuning {
                 None => filter.predict_to(at),
             };
             if predicted.is_ok() {
-                self.jump(filter, nominal, &e);
+                if exact {
+                    self.nominal_cutoff(filter);
+                } else {
+                    self.jump(filter, nominal, &e);
+                }
             }
         }
         self.set_model(filter, nominal, t_s);
@@ -283,8 +322,12 @@ impl Tuning {
         let ratio = f1 / f0;
         let along = from / f0;
         let keep_along = along * along.transpose();
-        let grow = keep_along * ratio.powf(self.config.acceleration_scale_exponent)
-            + (Matrix3::identity() - keep_along) * ratio;
+        let exponent = if self.follows_minus_force() {
+            1.0
+        } else {
+            self.config.acceleration_scale_exponent
+        };
+        let grow = keep_along * ratio.powf(exponent) + (Matrix3::identity() - keep_along) * ratio;
         let m = turn * grow;
         let mut phi = SMatrix::<f64, N, N>::identity();
         for i in 0..3 {

@@ -175,14 +175,22 @@ impl<const N: usize> Filter<N> {
         if let Some(acc) = self.layout.acc() {
             put3(&mut dx, acc, &(a0 - a1));
         }
+        self.shift_state(&dx);
+        Ok(())
+    }
+
+    /// Adds a known `dx` to the estimate (and to every member of a bank),
+    /// P unchanged: a deterministic change the model does not hold, such as
+    /// an engine cutoff the estimate says has happened. A recorded history
+    /// shifts with it, as at a nominal swap.
+    pub fn shift_state(&mut self, dx: &SVector<f64, N>) {
         self.x += dx;
         if let Some(bank) = &mut self.bank {
             bank.x.iter_mut().for_each(|x| *x += dx);
         }
         if let Some(h) = &mut self.history {
-            h.shift_last(&dx);
+            h.shift_last(dx);
         }
-        Ok(())
     }
 }
 
