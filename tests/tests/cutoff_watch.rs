@@ -1,0 +1,61 @@
+//! The real engine cutoff, placed by the estimate: flight-to-flight
+//! launches whose third stage cuts off well before or well after the
+//! nominal's (beyond its ±12 s event window), tracked by radar alone. Near
+//! and after the cutoff the truth stays within the estimate's σ (the
+//! window alone had position NEES of hundreds there, docs/fusion.md).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_sim::dispersion::DispersionFamily;
+use ascent_sim::launch::Prepared;
+use ascent_sim::scenario::Scenario;
+use ascent_track::{track, Mode};
+
+/// Mean position-velocity NEES of the reports from 20 s before the
+/// earlier of the two cutoffs to the end, and how far the real cutoff was
+/// from the nominal's.
+fn around_cutoff(p: &Prepared, seed: u64) -> (f64, f64) {
+    let launch = p.simulate_sensors(seed, false).unwrap();
+    let cutoff = |events: &[ascent_sim::ascent::Event]| {
+        events
+            .iter()
+            .find(|e| e.name.contains("third-stage cutoff"))
+            .unwrap()
+            .t_s
+    };
+    let (real, nominal) = (cutoff(&launch.events), cutoff(&p.events));
+    let setup = p.setup(Some(&launch.truth), false);
+    let out = track(Mode::Radar, setup, &launch.measurements).unwrap();
+    let from = real.min(nominal) - 20.0;
+    let nees: Vec<f64> = out
+        .deviations
+        .iter()
+        .filter(|r| r.t_s >= from)
+        .filter_map(|r| r.nees)
+        .collect();
+    (nees.iter().sum::<f64>() / nees.len() as f64, real - nominal)
+}
+
+#[test]
+fn early_and_late_cutoffs_stay_consistent() {
+    let mut scenario = Scenario::default();
+    scenario.dispersion.family = DispersionFamily::FlightToFlight;
+    let p = Prepared::new(&scenario).unwrap();
+    let (mut early, mut late) = (0, 0);
+    for seed in 1..=16 {
+        let (nees, offset_s) = around_cutoff(&p, seed);
+        if offset_s.abs() < 20.0 {
+            continue;
+        }
+        eprintln!("seed {seed}: real cutoff {offset_s:+.1} s from the nominal's, NEES {nees:.1}");
+        if offset_s < 0.0 {
+            early += 1;
+        } else {
+            late += 1;
+        }
+        assert!(
+            nees < 20.0,
+            "seed {seed}: NEES {nees:.1} around a cutoff {offset_s:+.1} s off"
+        );
+    }
+    assert!(early > 0 && late > 0, "{early} early, {late} late");
+}
