@@ -27,6 +27,11 @@ use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// Below this |f| the nominal coasts, m/s².
 const COAST_MPS2: f64 = 1.0;
+/// Base of the difference that gives the nominal's |ḟ| before cutoff, s.
+const GROWTH_BASE_S: f64 = 2.0;
+/// The mass a burning-on stage can fall to, as a fraction of its mass at
+/// the nominal's cutoff (a bound, never reached in a real flight).
+const MIN_MASS_FRACTION: f64 = 0.3;
 /// Shortest timing σ of a detected cutoff, s: one measurement interval.
 const MIN_DETECTION_SIGMA_S: f64 = 0.5;
 
@@ -57,6 +62,10 @@ pub struct CutoffWatch {
     pub target_a_m: f64,
     /// The nominal's ȧ just before cutoff, m/s.
     pub rate_mps: f64,
+    /// The last stage's exhaust speed, m/s, from the growth of the
+    /// nominal's |f| before cutoff (|ḟ| = |f|²/c at constant thrust): how
+    /// a real engine burning on past the nominal's cutoff speeds up.
+    pub exhaust_mps: f64,
     /// Where the real cutoff stands.
     pub state: CutoffState,
     /// The last look at the estimate: (t, semi-major axis), s and m.
@@ -89,11 +98,19 @@ impl CutoffWatch {
         let v_i = s.v_ecef_mps + WGS84.omega_ecef_radps().cross(&s.r_ecef_m);
         let f = nominal.ssk().vector_to_ecef(&f_before_ssk);
         let rate_mps = 2.0 * a * a * v_i.dot(&f) / WGS84.gm_m3ps2;
+        let earlier = crate::forces::specific_force_ssk(nominal, t_s - GROWTH_BASE_S)?.norm();
+        let growth_mps3 = (f_before_ssk.norm() - earlier) / GROWTH_BASE_S;
+        let exhaust_mps = if growth_mps3 > 0.0 {
+            f_before_ssk.norm_squared() / growth_mps3
+        } else {
+            f64::INFINITY
+        };
         (rate_mps > 0.0).then_some(Self {
             t_s,
             f_before_ssk,
             target_a_m: a,
             rate_mps,
+            exhaust_mps,
             state: CutoffState::Burning,
             last_look: None,
         })
@@ -111,6 +128,14 @@ impl CutoffWatch {
         let s = nominal.state_at_s(t_s).ok()?;
         let a_nom = semi_major_axis_m(&s.r_ecef_m, &s.v_ecef_mps)?;
         Some((a_nom - e.a_m) / self.rate_mps)
+    }
+
+    /// The real specific force at `t_s` of an engine that burns on past
+    /// the nominal's cutoff: f_before / (1 − |f_before|·(t − t_c)/c), the
+    /// rocket equation at constant thrust.
+    pub fn burning_on_ssk(&self, t_s: f64) -> Vector3<f64> {
+        let k = 1.0 - self.f_before_ssk.norm() * (t_s - self.t_s).max(0.0) / self.exhaust_mps;
+        self.f_before_ssk / k.max(MIN_MASS_FRACTION)
     }
 
     /// Whether the nominal's cutoff is taken exactly at its time (the real

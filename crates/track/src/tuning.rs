@@ -110,7 +110,7 @@ impl Tuning {
     /// past the nominal's cutoff.
     fn force_ssk(&self, nominal: &Nominal, t_s: f64) -> Option<Vector3<f64>> {
         match self.cutoff {
-            Some(c) if c.state == CutoffState::BurningLate => Some(c.f_before_ssk),
+            Some(c) if c.state == CutoffState::BurningLate => Some(c.burning_on_ssk(t_s)),
             _ => specific_force_ssk(nominal, t_s),
         }
     }
@@ -322,7 +322,7 @@ impl Tuning {
         let ratio = f1 / f0;
         let along = from / f0;
         let keep_along = along * along.transpose();
-        let exponent = if self.follows_minus_force() {
+        let exponent = if self.follows_force_itself() {
             1.0
         } else {
             self.config.acceleration_scale_exponent

@@ -133,12 +133,13 @@ impl Tuning {
         }
     }
 
-    /// Whether the deviation acceleration is, in the main, minus the
-    /// nominal's force (the real engine off before the nominal's): it then
-    /// scales with |f| itself, not as a thrust error does.
-    pub(super) fn follows_minus_force(&self) -> bool {
+    /// Whether the deviation acceleration is, in the main, a whole specific
+    /// force (minus the nominal's while the real engine is off before it,
+    /// the real one while it burns on after it): it then scales with |f|
+    /// itself, not as a thrust error does.
+    pub(super) fn follows_force_itself(&self) -> bool {
         self.cutoff
-            .is_some_and(|c| c.state == CutoffState::CutEarly)
+            .is_some_and(|c| matches!(c.state, CutoffState::CutEarly | CutoffState::BurningLate))
     }
 }
 
