@@ -12,9 +12,10 @@
 //!   timing, σ_a / ȧ, a velocity kick along the real thrust);
 //! - not going to be reached before the window closes (predicted inside
 //!   the window from the energy the estimate lacks against the nominal's,
-//!   at the nominal's final rate ȧ): at the nominal's cutoff the nominal loses its f
-//!   and the real vehicle does not, x_a += f_before; when the estimate
-//!   reaches the target the real engine stops: x_a = 0.
+//!   at the nominal's final rate ȧ): at the nominal's cutoff the nominal
+//!   loses its f and the real vehicle does not, x_a += f_before, and the
+//!   real engine speeds up as its mass falls; when the estimate reaches
+//!   the target the real engine stops: x_a = 0.
 //!
 //! In both cases the nominal's own cutoff is exact (x_a += f_before at its
 //! time), with no window. A flight whose cutoff falls inside the window is

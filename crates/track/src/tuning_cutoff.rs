@@ -46,12 +46,6 @@ impl Tuning {
         };
         let in_window = t >= c.t_s - w;
         match c.state {
-            // Reached before the window: the real engine is off.
-            CutoffState::Burning if !in_window && e.a_m >= c.target_a_m => {
-                let ago_s = time_since_crossing_s(c.last_look, t, e.a_m, c.target_a_m);
-                self.real_cutoff(filter, nominal, t, &e, ago_s);
-                c.state = CutoffState::CutEarly;
-            }
             // In the window: will the estimate reach the target only after
             // it (the energy it lacks against the nominal's, gained at the
             // nominal's final rate)?
@@ -61,10 +55,15 @@ impl Tuning {
                     c.state = CutoffState::LatePending;
                 }
             }
-            CutoffState::BurningLate if e.a_m >= c.target_a_m => {
+            // Reached before the window, or after the nominal's cutoff by an
+            // engine that burned on: the real engine is off.
+            CutoffState::Burning | CutoffState::BurningLate if e.a_m >= c.target_a_m => {
                 let ago_s = time_since_crossing_s(c.last_look, t, e.a_m, c.target_a_m);
                 self.real_cutoff(filter, nominal, t, &e, ago_s);
-                c.state = CutoffState::Done;
+                c.state = match c.state {
+                    CutoffState::Burning => CutoffState::CutEarly,
+                    _ => CutoffState::Done,
+                };
             }
             _ => {}
         }
