@@ -11,7 +11,7 @@ use ascent_fusion::state::StateLayout;
 use ascent_fusion::{
     Context, Filter, GateConfig, Kinematics, ModelVariant, MultipleModel, ProcessModel,
 };
-use common::{at, liftoff, toy_nominal, LinearChannel};
+use common::{at, liftoff, toy_nominal, two_member_bank, LinearChannel};
 use nalgebra::{SMatrix, SVector};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -44,17 +44,7 @@ fn filter(bank: bool) -> Filter<N> {
     let mut f = Filter::new(StateLayout::PVA, model, liftoff(), SVector::zeros(), p0).unwrap();
     f.set_guard(None);
     if bank {
-        let manoeuvre = ModelVariant {
-            noise_scale: 100.0,
-            tau_s: Some(10.0),
-            sojourn_s: 30.0,
-            initial_probability: 0.1,
-        };
-        f.set_models(MultipleModel::new(vec![
-            ModelVariant::base(60.0, 0.9),
-            manoeuvre,
-        ]))
-        .unwrap();
+        f.set_models(two_member_bank(100.0, 10.0)).unwrap();
     }
     f
 }

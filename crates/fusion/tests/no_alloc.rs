@@ -10,10 +10,9 @@ mod common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{
-    Context, Dynamics, Filter, GateConfig, Kinematics, ModelVariant, MultipleModel,
-    NoiseAdaptation, Observation, ProcessModel,
+    Context, Dynamics, Filter, GateConfig, Kinematics, NoiseAdaptation, Observation, ProcessModel,
 };
-use common::{at, liftoff, toy_nominal, AbsolutePosition, LinearChannel};
+use common::{at, liftoff, toy_nominal, two_member_bank, AbsolutePosition, LinearChannel};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
@@ -46,14 +45,7 @@ fn predict_and_process_do_not_allocate(bank: bool) {
     let p0 = SMatrix::<f64, N, N>::identity() * 100.0;
     let mut f = Filter::<N>::new(layout, model, liftoff(), SVector::zeros(), p0).unwrap();
     if bank {
-        let manoeuvre = ModelVariant {
-            noise_scale: 10.0,
-            tau_s: Some(5.0),
-            sojourn_s: 30.0,
-            initial_probability: 0.1,
-        };
-        let models = MultipleModel::new(vec![ModelVariant::base(60.0, 0.9), manoeuvre]);
-        f.set_models(models).unwrap();
+        f.set_models(two_member_bank(10.0, 5.0)).unwrap();
         f.set_noise_adaptation(Some(NoiseAdaptation::default()));
     }
     let pos = f

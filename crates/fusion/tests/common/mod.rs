@@ -6,7 +6,9 @@ use ascent_core::geodetic::Geodetic;
 use ascent_core::hermite::Node;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::state::POS;
-use ascent_fusion::{Channel, ChannelError, Context, Linearization, Observation};
+use ascent_fusion::{
+    Channel, ChannelError, Context, Linearization, ModelVariant, MultipleModel, Observation,
+};
 use hifitime::Epoch;
 use nalgebra::{SMatrix, SVector, Vector3};
 use rand::Rng;
@@ -195,4 +197,17 @@ pub fn sample_psd<const N: usize>(q: &SMatrix<f64, N, N>, rng: &mut impl Rng) ->
 /// `epoch0 + s` seconds.
 pub fn at(epoch0: Epoch, s: f64) -> Epoch {
     epoch0 + hifitime::Duration::from_seconds(s)
+}
+
+/// A two-member bank: the model as set (sojourn 60 s, 90 % at the start)
+/// and a manoeuvring member with `noise_scale` × its noise and τ = `tau_s`
+/// (sojourn 30 s).
+pub fn two_member_bank(noise_scale: f64, tau_s: f64) -> MultipleModel {
+    let manoeuvre = ModelVariant {
+        noise_scale,
+        tau_s: Some(tau_s),
+        sojourn_s: 30.0,
+        initial_probability: 0.1,
+    };
+    MultipleModel::new(vec![ModelVariant::base(60.0, 0.9), manoeuvre])
 }
