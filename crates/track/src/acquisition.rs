@@ -23,7 +23,6 @@ const POS_VEL: usize = 6;
 #[derive(Debug, Clone, Copy, Default)]
 pub struct Acquisition {
     used: u32,
-    widenings: u32,
 }
 
 impl Acquisition {
@@ -44,18 +43,11 @@ impl Acquisition {
         let p = filter
             .covariance()
             .map_with_location(|i, j, v| v * scale(i) * scale(j));
-        let widened = filter.reset(filter.epoch(), *filter.state(), p).is_ok();
-        self.widenings += widened as u32;
-        widened
+        filter.reset(filter.epoch(), *filter.state(), p).is_ok()
     }
 
     /// Counts a used measurement towards the warm-up.
     pub fn count(&mut self, d: &Disposition) {
         self.used += d.is_used() as u32;
-    }
-
-    /// How often the prior was widened.
-    pub fn widenings(&self) -> u32 {
-        self.widenings
     }
 }
