@@ -65,8 +65,14 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
     for note in &processed.notes {
         eprintln!("note: {note}");
     }
+    // Without a scenario file the filter tuning is the default scenario's,
+    // but the flight is the user's: name it by its nominal.
+    let name = match &args.scenario {
+        Some(_) => scenario.name.clone(),
+        None => format!("recorded: {}", args.inputs.nominal.display()),
+    };
     let set = ReportSet {
-        scenario: scenario.name.clone(),
+        scenario: name,
         seed: None,
         outputs: processed.outputs,
         truth: args.inputs.truth.is_some(),
