@@ -130,17 +130,29 @@ fn the_bank_follows_the_manoeuvre_and_stays_consistent() {
     assert!(quiet_mu < 0.2 && burn_mu > 0.8, "{quiet_mu} {burn_mu}");
 }
 
-/// The bank's bookkeeping: probabilities sum to 1 and a bank of one
-/// member is the plain filter, number for number.
+/// The bank's bookkeeping against the plain filter: two identical
+/// members (noise scale 1) must mix, predict, gate, update and re-weigh to
+/// the plain filter's numbers (to rounding), whatever the probabilities;
+/// a bank of one member is no bank.
 #[test]
-fn a_bank_of_one_is_the_plain_filter() {
+fn a_bank_of_identical_members_is_the_plain_filter() {
+    let mut twins = filter(false);
+    twins.set_models(two_member_bank(1.0, 600.0)).unwrap();
+    let plain = run(filter(false), 3);
+    let banked = run(twins, 3);
+    for (p, b) in plain.iter().zip(&banked) {
+        assert_eq!(p.2, b.2, "same disposition at {} s", p.0);
+        assert!(
+            (p.1 - b.1).abs() <= 1e-6 * p.1.max(1.0),
+            "NEES at {} s: {} vs {}",
+            p.0,
+            p.1,
+            b.1
+        );
+        assert!((0.0..=1.0).contains(&b.3));
+    }
     let mut one = filter(false);
     one.set_models(MultipleModel::new(vec![ModelVariant::base(60.0, 1.0)]))
         .unwrap();
     assert!(one.model_probabilities().is_none());
-    let a = run(one, 3);
-    let b = run(filter(false), 3);
-    assert_eq!(a, b);
-    let rows = run(filter(true), 3);
-    assert!(rows.iter().all(|r| (0.0..=1.0).contains(&r.3)));
 }

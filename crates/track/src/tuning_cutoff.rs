@@ -17,7 +17,10 @@ const LATE_MARGIN_SIGMA: f64 = 3.0;
 
 impl Tuning {
     /// Looks at the estimate at the filter's epoch: has the real engine
-    /// cut off before the window, or will it burn past it?
+    /// cut off before the window, or will it burn past it? Called for every
+    /// measurement, not once per epoch: each update of the epoch moves the
+    /// estimate (looking once per epoch took the flight-to-flight radar
+    /// NEES from 6.51 to 7.20).
     pub(super) fn watch_cutoff<const N: usize>(
         &mut self,
         filter: &mut Filter<N>,
