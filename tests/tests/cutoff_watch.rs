@@ -13,8 +13,8 @@ use ascent_track::{track, Mode};
 /// Mean position-velocity NEES of the reports from 20 s before the
 /// earlier of the two cutoffs to the end, and how far the real cutoff was
 /// from the nominal's.
-fn around_cutoff(p: &Prepared, seed: u64) -> (f64, f64) {
-    let launch = p.simulate_sensors(seed, false).unwrap();
+fn around_cutoff(p: &Prepared, seed: u64, mode: Mode) -> (f64, f64) {
+    let launch = p.simulate_sensors(seed, mode != Mode::Radar).unwrap();
     let cutoff = |events: &[ascent_sim::ascent::Event]| {
         events
             .iter()
@@ -24,7 +24,7 @@ fn around_cutoff(p: &Prepared, seed: u64) -> (f64, f64) {
     };
     let (real, nominal) = (cutoff(&launch.events), cutoff(&p.events));
     let setup = p.setup(Some(&launch.truth), false);
-    let out = track(Mode::Radar, setup, &launch.measurements).unwrap();
+    let out = track(mode, setup, &launch.measurements).unwrap();
     let from = real.min(nominal) - 20.0;
     let nees: Vec<f64> = out
         .deviations
@@ -37,12 +37,16 @@ fn around_cutoff(p: &Prepared, seed: u64) -> (f64, f64) {
 
 #[test]
 fn early_and_late_cutoffs_stay_consistent() {
+    cutoffs_stay_consistent(Mode::Radar);
+}
+
+fn cutoffs_stay_consistent(mode: Mode) {
     let mut scenario = Scenario::default();
     scenario.dispersion.family = DispersionFamily::FlightToFlight;
     let p = Prepared::new(&scenario).unwrap();
     let (mut early, mut late) = (0, 0);
     for seed in 1..=16 {
-        let (nees, offset_s) = around_cutoff(&p, seed);
+        let (nees, offset_s) = around_cutoff(&p, seed, mode);
         if offset_s.abs() < 20.0 {
             continue;
         }
@@ -58,4 +62,9 @@ fn early_and_late_cutoffs_stay_consistent() {
         );
     }
     assert!(early > 0 && late > 0, "{early} early, {late} late");
+}
+
+#[test]
+fn early_and_late_cutoffs_stay_consistent_with_fixes() {
+    cutoffs_stay_consistent(Mode::Loose);
 }

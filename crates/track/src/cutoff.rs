@@ -33,6 +33,10 @@ const GROWTH_BASE_S: f64 = 2.0;
 /// The mass a burning-on stage can fall to, as a fraction of its mass at
 /// the nominal's cutoff (a bound, never reached in a real flight).
 const MIN_MASS_FRACTION: f64 = 0.3;
+/// Bounds (k and 1/k) of the real vehicle's energy rate against the
+/// nominal's that a cutoff prediction believes (a diverged estimate must
+/// not predict a cutoff hours away).
+const MIN_RATE_RATIO: f64 = 0.25;
 /// Shortest timing σ of a detected cutoff, s: one measurement interval.
 const MIN_DETECTION_SIGMA_S: f64 = 0.5;
 
@@ -67,6 +71,9 @@ pub struct CutoffWatch {
     /// nominal's |f| before cutoff (|ḟ| = |f|²/c at constant thrust): how
     /// a real engine burning on past the nominal's cutoff speeds up.
     pub exhaust_mps: f64,
+    /// The real specific force at the nominal's cutoff, SSK, m/s²: the
+    /// estimate's (f_before + x_a) once the real engine burns on past it.
+    pub f_burning_ssk: Vector3<f64>,
     /// Where the real cutoff stands.
     pub state: CutoffState,
     /// The last look at the estimate: (t, semi-major axis), s and m.
@@ -96,9 +103,8 @@ impl CutoffWatch {
         }
         let s = nominal.state_at_s(t_s).ok()?;
         let a = semi_major_axis_m(&s.r_ecef_m, &s.v_ecef_mps)?;
-        let v_i = s.v_ecef_mps + WGS84.omega_ecef_radps().cross(&s.r_ecef_m);
         let f = nominal.ssk().vector_to_ecef(&f_before_ssk);
-        let rate_mps = 2.0 * a * a * v_i.dot(&f) / WGS84.gm_m3ps2;
+        let rate_mps = rate_mps(&s.r_ecef_m, &s.v_ecef_mps, a, &f);
         let earlier = crate::forces::specific_force_ssk(nominal, t_s - GROWTH_BASE_S)?.norm();
         let growth_mps3 = (f_before_ssk.norm() - earlier) / GROWTH_BASE_S;
         let exhaust_mps = if growth_mps3 > 0.0 {
@@ -109,6 +115,7 @@ impl CutoffWatch {
         (rate_mps > 0.0).then_some(Self {
             t_s,
             f_before_ssk,
+            f_burning_ssk: f_before_ssk,
             target_a_m: a,
             rate_mps,
             exhaust_mps,
@@ -118,8 +125,12 @@ impl CutoffWatch {
     }
 
     /// How much later than the nominal's the real cutoff comes, s, from
-    /// the estimate `e` at `t_s`: (a_nom(t) − a_est)/ȧ_nom at cutoff (the
-    /// energy the estimate lacks, gained at the nominal's final rate).
+    /// the estimate `e` at `t_s`. The real vehicle gains energy k times
+    /// as fast as the nominal (k = ȧ_est/ȧ_nom now: its thrust against the
+    /// nominal's), so by the nominal's cutoff it has gained k·(a_c − a_nom(t))
+    /// and what it still lacks comes at k·ȧ_c. With k = 1 this is the
+    /// energy the estimate lacks against the nominal's, gained at the
+    /// nominal's final rate.
     pub fn predicted_delay_s(
         &self,
         nominal: &Nominal,
@@ -128,15 +139,26 @@ impl CutoffWatch {
     ) -> Option<f64> {
         let s = nominal.state_at_s(t_s).ok()?;
         let a_nom = semi_major_axis_m(&s.r_ecef_m, &s.v_ecef_mps)?;
-        Some((a_nom - e.a_m) / self.rate_mps)
+        let f_nom = crate::forces::specific_force_ssk(nominal, t_s)?;
+        let rate_nom = rate_mps(
+            &s.r_ecef_m,
+            &s.v_ecef_mps,
+            a_nom,
+            &nominal.ssk().vector_to_ecef(&f_nom),
+        );
+        let k = (e.rate_mps / rate_nom).clamp(MIN_RATE_RATIO, 1.0 / MIN_RATE_RATIO);
+        let lacking_m = (self.target_a_m - e.a_m) - k * (self.target_a_m - a_nom);
+        Some(lacking_m / (k * self.rate_mps))
     }
 
     /// The real specific force at `t_s` of an engine that burns on past
-    /// the nominal's cutoff: f_before / (1 − |f_before|·(t − t_c)/c), the
-    /// rocket equation at constant thrust.
+    /// the nominal's cutoff: f_c / (1 − |f_c|·(t − t_c)/c), the rocket
+    /// equation at constant thrust from its force f_c at the nominal's
+    /// cutoff (a weaker engine than the nominal's also speeds up slower).
     pub fn burning_on_ssk(&self, t_s: f64) -> Vector3<f64> {
-        let k = 1.0 - self.f_before_ssk.norm() * (t_s - self.t_s).max(0.0) / self.exhaust_mps;
-        self.f_before_ssk / k.max(MIN_MASS_FRACTION)
+        let f_c = self.f_burning_ssk;
+        let k = 1.0 - f_c.norm() * (t_s - self.t_s).max(0.0) / self.exhaust_mps;
+        f_c / k.max(MIN_MASS_FRACTION)
     }
 
     /// Whether the nominal's cutoff is taken exactly at its time (the real
@@ -152,6 +174,12 @@ pub fn semi_major_axis_m(r: &Vector3<f64>, v_ecef: &Vector3<f64>) -> Option<f64>
     let v = v_ecef + WGS84.omega_ecef_radps().cross(r);
     let inv = 2.0 / r.norm() - v.norm_squared() / WGS84.gm_m3ps2;
     (inv > 0.0).then(|| 1.0 / inv)
+}
+
+/// ȧ = 2a²(v·f)/μ under the specific force `f_ecef` (inertial velocity), m/s.
+fn rate_mps(r: &Vector3<f64>, v_ecef: &Vector3<f64>, a: f64, f_ecef: &Vector3<f64>) -> f64 {
+    let v_i = v_ecef + WGS84.omega_ecef_radps().cross(r);
+    2.0 * a * a * v_i.dot(f_ecef) / WGS84.gm_m3ps2
 }
 
 /// ∂a/∂(r, v_ecef): ∂a/∂v = 2a²v/μ, ∂a/∂r = 2a² r/r³ + (∂a/∂v)·[ω×].
@@ -178,11 +206,10 @@ pub fn energy<const N: usize>(
     let g = gradient(&r, &v, a);
     let f_nom = crate::forces::specific_force_ssk(nominal, t_s)?;
     let f_real = nominal.ssk().vector_to_ecef(&(f_nom + x_a_ssk));
-    let v_i = v + WGS84.omega_ecef_radps().cross(&r);
     Some(EnergyEstimate {
         a_m: a,
         sigma_m: (g.transpose() * p * g)[(0, 0)].max(0.0).sqrt(),
-        rate_mps: 2.0 * a * a * v_i.dot(&f_real) / WGS84.gm_m3ps2,
+        rate_mps: rate_mps(&r, &v, a, &f_real),
         f_real_ecef_mps2: f_real,
     })
 }

@@ -252,7 +252,9 @@ impl Tuning {
         self.checked_s = Some(t_s);
         let near = self.event_near(t_s);
         let in_air = self.in_air(nominal, t_s);
-        let f = specific_force_ssk(nominal, t_s).unwrap_or_else(Vector3::zeros);
+        // While the real engine burns on past the nominal's cutoff, its
+        // growing force is what the deviation acceleration follows.
+        let f = self.force_ssk(nominal, t_s).unwrap_or_else(Vector3::zeros);
         let stale = match self.current {
             Some((was_near, was_in_air, was_f)) => {
                 was_near != near

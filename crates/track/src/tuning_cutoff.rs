@@ -121,7 +121,10 @@ impl Tuning {
         };
         filter.shift_state(&block(c.f_before_ssk, acc));
         c.state = match c.state {
-            CutoffState::LatePending => CutoffState::BurningLate,
+            CutoffState::LatePending => {
+                c.f_burning_ssk = acceleration(filter.state(), acc);
+                CutoffState::BurningLate
+            }
             _ => CutoffState::Done,
         };
         self.current = None;
