@@ -27,7 +27,8 @@ pub const MAX_MODELS: usize = 3;
 
 /// One member of a bank: the filter's process model with its kinematic
 /// driving noise scaled by `noise_scale` (in σ) and, for a Gauss–Markov
-/// acceleration, its correlation time cut to `tau_s`.
+/// acceleration, its correlation time cut to `tau_s` (its
+/// `acceleration_floor_mps2` is not scaled).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct ModelVariant {
     /// Factor on the σ of the kinematic driving noise (1: the model as set).
@@ -64,13 +65,33 @@ impl ModelVariant {
                 q_m2ps5: q_m2ps5 * s * s,
             },
             Kinematics::GaussMarkovAcceleration { tau_s, sigma_mps2 } => {
-                Kinematics::GaussMarkovAcceleration {
-                    tau_s: self.tau_s.map_or(tau_s, |t| t.min(tau_s)),
-                    sigma_mps2: sigma_mps2 * s,
+                let tau_s = self.tau_s.map_or(tau_s, |t| t.min(tau_s));
+                if s == 1.0 {
+                    Kinematics::GaussMarkovAcceleration { tau_s, sigma_mps2 }
+                } else {
+                    scale_above_floor(&mut model, s, sigma_mps2);
+                    Kinematics::GaussMarkovAcceleration {
+                        tau_s,
+                        sigma_mps2: 1.0,
+                    }
                 }
             }
         };
         model
+    }
+}
+
+/// The covariance σ²Σ of a Gauss–Markov acceleration is a thrust part plus
+/// floor²·I; a member scaled by `s` has s²·(thrust part) + floor²·I,
+/// carried by the shape at unit σ.
+fn scale_above_floor(model: &mut ProcessModel, s: f64, sigma_mps2: f64) {
+    let floor_m2ps4 = model.acceleration_floor_mps2.powi(2);
+    let k = sigma_mps2 * sigma_mps2;
+    for (i, row) in model.acceleration_shape_ssk.iter_mut().enumerate() {
+        for (j, v) in row.iter_mut().enumerate() {
+            let floor = if i == j { floor_m2ps4 } else { 0.0 };
+            *v = s * s * (k * *v - floor) + floor;
+        }
     }
 }
 
@@ -247,19 +268,42 @@ mod tests {
     fn a_variant_scales_the_noise_and_cuts_tau() {
         let base = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
             tau_s: 2400.0,
-            sigma_mps2: 1.0,
+            sigma_mps2: 2.0,
         });
         let m = two().variants[1].apply(&base);
-        assert_eq!(
-            m.kinematics,
-            Kinematics::GaussMarkovAcceleration {
-                tau_s: 120.0,
-                sigma_mps2: 10.0
-            }
-        );
+        let Kinematics::GaussMarkovAcceleration { tau_s, sigma_mps2 } = m.kinematics else {
+            panic!("{:?}", m.kinematics);
+        };
+        assert_eq!(tau_s, 120.0);
+        // 10× the σ of 2 m/s²: 400 (m/s²)² on the diagonal, nothing across.
+        let cov = |i: usize, j: usize| sigma_mps2 * sigma_mps2 * m.acceleration_shape_ssk[i][j];
+        assert!((cov(1, 1) - 400.0).abs() < 1e-9 && cov(0, 1) == 0.0);
         assert_eq!(two().variants[0].apply(&base), base);
         let p = two().initial_probabilities();
         assert!((p[0] - 0.9).abs() < 1e-15 && p[2] == 0.0);
+    }
+
+    #[test]
+    fn a_variant_leaves_the_floor_unscaled() {
+        let mut base = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
+            tau_s: 2400.0,
+            sigma_mps2: 2.0,
+        });
+        base.acceleration_floor_mps2 = 0.5;
+        let m = two().variants[1].apply(&base);
+        let Kinematics::GaussMarkovAcceleration { sigma_mps2, .. } = m.kinematics else {
+            panic!("{:?}", m.kinematics);
+        };
+        // 4 = 3.75 of thrust + 0.25 of floor; the member: 100·3.75 + 0.25.
+        let c = sigma_mps2 * sigma_mps2 * m.acceleration_shape_ssk[2][2];
+        assert!((c - 375.25).abs() < 1e-9, "{c}");
+        // A model that is all floor (a coast) is the same in every member.
+        base.acceleration_floor_mps2 = 2.0;
+        let coast = two().variants[1].apply(&base);
+        let Kinematics::GaussMarkovAcceleration { sigma_mps2, .. } = coast.kinematics else {
+            panic!("{:?}", coast.kinematics);
+        };
+        assert!((sigma_mps2.powi(2) * coast.acceleration_shape_ssk[0][0] - 4.0).abs() < 1e-12);
     }
 
     /// Far out, every member's likelihood is the gross-error one; near

@@ -150,6 +150,14 @@ pub struct ProcessModel {
     /// neglected.
     #[serde(default)]
     pub velocity_noise_ssk_m2ps3: [[f64; 3]; 3],
+    /// The part of a Gauss–Markov acceleration's steady σ on every axis,
+    /// m/s², that is not the vehicle's own (gravity-model errors), already
+    /// included in σ²·`acceleration_shape_ssk`. A bank's members scale
+    /// only the rest ([`crate::imm::ModelVariant`]): a manoeuvre is the
+    /// thrust's, and a coast whose model keeps only this floor has nothing
+    /// to manoeuvre with (0: the members scale everything).
+    #[serde(default)]
+    pub acceleration_floor_mps2: f64,
 }
 
 fn ones3() -> [f64; 3] {
@@ -193,6 +201,7 @@ impl ProcessModel {
             acceleration_shape_ssk: identity3(),
             gnss_bias_axis_ratio: ones3(),
             velocity_noise_ssk_m2ps3: [[0.0; 3]; 3],
+            acceleration_floor_mps2: 0.0,
         }
     }
 
@@ -223,6 +232,7 @@ impl ProcessModel {
             ("GNSS bias ratio x", self.gnss_bias_axis_ratio[0]),
             ("GNSS bias ratio y", self.gnss_bias_axis_ratio[1]),
             ("GNSS bias ratio z", self.gnss_bias_axis_ratio[2]),
+            ("acceleration floor", self.acceleration_floor_mps2),
         ];
         for (what, value) in checks {
             if !(value.is_finite() && value >= 0.0) {

@@ -184,6 +184,7 @@ impl Tuning {
             sigma: self.config.gnss_bias_sigma_m,
         };
         model.gnss_bias_axis_ratio = self.config.gnss_bias_axis_ratio;
+        model.acceleration_floor_mps2 = self.config.acceleration_sigma_mps2;
         model
     }
 
