@@ -189,14 +189,31 @@ fn assert_recovers(name: &str, out: &TrackOutput, from_s: f64, bound_s: f64) -> 
         out.mode,
         100.0 * inside_fraction(out),
         out.counts,
-        out.recoveries_s
+        out.recoveries
     );
     let rec = rec.unwrap_or_else(|| panic!("{name}: no recovery after {from_s} s"));
     assert!(
         rec <= bound_s,
         "{name}: recovery {rec} s > {bound_s} s after {from_s} s"
     );
+    assert_guard_recorded(out);
     rec
+}
+
+/// Every firing of the guard is on the measurement that tripped it, with
+/// its rule and channel.
+fn assert_guard_recorded(out: &TrackOutput) {
+    let marked: Vec<_> = out
+        .measurements
+        .iter()
+        .filter(|m| m.recovery.is_some())
+        .collect();
+    assert_eq!(marked.len(), out.recoveries.len(), "{:?}", out.recoveries);
+    for (m, r) in marked.iter().zip(&out.recoveries) {
+        assert_eq!(m.recovery, Some(r.rule));
+        assert_eq!(m.channel, r.channel);
+        assert!((m.t_s - r.t_s).abs() < 1e-6, "{} vs {}", m.t_s, r.t_s);
+    }
 }
 
 fn shift(m: &mut Measurement, s: f64) {
@@ -403,7 +420,7 @@ fn a_1_s_time_tag_error() {
         bad.iter().map(|r| r.reason.as_str()).collect::<Vec<_>>()
     );
     assert_eq!(good_reversed, 0);
-    assert!(out.recoveries_s.is_empty(), "{:?}", out.recoveries_s);
+    assert!(out.recoveries.is_empty(), "{:?}", out.recoveries);
     let rejected = bad
         .iter()
         .filter(|r| r.disposition == DispositionKind::RejectedStage2)
@@ -596,6 +613,6 @@ fn a_single_tag_far_ahead() {
         .filter(|r| r.reason == "time_reversed")
         .count();
     assert_eq!(reversed, 0);
-    assert!(out.recoveries_s.is_empty(), "{:?}", out.recoveries_s);
+    assert!(out.recoveries.is_empty(), "{:?}", out.recoveries);
     assert_recovers("tag far ahead", out, 0.0, 10.0);
 }

@@ -14,10 +14,17 @@
 //!    gate (every channel disagrees with the filter); or
 //! 2. **agreement**: at least `quorum` distinct channels are each in a run
 //!    of at least `consecutive` gate rejections (independent sensors that
-//!    agree with each other and not with the filter).
+//!    agree with each other and not with the filter); or
+//! 3. **unrefuted**: one channel is in a run of `consecutive` rejections
+//!    that agree among themselves (successive innovations within 3σ of
+//!    each other), and other channels were used within `stall_s` but none
+//!    of them could have seen the correction they ask for: that shift of the state would move
+//!    none of their last measurements by more than `refute_sigma` σ. A
+//!    precise receiver rejected by a filter that radar alone cannot check
+//!    is believed; a channel whose bias the others would have seen is not.
 //!
-//! A single channel in a long run of rejections while the others are used
-//! is the channel's fault: the guard does not act (the run is visible in its
+//! A single channel in a long run of rejections that the others refute is
+//! the channel's fault: the guard does not act (the run is visible in its
 //! [`crate::stats::ChannelStats::consecutive_rejections`]).
 //!
 //! When the rule fires, P is multiplied by `inflation` (a fading reset that
@@ -28,6 +35,7 @@
 //! so P grows geometrically until the measurements are re-admitted: the
 //! filter cannot stay locked out.
 
+use crate::gate::ChannelId;
 use hifitime::Epoch;
 use serde::{Deserialize, Serialize};
 
@@ -44,11 +52,22 @@ pub struct LockoutGuard {
     pub quorum: usize,
     /// Factor applied to P when the guard fires (> 1).
     pub inflation: f64,
+    /// Unrefuted rule: how many σ of another channel's last used
+    /// measurement the correction must move it by to refute the rejected
+    /// channel (0: the rule is off).
+    #[serde(default = "default_refute_sigma")]
+    pub refute_sigma: f64,
+}
+
+/// A shift beyond 3σ of a used measurement is one its channel would have
+/// rejected.
+fn default_refute_sigma() -> f64 {
+    3.0
 }
 
 impl Default for LockoutGuard {
     /// 10 s (the paper's output latency), 5 rejections; 5 in a row on 2
-    /// channels; P × 100 (σ × 10).
+    /// channels, or 5 unrefuted ones on one (3σ); P × 100 (σ × 10).
     fn default() -> Self {
         Self {
             stall_s: 10.0,
@@ -56,6 +75,7 @@ impl Default for LockoutGuard {
             consecutive: 5,
             quorum: 2,
             inflation: 100.0,
+            refute_sigma: default_refute_sigma(),
         }
     }
 }
@@ -67,15 +87,31 @@ pub struct Recovery {
     pub epoch: Epoch,
     /// Which rule fired.
     pub rule: RecoveryRule,
+    /// The channel whose rejection tripped it.
+    pub channel: ChannelId,
 }
 
 /// The rule that fired.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RecoveryRule {
     /// No measurement used for `stall_s`.
     Stall,
     /// `quorum` channels in runs of `consecutive` rejections.
     Agreement,
+    /// One channel's agreeing rejections that no other channel refutes.
+    Unrefuted,
+}
+
+impl RecoveryRule {
+    /// The rule's name in files: `stall`, `agreement`, `unrefuted`.
+    pub fn as_str(&self) -> &'static str {
+        match self {
+            Self::Stall => "stall",
+            Self::Agreement => "agreement",
+            Self::Unrefuted => "unrefuted",
+        }
+    }
 }
 
 /// The guard's running state inside a filter.
@@ -120,12 +156,14 @@ impl GuardState {
         }
     }
 
-    /// Records a gate rejection and says whether the guard fires.
+    /// Records a gate rejection and says whether the guard fires
+    /// (`unrefuted`: the third rule's condition holds for this channel).
     pub(crate) fn rejected(
         &mut self,
         cfg: &LockoutGuard,
         channel: usize,
         epoch: Epoch,
+        unrefuted: bool,
     ) -> Option<RecoveryRule> {
         self.rejections_in_window += 1;
         if let Some(r) = self.runs.get_mut(channel) {
@@ -138,13 +176,19 @@ impl GuardState {
             RecoveryRule::Stall
         } else if cfg.quorum > 0 && agreeing >= cfg.quorum {
             RecoveryRule::Agreement
+        } else if unrefuted {
+            RecoveryRule::Unrefuted
         } else {
             return None;
         };
         self.window_start = epoch;
         self.rejections_in_window = 0;
         self.runs.iter_mut().for_each(|r| *r = 0);
-        self.events.push(Recovery { epoch, rule });
+        self.events.push(Recovery {
+            epoch,
+            rule,
+            channel: ChannelId(channel),
+        });
         Some(rule)
     }
 }

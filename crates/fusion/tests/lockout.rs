@@ -164,3 +164,75 @@ fn reset_restarts_the_estimate() {
     let (f, late) = run(f, 1, &[0.0], 1.0, 30.0);
     assert!(f.recoveries().is_empty() && late[0] >= 19);
 }
+
+/// A filter 50 m off in x that believes itself to 1 m, a precise channel
+/// (σ 1 m) it rejects and a coarse one (σ 300 m) it keeps using: at 1 Hz
+/// for `seconds`, the uses of the precise channel in the last 10 s.
+fn precise_against_coarse(guard: LockoutGuard, seconds: f64) -> (Filter<N>, u64) {
+    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-8 });
+    let mut x0 = SVector::<f64, N>::zeros();
+    x0[0] = 50.0;
+    let p0 = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_column_slice(&[
+        1.0, 1.0, 1.0, 1e-4, 1e-4, 1e-4, 1e-8, 1e-8, 1e-8,
+    ]));
+    let mut f = Filter::new(StateLayout::PVA, model, liftoff(), x0, p0).unwrap();
+    f.set_guard(Some(guard));
+    let nominal = toy_nominal();
+    let layout = StateLayout::PVA;
+    let ctx = Context {
+        nominal: &nominal,
+        layout: &layout,
+    };
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let sigmas = [1.0, 300.0];
+    let ids: Vec<_> = sigmas
+        .iter()
+        .map(|&s| {
+            f.add_channel(
+                Box::new(LinearChannel::<N>::position(s)),
+                GateConfig::default(),
+            )
+            .unwrap()
+        })
+        .collect();
+    let truth = SVector::<f64, N>::zeros();
+    let mut late = 0;
+    for k in 1..=seconds as usize {
+        let t = k as f64;
+        for c in [0, 1] {
+            let sensor = LinearChannel::<N>::position(sigmas[c]);
+            let obs = sensor.observe(at(liftoff(), t + 1e-3 * c as f64), &truth, &mut rng);
+            if f.process(ids[c], &obs, &ctx).is_used() && c == 0 && t > seconds - 10.0 {
+                late += 1;
+            }
+        }
+    }
+    (f, late)
+}
+
+#[test]
+fn a_precise_channel_the_others_cannot_check_is_believed() {
+    // The coarse channel is used throughout, so neither the stall rule nor
+    // the agreement rule fires: without the unrefuted rule the precise
+    // channel stays locked out.
+    let off = LockoutGuard {
+        refute_sigma: 0.0,
+        ..LockoutGuard::default()
+    };
+    let (f, late) = precise_against_coarse(off, 60.0);
+    assert!(f.recoveries().is_empty() && late == 0, "{late}");
+    assert!(f.state()[0] > 40.0);
+
+    let (f, late) = precise_against_coarse(LockoutGuard::default(), 60.0);
+    let events = f.recoveries();
+    assert!(!events.is_empty() && events.iter().all(|e| e.rule == RecoveryRule::Unrefuted));
+    // Five agreeing rejections a firing: back within seconds, not minutes.
+    let last_s = (events[events.len() - 1].epoch - liftoff()).to_seconds();
+    assert!(last_s < 20.0, "{events:?}");
+    assert_eq!(late, 10);
+    assert!(
+        f.state()[0].abs() < 3.0 * f.sigma()[0] + 0.5,
+        "{}",
+        f.state()[0]
+    );
+}

@@ -135,7 +135,7 @@ pub fn trajectory_csv(rows: &[TrajectoryRow]) -> String {
 }
 
 /// The header of `measurements_<mode>.csv`: `t_s,channel,kind,disposition,
-/// reason,origin,nu1..nu6,sigma1..sigma6,nis,gross`.
+/// reason,origin,nu1..nu6,sigma1..sigma6,nis,gross,recovery`.
 pub fn measurements_header() -> String {
     let mut cols: Vec<String> = ["t_s", "channel", "kind", "disposition", "reason", "origin"]
         .iter()
@@ -145,13 +145,15 @@ pub fn measurements_header() -> String {
     cols.extend((1..=MAX_COMPONENTS).map(|i| format!("sigma{i}")));
     cols.push("nis".into());
     cols.push("gross".into());
+    cols.push("recovery".into());
     cols.join(",")
 }
 
 /// The text of `measurements_<mode>.csv`, one row per measurement received.
 ///
 /// Unused component cells are empty; `gross` is `true`, `false` or empty
-/// (not simulated). A record with more than [`MAX_COMPONENTS`] innovation
+/// (not simulated); `recovery` names the lock-out guard's rule where it
+/// fired (`stall`, `agreement`, `unrefuted`), empty elsewhere. A record with more than [`MAX_COMPONENTS`] innovation
 /// components is an error rather than a silently cut row.
 pub fn measurements_csv(records: &[MeasurementRecord]) -> Result<String, ReportError> {
     let mut out = measurements_header();
@@ -190,6 +192,8 @@ pub fn measurements_csv(records: &[MeasurementRecord]) -> Result<String, ReportE
         if let Some(g) = r.gross {
             out.push_str(if g { "true" } else { "false" });
         }
+        out.push(',');
+        out.push_str(r.recovery.map_or("", |rule| rule.as_str()));
         out.push('\n');
     }
     Ok(out)
@@ -214,6 +218,6 @@ mod tests {
     fn header_has_all_component_columns() {
         let h = measurements_header();
         assert!(h.starts_with("t_s,channel,kind,disposition,reason,origin,nu1,"));
-        assert!(h.ends_with("sigma6,nis,gross"));
+        assert!(h.ends_with("sigma6,nis,gross,recovery"));
     }
 }

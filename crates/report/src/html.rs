@@ -101,7 +101,7 @@ fn counts(page: &mut String, outs: &[TrackOutput]) {
             c.gross_injected,
             c.gross_rejected,
             c.good_rejected,
-            o.recoveries_s.len(),
+            o.recoveries.len(),
             num(Some(o.timing.process_s), 3),
             num(Some(o.timing.measurements_per_s), 0),
         );
@@ -140,12 +140,16 @@ fn mode_section(page: &mut String, o: &TrackOutput, svg: Option<&str>) {
         ),
     }
     page.push_str("</table>\n");
-    if !o.recoveries_s.is_empty() {
-        let times: Vec<String> = o.recoveries_s.iter().map(|t| format!("{t:.1}")).collect();
+    if !o.recoveries.is_empty() {
+        let events: Vec<String> = o
+            .recoveries
+            .iter()
+            .map(|r| format!("{:.1} s ({}, {})", r.t_s, r.rule.as_str(), esc(&r.channel)))
+            .collect();
         let _ = writeln!(
             page,
-            "<p class=note>Lock-out guard recoveries at t = {} s.</p>",
-            times.join(", ")
+            "<p class=note>Lock-out guard recoveries (t, rule, channel): {}.</p>",
+            events.join("; ")
         );
     }
     if let Some(svg) = svg {

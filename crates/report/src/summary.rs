@@ -62,6 +62,9 @@ fn mode(out: &TrackOutput) -> Value {
             "beyond_3sigma_share": num(out.consistency.beyond_3sigma_share),
             "axis_z2_mean": out.consistency.axis_z2_mean.map(|a| a.to_vec()),
         },
+        "recoveries": out.recoveries.iter().map(|r| json!({
+            "t_s": r.t_s, "rule": r.rule.as_str(), "channel": r.channel,
+        })).collect::<Vec<_>>(),
         "timing": {
             "process_s": num(Some(out.timing.process_s)),
             "measurements_per_s": num(Some(out.timing.measurements_per_s)),

@@ -157,6 +157,7 @@ pub fn measurements(mode: Mode) -> Vec<MeasurementRecord> {
                 innovation_sigma: vec![15.0, 3e-4, 3e-4],
                 nis,
                 gross: Some(gross),
+                recovery: None,
             });
         }
     }
@@ -199,6 +200,7 @@ pub fn measurements(mode: Mode) -> Vec<MeasurementRecord> {
                 innovation: nu,
                 innovation_sigma: sig,
                 gross: Some(false),
+                recovery: None,
             });
         }
     }
@@ -264,7 +266,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
             beyond_3sigma_share: truth.then_some(0.02),
             axis_z2_mean: truth.then_some([1.1, 0.9, 1.0, 1.05, 0.95, 1.0]),
         },
-        recoveries_s: vec![],
+        recoveries: vec![],
         timing: Timing {
             process_s: 0.004 * counts.received as f64 / 100.0,
             measurements_per_s: 25_000.0,

@@ -61,7 +61,7 @@ pub mod tuning;
 
 pub use config::{GateChoice, Mode, TrackConfig};
 pub use input::{FixCovariance, Measurement, Payload};
-pub use output::{Consistency, Timing, TrackOutput};
+pub use output::{Consistency, GuardRecovery, Timing, TrackOutput};
 pub use run::{merge_by_time, track};
 pub use setup::{GnssSetup, ReceiverModel, Setup};
 pub use tracker::Tracker;

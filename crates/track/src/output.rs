@@ -52,8 +52,19 @@ pub struct TrackOutput {
     pub orbit: Option<OrbitSummary>,
     /// NEES and NIS.
     pub consistency: Consistency,
-    /// Lock-out guard recoveries (times from lift-off, s).
-    pub recoveries_s: Vec<f64>,
+    /// Lock-out guard recoveries, in order.
+    pub recoveries: Vec<GuardRecovery>,
     /// Processing cost.
     pub timing: Timing,
+}
+
+/// One firing of the lock-out guard ([`ascent_fusion::guard`]).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct GuardRecovery {
+    /// Seconds from lift-off.
+    pub t_s: f64,
+    /// The rule that fired.
+    pub rule: ascent_fusion::RecoveryRule,
+    /// The channel whose rejected measurement tripped it.
+    pub channel: String,
 }

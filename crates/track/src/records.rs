@@ -155,6 +155,9 @@ pub struct MeasurementRecord {
     pub nis: Option<f64>,
     /// Whether the simulator injected a gross error here (simulation only).
     pub gross: Option<bool>,
+    /// The lock-out guard's rule, when it fired at this measurement (P was
+    /// inflated and the measurement gated again).
+    pub recovery: Option<ascent_fusion::RecoveryRule>,
 }
 
 /// The state at the orbit epoch (just after cutoff) and its accuracy.

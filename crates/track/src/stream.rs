@@ -327,7 +327,8 @@ fn line_of(m: &Measurement) -> usize {
 fn disposition(r: &MeasurementRecord, m: &Measurement) -> Value {
     json!({ "type": "disposition", "line": line_of(m),
         "t_s": r.t_s, "channel": r.channel, "kind": r.kind, "disposition": r.disposition.as_str(),
-        "reason": r.reason, "innovation": r.innovation, "innovation_sigma": r.innovation_sigma })
+        "reason": r.reason, "innovation": r.innovation, "innovation_sigma": r.innovation_sigma,
+        "recovery": r.recovery.map(|rule| rule.as_str()) })
 }
 
 fn percentiles(v: &mut [f64]) -> (f64, f64) {

@@ -5,7 +5,7 @@ use crate::acquisition::Acquisition;
 use crate::channels::{ChannelKey, Channels};
 use crate::config::Mode;
 use crate::input::{Measurement, Payload};
-use crate::output::{Consistency, Timing, TrackOutput};
+use crate::output::{Consistency, GuardRecovery, Timing, TrackOutput};
 use crate::records::{
     DeviationRow, DispositionKind, MeasurementCounts, MeasurementRecord, TrajectoryRow,
 };
@@ -227,6 +227,10 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 .unwrap_or_default(),
             nis: d.map(|d| d.nis).filter(|n| n.is_finite()),
             gross: m.fault,
+            recovery: d
+                .filter(|d| d.recovered)
+                .and_then(|_| self.filter.recoveries().last())
+                .map(|r| r.rule),
         }
     }
 
@@ -319,11 +323,19 @@ impl<'a, const N: usize> Tracker<'a, N> {
             end_s,
         )?;
         self.busy_s += started.elapsed().as_secs_f64();
-        let recoveries_s = self
+        let recoveries = self
             .filter
             .recoveries()
             .iter()
-            .map(|r| self.setup.nominal.t_s(r.epoch))
+            .map(|r| GuardRecovery {
+                t_s: self.setup.nominal.t_s(r.epoch),
+                rule: r.rule,
+                channel: self
+                    .filter
+                    .channel_name(r.channel)
+                    .unwrap_or("")
+                    .to_string(),
+            })
             .collect();
         Ok(TrackOutput {
             mode: self.mode,
@@ -339,7 +351,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 beyond_3sigma_share: self.scored.beyond_share(),
                 axis_z2_mean: self.scored.axis_mean(),
             },
-            recoveries_s,
+            recoveries,
             timing: Timing {
                 process_s: self.busy_s,
                 measurements_per_s: self.counts.received as f64 / self.busy_s.max(1e-9),

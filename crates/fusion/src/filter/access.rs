@@ -141,6 +141,10 @@ impl<const N: usize> Filter<N> {
             bank.reset(&x, &p);
         }
         self.guard_state.restart(epoch);
+        for s in &mut self.slots {
+            s.look = None;
+            s.run.end();
+        }
         if let Some(h) = &mut self.history {
             h.steps.clear();
             h.push_predicted(epoch, &SMatrix::identity(), &x, &p);

@@ -46,7 +46,13 @@ impl<const N: usize> Filter<N> {
             Err(reason) => return self.fail_with(i, disposition, reason),
         };
         let mut verdict = gate.test(dim, &mixed.normalized, mixed.nis);
-        if verdict.is_err() && self.guard_fires(i, epoch) {
+        if verdict.is_err() {
+            let component = self.scratch.component;
+            self.slots[i]
+                .run
+                .rejected(dim, component, mixed.nu, mixed.sigma);
+        }
+        if verdict.is_err() && self.guard_fires::<M>(i, epoch) {
             disposition.recovered = true;
             mixed = match self.bank_prepare::<M>(dim) {
                 Ok(m) => m,
@@ -76,6 +82,8 @@ impl<const N: usize> Filter<N> {
         }
         self.slots[i].stats.record_used(mixed.nis, dim);
         self.guard_state.used(i, epoch);
+        self.slots[i].look = Some(super::Look::new(self, epoch, mixed.sigma));
+        self.slots[i].run.end();
         if let Some(h) = &mut self.history {
             h.set_filtered(&self.x, &self.p);
         }

@@ -18,15 +18,21 @@ use crate::update::{all_finite, is_spd, prepare};
 mod access;
 mod bank;
 mod bank_update;
+mod refute;
 use bank::Bank;
 use hifitime::Epoch;
 use nalgebra::{SMatrix, SVector};
+use refute::{AgreeingRun, Look};
 
 struct Slot<const N: usize> {
     channel: Box<dyn Channel<N>>,
     gate: CompiledGate,
     stats: ChannelStats,
     noise: NoiseEstimate,
+    /// The last used measurement, for the guard's unrefuted rule.
+    look: Option<Look<N>>,
+    /// The current run of rejections that agree among themselves.
+    run: AgreeingRun,
 }
 
 /// The estimator of the deviation state, N = `layout.dim()`.
@@ -136,6 +142,8 @@ impl<const N: usize> Filter<N> {
             gate,
             stats: ChannelStats::default(),
             noise: NoiseEstimate::default(),
+            look: None,
+            run: AgreeingRun::default(),
         });
         self.guard_state.add_channel();
         Ok(ChannelId(self.slots.len() - 1))
@@ -337,7 +345,11 @@ impl<const N: usize> Filter<N> {
         };
         let gate = self.slots[i].gate;
         let mut verdict = gate.test(dim, &prep.normalized, prep.nis);
-        if verdict.is_err() && self.guard_fires(i, epoch) {
+        if verdict.is_err() {
+            let (component, nu) = (self.scratch.component, self.scratch.innovation);
+            self.slots[i].run.rejected(dim, component, nu, prep.sigma);
+        }
+        if verdict.is_err() && self.guard_fires::<M>(i, epoch) {
             disposition.recovered = true;
             prep = match prepare::<N, M>(&self.p, &self.scratch) {
                 Ok(p) => p,
@@ -357,6 +369,8 @@ impl<const N: usize> Filter<N> {
                 Ok(()) => {
                     stats.record_used(prep.nis, dim);
                     self.guard_state.used(i, epoch);
+                    self.slots[i].look = Some(Look::new(self, epoch, prep.sigma));
+                    self.slots[i].run.end();
                     if let Some(h) = &mut self.history {
                         h.set_filtered(&self.x, &self.p);
                     }
@@ -375,13 +389,19 @@ impl<const N: usize> Filter<N> {
     }
 
     /// Counts a gate rejection with the guard; if it fires, inflates P.
-    fn guard_fires(&mut self, i: usize, epoch: Epoch) -> bool {
+    fn guard_fires<const M: usize>(&mut self, i: usize, epoch: Epoch) -> bool {
         let Some(cfg) = self.guard else {
             return false;
         };
-        if self.guard_state.rejected(&cfg, i, epoch).is_none() {
+        let unrefuted = self.unrefuted::<M>(&cfg, i, epoch);
+        if self
+            .guard_state
+            .rejected(&cfg, i, epoch, unrefuted)
+            .is_none()
+        {
             return false;
         }
+        self.slots.iter_mut().for_each(|s| s.run.end());
         let inflated = match &mut self.bank {
             Some(bank) => {
                 bank.p.iter_mut().for_each(|p| *p *= cfg.inflation);
