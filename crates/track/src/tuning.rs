@@ -43,12 +43,22 @@ const SHAPE_UPDATE_REL: f64 = 0.02;
 /// Offset either side of a discontinuity to read the two arcs, s.
 const EVENT_SIDE_S: f64 = 1e-6;
 
+/// Most a staging's window may widen by ([`Tuning::arm_event`]), × the
+/// configured one.
+const MAX_WINDOW_WIDENING: f64 = 3.0;
+
 /// One discontinuity of the nominal.
 #[derive(Debug, Clone, Copy)]
 struct Event {
     t_s: f64,
     /// Acceleration after − before, SSK, m/s².
     jump_ssk_mps2: Vector3<f64>,
+    /// σ of the real event's instant, s.
+    sigma_t_s: f64,
+    /// Half-width of its window, s.
+    window_s: f64,
+    /// Whether σ_t and the window are set from the estimate.
+    armed: bool,
 }
 
 /// The process-model schedule of a run.
@@ -82,6 +92,9 @@ impl Tuning {
                 Some(Event {
                     t_s,
                     jump_ssk_mps2: after - before,
+                    sigma_t_s: config.event_time_sigma_s,
+                    window_s: config.event_window_s.max(0.0),
+                    armed: false,
                 })
             })
             .collect::<Vec<_>>();
@@ -151,7 +164,7 @@ impl Tuning {
         let mut shape = self.acceleration_cov(nominal, t_s);
         let mut velocity_noise = Matrix3::zeros();
         if let Some(e) = near.and_then(|i| self.events.get(i)) {
-            let two_w = 2.0 * self.config.event_window_s;
+            let two_w = 2.0 * e.window_s;
             // A jerk density that lets the acceleration uncertainty grow by
             // σ_e² over the window, whatever τ (Q_c = 2·shape/τ).
             let density = self.config.event_acceleration_sigma_mps2.powi(2) / two_w;
@@ -161,7 +174,7 @@ impl Tuning {
             // instant in the window, taken as white velocity noise along J
             // whose variance over the window is J·Jᵀ·σ_t².
             let j = e.jump_ssk_mps2;
-            velocity_noise = j * j.transpose() * (self.config.event_time_sigma_s.powi(2) / two_w);
+            velocity_noise = j * j.transpose() * (e.sigma_t_s.powi(2) / two_w);
         }
         // A drag-coefficient error is a random constant b times the known
         // profile g = k·q·|f|: its acceleration changes as b·ġ. Taken as a
@@ -202,7 +215,7 @@ impl Tuning {
         self.events
             .iter()
             .enumerate()
-            .position(|(i, e)| !self.exact(i) && (t_s - e.t_s).abs() <= self.config.event_window_s)
+            .position(|(i, e)| !self.exact(i) && (t_s - e.t_s).abs() <= e.window_s)
     }
 
     /// Prepares the filter for a step that ends at `t_s`: crosses the
@@ -210,18 +223,14 @@ impl Tuning {
     /// the model for the step.
     pub fn apply<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, t_s: f64) {
         self.watch_cutoff(filter, nominal);
+        self.arm_event(filter, nominal);
         while let Some(e) = self.events.get(self.next_event).copied() {
             // The event has surely happened by the end of its window: the
             // step is taken there, after the window kept the uncertainty open
             // over the spread of real event times. A cutoff known to be off
             // its window is taken at its exact time.
             let exact = self.exact(self.next_event);
-            let settled_s = e.t_s
-                + if exact {
-                    0.0
-                } else {
-                    self.config.event_window_s.max(0.0)
-                };
+            let settled_s = e.t_s + if exact { 0.0 } else { e.window_s };
             if settled_s > t_s {
                 break;
             }
@@ -283,6 +292,54 @@ impl Tuning {
         }
     }
 
+    /// Sets the next staging's timing σ from the estimate, before its
+    /// widest window would open. A stage burns out when its propellant is
+    /// gone, so a thrust δF/F off the nominal's moves the burnout by about
+    /// δF/F of the burn: σ_t = max(configured, r·t_e), r the estimated
+    /// deviation acceleration along f over |f| (its value and σ in
+    /// quadrature), t_e the event's time from lift-off. The window keeps
+    /// its configured ratio to σ_t (at most [`MAX_WINDOW_WIDENING`] ×, and
+    /// never past the next event's window). The last event, the cutoff,
+    /// comes on energy: the cutoff watch has it.
+    fn arm_event<const N: usize>(&mut self, filter: &Filter<N>, nominal: &Nominal) {
+        let last = self.events.len().saturating_sub(1);
+        let i = self.next_event;
+        let (Some(e), Some(acc)) = (self.events.get(i).copied(), filter.layout().acc()) else {
+            return;
+        };
+        let widest_s = self.config.event_window_s * MAX_WINDOW_WIDENING;
+        let t = nominal.t_s(filter.epoch());
+        if e.armed || i >= last || t < e.t_s - widest_s || self.config.event_time_sigma_s <= 0.0 {
+            return;
+        }
+        let Some(f) = specific_force_ssk(nominal, t).filter(|f| f.norm() > 0.0) else {
+            return;
+        };
+        let along = f / f.norm();
+        let x = filter.state();
+        let p = filter.covariance();
+        let x_along: f64 = (0..3).map(|k| x[acc + k] * along[k]).sum();
+        let var_along: f64 = (0..3)
+            .flat_map(|a| (0..3).map(move |b| (a, b)))
+            .map(|(a, b)| along[a] * p[(acc + a, acc + b)] * along[b])
+            .sum();
+        let rel = (x_along * x_along + var_along.max(0.0)).sqrt() / f.norm();
+        let c = &self.config;
+        let sigma_t_s = (rel * e.t_s).max(c.event_time_sigma_s);
+        let mut widen = (sigma_t_s / c.event_time_sigma_s).min(MAX_WINDOW_WIDENING);
+        // Events are crossed in order: a window may not outlast the next
+        // event's (MECO and the ignition 10 s later shift together).
+        let w = c.event_window_s.max(0.0);
+        if let Some(next) = self.events.get(i + 1).filter(|_| w > 0.0) {
+            widen = widen.min((next.t_s + next.window_s - e.t_s) / w).max(1.0);
+        }
+        if let Some(ev) = self.events.get_mut(i) {
+            ev.sigma_t_s = c.event_time_sigma_s * widen;
+            ev.window_s = w * widen;
+            ev.armed = true;
+        }
+    }
+
     /// The event's discrete step at its window's end: the acceleration
     /// deviation of the next stage starts afresh (x_a ← 0, its covariance
     /// the next stage's).
@@ -291,7 +348,7 @@ impl Tuning {
         let mut q = SMatrix::<f64, N, N>::zeros();
         if let Some(a) = filter.layout().acc() {
             set_block(&mut phi, a, 0.0);
-            let settled_s = e.t_s + self.config.event_window_s.max(0.0);
+            let settled_s = e.t_s + e.window_s;
             add_block(&mut q, a, &self.acceleration_cov(nominal, settled_s));
         }
         // A jump that would not keep P positive definite is not taken.

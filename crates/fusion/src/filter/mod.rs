@@ -6,7 +6,7 @@ use crate::channel::{Channel, Context, Linearization, Observation};
 use crate::dynamics::Dynamics;
 use crate::error::FusionError;
 use crate::gate::{ChannelId, CompiledGate, Disposition, GateConfig, RejectReason};
-use crate::guard::{GuardState, LockoutGuard};
+use crate::guard::{GuardState, LockoutGuard, RecoveryRule};
 use crate::history::History;
 use crate::imm::MultipleModel;
 use crate::noise::{NoiseAdaptation, NoiseEstimate};
@@ -394,20 +394,21 @@ impl<const N: usize> Filter<N> {
             return false;
         };
         let unrefuted = self.unrefuted::<M>(&cfg, i, epoch);
-        if self
-            .guard_state
-            .rejected(&cfg, i, epoch, unrefuted)
-            .is_none()
-        {
+        let Some(rule) = self.guard_state.rejected(&cfg, i, epoch, unrefuted) else {
             return false;
-        }
+        };
         self.slots.iter_mut().for_each(|s| s.run.end());
+        // The unrefuted rule knows what it must admit: no more than that.
+        let factor = match rule {
+            RecoveryRule::Unrefuted => self.admitting_inflation().min(cfg.inflation),
+            _ => cfg.inflation,
+        };
         let inflated = match &mut self.bank {
             Some(bank) => {
-                bank.p.iter_mut().for_each(|p| *p *= cfg.inflation);
+                bank.p.iter_mut().for_each(|p| *p *= factor);
                 bank.combined().1
             }
-            None => self.p * cfg.inflation,
+            None => self.p * factor,
         };
         if let Some(h) = &mut self.history {
             h.inflate_last(&(inflated - self.p), &inflated);

@@ -44,6 +44,10 @@ struct Rejected {
     sigma: SVector<f64, MAX_OBS_DIM>,
 }
 
+/// The unrefuted rule inflates P until the tripping measurement lies within
+/// this many σ on every component (inside a 3σ gate, with a margin).
+const ADMIT_SIGMA: f64 = 2.0;
+
 /// Two successive innovations agree when each component's difference is
 /// within this many σ of a difference of two independent draws (√2 σ).
 const AGREEMENT_SIGMA: f64 = 3.0;
@@ -123,6 +127,27 @@ impl<const N: usize> Filter<N> {
             .peekable();
         // With no other channel in use the stall rule is the one to judge.
         recent.peek().is_some() && recent.all(|l| !l.sees(&dx, cfg.refute_sigma))
+    }
+
+    /// The factor on P that brings every component of the measurement in
+    /// `scratch` within [`ADMIT_SIGMA`] σ: λ·(HPHᵀ)_qq + R_qq ≥ ν_q²/k².
+    /// Inflating by the guard's fixed factor instead would also blow up
+    /// the states no channel observes well (a receiver's bias), which then
+    /// take minutes to settle again.
+    pub(super) fn admitting_inflation(&self) -> f64 {
+        let lin = &self.scratch;
+        (0..lin.dim.min(MAX_OBS_DIM))
+            .map(|q| {
+                let h = lin.h.row(q);
+                let hph = (h * self.p * h.transpose())[(0, 0)];
+                let need = (lin.innovation[q] / ADMIT_SIGMA).powi(2) - lin.r[(q, q)];
+                if hph > 0.0 {
+                    need / hph
+                } else {
+                    1.0
+                }
+            })
+            .fold(1.0, f64::max)
     }
 
     /// δx = P Hᵀ (H P Hᵀ)⁻¹ ν: the least shift (in the metric of P) that
