@@ -162,6 +162,34 @@ impl Default for ManoeuvreConfig {
     }
 }
 
+/// The third member of the bank: a flight dispersed more than the process
+/// model says (another vehicle of the same type: thrust 4–15 %, throttle
+/// and steering that change within a stage), at a level between the model
+/// as set and the manoeuvring member, and for minutes, not seconds.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct DispersedConfig {
+    /// Factor on the σ of the deviation acceleration (0: no such member).
+    pub noise_scale: f64,
+    /// Correlation time of the deviation acceleration in this mode, s.
+    pub tau_s: f64,
+    /// Mean time spent in this mode before switching, s.
+    pub sojourn_s: f64,
+    /// Probability of this mode at lift-off.
+    pub initial_probability: f64,
+}
+
+impl Default for DispersedConfig {
+    fn default() -> Self {
+        Self {
+            noise_scale: 3.0,
+            tau_s: 200.0,
+            sojourn_s: 120.0,
+            initial_probability: 0.1,
+        }
+    }
+}
+
 /// Filter tuning. Defaults are the ones the default scenario is validated with
 /// (docs/scenario.md says why).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -227,6 +255,8 @@ pub struct TrackConfig {
     pub gravity_gradient: bool,
     /// The manoeuvring member of the multiple-model bank.
     pub manoeuvre: ManoeuvreConfig,
+    /// The dispersed-flight member of the bank.
+    pub dispersed: DispersedConfig,
     /// Estimate each channel's measurement noise from its innovations and
     /// scale R where its σ was given more than 3.2× too small
     /// ([`ascent_fusion::noise`]).
@@ -258,6 +288,7 @@ impl Default for TrackConfig {
             gate: GateChoice::Component { k: 3.0 },
             gravity_gradient: true,
             manoeuvre: ManoeuvreConfig::default(),
+            dispersed: DispersedConfig::default(),
             adapt_measurement_noise: true,
         }
     }

@@ -43,6 +43,11 @@ const SHAPE_UPDATE_REL: f64 = 0.02;
 /// Offset either side of a discontinuity to read the two arcs, s.
 const EVENT_SIDE_S: f64 = 1e-6;
 
+/// A discontinuity whose jump is at least this share of the larger |f| on
+/// either side changes the engines (a staging, a cutoff, an ignition);
+/// below it only the mass steps (a fairing jettisoned), and the thrust's
+/// deviation carries over.
+const STAGING_JUMP_REL: f64 = 0.2;
 /// Most a staging's window may widen by ([`Tuning::arm_event`]), × the
 /// configured one.
 const MAX_WINDOW_WIDENING: f64 = 3.0;
@@ -59,6 +64,8 @@ struct Event {
     window_s: f64,
     /// Whether σ_t and the window are set from the estimate.
     armed: bool,
+    /// Whether the engines change here ([`STAGING_JUMP_REL`]).
+    staging: bool,
 }
 
 /// The process-model schedule of a run.
@@ -89,8 +96,11 @@ impl Tuning {
             .filter_map(|t_s| {
                 let before = nominal.state_ssk(t_s - EVENT_SIDE_S).ok()?.2;
                 let after = nominal.state_ssk(t_s).ok()?.2;
+                let f_before = specific_force_ssk(nominal, t_s - EVENT_SIDE_S)?.norm();
+                let f_after = specific_force_ssk(nominal, t_s)?.norm();
                 Some(Event {
                     t_s,
+                    staging: (after - before).norm() >= STAGING_JUMP_REL * f_before.max(f_after),
                     jump_ssk_mps2: after - before,
                     sigma_t_s: config.event_time_sigma_s,
                     window_s: config.event_window_s.max(0.0),
@@ -309,7 +319,8 @@ impl Tuning {
         };
         let widest_s = self.config.event_window_s * MAX_WINDOW_WIDENING;
         let t = nominal.t_s(filter.epoch());
-        if e.armed || i >= last || t < e.t_s - widest_s || self.config.event_time_sigma_s <= 0.0 {
+        let off = e.armed || !e.staging || i >= last || self.config.event_time_sigma_s <= 0.0;
+        if off || t < e.t_s - widest_s {
             return;
         }
         let Some(f) = specific_force_ssk(nominal, t).filter(|f| f.norm() > 0.0) else {
@@ -342,8 +353,15 @@ impl Tuning {
 
     /// The event's discrete step at its window's end: the acceleration
     /// deviation of the next stage starts afresh (x_a ← 0, its covariance
-    /// the next stage's).
+    /// the next stage's). Across a mass step the engines' deviation goes
+    /// on, scaled as f is.
     fn jump<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, e: &Event) {
+        if !e.staging {
+            let side = |t: f64| specific_force_ssk(nominal, t).unwrap_or_else(Vector3::zeros);
+            self.follow_force(filter, &side(e.t_s - EVENT_SIDE_S), &side(e.t_s));
+            self.current = None;
+            return;
+        }
         let mut phi = SMatrix::<f64, N, N>::identity();
         let mut q = SMatrix::<f64, N, N>::zeros();
         if let Some(a) = filter.layout().acc() {
@@ -462,20 +480,31 @@ impl Tuning {
         Ok(filter)
     }
 
-    /// The multiple-model bank: the process model, and the manoeuvring mode
-    /// (none when its noise scale is 0).
+    /// The multiple-model bank: the process model, the dispersed flight and
+    /// the manoeuvring mode (none when the manoeuvre's noise scale is 0; no
+    /// dispersed member when its scale is 0).
     fn bank(&self) -> Option<MultipleModel> {
         let m = &self.config.manoeuvre;
+        let d = &self.config.dispersed;
         (m.noise_scale > 0.0).then(|| {
-            MultipleModel::new(vec![
-                ModelVariant::base(m.nominal_sojourn_s, 1.0 - m.initial_probability),
+            let dispersed = (d.noise_scale > 0.0).then_some(ModelVariant {
+                noise_scale: d.noise_scale,
+                tau_s: Some(d.tau_s),
+                sojourn_s: d.sojourn_s,
+                initial_probability: d.initial_probability,
+            });
+            let p0 = m.initial_probability + dispersed.map_or(0.0, |v| v.initial_probability);
+            let mut members = vec![
+                ModelVariant::base(m.nominal_sojourn_s, 1.0 - p0),
                 ModelVariant {
                     noise_scale: m.noise_scale,
                     tau_s: Some(m.tau_s),
                     sojourn_s: m.sojourn_s,
                     initial_probability: m.initial_probability,
                 },
-            ])
+            ];
+            members.extend(dispersed);
+            MultipleModel::new(members)
         })
     }
 }
