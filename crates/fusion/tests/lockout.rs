@@ -165,13 +165,17 @@ fn reset_restarts_the_estimate() {
     assert!(f.recoveries().is_empty() && late[0] >= 19);
 }
 
-/// A filter 50 m off in x that believes itself to 1 m, a precise channel
-/// (σ 1 m) it rejects and a coarse one (σ 300 m) it keeps using: at 1 Hz
-/// for `seconds`, the uses of the precise channel in the last 10 s.
-fn precise_against_coarse(guard: LockoutGuard, seconds: f64) -> (Filter<N>, u64) {
+/// A filter off by `x0` (it believes itself to 1 m and 0.01 m/s), a
+/// precise channel (σ `precise_m`) it rejects and a coarse one (σ 300 m) it
+/// keeps using: at 1 Hz for `seconds`, the uses of the precise channel in
+/// the last 10 s.
+fn precise_against_coarse(
+    guard: LockoutGuard,
+    x0: SVector<f64, N>,
+    precise_m: f64,
+    seconds: f64,
+) -> (Filter<N>, u64) {
     let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-8 });
-    let mut x0 = SVector::<f64, N>::zeros();
-    x0[0] = 50.0;
     let p0 = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_column_slice(&[
         1.0, 1.0, 1.0, 1e-4, 1e-4, 1e-4, 1e-8, 1e-8, 1e-8,
     ]));
@@ -184,7 +188,7 @@ fn precise_against_coarse(guard: LockoutGuard, seconds: f64) -> (Filter<N>, u64)
         layout: &layout,
     };
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let sigmas = [1.0, 300.0];
+    let sigmas = [precise_m, 300.0];
     let ids: Vec<_> = sigmas
         .iter()
         .map(|&s| {
@@ -219,11 +223,13 @@ fn a_precise_channel_the_others_cannot_check_is_believed() {
         refute_sigma: 0.0,
         ..LockoutGuard::default()
     };
-    let (f, late) = precise_against_coarse(off, 60.0);
+    let mut x0 = SVector::<f64, N>::zeros();
+    x0[0] = 50.0;
+    let (f, late) = precise_against_coarse(off, x0, 1.0, 60.0);
     assert!(f.recoveries().is_empty() && late == 0, "{late}");
     assert!(f.state()[0] > 40.0);
 
-    let (f, late) = precise_against_coarse(LockoutGuard::default(), 60.0);
+    let (f, late) = precise_against_coarse(LockoutGuard::default(), x0, 1.0, 60.0);
     let events = f.recoveries();
     assert!(!events.is_empty() && events.iter().all(|e| e.rule == RecoveryRule::Unrefuted));
     // Five agreeing rejections a firing: back within seconds, not minutes.
@@ -234,5 +240,26 @@ fn a_precise_channel_the_others_cannot_check_is_believed() {
         f.state()[0].abs() < 3.0 * f.sigma()[0] + 0.5,
         "{}",
         f.state()[0]
+    );
+}
+
+#[test]
+fn a_filter_drifting_away_from_a_precise_channel_is_caught_too() {
+    // 5 m/s off: the rejected innovations grow by 5 m a second, far more
+    // than the channel's 0.3 m noise, yet smoothly (a gross error jumps).
+    let mut x0 = SVector::<f64, N>::zeros();
+    x0[3] = 5.0;
+    let (f, late) = precise_against_coarse(LockoutGuard::default(), x0, 0.3, 60.0);
+    let events = f.recoveries();
+    assert!(!events.is_empty() && events.iter().all(|e| e.rule == RecoveryRule::Unrefuted));
+    assert!(
+        (events[0].epoch - liftoff()).to_seconds() < 15.0,
+        "{events:?}"
+    );
+    assert!(late >= 8, "{late} of the last 10 used");
+    assert!(
+        f.state()[3].abs() < 3.0 * f.sigma()[3] + 0.05,
+        "{}",
+        f.state()[3]
     );
 }

@@ -49,8 +49,12 @@ struct Rejected {
 const ADMIT_SIGMA: f64 = 2.0;
 
 /// Two successive innovations agree when each component's difference is
-/// within this many σ of a difference of two independent draws (√2 σ).
+/// within this many σ of a difference of two independent draws (√2 σ), or
+/// within [`AGREEMENT_REL`] of the larger of the two: a filter drifting
+/// away gives innovations that grow smoothly, gross errors ones that jump.
 const AGREEMENT_SIGMA: f64 = 3.0;
+/// Relative change of successive innovations that still agree.
+const AGREEMENT_REL: f64 = 0.5;
 
 impl AgreeingRun {
     /// Adds a gate rejection (innovation ν, σ = √V per row).
@@ -65,7 +69,9 @@ impl AgreeingRun {
             l.component == component
                 && (0..dim).all(|r| {
                     let spread = std::f64::consts::SQRT_2 * l.sigma[r].max(sigma[r]);
-                    (nu[r] - l.nu[r]).abs() <= AGREEMENT_SIGMA * spread
+                    let change = (nu[r] - l.nu[r]).abs();
+                    change <= AGREEMENT_SIGMA * spread
+                        || change <= AGREEMENT_REL * nu[r].abs().max(l.nu[r].abs())
                 })
         });
         self.len = if agrees { self.len + 1 } else { 1 };
