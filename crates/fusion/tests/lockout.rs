@@ -15,15 +15,21 @@ use rand_chacha::ChaCha8Rng;
 
 const N: usize = 9;
 
-/// A filter 500 m off in every axis that believes itself to 1 m.
-fn drifted() -> Filter<N> {
+/// A filter at `x0` (the truth is at zero) that believes itself to 1 m
+/// and 0.01 m/s.
+fn overconfident(x0: SVector<f64, N>) -> Filter<N> {
     let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-8 });
-    let mut x0 = SVector::<f64, N>::zeros();
-    x0.fixed_rows_mut::<3>(0).fill(500.0);
     let p0 = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_column_slice(&[
         1.0, 1.0, 1.0, 1e-4, 1e-4, 1e-4, 1e-8, 1e-8, 1e-8,
     ]));
     Filter::new(StateLayout::PVA, model, liftoff(), x0, p0).unwrap()
+}
+
+/// A filter 500 m off in every axis that believes itself to 1 m.
+fn drifted() -> Filter<N> {
+    let mut x0 = SVector::<f64, N>::zeros();
+    x0.fixed_rows_mut::<3>(0).fill(500.0);
+    overconfident(x0)
 }
 
 /// Runs `channels` position channels (σ 5 m, `bias` added to channel i's x)
@@ -175,11 +181,7 @@ fn precise_against_coarse(
     precise_m: f64,
     seconds: f64,
 ) -> (Filter<N>, u64) {
-    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-8 });
-    let p0 = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_column_slice(&[
-        1.0, 1.0, 1.0, 1e-4, 1e-4, 1e-4, 1e-8, 1e-8, 1e-8,
-    ]));
-    let mut f = Filter::new(StateLayout::PVA, model, liftoff(), x0, p0).unwrap();
+    let mut f = overconfident(x0);
     f.set_guard(Some(guard));
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
