@@ -68,3 +68,33 @@ fn cutoffs_stay_consistent(mode: Mode) {
 fn early_and_late_cutoffs_stay_consistent_with_fixes() {
     cutoffs_stay_consistent(Mode::Loose);
 }
+
+/// A flight whose third stage cuts off ~100 km below the nominal's coasts
+/// through air the nominal never meets: the coast allows the drag at the
+/// estimate's height (`coast_ballistic_kgpm2`), so the precise fixes that
+/// follow the cutoff are not gated out by a micro-g coast model.
+#[test]
+fn a_low_coast_meets_drag_and_stays_consistent() {
+    let mut scenario = Scenario::default();
+    scenario.dispersion.family = DispersionFamily::FlightToFlight;
+    let p = Prepared::new(&scenario).unwrap();
+    // Seed 91: cutoff ~7 s late and ~110 km low. Worst NEES after 520 s:
+    // 10.9 with the drag term, 35.6 without (3535 before the guard's
+    // unrefuted rule).
+    let launch = p.simulate_sensors(91, true).unwrap();
+    let setup = p.setup(Some(&launch.truth), false);
+    let out = track(Mode::Loose, setup, &launch.measurements).unwrap();
+    let last = out.deviations.last().unwrap();
+    assert!(
+        last.true_dy_m.unwrap() < -50_000.0,
+        "not a low coast: {last:?}"
+    );
+    let worst = out
+        .deviations
+        .iter()
+        .filter(|r| r.t_s > 520.0)
+        .filter_map(|r| r.nees)
+        .fold(0.0, f64::max);
+    eprintln!("worst NEES after 520 s: {worst:.1}");
+    assert!(worst < 20.0, "NEES {worst:.1} on the low coast");
+}

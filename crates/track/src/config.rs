@@ -107,6 +107,10 @@ pub const DEFAULT_AERO_SIGMA_REL_PER_KPA: f64 = 3e-4;
 /// to 3.8 s), so the uncertainty stays open over the whole spread of event
 /// times, and the event's step is taken at the window's end.
 pub const DEFAULT_EVENT_WINDOW_S: f64 = 12.0;
+/// Default least ballistic coefficient of a coasting upper stage with its
+/// payload, kg/m²: a light, draggy one (the default vehicle's third stage
+/// with its payload is about 650 kg/m²: 9.4 t over C_D 2.2 × 6.6 m²).
+pub const DEFAULT_COAST_BALLISTIC_KGPM2: f64 = 200.0;
 /// Default σ of the staging and cutoff instants, s: the largest spread of
 /// the default scenario's events (1.3 s strap-on separation, 3.1 s core
 /// separation, 3.8 s cutoff; docs/scenario.md).
@@ -253,6 +257,11 @@ pub struct TrackConfig {
     pub gate: GateChoice,
     /// Model (c): gravity gradient and Earth-rotation terms in the prediction.
     pub gravity_gradient: bool,
+    /// Least ballistic coefficient m/(C_D·A) of the coasting vehicle,
+    /// kg/m²: on a coast the drag at the *estimate's* height, q/B, is
+    /// allowed as acceleration noise (a flight whose coast starts far below
+    /// the nominal's meets air the nominal never did). 0: none.
+    pub coast_ballistic_kgpm2: f64,
     /// The manoeuvring member of the multiple-model bank.
     pub manoeuvre: ManoeuvreConfig,
     /// The dispersed-flight member of the bank.
@@ -287,6 +296,7 @@ impl Default for TrackConfig {
             gnss_bias_tau_s: 3600.0,
             gate: GateChoice::Component { k: 3.0 },
             gravity_gradient: true,
+            coast_ballistic_kgpm2: DEFAULT_COAST_BALLISTIC_KGPM2,
             manoeuvre: ManoeuvreConfig::default(),
             dispersed: DispersedConfig::default(),
             adapt_measurement_noise: true,

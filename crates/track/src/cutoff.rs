@@ -27,7 +27,7 @@ use ascent_core::nominal::Nominal;
 use nalgebra::{Matrix6, Vector3, Vector6};
 
 /// Below this |f| the nominal coasts, m/s².
-const COAST_MPS2: f64 = 1.0;
+pub(crate) const COAST_MPS2: f64 = 1.0;
 /// Base of the difference that gives the nominal's |ḟ| before cutoff, s.
 const GROWTH_BASE_S: f64 = 2.0;
 /// The mass a burning-on stage can fall to, as a fraction of its mass at

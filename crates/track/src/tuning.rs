@@ -24,7 +24,9 @@ use crate::config::TrackConfig;
 use crate::cutoff::{CutoffState, CutoffWatch};
 use crate::forces::{aero_rate, aero_total_change, dynamic_pressure_pa, specific_force_ssk};
 use crate::TrackError;
+use ascent_core::atmosphere::air;
 use ascent_core::earth::WGS84;
+use ascent_core::geodetic::Geodetic;
 use ascent_core::gravity::gradient_point_mass;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{
@@ -40,6 +42,11 @@ mod cutoff_watch;
 /// The acceleration covariance is re-set when f has moved this much
 /// (relative to |f|) since it was last set: a few dozen changes per flight.
 const SHAPE_UPDATE_REL: f64 = 0.02;
+/// Coast drag below this is none, m/s² (a tenth of the default floor).
+const DRAG_FLOOR_MPS2: f64 = 1e-7;
+/// The model is re-set when the coast drag σ has changed by this factor
+/// (ln 2: a doubling).
+const DRAG_UPDATE_LN: f64 = std::f64::consts::LN_2;
 /// Offset either side of a discontinuity to read the two arcs, s.
 const EVENT_SIDE_S: f64 = 1e-6;
 
@@ -85,6 +92,9 @@ pub struct Tuning {
     checked_s: Option<f64>,
     /// The watch on the real engine cutoff (the nominal's last event).
     cutoff: Option<CutoffWatch>,
+    /// σ of the drag at the estimate's height on a coast, m/s², as last
+    /// set in the model.
+    coast_drag_mps2: f64,
 }
 
 impl Tuning {
@@ -120,6 +130,7 @@ impl Tuning {
             current: None,
             checked_s: None,
             cutoff,
+            coast_drag_mps2: 0.0,
         }
     }
 
@@ -140,7 +151,7 @@ impl Tuning {
 
     /// Steady-state covariance of the deviation acceleration at `t_s`, SSK.
     fn acceleration_cov(&self, nominal: &Nominal, t_s: f64) -> Matrix3<f64> {
-        let floor = self.config.acceleration_sigma_mps2.powi(2) * Matrix3::identity();
+        let floor = self.floor_mps2().powi(2) * Matrix3::identity();
         let Some(f) = self.force_ssk(nominal, t_s) else {
             return floor;
         };
@@ -207,8 +218,47 @@ impl Tuning {
             sigma: self.config.gnss_bias_sigma_m,
         };
         model.gnss_bias_axis_ratio = self.config.gnss_bias_axis_ratio;
-        model.acceleration_floor_mps2 = self.config.acceleration_sigma_mps2;
+        model.acceleration_floor_mps2 = self.floor_mps2();
         model
+    }
+
+    /// The acceleration σ every axis keeps whatever the thrust: the
+    /// gravity model's, and on a coast the drag at the estimate's height.
+    fn floor_mps2(&self) -> f64 {
+        self.config
+            .acceleration_sigma_mps2
+            .hypot(self.coast_drag_mps2)
+    }
+
+    /// The drag σ q/B at the estimate's height and speed while the nominal
+    /// coasts (0 under thrust, where the aerodynamic terms hold).
+    fn coast_drag<const N: usize>(&self, filter: &Filter<N>, nominal: &Nominal, t_s: f64) -> f64 {
+        let b = self.config.coast_ballistic_kgpm2;
+        let coasting = self
+            .force_ssk(nominal, t_s)
+            .is_some_and(|f| f.norm() < crate::cutoff::COAST_MPS2);
+        if b <= 0.0 || !coasting {
+            return 0.0;
+        }
+        crate::report::ecef_estimate(filter, nominal, t_s).map_or(0.0, |(r, v, _)| {
+            let alt_m = Geodetic::from_ecef(&r, &WGS84).alt_m;
+            0.5 * air(alt_m).density_kgpm3 * v.norm_squared() / b
+        })
+    }
+
+    /// Leaving the air on a coast the drag's part of the deviation
+    /// acceleration fades with q: x_a and its covariance are scaled by
+    /// `ratio` (< 1) of the floors after and before.
+    fn fade_drag<const N: usize>(&self, filter: &mut Filter<N>, ratio: f64) {
+        let Some(a) = filter.layout().acc() else {
+            return;
+        };
+        if !(ratio < 1.0 && ratio > 0.0) {
+            return;
+        }
+        let mut phi = SMatrix::<f64, N, N>::identity();
+        set_block(&mut phi, a, ratio);
+        let _ = filter.apply_step(&phi, &SMatrix::zeros());
     }
 
     /// Whether the nominal is in the atmosphere at `t_s` (dynamic pressure
@@ -275,14 +325,25 @@ impl Tuning {
         // While the real engine burns on past the nominal's cutoff, its
         // growing force is what the deviation acceleration follows.
         let f = self.force_ssk(nominal, t_s).unwrap_or_else(Vector3::zeros);
-        let stale = match self.current {
-            Some((was_near, was_in_air, was_f)) => {
-                was_near != near
-                    || was_in_air != in_air
-                    || (f - was_f).norm() > SHAPE_UPDATE_REL * was_f.norm().max(1e-9)
-            }
-            None => true,
-        };
+        let drag = self.coast_drag(filter, nominal, t_s);
+        let drag_moved = (drag.max(DRAG_FLOOR_MPS2) / self.coast_drag_mps2.max(DRAG_FLOOR_MPS2))
+            .ln()
+            .abs()
+            > DRAG_UPDATE_LN;
+        if drag_moved {
+            let before = self.floor_mps2();
+            self.coast_drag_mps2 = drag;
+            self.fade_drag(filter, self.floor_mps2() / before);
+        }
+        let stale = drag_moved
+            || match self.current {
+                Some((was_near, was_in_air, was_f)) => {
+                    was_near != near
+                        || was_in_air != in_air
+                        || (f - was_f).norm() > SHAPE_UPDATE_REL * was_f.norm().max(1e-9)
+                }
+                None => true,
+            };
         if !stale {
             return;
         }
