@@ -231,13 +231,17 @@ impl Tuning {
     }
 
     /// The drag σ q/B at the estimate's height and speed while the nominal
-    /// coasts (0 under thrust, where the aerodynamic terms hold).
-    fn coast_drag<const N: usize>(&self, filter: &Filter<N>, nominal: &Nominal, t_s: f64) -> f64 {
+    /// coasts (`f`, the force the model follows, below coasting level; 0
+    /// under thrust, where the aerodynamic terms hold).
+    fn coast_drag<const N: usize>(
+        &self,
+        filter: &Filter<N>,
+        nominal: &Nominal,
+        t_s: f64,
+        f: &Vector3<f64>,
+    ) -> f64 {
         let b = self.config.coast_ballistic_kgpm2;
-        let coasting = self
-            .force_ssk(nominal, t_s)
-            .is_some_and(|f| f.norm() < crate::cutoff::COAST_MPS2);
-        if b <= 0.0 || !coasting {
+        if b <= 0.0 || f.norm() >= crate::cutoff::COAST_MPS2 {
             return 0.0;
         }
         crate::report::ecef_estimate(filter, nominal, t_s).map_or(0.0, |(r, v, _)| {
@@ -325,7 +329,7 @@ impl Tuning {
         // While the real engine burns on past the nominal's cutoff, its
         // growing force is what the deviation acceleration follows.
         let f = self.force_ssk(nominal, t_s).unwrap_or_else(Vector3::zeros);
-        let drag = self.coast_drag(filter, nominal, t_s);
+        let drag = self.coast_drag(filter, nominal, t_s, &f);
         let drag_moved = (drag.max(DRAG_FLOOR_MPS2) / self.coast_drag_mps2.max(DRAG_FLOOR_MPS2))
             .ln()
             .abs()
