@@ -46,13 +46,7 @@ impl<const N: usize> Filter<N> {
             Err(reason) => return self.fail_with(i, disposition, reason),
         };
         let mut verdict = gate.test(dim, &mixed.normalized, mixed.nis);
-        if verdict.is_err() {
-            let component = self.scratch.component;
-            self.slots[i]
-                .run
-                .rejected(dim, component, mixed.nu, mixed.sigma);
-        }
-        if verdict.is_err() && self.guard_fires::<M>(i, epoch) {
+        if verdict.is_err() && self.guard_fires::<M>(i, epoch, &mixed.nu, &mixed.sigma) {
             disposition.recovered = true;
             mixed = match self.bank_prepare::<M>(dim) {
                 Ok(m) => m,
@@ -81,9 +75,7 @@ impl<const N: usize> Filter<N> {
             return self.fail_with(i, disposition, reason);
         }
         self.slots[i].stats.record_used(mixed.nis, dim);
-        self.guard_state.used(i, epoch);
-        self.slots[i].look = Some(super::Look::new(self, epoch, mixed.sigma));
-        self.slots[i].run.end();
+        self.used_by_guard(i, epoch, mixed.sigma);
         if let Some(h) = &mut self.history {
             h.set_filtered(&self.x, &self.p);
         }

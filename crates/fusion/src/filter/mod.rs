@@ -2,7 +2,7 @@
 //! deviation state, with a registry of channels, each with its own gate
 //! and statistics.
 
-use crate::channel::{Channel, Context, Linearization, Observation};
+use crate::channel::{Channel, Context, Linearization, Observation, MAX_OBS_DIM};
 use crate::dynamics::Dynamics;
 use crate::error::FusionError;
 use crate::gate::{ChannelId, CompiledGate, Disposition, GateConfig, RejectReason};
@@ -345,11 +345,8 @@ impl<const N: usize> Filter<N> {
         };
         let gate = self.slots[i].gate;
         let mut verdict = gate.test(dim, &prep.normalized, prep.nis);
-        if verdict.is_err() {
-            let (component, nu) = (self.scratch.component, self.scratch.innovation);
-            self.slots[i].run.rejected(dim, component, nu, prep.sigma);
-        }
-        if verdict.is_err() && self.guard_fires::<M>(i, epoch) {
+        let nu = self.scratch.innovation;
+        if verdict.is_err() && self.guard_fires::<M>(i, epoch, &nu, &prep.sigma) {
             disposition.recovered = true;
             prep = match prepare::<N, M>(&self.p, &self.scratch) {
                 Ok(p) => p,
@@ -368,9 +365,7 @@ impl<const N: usize> Filter<N> {
             Ok(()) => match prep.apply(&mut self.x, &mut self.p) {
                 Ok(()) => {
                     stats.record_used(prep.nis, dim);
-                    self.guard_state.used(i, epoch);
-                    self.slots[i].look = Some(Look::new(self, epoch, prep.sigma));
-                    self.slots[i].run.end();
+                    self.used_by_guard(i, epoch, prep.sigma);
                     if let Some(h) = &mut self.history {
                         h.set_filtered(&self.x, &self.p);
                     }
@@ -388,11 +383,28 @@ impl<const N: usize> Filter<N> {
         d
     }
 
-    /// Counts a gate rejection with the guard; if it fires, inflates P.
-    fn guard_fires<const M: usize>(&mut self, i: usize, epoch: Epoch) -> bool {
+    /// Tells the guard that channel `i` was used (its look, with √V per
+    /// row `sigma`, is what it can refute with from now on).
+    fn used_by_guard(&mut self, i: usize, epoch: Epoch, sigma: SVector<f64, MAX_OBS_DIM>) {
+        self.guard_state.used(i, epoch);
+        self.slots[i].look = Some(Look::new(self, epoch, sigma));
+        self.slots[i].run.end();
+    }
+
+    /// Counts a gate rejection (innovation `nu`, √V per row `sigma`) with
+    /// the guard; if it fires, inflates P.
+    fn guard_fires<const M: usize>(
+        &mut self,
+        i: usize,
+        epoch: Epoch,
+        nu: &SVector<f64, MAX_OBS_DIM>,
+        sigma: &SVector<f64, MAX_OBS_DIM>,
+    ) -> bool {
         let Some(cfg) = self.guard else {
             return false;
         };
+        let (dim, component) = (self.scratch.dim, self.scratch.component);
+        self.slots[i].run.rejected(dim, component, *nu, *sigma);
         let unrefuted = self.unrefuted::<M>(&cfg, i, epoch);
         let Some(rule) = self.guard_state.rejected(&cfg, i, epoch, unrefuted) else {
             return false;
