@@ -9,7 +9,7 @@ pub fn run(files: &[impl AsRef<Path>]) -> Result<(), String> {
     for path in files {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let bytes = std::fs::read(path).map_err(|e| format!("{name}: {e}"))?;
+        let bytes = ascent_gnss::text::read_bounded(path).map_err(|e| format!("{name}: {e}"))?;
         let description = describe(&bytes, &name)?;
         say!("{name}:\n{description}");
     }

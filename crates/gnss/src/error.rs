@@ -8,9 +8,12 @@ pub enum ErrorKind {
     /// The file could not be read at all.
     #[error("cannot read: {0}")]
     Io(String),
-    /// A `.gz` stream that does not decompress.
+    /// A `.gz` stream that does not decompress, or decompresses too far.
     #[error("bad gzip stream: {0}")]
     Gzip(String),
+    /// An input beyond a reader's size limit.
+    #[error("too large: {0}")]
+    TooLarge(String),
     /// The file is of another kind than the reader expects.
     #[error("not a {expected} file ({found})")]
     WrongType {
@@ -42,6 +45,9 @@ pub enum ErrorKind {
     /// A satellite identifier that is not `Xnn` with a known system letter.
     #[error("bad satellite id {0:?}")]
     Satellite(String),
+    /// A file whose header is followed by no data record at all.
+    #[error("no {0} after the header")]
+    NoRecords(&'static str),
     /// The file ends inside a record or before the header ends.
     #[error("truncated: {0}")]
     Truncated(String),

@@ -128,6 +128,9 @@ pub fn parse_nav(file: &str, text: &str) -> Result<NavData, GnssError> {
             }
         }
     }
+    if data.gps.is_empty() && data.glonass.is_empty() && data.skipped.is_empty() {
+        return Err(lines.error(lines.line(), ErrorKind::NoRecords("navigation records")));
+    }
     Ok(data)
 }
 

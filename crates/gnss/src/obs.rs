@@ -114,6 +114,9 @@ pub fn parse_obs(file: &str, text: &str) -> Result<ObsData, GnssError> {
             });
         }
     }
+    if epochs.is_empty() {
+        return Err(lines.error(lines.line(), ErrorKind::NoRecords("observation epochs")));
+    }
     Ok(ObsData { header, epochs })
 }
 

@@ -94,3 +94,21 @@ fn d_exponents_are_read() {
     assert_eq!(nav.gps.len(), 257);
     assert_eq!(nav.gps[0].af0_s, read_nav(&data(NAV)).unwrap().gps[0].af0_s);
 }
+
+#[test]
+fn a_header_followed_by_blank_lines_is_not_a_navigation_file() {
+    // Before: accepted as a NAV file with 0 records (issue #18, case 6).
+    let text = ascent_gnss::text::read_path(&data(NAV)).unwrap();
+    let end = text.find("END OF HEADER").unwrap();
+    let header_end = text[end..].find('\n').unwrap() + end + 1;
+    let header_lines = text[..header_end].lines().count();
+    let hollow = format!("{}{}", &text[..header_end], "\n".repeat(10_000));
+    let err = parse_nav("hollow.rnx", &hollow).unwrap_err();
+    assert_eq!(
+        err.to_string(),
+        format!(
+            "hollow.rnx:{}: no navigation records after the header",
+            header_lines + 10_000
+        )
+    );
+}

@@ -52,10 +52,7 @@ pub struct Processed {
 }
 
 fn read(path: &Path) -> Result<String, ProcessError> {
-    let bytes =
-        std::fs::read(path).map_err(|e| ProcessError(format!("{}: {e}", path.display())))?;
-    ascent_gnss::text::decode_bytes(&path.display().to_string(), &bytes)
-        .map_err(|e| ProcessError(e.to_string()))
+    ascent_gnss::text::read_path(path).map_err(|e| ProcessError(e.to_string()))
 }
 
 /// The modes the inputs allow: radar always, loose with receiver solutions,

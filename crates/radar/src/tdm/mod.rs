@@ -23,7 +23,7 @@ pub use convert::{RadarData, SkipReason, Skipped};
 pub use epoch::{format_tdm_epoch, parse_tdm_epoch, TimeSystem};
 pub use kvn::read_tdm_kvn;
 pub use writer::{radar_tdm, write_tdm_kvn, TdmWriteOptions};
-pub use xml::read_tdm_xml;
+pub use xml::{read_tdm_xml, MAX_XML_DEPTH, MAX_XML_NODES};
 
 use crate::measurement::ReadError;
 use hifitime::Epoch;

@@ -6,11 +6,25 @@ use super::build::{Builder, Event};
 use super::{Tdm, TdmFormat};
 use crate::measurement::{ReadError, ReadErrorKind};
 use crate::text::excerpt;
-use roxmltree::{Document, Node};
+use roxmltree::{Document, Node, ParsingOptions};
+
+/// Deepest element nesting accepted. A TDM needs 6 (`tdm` › `body` ›
+/// `segment` › `data` › `observation` › `EPOCH`); the XML parser recurses
+/// once per level, so a hostile file 20 000 levels deep would overflow the
+/// stack: it is refused before parsing (issue #18).
+pub const MAX_XML_DEPTH: usize = 64;
+
+/// Most XML nodes accepted: a day of 10-Hz triples is ≈ 5 M nodes.
+pub const MAX_XML_NODES: u32 = 50_000_000;
 
 /// Reads a TDM in XML; `source` names the file in errors.
 pub fn read_tdm_xml(text: &str, source: &str) -> Result<Tdm, ReadError> {
-    let doc = Document::parse(text).map_err(|e| {
+    check_depth(text, source)?;
+    let options = ParsingOptions {
+        nodes_limit: MAX_XML_NODES,
+        ..ParsingOptions::default()
+    };
+    let doc = Document::parse_with_options(text, options).map_err(|e| {
         ReadError::new(
             source,
             e.pos().row as usize,
@@ -39,6 +53,58 @@ pub fn read_tdm_xml(text: &str, source: &str) -> Result<Tdm, ReadError> {
         }
     }
     r.builder.finish()
+}
+
+/// Refuses nesting deeper than [`MAX_XML_DEPTH`], naming the line where it
+/// is reached. A lexical scan: comments, CDATA, processing instructions and
+/// declarations are skipped whole, `<x/>` does not nest, `</x>` closes.
+fn check_depth(text: &str, source: &str) -> Result<(), ReadError> {
+    let bytes = text.as_bytes();
+    let (mut depth, mut i, mut line) = (0usize, 0usize, 1usize);
+    while let Some(off) = bytes
+        .get(i..)
+        .and_then(|b| b.iter().position(|&c| c == b'<'))
+    {
+        let start = i + off;
+        line += count_newlines(bytes.get(i..start));
+        let rest = bytes.get(start..).unwrap_or_default();
+        let (closer, delta): (&[u8], isize) = if rest.starts_with(b"<!--") {
+            (b"-->", 0)
+        } else if rest.starts_with(b"<![CDATA[") {
+            (b"]]>", 0)
+        } else if rest.starts_with(b"<?") {
+            (b"?>", 0)
+        } else if rest.starts_with(b"<!") || rest.starts_with(b"</") {
+            (b">", if rest.starts_with(b"</") { -1 } else { 0 })
+        } else {
+            (b">", 1)
+        };
+        let Some(len) = find(rest, closer) else { break };
+        let tag = rest.get(..len + closer.len()).unwrap_or_default();
+        let self_closing = delta == 1 && tag.ends_with(b"/>");
+        if delta == 1 && !self_closing {
+            depth += 1;
+            if depth > MAX_XML_DEPTH {
+                let kind = ReadErrorKind::Structure(format!(
+                    "elements nested deeper than {MAX_XML_DEPTH} levels"
+                ));
+                return Err(ReadError::new(source, line, kind));
+            }
+        } else if delta == -1 {
+            depth = depth.saturating_sub(1);
+        }
+        line += count_newlines(Some(tag));
+        i = start + tag.len();
+    }
+    Ok(())
+}
+
+fn count_newlines(bytes: Option<&[u8]>) -> usize {
+    bytes.map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count())
+}
+
+fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
+    haystack.windows(needle.len()).position(|w| w == needle)
 }
 
 fn elements<'a, 'i>(node: Node<'a, 'i>) -> impl Iterator<Item = Node<'a, 'i>> {
