@@ -50,6 +50,11 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.push(m))
     }
 
+    /// See [`Tracker::in_window`].
+    pub fn in_window(&self, epoch: hifitime::Epoch) -> bool {
+        each!(self, t => t.in_window(epoch))
+    }
+
     /// See [`Tracker::deviations`].
     pub fn deviations(&self) -> &[DeviationRow] {
         each!(self, t => t.deviations())

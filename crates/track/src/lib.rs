@@ -46,6 +46,7 @@ pub mod export;
 pub mod files;
 pub mod forces;
 pub mod input;
+pub mod latency;
 pub mod output;
 pub mod process;
 pub mod pvt_csv;

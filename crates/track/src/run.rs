@@ -8,6 +8,7 @@ use crate::stage1::Reorder;
 use crate::tracker::Tracker;
 use crate::TrackError;
 use ascent_fusion::StateLayout;
+use hifitime::Epoch;
 
 /// State size of the radar mode: position, velocity, acceleration.
 pub const N_RADAR: usize = 9;
@@ -50,7 +51,13 @@ fn run<const N: usize>(
     let mut order = Reorder::new(REORDER_WINDOW_S);
     let mut due = Vec::new();
     for m in measurements {
-        order.push(m.epoch, m, &mut due);
+        if !tracker.in_window(m.epoch) {
+            tracker.push_counted(m);
+            continue;
+        }
+        if let Some(late) = order.push(m.epoch, m, &mut due) {
+            due.push(late);
+        }
         for m in due.drain(..) {
             tracker.push_counted(m);
         }
@@ -65,23 +72,41 @@ fn run<const N: usize>(
 /// Merges several time-ordered sources (files, stations) into one stream
 /// by time tag, keeping each source's own order, so that a source whose
 /// tags go backwards is still caught by stage 1.
+///
+/// An item is merged at the earlier of its own tag and its successor's:
+/// one wild tag far ahead (a date typo) then comes in its place, for stage
+/// 1 to reject alone, instead of holding back the rest of its source until
+/// every other source has run out (when all of it would be `time_reversed`).
 pub fn merge_by_time(sources: Vec<Vec<Measurement>>) -> Vec<Measurement> {
     let total = sources.iter().map(Vec::len).sum();
-    let mut heads: Vec<std::iter::Peekable<std::vec::IntoIter<Measurement>>> = sources
+    let mut heads: Vec<_> = sources
         .into_iter()
-        .map(|s| s.into_iter().peekable())
+        .map(|s| {
+            let keys = merge_keys(&s);
+            keys.into_iter().zip(s).peekable()
+        })
         .collect();
     let mut out = Vec::with_capacity(total);
     loop {
         let next = heads
             .iter_mut()
             .enumerate()
-            .filter_map(|(i, h)| h.peek().map(|m| (i, m.epoch)))
+            .filter_map(|(i, h)| h.peek().map(|(key, _)| (i, *key)))
             .min_by(|a, b| a.1.cmp(&b.1).then(a.0.cmp(&b.0)));
-        match next.and_then(|(i, _)| heads[i].next()) {
-            Some(m) => out.push(m),
+        match next.and_then(|(i, _)| heads.get_mut(i)?.next()) {
+            Some((_, m)) => out.push(m),
             None => break,
         }
     }
     out
+}
+
+/// Each item's merge key: the earlier of its tag and the next item's.
+fn merge_keys(source: &[Measurement]) -> Vec<Epoch> {
+    let next = source.iter().skip(1).map(|m| Some(m.epoch)).chain([None]);
+    source
+        .iter()
+        .zip(next)
+        .map(|(m, n)| n.map_or(m.epoch, |n| n.min(m.epoch)))
+        .collect()
 }

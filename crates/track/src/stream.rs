@@ -10,16 +10,17 @@
 use crate::any::AnyTracker;
 use crate::config::Mode;
 use crate::input::{Measurement, Payload};
+use crate::latency::LatencyHistogram;
 use crate::pvt_csv::{covariance_of, PVT_COVARIANCE};
 use crate::records::MeasurementRecord;
 use crate::setup::Setup;
+use crate::stage1::Reorder;
 use crate::TrackError;
 use ascent_gnss::SatId;
 use ascent_radar::measurement::{Origin, RadarMeasurement};
 use hifitime::{Duration, Epoch};
 use nalgebra::Vector3;
 use serde_json::{json, Map, Value};
-use std::collections::BTreeMap;
 use std::sync::Arc;
 use std::time::Instant;
 
@@ -152,14 +153,11 @@ pub struct StreamSession<'a> {
     liftoff: Epoch,
     window_s: f64,
     every_s: f64,
-    /// Waiting lines by (time tag, arrival number).
-    pending: BTreeMap<(Epoch, usize), Pending>,
-    arrivals: usize,
-    released_until: Option<Epoch>,
-    newest: Option<Epoch>,
+    /// The reordering window, the batch pipeline's own.
+    order: Reorder<Pending>,
     reports_sent: usize,
     next_report_s: f64,
-    latencies_us: Vec<f64>,
+    latencies: LatencyHistogram,
 }
 
 impl<'a> StreamSession<'a> {
@@ -175,13 +173,10 @@ impl<'a> StreamSession<'a> {
             liftoff: setup.nominal.liftoff(),
             window_s,
             every_s,
-            pending: BTreeMap::new(),
-            arrivals: 0,
-            released_until: None,
-            newest: None,
+            order: Reorder::new(window_s),
             reports_sent: 0,
             next_report_s: 0.0,
-            latencies_us: Vec::new(),
+            latencies: LatencyHistogram::default(),
         })
     }
 
@@ -198,44 +193,36 @@ impl<'a> StreamSession<'a> {
                 return vec![json!({ "type": "error", "line": line_no, "reason": reason })]
             }
         };
-        if self.released_until.is_some_and(|r| m.epoch < r) {
+        let pending = Pending {
+            measurement: m,
+            arrived,
+        };
+        if !self.tracker.in_window(pending.measurement.epoch) {
+            return self.handle(vec![pending]);
+        }
+        let mut due = Vec::new();
+        if let Some(late) = self
+            .order
+            .push(pending.measurement.epoch, pending, &mut due)
+        {
             let reason = format!(
                 "late: more than {} s behind the newest time tag",
                 self.window_s
             );
-            return vec![
-                json!({ "type": "disposition", "line": line_no, "t_s": (m.epoch - self.liftoff).to_seconds(),
-                "disposition": "rejected_stage1", "reason": reason }),
-            ];
+            let t_s = (late.measurement.epoch - self.liftoff).to_seconds();
+            return vec![json!({ "type": "disposition", "line": line_no, "t_s": t_s,
+                "disposition": "rejected_stage1", "reason": reason })];
         }
-        self.newest = Some(self.newest.map_or(m.epoch, |n| n.max(m.epoch)));
-        self.arrivals += 1;
-        self.pending.insert(
-            (m.epoch, self.arrivals),
-            Pending {
-                measurement: m,
-                arrived,
-            },
-        );
-        let horizon = self
-            .newest
-            .map(|n| n - Duration::from_seconds(self.window_s));
-        self.release(horizon)
+        self.handle(due)
     }
 
-    /// Processes every waiting line with a tag at or before `until` (all of
-    /// them for `None`), in time order.
-    fn release(&mut self, until: Option<Epoch>) -> Vec<Value> {
+    /// Processes released lines, in the order given.
+    fn handle(&mut self, due: Vec<Pending>) -> Vec<Value> {
         let mut out = Vec::new();
-        while let Some(entry) = self.pending.first_entry() {
-            if until.is_some_and(|u| entry.key().0 > u) {
-                break;
-            }
-            let p = entry.remove();
-            self.released_until = Some(p.measurement.epoch);
+        for p in due {
             match self.tracker.push(&p.measurement) {
                 Some(record) => {
-                    self.latencies_us.push(p.arrived.elapsed().as_secs_f64() * 1e6);
+                    self.latencies.add(p.arrived.elapsed().as_secs_f64());
                     out.push(disposition(&record, &p.measurement));
                 }
                 None => out.push(json!({ "type": "disposition", "line": line_of(&p.measurement),
@@ -283,7 +270,10 @@ impl<'a> StreamSession<'a> {
     /// Ends the stream: the remaining lines, the last reports, the first
     /// orbit and the summary.
     pub fn finish(mut self) -> Result<Vec<Value>, TrackError> {
-        let mut out = self.release(None);
+        let mut due = Vec::new();
+        let order = std::mem::replace(&mut self.order, Reorder::new(self.window_s));
+        order.finish(&mut due);
+        let mut out = self.handle(due);
         let sent = self.reports_sent;
         let output = self.tracker.finish()?;
         for row in output.deviations.iter().skip(sent) {
@@ -296,10 +286,10 @@ impl<'a> StreamSession<'a> {
             set(&mut v, "type", json!("orbit"));
             out.push(v);
         }
-        let (p50, p99) = percentiles(&mut self.latencies_us);
         out.push(json!({
             "type": "summary", "mode": output.mode.as_str(), "measurements": output.counts,
-            "latency_p50_ms": p50 / 1e3, "latency_p99_ms": p99 / 1e3,
+            "latency_p50_ms": self.latencies.quantile_s(0.5) * 1e3,
+            "latency_p99_ms": self.latencies.quantile_s(0.99) * 1e3,
         }));
         Ok(out)
     }
@@ -329,16 +319,4 @@ fn disposition(r: &MeasurementRecord, m: &Measurement) -> Value {
         "t_s": r.t_s, "channel": r.channel, "kind": r.kind, "disposition": r.disposition.as_str(),
         "reason": r.reason, "innovation": r.innovation, "innovation_sigma": r.innovation_sigma,
         "recovery": r.recovery.map(|rule| rule.as_str()) })
-}
-
-fn percentiles(v: &mut [f64]) -> (f64, f64) {
-    if v.is_empty() {
-        return (0.0, 0.0);
-    }
-    v.sort_by(f64::total_cmp);
-    let at = |q: f64| {
-        let i = ((v.len() - 1) as f64 * q).round() as usize;
-        v.get(i).copied().unwrap_or(0.0)
-    };
-    (at(0.5), at(0.99))
 }

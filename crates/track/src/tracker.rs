@@ -89,6 +89,13 @@ impl<'a, const N: usize> Tracker<'a, N> {
         )
     }
 
+    /// Whether `epoch` lies in the flight window (the nominal's span): a
+    /// measurement outside it is rejected by stage 1 without waiting in a
+    /// reordering window, where a wild tag would move the clock.
+    pub fn in_window(&self, epoch: Epoch) -> bool {
+        (self.window.start..=self.window.end).contains(&epoch)
+    }
+
     /// Processes one measurement; `None` if this mode does not take its kind.
     /// Reports falling before it are emitted first.
     pub fn push(&mut self, m: &Measurement) -> Option<MeasurementRecord> {
