@@ -175,6 +175,10 @@ enum Command {
         /// Mode (radar, loose or tight).
         #[arg(long, default_value = "tight")]
         mode: String,
+        /// With --listen: how long, s, the session waits for a client to
+        /// come back after the last one left.
+        #[arg(long, default_value_t = 10.0)]
+        reconnect_s: f64,
     },
     /// Merge shard outputs (their accumulators.json, or a sweep's
     /// sweep_accumulators.json) into the statistics a single run gives.
@@ -313,10 +317,19 @@ fn main() -> ExitCode {
             listen,
             every,
             mode,
+            reconnect_s,
         } => mode
             .parse::<ascent_track::Mode>()
             .map_err(|e| format!("--mode: {e}"))
-            .and_then(|mode| stream::run(&scenario, listen.as_deref(), every, mode)),
+            .and_then(|mode| {
+                stream::run(stream::StreamArgs {
+                    scenario: &scenario,
+                    listen: listen.as_deref(),
+                    every_s: every,
+                    mode,
+                    reconnect_s,
+                })
+            }),
         Command::Inspect { files } => inspect::run(&files),
         Command::Ephemeris {
             nav,

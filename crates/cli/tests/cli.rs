@@ -393,39 +393,52 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
         .filter(|l| l.contains("\"radar\""))
         .map(str::to_string)
         .collect();
-    let port = std::net::TcpListener::bind("127.0.0.1:0")
-        .unwrap()
-        .local_addr()
-        .unwrap()
-        .port();
-    let addr = format!("127.0.0.1:{port}");
-    let child = std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
+    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
         .args([
             "stream",
             "--scenario",
             scenario.to_str().unwrap(),
             "--listen",
-            &addr,
+            "127.0.0.1:0",
             "--mode",
             "radar",
+            "--reconnect-s",
+            "1",
         ])
         .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
         .spawn()
         .unwrap();
-    let mut client = (0..200)
-        .find_map(|_| {
-            std::thread::sleep(std::time::Duration::from_millis(50));
-            std::net::TcpStream::connect(&addr).ok()
-        })
-        .expect("the stream listens");
-    for l in &lines {
-        writeln!(client, "{l}").unwrap();
+    // Port 0 asks the system for a port; the stream says which on stderr.
+    let mut said = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(child.stderr.take().unwrap()),
+        &mut said,
+    )
+    .unwrap();
+    let addr = said
+        .trim()
+        .strip_prefix("ascent stream: listening on ")
+        .unwrap_or_else(|| panic!("{said}"))
+        .to_string();
+    // Half the lines, a disconnect, then the rest from a new connection:
+    // the session carries on across the reconnect.
+    let half = lines.len() / 2;
+    for (k, part) in [&lines[..half], &lines[half..]].into_iter().enumerate() {
+        let mut client = std::net::TcpStream::connect(&addr).unwrap();
+        for l in part {
+            writeln!(client, "{l}").unwrap();
+        }
+        if k == 1 {
+            writeln!(client, "not json").unwrap();
+        }
+        drop(client);
+        std::thread::sleep(std::time::Duration::from_millis(200));
     }
-    writeln!(client, "not json").unwrap();
-    drop(client);
     let out = child.wait_with_output().unwrap();
     assert!(out.status.success());
     let stdout = String::from_utf8(out.stdout).unwrap();
+    assert!(stdout.contains(r#""ended":"clients_gone""#));
     let count = |t: &str| {
         stdout
             .lines()
@@ -479,6 +492,161 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
         );
     }
     std::fs::remove_dir_all(&dir).ok();
+}
+
+/// Spawns `ascent stream` on stdin in radar mode with the default scenario.
+fn stream_on_stdin(dir: &std::path::Path) -> std::process::Child {
+    std::fs::create_dir_all(dir).unwrap();
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+    std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(["stream", "--scenario", scenario.to_str().unwrap()])
+        .args(["--mode", "radar"])
+        .stdin(std::process::Stdio::piped())
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap()
+}
+
+/// Peak resident memory of a process, kB (Linux `VmHWM`).
+fn peak_rss_kb(pid: u32) -> u64 {
+    let status = std::fs::read_to_string(format!("/proc/{pid}/status")).unwrap();
+    let line = status.lines().find(|l| l.starts_with("VmHWM:")).unwrap();
+    line.split_whitespace().nth(1).unwrap().parse().unwrap()
+}
+
+#[test]
+fn stream_drops_an_overlong_line_as_it_arrives_and_ends_on_sigterm() {
+    use std::io::Write;
+    let dir = std::env::temp_dir().join(format!("ascent-stream-sig-{}", std::process::id()));
+    let mut child = stream_on_stdin(&dir);
+    let mut stdin = child.stdin.take().unwrap();
+    let good = r#"{"kind":"radar","t_s":5,"station":"Baikonur","range_m":1000}"#;
+    writeln!(stdin, "{good}").unwrap();
+    // 256 MiB with no newline: before, all of it was held (1 GiB sent gave
+    // 1.06 GB RSS) and only then refused.
+    let block = vec![b'x'; 1 << 20];
+    for _ in 0..256 {
+        stdin.write_all(&block).unwrap();
+    }
+    writeln!(stdin).unwrap();
+    writeln!(stdin, "{good}").unwrap();
+    stdin.flush().unwrap();
+    std::thread::sleep(std::time::Duration::from_millis(300));
+    let peak_kb = peak_rss_kb(child.id());
+    assert!(peak_kb < 128 * 1024, "peak RSS {peak_kb} kB");
+    // stdin stays open: only the signal ends the session, with the lines
+    // still in the window given dispositions and a summary.
+    let killed = std::process::Command::new("kill")
+        .args(["-TERM", &child.id().to_string()])
+        .status()
+        .unwrap();
+    assert!(killed.success());
+    let out = child.wait_with_output().unwrap();
+    drop(stdin);
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let records: Vec<serde_json::Value> = String::from_utf8(out.stdout)
+        .unwrap()
+        .lines()
+        .map(|l| serde_json::from_str(l).unwrap())
+        .collect();
+    let errors: Vec<_> = records.iter().filter(|r| r["type"] == "error").collect();
+    assert_eq!(errors.len(), 1);
+    assert_eq!(errors[0]["line"], 2);
+    assert_eq!(errors[0]["reason"], "line longer than 4096 bytes");
+    let dispositions = records
+        .iter()
+        .filter(|r| r["type"] == "disposition")
+        .count();
+    assert_eq!(
+        dispositions, 2,
+        "both good lines, the second drained from the window"
+    );
+    let summary = records.last().unwrap();
+    assert_eq!(summary["type"], "summary");
+    assert_eq!(summary["ended"], "signal");
+    assert_eq!(summary["lines"], 3);
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// CPU time a process has used, s (Linux `/proc/PID/stat`, at 100 ticks/s).
+fn cpu_s(pid: u32) -> f64 {
+    let stat = std::fs::read_to_string(format!("/proc/{pid}/stat")).unwrap();
+    let after_name = &stat[stat.rfind(')').unwrap() + 2..];
+    let fields: Vec<&str> = after_name.split_whitespace().collect();
+    // utime and stime are fields 14 and 15 of stat, 12 and 13 after the name.
+    let ticks: f64 = fields[11].parse::<f64>().unwrap() + fields[12].parse::<f64>().unwrap();
+    ticks / 100.0
+}
+
+#[test]
+fn stream_out_of_file_descriptors_backs_off_instead_of_spinning() {
+    let dir = std::env::temp_dir().join(format!("ascent-stream-fd-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+    let mut child = Command::new("prlimit")
+        .arg("--nofile=32")
+        .arg(env!("CARGO_BIN_EXE_ascent"))
+        .args(["stream", "--scenario", scenario.to_str().unwrap()])
+        .args([
+            "--listen",
+            "127.0.0.1:0",
+            "--mode",
+            "radar",
+            "--reconnect-s",
+            "0.3",
+        ])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let mut said = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(child.stderr.take().unwrap()),
+        &mut said,
+    )
+    .unwrap();
+    let addr = said.trim().rsplit(' ').next().unwrap().to_string();
+    // More clients than the server has descriptors, held for a second.
+    let clients: Vec<_> = (0..64)
+        .map(|_| std::net::TcpStream::connect(&addr).unwrap())
+        .collect();
+    let cpu_before = cpu_s(child.id());
+    std::thread::sleep(std::time::Duration::from_secs(1));
+    let cpu_held = cpu_s(child.id()) - cpu_before;
+    drop(clients);
+    let out = child.wait_with_output().unwrap();
+    assert!(
+        out.status.success(),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let errors = stdout
+        .lines()
+        .filter(|l| l.contains(r#""type":"error""#))
+        .count();
+    // Before: accept() spun at 100 % CPU, 1.5 M error records in 3 s.
+    assert!((1..=3).contains(&errors), "{errors} error records");
+    assert!(cpu_held < 0.5, "{cpu_held} CPU-s while out of descriptors");
+    assert!(stdout.contains(r#""ended":"clients_gone""#));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn stream_refuses_a_meaningless_report_interval() {
+    for every in ["0", "-1", "NaN", "inf"] {
+        let flag = format!("--every={every}");
+        let (code, _, err) = ascent(&["stream", "--scenario", "x.toml", &flag]);
+        assert_eq!(code, 1, "{every}");
+        assert!(err.contains("--every"), "{every}: {err}");
+    }
 }
 
 #[test]
