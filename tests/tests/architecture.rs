@@ -35,7 +35,7 @@ fn graph() -> BTreeMap<String, Vec<String>> {
 
 /// Layers from the bottom; a crate may depend only on crates of lower layers.
 const LAYERS: [&[&str]; 6] = [
-    &["core"],
+    &["core", "io"],
     &["fusion", "orbit"],
     &["radar", "gnss"],
     &["track"],

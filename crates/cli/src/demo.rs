@@ -9,7 +9,8 @@ use std::path::Path;
 
 /// Simulates the default launch, tracks it in every mode and writes the
 /// report set into `out`; prints a short summary.
-pub fn run(out: &Path, seed: u64) -> Result<(), String> {
+pub fn run(out: &Path, seed: u64, force: bool) -> Result<(), String> {
+    let dir = crate::outdir::begin(out, force, &[])?;
     let scenario = Scenario::default();
     let (_, _, outputs) =
         simulate_and_track(&scenario, seed, &Mode::ALL).map_err(|e| e.to_string())?;
@@ -19,7 +20,8 @@ pub fn run(out: &Path, seed: u64) -> Result<(), String> {
         outputs,
         truth: true,
     };
-    let written = write_report_set(out, &set).map_err(|e| e.to_string())?;
+    let written = write_report_set(dir.path(), &set).map_err(|e| e.to_string())?;
+    crate::outdir::commit(dir)?;
     say!("{}", summary_table(&set));
     say!(
         "report set written to {} ({} files)",

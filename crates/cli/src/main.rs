@@ -20,6 +20,7 @@ mod demo;
 mod ephemeris;
 mod inspect;
 mod montecarlo;
+mod outdir;
 mod progress;
 mod recorded;
 mod say;
@@ -36,6 +37,10 @@ use std::process::ExitCode;
 struct Cli {
     #[command(subcommand)]
     command: Command,
+    /// Write into an --out folder that holds files Ascent did not write
+    /// (Ascent's files replace theirs by name; the others stay).
+    #[arg(long, global = true)]
+    force: bool,
 }
 
 #[derive(Subcommand)]
@@ -223,6 +228,7 @@ fn process_command(
     epoch: Option<String>,
     mode: Option<String>,
     out: PathBuf,
+    force: bool,
 ) -> Result<(), String> {
     inputs.epoch = epoch
         .map(|e| ascent_core::time::parse_epoch(&e).map_err(|e| format!("--epoch: {e}")))
@@ -236,19 +242,21 @@ fn process_command(
         inputs,
         mode,
         out,
+        force,
     })
 }
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    let force = cli.force;
     let result = match cli.command {
-        Command::Demo { out, seed } => demo::run(&out, seed),
+        Command::Demo { out, seed } => demo::run(&out, seed, force),
         Command::Scenario { .. } => demo::print_default_scenario(),
         Command::Simulate {
             scenario,
             out,
             seed,
-        } => recorded::simulate(&scenario, &out, seed),
+        } => recorded::simulate(&scenario, &out, seed, force),
         Command::Process {
             scenario,
             nominal,
@@ -274,7 +282,7 @@ fn main() -> ExitCode {
                 reference,
                 truth,
             };
-            process_command(scenario, inputs, epoch, mode, out)
+            process_command(scenario, inputs, epoch, mode, out, force)
         }
         Command::Montecarlo {
             scenario,
@@ -290,6 +298,7 @@ fn main() -> ExitCode {
             seed,
             shard,
             out,
+            force,
         }),
         Command::Sweep {
             scenario,
@@ -307,11 +316,12 @@ fn main() -> ExitCode {
             seed,
             shard,
             out,
+            force,
         }),
         Command::Merge { dirs, out } if dirs.first().is_some_and(|d| sweep::is_sweep_dir(d)) => {
-            sweep::merge(&dirs, &out)
+            sweep::merge(&dirs, &out, force)
         }
-        Command::Merge { dirs, out } => montecarlo::merge(&dirs, &out),
+        Command::Merge { dirs, out } => montecarlo::merge(&dirs, &out, force),
         Command::Stream {
             scenario,
             listen,

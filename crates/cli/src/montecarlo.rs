@@ -52,12 +52,16 @@ pub struct MonteCarloArgs {
     pub shard: Option<Shard>,
     /// Output directory.
     pub out: PathBuf,
+    /// Write into an output folder that holds others' files.
+    pub force: bool,
 }
 
 /// Runs a Monte Carlo (or one shard of it) and writes `accumulators.json`,
 /// `stats.json` and, unsharded, the envelope figures.
 pub fn run(args: MonteCarloArgs) -> Result<(), String> {
     let scenario = load_scenario(args.scenario.as_deref())?;
+    let inputs: Vec<&Path> = args.scenario.as_deref().into_iter().collect();
+    let dir = crate::outdir::begin(&args.out, args.force, &inputs)?;
     let mut modes = args.modes.clone();
     modes.sort_unstable();
     modes.dedup();
@@ -70,8 +74,9 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
     let acc = montecarlo::run(&prepared, seeds.clone(), &modes, &|| progress.tick());
     progress.finish();
     let elapsed = start.elapsed().as_secs_f64();
-    write_json(&args.out.join("accumulators.json"), &acc)?;
-    write_outputs(&args.out, &acc, shard.count == 1)?;
+    write_json(&dir.path().join("accumulators.json"), &acc)?;
+    write_outputs(dir.path(), &acc, shard.count == 1)?;
+    crate::outdir::commit(dir)?;
     print_summary(&acc);
     say!(
         "{total} launches (seeds {}..{}) in {elapsed:.1} s ({:.2} launches/s); written to {}",
@@ -84,7 +89,9 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
 }
 
 /// Merges the `accumulators.json` of each directory into `out`.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
+pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(), String> {
+    let inputs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
+    let target = crate::outdir::begin(out, force, &inputs)?;
     let mut parts = Vec::with_capacity(dirs.len());
     for dir in dirs {
         let path = dir.join("accumulators.json");
@@ -101,8 +108,9 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
     let merged = parts.try_fold(first, |a, b| {
         montecarlo::merge(&a, &b).map_err(|e| e.to_string())
     })?;
-    write_json(&out.join("accumulators.json"), &merged)?;
-    write_outputs(out, &merged, true)?;
+    write_json(&target.path().join("accumulators.json"), &merged)?;
+    write_outputs(target.path(), &merged, true)?;
+    crate::outdir::commit(target)?;
     print_summary(&merged);
     say!(
         "{} shards, {} launches merged into {}",

@@ -21,11 +21,13 @@ pub fn load_scenario(path: Option<&Path>) -> Result<Scenario, String> {
 }
 
 /// Simulates one launch of a scenario and writes its files into `out`.
-pub fn simulate(scenario: &Path, out: &Path, seed: u64) -> Result<(), String> {
+pub fn simulate(scenario: &Path, out: &Path, seed: u64, force: bool) -> Result<(), String> {
+    let dir = crate::outdir::begin(out, force, &[scenario])?;
     let scenario = load_scenario(Some(scenario))?;
     let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
     let launch = prepared.simulate(seed).map_err(|e| e.to_string())?;
-    let written = write_simulation(&prepared, &launch, out)?;
+    let written = write_simulation(&prepared, &launch, dir.path())?;
+    crate::outdir::commit(dir)?;
     say!(
         "{} measurements of seed {seed} written to {} ({} files)",
         launch.measurements.len(),
@@ -45,11 +47,16 @@ pub struct ProcessArgs {
     pub mode: Option<Mode>,
     /// Output directory.
     pub out: PathBuf,
+    /// Write into an output folder that holds others' files.
+    pub force: bool,
 }
 
 /// Processes recorded measurements and writes the report set (with the
 /// truth columns when `--truth` gave one).
 pub fn process(args: ProcessArgs) -> Result<(), String> {
+    let inputs = args.inputs.paths();
+    let inputs: Vec<&Path> = inputs.into_iter().chain(args.scenario.as_deref()).collect();
+    let dir = crate::outdir::begin(&args.out, args.force, &inputs)?;
     let scenario = load_scenario(args.scenario.as_deref())?;
     let modes = match args.mode {
         Some(m) => vec![m],
@@ -77,7 +84,8 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         outputs: processed.outputs,
         truth: args.inputs.truth.is_some(),
     };
-    write_report_set(&args.out, &set).map_err(|e| e.to_string())?;
+    write_report_set(dir.path(), &set).map_err(|e| e.to_string())?;
+    crate::outdir::commit(dir)?;
     say!("{}", summary_table(&set));
     Ok(())
 }

@@ -31,12 +31,16 @@ pub struct SweepArgs {
     pub shard: Option<Shard>,
     /// Output directory.
     pub out: PathBuf,
+    /// Write into an output folder that holds others' files.
+    pub force: bool,
 }
 
 /// Checks every value, then runs the sweep (or one shard of it) and writes
 /// `sweep_accumulators.json`, `sweep.json` and, unsharded, the figures.
 pub fn run(args: SweepArgs) -> Result<(), String> {
     let base = load_scenario(args.scenario.as_deref())?;
+    let inputs: Vec<&Path> = args.scenario.as_deref().into_iter().collect();
+    let dir = crate::outdir::begin(&args.out, args.force, &inputs)?;
     let params = args
         .params
         .iter()
@@ -56,7 +60,8 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
     progress.finish();
     let result = result.map_err(|e| e.to_string())?;
     let elapsed = start.elapsed().as_secs_f64();
-    write_outputs(&args.out, &result, shard.count == 1)?;
+    write_outputs(dir.path(), &result, shard.count == 1)?;
+    crate::outdir::commit(dir)?;
     print_table(&result);
     say!(
         "{} values × {} launches (seeds {}..{} at every value) in {elapsed:.1} s; written to {}",
@@ -75,7 +80,9 @@ pub fn is_sweep_dir(dir: &Path) -> bool {
 }
 
 /// Merges the `sweep_accumulators.json` of each directory into `out`.
-pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
+pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(), String> {
+    let inputs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
+    let target = crate::outdir::begin(out, force, &inputs)?;
     let mut parts = Vec::with_capacity(dirs.len());
     for dir in dirs {
         let path = dir.join(ACCUMULATORS);
@@ -91,7 +98,8 @@ pub fn merge(dirs: &[PathBuf], out: &Path) -> Result<(), String> {
     let merged = parts.try_fold(first, |a, b| {
         sweep::merge(&a, &b).map_err(|e| e.to_string())
     })?;
-    write_outputs(out, &merged, true)?;
+    write_outputs(target.path(), &merged, true)?;
+    crate::outdir::commit(target)?;
     print_table(&merged);
     say!(
         "{} shards, {} launches per value merged into {}",

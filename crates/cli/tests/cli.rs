@@ -494,6 +494,77 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+#[test]
+fn output_folders_never_overwrite_a_users_files_and_hold_a_manifest() {
+    let dir = std::env::temp_dir().join(format!("ascent-outdir-{}", std::process::id()));
+    let sim = dir.join("sim1");
+    std::fs::create_dir_all(&sim).unwrap();
+    // Before (issue #18, case 7): simulate silently replaced these.
+    std::fs::write(sim.join("radar.csv"), "my own radar\n").unwrap();
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+    let sc = scenario.to_str().unwrap();
+    let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("radar.csv") && err.contains("--force"),
+        "{err}"
+    );
+    assert_eq!(
+        std::fs::read_to_string(sim.join("radar.csv")).unwrap(),
+        "my own radar\n"
+    );
+    // A fresh folder: written whole, with a manifest naming the command.
+    let fresh = dir.join("sim2");
+    let (code, _, err) = ascent(&[
+        "simulate",
+        "--scenario",
+        sc,
+        "--out",
+        fresh.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let manifest: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(fresh.join("manifest.json")).unwrap())
+            .unwrap();
+    assert!(manifest["command"].as_str().unwrap().contains("simulate"));
+    assert_eq!(manifest["files"].as_array().unwrap().len(), 10);
+    // Processing into the folder that holds the inputs would replace them.
+    let p = |f: &str| fresh.join(f).to_str().unwrap().to_string();
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        &p("nominal.csv"),
+        "--stations",
+        &p("stations.csv"),
+        "--radar",
+        &p("radar.csv"),
+        "--out",
+        fresh.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("holds the input"), "{err}");
+    // --force writes Ascent's files over the user's by name, keeps the rest.
+    std::fs::write(sim.join("notes.txt"), "keep me\n").unwrap();
+    let (code, _, err) = ascent(&[
+        "simulate",
+        "--scenario",
+        sc,
+        "--out",
+        sim.to_str().unwrap(),
+        "--force",
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert!(std::fs::read_to_string(sim.join("radar.csv"))
+        .unwrap()
+        .contains("range_m"));
+    assert_eq!(
+        std::fs::read_to_string(sim.join("notes.txt")).unwrap(),
+        "keep me\n"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Spawns `ascent stream` on stdin in radar mode with the default scenario.
 fn stream_on_stdin(dir: &std::path::Path) -> std::process::Child {
     std::fs::create_dir_all(dir).unwrap();

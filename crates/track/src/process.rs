@@ -37,6 +37,24 @@ pub struct FileInputs {
     pub truth: Option<PathBuf>,
 }
 
+impl FileInputs {
+    /// Every input file named.
+    pub fn paths(&self) -> Vec<&Path> {
+        let one = [
+            &self.nav,
+            &self.gnss_obs,
+            &self.pvt,
+            &self.reference,
+            &self.truth,
+        ];
+        [self.nominal.as_path(), self.stations.as_path()]
+            .into_iter()
+            .chain(self.radar.iter().map(PathBuf::as_path))
+            .chain(one.into_iter().flatten().map(PathBuf::as_path))
+            .collect()
+    }
+}
+
 /// A file that could not be used, or a mode that lacks its inputs.
 #[derive(Debug, Error)]
 #[error("{0}")]
