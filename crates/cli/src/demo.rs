@@ -28,7 +28,7 @@ pub fn run(out: &Path, seed: u64, force: bool) -> Result<(), String> {
         out.display(),
         written.files.len()
     );
-    Ok(())
+    crate::recorded::meaningful(&set, out)
 }
 
 /// Prints the default scenario as TOML.

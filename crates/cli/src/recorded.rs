@@ -87,5 +87,27 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
     write_report_set(dir.path(), &set).map_err(|e| e.to_string())?;
     crate::outdir::commit(dir)?;
     say!("{}", summary_table(&set));
-    Ok(())
+    meaningful(&set, &args.out)
+}
+
+/// An error naming every mode whose result is meaningless (the outputs
+/// are written all the same, for diagnosis).
+pub fn meaningful(set: &ReportSet, out: &Path) -> Result<(), String> {
+    let problems: Vec<String> = set
+        .outputs
+        .iter()
+        .flat_map(|o| {
+            o.problems()
+                .into_iter()
+                .map(move |p| format!("{}: {p}", o.mode))
+        })
+        .collect();
+    if problems.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "the result is meaningless ({}); the outputs are in {} for diagnosis",
+        problems.join("; "),
+        out.display()
+    ))
 }

@@ -565,6 +565,52 @@ fn output_folders_never_overwrite_a_users_files_and_hold_a_manifest() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+#[test]
+fn a_run_that_used_nothing_exits_1_and_says_why() {
+    let dir = std::env::temp_dir().join(format!("ascent-meaningless-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+    let sim = dir.join("sim");
+    let sc = scenario.to_str().unwrap();
+    assert_eq!(
+        ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]).0,
+        0
+    );
+    // Radar of another launch: its epoch a day later. Before (issue #18,
+    // case 11): 0 of 1,212 used, exit 0 without a word.
+    let radar = std::fs::read_to_string(sim.join("radar.csv")).unwrap();
+    let other = dir.join("other_radar.csv");
+    std::fs::write(
+        &other,
+        radar.replace("# epoch: 2020-06-25", "# epoch: 2020-06-26"),
+    )
+    .unwrap();
+    let out = dir.join("run");
+    let p = |f: &str| sim.join(f).to_str().unwrap().to_string();
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        &p("nominal.csv"),
+        "--stations",
+        &p("stations.csv"),
+        "--radar",
+        other.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("meaningless") && err.contains("no measurement was used"),
+        "{err}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let problems = summary["modes"]["radar"]["problems"].as_array().unwrap();
+    assert!(!problems.is_empty());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Spawns `ascent stream` on stdin in radar mode with the default scenario.
 fn stream_on_stdin(dir: &std::path::Path) -> std::process::Child {
     std::fs::create_dir_all(dir).unwrap();

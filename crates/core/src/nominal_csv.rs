@@ -80,10 +80,31 @@ pub enum NominalReadErrorKind {
         /// The text found.
         text: String,
     },
+    /// A finite value no launch vehicle's table can hold.
+    #[error("column `{column}`: {value:e} is beyond the physical limit {limit:e}")]
+    Unphysical {
+        /// Column name (of the vector's first component).
+        column: &'static str,
+        /// The vector's magnitude.
+        value: f64,
+        /// The limit.
+        limit: f64,
+    },
     /// The rows do not form a valid table.
     #[error("{0}")]
     Table(NominalBuildError),
 }
+
+/// Largest position magnitude in a nominal, m: 100 000 km, beyond any
+/// ascent (geostationary transfer apogee is 42 164 km from the centre).
+const MAX_POSITION_M: f64 = 1e8;
+/// Largest speed, m/s: Earth escape speed (11.2 km/s) plus margin.
+const MAX_SPEED_MPS: f64 = 2e4;
+/// Largest acceleration, m/s²: 1000 g, a hundred times a launcher's peak
+/// (loose enough for synthetic test tables; a wild value is far beyond).
+const MAX_ACCEL_MPS2: f64 = 1e4;
+/// Longest excerpt of a bad field quoted in an error, characters.
+const MAX_QUOTE_CHARS: usize = 40;
 
 const REQUIRED: [&str; 7] = ["t_s", "x_m", "y_m", "z_m", "vx_mps", "vy_mps", "vz_mps"];
 const ACCEL: [&str; 3] = ["ax_mps2", "ay_mps2", "az_mps2"];
@@ -225,18 +246,54 @@ impl Reader<'_> {
                         line,
                         NominalReadErrorKind::BadNumber {
                             column: name.to_string(),
-                            text: text.to_string(),
+                            text: quote(text),
                         },
                     )
                 })?;
         }
-        Ok(Node {
+        let node = Node {
             t_s: v[0],
             r_m: Vector3::new(v[1], v[2], v[3]),
             v_mps: Vector3::new(v[4], v[5], v[6]),
             a_mps2: (idx.len() == 10).then(|| Vector3::new(v[7], v[8], v[9])),
-        })
+        };
+        physical(&node).map_err(|kind| self.err(line, kind))?;
+        Ok(node)
     }
+}
+
+/// Refuses a row whose position, velocity or acceleration is finite but
+/// no launch could have (one 1e308 made the filter's σ 6.6e13 m).
+fn physical(node: &Node) -> Result<(), NominalReadErrorKind> {
+    let checks = [
+        ("x_m", node.r_m.norm(), MAX_POSITION_M),
+        ("vx_mps", node.v_mps.norm(), MAX_SPEED_MPS),
+        (
+            "ax_mps2",
+            node.a_mps2.map_or(0.0, |a| a.norm()),
+            MAX_ACCEL_MPS2,
+        ),
+    ];
+    match checks
+        .into_iter()
+        .find(|(_, value, limit)| !(value <= limit))
+    {
+        Some((column, value, limit)) => Err(NominalReadErrorKind::Unphysical {
+            column,
+            value,
+            limit,
+        }),
+        None => Ok(()),
+    }
+}
+
+/// A field shortened for an error message.
+fn quote(text: &str) -> String {
+    let mut out: String = text.chars().take(MAX_QUOTE_CHARS).collect();
+    if text.chars().nth(MAX_QUOTE_CHARS).is_some() {
+        out.push('…');
+    }
+    out
 }
 
 /// Reads a nominal CSV (see the module docs).

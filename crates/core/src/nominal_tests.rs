@@ -196,3 +196,44 @@ fn extends_the_end_arcs_by_the_margin_only() {
     assert!(n.state_ssk_extended(-1.01).is_err());
     assert!(n.state_ssk_extended(101.5).is_err());
 }
+
+/// The shipped table with its `k`-th data row's field `col` replaced.
+fn with_field(k: usize, col: usize, value: &str) -> (String, usize) {
+    let mut lines: Vec<String> = SHIPPED.lines().map(str::to_string).collect();
+    let first_data = lines.iter().position(|l| l.starts_with("t_s")).unwrap() + 1;
+    let mut fields: Vec<String> = lines[first_data + k]
+        .split(',')
+        .map(str::to_string)
+        .collect();
+    fields[col] = value.to_string();
+    lines[first_data + k] = fields.join(",");
+    (lines.join("\n"), first_data + k + 1)
+}
+
+#[test]
+fn a_finite_but_unphysical_value_is_refused_at_its_line() {
+    // Before (issue #18, case 11): one 1e308 was read, and the filter's σ
+    // went to 6.6e13 m with exit 0.
+    let (text, line) = with_field(4, 2, "1e308");
+    let err = Nominal::from_csv(&text, "big.csv", None).unwrap_err();
+    assert_eq!(err.line, line);
+    let message = err.to_string();
+    assert!(
+        message.starts_with(&format!("big.csv:{line}:")),
+        "{message}"
+    );
+    assert!(message.contains("physical limit"), "{message}");
+    let (text, _) = with_field(4, 5, "3e4");
+    assert!(Nominal::from_csv(&text, "fast.csv", None).is_err());
+}
+
+#[test]
+fn a_huge_bad_field_is_quoted_short() {
+    // Before (case 12): a 200 MB line was echoed into the message whole.
+    let (text, _) = with_field(2, 1, &"9x".repeat(500_000));
+    let message = Nominal::from_csv(&text, "long.csv", None)
+        .unwrap_err()
+        .to_string();
+    assert!(message.len() < 200, "{} bytes", message.len());
+    assert!(message.contains('…'), "{message}");
+}

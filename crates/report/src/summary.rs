@@ -65,6 +65,7 @@ fn mode(out: &TrackOutput) -> Value {
         "recoveries": out.recoveries.iter().map(|r| json!({
             "t_s": r.t_s, "rule": r.rule.as_str(), "channel": r.channel,
         })).collect::<Vec<_>>(),
+        "problems": out.problems(),
         "timing": {
             "process_s": num(Some(out.timing.process_s)),
             "measurements_per_s": num(Some(out.timing.measurements_per_s)),

@@ -68,3 +68,43 @@ pub struct GuardRecovery {
     /// The channel whose rejected measurement tripped it.
     pub channel: String,
 }
+
+/// Position σ at cutoff beyond which the run has lost the vehicle, m.
+/// Radar alone ends near 0.1–0.2 km (docs/fusion.md); a thousand times
+/// that is no estimate of a launch vehicle's position.
+pub const LOST_SIGMA_M: f64 = 1e5;
+
+impl TrackOutput {
+    /// Why the run's result is meaningless, in words; empty when it is a
+    /// result. A run that used nothing, lost the vehicle, or whose
+    /// covariance stopped being positive definite has finished, but says
+    /// nothing about the flight.
+    pub fn problems(&self) -> Vec<String> {
+        let mut out = Vec::new();
+        let n = &self.counts;
+        if n.used == 0 {
+            out.push(format!(
+                "no measurement was used ({} received, {} rejected at stage 1, {} at stage 2)",
+                n.received, n.rejected_stage1, n.rejected_stage2
+            ));
+        }
+        let sigma_m = self.cutoff.position_sigma_m;
+        if !(sigma_m <= LOST_SIGMA_M) {
+            out.push(format!(
+                "the filter lost the vehicle: position σ {sigma_m:.3e} m at {:.1} s (limit {LOST_SIGMA_M:.0e} m)",
+                self.cutoff.t_s
+            ));
+        }
+        let not_spd = self
+            .measurements
+            .iter()
+            .filter(|m| m.reason.ends_with("_not_spd"))
+            .count();
+        if not_spd > 0 {
+            out.push(format!(
+                "{not_spd} measurements met a covariance that is not positive definite"
+            ));
+        }
+        out
+    }
+}
