@@ -276,7 +276,7 @@ fn physical(node: &Node) -> Result<(), NominalReadErrorKind> {
     ];
     match checks
         .into_iter()
-        .find(|(_, value, limit)| !(value <= limit))
+        .find(|(_, value, limit)| value.is_nan() || value > limit)
     {
         Some((column, value, limit)) => Err(NominalReadErrorKind::Unphysical {
             column,

@@ -89,7 +89,7 @@ impl TrackOutput {
             ));
         }
         let sigma_m = self.cutoff.position_sigma_m;
-        if !(sigma_m <= LOST_SIGMA_M) {
+        if sigma_m.is_nan() || sigma_m > LOST_SIGMA_M {
             out.push(format!(
                 "the filter lost the vehicle: position σ {sigma_m:.3e} m at {:.1} s (limit {LOST_SIGMA_M:.0e} m)",
                 self.cutoff.t_s
