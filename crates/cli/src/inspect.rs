@@ -9,8 +9,8 @@ pub fn run(files: &[impl AsRef<Path>]) -> Result<(), String> {
     for path in files {
         let path = path.as_ref();
         let name = path.display().to_string();
-        let bytes = ascent_gnss::text::read_bounded(path).map_err(|e| format!("{name}: {e}"))?;
-        let description = describe(&bytes, &name)?;
+        let bytes = ascent_io::text::read_bounded(path).map_err(|e| format!("{name}: {e}"))?;
+        let description = describe(ascent_io::text::without_bom(&bytes), &name)?;
         say!("{name}:\n{description}");
     }
     Ok(())
@@ -18,6 +18,9 @@ pub fn run(files: &[impl AsRef<Path>]) -> Result<(), String> {
 
 /// Recognises a file by its content and describes it.
 fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
+    if bytes.iter().all(u8::is_ascii_whitespace) {
+        return Err(format!("{name}: the file is empty"));
+    }
     if let Ok(text) = std::str::from_utf8(bytes) {
         if looks_like_nominal(text) {
             return Nominal::from_csv(text, name, None)

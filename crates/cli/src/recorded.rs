@@ -14,7 +14,8 @@ pub fn load_scenario(path: Option<&Path>) -> Result<Scenario, String> {
     match path {
         None => Ok(Scenario::default()),
         Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| format!("{}: {e}", p.display()))?;
+            let text =
+                ascent_io::text::read_utf8(p).map_err(|e| format!("{}: {e}", p.display()))?;
             Scenario::from_toml(&text, &p.display().to_string()).map_err(|e| e.to_string())
         }
     }

@@ -611,6 +611,102 @@ fn a_run_that_used_nothing_exits_1_and_says_why() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+#[test]
+fn byte_order_marks_and_station_names_in_any_script_are_read() {
+    let dir = std::env::temp_dir().join(format!("ascent-bom-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+    let sim = dir.join("sim");
+    let sc = scenario.to_str().unwrap();
+    assert_eq!(
+        ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]).0,
+        0
+    );
+    // Before (issue #18, low): a BOM was refused with a misleading message
+    // by every reader, and a non-ASCII name became `Baik?nur`.
+    let bommed = |name: &str| {
+        let text = std::fs::read_to_string(sim.join(name)).unwrap();
+        let path = dir.join(name);
+        std::fs::write(
+            &path,
+            format!("\u{feff}{}", text.replace("Baikonur", "Байконур")),
+        )
+        .unwrap();
+        path.to_str().unwrap().to_string()
+    };
+    let (nominal, stations, radar) = (
+        bommed("nominal.csv"),
+        bommed("stations.csv"),
+        bommed("radar.csv"),
+    );
+    let out = dir.join("run");
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        &nominal,
+        "--stations",
+        &stations,
+        "--radar",
+        &radar,
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let records = std::fs::read_to_string(out.join("measurements_radar.csv")).unwrap();
+    assert!(records.contains("Байконур") && !records.contains("Baik?"));
+    // Bytes that are not UTF-8 are an error at their line.
+    let mut bytes = std::fs::read(sim.join("stations.csv")).unwrap();
+    let at = bytes.windows(8).position(|w| w == b"Baikonur").unwrap();
+    bytes[at + 4] = 0xf4;
+    let latin1 = dir.join("latin1.csv");
+    std::fs::write(&latin1, bytes).unwrap();
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        &nominal,
+        "--stations",
+        latin1.to_str().unwrap(),
+        "--radar",
+        &radar,
+        "--out",
+        dir.join("run2").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("latin1.csv:2: not UTF-8"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn an_empty_file_is_named_without_a_line_0() {
+    let dir = std::env::temp_dir().join(format!("ascent-empty-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let empty = dir.join("empty.csv");
+    std::fs::write(&empty, "").unwrap();
+    let e = empty.to_str().unwrap();
+    let (code, _, err) = ascent(&["inspect", e]);
+    assert_eq!(code, 1);
+    assert_eq!(err.trim(), format!("error: {e}: the file is empty"));
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        e,
+        "--stations",
+        e,
+        "--radar",
+        e,
+        "--out",
+        dir.join("run").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    // Before: `empty.csv:0: ...`, a line that does not exist.
+    assert!(
+        err.starts_with(&format!("error: {e}: ")) && !err.contains(":0:"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Spawns `ascent stream` on stdin in radar mode with the default scenario.
 fn stream_on_stdin(dir: &std::path::Path) -> std::process::Child {
     std::fs::create_dir_all(dir).unwrap();

@@ -23,4 +23,5 @@ pub mod gravity;
 pub mod hermite;
 pub mod nominal;
 mod nominal_csv;
+pub mod place;
 pub mod time;

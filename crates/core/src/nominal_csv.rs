@@ -25,7 +25,7 @@ use thiserror::Error;
 
 /// A nominal file that cannot be used, with where.
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("{source_name}:{line}: {kind}")]
+#[error("{}: {kind}", crate::place::Place(source_name, *line))]
 pub struct NominalReadError {
     /// The file (or stream) name.
     pub source_name: String,

@@ -128,10 +128,9 @@ fn malformed_files_name_the_line() {
         let e = err_of(&text);
         assert_eq!(e.line, line, "{e}");
         assert!(e.to_string().contains(needle), "{e} lacks {needle:?}");
-        assert!(
-            e.to_string().starts_with(&format!("bad.csv:{line}:")),
-            "{e}"
-        );
+        // Line 0 is the file as a whole: named without a line.
+        let place = crate::place::Place("bad.csv", line);
+        assert!(e.to_string().starts_with(&format!("{place}: ")), "{e}");
     }
 }
 

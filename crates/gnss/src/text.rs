@@ -5,92 +5,29 @@
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
 use crate::error::{ErrorKind, GnssError};
+use ascent_io::text::TextError;
 use hifitime::{Epoch, TimeScale};
-use std::io::Read;
 use std::path::Path;
 
-/// Largest input accepted, bytes, plain or after decompression (a day of
-/// 1 Hz mixed RINEX is a few hundred MB). A larger one is refused with an
-/// error, never cut short or read until memory runs out.
-pub const MAX_INPUT_BYTES: u64 = 2 << 30;
-
-/// Largest decompressed-to-compressed size ratio accepted beyond
-/// [`GZIP_RATIO_FREE_BYTES`]. RINEX, SP3 and CSV text compresses 3–10×
-/// (the 2020-06-25 navigation file here: 4.4×); a run of zeros or
-/// newlines, 1000×: a gzip bomb is refused long before memory fills.
-pub const MAX_GZIP_RATIO: u64 = 100;
-
-/// Decompressed size below which the ratio is not judged (small files of
-/// blanks compress well and are harmless).
-pub const GZIP_RATIO_FREE_BYTES: u64 = 16 << 20;
-
-/// Reads a file whole, decompressing it when it starts with the gzip magic.
+/// Reads a file whole (plain or gzip) as ASCII text, within the limits
+/// of [`ascent_io::text`]: RINEX and SP3 are ASCII by their standards.
 pub fn read_path(path: &Path) -> Result<String, GnssError> {
     let name = path.display().to_string();
-    let bytes = read_bounded(path).map_err(|kind| GnssError::file(&name, kind))?;
-    decode_bytes(&name, &bytes)
-}
-
-/// The bytes of a file of at most [`MAX_INPUT_BYTES`].
-pub fn read_bounded(path: &Path) -> Result<Vec<u8>, ErrorKind> {
-    let io = |e: std::io::Error| ErrorKind::Io(e.to_string());
-    let file = std::fs::File::open(path).map_err(io)?;
-    let mut bytes = Vec::new();
-    file.take(MAX_INPUT_BYTES + 1)
-        .read_to_end(&mut bytes)
-        .map_err(io)?;
-    if bytes.len() as u64 > MAX_INPUT_BYTES {
-        return Err(too_large("file"));
-    }
-    Ok(bytes)
-}
-
-fn too_large(what: &str) -> ErrorKind {
-    ErrorKind::TooLarge(format!("{what} larger than {} MiB", MAX_INPUT_BYTES >> 20))
+    ascent_io::text::read_ascii(path).map_err(|e| GnssError::file(&name, kind_of(e)))
 }
 
 /// Turns raw bytes (plain or gzip) into ASCII text. Bytes outside ASCII
 /// become `?`, so column slicing can never split a character; a `?` in a
 /// numeric field is then reported as a bad number at its line.
 pub fn decode_bytes(name: &str, bytes: &[u8]) -> Result<String, GnssError> {
-    let mut raw: Vec<u8> = if bytes.starts_with(&[0x1f, 0x8b]) {
-        gunzip(bytes).map_err(|kind| GnssError::file(name, kind))?
-    } else {
-        bytes.to_vec()
-    };
-    for b in raw.iter_mut().filter(|b| !b.is_ascii()) {
-        *b = b'?';
-    }
-    // All ASCII now, so this cannot fail; the error arm keeps it panic-free.
-    String::from_utf8(raw).map_err(|e| GnssError::file(name, ErrorKind::Io(e.to_string())))
+    ascent_io::text::ascii(bytes).map_err(|e| GnssError::file(name, kind_of(e)))
 }
 
-/// Decompresses gzip (several members allowed) in chunks, refusing more
-/// than [`MAX_INPUT_BYTES`] or a ratio above [`MAX_GZIP_RATIO`].
-fn gunzip(bytes: &[u8]) -> Result<Vec<u8>, ErrorKind> {
-    const CHUNK: usize = 1 << 20;
-    let ratio_cap = (bytes.len() as u64).saturating_mul(MAX_GZIP_RATIO);
-    let mut decoder = flate2::read::MultiGzDecoder::new(bytes);
-    let mut out = Vec::new();
-    let mut chunk = vec![0u8; CHUNK];
-    loop {
-        let n = decoder
-            .read(&mut chunk)
-            .map_err(|e| ErrorKind::Gzip(e.to_string()))?;
-        if n == 0 {
-            return Ok(out);
-        }
-        out.extend_from_slice(chunk.get(..n).unwrap_or_default());
-        let size = out.len() as u64;
-        if size > MAX_INPUT_BYTES {
-            return Err(too_large("decompressed input"));
-        }
-        if size > GZIP_RATIO_FREE_BYTES && size > ratio_cap {
-            return Err(ErrorKind::Gzip(format!(
-                "decompresses more than {MAX_GZIP_RATIO}× its size \
-                 (a gzip bomb, not a data file)"
-            )));
-        }
+fn kind_of(e: TextError) -> ErrorKind {
+    match e {
+        TextError::Gzip(m) => ErrorKind::Gzip(m),
+        TextError::TooLarge(m) => ErrorKind::TooLarge(m),
+        other => ErrorKind::Io(other.to_string()),
     }
 }
 
@@ -272,31 +209,13 @@ mod tests {
         assert!(decode_bytes("t", &[0x1f, 0x8b, 1, 2, 3]).is_err());
     }
 
-    fn gzip(data: &[u8]) -> Vec<u8> {
-        use std::io::Write;
-        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
-        e.write_all(data).unwrap();
-        e.finish().unwrap()
-    }
-
     #[test]
-    fn gzip_bomb_is_refused_before_memory_fills() {
-        // 64 MiB of newlines compress to ≈ 64 kB (1000×): before the ratio
-        // cap such a file decompressed in full (4.2 GB from 4.2 MB).
-        let bomb = gzip(&vec![b'\n'; 64 << 20]);
-        let err = decode_bytes("bomb.gz", &bomb).unwrap_err().to_string();
-        assert!(
-            err.contains("bomb.gz") && err.contains("gzip bomb"),
-            "{err}"
-        );
-        // Real text at a real ratio still reads, and so do small blank files.
+    fn the_real_navigation_file_reads_through_the_limits() {
         let nav = read_path(std::path::Path::new(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../testdata/gnss/ESBC00DNK_R_20201770000_01D_MN.rnx.gz"
         )))
         .unwrap();
         assert!(nav.len() > 1 << 20);
-        let blanks = gzip(&vec![b' '; 1 << 20]);
-        assert_eq!(decode_bytes("b.gz", &blanks).unwrap().len(), 1 << 20);
     }
 }

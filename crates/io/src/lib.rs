@@ -1,5 +1,8 @@
 //! Input and output plumbing shared by Ascent's commands.
 //!
+//! [`text`]: input files as text within limits (size, gzip ratio), plain
+//! or gzip, a byte-order mark dropped, as UTF-8 or as ASCII.
+//!
 //! [`outdir`]: an output folder is complete or absent. A run writes into a
 //! staging folder beside `--out`, under a lock; when everything is written
 //! it adds a manifest (files, sizes, SHA-256, command, version) and renames
@@ -22,5 +25,6 @@
 #![forbid(unsafe_code)]
 
 pub mod outdir;
+pub mod text;
 
 pub use outdir::{Manifest, ManifestEntry, OutputDir, OutputError, Overwrite, MANIFEST};

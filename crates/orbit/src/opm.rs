@@ -41,7 +41,7 @@ pub struct OpmState {
 
 /// An OPM that cannot be used, with where.
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("{source_name}:{line}: {message}")]
+#[error("{}: {message}", ascent_core::place::Place(source_name, *line))]
 pub struct OpmError {
     /// The file.
     pub source_name: String,

@@ -18,7 +18,7 @@ fn opm_epoch_with_ten_fraction_digits_is_read_not_a_panic() {
     // REF_FRAME or state, so it is now refused for that, as a whole.
     let text = testdata("fuzz-regressions/opm-long-fraction.txt");
     let e = read_opm(&text, "crash.opm").unwrap_err();
-    assert_eq!(e.to_string(), "crash.opm:0: missing REF_FRAME");
+    assert_eq!(e.to_string(), "crash.opm: missing REF_FRAME");
     // A complete OPM with a long fraction reads, to the nanosecond.
     let text = testdata("ccsds/OPMExample1.txt").replace(
         "1998-12-18T14:28:15.1172",

@@ -78,7 +78,7 @@ impl RadarMeasurement {
 
 /// A measurement file that cannot be read: where and why.
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("{source_name}:{line}: {kind}")]
+#[error("{}: {kind}", ascent_core::place::Place(source_name, *line))]
 pub struct ReadError {
     /// The file name as given.
     pub source_name: String,

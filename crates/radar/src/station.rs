@@ -177,7 +177,7 @@ pub enum StationProblem {
 
 /// A station file or table that cannot be used: where and why.
 #[derive(Debug, Error, Clone, PartialEq)]
-#[error("{source_name}:{line}: {}{kind}", station.as_ref().map(|s| format!("station {s:?}: ")).unwrap_or_default())]
+#[error("{}: {}{kind}", ascent_core::place::Place(source_name, *line), station.as_ref().map(|s| format!("station {s:?}: ")).unwrap_or_default())]
 pub struct StationError {
     /// The file (or other source) name.
     pub source_name: String,

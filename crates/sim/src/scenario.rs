@@ -84,7 +84,7 @@ pub struct Scenario {
 #[derive(Debug, Error)]
 pub enum ScenarioError {
     /// TOML syntax or an unknown / mistyped key.
-    #[error("{source_name}:{line}: {message}")]
+    #[error("{}: {message}", ascent_core::place::Place(source_name, *line))]
     Toml {
         /// The file.
         source_name: String,

@@ -69,7 +69,20 @@ pub struct Processed {
     pub notes: Vec<String>,
 }
 
+/// A contract file (CSV, CCSDS) as UTF-8 text: station names may be in
+/// any script; bytes that are not UTF-8 are an error at their line.
 fn read(path: &Path) -> Result<String, ProcessError> {
+    ascent_io::text::read_utf8(path).map_err(|e| match e {
+        ascent_io::text::TextError::NotUtf8 { line, byte } => ProcessError(format!(
+            "{}:{line}: not UTF-8 text (byte {byte:#04x})",
+            path.display()
+        )),
+        other => ProcessError(format!("{}: {other}", path.display())),
+    })
+}
+
+/// A RINEX file as ASCII text (its standard's character set).
+fn read_rinex(path: &Path) -> Result<String, ProcessError> {
     ascent_gnss::text::read_path(path).map_err(|e| ProcessError(e.to_string()))
 }
 
@@ -114,7 +127,7 @@ pub fn process_files(
     }
     let gnss = match &inputs.nav {
         Some(path) => {
-            let nav = ascent_gnss::nav::parse_nav(&name(path), &read(path)?)
+            let nav = ascent_gnss::nav::parse_nav(&name(path), &read_rinex(path)?)
                 .map_err(|e| ProcessError(e.to_string()))?;
             let b = Arc::new(Broadcast::new(&nav));
             Some(receiver.setup(b.clone(), b.klobuchar()))
@@ -123,7 +136,7 @@ pub fn process_files(
     };
     if let Some(path) = &inputs.gnss_obs {
         let source = gnss.as_ref().map(|g: &GnssSetup| g.source.as_ref());
-        take(load_obs(&read(path)?, &name(path), source).map_err(|e| ProcessError(e.0))?);
+        take(load_obs(&read_rinex(path)?, &name(path), source).map_err(|e| ProcessError(e.0))?);
     }
     if let Some(path) = &inputs.pvt {
         take(load_pvt(&read(path)?, &name(path), inputs.epoch).map_err(|e| ProcessError(e.0))?);
