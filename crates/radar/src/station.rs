@@ -10,6 +10,7 @@
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
+use crate::text::excerpt;
 use ascent_core::earth::WGS84;
 use ascent_core::frames::LocalFrame;
 use ascent_core::geodetic::Geodetic;
@@ -151,11 +152,19 @@ pub struct Station {
     pub range_bias_m: Option<f64>,
 }
 
+/// Longest station name, characters: names go into every stream line
+/// (4096 bytes at most) and every measurement record.
+pub const MAX_STATION_NAME_CHARS: usize = 64;
+
 /// What is wrong with a station's values (see [`StationError`] for where).
 #[derive(Debug, Error, Clone, PartialEq)]
 pub enum StationProblem {
-    /// Empty name or one with a comma or leading/trailing blanks.
-    #[error("station name {0:?} is empty or has a comma or surrounding blanks")]
+    /// Empty name, longer than [`MAX_STATION_NAME_CHARS`], or one with a
+    /// comma, a control character or leading/trailing blanks.
+    #[error(
+        "station name {0:?} is empty, longer than {MAX_STATION_NAME_CHARS} characters, \
+         or has a comma, a control character or surrounding blanks"
+    )]
     BadName(String),
     /// A value outside its allowed range.
     #[error("{field} = {value} is outside {allowed}")]
@@ -261,8 +270,10 @@ impl Station {
     /// Checks every value's range.
     pub fn validate(&self) -> Result<(), StationProblem> {
         let n = &self.name;
-        if n.is_empty() || n.contains(',') || n.trim() != n {
-            return Err(StationProblem::BadName(n.clone()));
+        let bad_char = |c: char| c == ',' || c.is_control();
+        let too_long = n.chars().nth(MAX_STATION_NAME_CHARS).is_some();
+        if n.is_empty() || too_long || n.contains(bad_char) || n.trim() != n {
+            return Err(StationProblem::BadName(excerpt(n, MAX_STATION_NAME_CHARS)));
         }
         check(
             "lat_deg",

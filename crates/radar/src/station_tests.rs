@@ -156,3 +156,33 @@ fn frame_axes_by_hand() {
     assert!((c - expect).abs().max() < 1e-15);
     assert!((s.ecef_m() - Vector3::new(6_378_137.0, 0.0, 0.0)).norm() < 1e-9);
 }
+
+#[test]
+fn names_the_readers_would_refuse_are_refused_at_validation() {
+    // Before (issue #18, low): the simulator accepted a newline and 5000
+    // characters, which its own readers then refused.
+    for bad in [
+        "Cape\nCod",
+        "Tab\there",
+        &"x".repeat(5000),
+        " Patrick",
+        "a,b",
+        "",
+    ] {
+        let e = Station::new(bad, 45.0, 63.0, 100.0).validate().unwrap_err();
+        assert!(
+            matches!(&e, StationProblem::BadName(n) if n.chars().count() <= 65),
+            "{e}"
+        );
+    }
+    for good in [
+        "Байконур",
+        "Cape Canaveral",
+        &"y".repeat(MAX_STATION_NAME_CHARS),
+    ] {
+        assert!(
+            Station::new(good, 45.0, 63.0, 100.0).validate().is_ok(),
+            "{good}"
+        );
+    }
+}
