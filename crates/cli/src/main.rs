@@ -135,6 +135,10 @@ enum Command {
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
+        /// Continue a run that was interrupted (SIGINT, SIGTERM) or killed,
+        /// from its output folder or its checkpoint beside it.
+        #[arg(long)]
+        resume: bool,
     },
     /// A fusion study: one scenario parameter varied over a list of
     /// values, a Monte Carlo at each value in each mode; `sweep.json` and
@@ -194,6 +198,10 @@ enum Command {
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
+        /// Merge even when the shards do not cover the whole study (a
+        /// shard missing or interrupted); stats.json then says which seeds.
+        #[arg(long)]
+        partial: bool,
     },
     /// Recognise input files, check each whole and print what it holds.
     Inspect {
@@ -291,6 +299,7 @@ fn main() -> ExitCode {
             seed,
             shard,
             out,
+            resume,
         } => montecarlo::run(montecarlo::MonteCarloArgs {
             scenario,
             runs,
@@ -299,6 +308,7 @@ fn main() -> ExitCode {
             shard,
             out,
             force,
+            resume,
         }),
         Command::Sweep {
             scenario,
@@ -318,10 +328,12 @@ fn main() -> ExitCode {
             out,
             force,
         }),
-        Command::Merge { dirs, out } if dirs.first().is_some_and(|d| sweep::is_sweep_dir(d)) => {
+        Command::Merge { dirs, out, .. }
+            if dirs.first().is_some_and(|d| sweep::is_sweep_dir(d)) =>
+        {
             sweep::merge(&dirs, &out, force)
         }
-        Command::Merge { dirs, out } => montecarlo::merge(&dirs, &out, force),
+        Command::Merge { dirs, out, partial } => montecarlo::merge(&dirs, &out, force, partial),
         Command::Stream {
             scenario,
             listen,

@@ -8,6 +8,8 @@ use ascent_sim::launch::Prepared;
 use ascent_sim::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
 use ascent_track::Mode;
 use std::path::{Path, PathBuf};
+use std::sync::atomic::{AtomicBool, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 /// A shard `I/K`: the I-th (from 0) of K.
@@ -54,6 +56,8 @@ pub struct MonteCarloArgs {
     pub out: PathBuf,
     /// Write into an output folder that holds others' files.
     pub force: bool,
+    /// Continue an interrupted run from `out` or its checkpoint.
+    pub resume: bool,
 }
 
 /// Runs a Monte Carlo (or one shard of it) and writes `accumulators.json`,
@@ -67,17 +71,48 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
     modes.dedup();
     let shard = args.shard.unwrap_or(Shard { index: 0, count: 1 });
     let seeds = shard_seeds(args.seed, args.runs, shard.index, shard.count);
+    let checkpoint = checkpoint_path(dir.target());
+    let begun = match args.resume {
+        true => load_for_resume(&args.out, &checkpoint)?,
+        false => Accumulators::new(&scenario.name, &modes),
+    };
+    let stopping = stop_on_signal()?;
     let start = Instant::now();
     let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
     let total = seeds.end - seeds.start;
-    let progress = Progress::new(total);
-    let acc = montecarlo::run(&prepared, seeds.clone(), &modes, &|| progress.tick());
+    let progress = Progress::new(total.saturating_sub(begun.seed_count()));
+    let mut checkpoint_error = None;
+    let control = montecarlo::Control {
+        on_done: &|| progress.tick(),
+        stop: &|| stopping.load(Ordering::SeqCst),
+        on_chunk: &mut |acc| {
+            if let Err(e) = write_json_atomic(&checkpoint, acc) {
+                checkpoint_error.get_or_insert(e);
+            }
+        },
+    };
+    let mut acc = montecarlo::resume(&prepared, begun, seeds.clone(), &modes, control)
+        .map_err(|e| format!("--resume: {e}"))?;
     progress.finish();
+    if let Some(e) = checkpoint_error {
+        eprintln!("warning: the checkpoint could not be written: {e}");
+    }
+    acc.study = Some([args.seed, args.seed + args.runs]);
     let elapsed = start.elapsed().as_secs_f64();
     write_json(&dir.path().join("accumulators.json"), &acc)?;
     write_outputs(dir.path(), &acc, shard.count == 1)?;
     crate::outdir::commit(dir)?;
+    let _ = std::fs::remove_file(&checkpoint);
     print_summary(&acc);
+    let done = acc.seed_count();
+    if acc.seeds != [[seeds.start, seeds.end]] {
+        return Err(format!(
+            "interrupted after {done} of {total} launches (seeds {:?}); the partial result \
+             is in {}, and `--resume` continues it",
+            acc.seeds,
+            args.out.display()
+        ));
+    }
     say!(
         "{total} launches (seeds {}..{}) in {elapsed:.1} s ({:.2} launches/s); written to {}",
         seeds.start,
@@ -88,8 +123,53 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
     Ok(())
 }
 
+/// `.NAME.checkpoint.json` beside the output folder `NAME`: written after
+/// every chunk of launches, removed once the folder is complete.
+fn checkpoint_path(target: &Path) -> PathBuf {
+    let name = target.file_name().map(|n| n.to_string_lossy().into_owned());
+    let parent = target.parent().unwrap_or(Path::new("."));
+    parent.join(format!(".{}.checkpoint.json", name.unwrap_or_default()))
+}
+
+/// What to continue: the checkpoint of a killed run, or the accumulators
+/// of an interrupted one, whichever covers more launches.
+fn load_for_resume(out: &Path, checkpoint: &Path) -> Result<Accumulators, String> {
+    let read = |path: &Path| -> Option<Result<Accumulators, String>> {
+        let text = std::fs::read_to_string(path).ok()?;
+        Some(
+            serde_json::from_str(&text)
+                .map_err(|e| format!("{}:{}: {e}", path.display(), e.line())),
+        )
+    };
+    let found: Vec<Accumulators> = [read(checkpoint), read(&out.join("accumulators.json"))]
+        .into_iter()
+        .flatten()
+        .collect::<Result<_, _>>()?;
+    found
+        .into_iter()
+        .max_by_key(Accumulators::seed_count)
+        .ok_or_else(|| format!("--resume: nothing to resume in {}", out.display()))
+}
+
+/// A flag set by SIGINT or SIGTERM: the run stops after its chunk.
+fn stop_on_signal() -> Result<Arc<AtomicBool>, String> {
+    let flag = Arc::new(AtomicBool::new(false));
+    let set = Arc::clone(&flag);
+    ctrlc::set_handler(move || set.store(true, Ordering::SeqCst))
+        .map_err(|e| format!("cannot handle SIGINT/SIGTERM: {e}"))?;
+    Ok(flag)
+}
+
+/// Writes JSON to a temporary file and renames it over `path`, so a
+/// checkpoint is never a cut-off file.
+fn write_json_atomic<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), String> {
+    let tmp = path.with_extension("tmp");
+    write_json(&tmp, value)?;
+    std::fs::rename(&tmp, path).map_err(|e| format!("{}: {e}", path.display()))
+}
+
 /// Merges the `accumulators.json` of each directory into `out`.
-pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(), String> {
+pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, partial: bool) -> Result<(), String> {
     let inputs: Vec<&Path> = dirs.iter().map(PathBuf::as_path).collect();
     let target = crate::outdir::begin(out, force, &inputs)?;
     let mut parts = Vec::with_capacity(dirs.len());
@@ -108,6 +188,15 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(), String> {
     let merged = parts.try_fold(first, |a, b| {
         montecarlo::merge(&a, &b).map_err(|e| e.to_string())
     })?;
+    if !merged.is_complete() && !partial {
+        return Err(format!(
+            "the shards cover seeds {:?} of the study {:?}, missing {:?}; \
+             pass --partial to merge them anyway",
+            merged.seeds,
+            merged.study.unwrap_or_default(),
+            merged.missing_seeds()
+        ));
+    }
     write_json(&target.path().join("accumulators.json"), &merged)?;
     write_outputs(target.path(), &merged, true)?;
     crate::outdir::commit(target)?;

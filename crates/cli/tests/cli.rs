@@ -707,6 +707,104 @@ fn an_empty_file_is_named_without_a_line_0() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+#[test]
+fn an_interrupted_monte_carlo_resumes_to_the_same_bits_and_gaps_are_not_merged() {
+    let dir = std::env::temp_dir().join(format!("ascent-mc-resume-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let out = dir.join("mc");
+    let o = out.to_str().unwrap();
+    let mc = |extra: &[&str]| {
+        let mut args = vec![
+            "montecarlo",
+            "--runs",
+            "150",
+            "--modes",
+            "radar",
+            "--out",
+            o,
+        ];
+        args.extend_from_slice(extra);
+        args.iter().map(|s| s.to_string()).collect::<Vec<_>>()
+    };
+    // Before (issue #18, case 14): SIGINT left nothing and no resume existed.
+    let child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(mc(&[]))
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    let checkpoint = dir.join(".mc.checkpoint.json");
+    while !checkpoint.exists() {
+        std::thread::sleep(std::time::Duration::from_millis(20));
+    }
+    let pid = child.id().to_string();
+    assert!(Command::new("kill")
+        .args(["-INT", &pid])
+        .status()
+        .unwrap()
+        .success());
+    let interrupted = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&interrupted.stderr);
+    assert_eq!(interrupted.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("interrupted after") && err.contains("--resume"),
+        "{err}"
+    );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
+    assert_eq!(stats["complete"], false);
+    let args = mc(&["--resume"]);
+    let (code, _, err) = ascent(&args.iter().map(String::as_str).collect::<Vec<_>>());
+    assert_eq!(code, 0, "{err}");
+    assert!(!checkpoint.exists());
+    let resumed = std::fs::read_to_string(out.join("accumulators.json")).unwrap();
+    let straight = dir.join("straight");
+    let (code, _, err) = ascent(&[
+        "montecarlo",
+        "--runs",
+        "150",
+        "--modes",
+        "radar",
+        "--out",
+        straight.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    assert_eq!(
+        resumed,
+        std::fs::read_to_string(straight.join("accumulators.json")).unwrap()
+    );
+    // Two shards of three: refused as incomplete unless --partial.
+    let shard = |i: &str| {
+        let d = dir.join(format!("s{i}"));
+        let spec = format!("{i}/3");
+        let (code, _, err) = ascent(&[
+            "montecarlo",
+            "--runs",
+            "6",
+            "--modes",
+            "radar",
+            "--shard",
+            &spec,
+            "--out",
+            d.to_str().unwrap(),
+        ]);
+        assert_eq!(code, 0, "{err}");
+        d.to_str().unwrap().to_string()
+    };
+    let (s0, s2) = (shard("0"), shard("2"));
+    let merged = dir.join("merged");
+    let m = merged.to_str().unwrap();
+    let (code, _, err) = ascent(&["merge", &s0, &s2, "--out", m]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("missing [[3, 5]]") && err.contains("--partial"),
+        "{err}"
+    );
+    let (code, _, err) = ascent(&["merge", &s0, &s2, "--out", m, "--partial"]);
+    assert_eq!(code, 0, "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 /// Spawns `ascent stream` on stdin in radar mode with the default scenario.
 fn stream_on_stdin(dir: &std::path::Path) -> std::process::Child {
     std::fs::create_dir_all(dir).unwrap();

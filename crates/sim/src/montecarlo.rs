@@ -276,6 +276,10 @@ pub struct Accumulators {
     pub scenario: String,
     /// Seed ranges covered, half-open `[start, end)`, sorted.
     pub seeds: Vec<[u64; 2]>,
+    /// The seeds of the whole study (over all shards) when known: the run
+    /// is complete when `seeds` is exactly this range.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub study: Option<[u64; 2]>,
     /// One per mode, in the order asked for.
     pub modes: Vec<ModeAccumulator>,
 }
@@ -287,8 +291,34 @@ impl Accumulators {
             format: FORMAT.to_string(),
             scenario: scenario.to_string(),
             seeds: Vec::new(),
+            study: None,
             modes: modes.iter().map(|&m| ModeAccumulator::new(m)).collect(),
         }
+    }
+
+    /// Whether the seeds covered are the whole study (true when the study
+    /// is not known).
+    pub fn is_complete(&self) -> bool {
+        self.study.is_none_or(|s| self.seeds == [s])
+    }
+
+    /// The study's seed ranges not covered, half-open, sorted.
+    pub fn missing_seeds(&self) -> Vec<[u64; 2]> {
+        let Some([start, end]) = self.study else {
+            return Vec::new();
+        };
+        let mut out = Vec::new();
+        let mut at = start;
+        for &[a, b] in &self.seeds {
+            if a > at {
+                out.push([at, a.min(end)]);
+            }
+            at = at.max(b);
+        }
+        if at < end {
+            out.push([at, end]);
+        }
+        out
     }
 
     /// Number of seeds covered.
@@ -312,6 +342,40 @@ pub enum MergeError {
     /// A seed range covered twice.
     #[error("seeds {0}..{1} are covered twice")]
     Overlap(u64, u64),
+    /// Parts of different studies.
+    #[error("study seeds {0:?} cannot merge with study seeds {1:?}")]
+    Study([u64; 2], [u64; 2]),
+}
+
+/// Why a run cannot continue from the accumulators given.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum ResumeError {
+    /// Not this scenario or these modes.
+    #[error("the checkpoint is of scenario {found:?} with modes {modes:?}, not this run's")]
+    OtherRun {
+        /// Its scenario.
+        found: String,
+        /// Its modes.
+        modes: Vec<Mode>,
+    },
+    /// Its seeds are not a beginning of this run's.
+    #[error("the checkpoint covers seeds {found:?}, not a beginning of {wanted:?}")]
+    Seeds {
+        /// What it covers.
+        found: Vec<[u64; 2]>,
+        /// This run's seeds.
+        wanted: [u64; 2],
+    },
+}
+
+/// How a long run reports and is stopped.
+pub struct Control<'a> {
+    /// Called after each launch (progress).
+    pub on_done: &'a (dyn Fn() + Sync),
+    /// Asked between chunks: true ends the run early, with what is done.
+    pub stop: &'a (dyn Fn() -> bool + Sync),
+    /// Given the accumulators after each chunk (a checkpoint).
+    pub on_chunk: &'a mut dyn FnMut(&Accumulators),
 }
 
 fn mode_list(a: &Accumulators) -> Vec<Mode> {
@@ -331,6 +395,11 @@ pub fn merge(a: &Accumulators, b: &Accumulators) -> Result<Accumulators, MergeEr
     if mode_list(a) != mode_list(b) {
         return Err(MergeError::Modes(mode_list(a), mode_list(b)));
     }
+    if let (Some(x), Some(y)) = (a.study, b.study) {
+        if x != y {
+            return Err(MergeError::Study(x, y));
+        }
+    }
     let mut seeds: Vec<[u64; 2]> = a.seeds.iter().chain(&b.seeds).copied().collect();
     seeds.sort_unstable();
     let mut joined: Vec<[u64; 2]> = Vec::with_capacity(seeds.len());
@@ -345,6 +414,7 @@ pub fn merge(a: &Accumulators, b: &Accumulators) -> Result<Accumulators, MergeEr
     }
     let mut out = a.clone();
     out.seeds = joined;
+    out.study = a.study.or(b.study);
     for (m, o) in out.modes.iter_mut().zip(&b.modes) {
         m.merge(o);
     }
@@ -385,13 +455,47 @@ pub fn run(
     modes: &[Mode],
     on_done: &(dyn Fn() + Sync),
 ) -> Accumulators {
-    let mut acc = Accumulators::new(&prepared.scenario.name, modes);
-    if !seeds.is_empty() {
-        acc.seeds.push([seeds.start, seeds.end]);
+    let start = Accumulators::new(&prepared.scenario.name, modes);
+    let control = Control {
+        on_done,
+        stop: &|| false,
+        on_chunk: &mut |_| {},
+    };
+    // A fresh start covers no seed, so it always fits.
+    resume(prepared, start, seeds, modes, control)
+        .unwrap_or_else(|_| Accumulators::new(&prepared.scenario.name, modes))
+}
+
+/// As [`run`], but continuing `acc` (a checkpoint covering a beginning of
+/// `seeds`, or nothing) and under `control`: the launches are folded in the
+/// same order as in one uninterrupted run, so the result is the same to
+/// the bit; a stop leaves `acc.seeds` saying how far it got.
+pub fn resume(
+    prepared: &Prepared,
+    mut acc: Accumulators,
+    seeds: Range<u64>,
+    modes: &[Mode],
+    control: Control<'_>,
+) -> Result<Accumulators, ResumeError> {
+    if acc.scenario != prepared.scenario.name || mode_list(&acc) != modes {
+        return Err(ResumeError::OtherRun {
+            found: acc.scenario.clone(),
+            modes: mode_list(&acc),
+        });
     }
-    let mut from = seeds.start;
-    while from < seeds.end {
+    let mut from = match acc.seeds.as_slice() {
+        [] => seeds.start,
+        [[a, b]] if *a == seeds.start && *b <= seeds.end => *b,
+        found => {
+            return Err(ResumeError::Seeds {
+                found: found.to_vec(),
+                wanted: [seeds.start, seeds.end],
+            })
+        }
+    };
+    while from < seeds.end && !(control.stop)() {
         let to = from.saturating_add(CHUNK_SEEDS).min(seeds.end);
+        let on_done = control.on_done;
         let partials: Vec<Accumulators> = (from..to)
             .into_par_iter()
             .map(|seed| {
@@ -406,8 +510,10 @@ pub fn run(
             }
         }
         from = to;
+        acc.seeds = vec![[seeds.start, to]];
+        (control.on_chunk)(&acc);
     }
-    acc
+    Ok(acc)
 }
 
 /// The seeds of shard `index` of `count` over `runs` seeds from `first`:

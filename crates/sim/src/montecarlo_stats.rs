@@ -85,6 +85,8 @@ pub fn stats(acc: &Accumulators) -> Value {
     root.insert("scenario".into(), json!(acc.scenario));
     root.insert("runs".into(), json!(acc.seed_count()));
     root.insert("seeds".into(), json!(acc.seeds));
+    root.insert("complete".into(), json!(acc.is_complete()));
+    root.insert("missing_seeds".into(), json!(acc.missing_seeds()));
     for (k, v) in &modes {
         root.insert(k.clone(), v.clone());
     }

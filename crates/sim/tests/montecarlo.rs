@@ -104,3 +104,64 @@ fn result_does_not_depend_on_the_thread_count() {
     };
     assert_eq!(with(1), with(2));
 }
+
+/// An interrupted run, its accumulators through JSON (the checkpoint
+/// file), continued: the same accumulators to the bit as one run.
+#[test]
+fn a_run_resumed_from_its_checkpoint_equals_one_run_to_the_bit() {
+    use ascent_sim::montecarlo::{resume, Control};
+    let p = prepared();
+    let modes = [Mode::Radar];
+    let whole = run(p, 1..7, &modes, &|| {});
+    let first = run(p, 1..4, &modes, &|| {});
+    let text = serde_json::to_string(&first).unwrap();
+    let checkpoint: Accumulators = serde_json::from_str(&text).unwrap();
+    let mut chunks = 0;
+    let control = Control {
+        on_done: &|| {},
+        stop: &|| false,
+        on_chunk: &mut |acc| {
+            chunks += 1;
+            assert_eq!(acc.seeds, [[1, 7]]);
+        },
+    };
+    let resumed = resume(p, checkpoint, 1..7, &modes, control).unwrap();
+    assert_eq!(chunks, 1);
+    assert_eq!(resumed, whole);
+    // A stop before the first chunk leaves the checkpoint as it was.
+    let stopped = resume(
+        p,
+        first.clone(),
+        1..7,
+        &modes,
+        Control {
+            on_done: &|| {},
+            stop: &|| true,
+            on_chunk: &mut |_| {},
+        },
+    )
+    .unwrap();
+    assert_eq!(stopped, first);
+    // Seeds that are not a beginning of the run are refused.
+    let other = run(p, 2..4, &modes, &|| {});
+    let control = Control {
+        on_done: &|| {},
+        stop: &|| false,
+        on_chunk: &mut |_| {},
+    };
+    assert!(resume(p, other, 1..7, &modes, control).is_err());
+}
+
+#[test]
+fn a_study_with_a_missing_part_is_incomplete() {
+    let p = prepared();
+    let mut a = run(p, 1..3, &[Mode::Radar], &|| {});
+    a.study = Some([1, 9]);
+    let mut b = run(p, 5..7, &[Mode::Radar], &|| {});
+    b.study = Some([1, 9]);
+    let m = merge(&a, &b).unwrap();
+    assert!(!m.is_complete());
+    assert_eq!(m.missing_seeds(), [[3, 5], [7, 9]]);
+    b.study = Some([1, 7]);
+    assert!(merge(&a, &b).is_err());
+}
