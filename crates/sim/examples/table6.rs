@@ -55,7 +55,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     for m in &acc.modes {
         let o = &m.orbit_error;
         let all: [&Moments; 4] = [&o.hmin_km, &o.hmax_km, &o.period_min, &o.incl_deg];
-        let mean = all.map(|x| x.mean);
+        let mean = all.map(|x| x.mean().unwrap_or(f64::NAN));
         let std = all.map(|x| x.std().unwrap_or(f64::NAN));
         row(&format!("{} ({} runs)", m.mode, o.hmax_km.n), mean, std);
     }

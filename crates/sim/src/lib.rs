@@ -51,6 +51,7 @@ pub mod ascent;
 /// The standard atmosphere, now in `ascent_core` (the filter uses it too).
 pub use ascent_core::atmosphere;
 pub mod dispersion;
+pub mod exact_sum;
 pub mod export;
 pub mod gnss_data;
 pub mod launch;

@@ -15,21 +15,24 @@ use serde::{Deserialize, Serialize};
 use std::collections::BTreeMap;
 use std::ops::Range;
 
+use crate::exact_sum::{dd_add, dd_div, dd_mul, ExactSum};
 pub use crate::montecarlo_stats::{envelope, stats, Envelope};
 
-/// Format tag of `accumulators.json`.
-pub const FORMAT: &str = "ascent-montecarlo-accumulators/1";
+/// Format tag of `accumulators.json` (2: exact sums).
+pub const FORMAT: &str = "ascent-montecarlo-accumulators/2";
 
-/// Count, mean, sum of squared deviations from the mean, min and max of a
-/// sample (Welford; merged by Chan's rule). Min and max are 0 when empty.
+/// Count, exact sum and exact sum of squares, min and max of a sample.
+/// Exact sums make the statistics independent of the order and grouping
+/// of the launches: one run, merged shards and a resumed run agree to the
+/// bit. Min and max are 0 when empty.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Moments {
     /// Number of values.
     pub n: u64,
-    /// Their mean.
-    pub mean: f64,
-    /// Σ (x − mean)².
-    pub m2: f64,
+    /// Σ x.
+    pub sum: ExactSum,
+    /// Σ x², each square split exactly into two doubles.
+    pub sum_sq: ExactSum,
     /// Smallest value.
     pub min: f64,
     /// Largest value.
@@ -37,15 +40,19 @@ pub struct Moments {
 }
 
 impl Moments {
-    /// Adds one value.
+    /// Adds one value (a non-finite one is not counted).
     pub fn push(&mut self, x: f64) {
-        self.merge(&Moments {
-            n: 1,
-            mean: x,
-            m2: 0.0,
-            min: x,
-            max: x,
-        });
+        if !self.sum.add(x) {
+            return;
+        }
+        let square = x * x;
+        self.sum_sq.add(square);
+        self.sum_sq.add(x.mul_add(x, -square));
+        (self.min, self.max) = match self.n {
+            0 => (x, x),
+            _ => (self.min.min(x), self.max.max(x)),
+        };
+        self.n += 1;
     }
 
     /// Adds every value of `other`.
@@ -53,51 +60,72 @@ impl Moments {
         if other.n == 0 {
             return;
         }
-        if self.n == 0 {
-            *self = *other;
-            return;
-        }
-        let (na, nb) = (self.n as f64, other.n as f64);
-        let n = na + nb;
-        let delta = other.mean - self.mean;
-        self.mean += delta * nb / n;
-        self.m2 += other.m2 + delta * delta * na * nb / n;
-        self.min = self.min.min(other.min);
-        self.max = self.max.max(other.max);
+        (self.min, self.max) = match self.n {
+            0 => (other.min, other.max),
+            _ => (self.min.min(other.min), self.max.max(other.max)),
+        };
+        self.sum.merge(&other.sum);
+        self.sum_sq.merge(&other.sum_sq);
         self.n += other.n;
+    }
+
+    /// The mean; `None` when empty.
+    pub fn mean(&self) -> Option<f64> {
+        (self.n > 0).then(|| {
+            let (hi, lo) = dd_div(self.sum.value_dd(), self.n as f64);
+            hi + lo
+        })
+    }
+
+    /// Σ (x − mean)², from the exact sums in double-double arithmetic.
+    pub fn m2(&self) -> f64 {
+        if self.n == 0 {
+            return 0.0;
+        }
+        let s = self.sum.value_dd();
+        let mean_times_sum = dd_div(dd_mul(s, s), self.n as f64);
+        let (hi, lo) = dd_add(
+            self.sum_sq.value_dd(),
+            (-mean_times_sum.0, -mean_times_sum.1),
+        );
+        (hi + lo).max(0.0)
     }
 
     /// Sample standard deviation (n − 1); `None` below two values.
     pub fn std(&self) -> Option<f64> {
-        (self.n > 1).then(|| (self.m2.max(0.0) / (self.n - 1) as f64).sqrt())
+        (self.n > 1).then(|| (self.m2() / (self.n - 1) as f64).sqrt())
     }
 }
 
-/// A count and a sum.
+/// A count and an exact sum.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
 pub struct Sum {
     /// Number of values.
     pub n: u64,
     /// Their sum.
-    pub sum: f64,
+    pub sum: ExactSum,
 }
 
 impl Sum {
-    /// Adds one value.
+    /// Adds one value (a non-finite one is not counted).
     pub fn push(&mut self, x: f64) {
-        self.n += 1;
-        self.sum += x;
+        if self.sum.add(x) {
+            self.n += 1;
+        }
     }
 
     /// Adds every value of `other`.
     pub fn merge(&mut self, other: &Sum) {
         self.n += other.n;
-        self.sum += other.sum;
+        self.sum.merge(&other.sum);
     }
 
     /// The mean; `None` when empty.
     pub fn mean(&self) -> Option<f64> {
-        (self.n > 0).then(|| self.sum / self.n as f64)
+        (self.n > 0).then(|| {
+            let (hi, lo) = dd_div(self.sum.value_dd(), self.n as f64);
+            hi + lo
+        })
     }
 }
 

@@ -15,7 +15,7 @@ fn rms(s: &Sum) -> Option<f64> {
 }
 
 fn mean_of(m: &Moments) -> Option<f64> {
-    (m.n > 0).then_some(m.mean)
+    m.mean()
 }
 
 /// One mode's object of `stats.json`.
@@ -125,7 +125,7 @@ pub fn envelope(m: &ModeAccumulator, axis: usize) -> Envelope {
             continue;
         }
         e.t_s.push(bin.t_s);
-        e.mean_m.push(a.true_dev.mean);
+        e.mean_m.push(a.true_dev.mean().unwrap_or(0.0));
         e.min_m.push(a.true_dev.min);
         e.max_m.push(a.true_dev.max);
         e.std_m.push(a.true_dev.std().unwrap_or(0.0));
@@ -149,7 +149,7 @@ mod tests {
         }
         // mean 2.5; Σ(x − 2.5)² = 5; sample variance 5/3.
         assert_eq!(m.n, 4);
-        assert!((m.mean - 2.5).abs() < 1e-15);
+        assert_eq!(m.mean(), Some(2.5));
         assert!((m.std().unwrap_or(0.0) - (5.0f64 / 3.0).sqrt()).abs() < 1e-15);
         assert_eq!((m.min, m.max), (1.0, 4.0));
         let (mut a, mut b) = (Moments::default(), Moments::default());

@@ -51,7 +51,7 @@ use thiserror::Error;
 pub const DROP_STATION: &str = "drop_station";
 
 /// Format tag of `sweep_accumulators.json`.
-pub const FORMAT: &str = "ascent-sweep-accumulators/1";
+pub const FORMAT: &str = "ascent-sweep-accumulators/2";
 
 /// One swept key and its values as given, e.g. from
 /// `gnss.pseudorange_sigma_m=0.5,1,2`.

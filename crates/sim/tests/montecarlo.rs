@@ -61,12 +61,11 @@ fn check_merge(runs: u64, count: u64, modes: &[Mode]) {
     let (w, m) = (stats(&whole), stats(&merged));
     assert_eq!(w["radar"]["runs"], runs);
     assert!(w["radar"]["table6"]["std"]["hmax_km"].is_number(), "{w}");
-    assert_close(&w, &m, 1e-12, "stats");
-    let (w, m) = (
-        serde_json::to_value(&whole).unwrap(),
-        serde_json::to_value(&merged).unwrap(),
-    );
-    assert_close(&w, &m, 1e-12, "accumulators");
+    // Exact sums: the merged statistics are the single run's to the bit
+    // (before, Chan's merge agreed to ≈ 1e-15 only).
+    assert_close(&w, &m, 0.0, "stats");
+    assert_eq!(w.to_string(), m.to_string());
+    assert_eq!(whole, merged);
     // Through JSON and back, unchanged.
     let text = serde_json::to_string(&merged).unwrap();
     let back: Accumulators = serde_json::from_str(&text).unwrap();
