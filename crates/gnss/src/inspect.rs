@@ -65,6 +65,7 @@ pub(crate) fn sp3(file: &str, text: &str) -> Result<FileSummary, GnssError> {
         *per.entry(s.system.letter()).or_default() += 1;
     }
     Ok(FileSummary::Sp3 {
+        warnings: sp3.warnings.clone(),
         version: sp3.header.version,
         source: (sp3.header.agency.clone(), sp3.header.frame.clone()),
         epochs: (

@@ -62,6 +62,9 @@ pub struct Sp3 {
     pub header: Sp3Header,
     /// Epochs in file order.
     pub epochs: Vec<Sp3Epoch>,
+    /// What is odd but usable: a product cut short (no `EOF`, fewer
+    /// epochs than the header announces) is read as far as it goes.
+    pub warnings: Vec<String>,
 }
 
 /// Reads an SP3 file from disk (`.gz` or plain).
@@ -111,21 +114,23 @@ pub fn parse_sp3(file: &str, text: &str) -> Result<Sp3, GnssError> {
             }
         }
     }
+    // A real product cut short (a download interrupted) is still good up
+    // to where it ends: read it, and say so.
     if !saw_eof {
-        return Err(GnssError::file(
-            file,
-            ErrorKind::Truncated("no EOF line".into()),
+        sp3.warnings.push(format!(
+            "{file}: no EOF line: the file is cut short after line {}",
+            lines.line()
         ));
     }
     if sp3.epochs.len() != sp3.header.n_epochs {
-        return Err(GnssError::file(
-            file,
-            ErrorKind::Truncated(format!(
-                "{} epochs, header announces {}",
-                sp3.epochs.len(),
-                sp3.header.n_epochs
-            )),
+        sp3.warnings.push(format!(
+            "{file}: {} epochs, the header announces {}",
+            sp3.epochs.len(),
+            sp3.header.n_epochs
         ));
+    }
+    if sp3.epochs.is_empty() {
+        return Err(lines.error(lines.line(), ErrorKind::NoRecords("SP3 epochs")));
     }
     Ok(sp3)
 }

@@ -151,6 +151,8 @@ pub enum FileSummary {
         epochs: (usize, Option<(Epoch, Epoch)>),
         /// Satellites in the header, per system letter, as `G 30, R 21`.
         sats: String,
+        /// The reader's warnings (a product cut short).
+        warnings: Vec<String>,
     },
 }
 
@@ -175,11 +177,14 @@ impl fmt::Display for FileSummary {
                 "RINEX {version:.2} observation, marker {marker}: {} epochs, {}; C1C on {} GPS / {} GLONASS lines, D1C on {} / {}; {glonass_channels} GLONASS channels",
                 epochs.0, span(epochs.1.map(|x| x.0), epochs.1.map(|x| x.1)), c1c.0, c1c.1, d1c.0, d1c.1
             ),
-            Self::Sp3 { version, source, epochs, sats } => write!(
-                f,
-                "SP3-{version} precise orbit ({}, {}): {} epochs, {}; satellites {sats}",
-                source.0, source.1, epochs.0, span(epochs.1.map(|x| x.0), epochs.1.map(|x| x.1))
-            ),
+            Self::Sp3 { version, source, epochs, sats, warnings } => {
+                write!(
+                    f,
+                    "SP3-{version} precise orbit ({}, {}): {} epochs, {}; satellites {sats}",
+                    source.0, source.1, epochs.0, span(epochs.1.map(|x| x.0), epochs.1.map(|x| x.1))
+                )?;
+                warnings.iter().try_for_each(|w| write!(f, "\n  warning: {w}"))
+            }
         }
     }
 }

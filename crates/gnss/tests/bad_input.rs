@@ -148,13 +148,45 @@ fn truncation_at_many_offsets() {
                 assert_located(name, &e);
             }
         }
-        // SP3 must end in EOF: every cut before it is an error.
+        // An SP3 cut before its EOF is an error, or read with a warning.
         if name == SP3 {
             for cut in (0..text.len() - 4).step_by(step) {
-                assert!(parse_sp3(name, &text[..cut]).is_err(), "cut {cut}");
+                match parse_sp3(name, &text[..cut]) {
+                    Ok(sp3) => assert!(!sp3.warnings.is_empty(), "cut {cut}"),
+                    Err(e) => assert_located(name, &e),
+                }
             }
         }
     }
+}
+
+#[test]
+fn a_real_sp3_product_cut_short_is_read_with_a_warning() {
+    // Before (issue #20): refused as `truncated`. The real GRG product of
+    // 2020-06-25 cut after 3 of its epochs, as an interrupted download is.
+    let full_text = ascent_gnss::text::read_path(&data(SP3)).unwrap();
+    let full = parse_sp3("full.sp3", &full_text).unwrap();
+    assert!(full.warnings.is_empty());
+    let fourth = full_text.match_indices("\n*  ").nth(3).unwrap().0 + 1;
+    let cut = parse_sp3("cut.sp3", &full_text[..fourth]).unwrap();
+    assert_eq!(cut.epochs.len(), 3);
+    assert_eq!(cut.epochs[..], full.epochs[..3]);
+    assert_eq!(
+        cut.warnings[1],
+        format!(
+            "cut.sp3: 3 epochs, the header announces {}",
+            full.header.n_epochs
+        )
+    );
+    assert!(
+        cut.warnings[0].starts_with("cut.sp3: no EOF line"),
+        "{:?}",
+        cut.warnings
+    );
+    // A header alone is no product.
+    let header_end = full_text.find("\n*  ").unwrap() + 1;
+    let e = parse_sp3("hollow.sp3", &full_text[..header_end]).unwrap_err();
+    assert!(e.to_string().contains("no SP3 epochs"), "{e}");
 }
 
 #[test]
