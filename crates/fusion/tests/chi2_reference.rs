@@ -5,6 +5,8 @@
 //! edges. The hand-written χ² it replaced (issue #20) reached 2.3e-12 here,
 //! statrs 3.5e-12.
 #![allow(clippy::unwrap_used)]
+// 20-digit references on purpose: more digits than a double holds.
+#![allow(clippy::excessive_precision, clippy::unreadable_literal)]
 
 use ascent_fusion::chi2::{chi2_cdf, chi2_quantile};
 
