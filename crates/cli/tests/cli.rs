@@ -16,6 +16,89 @@ fn ascent(args: &[&str]) -> (i32, String, String) {
     )
 }
 
+/// A fresh folder `ascent-TAG-PID` under the temp dir.
+fn fresh_folder(tag: &str) -> std::path::PathBuf {
+    let dir = std::env::temp_dir().join(format!("ascent-{tag}-{}", std::process::id()));
+    let _ = std::fs::remove_dir_all(&dir);
+    std::fs::create_dir_all(&dir).unwrap();
+    dir
+}
+
+/// A fresh folder `ascent-TAG-PID` under the temp dir, with the default
+/// scenario written into it; returns the folder and the scenario's path.
+fn folder_with_scenario(tag: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let dir = fresh_folder(tag);
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+    (dir, scenario)
+}
+
+/// [`folder_with_scenario`] with one simulated launch in its `sim`;
+/// returns the folder and `sim`.
+fn simulated(tag: &str) -> (std::path::PathBuf, std::path::PathBuf) {
+    let (dir, scenario) = folder_with_scenario(tag);
+    let sim = dir.join("sim");
+    let sc = scenario.to_str().unwrap();
+    let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    (dir, sim)
+}
+
+/// `ascent process` in radar mode on a nominal, stations and radar file,
+/// into `out`.
+fn process_radar(files: [&str; 3], out: &std::path::Path) -> (i32, String, String) {
+    let [nominal, stations, radar] = files;
+    ascent(&[
+        "process",
+        "--nominal",
+        nominal,
+        "--stations",
+        stations,
+        "--radar",
+        radar,
+        "--mode",
+        "radar",
+        "--out",
+        out.to_str().unwrap(),
+    ])
+}
+
+/// The nominal, stations and radar CSV of a simulated folder.
+fn sim_files(sim: &std::path::Path) -> [String; 3] {
+    ["nominal.csv", "stations.csv", "radar.csv"].map(|f| sim.join(f).to_str().unwrap().to_string())
+}
+
+/// Starts `ascent stream` in radar mode on a free loopback port, under
+/// `cmd` (the binary itself, or a launcher such as prlimit), and returns
+/// the child and the address it says it listens on.
+fn listening_stream(
+    mut cmd: Command,
+    scenario: &std::path::Path,
+    reconnect_s: &str,
+) -> (std::process::Child, String) {
+    let mut child = cmd
+        .args(["stream", "--scenario", scenario.to_str().unwrap()])
+        .args(["--listen", "127.0.0.1:0", "--mode", "radar"])
+        .args(["--reconnect-s", reconnect_s])
+        .stdout(std::process::Stdio::piped())
+        .stderr(std::process::Stdio::piped())
+        .spawn()
+        .unwrap();
+    // Port 0 asks the system for a port; the stream says which on stderr.
+    let mut said = String::new();
+    std::io::BufRead::read_line(
+        &mut std::io::BufReader::new(child.stderr.take().unwrap()),
+        &mut said,
+    )
+    .unwrap();
+    let addr = said
+        .trim()
+        .strip_prefix("ascent stream: listening on ")
+        .unwrap_or_else(|| panic!("{said}"))
+        .to_string();
+    (child, addr)
+}
+
 #[test]
 fn inspect_describes_a_nominal_table() {
     let (code, out, _) = ascent(&["inspect", "testdata/nominal/two_cubic_arcs_ssk.csv"]);
@@ -29,8 +112,7 @@ fn inspect_describes_a_nominal_table() {
 
 #[test]
 fn malformed_nominal_exits_1_with_file_and_line() {
-    let dir = std::env::temp_dir().join(format!("ascent-cli-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_folder("cli-test");
     let bad = dir.join("bad_nominal.csv");
     std::fs::write(
         &bad,
@@ -374,10 +456,7 @@ fn montecarlo_shards_merge_to_the_whole_run() {
 #[test]
 fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
     use std::io::Write;
-    let dir = std::env::temp_dir().join(format!("ascent-stream-test-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let scenario = dir.join("scenario.toml");
-    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+    let (dir, scenario) = folder_with_scenario("stream-test");
     let data = dir.join("data");
     let (code, _, err) = ascent(&[
         "simulate",
@@ -393,34 +472,8 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
         .filter(|l| l.contains("\"radar\""))
         .map(str::to_string)
         .collect();
-    let mut child = std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args([
-            "stream",
-            "--scenario",
-            scenario.to_str().unwrap(),
-            "--listen",
-            "127.0.0.1:0",
-            "--mode",
-            "radar",
-            "--reconnect-s",
-            "1",
-        ])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    // Port 0 asks the system for a port; the stream says which on stderr.
-    let mut said = String::new();
-    std::io::BufRead::read_line(
-        &mut std::io::BufReader::new(child.stderr.take().unwrap()),
-        &mut said,
-    )
-    .unwrap();
-    let addr = said
-        .trim()
-        .strip_prefix("ascent stream: listening on ")
-        .unwrap_or_else(|| panic!("{said}"))
-        .to_string();
+    let (child, addr) =
+        listening_stream(Command::new(env!("CARGO_BIN_EXE_ascent")), &scenario, "1");
     // Half the lines, a disconnect, then the rest from a new connection:
     // the session carries on across the reconnect.
     let half = lines.len() / 2;
@@ -454,20 +507,8 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
     );
     // The same radar data through `process` (batch) ends in the same state.
     let report = dir.join("batch");
-    let p = |f: &str| data.join(f).to_str().unwrap().to_string();
-    let (code, _, err) = ascent(&[
-        "process",
-        "--nominal",
-        &p("nominal.csv"),
-        "--stations",
-        &p("stations.csv"),
-        "--radar",
-        &p("radar.csv"),
-        "--mode",
-        "radar",
-        "--out",
-        report.to_str().unwrap(),
-    ]);
+    let [n, st, r] = sim_files(&data);
+    let (code, _, err) = process_radar([&n, &st, &r], &report);
     assert_eq!(code, 0, "{err}");
     let batch = std::fs::read_to_string(report.join("deviations_radar.csv")).unwrap();
     let last_batch: Vec<f64> = batch
@@ -496,15 +537,18 @@ fn stream_over_tcp_gives_a_record_per_line_and_a_summary() {
 
 #[test]
 fn output_folders_never_overwrite_a_users_files_and_hold_a_manifest() {
-    let dir = std::env::temp_dir().join(format!("ascent-outdir-{}", std::process::id()));
+    let (dir, scenario) = folder_with_scenario("outdir");
     let sim = dir.join("sim1");
     std::fs::create_dir_all(&sim).unwrap();
     // Before (issue #18, case 7): simulate silently replaced these.
     std::fs::write(sim.join("radar.csv"), "my own radar\n").unwrap();
-    let scenario = dir.join("scenario.toml");
-    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
-    let sc = scenario.to_str().unwrap();
-    let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
+    let simulate = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["simulate", "--scenario", scenario.to_str().unwrap()];
+        args.extend(["--out", out.to_str().unwrap()]);
+        args.extend(extra);
+        ascent(&args)
+    };
+    let (code, _, err) = simulate(&sim, &[]);
     assert_eq!(code, 1);
     assert!(
         err.contains("radar.csv") && err.contains("--force"),
@@ -516,13 +560,7 @@ fn output_folders_never_overwrite_a_users_files_and_hold_a_manifest() {
     );
     // A fresh folder: written whole, with a manifest naming the command.
     let fresh = dir.join("sim2");
-    let (code, _, err) = ascent(&[
-        "simulate",
-        "--scenario",
-        sc,
-        "--out",
-        fresh.to_str().unwrap(),
-    ]);
+    let (code, _, err) = simulate(&fresh, &[]);
     assert_eq!(code, 0, "{err}");
     let manifest: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(fresh.join("manifest.json")).unwrap())
@@ -530,30 +568,13 @@ fn output_folders_never_overwrite_a_users_files_and_hold_a_manifest() {
     assert!(manifest["command"].as_str().unwrap().contains("simulate"));
     assert_eq!(manifest["files"].as_array().unwrap().len(), 10);
     // Processing into the folder that holds the inputs would replace them.
-    let p = |f: &str| fresh.join(f).to_str().unwrap().to_string();
-    let (code, _, err) = ascent(&[
-        "process",
-        "--nominal",
-        &p("nominal.csv"),
-        "--stations",
-        &p("stations.csv"),
-        "--radar",
-        &p("radar.csv"),
-        "--out",
-        fresh.to_str().unwrap(),
-    ]);
+    let [n, st, r] = sim_files(&fresh);
+    let (code, _, err) = process_radar([&n, &st, &r], &fresh);
     assert_eq!(code, 1);
     assert!(err.contains("holds the input"), "{err}");
     // --force writes Ascent's files over the user's by name, keeps the rest.
     std::fs::write(sim.join("notes.txt"), "keep me\n").unwrap();
-    let (code, _, err) = ascent(&[
-        "simulate",
-        "--scenario",
-        sc,
-        "--out",
-        sim.to_str().unwrap(),
-        "--force",
-    ]);
+    let (code, _, err) = simulate(&sim, &["--force"]);
     assert_eq!(code, 0, "{err}");
     assert!(std::fs::read_to_string(sim.join("radar.csv"))
         .unwrap()
@@ -567,16 +588,7 @@ fn output_folders_never_overwrite_a_users_files_and_hold_a_manifest() {
 
 #[test]
 fn a_run_that_used_nothing_exits_1_and_says_why() {
-    let dir = std::env::temp_dir().join(format!("ascent-meaningless-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let scenario = dir.join("scenario.toml");
-    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
-    let sim = dir.join("sim");
-    let sc = scenario.to_str().unwrap();
-    assert_eq!(
-        ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]).0,
-        0
-    );
+    let (dir, sim) = simulated("meaningless");
     // Radar of another launch: its epoch a day later. Before (issue #18,
     // case 11): 0 of 1,212 used, exit 0 without a word.
     let radar = std::fs::read_to_string(sim.join("radar.csv")).unwrap();
@@ -587,18 +599,8 @@ fn a_run_that_used_nothing_exits_1_and_says_why() {
     )
     .unwrap();
     let out = dir.join("run");
-    let p = |f: &str| sim.join(f).to_str().unwrap().to_string();
-    let (code, _, err) = ascent(&[
-        "process",
-        "--nominal",
-        &p("nominal.csv"),
-        "--stations",
-        &p("stations.csv"),
-        "--radar",
-        other.to_str().unwrap(),
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let [n, st, _] = sim_files(&sim);
+    let (code, _, err) = process_radar([&n, &st, other.to_str().unwrap()], &out);
     assert_eq!(code, 1);
     assert!(
         err.contains("meaningless") && err.contains("no measurement was used"),
@@ -613,16 +615,7 @@ fn a_run_that_used_nothing_exits_1_and_says_why() {
 
 #[test]
 fn byte_order_marks_and_station_names_in_any_script_are_read() {
-    let dir = std::env::temp_dir().join(format!("ascent-bom-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let scenario = dir.join("scenario.toml");
-    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
-    let sim = dir.join("sim");
-    let sc = scenario.to_str().unwrap();
-    assert_eq!(
-        ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]).0,
-        0
-    );
+    let (dir, sim) = simulated("bom");
     // Before (issue #18, low): a BOM was refused with a misleading message
     // by every reader, and a non-ASCII name became `Baik?nur`.
     let bommed = |name: &str| {
@@ -641,17 +634,7 @@ fn byte_order_marks_and_station_names_in_any_script_are_read() {
         bommed("radar.csv"),
     );
     let out = dir.join("run");
-    let (code, _, err) = ascent(&[
-        "process",
-        "--nominal",
-        &nominal,
-        "--stations",
-        &stations,
-        "--radar",
-        &radar,
-        "--out",
-        out.to_str().unwrap(),
-    ]);
+    let (code, _, err) = process_radar([&nominal, &stations, &radar], &out);
     assert_eq!(code, 0, "{err}");
     let records = std::fs::read_to_string(out.join("measurements_radar.csv")).unwrap();
     assert!(records.contains("Байконур") && !records.contains("Baik?"));
@@ -661,17 +644,10 @@ fn byte_order_marks_and_station_names_in_any_script_are_read() {
     bytes[at + 4] = 0xf4;
     let latin1 = dir.join("latin1.csv");
     std::fs::write(&latin1, bytes).unwrap();
-    let (code, _, err) = ascent(&[
-        "process",
-        "--nominal",
-        &nominal,
-        "--stations",
-        latin1.to_str().unwrap(),
-        "--radar",
-        &radar,
-        "--out",
-        dir.join("run2").to_str().unwrap(),
-    ]);
+    let (code, _, err) = process_radar(
+        [&nominal, latin1.to_str().unwrap(), &radar],
+        &dir.join("run2"),
+    );
     assert_eq!(code, 1);
     assert!(err.contains("latin1.csv:2: not UTF-8"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
@@ -679,25 +655,14 @@ fn byte_order_marks_and_station_names_in_any_script_are_read() {
 
 #[test]
 fn an_empty_file_is_named_without_a_line_0() {
-    let dir = std::env::temp_dir().join(format!("ascent-empty-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_folder("empty");
     let empty = dir.join("empty.csv");
     std::fs::write(&empty, "").unwrap();
     let e = empty.to_str().unwrap();
     let (code, _, err) = ascent(&["inspect", e]);
     assert_eq!(code, 1);
     assert_eq!(err.trim(), format!("error: {e}: the file is empty"));
-    let (code, _, err) = ascent(&[
-        "process",
-        "--nominal",
-        e,
-        "--stations",
-        e,
-        "--radar",
-        e,
-        "--out",
-        dir.join("run").to_str().unwrap(),
-    ]);
+    let (code, _, err) = process_radar([e, e, e], &dir.join("run"));
     assert_eq!(code, 1);
     // Before: `empty.csv:0: ...`, a line that does not exist.
     assert!(
@@ -709,26 +674,18 @@ fn an_empty_file_is_named_without_a_line_0() {
 
 #[test]
 fn an_interrupted_monte_carlo_resumes_to_the_same_bits_and_gaps_are_not_merged() {
-    let dir = std::env::temp_dir().join(format!("ascent-mc-resume-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
+    let dir = fresh_folder("mc-resume");
     let out = dir.join("mc");
-    let o = out.to_str().unwrap();
-    let mc = |extra: &[&str]| {
-        let mut args = vec![
-            "montecarlo",
-            "--runs",
-            "150",
-            "--modes",
-            "radar",
-            "--out",
-            o,
-        ];
+    // 150 launches: an interrupt after the first chunk of 64 leaves work.
+    let mc = |out: &std::path::Path, extra: &[&str]| {
+        let mut args = vec!["montecarlo", "--runs", "150", "--modes", "radar"];
+        args.extend(["--out", out.to_str().unwrap()]);
         args.extend_from_slice(extra);
         args.iter().map(|s| s.to_string()).collect::<Vec<_>>()
     };
     // Before (issue #18, case 14): SIGINT left nothing and no resume existed.
     let child = Command::new(env!("CARGO_BIN_EXE_ascent"))
-        .args(mc(&[]))
+        .args(mc(&out, &[]))
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
         .spawn()
@@ -753,21 +710,14 @@ fn an_interrupted_monte_carlo_resumes_to_the_same_bits_and_gaps_are_not_merged()
     let stats: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
     assert_eq!(stats["complete"], false);
-    let args = mc(&["--resume"]);
+    let args = mc(&out, &["--resume"]);
     let (code, _, err) = ascent(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(code, 0, "{err}");
     assert!(!checkpoint.exists());
     let resumed = std::fs::read_to_string(out.join("accumulators.json")).unwrap();
     let straight = dir.join("straight");
-    let (code, _, err) = ascent(&[
-        "montecarlo",
-        "--runs",
-        "150",
-        "--modes",
-        "radar",
-        "--out",
-        straight.to_str().unwrap(),
-    ]);
+    let args = mc(&straight, &[]);
+    let (code, _, err) = ascent(&args.iter().map(String::as_str).collect::<Vec<_>>());
     assert_eq!(code, 0, "{err}");
     assert_eq!(
         resumed,
@@ -897,33 +847,12 @@ fn cpu_s(pid: u32) -> f64 {
 
 #[test]
 fn stream_out_of_file_descriptors_backs_off_instead_of_spinning() {
-    let dir = std::env::temp_dir().join(format!("ascent-stream-fd-{}", std::process::id()));
-    std::fs::create_dir_all(&dir).unwrap();
-    let scenario = dir.join("scenario.toml");
-    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
-    let mut child = Command::new("prlimit")
+    let (dir, scenario) = folder_with_scenario("stream-fd");
+    let mut launcher = Command::new("prlimit");
+    launcher
         .arg("--nofile=32")
-        .arg(env!("CARGO_BIN_EXE_ascent"))
-        .args(["stream", "--scenario", scenario.to_str().unwrap()])
-        .args([
-            "--listen",
-            "127.0.0.1:0",
-            "--mode",
-            "radar",
-            "--reconnect-s",
-            "0.3",
-        ])
-        .stdout(std::process::Stdio::piped())
-        .stderr(std::process::Stdio::piped())
-        .spawn()
-        .unwrap();
-    let mut said = String::new();
-    std::io::BufRead::read_line(
-        &mut std::io::BufReader::new(child.stderr.take().unwrap()),
-        &mut said,
-    )
-    .unwrap();
-    let addr = said.trim().rsplit(' ').next().unwrap().to_string();
+        .arg(env!("CARGO_BIN_EXE_ascent"));
+    let (child, addr) = listening_stream(launcher, &scenario, "0.3");
     // More clients than the server has descriptors, held for a second.
     let clients: Vec<_> = (0..64)
         .map(|_| std::net::TcpStream::connect(&addr).unwrap())

@@ -5,15 +5,10 @@ use thiserror::Error;
 /// What is wrong with an input, without the place (see [`GnssError`]).
 #[derive(Debug, Clone, PartialEq, Error)]
 pub enum ErrorKind {
-    /// The file could not be read at all.
-    #[error("cannot read: {0}")]
-    Io(String),
-    /// A `.gz` stream that does not decompress, or decompresses too far.
-    #[error("bad gzip stream: {0}")]
-    Gzip(String),
-    /// An input beyond a reader's size limit.
-    #[error("too large: {0}")]
-    TooLarge(String),
+    /// The file could not be read as text: unreadable, too large, bad or
+    /// bomb-like gzip ([`ascent_io::text`]).
+    #[error(transparent)]
+    Input(#[from] ascent_io::text::TextError),
     /// The file is of another kind than the reader expects.
     #[error("not a {expected} file ({found})")]
     WrongType {

@@ -5,7 +5,6 @@
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
 use crate::error::{ErrorKind, GnssError};
-use ascent_io::text::TextError;
 use hifitime::{Epoch, TimeScale};
 use std::path::Path;
 
@@ -13,22 +12,14 @@ use std::path::Path;
 /// of [`ascent_io::text`]: RINEX and SP3 are ASCII by their standards.
 pub fn read_path(path: &Path) -> Result<String, GnssError> {
     let name = path.display().to_string();
-    ascent_io::text::read_ascii(path).map_err(|e| GnssError::file(&name, kind_of(e)))
+    ascent_io::text::read_ascii(path).map_err(|e| GnssError::file(&name, e.into()))
 }
 
 /// Turns raw bytes (plain or gzip) into ASCII text. Bytes outside ASCII
 /// become `?`, so column slicing can never split a character; a `?` in a
 /// numeric field is then reported as a bad number at its line.
 pub fn decode_bytes(name: &str, bytes: &[u8]) -> Result<String, GnssError> {
-    ascent_io::text::ascii(bytes).map_err(|e| GnssError::file(name, kind_of(e)))
-}
-
-fn kind_of(e: TextError) -> ErrorKind {
-    match e {
-        TextError::Gzip(m) => ErrorKind::Gzip(m),
-        TextError::TooLarge(m) => ErrorKind::TooLarge(m),
-        other => ErrorKind::Io(other.to_string()),
-    }
+    ascent_io::text::ascii(bytes).map_err(|e| GnssError::file(name, e.into()))
 }
 
 /// A cursor over the lines of one file, numbering them from 1.

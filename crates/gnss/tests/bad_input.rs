@@ -13,6 +13,7 @@ use ascent_gnss::sp3::parse_sp3;
 use ascent_gnss::text::decode_bytes;
 use ascent_gnss::tools::inspect_text;
 use ascent_gnss::{Broadcast, SatelliteSource};
+use ascent_io::text::TextError;
 use common::*;
 use proptest::prelude::*;
 use std::sync::OnceLock;
@@ -124,10 +125,7 @@ fn exercise(name: &str, text: &str) -> Result<(), ascent_gnss::GnssError> {
 fn assert_located(name: &str, e: &ascent_gnss::GnssError) {
     let s = e.to_string();
     assert!(s.starts_with(&format!("{name}:")), "{s}");
-    if !matches!(
-        e.kind,
-        ErrorKind::Truncated(_) | ErrorKind::Io(_) | ErrorKind::Gzip(_)
-    ) {
+    if !matches!(e.kind, ErrorKind::Truncated(_) | ErrorKind::Input(_)) {
         assert!(e.line.is_some(), "{s}");
     }
 }
@@ -257,7 +255,10 @@ fn broken_gzip_is_an_error() {
     let bytes = std::fs::read(data(NAV)).unwrap();
     for cut in [2, 10, 100, 10_000, bytes.len() / 2, bytes.len() - 1] {
         match decode_bytes("nav.gz", &bytes[..cut]) {
-            Err(e) => assert!(matches!(e.kind, ErrorKind::Gzip(_)), "{e}"),
+            Err(e) => assert!(
+                matches!(e.kind, ErrorKind::Input(TextError::Gzip(_))),
+                "{e}"
+            ),
             // A cut at a deflate block boundary may still decompress a prefix.
             Ok(text) => {
                 if let Err(e) = exercise(NAV, &text) {
