@@ -70,6 +70,9 @@ fn stream_equals_batch_and_every_line_has_a_record() {
     assert!(of("report") >= 50);
     let summary = out.iter().find(|v| v["type"] == "summary").unwrap();
     assert!(summary["latency_p99_ms"].as_f64().unwrap() < 50.0);
+    // Every measurement line is received, the late one too (before, the
+    // summary left out late and not-used lines).
+    assert_eq!(summary["measurements"]["received"], of("disposition") + 1);
     // The final report equals the batch's last deviation row to 1e-9.
     let last = out.iter().rev().find(|v| v["type"] == "report").unwrap();
     let b = batch.deviations.last().unwrap();

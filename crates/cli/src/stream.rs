@@ -7,6 +7,7 @@
 //! dispositions and the summary is written.
 
 use ascent_sim::launch::Prepared;
+use ascent_track::setup::Setup;
 use ascent_track::stream::{StreamSession, DEFAULT_WINDOW_S};
 use ascent_track::Mode;
 use serde_json::{json, Value};
@@ -53,7 +54,14 @@ pub fn run(args: StreamArgs<'_>) -> Result<(), String> {
     check_interval("--reconnect-s", args.reconnect_s, true)?;
     let scenario = crate::recorded::load_scenario(Some(args.scenario))?;
     let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
-    let setup = prepared.setup(None, false);
+    // Reports come from the tracker's report rows: an --every below their
+    // interval needs rows that often (before, 2 s gave a report every 10 s).
+    let mut config = prepared.scenario.filter;
+    config.report_interval_s = config.report_interval_s.min(args.every_s);
+    let setup = Setup {
+        config: &config,
+        ..prepared.setup(None, false)
+    };
     let mut session = StreamSession::new(args.mode, setup, DEFAULT_WINDOW_S, args.every_s)
         .map_err(|e| e.to_string())?;
     let (tx, rx) = mpsc::sync_channel::<Item>(QUEUE_LINES);

@@ -756,13 +756,11 @@ fn an_interrupted_monte_carlo_resumes_to_the_same_bits_and_gaps_are_not_merged()
 }
 
 /// Spawns `ascent stream` on stdin in radar mode with the default scenario.
-fn stream_on_stdin(dir: &std::path::Path) -> std::process::Child {
-    std::fs::create_dir_all(dir).unwrap();
-    let scenario = dir.join("scenario.toml");
-    std::fs::write(&scenario, ascent(&["scenario", "default"]).1).unwrap();
+fn stream_on_stdin(scenario: &std::path::Path, extra: &[&str]) -> std::process::Child {
     std::process::Command::new(env!("CARGO_BIN_EXE_ascent"))
         .args(["stream", "--scenario", scenario.to_str().unwrap()])
         .args(["--mode", "radar"])
+        .args(extra)
         .stdin(std::process::Stdio::piped())
         .stdout(std::process::Stdio::piped())
         .stderr(std::process::Stdio::piped())
@@ -780,8 +778,8 @@ fn peak_rss_kb(pid: u32) -> u64 {
 #[test]
 fn stream_drops_an_overlong_line_as_it_arrives_and_ends_on_sigterm() {
     use std::io::Write;
-    let dir = std::env::temp_dir().join(format!("ascent-stream-sig-{}", std::process::id()));
-    let mut child = stream_on_stdin(&dir);
+    let (dir, scenario) = folder_with_scenario("stream-sig");
+    let mut child = stream_on_stdin(&scenario, &[]);
     let mut stdin = child.stdin.take().unwrap();
     let good = r#"{"kind":"radar","t_s":5,"station":"Baikonur","range_m":1000}"#;
     writeln!(stdin, "{good}").unwrap();
@@ -876,6 +874,40 @@ fn stream_out_of_file_descriptors_backs_off_instead_of_spinning() {
     assert!((1..=3).contains(&errors), "{errors} error records");
     assert!(cpu_held < 0.5, "{cpu_held} CPU-s while out of descriptors");
     assert!(stdout.contains(r#""ended":"clients_gone""#));
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
+fn stream_reports_as_often_as_every_asks() {
+    use std::io::Write;
+    let (dir, sim) = simulated("stream-every");
+    let text = std::fs::read_to_string(sim.join("stream.ndjson")).unwrap();
+    let radar: Vec<&str> = text.lines().filter(|l| l.contains(r#""radar""#)).collect();
+    let mut child = stream_on_stdin(&sim.join("scenario.toml"), &["--every", "2"]);
+    let mut stdin = child.stdin.take().unwrap();
+    for l in &radar {
+        writeln!(stdin, "{l}").unwrap();
+    }
+    drop(stdin);
+    let out = child.wait_with_output().unwrap();
+    assert!(out.status.success());
+    let stdout = String::from_utf8(out.stdout).unwrap();
+    let t: Vec<f64> = stdout
+        .lines()
+        .filter(|l| l.contains(r#""type":"report""#))
+        .map(|l| {
+            serde_json::from_str::<serde_json::Value>(l).unwrap()["t_s"]
+                .as_f64()
+                .unwrap()
+        })
+        .collect();
+    // Before (issue #17): 2 s gave a report every 10 s.
+    let steps: Vec<f64> = t.windows(2).map(|w| w[1] - w[0]).collect();
+    assert!(t.len() > 200, "{} reports", t.len());
+    assert!(
+        steps.iter().all(|s| (s - 2.0).abs() < 1e-6 || *s < 2.0),
+        "{steps:?}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

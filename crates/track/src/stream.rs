@@ -155,6 +155,9 @@ pub struct StreamSession<'a> {
     every_s: f64,
     /// The reordering window, the batch pipeline's own.
     order: Reorder<Pending>,
+    /// Lines refused before the tracker (late, or of a kind the mode does
+    /// not fuse): counted as received and rejected at stage 1.
+    refused_here: usize,
     reports_sent: usize,
     next_report_s: f64,
     latencies: LatencyHistogram,
@@ -174,6 +177,7 @@ impl<'a> StreamSession<'a> {
             window_s,
             every_s,
             order: Reorder::new(window_s),
+            refused_here: 0,
             reports_sent: 0,
             next_report_s: 0.0,
             latencies: LatencyHistogram::default(),
@@ -210,6 +214,7 @@ impl<'a> StreamSession<'a> {
                 self.window_s
             );
             let t_s = (late.measurement.epoch - self.liftoff).to_seconds();
+            self.refused_here += 1;
             return vec![json!({ "type": "disposition", "line": line_no, "t_s": t_s,
                 "disposition": "rejected_stage1", "reason": reason })];
         }
@@ -225,9 +230,12 @@ impl<'a> StreamSession<'a> {
                     self.latencies.add(p.arrived.elapsed().as_secs_f64());
                     out.push(disposition(&record, &p.measurement));
                 }
-                None => out.push(json!({ "type": "disposition", "line": line_of(&p.measurement),
+                None => out.push({
+                    self.refused_here += 1;
+                    json!({ "type": "disposition", "line": line_of(&p.measurement),
                     "t_s": (p.measurement.epoch - self.liftoff).to_seconds(), "kind": p.measurement.payload.kind(),
-                    "disposition": "rejected_stage1", "reason": "not_used_in_mode" })),
+                    "disposition": "rejected_stage1", "reason": "not_used_in_mode" })
+                }),
             }
             out.extend(self.new_reports());
         }
@@ -286,8 +294,13 @@ impl<'a> StreamSession<'a> {
             set(&mut v, "type", json!("orbit"));
             out.push(v);
         }
+        // Every measurement line is received, those refused before the
+        // tracker too (before, `received` left them out).
+        let mut counts = output.counts;
+        counts.received += self.refused_here;
+        counts.rejected_stage1 += self.refused_here;
         out.push(json!({
-            "type": "summary", "mode": output.mode.as_str(), "measurements": output.counts,
+            "type": "summary", "mode": output.mode.as_str(), "measurements": counts,
             "latency_p50_ms": self.latencies.quantile_s(0.5) * 1e3,
             "latency_p99_ms": self.latencies.quantile_s(0.99) * 1e3,
         }));
