@@ -250,6 +250,24 @@ fn demo_writes_the_whole_report_set() {
         "{summary}"
     );
     assert!(dir.join("report.html").is_file());
+    // The cutoff OPM's covariance is the filter's: its position block's
+    // trace, km² → m², is summary.json's position σ squared.
+    let summary: serde_json::Value = serde_json::from_str(&summary).unwrap();
+    for mode in ["radar", "loose", "tight"] {
+        let opm = std::fs::read_to_string(dir.join(format!("cutoff_{mode}.opm"))).unwrap();
+        let value = |key: &str| -> f64 {
+            let line = opm
+                .lines()
+                .find(|l| l.starts_with(&format!("{key} = ")))
+                .unwrap();
+            line[key.len() + 3..].parse().unwrap()
+        };
+        let trace_m2 = (value("CX_X") + value("CY_Y") + value("CZ_Z")) * 1e6;
+        let sigma_m = summary["modes"][mode]["cutoff"]["position_sigma_m"]
+            .as_f64()
+            .unwrap();
+        assert!((trace_m2.sqrt() / sigma_m - 1.0).abs() < 1e-12, "{mode}");
+    }
     std::fs::remove_dir_all(&dir).ok();
 }
 

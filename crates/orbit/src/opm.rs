@@ -164,9 +164,45 @@ pub fn read_opm(text: &str, source: &str) -> Result<OpmState, OpmError> {
     })
 }
 
+/// The covariance keywords of an OPM (CCSDS 502.0-B-3, §3.2.4), the lower
+/// triangle of (x, y, z, ẋ, ẏ, ż) row by row.
+const COVARIANCE_KEYS: [&str; 6] = ["X", "Y", "Z", "X_DOT", "Y_DOT", "Z_DOT"];
+
 /// Writes an Earth-fixed state as an OPM KVN (REF_FRAME ITRF2014,
 /// TIME_SYSTEM UTC, km and km/s), e.g. the reference the simulator knows.
 pub fn write_opm(
+    object: &str,
+    epoch: Epoch,
+    r_ecef_m: &Vector3<f64>,
+    v_ecef_mps: &Vector3<f64>,
+) -> String {
+    write_opm_with_covariance(object, epoch, r_ecef_m, v_ecef_mps, None)
+}
+
+/// As [`write_opm`], with the state's 6×6 covariance (m², m²/s, m²/s²;
+/// rows and columns x, y, z, vx, vy, vz) as the OPM covariance block, in
+/// the standard's km², km²/s and km²/s² (`CX_X` … `CZ_DOT_Z_DOT`).
+pub fn write_opm_with_covariance(
+    object: &str,
+    epoch: Epoch,
+    r_ecef_m: &Vector3<f64>,
+    v_ecef_mps: &Vector3<f64>,
+    covariance: Option<&[[f64; 6]; 6]>,
+) -> String {
+    let mut out = state_vector(object, epoch, r_ecef_m, v_ecef_mps);
+    if let Some(c) = covariance {
+        out += "COV_REF_FRAME = ITRF2014\n";
+        for (i, (row, values)) in COVARIANCE_KEYS.iter().zip(c).enumerate() {
+            for (col, value) in COVARIANCE_KEYS.iter().zip(values).take(i + 1) {
+                // m² → km²: every element carries two length units.
+                out += &format!("C{row}_{col} = {:e}\n", value / 1e6);
+            }
+        }
+    }
+    out
+}
+
+fn state_vector(
     object: &str,
     epoch: Epoch,
     r_ecef_m: &Vector3<f64>,
@@ -207,6 +243,62 @@ mod tests {
             env!("CARGO_MANIFEST_DIR")
         ))
         .unwrap()
+    }
+
+    #[test]
+    fn the_covariance_block_is_the_standards_lower_triangle_in_km() {
+        // C[i][j] = 1e6·(10 i + j) m²: each keyword must carry 10 i + j
+        // km², in the order CCSDS 502.0-B-3 lists them (§3.2.4).
+        let c: [[f64; 6]; 6] = std::array::from_fn(|i| {
+            std::array::from_fn(|j| 1e6 * (10 * i.max(j) + i.min(j)) as f64)
+        });
+        let epoch = ascent_core::time::parse_epoch("2020-06-25T06:09:18 UTC").unwrap();
+        let r = Vector3::new(93_744.3, 4_106_739.2, 5_111_277.3);
+        let v = Vector3::new(-7_470.8, -573.5, 587.0);
+        let text = write_opm_with_covariance("LAUNCHER", epoch, &r, &v, Some(&c));
+        let block: Vec<(&str, f64)> = text
+            .lines()
+            .skip_while(|l| !l.starts_with("COV_REF_FRAME"))
+            .skip(1)
+            .map(|l| {
+                let (k, v) = l.split_once(" = ").unwrap();
+                (k, v.parse().unwrap())
+            })
+            .collect();
+        let order = [
+            "CX_X",
+            "CY_X",
+            "CY_Y",
+            "CZ_X",
+            "CZ_Y",
+            "CZ_Z",
+            "CX_DOT_X",
+            "CX_DOT_Y",
+            "CX_DOT_Z",
+            "CX_DOT_X_DOT",
+            "CY_DOT_X",
+            "CY_DOT_Y",
+            "CY_DOT_Z",
+            "CY_DOT_X_DOT",
+            "CY_DOT_Y_DOT",
+            "CZ_DOT_X",
+            "CZ_DOT_Y",
+            "CZ_DOT_Z",
+            "CZ_DOT_X_DOT",
+            "CZ_DOT_Y_DOT",
+            "CZ_DOT_Z_DOT",
+        ];
+        let expected = [0, 10, 11, 20, 21, 22, 30, 31, 32, 33, 40, 41, 42, 43, 44];
+        assert_eq!(block.iter().map(|b| b.0).collect::<Vec<_>>(), order);
+        for ((key, km2), want) in block
+            .iter()
+            .zip(expected.iter().chain(&[50, 51, 52, 53, 54, 55]))
+        {
+            assert_eq!(*km2, f64::from(*want), "{key}");
+        }
+        // The state still reads back, the covariance keywords are accepted.
+        let back = read_opm(&text, "cutoff.opm").unwrap();
+        assert!((back.r_m - r).norm() < 1e-6 && (back.v_mps - v).norm() < 1e-9);
     }
 
     #[test]

@@ -113,6 +113,12 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
         write_file(&path, text.as_bytes())?;
         written.files.push(path);
 
+        if let Some(state) = &out.cutoff.state {
+            let path = dir.join(format!("cutoff_{mode}.opm"));
+            write_file(&path, cutoff_opm(state).as_bytes())?;
+            written.files.push(path);
+        }
+
         let title = figure::deviation_title(&set.scenario, out.mode);
         let path = figures.join(format!("deviation_{mode}.svg"));
         let svg = deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Svg)
@@ -140,6 +146,18 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
     write_file(&path, html::page(set, &svgs).as_bytes())?;
     written.files.push(path);
     Ok(written)
+}
+
+/// The estimate at the orbit epoch with its covariance, as a CCSDS OPM.
+fn cutoff_opm(s: &ascent_track::records::CutoffState) -> String {
+    let epoch = hifitime::Epoch::from_tai_seconds(s.epoch_tai_s);
+    ascent_orbit::opm::write_opm_with_covariance(
+        "LAUNCHER",
+        epoch,
+        &s.r_ecef_m.into(),
+        &s.v_ecef_mps.into(),
+        Some(&s.covariance),
+    )
 }
 
 /// Creates a directory and its parents.

@@ -247,6 +247,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
             velocity_error_mps: truth.then_some(0.9 * sv),
             position_sigma_m: sp,
             velocity_sigma_mps: sv,
+            state: None,
         },
         orbit: Some(OrbitSummary {
             estimated,

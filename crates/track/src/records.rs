@@ -173,6 +173,23 @@ pub struct CutoffSummary {
     pub position_sigma_m: f64,
     /// √trace of the velocity covariance, m/s.
     pub velocity_sigma_mps: f64,
+    /// The estimate itself, for the OPM product (`cutoff_<mode>.opm`).
+    #[serde(default)]
+    pub state: Option<CutoffState>,
+}
+
+/// The estimated state at the orbit epoch, Earth-fixed (ECEF, WGS-84),
+/// and its covariance.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct CutoffState {
+    /// The epoch as TAI seconds past J1900 (hifitime's `to_tai_seconds`).
+    pub epoch_tai_s: f64,
+    /// Position, m.
+    pub r_ecef_m: [f64; 3],
+    /// Velocity, m/s.
+    pub v_ecef_mps: [f64; 3],
+    /// Covariance of (x, y, z, vx, vy, vz): m², m²/s, m²/s², row-major.
+    pub covariance: [[f64; 6]; 6],
 }
 
 /// The first orbit, estimated and (where known) reference, their

@@ -2,7 +2,7 @@
 //! its σ, the ECEF trajectory, NEES against the truth, and the cutoff
 //! state with the first orbit.
 
-use crate::records::{CutoffSummary, DeviationRow, OrbitSummary, TrajectoryRow};
+use crate::records::{CutoffState, CutoffSummary, DeviationRow, OrbitSummary, TrajectoryRow};
 use crate::TrackError;
 use ascent_core::earth::WGS84;
 use ascent_core::nominal::{Nominal, OutsideNominal};
@@ -157,6 +157,12 @@ pub fn cutoff_and_orbit<const N: usize>(
         velocity_error_mps: true_state.map(|s| (v - s.v_ecef_mps).norm()),
         position_sigma_m: trace_sigma(&p, 0),
         velocity_sigma_mps: trace_sigma(&p, 3),
+        state: Some(CutoffState {
+            epoch_tai_s: (nominal.liftoff() + Duration::from_seconds(t_s)).to_tai_seconds(),
+            r_ecef_m: r.into(),
+            v_ecef_mps: v.into(),
+            covariance: std::array::from_fn(|i| std::array::from_fn(|j| p[(i, j)])),
+        }),
     };
     let orbit = match (
         FirstOrbit::from_ecef(&r, &v, &WGS84),
