@@ -244,7 +244,11 @@ impl OutputDir {
     fn swap(&self) -> Result<(), OutputError> {
         let old = self.staging.with_extension("old");
         rename(&self.target, &old)?;
-        rename(&self.staging, &self.target)?;
+        if let Err(e) = rename(&self.staging, &self.target) {
+            // Put the old folder back: the target is never left missing.
+            let _ = fs::rename(&old, &self.target);
+            return Err(e);
+        }
         fs::remove_dir_all(&old).map_err(io_error(&old))
     }
 
