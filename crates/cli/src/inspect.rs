@@ -53,6 +53,12 @@ fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
             orbit.incl_deg
         ));
     }
+    if let Some(text) = std::str::from_utf8(bytes)
+        .ok()
+        .filter(|t| looks_like_scenario(t))
+    {
+        return describe_scenario(text, name);
+    }
     if looks_like_gnss(bytes) {
         let text = ascent_gnss::text::decode_bytes(name, bytes).map_err(|e| e.to_string())?;
         return ascent_gnss::tools::inspect_text(name, &text)
@@ -64,7 +70,7 @@ fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
     }
     Err(format!(
         "{name}:1: not a file kind Ascent recognises (nominal trajectory CSV, stations CSV, radar CSV, \
-         receiver solutions CSV, CCSDS TDM, CCSDS OPM, RINEX 3 NAV/OBS, SP3)"
+         receiver solutions CSV, CCSDS TDM, CCSDS OPM, RINEX 3 NAV/OBS, SP3, scenario TOML)"
     ))
 }
 
@@ -124,6 +130,34 @@ fn describe_pvt(text: &str, name: &str) -> Result<String, String> {
         ascent_core::time::format_gpst(first.epoch),
         ascent_core::time::format_gpst(last.epoch),
         (last.epoch - first.epoch).to_seconds(),
+    ))
+}
+
+/// A scenario TOML: a top-level `liftoff = ` key before any table.
+fn looks_like_scenario(text: &str) -> bool {
+    text.lines()
+        .map(str::trim)
+        .take_while(|l| !l.starts_with('['))
+        .any(|l| l.starts_with("liftoff") && l.contains('='))
+}
+
+/// A scenario, read and validated as `simulate` would, in a few lines.
+fn describe_scenario(text: &str, name: &str) -> Result<String, String> {
+    let s = ascent_sim::scenario::Scenario::from_toml(text, name).map_err(|e| e.to_string())?;
+    let stations: Vec<&str> = s.stations.iter().map(|st| st.name.as_str()).collect();
+    Ok(format!(
+        "scenario {:?}: lift-off {} from {:.2}° N {:.2}° E, target {:.0} × {:.0} km at {:.1}°; \
+         {} stations ({}); dispersion family {:?}",
+        s.name,
+        s.liftoff,
+        s.site.lat_deg,
+        s.site.lon_deg,
+        s.target.perigee_km,
+        s.target.apogee_km,
+        s.target.incl_deg,
+        stations.len(),
+        stations.join(", "),
+        s.dispersion.family,
     ))
 }
 

@@ -272,6 +272,26 @@ fn demo_writes_the_whole_report_set() {
 }
 
 #[test]
+fn inspect_recognises_a_scenario_file() {
+    let (dir, scenario) = folder_with_scenario("inspect-scenario");
+    let (code, out, err) = ascent(&["inspect", scenario.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("scenario \"default: Soyuz-type"), "{out}");
+    assert!(out.contains("8 stations (Baikonur"), "{out}");
+    // A mistyped key is an error at its line, as for simulate.
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(&bad, text.replace("coast_s =", "coast_seconds =")).unwrap();
+    let (code, _, err) = ascent(&["inspect", bad.to_str().unwrap()]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("bad.toml:") && err.contains("coast_seconds"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+#[test]
 fn scenario_default_prints_toml_that_reads_back() {
     let (code, out, err) = ascent(&["scenario", "default"]);
     assert_eq!(code, 0, "{err}");
