@@ -147,7 +147,7 @@ fn describe_scenario(text: &str, name: &str) -> Result<String, String> {
     let stations: Vec<&str> = s.stations.iter().map(|st| st.name.as_str()).collect();
     Ok(format!(
         "scenario {:?}: lift-off {} from {:.2}° N {:.2}° E, target {:.0} × {:.0} km at {:.1}°; \
-         {} stations ({}); dispersion family {:?}",
+         {} stations ({}); dispersion family {}",
         s.name,
         s.liftoff,
         s.site.lat_deg,
@@ -157,7 +157,8 @@ fn describe_scenario(text: &str, name: &str) -> Result<String, String> {
         s.target.incl_deg,
         stations.len(),
         stations.join(", "),
-        s.dispersion.family,
+        // As the scenario's own key spells it.
+        serde_json::to_value(s.dispersion.family).unwrap_or_default(),
     ))
 }
 
