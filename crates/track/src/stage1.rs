@@ -203,7 +203,7 @@ impl<T> Reorder<T> {
     }
 
     /// Appends every item still waiting, in tag order.
-    pub fn finish(mut self, out: &mut Vec<T>) {
+    pub fn finish(&mut self, out: &mut Vec<T>) {
         self.release(None, out);
     }
 

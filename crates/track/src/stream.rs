@@ -230,12 +230,10 @@ impl<'a> StreamSession<'a> {
                     self.latencies.add(p.arrived.elapsed().as_secs_f64());
                     out.push(disposition(&record, &p.measurement));
                 }
-                None => out.push({
+                None => {
                     self.refused_here += 1;
-                    json!({ "type": "disposition", "line": line_of(&p.measurement),
-                    "t_s": (p.measurement.epoch - self.liftoff).to_seconds(), "kind": p.measurement.payload.kind(),
-                    "disposition": "rejected_stage1", "reason": "not_used_in_mode" })
-                }),
+                    out.push(not_used(&p.measurement, self.liftoff));
+                }
             }
             out.extend(self.new_reports());
         }
@@ -279,8 +277,7 @@ impl<'a> StreamSession<'a> {
     /// orbit and the summary.
     pub fn finish(mut self) -> Result<Vec<Value>, TrackError> {
         let mut due = Vec::new();
-        let order = std::mem::replace(&mut self.order, Reorder::new(self.window_s));
-        order.finish(&mut due);
+        self.order.finish(&mut due);
         let mut out = self.handle(due);
         let sent = self.reports_sent;
         let output = self.tracker.finish()?;
@@ -325,6 +322,12 @@ fn line_of(m: &Measurement) -> usize {
         .trim_start_matches("stream:")
         .parse::<usize>()
         .unwrap_or(0)
+}
+
+/// The record of a line of a kind this mode does not fuse.
+fn not_used(m: &Measurement, liftoff: Epoch) -> Value {
+    json!({ "type": "disposition", "line": line_of(m), "t_s": (m.epoch - liftoff).to_seconds(),
+        "kind": m.payload.kind(), "disposition": "rejected_stage1", "reason": "not_used_in_mode" })
 }
 
 fn disposition(r: &MeasurementRecord, m: &Measurement) -> Value {
