@@ -74,27 +74,7 @@ pub fn run(args: StreamArgs<'_>) -> Result<(), String> {
         let _ = stop.try_send(Item::Stop("signal"));
     })
     .map_err(|e| format!("cannot handle SIGINT/SIGTERM: {e}"))?;
-    match args.listen {
-        None => {
-            std::thread::spawn(move || {
-                read_lines(std::io::stdin().lock(), &tx);
-                let _ = tx.send(Item::Stop("input_ended"));
-            });
-        }
-        Some(addr) => {
-            let listener = TcpListener::bind(addr).map_err(|e| format!("--listen {addr}: {e}"))?;
-            let bound = listener
-                .local_addr()
-                .map_err(|e| format!("--listen {addr}: {e}"))?;
-            // The port matters when the user asked for port 0.
-            eprintln!("ascent stream: listening on {bound}");
-            let linger = Duration::from_secs_f64(args.reconnect_s);
-            std::thread::spawn(move || {
-                accept(listener, &tx, linger);
-                let _ = tx.send(Item::Stop("clients_gone"));
-            });
-        }
-    }
+    spawn_input(args.listen, args.reconnect_s, tx)?;
     let mut out = Output::new();
     let mut line_no = 0;
     let mut ended = "input_ended";
@@ -127,6 +107,34 @@ pub fn run(args: StreamArgs<'_>) -> Result<(), String> {
         summary["ended"] = json!(ended);
     }
     out.emit(last)
+}
+
+/// Starts the thread that feeds the session: stdin, or a listener on
+/// `listen` accepting clients; either sends `Stop` when its input ends.
+fn spawn_input(
+    listen: Option<&str>,
+    reconnect_s: f64,
+    tx: mpsc::SyncSender<Item>,
+) -> Result<(), String> {
+    let Some(addr) = listen else {
+        std::thread::spawn(move || {
+            read_lines(std::io::stdin().lock(), &tx);
+            let _ = tx.send(Item::Stop("input_ended"));
+        });
+        return Ok(());
+    };
+    let listener = TcpListener::bind(addr).map_err(|e| format!("--listen {addr}: {e}"))?;
+    let bound = listener
+        .local_addr()
+        .map_err(|e| format!("--listen {addr}: {e}"))?;
+    // The port matters when the user asked for port 0.
+    eprintln!("ascent stream: listening on {bound}");
+    let linger = Duration::from_secs_f64(reconnect_s);
+    std::thread::spawn(move || {
+        accept(listener, &tx, linger);
+        let _ = tx.send(Item::Stop("clients_gone"));
+    });
+    Ok(())
 }
 
 /// A positive finite number of seconds (zero allowed when `zero_ok`).
