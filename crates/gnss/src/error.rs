@@ -46,6 +46,9 @@ pub enum ErrorKind {
     /// The file ends inside a record or before the header ends.
     #[error("truncated: {0}")]
     Truncated(String),
+    /// A Compact RINEX (Hatanaka) text that does not decompress.
+    #[error("Compact RINEX: {0}")]
+    Compact(String),
     /// A value outside its documented range.
     #[error("{0}")]
     Range(String),
