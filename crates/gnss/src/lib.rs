@@ -34,6 +34,7 @@ mod inspect;
 pub mod model;
 pub mod nav;
 pub mod obs;
+pub mod obs2;
 mod obs_header;
 pub mod obs_writer;
 pub mod sat;

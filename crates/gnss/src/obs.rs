@@ -1,4 +1,5 @@
-//! RINEX 3 observation files: C1C (m), D1C (Hz) and S1C (dB-Hz) of GPS and
+//! RINEX 3 observation files (RINEX 2 in [`crate::obs2`], Hatanaka in
+//! [`crate::crinex`]): C1C (m), D1C (Hz) and S1C (dB-Hz) of GPS and
 //! GLONASS satellites; other signals and systems are read past.
 //!
 //! Format: IGS/RTCM "RINEX 3.05", 2020, section 5 and tables A6–A9.
@@ -31,6 +32,9 @@ pub struct ObsHeader {
     pub interval_s: Option<f64>,
     /// Time scale of the epochs (`TIME OF FIRST OBS`; GPS when absent).
     pub time_scale: Option<TimeScale>,
+    /// RINEX 2 only: the observation types as written (`C1`, `P2`, …),
+    /// in record order; [`ObsHeader::types`] holds their RINEX 3 codes.
+    pub rinex2_types: Vec<String>,
 }
 
 /// The L1 C/A observables of one satellite at one epoch.
@@ -68,16 +72,25 @@ pub struct ObsData {
     pub epochs: Vec<ObsEpoch>,
 }
 
-/// Reads an observation file from disk (`.gz` or plain).
+/// Reads an observation file from disk (`.gz`, `.Z` or plain; RINEX 2
+/// or 3, Hatanaka-compressed or not).
 pub fn read_obs(path: &Path) -> Result<ObsData, GnssError> {
     let text = crate::text::read_path(path)?;
     parse_obs(&path.display().to_string(), &text)
 }
 
-/// Parses the text of a RINEX 3 observation file; `file` names it in errors.
+/// Parses the text of a RINEX 2 or 3 observation file, decompressing
+/// it first if it is Compact RINEX; `file` names it in errors.
 pub fn parse_obs(file: &str, text: &str) -> Result<ObsData, GnssError> {
+    if crate::crinex::is_compact(text) {
+        return parse_obs(file, &crate::crinex::decompress(file, text)?);
+    }
     let mut lines = Lines::new(file, text);
-    let header = crate::obs_header::parse_header(&mut lines)?;
+    let mut header = crate::obs_header::parse_header(&mut lines)?;
+    if header.version < 3.0 {
+        let epochs = crate::obs2::parse_body(&mut lines, &mut header)?;
+        return finish(&lines, header, epochs);
+    }
     let scale = header.time_scale.unwrap_or(TimeScale::GPST);
     let slots = Slots::new(&header);
     let mut epochs = Vec::new();
@@ -114,6 +127,14 @@ pub fn parse_obs(file: &str, text: &str) -> Result<ObsData, GnssError> {
             });
         }
     }
+    finish(&lines, header, epochs)
+}
+
+fn finish(
+    lines: &Lines<'_>,
+    header: ObsHeader,
+    epochs: Vec<ObsEpoch>,
+) -> Result<ObsData, GnssError> {
     if epochs.is_empty() {
         return Err(lines.error(lines.line(), ErrorKind::NoRecords("observation epochs")));
     }
@@ -121,13 +142,22 @@ pub fn parse_obs(file: &str, text: &str) -> Result<ObsData, GnssError> {
 }
 
 /// Where C1C, D1C and S1C sit in the record of each system.
-struct Slots {
+pub(crate) struct Slots {
     gps: [Option<usize>; 3],
     glonass: [Option<usize>; 3],
 }
 
 impl Slots {
-    fn new(h: &ObsHeader) -> Self {
+    /// The slots of C1C, D1C and S1C of GPS and GLONASS.
+    pub(crate) fn of(&self, system: System) -> Option<[Option<usize>; 3]> {
+        match system {
+            System::Gps => Some(self.gps),
+            System::Glonass => Some(self.glonass),
+            _ => None,
+        }
+    }
+
+    pub(crate) fn new(h: &ObsHeader) -> Self {
         let find = |sys| {
             let types = h.types.get(&sys);
             ["C1C", "D1C", "S1C"].map(|t| types.and_then(|v| v.iter().position(|x| x == t)))

@@ -1,4 +1,4 @@
-//! The header of a RINEX 3 observation file.
+//! The header of a RINEX 2 or 3 observation file.
 
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
@@ -27,7 +27,7 @@ pub(crate) fn parse_header(lines: &mut Lines<'_>) -> Result<ObsHeader, GnssError
         .ok()
         .flatten()
         .unwrap_or(0.0);
-    if !(3.0..4.0).contains(&version) {
+    if !(2.0..4.0).contains(&version) {
         return Err(lines.error(n, ErrorKind::Version(col(first, 0, 9).trim().to_string())));
     }
     let mut h = ObsHeader {
@@ -35,6 +35,8 @@ pub(crate) fn parse_header(lines: &mut Lines<'_>) -> Result<ObsHeader, GnssError
         ..ObsHeader::default()
     };
     let mut current: Option<(System, usize)> = None;
+    let mut declared_v2 = 0;
+    let mut time_system_named = false;
     loop {
         let (n, line) = lines.require("the header (no END OF HEADER)")?;
         let result = match label(line) {
@@ -45,9 +47,13 @@ pub(crate) fn parse_header(lines: &mut Lines<'_>) -> Result<ObsHeader, GnssError
             }
             "APPROX POSITION XYZ" => approx(line).map(|p| h.approx_pos_m = p),
             "SYS / # / OBS TYPES" => obs_types(line, &mut h, &mut current),
+            "# / TYPES OF OBSERV" if version < 3.0 => {
+                crate::obs2::types_line(line, &mut h, &mut declared_v2)
+            }
             "GLONASS SLOT / FRQ #" => slots(line, &mut h),
             "INTERVAL" => real(col(line, 0, 10), "interval").map(|v| h.interval_s = v),
             "TIME OF FIRST OBS" => {
+                time_system_named = !col(line, 48, 51).trim().is_empty();
                 h.time_scale = Some(match col(line, 48, 51).trim() {
                     "GPS" | "" => TimeScale::GPST,
                     "GLO" => TimeScale::UTC,
@@ -64,6 +70,20 @@ pub(crate) fn parse_header(lines: &mut Lines<'_>) -> Result<ObsHeader, GnssError
             _ => Ok(()),
         };
         result.map_err(|k| lines.error(n, k))?;
+    }
+    // RINEX 2.11 §5.1: a pure GLONASS file's epochs default to GLONASS
+    // time (UTC); GPS files' to GPS time.
+    if version < 3.0 && col(first, 40, 41) == "R" && !time_system_named {
+        h.time_scale = Some(TimeScale::UTC);
+    }
+    if h.rinex2_types.len() < declared_v2 {
+        return Err(lines.error(
+            lines.line(),
+            ErrorKind::Header(format!(
+                "{declared_v2} observation types declared, {} listed",
+                h.rinex2_types.len()
+            )),
+        ));
     }
     Ok(h)
 }

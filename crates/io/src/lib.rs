@@ -1,7 +1,8 @@
 //! Input and output plumbing shared by Ascent's commands.
 //!
-//! [`text`]: input files as text within limits (size, gzip ratio), plain
-//! or gzip, a byte-order mark dropped, as UTF-8 or as ASCII.
+//! [`text`]: input files as text within limits (size, compression
+//! ratio), plain, gzip or Unix `compress` ([`lzw`]), a byte-order mark
+//! dropped, as UTF-8 or as ASCII.
 //!
 //! [`outdir`]: an output folder is complete or absent. A run writes into a
 //! staging folder beside `--out`, under a lock; when everything is written
@@ -24,6 +25,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod lzw;
 pub mod outdir;
 pub mod text;
 

@@ -1,4 +1,5 @@
-//! Reading input files as text, within limits: plain or gzip, a leading
+//! Reading input files as text, within limits: plain, gzip or Unix
+//! `compress` (`.Z`, [`crate::lzw`]), a leading
 //! UTF-8 byte-order mark dropped, either as UTF-8 (the contract's CSV,
 //! TOML, CCSDS files: station names may be any language) or as ASCII (RINEX
 //! and SP3, which are ASCII by their standards and read by column).
@@ -34,6 +35,10 @@ pub enum TextError {
     /// A `.gz` stream that does not decompress, or decompresses too far.
     #[error("bad gzip stream: {0}")]
     Gzip(String),
+    /// A `.Z` (Unix `compress`) stream that does not decompress, or
+    /// decompresses too far.
+    #[error("bad compress (.Z) stream: {0}")]
+    Compress(String),
     /// An input beyond the size limit.
     #[error("too large: {0}")]
     TooLarge(String),
@@ -110,12 +115,36 @@ fn strip_bom(mut raw: Vec<u8>) -> Vec<u8> {
     raw
 }
 
-/// The bytes, decompressed when they start with the gzip magic.
+/// The bytes, decompressed when they start with the gzip or `.Z` magic.
 fn decompressed(bytes: &[u8]) -> Result<Vec<u8>, TextError> {
-    match bytes.starts_with(&[0x1f, 0x8b]) {
-        true => gunzip(bytes),
-        false => Ok(bytes.to_vec()),
+    if bytes.starts_with(&[0x1f, 0x8b]) {
+        gunzip(bytes)
+    } else if bytes.starts_with(&crate::lzw::MAGIC) {
+        let ratio_cap = (bytes.len() as u64).saturating_mul(MAX_GZIP_RATIO);
+        crate::lzw::uncompress(bytes, TextError::Compress, |size| {
+            size_allowed(size as u64, ratio_cap, TextError::Compress)
+        })
+    } else {
+        Ok(bytes.to_vec())
     }
+}
+
+/// The size and ratio limits of decompressed input.
+fn size_allowed(
+    size: u64,
+    ratio_cap: u64,
+    bomb: impl Fn(String) -> TextError,
+) -> Result<(), TextError> {
+    if size > MAX_INPUT_BYTES {
+        return Err(too_large("decompressed input"));
+    }
+    if size > GZIP_RATIO_FREE_BYTES && size > ratio_cap {
+        return Err(bomb(format!(
+            "decompresses more than {MAX_GZIP_RATIO}× its size \
+             (a compression bomb, not a data file)"
+        )));
+    }
+    Ok(())
 }
 
 fn too_large(what: &str) -> TextError {
@@ -138,16 +167,7 @@ fn gunzip(bytes: &[u8]) -> Result<Vec<u8>, TextError> {
             return Ok(out);
         }
         out.extend_from_slice(chunk.get(..n).unwrap_or_default());
-        let size = out.len() as u64;
-        if size > MAX_INPUT_BYTES {
-            return Err(too_large("decompressed input"));
-        }
-        if size > GZIP_RATIO_FREE_BYTES && size > ratio_cap {
-            return Err(TextError::Gzip(format!(
-                "decompresses more than {MAX_GZIP_RATIO}× its size \
-                 (a gzip bomb, not a data file)"
-            )));
-        }
+        size_allowed(out.len() as u64, ratio_cap, TextError::Gzip)?;
     }
 }
 

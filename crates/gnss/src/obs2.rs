@@ -1,0 +1,275 @@
+//! RINEX 2 observation files (2.10, 2.11): the observation types are
+//! mapped to their RINEX 3 codes, so the records come out as those of a
+//! RINEX 3 file.
+//!
+//! Format: W. Gurtner and L. Estey, "RINEX: The Receiver Independent
+//! Exchange Format, Version 2.11", 2007, section 5 and tables A1–A3. The
+//! two-letter codes are mapped as RTKLIB maps them (band 1 C/A and
+//! phase to `1C`; GPS P(Y) to `1W`/`2W`, GLONASS P to `1P`/`2P`; GPS `C2`
+//! to the civil `2X`, the other bands to their combined `X` tracking).
+
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
+use crate::error::{ErrorKind, GnssError};
+use crate::obs::{ObsEpoch, ObsHeader, SatObs, Slots};
+use crate::sat::{SatId, System};
+use crate::text::{calendar, col, int, label, real, Lines};
+use hifitime::TimeScale;
+
+/// Observation types per header line (`# / TYPES OF OBSERV`).
+const TYPES_PER_LINE: usize = 9;
+/// Satellites per epoch line, observations per record line.
+const SATS_PER_LINE: usize = 12;
+const OBS_PER_LINE: usize = 5;
+/// Two-digit years below this are 20xx (RINEX 2.11 section 6.5).
+const CENTURY_PIVOT: i64 = 80;
+
+/// The RINEX 3 code of a RINEX 2 observation type for `system`, e.g.
+/// `P2` of GPS is `C2W`; `None` for a code RINEX 2 does not define.
+pub fn rinex3_code(code: &str, system: System) -> Option<String> {
+    let mut chars = code.chars();
+    let (kind, band) = (chars.next()?, chars.next()?);
+    if chars.next().is_some() || !band.is_ascii_digit() {
+        return None;
+    }
+    let kind3 = match kind {
+        'C' | 'P' => 'C',
+        'L' | 'D' | 'S' => kind,
+        _ => return None,
+    };
+    let p_code = kind == 'P';
+    let attribute = match (system, band) {
+        (System::Gps, '1' | '2') if p_code => 'W',
+        (System::Glonass, '1' | '2') if p_code => 'P',
+        (_, '1') => 'C',
+        (System::Gps, '2') if kind == 'C' => 'X',
+        (System::Gps, '2') => 'W',
+        (System::Glonass, '2') => {
+            if kind == 'C' {
+                'C'
+            } else {
+                'P'
+            }
+        }
+        _ if p_code => return None,
+        _ => 'X',
+    };
+    Some(format!("{kind3}{band}{attribute}"))
+}
+
+/// Reads one `# / TYPES OF OBSERV` line into the header: the RINEX 2 codes
+/// in order ([`ObsHeader::rinex2_types`], `declared` of them) and their
+/// RINEX 3 codes for every system.
+pub(crate) fn types_line(
+    line: &str,
+    h: &mut ObsHeader,
+    declared: &mut usize,
+) -> Result<(), ErrorKind> {
+    if !col(line, 0, 6).trim().is_empty() {
+        let count = int(col(line, 0, 6), "number of observation types")?;
+        *declared = usize::try_from(count)
+            .ok()
+            .filter(|c| *c <= 99)
+            .ok_or_else(|| ErrorKind::Header(format!("{count} observation types")))?;
+        h.rinex2_types.clear();
+    }
+    let list = &mut h.rinex2_types;
+    for k in 0..TYPES_PER_LINE {
+        let t = col(line, 10 + 6 * k, 12 + 6 * k).trim();
+        if !t.is_empty() && list.len() < *declared {
+            list.push(t.to_string());
+        }
+    }
+    for system in [System::Gps, System::Glonass, System::Galileo, System::Sbas] {
+        let mapped = h
+            .rinex2_types
+            .iter()
+            .map(|c| rinex3_code(c, system).unwrap_or_else(|| c.clone()))
+            .collect();
+        h.types.insert(system, mapped);
+    }
+    Ok(())
+}
+
+/// Reads the epochs after the header of a RINEX 2 file.
+pub(crate) fn parse_body(
+    lines: &mut Lines<'_>,
+    header: &mut ObsHeader,
+) -> Result<Vec<ObsEpoch>, GnssError> {
+    let mut declared = header.rinex2_types.len();
+    let scale = header.time_scale.unwrap_or(TimeScale::GPST);
+    let mut slots = Slots::new(header);
+    let mut epochs = Vec::new();
+    while let Some((n, line)) = lines.next_line() {
+        if line.trim().is_empty() {
+            continue;
+        }
+        let head = epoch_line(line).map_err(|k| lines.error(n, k))?;
+        let ids = satellite_list(lines, n, line, &head)?;
+        if (2..=5).contains(&head.flag) {
+            // Special records: header lines; new types take effect.
+            for _ in 0..head.count {
+                let (m, record) = lines.require("an event's records")?;
+                if label(record) == "# / TYPES OF OBSERV" {
+                    types_line(record, header, &mut declared).map_err(|k| lines.error(m, k))?;
+                    slots = Slots::new(header);
+                }
+            }
+            continue;
+        }
+        let record_lines = header.rinex2_types.len().div_ceil(OBS_PER_LINE).max(1);
+        let mut sats = Vec::with_capacity(ids.len());
+        for sat in ids {
+            let mut record = Vec::with_capacity(record_lines);
+            for _ in 0..record_lines {
+                record.push(lines.require("an epoch's records")?);
+            }
+            if head.flag <= 1 {
+                if let Some(o) =
+                    sat_record(sat, &record, &slots).map_err(|(m, k)| lines.error(m, k))?
+                {
+                    sats.push(o);
+                }
+            }
+        }
+        if head.flag <= 1 {
+            let year = int(head.date[0], "year")
+                .map(full_year)
+                .map_err(|k| lines.error(n, k))?
+                .to_string();
+            let [_, month, day, hour, minute, second] = head.date;
+            let epoch = calendar([&year, month, day, hour, minute, second], scale)
+                .map(ascent_core::time::to_gpst)
+                .map_err(|k| lines.error(n, k))?;
+            epochs.push(ObsEpoch {
+                epoch,
+                flag: head.flag,
+                clock_offset_s: head.clock_offset_s,
+                sats,
+            });
+        }
+    }
+    Ok(epochs)
+}
+
+struct EpochHead<'a> {
+    date: [&'a str; 6],
+    flag: u8,
+    count: usize,
+    clock_offset_s: Option<f64>,
+}
+
+fn epoch_line(line: &str) -> Result<EpochHead<'_>, ErrorKind> {
+    let flag = int(col(line, 28, 29), "epoch flag")?;
+    let count = int(col(line, 29, 32), "number of satellites")?;
+    if !(0..=6).contains(&flag) || !(0..=999).contains(&count) {
+        return Err(ErrorKind::Range(format!(
+            "epoch flag {flag} or satellite count {count} out of range"
+        )));
+    }
+    let clock_offset_s = if flag <= 1 || flag == 6 {
+        real(col(line, 68, 80), "receiver clock offset")?
+    } else {
+        None
+    };
+    Ok(EpochHead {
+        date: [
+            col(line, 1, 3),
+            col(line, 4, 6),
+            col(line, 7, 9),
+            col(line, 10, 12),
+            col(line, 13, 15),
+            col(line, 15, 26),
+        ],
+        flag: flag as u8,
+        count: count as usize,
+        clock_offset_s,
+    })
+}
+
+/// The satellites of an epoch (12 per line, continued on the next lines);
+/// events (flags 2–5) have none. Two-digit years are made four-digit.
+fn satellite_list(
+    lines: &mut Lines<'_>,
+    n: usize,
+    first: &str,
+    head: &EpochHead<'_>,
+) -> Result<Vec<SatId>, GnssError> {
+    if (2..=5).contains(&head.flag) {
+        return Ok(Vec::new());
+    }
+    let mut ids = Vec::with_capacity(head.count);
+    let (mut line, mut at) = (first, n);
+    for k in 0..head.count {
+        if k > 0 && k % SATS_PER_LINE == 0 {
+            (at, line) = lines.require("an epoch's satellite list")?;
+        }
+        let slot = k % SATS_PER_LINE;
+        let id = col(line, 32 + 3 * slot, 35 + 3 * slot);
+        let sat =
+            SatId::parse(id).ok_or_else(|| lines.error(at, ErrorKind::Satellite(id.into())))?;
+        ids.push(sat);
+    }
+    Ok(ids)
+}
+
+/// Four-digit year of a RINEX 2 two-digit one.
+pub(crate) fn full_year(yy: i64) -> i64 {
+    if yy < CENTURY_PIVOT {
+        2000 + yy
+    } else {
+        1900 + yy
+    }
+}
+
+fn sat_record(
+    sat: SatId,
+    record: &[(usize, &str)],
+    slots: &Slots,
+) -> Result<Option<SatObs>, (usize, ErrorKind)> {
+    let Some(idx) = slots.of(sat.system) else {
+        return Ok(None);
+    };
+    let value = |k: Option<usize>, name| -> Result<Option<f64>, (usize, ErrorKind)> {
+        let Some(k) = k else { return Ok(None) };
+        let Some((m, line)) = record.get(k / OBS_PER_LINE) else {
+            return Ok(None);
+        };
+        let at = 16 * (k % OBS_PER_LINE);
+        real(col(line, at, at + 14), name).map_err(|e| (*m, e))
+    };
+    Ok(Some(SatObs {
+        sat,
+        c1c_m: value(idx[0], "C1")?,
+        d1c_hz: value(idx[1], "D1")?,
+        s1c_dbhz: value(idx[2], "S1")?,
+    }))
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn codes_map_as_rtklib_maps_them() {
+        let g = |c| rinex3_code(c, System::Gps);
+        let r = |c| rinex3_code(c, System::Glonass);
+        assert_eq!(g("C1").as_deref(), Some("C1C"));
+        assert_eq!(g("P1").as_deref(), Some("C1W"));
+        assert_eq!(g("L2").as_deref(), Some("L2W"));
+        assert_eq!(g("C2").as_deref(), Some("C2X"));
+        assert_eq!(g("S5").as_deref(), Some("S5X"));
+        assert_eq!(r("P2").as_deref(), Some("C2P"));
+        assert_eq!(r("C2").as_deref(), Some("C2C"));
+        assert_eq!(r("D1").as_deref(), Some("D1C"));
+        assert_eq!(g("P5"), None);
+        assert_eq!(g("X1"), None);
+    }
+
+    #[test]
+    fn two_digit_years() {
+        assert_eq!(full_year(15), 2015);
+        assert_eq!(full_year(95), 1995);
+    }
+}
