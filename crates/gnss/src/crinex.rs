@@ -753,9 +753,9 @@ mod tests {
 
     #[test]
     fn text_differences_keep_replace_blank_and_extend() {
-        let mut old = b"abc def".to_vec();
-        repair(&mut old, b" X &  ghi");
-        assert_eq!(old, b"aXc  eghi");
+        let mut old = b"abcdef".to_vec();
+        repair(&mut old, b" X&  ghi");
+        assert_eq!(old, b"aX deghi");
     }
 
     #[test]
