@@ -70,16 +70,18 @@ fn describe(bytes: &[u8], name: &str) -> Result<String, String> {
     }
     Err(format!(
         "{name}:1: not a file kind Ascent recognises (nominal trajectory CSV, stations CSV, radar CSV, \
-         receiver solutions CSV, CCSDS TDM, CCSDS OPM, RINEX 3 NAV/OBS, SP3, scenario TOML)"
+         receiver solutions CSV, CCSDS TDM, CCSDS OPM, RINEX 2/3 NAV/OBS, Compact RINEX, SP3, scenario TOML)"
     ))
 }
 
-/// Gzip (RINEX and SP3 travel compressed), a RINEX header label, or an
-/// SP3 version line.
+/// Gzip or `.Z` (RINEX and SP3 travel compressed), a RINEX or Compact
+/// RINEX header label, or an SP3 version line.
 fn looks_like_gnss(bytes: &[u8]) -> bool {
     let first_line = bytes.split(|b| *b == b'\n').next().unwrap_or(&[]);
     bytes.starts_with(&[0x1f, 0x8b])
+        || bytes.starts_with(&ascent_io::lzw::MAGIC)
         || first_line.windows(20).any(|w| w == b"RINEX VERSION / TYPE")
+        || first_line.windows(20).any(|w| w == b"CRINEX VERS   / TYPE")
         || matches!(first_line, [b'#', b'c' | b'd', _, ..])
 }
 

@@ -33,6 +33,7 @@ pub mod gps;
 mod inspect;
 pub mod model;
 pub mod nav;
+pub mod nav2;
 pub mod obs;
 pub mod obs2;
 mod obs_header;

@@ -1,4 +1,4 @@
-//! RINEX 3 navigation files (3.00–3.05): GPS LNAV and GLONASS records are
+//! RINEX 3 navigation files (3.00–3.05; RINEX 2 in [`crate::nav2`]): GPS LNAV and GLONASS records are
 //! kept; records of other systems are skipped whole; mixed files are fine.
 //!
 //! Records are split on layout, not on a per-version line count: a record
@@ -97,7 +97,8 @@ pub fn read_nav(path: &Path) -> Result<NavData, GnssError> {
     parse_nav(&path.display().to_string(), &text)
 }
 
-/// Parses the text of a navigation file; `file` names it in errors.
+/// Parses the text of a navigation file (RINEX 3, or RINEX 2 GPS `N` /
+/// GLONASS `G`); `file` names it in errors.
 pub fn parse_nav(file: &str, text: &str) -> Result<NavData, GnssError> {
     let mut lines = Lines::new(file, text);
     let header = parse_header(&mut lines)?;
@@ -105,6 +106,10 @@ pub fn parse_nav(file: &str, text: &str) -> Result<NavData, GnssError> {
         header,
         ..NavData::default()
     };
+    if data.header.version < 3.0 {
+        crate::nav2::parse_body(&mut lines, &mut data)?;
+        return finish(&lines, data);
+    }
     while let Some((n, line)) = lines.next_line() {
         if line.trim().is_empty() {
             continue;
@@ -128,6 +133,10 @@ pub fn parse_nav(file: &str, text: &str) -> Result<NavData, GnssError> {
             }
         }
     }
+    finish(&lines, data)
+}
+
+fn finish(lines: &Lines<'_>, data: NavData) -> Result<NavData, GnssError> {
     if data.gps.is_empty() && data.glonass.is_empty() && data.skipped.is_empty() {
         return Err(lines.error(lines.line(), ErrorKind::NoRecords("navigation records")));
     }
@@ -195,7 +204,14 @@ fn parse_header(lines: &mut Lines<'_>) -> Result<NavHeader, GnssError> {
             .trim()
             .to_string()
     };
-    if label(first) != "RINEX VERSION / TYPE" || col(first, 20, 21) != "N" {
+    let version = real(col(first, 0, 9), "version")
+        .ok()
+        .flatten()
+        .unwrap_or(0.0);
+    // RINEX 2 names GLONASS navigation `G` in the type column, RINEX 3 `N`.
+    let kind = col(first, 20, 21);
+    let v2_glonass = version < 3.0 && kind == "G";
+    if label(first) != "RINEX VERSION / TYPE" || (kind != "N" && !v2_glonass) {
         return Err(lines.error(
             n,
             ErrorKind::WrongType {
@@ -204,16 +220,17 @@ fn parse_header(lines: &mut Lines<'_>) -> Result<NavHeader, GnssError> {
             },
         ));
     }
-    let version = real(col(first, 0, 9), "version")
-        .ok()
-        .flatten()
-        .unwrap_or(0.0);
-    if !(3.0..4.0).contains(&version) {
+    if !(2.0..4.0).contains(&version) {
         return Err(lines.error(n, ErrorKind::Version(col(first, 0, 9).trim().to_string())));
     }
+    let system = match (version < 3.0, v2_glonass) {
+        (true, true) => 'R',
+        (true, false) => 'G',
+        (false, _) => col(first, 40, 41).chars().next().unwrap_or('G'),
+    };
     let mut h = NavHeader {
         version,
-        system: col(first, 40, 41).chars().next().unwrap_or('G'),
+        system,
         ..NavHeader::default()
     };
     let (mut alpha, mut beta) = (None, None);
@@ -229,6 +246,13 @@ fn parse_header(lines: &mut Lines<'_>) -> Result<NavHeader, GnssError> {
                     _ => {}
                 }
             }
+            // RINEX 2: `ION ALPHA` / `ION BETA`, 2X,4D12.4.
+            "ION ALPHA" => coefficients_v2(line)
+                .map(|v| alpha = Some(v))
+                .map_err(|k| lines.error(n, k))?,
+            "ION BETA" => coefficients_v2(line)
+                .map(|v| beta = Some(v))
+                .map_err(|k| lines.error(n, k))?,
             "LEAP SECONDS" => {
                 h.leap_seconds =
                     Some(int(col(line, 0, 6), "leap seconds").map_err(|k| lines.error(n, k))?);
@@ -240,6 +264,14 @@ fn parse_header(lines: &mut Lines<'_>) -> Result<NavHeader, GnssError> {
         h.klobuchar = Some(Klobuchar { alpha, beta });
     }
     Ok(h)
+}
+
+fn coefficients_v2(line: &str) -> Result<[f64; 4], ErrorKind> {
+    let mut v = [0.0; 4];
+    for (k, slot) in v.iter_mut().enumerate() {
+        *slot = real(col(line, 2 + 12 * k, 14 + 12 * k), "ionosphere coefficient")?.unwrap_or(0.0);
+    }
+    Ok(v)
 }
 
 fn four_coefficients(line: &str) -> Result<[f64; 4], ErrorKind> {

@@ -190,9 +190,6 @@ fn position_once(
         .iter()
         .filter(|o| o.c1c_m.is_some() && !skip.contains(&o.sat))
         .collect();
-    let has_glo = cands.iter().any(|o| o.sat.system == System::Glonass);
-    let has_gps = cands.iter().any(|o| o.sat.system == System::Gps);
-    let m = if has_glo && has_gps { 5 } else { 4 };
     let mut rx = Receiver {
         vel_mps: Vector3::zeros(),
         clock_drift_mps: 0.0,
@@ -206,6 +203,12 @@ fn position_once(
             Corrections::default()
         };
         let rows = rows_pr(src, obs.epoch, &cands, &rx, &corr, cfg, near);
+        // The systems of the rows, not of the observations: a GLONASS
+        // satellite without an ephemeris (GPS-only navigation file) adds
+        // no row and must not add the offset's column.
+        let has_glo = rows.iter().any(|r| r.sat.system == System::Glonass);
+        let has_gps = rows.iter().any(|r| r.sat.system == System::Gps);
+        let m = if has_glo && has_gps { 5 } else { 4 };
         if rows.len() < m {
             return Err(SppError::TooFew {
                 have: rows.len(),

@@ -189,8 +189,9 @@ impl fmt::Display for FileSummary {
     }
 }
 
-/// Recognises a RINEX 3 NAV or OBS file or an SP3-c/d file (plain or
-/// `.gz`), reads it whole and summarises it.
+/// Recognises a RINEX 2/3 NAV or OBS file (Hatanaka-compressed or not)
+/// or an SP3-c/d file (plain, `.gz` or `.Z`), reads it whole and
+/// summarises it.
 pub fn inspect_path(path: &Path) -> Result<FileSummary, GnssError> {
     let text = crate::text::read_path(path)?;
     inspect_text(&path.display().to_string(), &text)
@@ -200,28 +201,23 @@ pub fn inspect_path(path: &Path) -> Result<FileSummary, GnssError> {
 pub fn inspect_text(file: &str, text: &str) -> Result<FileSummary, GnssError> {
     let first = text.lines().next().unwrap_or("");
     let kind = crate::text::col(first, 20, 21);
+    let rinex = crate::text::label(first) == "RINEX VERSION / TYPE";
+    let version_2 = crate::text::col(first, 5, 6) == "2";
     if first.starts_with("#c") || first.starts_with("#d") {
         crate::inspect::sp3(file, text)
-    } else if crate::text::label(first) == "RINEX VERSION / TYPE" && kind == "N" {
+    } else if rinex && (kind == "N" || (version_2 && kind == "G")) {
         crate::inspect::nav(file, text)
-    } else if crate::text::label(first) == "RINEX VERSION / TYPE" && kind == "O" {
+    } else if rinex && kind == "O" {
         crate::inspect::obs(file, text)
-    } else if crate::text::label(first) == "CRINEX VERS   / TYPE" {
-        Err(GnssError::at(
-            file,
-            1,
-            ErrorKind::WrongType {
-                expected: "RINEX/SP3",
-                found: "Hatanaka-compressed RINEX; decompress it with crx2rnx first".into(),
-            },
-        ))
+    } else if crate::crinex::is_compact(text) {
+        crate::inspect::obs(file, &crate::crinex::decompress(file, text)?)
     } else {
         let found = crate::text::col(first, 0, 60).trim().to_string();
         Err(GnssError::at(
             file,
             1,
             ErrorKind::WrongType {
-                expected: "RINEX 3 NAV/OBS or SP3-c/d",
+                expected: "RINEX 2/3 NAV/OBS, Compact RINEX or SP3-c/d",
                 found,
             },
         ))

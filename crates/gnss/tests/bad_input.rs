@@ -235,11 +235,14 @@ fn unknown_system_and_wrong_types() {
         .unwrap_err()
         .to_string()
         .starts_with("nav.rnx:1: not a SP3-c/d"));
-    let v2 = nav.replacen("     3.05", "     2.11", 1);
+    let v1 = nav.replacen("     3.05", "     1.00", 1);
     assert!(matches!(
-        parse_nav("v2.rnx", &v2).unwrap_err().kind,
+        parse_nav("v1.rnx", &v1).unwrap_err().kind,
         ErrorKind::Version(_)
     ));
+    // A RINEX 3 body under a RINEX 2 version line: an error at its line.
+    let v2 = nav.replacen("     3.05", "     2.11", 1);
+    assert!(parse_nav("v2.rnx", &v2).unwrap_err().line.is_some());
     for empty in ["", "\n", "garbage\n"] {
         assert!(
             parse_nav("e", empty).is_err()

@@ -49,3 +49,67 @@ fn a_whole_crinex_3_file_equals_crx2rnx_output() {
         "afda388a27c838dabcf0b949d6980c912bd017a9ded5e2b51aa55728d32a821b"
     );
 }
+
+/// Every prefix of a Compact RINEX file decompresses or fails at a line;
+/// none panics, and a prefix cut between epochs is a prefix of the whole.
+#[test]
+fn every_cut_is_an_error_at_a_line_or_a_prefix() {
+    let crx = raw("york0440.first100.15d");
+    let whole = decompress("y", &crx).unwrap();
+    let lines: Vec<&str> = crx.lines().collect();
+    for cut in (0..lines.len()).step_by(7).chain([1, 2, 3]) {
+        let text = lines[..cut].join("\n");
+        match decompress("y", &text) {
+            Ok(out) => assert!(whole.starts_with(&out), "cut {cut}"),
+            Err(e) => assert!(e.line.is_some(), "cut {cut}: {e}"),
+        }
+    }
+}
+
+/// A change to one line of a file.
+type Edit = dyn Fn(&str) -> String;
+
+#[test]
+fn broken_arcs_are_errors_at_their_line() {
+    let crx = raw("hatanaka_sample.crx");
+    let lines: Vec<String> = crx.lines().map(str::to_string).collect();
+    // The first data line after the header: its arcs start with `n&`.
+    let end = lines
+        .iter()
+        .position(|l| l.contains("END OF HEADER"))
+        .unwrap();
+    let data = end + 3;
+    let edit = |f: &Edit| {
+        let mut l = lines.clone();
+        l[data] = f(&l[data]);
+        l.join("\n")
+    };
+    let cases: [(&str, &Edit); 4] = [
+        ("not initialized", &|l| l.replacen("3&", "", 1)),
+        ("arc order", &|l| l.replacen("3&", "7&", 1)),
+        ("not a differenced integer", &|l| l.replacen("3&", "3&x", 1)),
+        ("too large", &|l| {
+            l.replacen("3&130321269801", "3&99999999999999", 1)
+        }),
+    ];
+    for (what, f) in cases {
+        let e = decompress("s.crx", &edit(f)).unwrap_err();
+        assert_eq!(e.line, Some(data + 1), "{what}: {e}");
+        assert!(e.to_string().contains(what), "{what}: {e}");
+    }
+}
+
+proptest::proptest! {
+    #![proptest_config(proptest::prelude::ProptestConfig::with_cases(300))]
+    /// Arbitrary byte damage: an answer or an error, never a panic.
+    #[test]
+    fn damaged_files_never_panic(at in 0usize..1346, byte in 0u8..128, len in 1usize..40) {
+        let mut bytes = raw("hatanaka_sample.crx").into_bytes();
+        for b in bytes.iter_mut().skip(at).take(len) {
+            *b = byte;
+        }
+        let text = String::from_utf8_lossy(&bytes);
+        let _ = decompress("d", &text);
+        let _ = ascent_gnss::obs::parse_obs("d", &text);
+    }
+}

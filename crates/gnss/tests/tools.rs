@@ -144,7 +144,7 @@ fn inspect_refuses_other_files_with_a_line() {
     assert_eq!(e.line, Some(1));
     assert!(
         e.to_string()
-            .contains("dk_bernese54.CRD:1: not a RINEX 3 NAV/OBS or SP3-c/d file"),
+            .contains("dk_bernese54.CRD:1: not a RINEX 2/3 NAV/OBS, Compact RINEX or SP3-c/d file"),
         "{e}"
     );
     let e = inspect_path(&data("no-such-file.rnx")).unwrap_err();
