@@ -35,8 +35,8 @@ pub struct ModelOptions {
 /// A predicted measurement and its partials with respect to the state.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Prediction<const N: usize> {
-    /// Predicted range (bias included), azimuth and elevation (refracted if
-    /// configured).
+    /// Predicted range, azimuth and elevation (the station's known biases
+    /// included; elevation refracted if configured).
     pub value: RangeAzEl,
     /// Rows ∂(range, azimuth, elevation)/∂x.
     pub h: SMatrix<f64, 3, N>,
@@ -50,6 +50,9 @@ pub struct RadarModel {
     station_ecef_m: Vector3<f64>,
     skip_from_ecef: Matrix3<f64>,
     range_bias_m: f64,
+    az_bias_rad: f64,
+    el_bias_rad: f64,
+    time_bias_s: f64,
     omega_radps: f64,
     options: ModelOptions,
 }
@@ -86,6 +89,9 @@ impl RadarModel {
             station_ecef_m: station.ecef_m(),
             skip_from_ecef: station.frame().local_from_ecef(),
             range_bias_m: station.range_bias_m.unwrap_or(0.0),
+            az_bias_rad: station.az_bias_rad.unwrap_or(0.0),
+            el_bias_rad: station.el_bias_rad.unwrap_or(0.0),
+            time_bias_s: station.time_bias_s.unwrap_or(0.0),
             omega_radps: WGS84.omega_radps,
             options,
         }
@@ -108,6 +114,8 @@ impl RadarModel {
         if N < 6 || layout.dim() != N {
             return Err(ChannelError::MissingState("position-velocity"));
         }
+        // A tag running ahead of the true reception time by the known bias.
+        let t_s = t_s - self.time_bias_s;
         let m = nominal.ssk().ecef_from_local();
         let (dr, dv, da) = (
             block3(x, Some(POS)),
@@ -165,8 +173,8 @@ impl RadarModel {
         Ok(Prediction {
             value: RangeAzEl {
                 range_m: range_m + self.range_bias_m,
-                az_rad: geo.az_rad,
-                el_rad,
+                az_rad: geo.az_rad + self.az_bias_rad,
+                el_rad: el_rad + self.el_bias_rad,
             },
             h,
             light_time_s,

@@ -150,7 +150,27 @@ pub struct Station {
     /// Known range bias, m, added to the predicted range (none: no bias).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub range_bias_m: Option<f64>,
+    /// Known azimuth bias, rad, added to the predicted azimuth
+    /// (`ascent calibrate` estimates it).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub az_bias_rad: Option<f64>,
+    /// Known elevation bias, rad, added to the predicted elevation.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub el_bias_rad: Option<f64>,
+    /// Known time-tag bias, s: tag − true reception time (a clock running
+    /// ahead is positive); the prediction is made at the tag minus it.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub time_bias_s: Option<f64>,
 }
+
+/// Largest known biases a stations file may state: far beyond any radar's
+/// (a range bias of 10 km, 0.1 rad, a 10-s clock), so a typo in units is
+/// caught, not applied.
+pub const MAX_RANGE_BIAS_M: f64 = 1.0e4;
+/// See [`MAX_RANGE_BIAS_M`].
+pub const MAX_ANGLE_BIAS_RAD: f64 = 0.1;
+/// See [`MAX_RANGE_BIAS_M`].
+pub const MAX_TIME_BIAS_S: f64 = 10.0;
 
 /// Longest station name, characters: names go into every stream line
 /// (4096 bytes at most) and every measurement record.
@@ -264,6 +284,9 @@ impl Station {
             max_range_m: None,
             rate_hz: DEFAULT_RATE_HZ,
             range_bias_m: None,
+            az_bias_rad: None,
+            el_bias_rad: None,
+            time_bias_s: None,
         }
     }
 
@@ -324,8 +347,16 @@ impl Station {
             check("max_range_m", r, r > 0.0, "(0, ∞)")?;
         }
         check("rate_hz", self.rate_hz, self.rate_hz > 0.0, "(0, ∞)")?;
-        if let Some(b) = self.range_bias_m {
-            check("range_bias_m", b, true, "finite values")?;
+        let biases = [
+            ("range_bias_m", self.range_bias_m, MAX_RANGE_BIAS_M),
+            ("az_bias_rad", self.az_bias_rad, MAX_ANGLE_BIAS_RAD),
+            ("el_bias_rad", self.el_bias_rad, MAX_ANGLE_BIAS_RAD),
+            ("time_bias_s", self.time_bias_s, MAX_TIME_BIAS_S),
+        ];
+        for (field, bias, limit) in biases {
+            if let Some(b) = bias {
+                check(field, b, b.abs() <= limit, "the calibration limits")?;
+            }
         }
         if self.measures.mask() == 0 {
             return Err(StationProblem::MeasuresNothing);

@@ -11,8 +11,9 @@ use crate::text::{cells, excerpt};
 
 /// Columns every stations CSV has.
 const REQUIRED: [&str; 4] = ["name", "lat_deg", "lon_deg", "alt_m"];
-/// Optional columns: the contract's four, then Ascent's additions.
-const OPTIONAL: [&str; 8] = [
+/// Optional columns: the contract's four, then Ascent's additions (the
+/// calibrated biases last, written only when a station has one).
+const OPTIONAL: [&str; 11] = [
     "sigma_range_m",
     "sigma_az_rad",
     "sigma_el_rad",
@@ -21,7 +22,12 @@ const OPTIONAL: [&str; 8] = [
     "max_range_m",
     "rate_hz",
     "range_bias_m",
+    "az_bias_rad",
+    "el_bias_rad",
+    "time_bias_s",
 ];
+/// How many of [`OPTIONAL`] are the biases added by calibration.
+const CALIBRATION_COLUMNS: usize = 3;
 
 /// Whether a CSV header line is a stations header.
 pub(crate) fn is_stations_header(line: &str) -> bool {
@@ -127,20 +133,34 @@ fn apply_cell(s: &mut Station, column: &str, cell: &str) -> Result<(), StationEr
         "max_range_m" => s.max_range_m = Some(v),
         "rate_hz" => s.rate_hz = v,
         "range_bias_m" => s.range_bias_m = Some(v),
+        "az_bias_rad" => s.az_bias_rad = Some(v),
+        "el_bias_rad" => s.el_bias_rad = Some(v),
+        "time_bias_s" => s.time_bias_s = Some(v),
         _ => return Err(bad()),
     }
     Ok(())
 }
 
-/// Writes stations as the CSV [`read_stations_csv`] reads (every column).
+/// Writes stations as the CSV [`read_stations_csv`] reads: every column,
+/// the calibrated angle and time biases only when a station has one (so
+/// files without them stay as they were).
 pub fn write_stations_csv(stations: &[Station]) -> String {
+    let calibrated = stations
+        .iter()
+        .any(|s| s.az_bias_rad.is_some() || s.el_bias_rad.is_some() || s.time_bias_s.is_some());
+    let columns = match calibrated {
+        true => &OPTIONAL[..],
+        false => OPTIONAL
+            .get(..OPTIONAL.len() - CALIBRATION_COLUMNS)
+            .unwrap_or_default(),
+    };
     let mut out = String::from("name,lat_deg,lon_deg,alt_m,");
-    out.push_str(&OPTIONAL.join(","));
+    out.push_str(&columns.join(","));
     out.push('\n');
     let opt = |v: Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for s in stations {
         out.push_str(&format!(
-            "{},{},{},{},{},{},{},{},{},{},{},{}\n",
+            "{},{},{},{},{},{},{},{},{},{},{},{}",
             s.name,
             s.lat_deg,
             s.lon_deg,
@@ -154,6 +174,13 @@ pub fn write_stations_csv(stations: &[Station]) -> String {
             s.rate_hz,
             opt(s.range_bias_m),
         ));
+        if calibrated {
+            let biases = [s.az_bias_rad, s.el_bias_rad, s.time_bias_s];
+            biases
+                .iter()
+                .for_each(|b| out.push_str(&format!(",{}", opt(*b))));
+        }
+        out.push('\n');
     }
     out
 }

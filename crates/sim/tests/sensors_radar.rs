@@ -36,7 +36,7 @@ fn station(name: &str, lat: f64, lon: f64, min_el_deg: f64) -> Station {
         min_el_deg,
         max_range_m: None,
         rate_hz: 1.0,
-        range_bias_m: None,
+        ..Station::new(name, lat, lon, 300.0)
     }
 }
 

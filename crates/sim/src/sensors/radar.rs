@@ -72,9 +72,39 @@ pub struct RadarSimConfig {
     pub dropouts: Vec<Dropout>,
     /// Time-tag faults.
     pub time_tag_faults: Vec<TimeTagFault>,
-    /// Add each station's `range_bias_m` to its simulated ranges (a true
-    /// bias; the filter knows it only if its station file says so).
+    /// Add each station's known biases (`range_bias_m`, `az_bias_rad`,
+    /// `el_bias_rad`, `time_bias_s`) to its simulated measurements (true
+    /// biases; the filter knows them only if its station file says so).
     pub range_bias: bool,
+    /// True biases the station files do not carry (the stations file
+    /// `simulate` writes leaves them out): what `ascent calibrate` is for.
+    pub biases: Vec<TrueBias>,
+}
+
+/// A station's true measurement biases, unknown to the tracker.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
+pub struct TrueBias {
+    /// Station name.
+    pub station: String,
+    /// Range bias, m.
+    #[serde(default)]
+    pub range_m: f64,
+    /// Azimuth bias, rad.
+    #[serde(default)]
+    pub az_rad: f64,
+    /// Elevation bias, rad.
+    #[serde(default)]
+    pub el_rad: f64,
+    /// Time-tag bias, s: tag − true reception time.
+    #[serde(default)]
+    pub time_s: f64,
+}
+
+impl TrueBias {
+    fn values(&self) -> [f64; 4] {
+        [self.range_m, self.az_rad, self.el_rad, self.time_s]
+    }
 }
 
 impl Default for RadarSimConfig {
@@ -86,6 +116,7 @@ impl Default for RadarSimConfig {
             dropouts: Vec::new(),
             time_tag_faults: Vec::new(),
             range_bias: true,
+            biases: Vec::new(),
         }
     }
 }
@@ -131,7 +162,46 @@ impl RadarSimConfig {
                 ));
             }
         }
+        for b in &self.biases {
+            known(&b.station, "radar.biases.station")?;
+            let limits = [
+                ascent_radar::station::MAX_RANGE_BIAS_M,
+                ascent_radar::station::MAX_ANGLE_BIAS_RAD,
+                ascent_radar::station::MAX_ANGLE_BIAS_RAD,
+                ascent_radar::station::MAX_TIME_BIAS_S,
+            ];
+            if b.values()
+                .iter()
+                .zip(limits)
+                .any(|(v, l)| !v.is_finite() || v.abs() > l)
+            {
+                return Err(SensorConfigError::new(
+                    "radar.biases",
+                    format!("{}: a bias beyond 10 km, 0.1 rad or 10 s", b.station),
+                ));
+            }
+        }
         Ok(())
+    }
+
+    /// The true range, azimuth, elevation and time-tag biases of a station:
+    /// its own known ones (when [`RadarSimConfig::range_bias`]) and those
+    /// of [`RadarSimConfig::biases`].
+    fn true_biases(&self, st: &Station) -> [f64; 4] {
+        let known = [
+            st.range_bias_m,
+            st.az_bias_rad,
+            st.el_bias_rad,
+            st.time_bias_s,
+        ];
+        let mut total = match self.range_bias {
+            true => known.map(|b| b.unwrap_or(0.0)),
+            false => [0.0; 4],
+        };
+        for b in self.biases.iter().filter(|b| b.station == st.name) {
+            total.iter_mut().zip(b.values()).for_each(|(t, v)| *t += v);
+        }
+        total
     }
 }
 
@@ -235,18 +305,16 @@ fn measure(
     exact: &RangeAzEl,
     rng: &mut ChaCha8Rng,
 ) -> Measurement {
-    let bias_m = if cfg.range_bias {
-        st.range_bias_m.unwrap_or(0.0)
-    } else {
-        0.0
-    };
+    let [range_bias_m, az_bias_rad, el_bias_rad, time_bias_s] = cfg.true_biases(st);
     let m = st.measures;
     let sigmas = [st.sigma_range_m, st.sigma_az_rad, st.sigma_el_rad];
     let mut values = [
         m.range
-            .then(|| exact.range_m + bias_m + gaussian(rng, sigmas[0])),
-        m.azimuth.then(|| exact.az_rad + gaussian(rng, sigmas[1])),
-        m.elevation.then(|| exact.el_rad + gaussian(rng, sigmas[2])),
+            .then(|| exact.range_m + range_bias_m + gaussian(rng, sigmas[0])),
+        m.azimuth
+            .then(|| exact.az_rad + az_bias_rad + gaussian(rng, sigmas[1])),
+        m.elevation
+            .then(|| exact.el_rad + el_bias_rad + gaussian(rng, sigmas[2])),
     ];
     let measured: Vec<usize> = (0..3).filter(|&k| values[k].is_some()).collect();
     let gross = if measured.is_empty() {
@@ -260,7 +328,7 @@ fn measure(
             *v += size * sigmas[k];
         }
     }
-    let epoch = truth.liftoff() + Duration::from_seconds(t_s + tag_error_s);
+    let epoch = truth.liftoff() + Duration::from_seconds(t_s + tag_error_s + time_bias_s);
     Measurement {
         epoch,
         payload: Payload::Radar(RadarMeasurement {
