@@ -16,6 +16,7 @@
 // slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
+mod calibrate;
 mod demo;
 mod ephemeris;
 mod inspect;
@@ -203,6 +204,28 @@ enum Command {
         #[arg(long)]
         partial: bool,
     },
+    /// Radar station biases (range, azimuth, elevation, time tag) by
+    /// weighted least squares over recorded flights against a reference
+    /// trajectory; writes the calibrated stations file.
+    Calibrate {
+        /// Run folders, each with nominal.csv, stations.csv, radar.csv (or
+        /// radar.tdm) and the reference trajectory.
+        #[arg(long, required = true, num_args = 1..)]
+        runs: Vec<PathBuf>,
+        /// The reference trajectory's file name in each folder (the
+        /// truth of a simulation, or a GNSS-aided trajectory_<mode>.csv).
+        #[arg(long, default_value = "truth.csv")]
+        reference: String,
+        /// Time-tag bias: one per `station`, or one per station and `pass`.
+        #[arg(long, default_value = "station")]
+        time_bias: String,
+        /// Normal equations: `reduced` (per-pass block eliminated) or `dense`.
+        #[arg(long, default_value = "reduced")]
+        solver: String,
+        /// Output directory.
+        #[arg(long)]
+        out: PathBuf,
+    },
     /// Recognise input files, check each whole and print what it holds.
     Inspect {
         /// Files to inspect.
@@ -352,6 +375,20 @@ fn main() -> ExitCode {
                     reconnect_s,
                 })
             }),
+        Command::Calibrate {
+            runs,
+            reference,
+            time_bias,
+            solver,
+            out,
+        } => calibrate::run(calibrate::Args {
+            runs,
+            reference,
+            time_bias,
+            solver,
+            out,
+            force,
+        }),
         Command::Inspect { files } => inspect::run(&files),
         Command::Ephemeris {
             nav,

@@ -39,6 +39,7 @@
 
 pub mod acquisition;
 pub mod any;
+pub mod calibrate;
 pub mod channels;
 pub mod config;
 pub mod cutoff;

@@ -12,10 +12,18 @@ use std::collections::BTreeMap;
 
 /// Which parameters the rows touch, numbered compactly: the globals (per
 /// station: range, azimuth, elevation and, per station, time) first, then
-/// the per-pass time biases.
+/// the per-pass time biases, each in (station, …) order. Slots are dense
+/// tables, so numbering millions of rows costs a few ns each.
 struct Numbering {
-    global: BTreeMap<(usize, usize), usize>,
-    local: BTreeMap<(usize, usize), usize>,
+    /// Compact index of (station, component or [`TIME`]), by 4·station + k.
+    global: Vec<Option<usize>>,
+    /// Compact index of (station, flight), by station·flights + flight.
+    local: Vec<Option<usize>>,
+    flights: usize,
+    globals: usize,
+    locals: usize,
+    /// Each row's columns, looked up once.
+    columns: Vec<(usize, Column)>,
 }
 
 /// Column 3 of a station's globals is its time bias.
@@ -23,33 +31,75 @@ const TIME: usize = 3;
 
 impl Numbering {
     fn new(rows: &[BiasRow], time_bias: TimeBias) -> Self {
-        let mut global = BTreeMap::new();
-        let mut local = BTreeMap::new();
+        let stations = rows.iter().map(|r| r.station + 1).max().unwrap_or(0);
+        let flights = rows.iter().map(|r| r.flight + 1).max().unwrap_or(0);
+        let per_pass = time_bias == TimeBias::PerPass;
+        let mut global = vec![None; 4 * stations];
+        let mut local = vec![None; if per_pass { stations * flights } else { 0 }];
         for r in rows {
-            global.insert((r.station, r.component), 0);
-            match time_bias {
-                TimeBias::PerStation => global.insert((r.station, TIME), 0),
-                TimeBias::PerPass => local.insert((r.station, r.flight), 0),
+            let time = if per_pass {
+                None
+            } else {
+                Some(4 * r.station + TIME)
             };
+            for slot in [Some(4 * r.station + r.component), time]
+                .into_iter()
+                .flatten()
+            {
+                if let Some(g) = global.get_mut(slot) {
+                    *g = Some(0);
+                }
+            }
+            if let Some(l) = local.get_mut(r.station * flights + r.flight) {
+                *l = Some(0);
+            }
         }
-        global.values_mut().enumerate().for_each(|(i, v)| *v = i);
-        local.values_mut().enumerate().for_each(|(i, v)| *v = i);
-        Self { global, local }
+        let number = |table: &mut Vec<Option<usize>>| {
+            let mut next = 0;
+            for slot in table.iter_mut().flatten() {
+                *slot = next;
+                next += 1;
+            }
+            next
+        };
+        let globals = number(&mut global);
+        let locals = number(&mut local);
+        let mut n = Self {
+            global,
+            local,
+            flights,
+            globals,
+            locals,
+            columns: Vec::new(),
+        };
+        n.columns = rows.iter().map(|r| n.column(r)).collect();
+        n
     }
 
-    /// The row's component-bias column (global) and its time-bias column,
-    /// global or local.
-    fn columns(&self, r: &BiasRow) -> (usize, Column) {
-        let bias = self
-            .global
-            .get(&(r.station, r.component))
-            .copied()
-            .unwrap_or(0);
-        let time = match self.global.get(&(r.station, TIME)) {
-            Some(&g) => Column::Global(g),
-            None => Column::Local(self.local.get(&(r.station, r.flight)).copied().unwrap_or(0)),
+    /// The compact index of station `s`'s global `k`, if estimated.
+    fn global(&self, s: usize, k: usize) -> Option<usize> {
+        self.global.get(4 * s + k).copied().flatten()
+    }
+
+    /// The row's component-bias column (global) and its time-bias column.
+    fn column(&self, r: &BiasRow) -> (usize, Column) {
+        let bias = self.global(r.station, r.component).unwrap_or(0);
+        let time = match self.global(r.station, TIME) {
+            Some(g) => Column::Global(g),
+            None => Column::Local(
+                (self.local.get(r.station * self.flights + r.flight).copied())
+                    .flatten()
+                    .unwrap_or(0),
+            ),
         };
         (bias, time)
+    }
+
+    /// The per-pass parameters as (station, flight, compact index).
+    fn passes(&self) -> impl Iterator<Item = (usize, usize, usize)> + '_ {
+        let flights = self.flights.max(1);
+        (self.local.iter().enumerate())
+            .filter_map(move |(i, l)| l.map(|l| (i / flights, i % flights, l)))
     }
 }
 
@@ -74,7 +124,7 @@ pub fn calibrate(
     options: &CalibrationOptions,
 ) -> Result<Calibration, CalibrationError> {
     let numbering = Numbering::new(rows, options.time_bias);
-    let parameters = numbering.global.len() + numbering.local.len();
+    let parameters = numbering.globals + numbering.locals;
     let mut used = vec![true; rows.len()];
     let mut fits = 0;
     loop {
@@ -92,7 +142,8 @@ pub fn calibrate(
         fits += 1;
         let again: Vec<bool> = rows
             .iter()
-            .map(|r| post_fit(r, &numbering, &fit).abs() <= options.reject_sigma * r.sigma)
+            .zip(&numbering.columns)
+            .map(|(r, c)| post_fit(r, *c, &fit).abs() <= options.reject_sigma * r.sigma)
             .collect();
         if again == used || fits >= options.max_fits {
             return Ok(result(rows, &used, stations, &numbering, &fit, fits));
@@ -102,8 +153,7 @@ pub fn calibrate(
 }
 
 /// The row's residual after the fit.
-fn post_fit(r: &BiasRow, n: &Numbering, fit: &Fit) -> f64 {
-    let (bias, time) = n.columns(r);
+fn post_fit(r: &BiasRow, (bias, time): (usize, Column), fit: &Fit) -> f64 {
     let time_value = match time {
         Column::Global(g) => fit.global.get(g).copied().unwrap_or(0.0),
         Column::Local(l) => fit.local.get(l).map_or(0.0, |e| e.value),
@@ -127,13 +177,13 @@ struct Local {
 }
 
 fn normal(rows: &[BiasRow], used: &[bool], n: &Numbering) -> Normal {
-    let g = n.global.len();
+    let g = n.globals;
     let mut a = Mat::<f64>::zeros(g, g);
     let mut rhs = vec![0.0; g];
-    let mut locals = vec![Local::default(); n.local.len()];
-    for (r, _) in rows.iter().zip(used).filter(|(_, u)| **u) {
+    let mut locals = vec![Local::default(); n.locals];
+    let kept = rows.iter().zip(&n.columns).zip(used).filter(|(_, u)| **u);
+    for ((r, &(bias, time)), _) in kept {
         let w = 1.0 / (r.sigma * r.sigma);
-        let (bias, time) = n.columns(r);
         let h_time = -r.rate;
         a[(bias, bias)] += w;
         rhs[bias] += w * r.residual;
@@ -271,7 +321,7 @@ fn result(
         .iter()
         .enumerate()
         .map(|(s, name)| {
-            let idx: [Option<usize>; 4] = std::array::from_fn(|k| n.global.get(&(s, k)).copied());
+            let idx: [Option<usize>; 4] = std::array::from_fn(|k| n.global(s, k));
             let correlation = std::array::from_fn(|a| {
                 std::array::from_fn(|b| match (idx[a], idx[b]) {
                     (Some(i), Some(j)) => {
@@ -298,25 +348,25 @@ fn result(
         })
         .collect();
     let passes = n
-        .local
-        .iter()
-        .map(|(&(station, flight), &l)| PassBias {
+        .passes()
+        .map(|(station, flight, l)| PassBias {
             station,
             flight,
             time_bias_s: fit.local[l],
         })
         .collect();
-    let used_rows: Vec<&BiasRow> = rows
+    let used_rows: Vec<(&BiasRow, (usize, Column))> = rows
         .iter()
+        .zip(n.columns.iter().copied())
         .zip(used)
         .filter(|(_, u)| **u)
-        .map(|(r, _)| r)
+        .map(|(rc, _)| rc)
         .collect();
     let chi2 = used_rows
         .iter()
-        .map(|r| (post_fit(r, n, fit) / r.sigma).powi(2))
+        .map(|(r, c)| (post_fit(r, *c, fit) / r.sigma).powi(2))
         .sum();
-    let parameters = n.global.len() + n.local.len();
+    let parameters = n.globals + n.locals;
     Calibration {
         stations: per_station,
         passes,

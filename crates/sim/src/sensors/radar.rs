@@ -78,6 +78,7 @@ pub struct RadarSimConfig {
     pub range_bias: bool,
     /// True biases the station files do not carry (the stations file
     /// `simulate` writes leaves them out): what `ascent calibrate` is for.
+    #[serde(skip_serializing_if = "Vec::is_empty")]
     pub biases: Vec<TrueBias>,
 }
 
