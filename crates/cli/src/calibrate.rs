@@ -6,16 +6,36 @@ use ascent_radar::station::write_stations_csv;
 use ascent_track::calibrate::{calibrate_files, FilesCalibration, FlightFiles};
 use std::path::{Path, PathBuf};
 
+/// `--time-bias`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum TimeBiasArg {
+    /// One per station, shared by every flight.
+    Station,
+    /// One per station and flight.
+    Pass,
+}
+
+/// `--solver`.
+#[derive(Debug, Clone, Copy, clap::ValueEnum, serde::Serialize)]
+#[serde(rename_all = "snake_case")]
+pub enum SolverArg {
+    /// Eliminate the per-pass block first.
+    Reduced,
+    /// Factor the whole normal matrix.
+    Dense,
+}
+
 /// The command's arguments.
 pub struct Args {
     /// Run folders.
     pub runs: Vec<PathBuf>,
     /// Reference trajectory's file name in each folder.
     pub reference: String,
-    /// `station` or `pass`.
-    pub time_bias: String,
-    /// `reduced` or `dense`.
-    pub solver: String,
+    /// Time-bias parametrisation.
+    pub time_bias: TimeBiasArg,
+    /// Solver.
+    pub solver: SolverArg,
     /// Output folder.
     pub out: PathBuf,
     /// `--force`.
@@ -25,15 +45,13 @@ pub struct Args {
 /// Runs the command.
 pub fn run(args: Args) -> Result<(), String> {
     let options = CalibrationOptions {
-        time_bias: match args.time_bias.as_str() {
-            "station" => TimeBias::PerStation,
-            "pass" => TimeBias::PerPass,
-            other => return Err(format!("--time-bias: {other:?} is not station or pass")),
+        time_bias: match args.time_bias {
+            TimeBiasArg::Station => TimeBias::PerStation,
+            TimeBiasArg::Pass => TimeBias::PerPass,
         },
-        solver: match args.solver.as_str() {
-            "reduced" => Solver::Reduced,
-            "dense" => Solver::Dense,
-            other => return Err(format!("--solver: {other:?} is not reduced or dense")),
+        solver: match args.solver {
+            SolverArg::Reduced => Solver::Reduced,
+            SolverArg::Dense => Solver::Dense,
         },
         ..CalibrationOptions::default()
     };

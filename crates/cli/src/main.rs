@@ -216,12 +216,12 @@ enum Command {
         /// truth of a simulation, or a GNSS-aided trajectory_<mode>.csv).
         #[arg(long, default_value = "truth.csv")]
         reference: String,
-        /// Time-tag bias: one per `station`, or one per station and `pass`.
-        #[arg(long, default_value = "station")]
-        time_bias: String,
-        /// Normal equations: `reduced` (per-pass block eliminated) or `dense`.
-        #[arg(long, default_value = "reduced")]
-        solver: String,
+        /// Time-tag bias: one per station, or one per station and pass.
+        #[arg(long, value_enum, default_value = "station")]
+        time_bias: calibrate::TimeBiasArg,
+        /// Normal equations: per-pass block eliminated first, or whole.
+        #[arg(long, value_enum, default_value = "reduced")]
+        solver: calibrate::SolverArg,
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
