@@ -213,7 +213,7 @@ enum Command {
         #[arg(long, required = true, num_args = 1..)]
         runs: Vec<PathBuf>,
         /// The reference trajectory's file name in each folder (the
-        /// truth of a simulation, or a GNSS-aided trajectory_<mode>.csv).
+        /// truth of a simulation, or a GNSS-aided `trajectory_<mode>.csv`).
         #[arg(long, default_value = "truth.csv")]
         reference: String,
         /// Time-tag bias: one per station, or one per station and pass.
