@@ -15,6 +15,13 @@
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
+// Hand-written, not the `csv` crate, by measurement (issue 20; `cargo
+// bench -p ascent-radar --bench radar_csv`, 100 000 rows, AMD EPYC):
+// this reader 39 ms with its validation, `csv` 1.3 with cells trimmed as
+// the contract's files need 70 ms (32 ms untrimmed, still without the
+// checks); and its errors name file, line and column in the contract's
+// words. The other contract CSV readers split cells the same way.
+
 use crate::measurement::{Origin, RadarMeasurement, ReadError, ReadErrorKind};
 use crate::text::{cells, comment_key_value, excerpt};
 use ascent_core::time::{format_gpst, parse_epoch};
@@ -83,9 +90,10 @@ pub fn read_radar_csv(
             Some(_) => rows.push((line, trimmed)),
         }
     }
-    let Some((header_line, columns)) = header else {
+    let Some((header_line, names)) = header else {
         return Err(err(0, ReadErrorKind::Header("no header line".into())));
     };
+    let columns: Vec<Column> = names.iter().map(|n| Column::of(n)).collect();
     let epoch = epoch.ok_or_else(|| err(header_line, ReadErrorKind::MissingEpoch))?;
     let source_name: Arc<str> = source.into();
     let measurements = rows
@@ -133,20 +141,45 @@ fn number(field: &str, cell: &str) -> Result<Option<f64>, ReadErrorKind> {
         })
 }
 
+/// A column of the header, resolved once so rows compare no names.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Column {
+    Time,
+    Station,
+    Range,
+    Azimuth,
+    Elevation,
+}
+
+impl Column {
+    fn of(name: &str) -> Self {
+        match name {
+            "time_s" => Self::Time,
+            "station" => Self::Station,
+            "range_m" => Self::Range,
+            "az_rad" => Self::Azimuth,
+            _ => Self::Elevation,
+        }
+    }
+
+    fn name(self) -> &'static str {
+        match self {
+            Self::Time => "time_s",
+            Self::Station => "station",
+            Self::Range => "range_m",
+            Self::Azimuth => "az_rad",
+            Self::Elevation => "el_rad",
+        }
+    }
+}
+
 fn parse_row(
     row: &str,
-    columns: &[&str],
+    columns: &[Column],
     epoch: Epoch,
     source_name: &Arc<str>,
     line: usize,
 ) -> Result<RadarMeasurement, ReadErrorKind> {
-    let values = cells(row);
-    if values.len() != columns.len() {
-        return Err(ReadErrorKind::CellCount {
-            expected: columns.len(),
-            found: values.len(),
-        });
-    }
     let mut m = RadarMeasurement {
         epoch,
         station: String::new(),
@@ -158,33 +191,45 @@ fn parse_row(
             line,
         },
     };
-    for (&column, &cell) in columns.iter().zip(&values) {
+    let mut found = 0;
+    for (k, cell) in row.split(',').map(str::trim).enumerate() {
+        found = k + 1;
+        let Some(&column) = columns.get(k) else {
+            continue; // counted, reported below
+        };
+        let field = column.name();
         match column {
-            "station" if cell.is_empty() => {
+            Column::Station if cell.is_empty() => {
                 return Err(ReadErrorKind::BadValue {
-                    field: "station".into(),
+                    field: field.into(),
                     reason: "empty".into(),
                 })
             }
-            "station" => m.station = cell.to_string(),
-            "time_s" => {
-                let t = number(column, cell)?.ok_or_else(|| ReadErrorKind::BadValue {
-                    field: column.into(),
+            Column::Station => m.station = cell.to_string(),
+            Column::Time => {
+                let t = number(field, cell)?.ok_or_else(|| ReadErrorKind::BadValue {
+                    field: field.into(),
                     reason: "empty".into(),
                 })?;
                 if t.is_nan() || t.abs() > MAX_ABS_TIME_S {
                     let reason = format!("{t} is not a finite time within ±{MAX_ABS_TIME_S} s");
                     return Err(ReadErrorKind::BadValue {
-                        field: column.into(),
+                        field: field.into(),
                         reason,
                     });
                 }
                 m.epoch = epoch + Duration::from_seconds(t);
             }
-            "range_m" => m.range_m = number(column, cell)?,
-            "az_rad" => m.az_rad = number(column, cell)?,
-            _ => m.el_rad = number(column, cell)?,
+            Column::Range => m.range_m = number(field, cell)?,
+            Column::Azimuth => m.az_rad = number(field, cell)?,
+            Column::Elevation => m.el_rad = number(field, cell)?,
         }
+    }
+    if found != columns.len() {
+        return Err(ReadErrorKind::CellCount {
+            expected: columns.len(),
+            found,
+        });
     }
     Ok(m)
 }
