@@ -85,7 +85,9 @@ fn encode_png(rgb: &[u8], size: (u32, u32)) -> Result<Vec<u8>, ReportError> {
         let mut enc = png::Encoder::new(&mut out, size.0, size.1);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        enc.set_compression(png::Compression::Best);
+        // Fast deflate: Best took 29 % of `ascent demo` (1.4 G of 4.9 G
+        // instructions) for files ≈ 15 % smaller.
+        enc.set_compression(png::Compression::Default);
         let mut writer = enc
             .write_header()
             .map_err(|e| plot_error(format!("PNG header: {e}")))?;

@@ -48,6 +48,7 @@ pub use crate::sweep::{sweep_figure, SweepLine, SweepSeries};
 pub use crate::table::summary_table;
 
 use ascent_track::TrackOutput;
+use rayon::prelude::*;
 use std::collections::BTreeSet;
 use std::path::{Path, PathBuf};
 
@@ -98,7 +99,17 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
     create_dir(&figures)?;
     let mut written = Written::default();
     let mut svgs = Vec::new();
-    for out in &set.outputs {
+    // Rasterising and encoding the PNGs is most of the report's time:
+    // one mode per core.
+    let pngs: Vec<Result<Vec<u8>, ReportError>> = set
+        .outputs
+        .par_iter()
+        .map(|out| {
+            let title = figure::deviation_title(&set.scenario, out.mode);
+            deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Png)
+        })
+        .collect();
+    for (out, png) in set.outputs.iter().zip(pngs) {
         let mode = out.mode.as_str();
         let path = dir.join(format!("deviations_{mode}.csv"));
         write_file(&path, deviations_csv(&out.deviations, set.truth).as_bytes())?;
@@ -128,8 +139,7 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
         written.files.push(path);
 
         let path = figures.join(format!("deviation_{mode}.png"));
-        let png = deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Png)
-            .map_err(|e| e.at(&path))?;
+        let png = png.map_err(|e| e.at(&path))?;
         write_file(&path, &png)?;
         written.files.push(path);
     }

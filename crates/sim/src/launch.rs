@@ -17,6 +17,7 @@ use ascent_track::{
 };
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
+use rayon::prelude::*;
 use std::sync::Arc;
 use thiserror::Error;
 
@@ -278,8 +279,9 @@ pub fn simulate_and_track(
 ) -> Result<(Prepared, Launch, Vec<TrackOutput>), LaunchError> {
     let prepared = Prepared::new(scenario)?;
     let launch = prepared.simulate(seed)?;
+    // The modes are independent: tracked side by side, in mode order.
     let outputs = modes
-        .iter()
+        .par_iter()
         .map(|&m| prepared.track(&launch, m, true))
         .collect::<Result<Vec<_>, _>>()?;
     Ok((prepared, launch, outputs))
