@@ -287,33 +287,27 @@ impl<const N: usize> Filter<N> {
         if !linearization_is_finite(&self.scratch) {
             return Err(RejectReason::NotFinite);
         }
-        let noise = match self.noise {
-            Some(cfg) => {
-                // The innovation differences and R as the channel gives them.
-                let p = prediction_variances(&self.p, &self.scratch);
-                slot.noise.record(&cfg, obs.epoch, &self.scratch, &p);
-                slot.noise.apply(&mut self.scratch);
-                Some(&slot.noise)
-            }
-            None => None,
-        };
+        if let Some(cfg) = self.noise {
+            // The innovation differences and R as the channel gives them.
+            let p = prediction_variances(&self.p, &self.scratch);
+            slot.noise.record(&cfg, obs.epoch, &self.scratch, &p);
+            slot.noise.apply(&mut self.scratch);
+        }
         let Some(bank) = &mut self.bank else {
             return Ok(());
         };
+        // Each member's linearization from the mixture's, to first order:
+        // ν_j = ν − H (x_j − x̂), H and R shared. The members sit within a
+        // few σ of the mixture, where the second-order term is ~|Δx|²/ρ
+        // (1e-7 m for GNSS, 1e-2 m for radar at 500 km: far below noise);
+        // the channel is linearized once instead of once per member.
         for j in 0..bank.k() {
+            let dx = bank.x[j] - self.x;
             let lin = &mut bank.lin[j];
-            *lin = Linearization::default();
-            channel
-                .linearize(obs, ctx, &bank.x[j], lin)
-                .map_err(RejectReason::Channel)?;
-            if !linearization_is_finite(lin) {
-                return Err(RejectReason::NotFinite);
-            }
-            if lin.dim != self.scratch.dim || lin.component != self.scratch.component {
-                return Err(RejectReason::BadDimension(lin.dim));
-            }
-            if let Some(noise) = noise {
-                noise.apply(lin);
+            *lin = self.scratch;
+            lin.innovation -= self.scratch.h * dx;
+            for r in self.scratch.dim..MAX_OBS_DIM {
+                lin.innovation[r] = 0.0;
             }
         }
         Ok(())
