@@ -92,9 +92,13 @@ enum Command {
         /// RINEX 3 navigation file.
         #[arg(long)]
         nav: Option<PathBuf>,
-        /// RINEX 3 observation file (C1C, D1C).
+        /// RINEX observation file (C1C, D1C; RINEX 2 or 3, Hatanaka or not).
         #[arg(long = "gnss-obs")]
         gnss_obs: Option<PathBuf>,
+        /// Precise orbits and clocks (SP3) for tight mode instead of the
+        /// broadcast ones (`--nav` still needed).
+        #[arg(long)]
+        sp3: Option<PathBuf>,
         /// Receiver solutions CSV.
         #[arg(long)]
         pvt: Option<PathBuf>,
@@ -295,6 +299,7 @@ fn main() -> ExitCode {
             radar,
             nav,
             gnss_obs,
+            sp3,
             pvt,
             epoch,
             mode,
@@ -308,6 +313,7 @@ fn main() -> ExitCode {
                 radar,
                 nav,
                 gnss_obs,
+                sp3,
                 pvt,
                 epoch: None,
                 reference,

@@ -7,6 +7,7 @@ use crate::run::{merge_by_time, track};
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
 use ascent_core::nominal::Nominal;
 use ascent_gnss::Broadcast;
+use ascent_gnss::Sp3Source;
 use ascent_radar::station::{read_stations_csv, Station};
 use hifitime::Epoch;
 use std::path::{Path, PathBuf};
@@ -24,8 +25,12 @@ pub struct FileInputs {
     pub radar: Vec<PathBuf>,
     /// RINEX 3 navigation (broadcast orbits for pseudoranges).
     pub nav: Option<PathBuf>,
-    /// RINEX 3 observations (C1C, D1C).
+    /// RINEX observations (C1C, D1C).
     pub gnss_obs: Option<PathBuf>,
+    /// Precise orbits and clocks (SP3-c/d) to use instead of the broadcast
+    /// ones in tight mode; `nav` still gives the GLONASS channels, the GPS
+    /// group delays and the Klobuchar coefficients.
+    pub sp3: Option<PathBuf>,
     /// Receiver solutions CSV.
     pub pvt: Option<PathBuf>,
     /// Overrides the files' epochs.
@@ -43,6 +48,7 @@ impl FileInputs {
         let one = [
             &self.nav,
             &self.gnss_obs,
+            &self.sp3,
             &self.pvt,
             &self.reference,
             &self.truth,
@@ -82,6 +88,13 @@ fn read(path: &Path) -> Result<String, ProcessError> {
 }
 
 /// A RINEX file as ASCII text (its standard's character set).
+/// The SP3 file's orbits and clocks, with what only the broadcast file has.
+fn precise_orbits(path: &Path, broadcast: &Broadcast) -> Result<Sp3Source, ProcessError> {
+    let sp3 = ascent_gnss::sp3::parse_sp3(&path.display().to_string(), &read_rinex(path)?)
+        .map_err(|e| ProcessError(e.to_string()))?;
+    Ok(Sp3Source::new(&sp3).with_broadcast_extras(broadcast))
+}
+
 fn read_rinex(path: &Path) -> Result<String, ProcessError> {
     ascent_gnss::text::read_path(path).map_err(|e| ProcessError(e.to_string()))
 }
@@ -129,8 +142,18 @@ pub fn process_files(
         Some(path) => {
             let nav = ascent_gnss::nav::parse_nav(&name(path), &read_rinex(path)?)
                 .map_err(|e| ProcessError(e.to_string()))?;
-            let b = Arc::new(Broadcast::new(&nav));
-            Some(receiver.setup(b.clone(), b.klobuchar()))
+            let b = Broadcast::new(&nav);
+            let klobuchar = b.klobuchar();
+            let source: Arc<dyn ascent_gnss::SatelliteSource> = match &inputs.sp3 {
+                Some(sp3) => Arc::new(precise_orbits(sp3, &b)?),
+                None => Arc::new(b),
+            };
+            Some(receiver.setup(source, klobuchar))
+        }
+        None if inputs.sp3.is_some() => {
+            return Err(ProcessError(
+                "--sp3 needs --nav too (GLONASS channels, GPS group delays, Klobuchar)".into(),
+            ))
         }
         None => None,
     };
