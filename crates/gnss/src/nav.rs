@@ -149,6 +149,35 @@ fn skip_continuation(lines: &mut Lines<'_>) {
     }
 }
 
+/// First column of the clock fields of a RINEX 3 record's first line and
+/// of the orbit fields of its other lines (RINEX 2: one less).
+pub(crate) const CLOCK_COLUMN_V3: usize = 23;
+/// See [`CLOCK_COLUMN_V3`].
+pub(crate) const ORBIT_COLUMN_V3: usize = 4;
+/// Width of a navigation field (D19.12).
+const FIELD_WIDTH: usize = 19;
+
+/// Reads `count` D19.12 fields of line `m` from column `start` into
+/// `fields` (blank: `None`); a line beyond 80 columns is an error.
+pub(crate) fn push_fields(
+    lines: &Lines<'_>,
+    m: usize,
+    line: &str,
+    fields: &mut Vec<Option<f64>>,
+    start: usize,
+    count: usize,
+    what: &'static str,
+) -> Result<(), GnssError> {
+    if line.len() > 80 {
+        return Err(lines.error(m, ErrorKind::Range("line longer than 80 columns".into())));
+    }
+    for k in 0..count {
+        let at = start + FIELD_WIDTH * k;
+        fields.push(real(col(line, at, at + FIELD_WIDTH), what).map_err(|e| lines.error(m, e))?);
+    }
+    Ok(())
+}
+
 fn read_record(
     lines: &mut Lines<'_>,
     n: usize,
@@ -166,25 +195,12 @@ fn read_record(
     ];
     let epoch = calendar(fields6, scale).map_err(|k| lines.error(n, k))?;
     let mut fields = Vec::with_capacity(31);
-    for k in 0..3 {
-        fields.push(
-            real(col(first, 23 + 19 * k, 42 + 19 * k), "clock field")
-                .map_err(|e| lines.error(n, e))?,
-        );
-    }
+    push_fields(lines, n, first, &mut fields, CLOCK_COLUMN_V3, 3, "clock field")?;
     while lines.peek().is_some_and(|l| l.starts_with(' ')) {
         let Some((m, line)) = lines.next_line() else {
             break;
         };
-        if line.len() > 80 {
-            return Err(lines.error(m, ErrorKind::Range("line longer than 80 columns".into())));
-        }
-        for k in 0..4 {
-            fields.push(
-                real(col(line, 4 + 19 * k, 23 + 19 * k), "orbit field")
-                    .map_err(|e| lines.error(m, e))?,
-            );
-        }
+        push_fields(lines, m, line, &mut fields, ORBIT_COLUMN_V3, 4, "orbit field")?;
     }
     Ok(RawRecord {
         line: n,

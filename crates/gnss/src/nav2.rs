@@ -13,9 +13,9 @@
 use crate::error::{ErrorKind, GnssError};
 use crate::glonass::GlonassEphemeris;
 use crate::gps::GpsEphemeris;
-use crate::nav::{NavData, RawRecord};
+use crate::nav::{push_fields, NavData, RawRecord, CLOCK_COLUMN_V3, ORBIT_COLUMN_V3};
 use crate::sat::{SatId, System};
-use crate::text::{calendar, col, int, real, Lines};
+use crate::text::{calendar, col, int, Lines};
 use hifitime::TimeScale;
 
 /// Lines per record (RINEX 2.11 tables A3 and A11).
@@ -69,19 +69,10 @@ fn record(
     ];
     let epoch = calendar(date, scale).map_err(|k| lines.error(n, k))?;
     let mut fields = Vec::with_capacity(3 + 4 * (count - 1));
-    for k in 0..3 {
-        let f = real(col(first, 22 + 19 * k, 41 + 19 * k), "clock field");
-        fields.push(f.map_err(|e| lines.error(n, e))?);
-    }
+    push_fields(lines, n, first, &mut fields, CLOCK_COLUMN_V3 - 1, 3, "clock field")?;
     for _ in 1..count {
         let (m, line) = lines.require("a navigation record")?;
-        if line.len() > 80 {
-            return Err(lines.error(m, ErrorKind::Range("line longer than 80 columns".into())));
-        }
-        for k in 0..4 {
-            let f = real(col(line, 3 + 19 * k, 22 + 19 * k), "orbit field");
-            fields.push(f.map_err(|e| lines.error(m, e))?);
-        }
+        push_fields(lines, m, line, &mut fields, ORBIT_COLUMN_V3 - 1, 4, "orbit field")?;
     }
     Ok(RawRecord {
         line: n,
