@@ -13,7 +13,7 @@ use crate::error::{ErrorKind, GnssError};
 use crate::glonass::GlonassEphemeris;
 use crate::gps::GpsEphemeris;
 use crate::sat::{SatId, System};
-use crate::text::{calendar, col, int, label, real, Lines};
+use crate::text::{calendar, col, columns, int, label, real, Lines};
 use hifitime::{Epoch, TimeScale};
 use std::collections::BTreeMap;
 use std::path::Path;
@@ -185,22 +185,34 @@ fn read_record(
     sat: SatId,
     scale: TimeScale,
 ) -> Result<RawRecord, GnssError> {
-    let fields6 = [
-        col(first, 4, 8),
-        col(first, 9, 11),
-        col(first, 12, 14),
-        col(first, 15, 17),
-        col(first, 18, 20),
-        col(first, 21, 23),
-    ];
+    let fields6 = columns(
+        first,
+        [(4, 8), (9, 11), (12, 14), (15, 17), (18, 20), (21, 23)],
+    );
     let epoch = calendar(fields6, scale).map_err(|k| lines.error(n, k))?;
     let mut fields = Vec::with_capacity(31);
-    push_fields(lines, n, first, &mut fields, CLOCK_COLUMN_V3, 3, "clock field")?;
+    push_fields(
+        lines,
+        n,
+        first,
+        &mut fields,
+        CLOCK_COLUMN_V3,
+        3,
+        "clock field",
+    )?;
     while lines.peek().is_some_and(|l| l.starts_with(' ')) {
         let Some((m, line)) = lines.next_line() else {
             break;
         };
-        push_fields(lines, m, line, &mut fields, ORBIT_COLUMN_V3, 4, "orbit field")?;
+        push_fields(
+            lines,
+            m,
+            line,
+            &mut fields,
+            ORBIT_COLUMN_V3,
+            4,
+            "orbit field",
+        )?;
     }
     Ok(RawRecord {
         line: n,

@@ -15,7 +15,7 @@ use crate::glonass::GlonassEphemeris;
 use crate::gps::GpsEphemeris;
 use crate::nav::{push_fields, NavData, RawRecord, CLOCK_COLUMN_V3, ORBIT_COLUMN_V3};
 use crate::sat::{SatId, System};
-use crate::text::{calendar, col, int, Lines};
+use crate::text::{calendar, col, columns, int, Lines};
 use hifitime::TimeScale;
 
 /// Lines per record (RINEX 2.11 tables A3 and A11).
@@ -59,20 +59,31 @@ fn record(
     };
     let yy = int(col(first, 2, 5), "year").map_err(|k| lines.error(n, k))?;
     let year = crate::obs2::full_year(yy).to_string();
-    let date = [
-        year.as_str(),
-        col(first, 5, 8),
-        col(first, 8, 11),
-        col(first, 11, 14),
-        col(first, 14, 17),
-        col(first, 17, 22),
-    ];
+    let [month, day, hour, minute, second] =
+        columns(first, [(5, 8), (8, 11), (11, 14), (14, 17), (17, 22)]);
+    let date = [year.as_str(), month, day, hour, minute, second];
     let epoch = calendar(date, scale).map_err(|k| lines.error(n, k))?;
     let mut fields = Vec::with_capacity(3 + 4 * (count - 1));
-    push_fields(lines, n, first, &mut fields, CLOCK_COLUMN_V3 - 1, 3, "clock field")?;
+    push_fields(
+        lines,
+        n,
+        first,
+        &mut fields,
+        CLOCK_COLUMN_V3 - 1,
+        3,
+        "clock field",
+    )?;
     for _ in 1..count {
         let (m, line) = lines.require("a navigation record")?;
-        push_fields(lines, m, line, &mut fields, ORBIT_COLUMN_V3 - 1, 4, "orbit field")?;
+        push_fields(
+            lines,
+            m,
+            line,
+            &mut fields,
+            ORBIT_COLUMN_V3 - 1,
+            4,
+            "orbit field",
+        )?;
     }
     Ok(RawRecord {
         line: n,

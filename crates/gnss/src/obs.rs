@@ -9,7 +9,7 @@
 
 use crate::error::{ErrorKind, GnssError};
 use crate::sat::{SatId, System};
-use crate::text::{calendar, col, int, real, Lines};
+use crate::text::{calendar, col, columns, int, real, Lines};
 use hifitime::{Epoch, TimeScale};
 use nalgebra::Vector3;
 use std::collections::BTreeMap;
@@ -170,14 +170,10 @@ impl Slots {
 }
 
 fn epoch_line(line: &str, scale: TimeScale) -> Result<(Epoch, u8, usize, Option<f64>), ErrorKind> {
-    let f = [
-        col(line, 2, 6),
-        col(line, 7, 9),
-        col(line, 10, 12),
-        col(line, 13, 15),
-        col(line, 16, 18),
-        col(line, 18, 29),
-    ];
+    let f = columns(
+        line,
+        [(2, 6), (7, 9), (10, 12), (13, 15), (16, 18), (18, 29)],
+    );
     let epoch = calendar(f, scale).map(ascent_core::time::to_gpst);
     let flag = int(col(line, 29, 32), "epoch flag")?;
     let count = int(col(line, 32, 35), "number of satellites")?;

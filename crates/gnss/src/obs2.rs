@@ -14,7 +14,7 @@
 use crate::error::{ErrorKind, GnssError};
 use crate::obs::{ObsEpoch, ObsHeader, SatObs, Slots};
 use crate::sat::{SatId, System};
-use crate::text::{calendar, col, int, label, real, Lines};
+use crate::text::{calendar, col, columns, int, label, real, Lines};
 use hifitime::TimeScale;
 
 /// Observation types per header line (`# / TYPES OF OBSERV`).
@@ -174,14 +174,7 @@ fn epoch_line(line: &str) -> Result<EpochHead<'_>, ErrorKind> {
         None
     };
     Ok(EpochHead {
-        date: [
-            col(line, 1, 3),
-            col(line, 4, 6),
-            col(line, 7, 9),
-            col(line, 10, 12),
-            col(line, 13, 15),
-            col(line, 15, 26),
-        ],
+        date: columns(line, [(1, 3), (4, 6), (7, 9), (10, 12), (13, 15), (15, 26)]),
         flag: flag as u8,
         count: count as usize,
         clock_offset_s,

@@ -84,6 +84,11 @@ pub fn col(line: &str, start: usize, end: usize) -> &str {
     line.get(start.min(end)..end).unwrap_or("")
 }
 
+/// Several columns of a line at once: the fields of a format's layout.
+pub fn columns<const K: usize>(line: &str, spans: [(usize, usize); K]) -> [&str; K] {
+    spans.map(|(start, end)| col(line, start, end))
+}
+
 /// Parses a Fortran-style real: blank is `None`; `D` exponents and a
 /// missing leading zero (`.999e+09`) are accepted; NaN and infinities are not.
 pub fn real(text: &str, field: &'static str) -> Result<Option<f64>, ErrorKind> {
