@@ -69,6 +69,12 @@ head_lines "$max" "$obs" >"$c/rinex_obs/obs_head.rnx"
 # The header and the first three epochs, and a gzip copy of it.
 awk '/^>/ {n++} n > 3 {exit} {print}' "$obs" >"$c/rinex_obs/obs_3_epochs.rnx"
 gzip -9c "$c/rinex_obs/obs_3_epochs.rnx" >"$c/rinex_obs/obs_3_epochs.rnx.gz"
+# RINEX 2, Hatanaka (CRINEX 1 and 3) and .Z forms (issue 20).
+cp "$td/gnss/hatanaka_sample.crx" "$td/gnss/14601736.18o" "$td/gnss/ac660270.18o.Z" "$c/rinex_obs/"
+head -n 400 "$td/gnss/york0440.first100.15d" >"$c/rinex_obs/york_head.15d"
+head_lines "$max" "$td/gnss/york0440.first100.15o" >"$c/rinex_obs/york_head.15o"
+head -n 80 "$td/gnss/p1462100.18g" >"$c/rinex_nav/glonass_v2_head.18g"
+head -n 120 "$td/gnss/brdc2800.15n" >"$c/rinex_nav/gps_v2_head.15n"
 awk '/^\*/ {n++} n > 2 {exit} {print} END {print "EOF"}' "$sp3" |
   sed '1s/^\(.\{32\}\).\{7\}/\1      2/' >"$c/sp3/sp3_2_epochs.sp3"
 gzip -9c "$c/sp3/sp3_2_epochs.sp3" >"$c/sp3/sp3_2_epochs.sp3.gz"

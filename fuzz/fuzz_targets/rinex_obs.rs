@@ -1,4 +1,4 @@
-//! RINEX 3 observation files, plain or gzip (`decode_bytes` then
+//! RINEX 2 and 3 observation files (Hatanaka or not), plain, gzip or .Z (`decode_bytes` then
 //! `parse_obs`; valid UTF-8 is also given as is), `ascent inspect`'s
 //! summary and the CLI's `load_obs` (pseudoranges and pseudorange-rates);
 //! the first epochs that read are solved for a position against the real
