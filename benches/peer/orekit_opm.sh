@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Orekit's CCSDS parser on the cutoff OPMs of `ascent demo` (issue 17).
+# Orekit's CCSDS parser on the cutoff OPMs and trajectory OEMs of `ascent demo` (issue 17).
 # Needs PyPI (orekit-jpype) and Java 17 the first time; not in CI.
 #   benches/peer/orekit_opm.sh
 set -euo pipefail
@@ -28,3 +28,4 @@ cargo build --release --quiet -p ascent-cli
 rm -rf "$work/run"
 "$root/target/release/ascent" demo --out "$work/run" > /dev/null
 "$work/venv/bin/python" "$root/benches/peer/orekit_opm.py" "$work/data" "$work/run"
+"$work/venv/bin/python" "$root/benches/peer/orekit_oem.py" "$work/data" "$work/run"

@@ -128,6 +128,12 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
             let path = dir.join(format!("cutoff_{mode}.opm"));
             write_file(&path, cutoff_opm(state).as_bytes())?;
             written.files.push(path);
+            let liftoff = hifitime::Epoch::from_tai_seconds(state.epoch_tai_s - out.cutoff.t_s);
+            if let Some(text) = trajectory_oem(&out.trajectory, liftoff) {
+                let path = dir.join(format!("trajectory_{mode}.oem"));
+                write_file(&path, text.as_bytes())?;
+                written.files.push(path);
+            }
         }
 
         let title = figure::deviation_title(&set.scenario, out.mode);
@@ -159,6 +165,39 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
 }
 
 /// The estimate at the orbit epoch with its covariance, as a CCSDS OPM.
+/// Spacing of the OEM's lines, s: the trajectory rows follow every
+/// measurement epoch; an ephemeris at 1 Hz keeps its file small.
+const OEM_STEP_S: f64 = 1.0;
+const OEM_SLACK_S: f64 = 1e-3;
+
+/// The estimated trajectory as a CCSDS OEM with its covariance, a line
+/// per second (`liftoff` turns seconds from lift-off into epochs; it is
+/// also the creation date, so the file does not change from run to run).
+fn trajectory_oem(
+    rows: &[ascent_track::records::TrajectoryRow],
+    liftoff: hifitime::Epoch,
+) -> Option<String> {
+    let mut next_s = f64::NEG_INFINITY;
+    let lines: Vec<ascent_orbit::oem::OemLine> = rows
+        .iter()
+        .filter(|r| {
+            // A millisecond of slack: receiver epochs drift by ns per second.
+            let keep = r.t_s >= next_s - OEM_SLACK_S;
+            if keep {
+                next_s = r.t_s + OEM_STEP_S;
+            }
+            keep
+        })
+        .map(|r| ascent_orbit::oem::OemLine {
+            epoch: liftoff + hifitime::Duration::from_seconds(r.t_s),
+            r_m: [r.x_m, r.y_m, r.z_m].into(),
+            v_mps: [r.vx_mps, r.vy_mps, r.vz_mps].into(),
+            covariance: r.covariance_ecef,
+        })
+        .collect();
+    ascent_orbit::oem::write_oem("LAUNCHER", liftoff, &lines)
+}
+
 fn cutoff_opm(s: &ascent_track::records::CutoffState) -> String {
     let epoch = hifitime::Epoch::from_tai_seconds(s.epoch_tai_s);
     ascent_orbit::opm::write_opm_with_covariance(

@@ -107,6 +107,10 @@ pub struct TrajectoryRow {
     /// Probability of the manoeuvring mode of the multiple-model bank
     /// (0 without a bank).
     pub p_manoeuvre: f64,
+    /// Covariance of (x, y, z, vx, vy, vz), ECEF, m² … m²/s² (for the OEM;
+    /// not in the CSV).
+    #[serde(skip)]
+    pub covariance_ecef: [[f64; 6]; 6],
 }
 
 /// How a measurement ended.

@@ -137,6 +137,7 @@ pub fn trajectory_row<const N: usize>(
         p_manoeuvre: filter
             .model_probabilities()
             .map_or(0.0, |mu| mu[1..].iter().sum()),
+        covariance_ecef: std::array::from_fn(|i| std::array::from_fn(|j| p[(i, j)])),
     }
 }
 
