@@ -240,6 +240,18 @@ fn demo_writes_the_whole_report_set() {
             .as_f64()
             .unwrap();
         assert!((trace_m2.sqrt() / sigma_m - 1.0).abs() < 1e-12, "{mode}");
+        // The trajectory OEM: a line and a covariance per second of flight,
+        // the last at the cutoff (Orekit's parser: benches/peer/orekit_oem.py).
+        let oem = std::fs::read_to_string(dir.join(format!("trajectory_{mode}.oem"))).unwrap();
+        assert!(oem.starts_with("CCSDS_OEM_VERS = 2.0\n"));
+        let lines = oem.lines().filter(|l| l.starts_with("2020-")).count();
+        let covariances = oem.matches("\nEPOCH = ").count();
+        let cutoff_s = summary["modes"][mode]["cutoff"]["t_s"].as_f64().unwrap();
+        assert_eq!(lines, covariances, "{mode}");
+        assert!(
+            lines as f64 > 0.45 * cutoff_s && lines as f64 <= cutoff_s + 1.0,
+            "{mode}: {lines}"
+        );
     }
     std::fs::remove_dir_all(&dir).ok();
 }
