@@ -134,6 +134,42 @@ pub fn trajectory_csv(rows: &[TrajectoryRow]) -> String {
     out
 }
 
+/// The columns of `clock_<mode>.csv`.
+pub const CLOCK_COLUMNS: [&str; 7] = [
+    "t_s",
+    "clock_bias_m",
+    "sigma_clock_bias_m",
+    "clock_drift_mps",
+    "sigma_clock_drift_mps",
+    "glonass_offset_m",
+    "sigma_glonass_offset_m",
+];
+
+/// The text of `clock_<mode>.csv`: the receiver clock estimate of every
+/// trajectory row that has one (tight mode), or `None` when none has.
+pub fn clock_csv(rows: &[TrajectoryRow]) -> Option<String> {
+    let mut out = CLOCK_COLUMNS.join(",");
+    out.push('\n');
+    let mut any = false;
+    for (t_s, c) in rows.iter().filter_map(|r| r.clock.map(|c| (r.t_s, c))) {
+        any = true;
+        num(&mut out, t_s);
+        for v in [c.bias_m.0, c.bias_m.1, c.drift_mps.0, c.drift_mps.1] {
+            out.push(',');
+            num(&mut out, v);
+        }
+        for v in [
+            c.glonass_offset_m.map(|g| g.0),
+            c.glonass_offset_m.map(|g| g.1),
+        ] {
+            out.push(',');
+            opt(&mut out, v);
+        }
+        out.push('\n');
+    }
+    any.then_some(out)
+}
+
 /// The header of `measurements_<mode>.csv`: `t_s,channel,kind,disposition,
 /// reason,origin,nu1..nu6,sigma1..sigma6,nis,gross,recovery`.
 pub fn measurements_header() -> String {

@@ -36,8 +36,8 @@ pub mod synthetic;
 mod table;
 
 pub use crate::csv::{
-    deviations_csv, measurements_csv, measurements_header, trajectory_csv, DEVIATION_COLUMNS,
-    MAX_COMPONENTS, TRAJECTORY_COLUMNS, TRUTH_COLUMNS,
+    clock_csv, deviations_csv, measurements_csv, measurements_header, trajectory_csv,
+    CLOCK_COLUMNS, DEVIATION_COLUMNS, MAX_COMPONENTS, TRAJECTORY_COLUMNS, TRUTH_COLUMNS,
 };
 pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
@@ -118,6 +118,12 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
         let path = dir.join(format!("trajectory_{mode}.csv"));
         write_file(&path, trajectory_csv(&out.trajectory).as_bytes())?;
         written.files.push(path);
+
+        if let Some(text) = clock_csv(&out.trajectory) {
+            let path = dir.join(format!("clock_{mode}.csv"));
+            write_file(&path, text.as_bytes())?;
+            written.files.push(path);
+        }
 
         let path = dir.join(format!("measurements_{mode}.csv"));
         let text = measurements_csv(&out.measurements).map_err(|e| e.at(&path))?;

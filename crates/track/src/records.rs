@@ -111,6 +111,22 @@ pub struct TrajectoryRow {
     /// not in the CSV).
     #[serde(skip)]
     pub covariance_ecef: [[f64; 6]; 6],
+    /// The receiver clock estimate, when the state has one (tight mode;
+    /// written as `clock_<mode>.csv`).
+    #[serde(skip)]
+    pub clock: Option<ClockEstimate>,
+}
+
+/// A receiver clock estimate: bias c·δt (m), drift c·δṫ (m/s) and, with
+/// GLONASS, the GLONASS−GPS offset (m), each with its 1σ.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct ClockEstimate {
+    /// Clock bias and its σ, m.
+    pub bias_m: (f64, f64),
+    /// Clock drift and its σ, m/s.
+    pub drift_mps: (f64, f64),
+    /// GLONASS−GPS time offset and its σ, m (GLONASS in use only).
+    pub glonass_offset_m: Option<(f64, f64)>,
 }
 
 /// How a measurement ended.

@@ -2,7 +2,9 @@
 //! its σ, the ECEF trajectory, NEES against the truth, and the cutoff
 //! state with the first orbit.
 
-use crate::records::{CutoffState, CutoffSummary, DeviationRow, OrbitSummary, TrajectoryRow};
+use crate::records::{
+    ClockEstimate, CutoffState, CutoffSummary, DeviationRow, OrbitSummary, TrajectoryRow,
+};
 use crate::TrackError;
 use ascent_core::earth::WGS84;
 use ascent_core::nominal::{Nominal, OutsideNominal};
@@ -138,7 +140,23 @@ pub fn trajectory_row<const N: usize>(
             .model_probabilities()
             .map_or(0.0, |mu| mu[1..].iter().sum()),
         covariance_ecef: std::array::from_fn(|i| std::array::from_fn(|j| p[(i, j)])),
+        clock: clock_estimate(filter),
     }
+}
+
+/// The clock states of the filter, if its layout has them.
+fn clock_estimate<const N: usize>(filter: &Filter<N>) -> Option<ClockEstimate> {
+    let (x, p) = (filter.state(), filter.covariance());
+    let layout = filter.layout();
+    let at = |i: Option<usize>| {
+        i.filter(|&i| i < N)
+            .map(|i| (x[i], p[(i, i)].max(0.0).sqrt()))
+    };
+    Some(ClockEstimate {
+        bias_m: at(layout.clock_bias())?,
+        drift_mps: at(layout.clock_drift())?,
+        glonass_offset_m: at(layout.glonass_offset()),
+    })
 }
 
 /// The state at the orbit epoch `t_s`: accuracy against the truth, and the
