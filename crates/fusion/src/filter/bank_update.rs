@@ -1,7 +1,8 @@
 //! The measurement update of a multiple-model bank: every member is
-//! linearized and prepared at its own estimate, the gate tests the
-//! mixture, and a used measurement updates every member and re-weighs them
-//! by their likelihoods.
+//! prepared with its own innovation (the mixture's linearization moved to
+//! the member's estimate to first order, see `Filter::linearize`), the
+//! gate tests the mixture, and a used measurement updates every member and
+//! re-weighs them by their likelihoods.
 
 use super::Filter;
 use crate::channel::MAX_OBS_DIM;
