@@ -7,7 +7,7 @@
 //! [`ascent_radar::calibration`]; this module reads the folders.
 
 use crate::files::load_radar;
-use crate::process::ProcessError;
+use crate::process::{read, ProcessError};
 use crate::truth_csv::read_truth;
 use crate::Payload;
 use ascent_core::nominal::Nominal;
@@ -178,8 +178,4 @@ fn merge_stations(
 
 fn name(p: &Path) -> String {
     p.display().to_string()
-}
-
-fn read(path: &Path) -> Result<String, ProcessError> {
-    ascent_io::text::read_utf8(path).map_err(|e| ProcessError(format!("{}: {e}", path.display())))
 }

@@ -77,7 +77,7 @@ pub struct Processed {
 
 /// A contract file (CSV, CCSDS) as UTF-8 text: station names may be in
 /// any script; bytes that are not UTF-8 are an error at their line.
-fn read(path: &Path) -> Result<String, ProcessError> {
+pub(crate) fn read(path: &Path) -> Result<String, ProcessError> {
     ascent_io::text::read_utf8(path).map_err(|e| match e {
         ascent_io::text::TextError::NotUtf8 { line, byte } => ProcessError(format!(
             "{}:{line}: not UTF-8 text (byte {byte:#04x})",
