@@ -250,7 +250,7 @@ enum Command {
         /// Step, s.
         #[arg(long)]
         step: f64,
-        /// Satellites, e.g. `G05,R12` (default: all GPS and GLONASS).
+        /// Satellites, e.g. `G05,R12,E11` (default: every one in the file).
         #[arg(long)]
         sats: Option<String>,
     },

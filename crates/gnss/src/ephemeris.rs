@@ -2,6 +2,7 @@
 //! instant: the newest healthy record whose validity interval covers it.
 
 use crate::error::EphemerisError;
+use crate::galileo::{GalileoEphemeris, GalileoMessage};
 use crate::glonass::GlonassEphemeris;
 use crate::gps::GpsEphemeris;
 use crate::nav::{Klobuchar, NavData};
@@ -28,13 +29,15 @@ pub trait SatelliteSource: Send + Sync {
     }
 }
 
-/// One broadcast record of either kind.
+/// One broadcast record of any kind.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub enum Record {
     /// A GPS LNAV record.
     Gps(GpsEphemeris),
     /// A GLONASS record.
     Glonass(GlonassEphemeris),
+    /// A Galileo I/NAV or F/NAV record.
+    Galileo(GalileoEphemeris),
 }
 
 impl Record {
@@ -43,7 +46,19 @@ impl Record {
         match self {
             Self::Gps(e) => e.reference(),
             Self::Glonass(e) => e.reference(),
+            Self::Galileo(e) => e.reference(),
         }
+    }
+
+    /// Order of records of one satellite: by reference time, and at equal
+    /// times the preferred message last (Galileo I/NAV after F/NAV), so
+    /// that [`Broadcast::select`], which takes the last valid, prefers it.
+    fn order(&self) -> (Epoch, u8) {
+        let rank = match self {
+            Self::Galileo(e) => u8::from(e.message() == GalileoMessage::INav),
+            _ => 0,
+        };
+        (self.reference(), rank)
     }
 
     /// Whether the record may be used at `t`.
@@ -51,6 +66,7 @@ impl Record {
         match self {
             Self::Gps(e) => e.is_valid_at(t),
             Self::Glonass(e) => e.is_valid_at(t),
+            Self::Galileo(e) => e.is_valid_at(t),
         }
     }
 
@@ -59,11 +75,12 @@ impl Record {
         match self {
             Self::Gps(e) => e.state_at(t),
             Self::Glonass(e) => e.state_at(t),
+            Self::Galileo(e) => e.state_at(t),
         }
     }
 }
 
-/// Broadcast ephemerides of GPS and GLONASS, by satellite.
+/// Broadcast ephemerides of GPS, GLONASS and Galileo, by satellite.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Broadcast {
     records: BTreeMap<SatId, Vec<Record>>,
@@ -88,8 +105,14 @@ impl Broadcast {
                 .push(Record::Glonass(*e));
             b.channels.insert(e.sat, e.channel);
         }
+        for e in &nav.galileo {
+            b.records
+                .entry(e.sat)
+                .or_default()
+                .push(Record::Galileo(*e));
+        }
         for list in b.records.values_mut() {
-            list.sort_by_key(|r| r.reference());
+            list.sort_by_key(Record::order);
         }
         b
     }

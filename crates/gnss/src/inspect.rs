@@ -24,6 +24,10 @@ pub(crate) fn nav(file: &str, text: &str) -> Result<FileSummary, GnssError> {
             nav.glonass.len(),
             count_sats(nav.glonass.iter().map(|e| &e.sat)),
         ),
+        galileo: (
+            nav.galileo.len(),
+            count_sats(nav.galileo.iter().map(|e| &e.sat)),
+        ),
         skipped,
         span: b.span(),
         klobuchar: nav.header.klobuchar.is_some(),

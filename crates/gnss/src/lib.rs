@@ -1,9 +1,10 @@
 //! # ascent-gnss
 //!
-//! GPS and GLONASS for Ascent: readers for RINEX 3 navigation
+//! GPS, GLONASS and Galileo for Ascent: readers for RINEX navigation
 //! ([`nav`]) and observation ([`obs`]) files and SP3-c/d precise orbits
 //! ([`sp3`]); broadcast orbits and clocks ([`gps`] by IS-GPS-200,
-//! [`glonass`] by the GLONASS ICD, chosen per instant by [`ephemeris`]).
+//! [`galileo`] by the Galileo OS SIS ICD, both on [`kepler`], [`glonass`]
+//! by the GLONASS ICD, chosen per instant by [`ephemeris`]).
 //!
 //! Every reader returns a [`GnssError`] naming `file:line` for bad input;
 //! none panics. Receiver models are in [`model`], single-point positioning
@@ -28,9 +29,11 @@ pub mod channels;
 pub mod crinex;
 pub mod ephemeris;
 pub mod error;
+pub mod galileo;
 pub mod glonass;
 pub mod gps;
 mod inspect;
+pub mod kepler;
 pub mod model;
 pub mod nav;
 pub mod nav2;

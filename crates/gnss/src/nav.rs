@@ -1,15 +1,17 @@
-//! RINEX 3 navigation files (3.00–3.05; RINEX 2 in [`crate::nav2`]): GPS LNAV and GLONASS records are
-//! kept; records of other systems are skipped whole; mixed files are fine.
+//! RINEX 3 navigation files (3.00–3.05; RINEX 2 in [`crate::nav2`]): GPS
+//! LNAV, GLONASS and Galileo records are kept; records of other systems
+//! are skipped whole; mixed files are fine.
 //!
 //! Records are split on layout, not on a per-version line count: a record
 //! starts with a satellite id in column 1 and goes on with lines that start
-//! with blanks. GPS records must have 8 lines, GLONASS 4 (≤ 3.04) or 5
-//! (3.05, with the extra status line).
+//! with blanks. GPS and Galileo records must have 8 lines, GLONASS 4
+//! (≤ 3.04) or 5 (3.05, with the extra status line).
 
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
 use crate::error::{ErrorKind, GnssError};
+use crate::galileo::GalileoEphemeris;
 use crate::glonass::GlonassEphemeris;
 use crate::gps::GpsEphemeris;
 use crate::sat::{SatId, System};
@@ -49,6 +51,8 @@ pub struct NavData {
     pub gps: Vec<GpsEphemeris>,
     /// GLONASS ephemerides, in file order.
     pub glonass: Vec<GlonassEphemeris>,
+    /// Galileo ephemerides (I/NAV and F/NAV), in file order.
+    pub galileo: Vec<GalileoEphemeris>,
     /// Records skipped, by system.
     pub skipped: BTreeMap<System, usize>,
 }
@@ -127,6 +131,10 @@ pub fn parse_nav(file: &str, text: &str) -> Result<NavData, GnssError> {
                 let raw = read_record(&mut lines, n, line, sat, TimeScale::UTC)?;
                 data.glonass.push(GlonassEphemeris::from_raw(&raw, file)?);
             }
+            System::Galileo => {
+                let raw = read_record(&mut lines, n, line, sat, TimeScale::GST)?;
+                data.galileo.push(GalileoEphemeris::from_raw(&raw, file)?);
+            }
             other => {
                 skip_continuation(&mut lines);
                 *data.skipped.entry(other).or_default() += 1;
@@ -137,7 +145,8 @@ pub fn parse_nav(file: &str, text: &str) -> Result<NavData, GnssError> {
 }
 
 fn finish(lines: &Lines<'_>, data: NavData) -> Result<NavData, GnssError> {
-    if data.gps.is_empty() && data.glonass.is_empty() && data.skipped.is_empty() {
+    let kept = data.gps.len() + data.glonass.len() + data.galileo.len();
+    if kept == 0 && data.skipped.is_empty() {
         return Err(lines.error(lines.line(), ErrorKind::NoRecords("navigation records")));
     }
     Ok(data)

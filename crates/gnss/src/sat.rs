@@ -79,6 +79,14 @@ impl SatId {
         }
     }
 
+    /// A Galileo satellite.
+    pub const fn galileo(prn: u8) -> Self {
+        Self {
+            system: System::Galileo,
+            prn,
+        }
+    }
+
     /// Parses `G05`, `R 5` or `G5` (three characters at most, trimmed).
     pub fn parse(text: &str) -> Option<Self> {
         let mut chars = text.chars();

@@ -51,10 +51,10 @@ pub fn parse_sat_list(text: &str) -> Result<Vec<SatId>, EphemerisCsvError> {
         .filter(|s| !s.is_empty())
         .map(|s| {
             SatId::parse(s)
-                .filter(|id| matches!(id.system, System::Gps | System::Glonass))
+                .filter(|id| matches!(id.system, System::Gps | System::Glonass | System::Galileo))
                 .ok_or_else(|| {
                     EphemerisCsvError::Request(format!(
-                        "bad satellite {s:?} (want G01..G32, R01..R24)"
+                        "bad satellite {s:?} (want G01..G32, R01..R24, E01..E36)"
                     ))
                 })
         })
@@ -119,6 +119,8 @@ pub enum FileSummary {
         gps: (usize, usize),
         /// GLONASS records and satellites.
         glonass: (usize, usize),
+        /// Galileo records (I/NAV and F/NAV) and satellites.
+        galileo: (usize, usize),
         /// Records skipped, as `E 1602, C 357`.
         skipped: String,
         /// First and last reference times.
@@ -166,10 +168,10 @@ fn span(first: Option<Epoch>, last: Option<Epoch>) -> String {
 impl fmt::Display for FileSummary {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {
-            Self::Nav { version, gps, glonass, skipped, span: s, klobuchar } => write!(
+            Self::Nav { version, gps, glonass, galileo, skipped, span: s, klobuchar } => write!(
                 f,
-                "RINEX {version:.2} navigation: {} GPS records ({} satellites), {} GLONASS records ({} satellites); skipped: {}; reference times {}; Klobuchar: {}",
-                gps.0, gps.1, glonass.0, glonass.1, if skipped.is_empty() { "none" } else { skipped },
+                "RINEX {version:.2} navigation: {} GPS records ({} satellites), {} GLONASS records ({} satellites), {} Galileo records ({} satellites); skipped: {}; reference times {}; Klobuchar: {}",
+                gps.0, gps.1, glonass.0, glonass.1, galileo.0, galileo.1, if skipped.is_empty() { "none" } else { skipped },
                 span(s.map(|x| x.0), s.map(|x| x.1)), if *klobuchar { "yes" } else { "no" }
             ),
             Self::Obs { version, marker, epochs, c1c, d1c, glonass_channels } => write!(

@@ -14,7 +14,7 @@ use ascent_fusion::{Channel, ChannelError, Context, Linearization, Observation};
 use ascent_gnss::channels::{PseudorangeChannel, PseudorangeRateChannel, PvtChannel};
 use ascent_gnss::model::Corrections;
 use ascent_gnss::nav::read_nav;
-use ascent_gnss::{Broadcast, SatId, SatelliteSource};
+use ascent_gnss::{Broadcast, SatId, SatelliteSource, System};
 use common::*;
 use hifitime::{Duration, Epoch};
 use nalgebra::{SVector, Vector3};
@@ -112,7 +112,10 @@ fn tight_channels_h_matches_finite_differences() {
         klobuchar: b.klobuchar(),
         troposphere: true,
     };
-    let sats: Vec<SatId> = b.sats().filter(|s| b.sat_state(*s, t).is_ok()).collect();
+    // The tight channels model GPS and GLONASS.
+    let sats: Vec<SatId> = (b.sats())
+        .filter(|s| matches!(s.system, System::Gps | System::Glonass) && b.sat_state(*s, t).is_ok())
+        .collect();
     assert!(sats.len() > 15);
     let steps = [
         100.0, 100.0, 100.0, 1000.0, 1000.0, 1000.0, 1.0, 1.0, 1.0, 100.0, 1.0, 1.0, 100.0, 100.0,

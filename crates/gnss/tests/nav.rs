@@ -14,7 +14,8 @@ fn counts_per_system_match_the_readme() {
     assert_eq!(nav.header.version, 3.05);
     assert_eq!(nav.gps.len(), 257);
     assert_eq!(nav.glonass.len(), 510);
-    assert_eq!(nav.skipped.get(&System::Galileo), Some(&1602));
+    assert_eq!(nav.galileo.len(), 1602);
+    assert_eq!(nav.skipped.get(&System::Galileo), None);
     assert_eq!(nav.skipped.get(&System::Beidou), Some(&357));
     assert_eq!(nav.skipped.get(&System::Qzss), Some(&15));
     assert_eq!(nav.skipped.get(&System::Sbas), Some(&2130));
@@ -37,13 +38,13 @@ fn values_of_one_record_of_each_kind() {
     let g = nav
         .gps
         .iter()
-        .find(|e| e.sat == SatId::gps(1) && e.toe_sow_s == 360_000.0)
+        .find(|e| e.sat == SatId::gps(1) && e.orbit.toe_sow_s == 360_000.0)
         .unwrap();
     assert_eq!(g.af0_s, 1.604342833161e-05);
-    assert_eq!(g.sqrt_a_sqrtm, 5.153707128525e+03);
+    assert_eq!(g.orbit.sqrt_a_sqrtm, 5.153707128525e+03);
     assert_eq!(g.tgd_s, 5.122274160385e-09);
     assert_eq!(
-        ascent_core::time::format_gpst(g.toe),
+        ascent_core::time::format_gpst(g.orbit.toe),
         "2020-06-25T04:00:00 GPST"
     );
     // R01 2020 06 24 23 15 00 UTC: x = 1.090894238281e+04 km, tb in UTC.
@@ -55,6 +56,34 @@ fn values_of_one_record_of_each_kind() {
         ascent_core::time::format_gpst(r.tb),
         "2020-06-24T23:15:18 GPST"
     );
+}
+
+/// E01 2020 06 24 23 30 00 comes twice, as F/NAV (data sources 258) and
+/// as I/NAV (517); each E1 user takes the BGD of its clock's pair.
+#[test]
+fn galileo_records_keep_their_message_and_group_delay() {
+    use ascent_gnss::galileo::GalileoMessage;
+    let nav = read_nav(&data(NAV)).unwrap();
+    assert_eq!(nav.galileo.len(), 1602);
+    let e01: Vec<_> = nav.galileo.iter().take(2).collect();
+    assert!(e01.iter().all(|e| e.sat == SatId::galileo(1)));
+    let (f, i) = (e01[0], e01[1]);
+    assert_eq!(
+        (f.message(), i.message()),
+        (GalileoMessage::FNav, GalileoMessage::INav)
+    );
+    assert_eq!(f.af0_s, -8.846927667037e-04);
+    assert_eq!(i.af0_s, -8.846933487803e-04);
+    assert_eq!(i.orbit.sqrt_a_sqrtm, 5.440602037430e+03);
+    assert_eq!((f.data_sources, i.data_sources), (258, 517));
+    assert_eq!(f.e1_group_delay_s(), -1.862645149231e-09);
+    assert_eq!(i.e1_group_delay_s(), -2.095475792885e-09);
+    assert_eq!(i.sisa_m, 3.12);
+    assert_eq!(
+        ascent_core::time::format_gpst(i.orbit.toe),
+        "2020-06-24T23:30:00 GPST"
+    );
+    assert!(i.is_valid_at(i.orbit.toe) && f.is_valid_at(i.orbit.toe));
 }
 
 /// RINEX ≤ 3.04 GLONASS records have 4 lines: drop every 5th line and say 3.04.

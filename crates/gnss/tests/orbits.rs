@@ -78,7 +78,7 @@ fn week_rollover() {
     let nav = parse_nav("rolled.rnx", &rolled).unwrap();
     assert_eq!(nav.gps.len(), full.gps.len());
     for (a, b) in nav.gps.iter().zip(&full.gps) {
-        assert_eq!(a.toe, b.toe, "{}", a.sat);
+        assert_eq!(a.orbit.toe, b.orbit.toe, "{}", a.sat);
     }
 }
 

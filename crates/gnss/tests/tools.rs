@@ -88,7 +88,8 @@ fn bad_requests_are_errors() {
     };
     assert!(write_ephemeris_csv(&b, &req, &mut sink).is_err());
     assert!(parse_sat_list("G05,X99").is_err());
-    assert!(parse_sat_list("E05").is_err());
+    assert!(parse_sat_list("C05").is_err());
+    assert_eq!(parse_sat_list("E05").unwrap(), [ascent_gnss::SatId::galileo(5)]);
     // Outside the file: a header and no rows.
     let far = parse_epoch("2021-01-01T00:00:00 GPST").unwrap();
     let req = EphemerisRequest {
@@ -110,12 +111,13 @@ fn inspect_recognises_the_shared_files() {
             FileSummary::Nav {
                 gps: (257, 31),
                 glonass: (510, 23),
+                galileo: (1602, 24),
                 ..
             }
         ),
         "{s}"
     );
-    assert!(s.contains("E 1602") && s.contains("S 2130"), "{s}");
+    assert!(!s.contains("E 1602") && s.contains("S 2130"), "{s}");
     let obs = inspect_path(&data(OBS)).unwrap();
     assert!(
         matches!(

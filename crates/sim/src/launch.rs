@@ -134,7 +134,10 @@ impl Prepared {
             at(last_s + SKY_TABLE_MARGIN_S),
         );
         let step_s = ascent_gnss::table::DEFAULT_STEP_S;
-        let sats: Vec<_> = gnss.broadcast.sats().collect();
+        let systems = scenario.gnss.system_list();
+        let sats: Vec<_> = (gnss.broadcast.sats())
+            .filter(|s| systems.contains(&s.system))
+            .collect();
         let truth_sats = Arc::new(SatelliteTable::new(
             gnss.precise.clone(),
             sats.iter().copied(),
