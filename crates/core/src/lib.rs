@@ -25,3 +25,11 @@ pub mod nominal;
 mod nominal_csv;
 pub mod place;
 pub mod time;
+
+// The crates this one's public types are made of, so that a user of this
+// crate needs no version of them of their own (docs/guide.md, "From another
+// workspace").
+#[doc(no_inline)]
+pub use hifitime;
+#[doc(no_inline)]
+pub use nalgebra;

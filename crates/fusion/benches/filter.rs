@@ -129,7 +129,7 @@ fn update_3_components(bencher: Bencher) {
     let nominal = nominal();
     let layout = StateLayout::PVA_CLOCK;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let (mut f, a, _) = filter();
@@ -143,7 +143,7 @@ fn update_scalar(bencher: Bencher) {
     let nominal = nominal();
     let layout = StateLayout::PVA_CLOCK;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let (mut f, _, b) = filter();

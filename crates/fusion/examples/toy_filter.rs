@@ -1,25 +1,22 @@
-//! A small filter on a toy channel: a 9-state deviation (position, velocity,
-//! acceleration in SSK) tracked from noisy position fixes at 1 Hz, with a
-//! few gross errors; prints each disposition that is not a plain use, the
-//! channel statistics, and the smoothed start of the run.
+//! A small filter on a toy channel: a 9-state absolute state (position,
+//! velocity, acceleration; no nominal trajectory) tracked from noisy
+//! position fixes at 1 Hz, with a few gross errors; prints each
+//! disposition that is not a plain use, the channel statistics, and the
+//! smoothed start of the run.
 //!
 //! Run: `cargo run -p ascent-fusion --example toy_filter`.
 
-use ascent_core::frames::LaunchSite;
-use ascent_core::geodetic::Geodetic;
-use ascent_core::hermite::Node;
-use ascent_core::nominal::Nominal;
+use ascent_fusion::hifitime::{Duration, Epoch};
+use ascent_fusion::nalgebra::{SMatrix, SVector, Vector3};
 use ascent_fusion::state::{StateLayout, POS};
 use ascent_fusion::{
     Channel, ChannelError, Context, Filter, GateConfig, Kinematics, Linearization, Observation,
     ProcessModel, Smoother,
 };
-use hifitime::{Duration, Epoch};
-use nalgebra::{SMatrix, SVector, Vector3};
 
 const N: usize = 9;
 
-/// A position fix of the deviation itself: z = δr + η.
+/// A position fix: z = r + η.
 struct PositionFix {
     sigma_m: f64,
 }
@@ -49,23 +46,8 @@ impl Channel<N> for PositionFix {
 
 fn main() -> Result<(), Box<dyn std::error::Error>> {
     let liftoff = Epoch::from_gregorian_utc_at_midnight(2025, 6, 1);
-    let site = LaunchSite {
-        geodetic: Geodetic::from_degrees(45.92, 63.34, 90.0),
-        azimuth_rad: 1.0,
-        liftoff,
-    };
-    let node = |t_s: f64| Node {
-        t_s,
-        r_m: Vector3::zeros(),
-        v_mps: Vector3::zeros(),
-        a_mps2: None,
-    };
-    let nominal = Nominal::from_ssk_nodes(site, vec![node(0.0), node(600.0)])?;
     let layout = StateLayout::PVA;
-    let ctx = Context {
-        nominal: &nominal,
-        layout: &layout,
-    };
+    let ctx = Context::new(&layout);
 
     let model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
         tau_s: 30.0,
@@ -81,7 +63,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         GateConfig::default(),
     )?;
 
-    // The "real" deviation: a constant 0.05 m/s² push along X from rest.
+    // The real motion: a constant 0.05 m/s² push along X from rest.
     let mut noise = 0x2545_f491_4f6c_dd1d_u64;
     let mut gauss = move || {
         // A tiny xorshift + Box–Muller, so the example needs no RNG crate.
@@ -114,7 +96,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
     let x = filter.state();
     let s = filter.sigma();
     println!(
-        "final deviation x = {:.1} ± {:.1} m, vx = {:.2} ± {:.2} m/s, ax = {:.3} ± {:.3} m/s²",
+        "final x = {:.1} ± {:.1} m, vx = {:.2} ± {:.2} m/s, ax = {:.3} ± {:.3} m/s²",
         x[0], s[0], x[3], s[3], x[6], s[6]
     );
     if let Some(stats) = filter.stats(fix) {

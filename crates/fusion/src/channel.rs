@@ -86,14 +86,41 @@ impl<const N: usize> Default for Linearization<N> {
     }
 }
 
-/// What a channel may consult besides the state: the nominal trajectory the
-/// deviation is taken from, and where each block sits in the state vector.
+/// What a channel may consult besides the state: where each block sits in
+/// the state vector and, for a state that is a deviation from a nominal
+/// trajectory, that nominal.
 #[derive(Debug, Clone, Copy)]
 pub struct Context<'a> {
-    /// The nominal trajectory in force (it may be swapped in flight).
-    pub nominal: &'a Nominal,
+    /// The nominal trajectory in force (it may be swapped in flight);
+    /// `None` when the state is absolute (a tracker of anything that flies
+    /// no nominal: then position and velocity are in whatever frame the
+    /// channels use).
+    pub nominal: Option<&'a Nominal>,
     /// The state layout of the filter.
     pub layout: &'a StateLayout,
+}
+
+impl<'a> Context<'a> {
+    /// A context for an absolute state: no nominal.
+    pub fn new(layout: &'a StateLayout) -> Self {
+        Self {
+            nominal: None,
+            layout,
+        }
+    }
+
+    /// A context for a deviation from `nominal`.
+    pub fn with_nominal(nominal: &'a Nominal, layout: &'a StateLayout) -> Self {
+        Self {
+            nominal: Some(nominal),
+            layout,
+        }
+    }
+
+    /// The nominal, for a channel whose model needs one.
+    pub fn nominal(&self) -> Result<&'a Nominal, ChannelError> {
+        self.nominal.ok_or(ChannelError::NoNominal)
+    }
 }
 
 /// Why a channel could not form its prediction.
@@ -105,6 +132,9 @@ pub enum ChannelError {
     /// The observation has no component this channel can use.
     #[error("observation has no usable component")]
     Empty,
+    /// The channel models a deviation from a nominal and the context has none.
+    #[error("this channel needs a nominal trajectory and the context has none")]
+    NoNominal,
     /// The state lacks a block this channel needs (e.g. a clock for pseudoranges).
     #[error("the state layout has no {0} state this channel needs")]
     MissingState(&'static str),

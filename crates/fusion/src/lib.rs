@@ -16,14 +16,16 @@
 //!
 //! # Example
 //!
-//! A 6-state filter and a channel that measures the deviation's x position:
+//! A 6-state filter of an absolute position and velocity, and a channel
+//! that measures x. No nominal trajectory is needed: a channel that models
+//! a deviation from one (radar, GNSS) takes it from
+//! [`Context::with_nominal`].
 //!
 //! ```
-//! use ascent_core::{frames::LaunchSite, geodetic::Geodetic, hermite::Node, nominal::Nominal};
+//! use ascent_fusion::hifitime::{Duration, Epoch};
+//! use ascent_fusion::nalgebra::{SMatrix, SVector};
 //! use ascent_fusion::{Channel, ChannelError, Context, Filter, GateConfig, Kinematics,
 //!     Linearization, Observation, ProcessModel, StateLayout};
-//! use hifitime::{Duration, Epoch};
-//! use nalgebra::{SMatrix, SVector, Vector3};
 //!
 //! struct XFix;
 //! impl Channel<6> for XFix {
@@ -39,11 +41,8 @@
 //! }
 //!
 //! let t0 = Epoch::from_gregorian_utc_at_midnight(2025, 6, 1);
-//! let site = LaunchSite { geodetic: Geodetic::from_degrees(45.9, 63.3, 90.0), azimuth_rad: 1.0, liftoff: t0 };
-//! let node = |t_s| Node { t_s, r_m: Vector3::zeros(), v_mps: Vector3::zeros(), a_mps2: None };
-//! let nominal = Nominal::from_ssk_nodes(site, vec![node(0.0), node(600.0)])?;
 //! let layout = StateLayout::PV;
-//! let ctx = Context { nominal: &nominal, layout: &layout };
+//! let ctx = Context::new(&layout);
 //!
 //! let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.1 });
 //! let p0 = SMatrix::<f64, 6, 6>::identity() * 100.0;
@@ -78,6 +77,16 @@ pub mod smoother;
 pub mod state;
 pub mod stats;
 mod update;
+
+// The crates this one's public types are made of, so that a user of this
+// crate needs no version of them of their own (docs/guide.md, "From another
+// workspace").
+#[doc(no_inline)]
+pub use ascent_core;
+#[doc(no_inline)]
+pub use hifitime;
+#[doc(no_inline)]
+pub use nalgebra;
 
 pub use channel::{Channel, ChannelError, Context, Linearization, Observation, MAX_OBS_DIM};
 pub use dynamics::Dynamics;

@@ -1,13 +1,17 @@
 //! NEES over 100 Monte Carlo runs of a linear-Gaussian problem inside its
-//! two-sided 95 % χ² band, and the NIS of the used measurements.
+//! two-sided 95 % χ² band, and the NIS of the used measurements. The state
+//! is absolute: the context carries no nominal, as for a tracker of
+//! anything that is not a launch.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 mod common;
 
 use ascent_fusion::consistency::{mean_chi2_band, nees};
 use ascent_fusion::state::StateLayout;
-use ascent_fusion::{Context, Filter, Gate, GateConfig, Kinematics, ProcessModel};
-use common::{at, liftoff, sample_gaussian, sample_psd, toy_nominal, LinearChannel};
+use ascent_fusion::{
+    ChannelError, Context, Filter, Gate, GateConfig, Kinematics, ProcessModel, RejectReason,
+};
+use common::{at, liftoff, sample_gaussian, sample_psd, AbsolutePosition, LinearChannel};
 use nalgebra::{SMatrix, SVector};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -18,12 +22,8 @@ const N: usize = 9;
 /// One run: truth drawn from the model itself, filter with the same model.
 /// Returns the NEES at the end, and (NIS sum, dof) of the used measurements.
 fn run(seed: u64, gate: GateConfig) -> (f64, f64, u64) {
-    let nominal = toy_nominal();
     let layout = StateLayout::PVA;
-    let ctx = Context {
-        nominal: &nominal,
-        layout: &layout,
-    };
+    let ctx = Context::new(&layout);
     let model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
         tau_s: 20.0,
         sigma_mps2: 0.2,
@@ -102,4 +102,27 @@ fn paper_gate_keeps_a_consistent_filter_consistent() {
     let (lo, hi) = mean_chi2_band(RUNS, N, 0.95);
     println!("gated: mean NEES {mean_nees:.3}, 95 % band [{lo:.3}, {hi:.3}]");
     assert!(mean_nees > lo && mean_nees < hi);
+}
+
+/// A channel whose model is a deviation from a nominal, given a context
+/// without one, is refused with its reason and the filter goes on.
+#[test]
+fn a_channel_that_needs_a_nominal_is_refused_without_one() {
+    let layout = StateLayout::PVA;
+    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 0.1 });
+    let p0 = SMatrix::<f64, N, N>::identity();
+    let mut filter = Filter::<N>::new(layout, model, liftoff(), SVector::zeros(), p0).unwrap();
+    let id = filter
+        .add_channel(
+            Box::new(AbsolutePosition { sigma: 5.0 }),
+            GateConfig::default(),
+        )
+        .unwrap();
+    let obs = ascent_fusion::Observation::full(at(liftoff(), 1.0), &[1.0, 2.0, 3.0]);
+    let d = filter.process(id, &obs, &Context::new(&layout));
+    assert_eq!(
+        d.outcome,
+        Err(RejectReason::Channel(ChannelError::NoNominal))
+    );
+    assert_eq!(filter.stats(id).unwrap().used, 0);
 }

@@ -54,7 +54,7 @@ fn run(mut f: Filter<N>, seed: u64) -> Vec<(f64, f64, bool, f64)> {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let sensor = LinearChannel::<N>::position(2.0);

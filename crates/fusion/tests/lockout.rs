@@ -45,7 +45,7 @@ fn run(
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let mut rng = ChaCha8Rng::seed_from_u64(11);
@@ -186,7 +186,7 @@ fn precise_against_coarse(
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let mut rng = ChaCha8Rng::seed_from_u64(5);

@@ -35,7 +35,7 @@ fn predict_and_process_do_not_allocate(bank: bool) {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA_CLOCK;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {

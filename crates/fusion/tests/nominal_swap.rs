@@ -63,7 +63,7 @@ fn run(swap: bool, guard: bool) -> (Filter<N>, usize, f64) {
             jump = (absolute(&f, &new) - before).norm();
         }
         let ctx = Context {
-            nominal: in_force,
+            nominal: Some(in_force),
             layout: &layout,
         };
         let d = f.process(id, &obs, &ctx);

@@ -20,7 +20,7 @@ fn static_state_matches_batch_weighted_least_squares() {
     let nominal = toy_nominal();
     let layout = StateLayout::PV;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.0 });
@@ -86,7 +86,7 @@ fn scalar_random_walk_reaches_the_riccati_steady_state() {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA_CLOCK;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let mut model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-4 });

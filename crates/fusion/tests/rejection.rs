@@ -31,7 +31,7 @@ fn run(gate: GateConfig, seed: u64) -> Outcome {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-4 });
@@ -133,7 +133,7 @@ fn every_failure_has_a_disposition() {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-4 });
@@ -213,7 +213,7 @@ fn a_zero_variance_direction_is_reported_not_nan() {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 0.0 });

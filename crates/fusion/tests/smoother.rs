@@ -18,7 +18,7 @@ fn smoother_matches_batch_and_never_exceeds_the_filter_covariance() {
     let nominal = toy_nominal();
     let layout = StateLayout::PV;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.05 });

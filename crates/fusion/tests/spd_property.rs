@@ -190,7 +190,7 @@ fn run(
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let t0 = liftoff() + hifitime::Duration::from_seconds(10.0);

@@ -30,11 +30,11 @@ fn vehicle<const N: usize>(
     if N < 6 {
         return Err(ChannelError::MissingState("position-velocity"));
     }
-    let nom = ctx
-        .nominal
+    let nominal = ctx.nominal()?;
+    let nom = nominal
         .state_at(obs.epoch)
         .map_err(|e| ChannelError::OutsideNominal(e.to_string()))?;
-    let m = ctx.nominal.ssk().ecef_from_local();
+    let m = nominal.ssk().ecef_from_local();
     let mut dr = Vector3::new(x[POS], x[POS + 1], x[POS + 2]);
     if let Some(b) = ctx.layout.gnss_bias().filter(|&b| b + 3 <= N) {
         dr += Vector3::new(x[b], x[b + 1], x[b + 2]);

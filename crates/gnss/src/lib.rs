@@ -50,6 +50,18 @@ pub mod table;
 pub mod text;
 pub mod tools;
 
+// The crates this one's public types are made of, so that a user of this
+// crate needs no version of them of their own (docs/guide.md, "From another
+// workspace").
+#[doc(no_inline)]
+pub use ascent_core;
+#[doc(no_inline)]
+pub use ascent_fusion;
+#[doc(no_inline)]
+pub use hifitime;
+#[doc(no_inline)]
+pub use nalgebra;
+
 pub use ephemeris::{Broadcast, SatelliteSource};
 pub use error::{EphemerisError, ErrorKind, GnssError};
 pub use sat::{SatId, System};

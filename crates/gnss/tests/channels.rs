@@ -64,7 +64,7 @@ fn check_h<C: Channel<N>>(
 ) {
     let nom = nominal();
     let ctx = Context {
-        nominal: &nom,
+        nominal: Some(&nom),
         layout,
     };
     let mut lin = Linearization::<N>::default();
@@ -164,7 +164,7 @@ fn pvt_channel_h_r_and_sigma_override() {
     let obs = Observation::full(t, &z);
     check_h(&ch, &obs, &layout, &state(), &[1.0; N], &[1e-6; N]);
     let ctx = Context {
-        nominal: &nom,
+        nominal: Some(&nom),
         layout: &layout,
     };
     let mut lin = Linearization::<N>::default();
@@ -213,7 +213,7 @@ fn refusals() {
     let mut lin = Linearization::<9>::default();
     let t = liftoff() + Duration::from_seconds(100.0);
     let ctx = Context {
-        nominal: &nom,
+        nominal: Some(&nom),
         layout: &StateLayout::PVA,
     };
     let e = pr.linearize(
@@ -224,7 +224,7 @@ fn refusals() {
     );
     assert_eq!(e, Err(ChannelError::MissingState("clock")));
     let ctx = Context {
-        nominal: &nom,
+        nominal: Some(&nom),
         layout: &StateLayout::PVA_CLOCK,
     };
     let mut lin = Linearization::<12>::default();

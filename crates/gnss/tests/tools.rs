@@ -89,7 +89,10 @@ fn bad_requests_are_errors() {
     assert!(write_ephemeris_csv(&b, &req, &mut sink).is_err());
     assert!(parse_sat_list("G05,X99").is_err());
     assert!(parse_sat_list("C05").is_err());
-    assert_eq!(parse_sat_list("E05").unwrap(), [ascent_gnss::SatId::galileo(5)]);
+    assert_eq!(
+        parse_sat_list("E05").unwrap(),
+        [ascent_gnss::SatId::galileo(5)]
+    );
     // Outside the file: a header and no rows.
     let far = parse_epoch("2021-01-01T00:00:00 GPST").unwrap();
     let req = EphemerisRequest {

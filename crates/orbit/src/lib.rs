@@ -26,5 +26,15 @@ pub mod opm;
 pub mod propagate;
 mod sigma;
 
+// The crates this one's public types are made of, so that a user of this
+// crate needs no version of them of their own (docs/guide.md, "From another
+// workspace").
+#[doc(no_inline)]
+pub use ascent_core;
+#[doc(no_inline)]
+pub use hifitime;
+#[doc(no_inline)]
+pub use nalgebra;
+
 pub use first_orbit::{FirstOrbit, OrbitError};
 pub use sigma::{orbit_sigma, OrbitSigma};

@@ -75,8 +75,9 @@ impl<const N: usize> Channel<N> for RadarChannel {
         if !(0..3).any(|k| obs.has(k) && mask & (1 << k) != 0) {
             return Err(ChannelError::Empty);
         }
-        let t_s = ctx.nominal.t_s(obs.epoch);
-        let p = self.model.predict(ctx.nominal, ctx.layout, t_s, x)?;
+        let nominal = ctx.nominal()?;
+        let t_s = nominal.t_s(obs.epoch);
+        let p = self.model.predict(nominal, ctx.layout, t_s, x)?;
         let predicted = [p.value.range_m, p.value.az_rad, p.value.el_rad];
         *out = Linearization::default();
         let mut row = 0;

@@ -37,3 +37,15 @@ mod station_csv;
 mod station_toml;
 pub mod tdm;
 mod text;
+
+// The crates this one's public types are made of, so that a user of this
+// crate needs no version of them of their own (docs/guide.md, "From another
+// workspace").
+#[doc(no_inline)]
+pub use ascent_core;
+#[doc(no_inline)]
+pub use ascent_fusion;
+#[doc(no_inline)]
+pub use hifitime;
+#[doc(no_inline)]
+pub use nalgebra;

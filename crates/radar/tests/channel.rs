@@ -27,7 +27,7 @@ fn linearize(
     let nominal = common::nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let mut out = Linearization::default();

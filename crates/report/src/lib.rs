@@ -35,6 +35,16 @@ mod sweep;
 pub mod synthetic;
 mod table;
 
+// The crates this one's public types are made of, so that a user of this
+// crate needs no version of them of their own (docs/guide.md, "From another
+// workspace").
+#[doc(no_inline)]
+pub use ascent_orbit;
+#[doc(no_inline)]
+pub use ascent_track;
+#[doc(no_inline)]
+pub use hifitime;
+
 pub use crate::csv::{
     clock_csv, deviations_csv, measurements_csv, measurements_header, trajectory_csv,
     CLOCK_COLUMNS, DEVIATION_COLUMNS, MAX_COMPONENTS, TRAJECTORY_COLUMNS, TRUTH_COLUMNS,

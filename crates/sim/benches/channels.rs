@@ -107,7 +107,7 @@ fn radar_update_3_components(bencher: Bencher) {
     let (mut f, id, obs) = radar_case();
     let layout = *f.layout();
     let ctx = Context {
-        nominal: &p.nominal,
+        nominal: Some(&p.nominal),
         layout: &layout,
     };
     assert!(f.process(id, &obs, &ctx).is_used());
@@ -122,7 +122,7 @@ fn pseudorange_update(bencher: Bencher) {
     let (mut f, id, obs) = pseudorange_case();
     let layout = *f.layout();
     let ctx = Context {
-        nominal: &p.nominal,
+        nominal: Some(&p.nominal),
         layout: &layout,
     };
     assert!(f.process(id, &obs, &ctx).is_used());

@@ -64,3 +64,23 @@ pub mod sweep;
 pub mod targeting;
 pub mod variation;
 pub mod vehicle;
+
+// The crates this one's public types are made of, so that a user of this
+// crate needs no version of them of their own (docs/guide.md, "From another
+// workspace").
+#[doc(no_inline)]
+pub use ascent_core;
+#[doc(no_inline)]
+pub use ascent_fusion;
+#[doc(no_inline)]
+pub use ascent_gnss;
+#[doc(no_inline)]
+pub use ascent_orbit;
+#[doc(no_inline)]
+pub use ascent_radar;
+#[doc(no_inline)]
+pub use ascent_track;
+#[doc(no_inline)]
+pub use hifitime;
+#[doc(no_inline)]
+pub use nalgebra;

@@ -111,7 +111,7 @@ fn dump(dir: &str, out: &str) -> Res<()> {
         channels.push((s.name.clone(), c, id));
     }
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let p0 = f.covariance().diagonal();
@@ -286,7 +286,7 @@ fn replay(problem: &str, states: &str, repeats: usize) -> Res<()> {
     let nominal = ascent_core::nominal::Nominal::from_ssk_nodes(site, vec![node(0.0), node(1e4)])?;
     let layout = StateLayout::PVA;
     let ctx = Context {
-        nominal: &nominal,
+        nominal: Some(&nominal),
         layout: &layout,
     };
     let config = TrackConfig::default();

@@ -61,6 +61,24 @@ pub mod tracker;
 pub mod truth_csv;
 pub mod tuning;
 
+// The crates this one's public types are made of, so that a user of this
+// crate needs no version of them of their own (docs/guide.md, "From another
+// workspace").
+#[doc(no_inline)]
+pub use ascent_core;
+#[doc(no_inline)]
+pub use ascent_fusion;
+#[doc(no_inline)]
+pub use ascent_gnss;
+#[doc(no_inline)]
+pub use ascent_orbit;
+#[doc(no_inline)]
+pub use ascent_radar;
+#[doc(no_inline)]
+pub use hifitime;
+#[doc(no_inline)]
+pub use nalgebra;
+
 pub use config::{GateChoice, Mode, TrackConfig};
 pub use input::{FixCovariance, Measurement, Payload};
 pub use output::{Consistency, GuardRecovery, Timing, TrackOutput};

@@ -171,7 +171,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         let t_s = self.setup.nominal.t_s(m.epoch);
         self.tuning.apply(&mut self.filter, self.setup.nominal, t_s);
         let ctx = Context {
-            nominal: self.setup.nominal,
+            nominal: Some(self.setup.nominal),
             layout: &self.layout,
         };
         let mut d = match self.tuning.dynamics(self.setup.nominal, t_s) {

@@ -119,9 +119,9 @@ impl<const N: usize> Channel<N> for AbsolutePosition {
         x: &SVector<f64, N>,
         out: &mut Linearization<N>,
     ) -> Result<(), ChannelError> {
-        let t = ctx.nominal.t_s(obs.epoch);
-        let (r, _, _) = ctx
-            .nominal
+        let nominal = ctx.nominal()?;
+        let t = nominal.t_s(obs.epoch);
+        let (r, _, _) = nominal
             .state_ssk(t)
             .map_err(|e| ChannelError::OutsideNominal(e.to_string()))?;
         out.dim = 3;
