@@ -116,3 +116,28 @@ fn stream_a_line_at_1e16_s_or_150_s_ahead_is_rejected_alone() {
         radar.len()
     );
 }
+
+/// A radar measurement has one epoch (issue #19): one whose inner radar
+/// epoch was skewed by 2 s, and not the measurement's, is refused alone at
+/// stage 1 with `epoch_mismatch`; before, the skew silently made most of
+/// the station's later rows `time_reversed` and left a 9.6 km error.
+#[test]
+fn a_radar_measurement_with_two_epochs_is_refused_alone() {
+    let prepared = Prepared::new(&Scenario::default()).unwrap();
+    let setup = prepared.setup(None, true);
+    let mut radar = radar_of_one_launch(&prepared);
+    let clean = track(Mode::Radar, setup, &radar).unwrap();
+    let k = radar.len() / 3;
+    if let Payload::Radar(r) = &mut radar[k].payload {
+        r.epoch += Duration::from_seconds(2.0);
+    }
+    let out = track(Mode::Radar, setup, &radar).unwrap();
+    assert_eq!(count(&out, "epoch_mismatch"), 1);
+    assert_eq!(count(&out, "time_reversed"), count(&clean, "time_reversed"));
+    assert!(out.counts.used + 1 >= clean.counts.used);
+    // The constructor cannot make the mismatch.
+    let Payload::Radar(r) = &radar[k].payload else {
+        unreachable!()
+    };
+    assert_eq!(Measurement::radar(r.clone()).epoch, r.epoch);
+}

@@ -261,15 +261,20 @@ impl Prepared {
     /// The pipeline's set-up for this scenario: its nominal, stations,
     /// receiver model and filter tuning; `truth` when it is known.
     pub fn setup<'a>(&'a self, truth: Option<&'a Nominal>, keep_records: bool) -> Setup<'a> {
-        Setup {
-            nominal: &self.nominal,
-            stations: &self.scenario.stations,
-            gnss: Some(&self.receiver),
-            config: &self.scenario.filter,
-            radar_options: Default::default(),
-            truth,
-            reference_orbit: None,
-            keep_records,
+        let setup = Setup::new(
+            &self.nominal,
+            &self.scenario.stations,
+            &self.scenario.filter,
+        )
+        .with_gnss(&self.receiver);
+        let setup = match truth {
+            Some(truth) => setup.with_truth(truth),
+            None => setup,
+        };
+        if keep_records {
+            setup
+        } else {
+            setup.without_records()
         }
     }
 }

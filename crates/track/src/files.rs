@@ -27,16 +27,6 @@ pub struct Loaded {
     pub notes: Vec<String>,
 }
 
-fn from_radar(m: RadarMeasurement) -> Measurement {
-    let origin = format!("{}:{}", m.origin.source_name, m.origin.line);
-    Measurement {
-        epoch: m.epoch,
-        payload: Payload::Radar(m),
-        origin,
-        fault: None,
-    }
-}
-
 /// Reads a radar file: CCSDS TDM (KVN or XML) or the contract's CSV.
 pub fn load_radar(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Loaded, FileError> {
     let first = text
@@ -83,8 +73,8 @@ fn by_station_in_time(measurements: Vec<RadarMeasurement>) -> Vec<Measurement> {
     let mut stations: Vec<(String, Vec<Measurement>)> = Vec::new();
     for m in measurements {
         match stations.iter_mut().find(|(name, _)| *name == m.station) {
-            Some((_, list)) => list.push(from_radar(m)),
-            None => stations.push((m.station.clone(), vec![from_radar(m)])),
+            Some((_, list)) => list.push(Measurement::radar(m)),
+            None => stations.push((m.station.clone(), vec![Measurement::radar(m)])),
         }
     }
     crate::run::merge_by_time(stations.into_iter().map(|(_, list)| list).collect())

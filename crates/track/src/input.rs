@@ -101,3 +101,59 @@ pub struct Measurement {
     /// injected into it; `None` for real data.
     pub fault: Option<bool>,
 }
+
+impl Measurement {
+    /// A radar measurement, tagged with its own epoch and origin (the one
+    /// epoch it has: stage 1 refuses a `Payload::Radar` whose inner epoch
+    /// differs from the measurement's).
+    pub fn radar(m: RadarMeasurement) -> Self {
+        let origin = format!("{}:{}", m.origin.source_name, m.origin.line);
+        Self {
+            epoch: m.epoch,
+            payload: Payload::Radar(m),
+            origin,
+            fault: None,
+        }
+    }
+
+    /// A pseudorange (C1C) of `sat`, m.
+    pub fn pseudorange(epoch: Epoch, sat: SatId, pr_m: f64, origin: impl Into<String>) -> Self {
+        Self::new(epoch, Payload::Pseudorange { sat, pr_m }, origin)
+    }
+
+    /// A pseudorange-rate (−λ·D1C) of `sat`, m/s.
+    pub fn pseudorange_rate(
+        epoch: Epoch,
+        sat: SatId,
+        prr_mps: f64,
+        origin: impl Into<String>,
+    ) -> Self {
+        Self::new(epoch, Payload::PseudorangeRate { sat, prr_mps }, origin)
+    }
+
+    /// A receiver fix (ECEF), with the σ the filter assumes for it.
+    pub fn pvt(
+        epoch: Epoch,
+        r_ecef_m: Vector3<f64>,
+        v_ecef_mps: Vector3<f64>,
+        origin: impl Into<String>,
+    ) -> Self {
+        let payload = Payload::Pvt {
+            r_ecef_m,
+            v_ecef_mps,
+            sigma_pos_m: None,
+            sigma_vel_mps: None,
+            covariance: None,
+        };
+        Self::new(epoch, payload, origin)
+    }
+
+    fn new(epoch: Epoch, payload: Payload, origin: impl Into<String>) -> Self {
+        Self {
+            epoch,
+            payload,
+            origin: origin.into(),
+            fault: None,
+        }
+    }
+}

@@ -12,6 +12,13 @@
 //! states); tight adds to that the receiver clock bias, drift and the
 //! GLONASS − GPS offset (15 states).
 //!
+//! From memory, with no file: [`track`] runs a batch of [`Measurement`]s
+//! (made with [`Measurement::radar`], [`Measurement::pseudorange`], …)
+//! through a [`Setup`] (`Setup::new(nominal, stations, config)` and its
+//! `with_gnss` / `with_truth`); [`Tracker`] takes them one at a time and
+//! [`any::AnyTracker`] chooses the state size from the mode at run time.
+//! `examples/outside/track-from-memory` is a whole program doing so.
+//!
 //! Recorded files through the pipeline (what `ascent process` does): a
 //! nominal table, stations and radar measurements, radar only. Every
 //! measurement ends with a disposition; lines that are not measurements

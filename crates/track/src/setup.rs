@@ -49,6 +49,48 @@ pub struct Setup<'a> {
     pub keep_records: bool,
 }
 
+impl<'a> Setup<'a> {
+    /// A radar-only set-up: no receiver, the default radar model (light
+    /// time, refraction), no truth, a record kept per measurement. The
+    /// `with_*` methods add the rest.
+    pub fn new(nominal: &'a Nominal, stations: &'a [Station], config: &'a TrackConfig) -> Self {
+        Self {
+            nominal,
+            stations,
+            gnss: None,
+            config,
+            radar_options: ModelOptions::default(),
+            truth: None,
+            reference_orbit: None,
+            keep_records: true,
+        }
+    }
+
+    /// With the receiver model (needed by loose and tight modes).
+    pub fn with_gnss(self, gnss: &'a GnssSetup) -> Self {
+        Self {
+            gnss: Some(gnss),
+            ..self
+        }
+    }
+
+    /// With the true trajectory: errors, per-axis error/σ and NEES.
+    pub fn with_truth(self, truth: &'a Nominal) -> Self {
+        Self {
+            truth: Some(truth),
+            ..self
+        }
+    }
+
+    /// Counts only, no record per measurement (large Monte Carlo runs).
+    pub fn without_records(self) -> Self {
+        Self {
+            keep_records: false,
+            ..self
+        }
+    }
+}
+
 /// How the filter models the receiver's measurements (its σ include the
 /// broadcast orbit and clock error, which the simulator makes real).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]

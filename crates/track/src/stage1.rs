@@ -54,6 +54,15 @@ pub fn check_values(
     }
     match &m.payload {
         Payload::Radar(r) => {
+            if r.epoch != m.epoch {
+                return Err(reject(
+                    "epoch_mismatch",
+                    format!(
+                        "radar epoch {} against the measurement's {}",
+                        r.epoch, m.epoch
+                    ),
+                ));
+            }
             let station = stations
                 .iter()
                 .find(|s| s.name == r.station)
