@@ -78,7 +78,7 @@ fn filter() -> (Filter<N>, ChannelId, ChannelId) {
     });
     let t0 = Epoch::from_gregorian_utc_at_midnight(2025, 6, 1);
     let p0 = SMatrix::<f64, N, N>::identity() * 100.0;
-    let mut f = Filter::new(StateLayout::PVA_CLOCK, model, t0, SVector::zeros(), p0).unwrap();
+    let mut f = Filter::new(pva_clock(1e-4), model, t0, SVector::zeros(), p0).unwrap();
     let open = GateConfig {
         gate: ascent_fusion::Gate::Open,
     };
@@ -127,7 +127,7 @@ fn predict_model_c_van_loan(bencher: Bencher) {
 #[divan::bench]
 fn update_3_components(bencher: Bencher) {
     let nominal = nominal();
-    let layout = StateLayout::PVA_CLOCK;
+    let layout = pva_clock(1e-4);
     let ctx = Context {
         nominal: Some(&nominal),
         layout: &layout,
@@ -141,7 +141,7 @@ fn update_3_components(bencher: Bencher) {
 #[divan::bench]
 fn update_scalar(bencher: Bencher) {
     let nominal = nominal();
-    let layout = StateLayout::PVA_CLOCK;
+    let layout = pva_clock(1e-4);
     let ctx = Context {
         nominal: Some(&nominal),
         layout: &layout,
@@ -157,4 +157,21 @@ fn spd_check_12(bencher: Bencher) {
     let (f, _, _) = filter();
     let p = *f.covariance();
     bencher.bench_local(|| ascent_fusion::is_spd(black_box(&p)));
+}
+
+/// Position, velocity, acceleration, a two-state clock (TCXO) and one
+/// random-walk offset: 12 states, the shape of a tight GNSS filter.
+fn pva_clock(offset_q_per_s: f64) -> StateLayout {
+    use ascent_fusion::state::{Block, BlockModel};
+    StateLayout::PVA
+        .with(Block {
+            name: "clock",
+            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
+        })
+        .with(Block {
+            name: "offset",
+            model: BlockModel::RandomWalk {
+                q_per_s: offset_q_per_s,
+            },
+        })
 }

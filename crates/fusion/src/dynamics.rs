@@ -269,8 +269,8 @@ pub fn kinematic_transition<const K: usize>(
 
 impl ProcessModel {
     /// Φ and Q over `dt_s` for model (c): the kinematic block by
-    /// [`kinematic_transition`] with `dynamics`, the clock blocks in closed
-    /// form.
+    /// [`kinematic_transition`] with `dynamics`, the layout's blocks in
+    /// closed form.
     pub fn discretize_with<const N: usize>(
         &self,
         layout: &StateLayout,
@@ -291,7 +291,7 @@ impl ProcessModel {
             embed(&pk, &qk, phi, q);
         }
         self.add_velocity_noise(dt_s, q);
-        self.discretize_receiver(layout, dt_s, phi, q);
+        crate::process::discretize_blocks(layout, dt_s, phi, q);
     }
 }
 

@@ -11,12 +11,14 @@
 //!   terms, supplied per step as [`crate::dynamics::Dynamics`] (paper eq. 6);
 //!   Φ and Q then come from Van Loan's matrix exponential.
 //!
-//! The receiver clock is the standard two-state model (bias, drift) and the
-//! GLONASS − GPS offset a slow random walk; all in metres.
+//! The blocks after the kinematic states (a receiver clock, an inter-system
+//! offset, a bias) carry their own models in the layout
+//! ([`crate::state::BlockModel`]): the two-state clock is [`ClockModel`],
+//! a bias per axis [`GaussMarkov`].
 
 use crate::error::FusionError;
 use crate::kinematics::axis_blocks;
-use crate::state::StateLayout;
+use crate::state::{BlockModel, StateLayout};
 use nalgebra::{Matrix3, SMatrix};
 use serde::{Deserialize, Serialize};
 
@@ -124,12 +126,6 @@ impl ClockModel {
 pub struct ProcessModel {
     /// Position, velocity and (optionally) acceleration.
     pub kinematics: Kinematics,
-    /// Receiver clock, used when the layout carries one.
-    pub clock: ClockModel,
-    /// Random-walk spectral density of the GLONASS − GPS offset, m²/s.
-    pub q_glonass_offset_m2ps: f64,
-    /// The GNSS position bias per axis, a first-order Gauss–Markov process.
-    pub gnss_bias: GaussMarkov,
     /// Shape Σ of the kinematic driving noise across the SSK axes: the
     /// noise density is `kinematics.q()` · Σ (identity: the same on every
     /// axis). A vehicle's acceleration errors lie mostly along its thrust,
@@ -137,11 +133,6 @@ pub struct ProcessModel {
     /// semi-definite; rows x, y, z).
     #[serde(default = "identity3")]
     pub acceleration_shape_ssk: [[f64; 3]; 3],
-    /// Factor on `gnss_bias.sigma` per SSK axis (x, y, z): a fix's errors
-    /// are larger vertically than horizontally (ones: the same on every
-    /// axis).
-    #[serde(default = "ones3")]
-    pub gnss_bias_axis_ratio: [f64; 3],
     /// Spectral density of a white acceleration acting straight on the
     /// velocity, SSK, m²/s³ (zeros: none). Short pulses of acceleration,
     /// such as a stage burning a moment longer or shorter than the nominal,
@@ -158,10 +149,6 @@ pub struct ProcessModel {
     /// to manoeuvre with (0: the members scale everything).
     #[serde(default)]
     pub acceleration_floor_mps2: f64,
-}
-
-fn ones3() -> [f64; 3] {
-    [1.0; 3]
 }
 
 fn identity3() -> [[f64; 3]; 3] {
@@ -186,20 +173,12 @@ impl GaussMarkov {
 }
 
 impl ProcessModel {
-    /// A model with only kinematics (clock noise as for a TCXO, a very slow
-    /// GLONASS offset of 1e−4 m²/s).
+    /// A model with only kinematics: no shaping, no velocity noise, no
+    /// floor.
     pub fn new(kinematics: Kinematics) -> Self {
         Self {
             kinematics,
-            clock: ClockModel::tcxo(),
-            q_glonass_offset_m2ps: 1e-4,
-            // Broadcast orbit and clock errors: metres, correlated over hours.
-            gnss_bias: GaussMarkov {
-                tau_s: 3600.0,
-                sigma: 2.0,
-            },
             acceleration_shape_ssk: identity3(),
-            gnss_bias_axis_ratio: ones3(),
             velocity_noise_ssk_m2ps3: [[0.0; 3]; 3],
             acceleration_floor_mps2: 0.0,
         }
@@ -213,6 +192,7 @@ impl ProcessModel {
 
     /// Checks that the model fits `layout` and its parameters are valid.
     pub fn check(&self, layout: &StateLayout) -> Result<(), FusionError> {
+        layout.check()?;
         let has_acc_model = self.kinematics.chain_len() == 3;
         if has_acc_model != layout.acceleration {
             return Err(FusionError::ModelLayout(if layout.acceleration {
@@ -223,15 +203,7 @@ impl ProcessModel {
         }
         let checks = [
             ("kinematic noise density", self.kinematics.q()),
-            ("clock bias noise density", self.clock.q_bias_m2ps),
-            ("clock drift noise density", self.clock.q_drift_m2ps3),
-            ("GLONASS offset noise density", self.q_glonass_offset_m2ps),
             ("decay rate 1/τ", self.kinematics.beta()),
-            ("GNSS bias σ", self.gnss_bias.sigma),
-            ("GNSS bias 1/τ", 1.0 / self.gnss_bias.tau_s),
-            ("GNSS bias ratio x", self.gnss_bias_axis_ratio[0]),
-            ("GNSS bias ratio y", self.gnss_bias_axis_ratio[1]),
-            ("GNSS bias ratio z", self.gnss_bias_axis_ratio[2]),
             ("acceleration floor", self.acceleration_floor_mps2),
         ];
         for (what, value) in checks {
@@ -273,7 +245,7 @@ impl ProcessModel {
             }
         }
         self.add_velocity_noise(dt_s, q);
-        self.discretize_receiver(layout, dt_s, phi, q);
+        discretize_blocks(layout, dt_s, phi, q);
     }
 
     /// Adds the white velocity noise S over `dt_s`: Q_vv += S·T,
@@ -294,33 +266,39 @@ impl ProcessModel {
             }
         }
     }
+}
 
-    /// Writes the clock and GLONASS-offset blocks of Φ and Q.
-    pub(crate) fn discretize_receiver<const N: usize>(
-        &self,
-        layout: &StateLayout,
-        dt_s: f64,
-        phi: &mut SMatrix<f64, N, N>,
-        q: &mut SMatrix<f64, N, N>,
-    ) {
-        if let Some(b) = layout.clock_bias() {
-            let (cp, cq) = self.clock.transition(dt_s);
-            for (j, (prow, qrow)) in cp.iter().zip(cq.iter()).enumerate() {
-                for l in 0..2 {
-                    set(phi, b + j, b + l, prow[l]);
-                    set(q, b + j, b + l, qrow[l]);
+/// Writes the blocks' parts of Φ and Q, each from its own model.
+pub(crate) fn discretize_blocks<const N: usize>(
+    layout: &StateLayout,
+    dt_s: f64,
+    phi: &mut SMatrix<f64, N, N>,
+    q: &mut SMatrix<f64, N, N>,
+) {
+    for (at, block) in layout.blocks() {
+        match &block.model {
+            BlockModel::Clock(clock) => {
+                let (cp, cq) = clock.transition(dt_s);
+                for (j, (prow, qrow)) in cp.iter().zip(cq.iter()).enumerate() {
+                    for l in 0..2 {
+                        set(phi, at + j, at + l, prow[l]);
+                        set(q, at + j, at + l, qrow[l]);
+                    }
                 }
             }
-        }
-        if let Some(g) = layout.glonass_offset() {
-            set(phi, g, g, 1.0);
-            set(q, g, g, self.q_glonass_offset_m2ps * dt_s);
-        }
-        if let Some(b) = layout.gnss_bias() {
-            let (p, qv) = self.gnss_bias.transition(dt_s);
-            for (k, r) in (b..b + 3).zip(self.gnss_bias_axis_ratio) {
-                set(phi, k, k, p);
-                set(q, k, k, qv * r * r);
+            BlockModel::RandomWalk { q_per_s } => {
+                set(phi, at, at, 1.0);
+                set(q, at, at, q_per_s * dt_s);
+            }
+            BlockModel::GaussMarkov3 {
+                process,
+                axis_ratio,
+            } => {
+                let (p, qv) = process.transition(dt_s);
+                for (k, r) in (at..at + 3).zip(axis_ratio) {
+                    set(phi, k, k, p);
+                    set(q, k, k, qv * r * r);
+                }
             }
         }
     }

@@ -1,125 +1,192 @@
-//! The layout of the deviation state vector.
+//! The layout of the state vector: blocks as data.
 //!
-//! The state is the deviation of the real trajectory from the nominal one
-//! (paper eq. 5–6): position and velocity in SSK, optionally the deviation
-//! acceleration (the paper's "uniformly accelerated" deviation), and for
-//! tight GNSS coupling the receiver clock bias, clock drift and the
-//! GLONASS−GPS inter-system time offset, all in metres (c·Δt) so that the
-//! covariance is well scaled.
+//! The state starts with position and velocity (SSK deviations from the
+//! nominal, or absolute when there is none; paper eq. 5–6), then
+//! optionally the deviation acceleration (the paper's "uniformly
+//! accelerated" deviation), then any number of named [`Block`]s, each with
+//! its own process model: a receiver clock, an inter-system time offset, a
+//! sensor's position bias. The filter knows the blocks only by their
+//! models; the sensor that defines a block names it and finds it again by
+//! that name ([`StateLayout::block`]).
 
-use serde::{Deserialize, Serialize};
+use crate::error::FusionError;
+use crate::process::{ClockModel, GaussMarkov};
+use serde::Serialize;
 
 /// Index of the first position component (SSK x, y, z; m).
 pub const POS: usize = 0;
 /// Index of the first velocity component (SSK vx, vy, vz; m/s).
 pub const VEL: usize = 3;
+/// Index of the first acceleration component, when the layout has one.
+const ACC: usize = 6;
+/// Most blocks a layout holds.
+pub const MAX_BLOCKS: usize = 8;
 
-/// Which optional blocks the state carries and where they sit.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+/// How a block's states evolve between measurements.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub enum BlockModel {
+    /// Two states, bias b and drift d: ḃ = d + w_b, ḋ = w_d (a clock, in
+    /// metres and m/s so that the covariance is well scaled).
+    Clock(ClockModel),
+    /// One state, a random walk of spectral density `q_per_s` (its unit
+    /// squared per second).
+    RandomWalk {
+        /// Spectral density of the driving noise.
+        q_per_s: f64,
+    },
+    /// Three states, each a first-order Gauss–Markov process, the steady σ
+    /// of state k being `process.sigma · axis_ratio[k]` (a bias that stays
+    /// nearly constant over a pass and so is not white noise).
+    GaussMarkov3 {
+        /// Correlation time and steady σ.
+        process: GaussMarkov,
+        /// Factor on σ per state.
+        axis_ratio: [f64; 3],
+    },
+}
+
+impl BlockModel {
+    /// Number of states of the block.
+    pub const fn states(&self) -> usize {
+        match self {
+            Self::Clock(_) => 2,
+            Self::RandomWalk { .. } => 1,
+            Self::GaussMarkov3 { .. } => 3,
+        }
+    }
+
+    /// Whether every parameter is finite and non-negative.
+    fn check(&self) -> Result<(), FusionError> {
+        let ok = |what: &'static str, value: f64| {
+            if value.is_finite() && value >= 0.0 {
+                Ok(())
+            } else {
+                Err(FusionError::Config { what, value })
+            }
+        };
+        match self {
+            Self::Clock(c) => {
+                ok("clock bias noise density", c.q_bias_m2ps)?;
+                ok("clock drift noise density", c.q_drift_m2ps3)
+            }
+            Self::RandomWalk { q_per_s } => ok("random-walk noise density", *q_per_s),
+            Self::GaussMarkov3 {
+                process,
+                axis_ratio,
+            } => {
+                ok("Gauss–Markov σ", process.sigma)?;
+                ok("Gauss–Markov 1/τ", 1.0 / process.tau_s)?;
+                axis_ratio
+                    .iter()
+                    .try_for_each(|r| ok("Gauss–Markov axis ratio", *r))
+            }
+        }
+    }
+}
+
+/// A named block of states after the kinematic ones.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
+pub struct Block {
+    /// The name its sensor finds it by, e.g. `clock` or `offset:R`.
+    pub name: &'static str,
+    /// How it evolves.
+    pub model: BlockModel,
+}
+
+/// Which states the filter carries and where they sit.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize)]
 pub struct StateLayout {
     /// Deviation acceleration (SSK ax, ay, az; m/s²) as states.
     pub acceleration: bool,
-    /// Receiver clock bias (m) and drift (m/s).
-    pub clock: bool,
-    /// GLONASS − GPS receiver time offset (m); needs `clock`.
-    pub glonass_offset: bool,
-    /// Position bias of everything GNSS-derived (SSK x, y, z; m): the
-    /// broadcast orbit and clock errors, which stay nearly constant over a
-    /// launch and so cannot be treated as white noise.
-    #[serde(default)]
-    pub gnss_bias: bool,
+    blocks: [Option<Block>; MAX_BLOCKS],
+    /// A block was offered beyond the last slot ([`Self::check`] refuses).
+    overflow: bool,
 }
 
 impl StateLayout {
     /// Position and velocity only (6 states).
-    pub const PV: Self = Self {
-        acceleration: false,
-        clock: false,
-        glonass_offset: false,
-        gnss_bias: false,
-    };
-    /// Position, velocity and acceleration (9 states): radar and loose modes.
-    pub const PVA: Self = Self {
-        acceleration: true,
-        clock: false,
-        glonass_offset: false,
-        gnss_bias: false,
-    };
-    /// PVA plus the GNSS position bias (12 states): loose mode.
-    pub const PVA_BIAS: Self = Self {
-        acceleration: true,
-        clock: false,
-        glonass_offset: false,
-        gnss_bias: true,
-    };
-    /// PVA plus clock bias, drift and GLONASS offset (12 states): tight mode.
-    pub const PVA_CLOCK: Self = Self {
-        acceleration: true,
-        clock: true,
-        glonass_offset: true,
-        gnss_bias: false,
-    };
-    /// PVA_CLOCK plus the GNSS position bias (15 states): tight mode.
-    pub const PVA_CLOCK_BIAS: Self = Self {
-        acceleration: true,
-        clock: true,
-        glonass_offset: true,
-        gnss_bias: true,
-    };
+    pub const PV: Self = Self::kinematic(false);
+    /// Position, velocity and acceleration (9 states): radar mode.
+    pub const PVA: Self = Self::kinematic(true);
+
+    /// Position, velocity and, if `acceleration`, acceleration; no block.
+    pub const fn kinematic(acceleration: bool) -> Self {
+        Self {
+            acceleration,
+            blocks: [None; MAX_BLOCKS],
+            overflow: false,
+        }
+    }
+
+    /// The layout with `block` appended after the existing states. Beyond
+    /// [`MAX_BLOCKS`] the block is dropped, and a name used twice is kept;
+    /// [`Self::check`] (run by `Filter::new`) refuses both.
+    pub const fn with(mut self, block: Block) -> Self {
+        let mut k = 0;
+        while k < MAX_BLOCKS {
+            if self.blocks[k].is_none() {
+                self.blocks[k] = Some(block);
+                return self;
+            }
+            k += 1;
+        }
+        self.overflow = true;
+        self
+    }
 
     /// Number of states.
     pub const fn dim(&self) -> usize {
-        self.receiver_end() + 3 * self.gnss_bias as usize
-    }
-
-    /// One past the last clock / GLONASS-offset state.
-    const fn receiver_end(&self) -> usize {
-        6 + 3 * self.acceleration as usize
-            + 2 * self.clock as usize
-            + (self.clock && self.glonass_offset) as usize
-    }
-
-    /// Index of the first GNSS position-bias component, if carried.
-    pub const fn gnss_bias(&self) -> Option<usize> {
-        if self.gnss_bias {
-            Some(self.receiver_end())
-        } else {
-            None
+        let mut n = ACC + 3 * self.acceleration as usize;
+        let mut k = 0;
+        while k < MAX_BLOCKS {
+            if let Some(b) = &self.blocks[k] {
+                n += b.model.states();
+            }
+            k += 1;
         }
+        n
     }
 
     /// Index of the first acceleration component, if carried.
     pub const fn acc(&self) -> Option<usize> {
         if self.acceleration {
-            Some(6)
+            Some(ACC)
         } else {
             None
         }
     }
 
-    /// Index of the receiver clock bias (m), if carried; drift follows it.
-    pub const fn clock_bias(&self) -> Option<usize> {
-        if self.clock {
-            Some(6 + 3 * self.acceleration as usize)
-        } else {
-            None
-        }
+    /// The blocks in state order, each with the index of its first state.
+    pub fn blocks(&self) -> impl Iterator<Item = (usize, &Block)> + '_ {
+        let mut start = ACC + 3 * self.acceleration as usize;
+        self.blocks.iter().flatten().map(move |b| {
+            let at = start;
+            start += b.model.states();
+            (at, b)
+        })
     }
 
-    /// Index of the receiver clock drift (m/s), if carried.
-    pub const fn clock_drift(&self) -> Option<usize> {
-        match self.clock_bias() {
-            Some(i) => Some(i + 1),
-            None => None,
-        }
+    /// Index of the first state of the block named `name`, if carried.
+    pub fn block(&self, name: &str) -> Option<usize> {
+        self.blocks()
+            .find(|(_, b)| b.name == name)
+            .map(|(at, _)| at)
     }
 
-    /// Index of the GLONASS − GPS time offset (m), if carried.
-    pub const fn glonass_offset(&self) -> Option<usize> {
-        match self.clock_bias() {
-            Some(i) if self.glonass_offset => Some(i + 2),
-            _ => None,
+    /// Checks the blocks: distinct names, all appended, valid parameters.
+    pub fn check(&self) -> Result<(), FusionError> {
+        if self.overflow {
+            return Err(FusionError::ModelLayout(
+                "more state blocks than MAX_BLOCKS",
+            ));
         }
+        for (k, (_, b)) in self.blocks().enumerate() {
+            if self.blocks().skip(k + 1).any(|(_, o)| o.name == b.name) {
+                return Err(FusionError::ModelLayout("two state blocks share a name"));
+            }
+            b.model.check()?;
+        }
+        Ok(())
     }
 }
 
@@ -127,36 +194,70 @@ impl StateLayout {
 mod tests {
     use super::*;
 
+    const CLOCK: Block = Block {
+        name: "clock",
+        model: BlockModel::Clock(ClockModel {
+            q_bias_m2ps: 1.0,
+            q_drift_m2ps3: 1.0,
+        }),
+    };
+    const OFFSET: Block = Block {
+        name: "offset",
+        model: BlockModel::RandomWalk { q_per_s: 1e-4 },
+    };
+    const BIAS: Block = Block {
+        name: "bias",
+        model: BlockModel::GaussMarkov3 {
+            process: GaussMarkov {
+                tau_s: 3600.0,
+                sigma: 1.0,
+            },
+            axis_ratio: [1.0; 3],
+        },
+    };
+
     #[test]
-    fn indices_are_contiguous_and_distinct() {
-        let l = StateLayout::PVA_CLOCK;
-        assert_eq!(l.dim(), 12);
-        assert_eq!(
-            (l.acc(), l.clock_bias(), l.clock_drift(), l.glonass_offset()),
-            (Some(6), Some(9), Some(10), Some(11))
-        );
-        let l = StateLayout {
-            acceleration: false,
-            clock: true,
-            glonass_offset: false,
-            gnss_bias: false,
-        };
-        assert_eq!(
-            (l.dim(), l.clock_bias(), l.glonass_offset()),
-            (8, Some(6), None)
-        );
-        assert_eq!(StateLayout::PVA.dim(), 9);
+    fn blocks_follow_the_kinematic_states_in_order() {
+        let l = StateLayout::PVA.with(CLOCK).with(OFFSET).with(BIAS);
+        assert_eq!(l.dim(), 15);
         assert_eq!(
             (
-                StateLayout::PVA_BIAS.dim(),
-                StateLayout::PVA_BIAS.gnss_bias()
+                l.acc(),
+                l.block("clock"),
+                l.block("offset"),
+                l.block("bias")
             ),
-            (12, Some(9))
+            (Some(6), Some(9), Some(10 + 1), Some(12))
         );
-        let l = StateLayout::PVA_CLOCK_BIAS;
+        let l = StateLayout::PV.with(BIAS).with(CLOCK);
         assert_eq!(
-            (l.dim(), l.glonass_offset(), l.gnss_bias()),
-            (15, Some(11), Some(12))
+            (l.dim(), l.block("bias"), l.block("clock")),
+            (11, Some(6), Some(9))
         );
+        assert_eq!(l.block("offset"), None);
+        assert_eq!(StateLayout::PVA.dim(), 9);
+        assert!(l.check().is_ok());
+    }
+
+    #[test]
+    fn a_repeated_name_or_a_negative_density_is_refused() {
+        assert!(StateLayout::PV.with(CLOCK).with(CLOCK).check().is_err());
+        let bad = Block {
+            name: "offset",
+            model: BlockModel::RandomWalk { q_per_s: -1.0 },
+        };
+        assert!(StateLayout::PV.with(bad).check().is_err());
+        let mut full = StateLayout::PV;
+        for name in ["a", "b", "c", "d", "e", "f", "g", "h"] {
+            full = full.with(Block { name, ..OFFSET });
+        }
+        assert!(full.check().is_ok());
+        assert!(full
+            .with(Block {
+                name: "i",
+                ..OFFSET
+            })
+            .check()
+            .is_err());
     }
 }

@@ -183,7 +183,7 @@ fn discretize_with_embeds_the_series() {
     let kin = kinematics()[0];
     let model = ProcessModel::new(kin);
     let (mut phi, mut q) = (SMatrix::<f64, 15, 15>::zeros(), SMatrix::zeros());
-    model.discretize_with(&StateLayout::PVA_CLOCK_BIAS, 1.0, &d, &mut phi, &mut q);
+    model.discretize_with(&pva_clock_bias(), 1.0, &d, &mut phi, &mut q);
     let (pk, qk) = kinematic_transition::<9>(&kin, &ISO, &d, 1.0);
     assert_eq!(phi.fixed_view::<9, 9>(0, 0), pk);
     assert_eq!(q.fixed_view::<9, 9>(0, 0), qk);
@@ -236,4 +236,36 @@ fn predict_at_dt_zero_changes_nothing() {
     assert_eq!((*f.state(), *f.covariance()), (x, p));
     let h = f.take_history().expect("history");
     assert_eq!(h.steps.len(), 2);
+}
+
+/// Position, velocity, acceleration, a two-state clock (TCXO) and one
+/// random-walk offset: 12 states, the shape of a tight GNSS filter.
+fn pva_clock(offset_q_per_s: f64) -> StateLayout {
+    use ascent_fusion::state::{Block, BlockModel};
+    StateLayout::PVA
+        .with(Block {
+            name: "clock",
+            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
+        })
+        .with(Block {
+            name: "offset",
+            model: BlockModel::RandomWalk {
+                q_per_s: offset_q_per_s,
+            },
+        })
+}
+
+/// [`pva_clock`] and a three-state Gauss–Markov bias (τ 1 h, σ 2 m): 15.
+fn pva_clock_bias() -> StateLayout {
+    use ascent_fusion::state::{Block, BlockModel};
+    pva_clock(1e-4).with(Block {
+        name: "bias",
+        model: BlockModel::GaussMarkov3 {
+            process: ascent_fusion::GaussMarkov {
+                tau_s: 3600.0,
+                sigma: 2.0,
+            },
+            axis_ratio: [1.0; 3],
+        },
+    })
 }

@@ -33,7 +33,7 @@ fn main() {
 
 fn predict_and_process_do_not_allocate(bank: bool) {
     let nominal = toy_nominal();
-    let layout = StateLayout::PVA_CLOCK;
+    let layout = pva_clock(1e-4);
     let ctx = Context {
         nominal: Some(&nominal),
         layout: &layout,
@@ -115,4 +115,21 @@ fn predict_and_process_do_not_allocate(bank: bool) {
         f.stats(pos).unwrap().rejected > 0,
         "the rejection path ran too"
     );
+}
+
+/// Position, velocity, acceleration, a two-state clock (TCXO) and one
+/// random-walk offset: 12 states, the shape of a tight GNSS filter.
+fn pva_clock(offset_q_per_s: f64) -> StateLayout {
+    use ascent_fusion::state::{Block, BlockModel};
+    StateLayout::PVA
+        .with(Block {
+            name: "clock",
+            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
+        })
+        .with(Block {
+            name: "offset",
+            model: BlockModel::RandomWalk {
+                q_per_s: offset_q_per_s,
+            },
+        })
 }

@@ -84,18 +84,17 @@ fn transition(t: f64) -> SMatrix<f64, 6, 6> {
 #[test]
 fn scalar_random_walk_reaches_the_riccati_steady_state() {
     let nominal = toy_nominal();
-    let layout = StateLayout::PVA_CLOCK;
+    let (q, dt, sigma) = (0.5, 2.0, 3.0);
+    let layout = pva_clock(q);
     let ctx = Context {
         nominal: Some(&nominal),
         layout: &layout,
     };
-    let mut model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-4 });
-    let (q, dt, sigma) = (0.5, 2.0, 3.0);
-    model.q_glonass_offset_m2ps = q;
+    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-4 });
     let t0 = liftoff();
     let p0 = SMatrix::<f64, 12, 12>::identity() * 100.0;
     let mut filter = Filter::<12>::new(layout, model, t0, SVector::zeros(), p0).unwrap();
-    let g = layout.glonass_offset().unwrap();
+    let g = layout.block("offset").unwrap();
     let channel = LinearChannel::<12>::scalar(g, sigma);
     let id = filter.add_channel(Box::new(channel), OPEN).unwrap();
     for k in 1..=200 {
@@ -112,4 +111,21 @@ fn scalar_random_walk_reaches_the_riccati_steady_state() {
     );
     // The other states are unaffected by this channel: still their priors grown by Q.
     assert!(filter.covariance()[(g, 0)].abs() < 1e-15);
+}
+
+/// Position, velocity, acceleration, a two-state clock (TCXO) and one
+/// random-walk offset: 12 states, the shape of a tight GNSS filter.
+fn pva_clock(offset_q_per_s: f64) -> StateLayout {
+    use ascent_fusion::state::{Block, BlockModel};
+    StateLayout::PVA
+        .with(Block {
+            name: "clock",
+            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
+        })
+        .with(Block {
+            name: "offset",
+            model: BlockModel::RandomWalk {
+                q_per_s: offset_q_per_s,
+            },
+        })
 }

@@ -59,7 +59,7 @@ fn closed_forms_equal_van_loan_without_gravity_and_rotation() {
         ),
     ];
     for (kin, dt) in cases {
-        let (dp, dq) = closed_vs_van_loan::<12>(StateLayout::PVA_CLOCK, kin, dt);
+        let (dp, dq) = closed_vs_van_loan::<12>(pva_clock(1e-4), kin, dt);
         assert!(
             dp < 1e-12 && dq < 1e-11,
             "{kin:?} dt={dt}: Φ {dp:e}, Q {dq:e}"
@@ -142,7 +142,7 @@ fn model_c_matches_fine_step_integration() {
                 SMatrix::<f64, 12, 12>::zeros(),
                 SMatrix::<f64, 12, 12>::zeros(),
             );
-            model.discretize_with(&StateLayout::PVA_CLOCK, dt, &d, &mut phi, &mut q);
+            model.discretize_with(&pva_clock(1e-4), dt, &d, &mut phi, &mut q);
             assert!((phi.fixed_view::<9, 9>(0, 0) - pv).norm() < 1e-13 * pv.norm());
             assert_eq!(phi[(9, 10)], dt);
         }
@@ -273,4 +273,21 @@ fn velocity_noise_matches_integration() {
     let mut bad = ProcessModel::new(kin);
     bad.velocity_noise_ssk_m2ps3 = [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]];
     assert!(bad.check(&StateLayout::PVA).is_err());
+}
+
+/// Position, velocity, acceleration, a two-state clock (TCXO) and one
+/// random-walk offset: 12 states, the shape of a tight GNSS filter.
+fn pva_clock(offset_q_per_s: f64) -> StateLayout {
+    use ascent_fusion::state::{Block, BlockModel};
+    StateLayout::PVA
+        .with(Block {
+            name: "clock",
+            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
+        })
+        .with(Block {
+            name: "offset",
+            model: BlockModel::RandomWalk {
+                q_per_s: offset_q_per_s,
+            },
+        })
 }

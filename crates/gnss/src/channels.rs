@@ -6,11 +6,13 @@
 //! The state is the deviation from the nominal in SSK: the vehicle is at
 //! r = r_nom + M·x[0..3], v = v_nom + M·x[3..6] with M = SSK → ECEF, so
 //! ∂h/∂x_pos = ∂h/∂r_ecef · M (and likewise for velocity). Clock bias,
-//! drift and the GLONASS − GPS offset are in metres at the layout's indices.
+//! drift, the time offset of each system against GPS and the position bias
+//! are the layout's blocks named in [`crate::blocks`], found by name.
 
+use crate::blocks::{offset_name, CLOCK, POSITION_BIAS};
 use crate::ephemeris::SatelliteSource;
 use crate::model::{predict, Corrections, Prediction, Receiver};
-use crate::sat::{SatId, System};
+use crate::sat::SatId;
 use ascent_fusion::state::{POS, VEL};
 use ascent_fusion::{Channel, ChannelError, Context, Linearization, Observation};
 use nalgebra::{Matrix3, SVector, Vector3};
@@ -36,7 +38,7 @@ fn vehicle<const N: usize>(
         .map_err(|e| ChannelError::OutsideNominal(e.to_string()))?;
     let m = nominal.ssk().ecef_from_local();
     let mut dr = Vector3::new(x[POS], x[POS + 1], x[POS + 2]);
-    if let Some(b) = ctx.layout.gnss_bias().filter(|&b| b + 3 <= N) {
+    if let Some(b) = ctx.layout.block(POSITION_BIAS).filter(|&b| b + 3 <= N) {
         dr += Vector3::new(x[b], x[b + 1], x[b + 2]);
     }
     let dv = Vector3::new(x[VEL], x[VEL + 1], x[VEL + 2]);
@@ -46,7 +48,7 @@ fn vehicle<const N: usize>(
 /// Copies row `row`'s position partials onto the GNSS bias columns: the
 /// bias enters exactly where the position does.
 fn bias_columns<const N: usize>(ctx: &Context<'_>, out: &mut Linearization<N>, row: usize) {
-    if let Some(b) = ctx.layout.gnss_bias().filter(|&b| b + 3 <= N) {
+    if let Some(b) = ctx.layout.block(POSITION_BIAS).filter(|&b| b + 3 <= N) {
         for k in 0..3 {
             out.h[(row, b + k)] = out.h[(row, POS + k)];
         }
@@ -79,21 +81,13 @@ fn tight<const N: usize>(
     if !obs.has(0) || !obs.value[0].is_finite() {
         return Err(ChannelError::Empty);
     }
-    let bias = ctx
-        .layout
-        .clock_bias()
+    let bias = (ctx.layout.block(CLOCK))
+        .filter(|&b| b + 1 < N)
         .ok_or(ChannelError::MissingState("clock"))?;
-    let drift = ctx
-        .layout
-        .clock_drift()
-        .ok_or(ChannelError::MissingState("clock"))?;
-    if drift >= N {
-        return Err(ChannelError::MissingState("clock"));
-    }
-    let offset = ctx
-        .layout
-        .glonass_offset()
-        .filter(|&i| i < N && sat.system == System::Glonass);
+    let drift = bias + 1;
+    let offset = offset_name(sat.system)
+        .and_then(|name| ctx.layout.block(name))
+        .filter(|&i| i < N);
     let (pos_m, vel_mps, m) = vehicle(ctx, obs, x)?;
     let rx = Receiver {
         pos_m,

@@ -25,6 +25,7 @@
 //! ```
 #![forbid(unsafe_code)]
 
+pub mod blocks;
 pub mod channels;
 pub mod crinex;
 pub mod ephemeris;

@@ -10,7 +10,9 @@ use ascent_core::geodetic::Geodetic;
 use ascent_core::hermite::Node;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::state::StateLayout;
+use ascent_fusion::ClockModel;
 use ascent_fusion::{Channel, ChannelError, Context, Linearization, Observation};
+use ascent_gnss::blocks;
 use ascent_gnss::channels::{PseudorangeChannel, PseudorangeRateChannel, PvtChannel};
 use ascent_gnss::model::Corrections;
 use ascent_gnss::nav::read_nav;
@@ -107,7 +109,7 @@ fn state() -> SVector<f64, N> {
 fn tight_channels_h_matches_finite_differences() {
     let b = broadcast();
     let t = liftoff() + Duration::from_seconds(300.0);
-    let layout = StateLayout::PVA_CLOCK_BIAS;
+    let layout = tight_layout();
     let corr = Corrections {
         klobuchar: b.klobuchar(),
         troposphere: true,
@@ -148,7 +150,7 @@ fn tight_channels_h_matches_finite_differences() {
 
 #[test]
 fn pvt_channel_h_r_and_sigma_override() {
-    let layout = StateLayout::PVA_CLOCK_BIAS;
+    let layout = tight_layout();
     let t = liftoff() + Duration::from_seconds(250.0);
     let nom = nominal();
     let ns = nom.state_at(t).unwrap();
@@ -225,7 +227,7 @@ fn refusals() {
     assert_eq!(e, Err(ChannelError::MissingState("clock")));
     let ctx = Context {
         nominal: Some(&nom),
-        layout: &StateLayout::PVA_CLOCK,
+        layout: &tight_layout_without_bias(),
     };
     let mut lin = Linearization::<12>::default();
     let late = liftoff() + Duration::from_seconds(5000.0);
@@ -252,4 +254,29 @@ fn refusals() {
             &mut lin
         )
         .is_err());
+}
+
+/// The tight layout the pipeline uses: clock, GLONASS offset, position bias.
+fn tight_layout() -> StateLayout {
+    let bias = blocks::position_bias(
+        ascent_fusion::GaussMarkov {
+            tau_s: 3600.0,
+            sigma: 2.0,
+        },
+        [1.0; 3],
+    );
+    let systems = [System::Gps, System::Glonass];
+    blocks::tight(
+        StateLayout::PVA,
+        ClockModel::tcxo(),
+        &systems,
+        blocks::OFFSET_Q_M2PS,
+        bias,
+    )
+}
+
+fn tight_layout_without_bias() -> StateLayout {
+    let offset = blocks::offset(System::Glonass, blocks::OFFSET_Q_M2PS);
+    let layout = StateLayout::PVA.with(blocks::clock(ClockModel::tcxo()));
+    offset.map_or(layout, |o| layout.with(o))
 }

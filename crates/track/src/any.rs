@@ -8,8 +8,8 @@ use crate::records::{DeviationRow, MeasurementRecord, TrajectoryRow};
 use crate::run::{N_LOOSE, N_RADAR, N_TIGHT};
 use crate::setup::Setup;
 use crate::tracker::Tracker;
+use crate::tuning::state_layout;
 use crate::TrackError;
-use ascent_fusion::StateLayout;
 
 /// A running tracker in one of the three modes.
 pub enum AnyTracker<'a> {
@@ -35,12 +35,20 @@ impl<'a> AnyTracker<'a> {
     /// A tracker for `mode` at lift-off.
     pub fn new(mode: Mode, setup: Setup<'a>) -> Result<Self, TrackError> {
         Ok(match mode {
-            Mode::Radar => Self::Radar(Box::new(Tracker::new(mode, setup, StateLayout::PVA)?)),
-            Mode::Loose => Self::Loose(Box::new(Tracker::new(mode, setup, StateLayout::PVA_BIAS)?)),
+            Mode::Radar => Self::Radar(Box::new(Tracker::new(
+                mode,
+                setup,
+                state_layout(mode, setup.config),
+            )?)),
+            Mode::Loose => Self::Loose(Box::new(Tracker::new(
+                mode,
+                setup,
+                state_layout(mode, setup.config),
+            )?)),
             Mode::Tight => Self::Tight(Box::new(Tracker::new(
                 mode,
                 setup,
-                StateLayout::PVA_CLOCK_BIAS,
+                state_layout(mode, setup.config),
             )?)),
         })
     }

@@ -9,6 +9,7 @@ use crate::TrackError;
 use ascent_core::earth::WGS84;
 use ascent_core::nominal::{Nominal, OutsideNominal};
 use ascent_fusion::Filter;
+use ascent_gnss::{blocks, System};
 use ascent_orbit::{orbit_sigma, FirstOrbit};
 use hifitime::{Duration, Epoch};
 use nalgebra::{Matrix3, Matrix6, Vector3, Vector6};
@@ -152,10 +153,12 @@ fn clock_estimate<const N: usize>(filter: &Filter<N>) -> Option<ClockEstimate> {
         i.filter(|&i| i < N)
             .map(|i| (x[i], p[(i, i)].max(0.0).sqrt()))
     };
+    let clock = layout.block(blocks::CLOCK);
+    let glonass = blocks::offset_name(System::Glonass).and_then(|n| layout.block(n));
     Some(ClockEstimate {
-        bias_m: at(layout.clock_bias())?,
-        drift_mps: at(layout.clock_drift())?,
-        glonass_offset_m: at(layout.glonass_offset()),
+        bias_m: at(clock)?,
+        drift_mps: at(clock.map(|i| i + 1))?,
+        glonass_offset_m: at(glonass),
     })
 }
 

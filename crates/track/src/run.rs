@@ -6,8 +6,8 @@ use crate::output::TrackOutput;
 use crate::setup::Setup;
 use crate::stage1::Reorder;
 use crate::tracker::Tracker;
+use crate::tuning::state_layout;
 use crate::TrackError;
-use ascent_fusion::StateLayout;
 use hifitime::Epoch;
 
 /// State size of the radar mode: position, velocity, acceleration.
@@ -35,19 +35,18 @@ pub fn track(
     measurements: &[Measurement],
 ) -> Result<TrackOutput, TrackError> {
     match mode {
-        Mode::Radar => run::<N_RADAR>(mode, setup, StateLayout::PVA, measurements),
-        Mode::Loose => run::<N_LOOSE>(mode, setup, StateLayout::PVA_BIAS, measurements),
-        Mode::Tight => run::<N_TIGHT>(mode, setup, StateLayout::PVA_CLOCK_BIAS, measurements),
+        Mode::Radar => run::<N_RADAR>(mode, setup, measurements),
+        Mode::Loose => run::<N_LOOSE>(mode, setup, measurements),
+        Mode::Tight => run::<N_TIGHT>(mode, setup, measurements),
     }
 }
 
 fn run<const N: usize>(
     mode: Mode,
     setup: Setup<'_>,
-    layout: StateLayout,
     measurements: &[Measurement],
 ) -> Result<TrackOutput, TrackError> {
-    let mut tracker = Tracker::<N>::new(mode, setup, layout)?;
+    let mut tracker = Tracker::<N>::new(mode, setup, state_layout(mode, setup.config))?;
     let mut order = Reorder::new(REORDER_WINDOW_S);
     let mut due = Vec::new();
     for m in measurements {

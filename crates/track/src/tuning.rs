@@ -20,7 +20,7 @@
 //!   deviation of the next stage starts afresh.
 //! - Model (c)'s gravity-gradient and Earth-rotation terms.
 
-use crate::config::TrackConfig;
+use crate::config::{Mode, TrackConfig};
 use crate::cutoff::{CutoffState, CutoffWatch};
 use crate::forces::{aero_rate, aero_total_change, dynamic_pressure_pa, specific_force_ssk};
 use crate::TrackError;
@@ -30,9 +30,10 @@ use ascent_core::geodetic::Geodetic;
 use ascent_core::gravity::gradient_point_mass;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{
-    Dynamics, Filter, GaussMarkov, Kinematics, ModelVariant, MultipleModel, ProcessModel,
-    StateLayout,
+    ClockModel, Dynamics, Filter, GaussMarkov, Kinematics, ModelVariant, MultipleModel,
+    ProcessModel, StateLayout,
 };
+use ascent_gnss::{blocks, System};
 use hifitime::Duration;
 use nalgebra::{Matrix3, Rotation3, SMatrix, SVector, Vector3};
 
@@ -213,11 +214,6 @@ impl Tuning {
         });
         model.velocity_noise_ssk_m2ps3 = rows(&velocity_noise);
         model.acceleration_shape_ssk = rows(&shape);
-        model.gnss_bias = GaussMarkov {
-            tau_s: self.config.gnss_bias_tau_s,
-            sigma: self.config.gnss_bias_sigma_m,
-        };
-        model.gnss_bias_axis_ratio = self.config.gnss_bias_axis_ratio;
         model.acceleration_floor_mps2 = self.floor_mps2();
         model
     }
@@ -520,11 +516,14 @@ impl Tuning {
                 p0[(i, i)] = sigma * sigma;
             }
         };
-        set(layout.clock_bias(), c.initial_sigma_clock_bias_m);
-        set(layout.clock_drift(), c.initial_sigma_clock_drift_mps);
-        set(layout.glonass_offset(), c.initial_sigma_glonass_offset_m);
+        let clock = layout.block(blocks::CLOCK);
+        set(clock, c.initial_sigma_clock_bias_m);
+        set(clock.map(|i| i + 1), c.initial_sigma_clock_drift_mps);
+        let glonass = blocks::offset_name(System::Glonass).and_then(|n| layout.block(n));
+        set(glonass, c.initial_sigma_glonass_offset_m);
         for (k, r) in c.gnss_bias_axis_ratio.iter().enumerate() {
-            set(layout.gnss_bias().map(|b| b + k), c.gnss_bias_sigma_m * r);
+            let bias = layout.block(blocks::POSITION_BIAS);
+            set(bias.map(|b| b + k), c.gnss_bias_sigma_m * r);
         }
         let model = self.model(
             nominal,
@@ -596,5 +595,29 @@ fn add_block<const N: usize>(p: &mut SMatrix<f64, N, N>, at: usize, block: &Matr
                 *v += block[(i, j)];
             }
         }
+    }
+}
+
+/// The state layout of `mode`: radar carries position, velocity and
+/// acceleration (9 states); loose adds the GNSS position bias (12); tight
+/// the receiver clock, the GLONASS − GPS offset and the bias (15).
+pub fn state_layout(mode: Mode, config: &TrackConfig) -> StateLayout {
+    let bias = blocks::position_bias(
+        GaussMarkov {
+            tau_s: config.gnss_bias_tau_s,
+            sigma: config.gnss_bias_sigma_m,
+        },
+        config.gnss_bias_axis_ratio,
+    );
+    match mode {
+        Mode::Radar => StateLayout::PVA,
+        Mode::Loose => blocks::loose(StateLayout::PVA, bias),
+        Mode::Tight => blocks::tight(
+            StateLayout::PVA,
+            ClockModel::tcxo(),
+            &[System::Gps, System::Glonass],
+            blocks::OFFSET_Q_M2PS,
+            bias,
+        ),
     }
 }
