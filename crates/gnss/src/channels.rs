@@ -89,12 +89,15 @@ fn tight<const N: usize>(
         .and_then(|name| ctx.layout.block(name))
         .filter(|&i| i < N);
     let (pos_m, vel_mps, m) = vehicle(ctx, obs, x)?;
+    // One satellite: the model reads only its own system's offset.
+    let offset_m = offset.map_or(0.0, |i| x[i]);
     let rx = Receiver {
         pos_m,
         vel_mps,
         clock_bias_m: x[bias],
         clock_drift_mps: x[drift],
-        glonass_offset_m: offset.map_or(0.0, |i| x[i]),
+        glonass_offset_m: offset_m,
+        galileo_offset_m: offset_m,
     };
     let p = predict(source, sat, obs.epoch, &rx, corrections)
         .map_err(|_| ChannelError::Degenerate("no valid ephemeris or light time"))?;

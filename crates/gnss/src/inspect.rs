@@ -58,6 +58,10 @@ pub(crate) fn obs(file: &str, text: &str) -> Result<FileSummary, GnssError> {
             count(System::Gps, |s| s.d1c_hz.is_some()),
             count(System::Glonass, |s| s.d1c_hz.is_some()),
         ),
+        galileo: (
+            count(System::Galileo, |s| s.c1c_m.is_some()),
+            count(System::Galileo, |s| s.d1c_hz.is_some()),
+        ),
         glonass_channels: obs.header.glonass_channels.len(),
     })
 }

@@ -141,18 +141,21 @@ fn finish(
     Ok(ObsData { header, epochs })
 }
 
-/// Where C1C, D1C and S1C sit in the record of each system.
+/// Where C1C, D1C and S1C sit in the record of each system (Galileo:
+/// E1 C, the pilot channel, as RINEX 3 names it).
 pub(crate) struct Slots {
     gps: [Option<usize>; 3],
     glonass: [Option<usize>; 3],
+    galileo: [Option<usize>; 3],
 }
 
 impl Slots {
-    /// The slots of C1C, D1C and S1C of GPS and GLONASS.
+    /// The slots of C1C, D1C and S1C of GPS, GLONASS and Galileo.
     pub(crate) fn of(&self, system: System) -> Option<[Option<usize>; 3]> {
         match system {
             System::Gps => Some(self.gps),
             System::Glonass => Some(self.glonass),
+            System::Galileo => Some(self.galileo),
             _ => None,
         }
     }
@@ -165,6 +168,7 @@ impl Slots {
         Self {
             gps: find(System::Gps),
             glonass: find(System::Glonass),
+            galileo: find(System::Galileo),
         }
     }
 }
@@ -195,10 +199,8 @@ fn epoch_line(line: &str, scale: TimeScale) -> Result<(Epoch, u8, usize, Option<
 fn sat_line(line: &str, slots: &Slots) -> Result<Option<SatObs>, ErrorKind> {
     let id = col(line, 0, 3);
     let sat = SatId::parse(id).ok_or_else(|| ErrorKind::Satellite(id.to_string()))?;
-    let idx = match sat.system {
-        System::Gps => slots.gps,
-        System::Glonass => slots.glonass,
-        _ => return Ok(None),
+    let Some(idx) = slots.of(sat.system) else {
+        return Ok(None);
     };
     let value = |k: Option<usize>, name| -> Result<Option<f64>, ErrorKind> {
         match k {

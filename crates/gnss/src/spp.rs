@@ -74,6 +74,9 @@ pub struct PositionSolution {
     pub clock_bias_m: f64,
     /// GLONASS − GPS offset, m (when GLONASS was used with GPS).
     pub glonass_offset_m: Option<f64>,
+    /// Galileo − GPS offset, m (when Galileo was used with GPS or GLONASS;
+    /// without GPS it is taken against GLONASS time).
+    pub galileo_offset_m: Option<f64>,
     /// Position covariance, m².
     pub pos_cov_m2: Matrix3<f64>,
     /// Satellites used.
@@ -110,7 +113,9 @@ pub fn chi2_999(dof: usize) -> f64 {
     k * (1.0 - a + 3.090_232 * a.sqrt()).powi(3)
 }
 
-/// Solves position, clock and (with GPS and GLONASS) the GLONASS offset.
+/// Solves position, clock and the time offset of every system used
+/// besides the reference (GPS, or GLONASS when there is no GPS), whose
+/// offset the clock absorbs.
 pub fn solve_position(
     src: &dyn SatelliteSource,
     obs: &ObsEpoch,
@@ -206,9 +211,8 @@ fn position_once(
         // The systems of the rows, not of the observations: a GLONASS
         // satellite without an ephemeris (GPS-only navigation file) adds
         // no row and must not add the offset's column.
-        let has_glo = rows.iter().any(|r| r.sat.system == System::Glonass);
-        let has_gps = rows.iter().any(|r| r.sat.system == System::Gps);
-        let m = if has_glo && has_gps { 5 } else { 4 };
+        let offsets = OffsetColumns::of(&rows);
+        let m = 4 + offsets.count();
         if rows.len() < m {
             return Err(SppError::TooFew {
                 have: rows.len(),
@@ -216,18 +220,19 @@ fn position_once(
             });
         }
         let (dx, cov, chi2, worst) =
-            wls(&rows, m, has_gps).ok_or(SppError::Diverged("singular geometry"))?;
+            wls(&rows, m, &offsets).ok_or(SppError::Diverged("singular geometry"))?;
         rx.pos_m += Vector3::new(dx[0], dx[1], dx[2]);
         rx.clock_bias_m += dx[3];
-        if m == 5 {
-            rx.glonass_offset_m += dx[4];
-        }
+        let column = |system| offsets.column(system).map(|c| dx[c]);
+        rx.glonass_offset_m += column(System::Glonass).unwrap_or(0.0);
+        rx.galileo_offset_m += column(System::Galileo).unwrap_or(0.0);
         if near && dx.norm() < 1e-4 {
             let sol = PositionSolution {
                 epoch: obs.epoch,
                 pos_m: rx.pos_m,
                 clock_bias_m: rx.clock_bias_m,
-                glonass_offset_m: (m == 5).then_some(rx.glonass_offset_m),
+                glonass_offset_m: column(System::Glonass).map(|_| rx.glonass_offset_m),
+                galileo_offset_m: column(System::Galileo).map(|_| rx.galileo_offset_m),
                 pos_cov_m2: symmetric_block(&cov),
                 used: rows.iter().map(|r| r.sat).collect(),
                 excluded: Vec::new(),
@@ -240,12 +245,45 @@ fn position_once(
     Err(SppError::Diverged("position iteration"))
 }
 
-/// One linearised observation: satellite, partials row, residual, σ.
+/// One linearised observation: satellite, partials (position or
+/// velocity, clock, the system's offset), residual, σ.
 struct Row {
     sat: SatId,
     h: [f64; 5],
     residual: f64,
     sigma: f64,
+}
+
+/// Which systems have an offset column after the four of position and
+/// clock: every system of the rows but the reference, GPS if any row is
+/// GPS, else GLONASS, else Galileo, whose offset the clock absorbs.
+struct OffsetColumns {
+    systems: [Option<System>; 2],
+}
+
+impl OffsetColumns {
+    /// For velocity rows: no offset column (the offsets are constant).
+    const NONE: Self = Self { systems: [None; 2] };
+
+    fn of(rows: &[Row]) -> Self {
+        let has = |s: &System| rows.iter().any(|r| r.sat.system == *s);
+        let order = [System::Gps, System::Glonass, System::Galileo];
+        let mut present = order.iter().filter(|s| has(s)).skip(1);
+        Self {
+            systems: [present.next().copied(), present.next().copied()],
+        }
+    }
+
+    fn count(&self) -> usize {
+        self.systems.iter().flatten().count()
+    }
+
+    /// The column of `system`'s offset, if it has one.
+    fn column(&self, system: System) -> Option<usize> {
+        (self.systems.iter())
+            .position(|s| *s == Some(system))
+            .map(|k| 4 + k)
+    }
 }
 
 fn rows_pr(
@@ -293,20 +331,26 @@ fn symmetric_block(cov: &DMatrix<f64>) -> Matrix3<f64> {
     (b + b.transpose()) * 0.5
 }
 
-/// Weighted least squares on the first `m` columns: correction, covariance,
-/// χ² and the index of the largest normalised residual after the update.
-fn wls(rows: &[Row], m: usize, has_gps: bool) -> Option<(DVector<f64>, DMatrix<f64>, f64, usize)> {
+/// Weighted least squares on position, clock and the `offsets` columns
+/// (`m` in all): correction, covariance, χ² and the index of the largest
+/// normalised residual after the update.
+fn wls(
+    rows: &[Row],
+    m: usize,
+    offsets: &OffsetColumns,
+) -> Option<(DVector<f64>, DMatrix<f64>, f64, usize)> {
     let n = rows.len();
     let mut h = DMatrix::zeros(n, m);
     let mut z = DVector::zeros(n);
     for (i, r) in rows.iter().enumerate() {
         let w = 1.0 / r.sigma;
-        for j in 0..m {
+        for j in 0..4 {
             h[(i, j)] = r.h[j] * w;
         }
-        // A GLONASS-only solution absorbs the offset in the clock column.
-        if m == 4 && !has_gps {
-            h[(i, 3)] = (r.h[3] + r.h[4]) * w;
+        // The reference system's offset stays where it is: the clock
+        // absorbs it.
+        if let Some(c) = offsets.column(r.sat.system).filter(|&c| c < m) {
+            h[(i, c)] = r.h[4] * w;
         }
         z[i] = r.residual * w;
     }
@@ -332,6 +376,7 @@ pub fn solve_velocity(
             pos_m: pos.pos_m,
             clock_bias_m: pos.clock_bias_m,
             glonass_offset_m: pos.glonass_offset_m.unwrap_or(0.0),
+            galileo_offset_m: pos.galileo_offset_m.unwrap_or(0.0),
             ..Receiver::default()
         };
         let rows = rows_prr(src, obs, cfg, &rx, pos, &excluded);
@@ -343,7 +388,7 @@ pub fn solve_velocity(
         }
         // The model is linear in v and d: one step from zero is the solution.
         let (dx, cov, chi2, worst) =
-            wls(&rows, 4, true).ok_or(SppError::Diverged("singular geometry"))?;
+            wls(&rows, 4, &OffsetColumns::NONE).ok_or(SppError::Diverged("singular geometry"))?;
         let dof = rows.len() - 4;
         if chi2 <= chi2_999(dof) || dof == 0 || excluded.len() >= cfg.max_exclusions {
             return Ok(VelocitySolution {

@@ -140,6 +140,8 @@ pub enum FileSummary {
         c1c: (usize, usize),
         /// Satellite lines with D1C, per system (GPS, GLONASS).
         d1c: (usize, usize),
+        /// Galileo satellite lines with C1C and with D1C.
+        galileo: (usize, usize),
         /// GLONASS frequency channels in the header.
         glonass_channels: usize,
     },
@@ -174,10 +176,10 @@ impl fmt::Display for FileSummary {
                 gps.0, gps.1, glonass.0, glonass.1, galileo.0, galileo.1, if skipped.is_empty() { "none" } else { skipped },
                 span(s.map(|x| x.0), s.map(|x| x.1)), if *klobuchar { "yes" } else { "no" }
             ),
-            Self::Obs { version, marker, epochs, c1c, d1c, glonass_channels } => write!(
+            Self::Obs { version, marker, epochs, c1c, d1c, galileo, glonass_channels } => write!(
                 f,
-                "RINEX {version:.2} observation, marker {marker}: {} epochs, {}; C1C on {} GPS / {} GLONASS lines, D1C on {} / {}; {glonass_channels} GLONASS channels",
-                epochs.0, span(epochs.1.map(|x| x.0), epochs.1.map(|x| x.1)), c1c.0, c1c.1, d1c.0, d1c.1
+                "RINEX {version:.2} observation, marker {marker}: {} epochs, {}; C1C on {} GPS / {} GLONASS / {} Galileo lines, D1C on {} / {} / {}; {glonass_channels} GLONASS channels",
+                epochs.0, span(epochs.1.map(|x| x.0), epochs.1.map(|x| x.1)), c1c.0, c1c.1, galileo.0, d1c.0, d1c.1, galileo.1
             ),
             Self::Sp3 { version, source, epochs, sats, warnings } => {
                 write!(

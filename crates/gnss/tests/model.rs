@@ -33,6 +33,7 @@ fn vehicle(alt_m: f64) -> Receiver {
         clock_bias_m: 3.0e4,
         clock_drift_mps: 40.0,
         glonass_offset_m: 7.0,
+        galileo_offset_m: -4.0,
     }
 }
 
@@ -111,7 +112,11 @@ fn check_partials(alt_m: f64, corr: Corrections, tol_pos: f64) {
             dpr.abs() < 1e-12 && (p.dprr_ddrift - dprr).abs() < 1e-12,
             "{sat} drift"
         );
-        let (dpr, _) = fd(&b, sat, t, &rx, &corr, 1.0, |r, d| r.glonass_offset_m += d);
+        // Each satellite reads only its own system's offset.
+        let (dpr, _) = fd(&b, sat, t, &rx, &corr, 1.0, |r, d| {
+            r.glonass_offset_m += d;
+            r.galileo_offset_m += d;
+        });
         assert!((p.dpr_doffset - dpr).abs() < 1e-12, "{sat} offset");
     }
 }
@@ -178,7 +183,7 @@ fn sagnac_and_light_time_closed_forms() {
         let p = predict(&b, sat, t, &rx, &corr).unwrap();
         let (rs, rr) = (p.sat.pos_m, rx.pos_m);
         let clock_m = rx.clock_bias_m - C * (p.sat.clock_s - p.sat.group_delay_s)
-            + p.dpr_doffset * rx.glonass_offset_m;
+            + rx.offset_m(sat.system).unwrap_or(0.0);
         let geometric = p.pr_m - clock_m;
         let closed = (rs - rr).norm() + w * (rs.x * rr.y - rs.y * rr.x) / C;
         assert!(

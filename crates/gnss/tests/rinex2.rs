@@ -48,11 +48,13 @@ fn a_mixed_file_with_an_event_and_crlf() {
     // read past with its comment.
     assert_eq!(obs.epochs.len(), 3);
     let first = &obs.epochs[0];
-    assert_eq!(
-        first.sats.len(),
-        10,
-        "12 listed, the two Galileo ones skipped"
-    );
+    assert_eq!(first.sats.len(), 12, "5 GPS, 5 GLONASS and 2 Galileo");
+    let e07 = first
+        .sats
+        .iter()
+        .find(|s| s.sat == SatId::galileo(7))
+        .unwrap();
+    assert_eq!(e07.c1c_m, Some(25_808_828.891));
     let g03 = first.sats.iter().find(|s| s.sat == SatId::gps(3)).unwrap();
     assert_eq!(g03.c1c_m, Some(22_719_526.844));
     let r07 = first

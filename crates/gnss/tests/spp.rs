@@ -7,7 +7,7 @@ mod common;
 use ascent_gnss::nav::read_nav;
 use ascent_gnss::obs::read_obs;
 use ascent_gnss::spp::{solve_position, solve_velocity, SppConfig};
-use ascent_gnss::{model::Corrections, Broadcast, SatId};
+use ascent_gnss::{model::Corrections, Broadcast, SatId, System};
 use common::*;
 use nalgebra::Vector3;
 
@@ -42,7 +42,7 @@ fn every_epoch_within_10_m_of_the_published_coordinate() {
         let err = (sol.pos_m - truth).norm();
         assert!(err < 10.0, "{:?}: {err} m", ep.epoch);
         assert!(sol.used.len() >= 10, "{}", sol.used.len());
-        assert!(sol.glonass_offset_m.is_some());
+        assert!(sol.glonass_offset_m.is_some() && sol.galileo_offset_m.is_some());
         let vel = solve_velocity(&b, ep, &cfg, &sol).unwrap();
         assert!(
             vel.vel_mps.norm() < 0.2,
@@ -108,7 +108,8 @@ fn uniform_weights_give_the_geometry_covariance() {
     };
     let ep = &obs.epochs[5];
     let sol = solve_position(&b, ep, &cfg, Vector3::zeros()).unwrap();
-    let mut hth = nalgebra::Matrix5::<f64>::zeros();
+    // GPS, GLONASS and Galileo: position, clock and two offsets.
+    let mut hth = nalgebra::Matrix6::<f64>::zeros();
     for sat in &sol.used {
         // The satellite at transmission (light time, twice), in the ECEF
         // frame of reception (turned by the Earth's rotation meanwhile).
@@ -123,12 +124,15 @@ fn uniform_weights_give_the_geometry_covariance() {
             tau_s = (pos - sol.pos_m).norm() / C_MPS;
         }
         let u = (pos - sol.pos_m).normalize();
-        let glonass = if sat.system == System::Glonass {
-            1.0
-        } else {
-            0.0
-        };
-        let h = nalgebra::Vector5::new(-u.x, -u.y, -u.z, 1.0, glonass);
+        let is = |system| if sat.system == system { 1.0 } else { 0.0 };
+        let h = nalgebra::Vector6::new(
+            -u.x,
+            -u.y,
+            -u.z,
+            1.0,
+            is(System::Glonass),
+            is(System::Galileo),
+        );
         hth += h * h.transpose();
     }
     let cov = hth.try_inverse().unwrap() * (a_m * a_m);
@@ -147,4 +151,51 @@ fn uniform_weights_give_the_geometry_covariance() {
     )
     .unwrap();
     assert!((weighted.pos_cov_m2 - geometry).norm() > 0.1 * geometry.norm());
+}
+
+/// Galileo alone positions the station as well as GPS alone: the E1
+/// pseudoranges, the Galileo broadcast orbits and clocks with their BGD,
+/// and the Klobuchar ionosphere at E1 (= L1) are consistent with real
+/// data. All three systems together solve two offsets and are the best.
+#[test]
+fn galileo_alone_and_all_three_systems_position_the_station() {
+    let (b, obs, cfg) = setup();
+    let truth = Vector3::from(ESBC_IGB14_M);
+    let only = |ep: &ascent_gnss::obs::ObsEpoch, systems: &[System]| {
+        let mut ep = ep.clone();
+        ep.sats.retain(|s| systems.contains(&s.sat.system));
+        ep
+    };
+    let rms = |systems: &[System]| {
+        let mut sum = 0.0;
+        let mut worst: f64 = 0.0;
+        for ep in &obs.epochs {
+            let sol = solve_position(&b, &only(ep, systems), &cfg, Vector3::zeros()).unwrap();
+            let err = (sol.pos_m - truth).norm();
+            sum += err * err;
+            worst = worst.max(err);
+        }
+        ((sum / obs.epochs.len() as f64).sqrt(), worst)
+    };
+    let gal = rms(&[System::Galileo]);
+    let gps = rms(&[System::Gps]);
+    let gr = rms(&[System::Gps, System::Glonass]);
+    let all = rms(&[System::Gps, System::Glonass, System::Galileo]);
+    println!(
+        "3-D RMS / worst over 60 epochs: E {gal:.2?} m, G {gps:.2?} m, G+R {gr:.2?} m, G+R+E {all:.2?} m"
+    );
+    // Measured: E 1.06 / 1.43 m, G 2.58 / 3.11 m, G+R+E 1.19 / 1.53 m.
+    assert!(gal.0 < 2.0 && gal.1 < 3.0, "Galileo {gal:?}");
+    assert!(
+        all.0 < gr.0 && all.0 < gps.0,
+        "all {all:?}, G+R {gr:?}, GPS {gps:?}"
+    );
+    let ep = only(&obs.epochs[0], &[System::Gps, System::Galileo]);
+    let sol = solve_position(&b, &ep, &cfg, Vector3::zeros()).unwrap();
+    assert!(sol.glonass_offset_m.is_none());
+    // GGTO was 2.36 ns (0.71 m, `GAGP` in the header) plus the receiver's
+    // inter-system bias: metres, not hundreds.
+    let offset = sol.galileo_offset_m.unwrap();
+    println!("Galileo − GPS offset {offset:.2} m");
+    assert!(offset.abs() < 5.0, "Galileo − GPS {offset} m");
 }

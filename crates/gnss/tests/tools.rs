@@ -128,9 +128,10 @@ fn inspect_recognises_the_shared_files() {
             FileSummary::Obs {
                 c1c: (663, _),
                 d1c: (663, 539),
+                galileo: (g, d),
                 glonass_channels: 23,
                 ..
-            }
+            } if g > 300 && d == g
         ),
         "{obs}"
     );

@@ -8,6 +8,7 @@
 
 use crate::input::{Measurement, Payload};
 use ascent_gnss::model::wavelength_m;
+use ascent_gnss::obs::SatObs;
 use ascent_gnss::{SatelliteSource, System};
 use ascent_radar::measurement::RadarMeasurement;
 use hifitime::Epoch;
@@ -90,13 +91,19 @@ pub fn load_obs(
 ) -> Result<Loaded, FileError> {
     let obs = ascent_gnss::obs::parse_obs(name, text).map_err(|e| FileError(e.to_string()))?;
     let mut out = Loaded::default();
+    let tracked = |s: &&SatObs| matches!(s.sat.system, System::Gps | System::Glonass);
+    let untracked = (obs.epochs.iter())
+        .flat_map(|e| &e.sats)
+        .filter(|s| !tracked(s))
+        .count();
+    if untracked > 0 {
+        out.notes.push(format!(
+            "{name}: {untracked} satellite records of other systems (Galileo) not used: the tight channels track GPS and GLONASS"
+        ));
+    }
     for (k, e) in obs.epochs.iter().enumerate() {
         let origin = format!("{name}:epoch {}", k + 1);
-        for s in e
-            .sats
-            .iter()
-            .filter(|s| matches!(s.sat.system, System::Gps | System::Glonass))
-        {
+        for s in e.sats.iter().filter(tracked) {
             if let Some(pr_m) = s.c1c_m {
                 let payload = Payload::Pseudorange { sat: s.sat, pr_m };
                 out.measurements.push(Measurement {

@@ -26,8 +26,13 @@ fn obs_file_gives_every_c1c_and_d1c() {
         |p| matches!(p, Payload::Pseudorange { sat, .. } if sat.system == ascent_gnss::System::Glonass),
     );
     assert_eq!((pr, glonass_pr), (663 + 539, 539));
-    // Every D1C (as many as C1C) is either a rate or a note saying why not.
-    assert_eq!(prr + loaded.notes.len(), 663 + 539);
+    // Every D1C (as many as C1C) is either a rate or a note saying why not;
+    // one more note says the 505 Galileo records were not used.
+    let (galileo, per_record): (Vec<_>, Vec<_>) =
+        loaded.notes.iter().partition(|n| n.contains("Galileo"));
+    assert_eq!(galileo.len(), 1);
+    assert!(galileo[0].contains("505 satellite records"), "{}", galileo[0]);
+    assert_eq!(prr + per_record.len(), 663 + 539);
     // A static receiver: pseudorange-rates are satellite range rates, < 1 km/s.
     for m in &loaded.measurements {
         if let Payload::PseudorangeRate { prr_mps, .. } = m.payload {

@@ -41,6 +41,21 @@ pub struct Receiver {
     pub clock_drift_mps: f64,
     /// GLONASS − GPS receiver time offset, m (added to GLONASS pseudoranges).
     pub glonass_offset_m: f64,
+    /// Galileo − GPS receiver time offset, m (added to Galileo pseudoranges):
+    /// the GGTO and the receiver's inter-system bias.
+    pub galileo_offset_m: f64,
+}
+
+impl Receiver {
+    /// The time offset of `system` against GPS time that its
+    /// pseudoranges carry, m; `None` for GPS, the reference.
+    pub fn offset_m(&self, system: System) -> Option<f64> {
+        match system {
+            System::Glonass => Some(self.glonass_offset_m),
+            System::Galileo => Some(self.galileo_offset_m),
+            _ => None,
+        }
+    }
 }
 
 /// Which propagation corrections the model applies.
@@ -65,7 +80,8 @@ pub struct Prediction {
     pub dpr_dvel: Vector3<f64>,
     /// ∂pr/∂b.
     pub dpr_dbias: f64,
-    /// ∂pr/∂b_GLO (1 for GLONASS, 0 otherwise).
+    /// ∂pr/∂(the satellite's system offset): 1 for GLONASS and Galileo,
+    /// 0 for GPS.
     pub dpr_doffset: f64,
     /// ∂prr/∂r (ECEF), 1/s.
     pub dprr_dpos: Vector3<f64>,
@@ -91,10 +107,11 @@ pub struct Prediction {
     pub sat: SatState,
 }
 
-/// L1 wavelength of a satellite, m (GPS L1 C/A; GLONASS L1 by channel).
+/// L1 wavelength of a satellite, m (GPS L1 C/A; Galileo E1, the same
+/// 1575.42 MHz carrier (OS SIS ICD 2.0, §2.1); GLONASS L1 by channel).
 pub fn wavelength_m(sat: SatId, glonass_channel: Option<i8>) -> Option<f64> {
     match sat.system {
-        System::Gps => Some(C / iono::GPS_L1_HZ),
+        System::Gps | System::Galileo => Some(C / iono::GPS_L1_HZ),
         System::Glonass => glonass_channel.map(|k| C / glonass_l1_hz(k)),
         _ => None,
     }
@@ -172,7 +189,8 @@ pub fn predict(
         .all(|v| v.is_finite())
         && rx.clock_bias_m.is_finite()
         && rx.clock_drift_mps.is_finite()
-        && rx.glonass_offset_m.is_finite();
+        && rx.glonass_offset_m.is_finite()
+        && rx.galileo_offset_m.is_finite();
     if !finite {
         return Err(EphemerisError::Numerical(format!(
             "{sat}: receiver state is not finite"
@@ -214,12 +232,11 @@ pub fn predict(
     } else {
         Vector3::zeros()
     };
-    let is_glo = sat.system == System::Glonass;
-    let offset = if is_glo { rx.glonass_offset_m } else { 0.0 };
+    let offset = rx.offset_m(sat.system);
 
     let cr = 1.0 + s.clock_rate;
     let dpr_dpos = dg_dr * cr + datmo_dr;
-    let pr_m = g + b - C * (s.clock_s - s.group_delay_s) + iono_m + tropo_m + offset;
+    let pr_m = g + b - C * (s.clock_s - s.group_delay_s) + iono_m + tropo_m + offset.unwrap_or(0.0);
     let prr_mps = k * u.dot(&(v_s - rx.vel_mps)) + rx.clock_drift_mps - C * s.clock_rate;
     let proj = Matrix3::identity() - u * u.transpose();
     let a_s = sat_accel(&f, &v_s);
@@ -238,7 +255,7 @@ pub fn predict(
         dpr_dpos,
         dpr_dvel: -dpr_dpos * (b / C),
         dpr_dbias: cr * (1.0 + dg_db),
-        dpr_doffset: if is_glo { 1.0 } else { 0.0 },
+        dpr_doffset: if offset.is_some() { 1.0 } else { 0.0 },
         dprr_dpos,
         // v enters through the antenna position at t_r too: r − v·b/c.
         dprr_dvel: -u * k - dprr_dpos * (b / C),

@@ -290,6 +290,8 @@ pub fn simulate_gnss(
             clock_bias_m: clock.bias_m(),
             clock_drift_mps: clock.drift_mps(),
             glonass_offset_m: cfg.glonass_offset_m,
+            // `gnss.systems` has no Galileo yet: nothing reads it.
+            galileo_offset_m: 0.0,
         };
         let epoch = truth.liftoff() + Duration::from_seconds(t_s);
         let seen = Sky {

@@ -33,6 +33,8 @@ pub struct ReceiverSolution {
     pub clock_bias_m: f64,
     /// Solved GLONASS − GPS offset, m, when both systems were used.
     pub glonass_offset_m: Option<f64>,
+    /// Solved Galileo − GPS offset, m, when Galileo was used with another.
+    pub galileo_offset_m: Option<f64>,
     /// Satellites the position solution used (after χ² exclusions).
     pub used: Vec<SatId>,
 }
@@ -48,6 +50,7 @@ impl ReceiverSolution {
             clock_bias_m: self.clock_bias_m,
             clock_drift_mps: 0.0,
             glonass_offset_m: self.glonass_offset_m.unwrap_or(0.0),
+            galileo_offset_m: self.galileo_offset_m.unwrap_or(0.0),
         }
     }
 }
@@ -80,6 +83,7 @@ pub fn receiver_solution(
         vel_cov_m2ps2: vel.vel_cov_m2ps2,
         clock_bias_m: pos.clock_bias_m,
         glonass_offset_m: pos.glonass_offset_m,
+        galileo_offset_m: pos.galileo_offset_m,
         used: pos.used,
     })
 }
