@@ -52,7 +52,7 @@ pub fn write_obs(
     );
     header_line(&mut out, "ascent", "PGM / RUN BY / DATE");
     header_line(&mut out, marker, "MARKER NAME");
-    for letter in ['G', 'R'] {
+    for letter in ['G', 'R', 'E'] {
         header_line(
             &mut out,
             &format!("{letter}    2 C1C D1C"),
@@ -87,7 +87,12 @@ pub fn write_obs(
     for (epoch, records) in epochs {
         let records: Vec<&ObsRecord> = records
             .iter()
-            .filter(|r| matches!(r.sat.system, System::Gps | System::Glonass))
+            .filter(|r| {
+                matches!(
+                    r.sat.system,
+                    System::Gps | System::Glonass | System::Galileo
+                )
+            })
             .collect();
         let (y, mo, d, h, mi, s) = calendar(*epoch);
         let _ = writeln!(

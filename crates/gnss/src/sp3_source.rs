@@ -92,15 +92,23 @@ impl Sp3Source {
         self
     }
 
-    /// Takes the GLONASS frequency channels and the GPS group delays (TGD of
-    /// each satellite's first record) from a broadcast file, which SP3 lacks.
+    /// Takes the GLONASS frequency channels and the group delays from a
+    /// broadcast file, which SP3 lacks: GPS TGD and Galileo BGD(E1, E5a) of
+    /// each satellite's first record (IGS clocks refer to the L1/L2 and
+    /// E1/E5a ionosphere-free combinations; an L1 or E1 user subtracts
+    /// these).
     pub fn with_broadcast_extras(mut self, broadcast: &Broadcast) -> Self {
         for sat in broadcast.sats() {
             if let Some(k) = broadcast.glonass_channel(sat) {
                 self.channels.insert(sat, k);
             }
-            if let Some(Record::Gps(e)) = broadcast.records(sat).first() {
-                self.group_delays_s.insert(sat, e.tgd_s);
+            let delay_s = match broadcast.records(sat).first() {
+                Some(Record::Gps(e)) => Some(e.tgd_s),
+                Some(Record::Galileo(e)) => Some(e.bgd_e5a_e1_s),
+                _ => None,
+            };
+            if let Some(d) = delay_s {
+                self.group_delays_s.insert(sat, d);
             }
         }
         self

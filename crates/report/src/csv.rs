@@ -135,7 +135,7 @@ pub fn trajectory_csv(rows: &[TrajectoryRow]) -> String {
 }
 
 /// The columns of `clock_<mode>.csv`.
-pub const CLOCK_COLUMNS: [&str; 7] = [
+pub const CLOCK_COLUMNS: [&str; 9] = [
     "t_s",
     "clock_bias_m",
     "sigma_clock_bias_m",
@@ -143,6 +143,8 @@ pub const CLOCK_COLUMNS: [&str; 7] = [
     "sigma_clock_drift_mps",
     "glonass_offset_m",
     "sigma_glonass_offset_m",
+    "galileo_offset_m",
+    "sigma_galileo_offset_m",
 ];
 
 /// The text of `clock_<mode>.csv`: the receiver clock estimate of every
@@ -161,6 +163,8 @@ pub fn clock_csv(rows: &[TrajectoryRow]) -> Option<String> {
         for v in [
             c.glonass_offset_m.map(|g| g.0),
             c.glonass_offset_m.map(|g| g.1),
+            c.galileo_offset_m.map(|g| g.0),
+            c.galileo_offset_m.map(|g| g.1),
         ] {
             out.push(',');
             opt(&mut out, v);

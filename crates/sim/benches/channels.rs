@@ -17,7 +17,8 @@ use ascent_radar::channel::RadarChannel;
 use ascent_radar::model::ModelOptions;
 use ascent_sim::launch::{Launch, Prepared};
 use ascent_sim::scenario::Scenario;
-use ascent_track::tuning::{state_layout, Tuning};
+use ascent_track::run::layout_of;
+use ascent_track::tuning::Tuning;
 use ascent_track::{Mode, Payload};
 use divan::{black_box, Bencher};
 use std::sync::OnceLock;
@@ -89,7 +90,7 @@ fn pseudorange_case() -> (Filter<15>, ascent_fusion::ChannelId, Observation) {
         .expect("a pseudorange");
     let tuning = Tuning::new(&p.scenario.filter, &p.nominal);
     let mut f = tuning
-        .initial_filter::<15>(state_layout(Mode::Tight, &p.scenario.filter), &p.nominal)
+        .initial_filter::<15>(layout_of(Mode::Tight, &p.setup(None, false)), &p.nominal)
         .expect("filter");
     let g = &p.receiver;
     let channel =

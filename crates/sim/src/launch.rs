@@ -152,9 +152,10 @@ impl Prepared {
             end,
             step_s,
         ));
-        let receiver = scenario
-            .receiver_model
-            .setup(broadcast_sats.clone(), gnss.broadcast.klobuchar());
+        let receiver = GnssSetup {
+            systems,
+            ..(scenario.receiver_model).setup(broadcast_sats.clone(), gnss.broadcast.klobuchar())
+        };
         Ok(Self {
             scenario: scenario.clone(),
             ascent,

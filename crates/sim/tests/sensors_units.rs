@@ -28,7 +28,7 @@ fn sensors_gnss_config_defaults_and_refusals() {
     assert!(cfg.validate().is_ok());
     for bad in [
         GnssSimConfig {
-            systems: "GE".into(),
+            systems: "GC".into(),
             ..GnssSimConfig::default()
         },
         GnssSimConfig {

@@ -5,10 +5,9 @@ use crate::config::Mode;
 use crate::input::Measurement;
 use crate::output::TrackOutput;
 use crate::records::{DeviationRow, MeasurementRecord, TrajectoryRow};
-use crate::run::{N_LOOSE, N_RADAR, N_TIGHT};
+use crate::run::{layout_of, N_LOOSE, N_RADAR, N_TIGHT, N_TIGHT_GALILEO};
 use crate::setup::Setup;
 use crate::tracker::Tracker;
-use crate::tuning::state_layout;
 use crate::TrackError;
 
 /// A running tracker in one of the three modes.
@@ -17,8 +16,10 @@ pub enum AnyTracker<'a> {
     Radar(Box<Tracker<'a, N_RADAR>>),
     /// Loose, 12 states.
     Loose(Box<Tracker<'a, N_LOOSE>>),
-    /// Tight, 15 states.
+    /// Tight (GPS and GLONASS), 15 states.
     Tight(Box<Tracker<'a, N_TIGHT>>),
+    /// Tight with Galileo too (its offset added), 16 states.
+    TightGalileo(Box<Tracker<'a, N_TIGHT_GALILEO>>),
 }
 
 macro_rules! each {
@@ -27,6 +28,7 @@ macro_rules! each {
             AnyTracker::Radar($t) => $e,
             AnyTracker::Loose($t) => $e,
             AnyTracker::Tight($t) => $e,
+            AnyTracker::TightGalileo($t) => $e,
         }
     };
 }
@@ -34,22 +36,14 @@ macro_rules! each {
 impl<'a> AnyTracker<'a> {
     /// A tracker for `mode` at lift-off.
     pub fn new(mode: Mode, setup: Setup<'a>) -> Result<Self, TrackError> {
+        let layout = layout_of(mode, &setup);
         Ok(match mode {
-            Mode::Radar => Self::Radar(Box::new(Tracker::new(
-                mode,
-                setup,
-                state_layout(mode, setup.config),
-            )?)),
-            Mode::Loose => Self::Loose(Box::new(Tracker::new(
-                mode,
-                setup,
-                state_layout(mode, setup.config),
-            )?)),
-            Mode::Tight => Self::Tight(Box::new(Tracker::new(
-                mode,
-                setup,
-                state_layout(mode, setup.config),
-            )?)),
+            Mode::Radar => Self::Radar(Box::new(Tracker::new(mode, setup, layout)?)),
+            Mode::Loose => Self::Loose(Box::new(Tracker::new(mode, setup, layout)?)),
+            Mode::Tight if layout.dim() == N_TIGHT_GALILEO => {
+                Self::TightGalileo(Box::new(Tracker::new(mode, setup, layout)?))
+            }
+            Mode::Tight => Self::Tight(Box::new(Tracker::new(mode, setup, layout)?)),
         })
     }
 

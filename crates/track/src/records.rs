@@ -117,8 +117,8 @@ pub struct TrajectoryRow {
     pub clock: Option<ClockEstimate>,
 }
 
-/// A receiver clock estimate: bias c·δt (m), drift c·δṫ (m/s) and, with
-/// GLONASS, the GLONASS−GPS offset (m), each with its 1σ.
+/// A receiver clock estimate: bias c·δt (m), drift c·δṫ (m/s) and the
+/// GLONASS−GPS and Galileo−GPS offsets (m) when carried, each with its 1σ.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct ClockEstimate {
     /// Clock bias and its σ, m.
@@ -127,6 +127,8 @@ pub struct ClockEstimate {
     pub drift_mps: (f64, f64),
     /// GLONASS−GPS time offset and its σ, m (GLONASS in use only).
     pub glonass_offset_m: Option<(f64, f64)>,
+    /// Galileo−GPS time offset and its σ, m (Galileo in use only).
+    pub galileo_offset_m: Option<(f64, f64)>,
 }
 
 /// How a measurement ended.

@@ -154,11 +154,12 @@ fn clock_estimate<const N: usize>(filter: &Filter<N>) -> Option<ClockEstimate> {
             .map(|i| (x[i], p[(i, i)].max(0.0).sqrt()))
     };
     let clock = layout.block(blocks::CLOCK);
-    let glonass = blocks::offset_name(System::Glonass).and_then(|n| layout.block(n));
+    let offset = |system| at(blocks::offset_name(system).and_then(|n| layout.block(n)));
     Some(ClockEstimate {
         bias_m: at(clock)?,
         drift_mps: at(clock.map(|i| i + 1))?,
-        glonass_offset_m: at(glonass),
+        glonass_offset_m: offset(System::Glonass),
+        galileo_offset_m: offset(System::Galileo),
     })
 }
 

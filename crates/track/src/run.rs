@@ -17,6 +17,8 @@ pub const N_LOOSE: usize = 12;
 /// State size of the tight mode: PVA, clock bias, drift, GLONASS offset and
 /// the GNSS position bias.
 pub const N_TIGHT: usize = 15;
+/// State size of tight mode with Galileo: its offset added.
+pub const N_TIGHT_GALILEO: usize = 16;
 
 /// Reordering window of the batch pipeline, s of tag time: the stream's
 /// default ([`crate::stream::DEFAULT_WINDOW_S`]), so that a batch and a
@@ -37,6 +39,9 @@ pub fn track(
     match mode {
         Mode::Radar => run::<N_RADAR>(mode, setup, measurements),
         Mode::Loose => run::<N_LOOSE>(mode, setup, measurements),
+        Mode::Tight if tight_dim(&setup) == N_TIGHT_GALILEO => {
+            run::<N_TIGHT_GALILEO>(mode, setup, measurements)
+        }
         Mode::Tight => run::<N_TIGHT>(mode, setup, measurements),
     }
 }
@@ -46,7 +51,7 @@ fn run<const N: usize>(
     setup: Setup<'_>,
     measurements: &[Measurement],
 ) -> Result<TrackOutput, TrackError> {
-    let mut tracker = Tracker::<N>::new(mode, setup, state_layout(mode, setup.config))?;
+    let mut tracker = Tracker::<N>::new(mode, setup, layout_of(mode, &setup))?;
     let mut order = Reorder::new(REORDER_WINDOW_S);
     let mut due = Vec::new();
     for m in measurements {
@@ -108,4 +113,15 @@ fn merge_keys(source: &[Measurement]) -> Vec<Epoch> {
         .zip(next)
         .map(|(m, n)| n.map_or(m.epoch, |n| n.min(m.epoch)))
         .collect()
+}
+
+/// The state layout of `mode` for this set-up (its receiver's systems).
+pub fn layout_of(mode: Mode, setup: &Setup<'_>) -> ascent_fusion::StateLayout {
+    let systems = setup.gnss.map_or(&[][..], |g| g.systems.as_slice());
+    state_layout(mode, setup.config, systems)
+}
+
+/// The tight layout's size for this set-up.
+fn tight_dim(setup: &Setup<'_>) -> usize {
+    layout_of(Mode::Tight, setup).dim()
 }

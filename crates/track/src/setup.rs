@@ -3,7 +3,7 @@
 use crate::config::TrackConfig;
 use ascent_core::nominal::Nominal;
 use ascent_gnss::model::Corrections;
-use ascent_gnss::SatelliteSource;
+use ascent_gnss::{SatelliteSource, System};
 use ascent_radar::model::ModelOptions;
 use ascent_radar::station::Station;
 use serde::{Deserialize, Serialize};
@@ -24,6 +24,9 @@ pub struct GnssSetup {
     pub pvt_sigma_pos_m: f64,
     /// Receiver-solution velocity 1σ per axis, m/s, when a solution gives none.
     pub pvt_sigma_vel_mps: f64,
+    /// The systems the receiver tracks: tight mode carries a time offset
+    /// for each besides GPS (GLONASS always, Galileo when listed).
+    pub systems: Vec<System>,
 }
 
 /// Everything fixed for a run.
@@ -145,6 +148,7 @@ impl ReceiverModel {
             pseudorange_rate_sigma_mps: self.pseudorange_rate_sigma_mps,
             pvt_sigma_pos_m: self.pvt_sigma_pos_m,
             pvt_sigma_vel_mps: self.pvt_sigma_vel_mps,
+            systems: vec![System::Gps, System::Glonass],
         }
     }
 }

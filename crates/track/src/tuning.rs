@@ -519,8 +519,10 @@ impl Tuning {
         let clock = layout.block(blocks::CLOCK);
         set(clock, c.initial_sigma_clock_bias_m);
         set(clock.map(|i| i + 1), c.initial_sigma_clock_drift_mps);
-        let glonass = blocks::offset_name(System::Glonass).and_then(|n| layout.block(n));
-        set(glonass, c.initial_sigma_glonass_offset_m);
+        for system in [System::Glonass, System::Galileo] {
+            let offset = blocks::offset_name(system).and_then(|n| layout.block(n));
+            set(offset, c.initial_sigma_glonass_offset_m);
+        }
         for (k, r) in c.gnss_bias_axis_ratio.iter().enumerate() {
             let bias = layout.block(blocks::POSITION_BIAS);
             set(bias.map(|b| b + k), c.gnss_bias_sigma_m * r);
@@ -600,8 +602,9 @@ fn add_block<const N: usize>(p: &mut SMatrix<f64, N, N>, at: usize, block: &Matr
 
 /// The state layout of `mode`: radar carries position, velocity and
 /// acceleration (9 states); loose adds the GNSS position bias (12); tight
-/// the receiver clock, the GLONASS − GPS offset and the bias (15).
-pub fn state_layout(mode: Mode, config: &TrackConfig) -> StateLayout {
+/// the receiver clock, the GLONASS − GPS offset, a Galileo − GPS offset
+/// when `systems` has Galileo, and the bias (15 or 16).
+pub fn state_layout(mode: Mode, config: &TrackConfig, systems: &[System]) -> StateLayout {
     let bias = blocks::position_bias(
         GaussMarkov {
             tau_s: config.gnss_bias_tau_s,
@@ -615,9 +618,20 @@ pub fn state_layout(mode: Mode, config: &TrackConfig) -> StateLayout {
         Mode::Tight => blocks::tight(
             StateLayout::PVA,
             ClockModel::tcxo(),
-            &[System::Gps, System::Glonass],
+            &tight_systems(systems),
             blocks::OFFSET_Q_M2PS,
             bias,
         ),
     }
+}
+
+/// The systems tight mode carries offsets for: GLONASS always (a filter
+/// told GPS only keeps it unobserved, as before Galileo), Galileo when
+/// tracked.
+fn tight_systems(systems: &[System]) -> Vec<System> {
+    let mut out = vec![System::Gps, System::Glonass];
+    if systems.contains(&System::Galileo) {
+        out.push(System::Galileo);
+    }
+    out
 }

@@ -31,7 +31,11 @@ fn obs_file_gives_every_c1c_and_d1c() {
     let (galileo, per_record): (Vec<_>, Vec<_>) =
         loaded.notes.iter().partition(|n| n.contains("Galileo"));
     assert_eq!(galileo.len(), 1);
-    assert!(galileo[0].contains("505 satellite records"), "{}", galileo[0]);
+    assert!(
+        galileo[0].contains("505 satellite records"),
+        "{}",
+        galileo[0]
+    );
     assert_eq!(prr + per_record.len(), 663 + 539);
     // A static receiver: pseudorange-rates are satellite range rates, < 1 km/s.
     for m in &loaded.measurements {

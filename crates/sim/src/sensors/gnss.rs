@@ -46,6 +46,11 @@ pub const DEFAULT_PRR_SIGMA_MPS: f64 = 0.05;
 /// Default GLONASS − GPS receiver offset, m (≈ 7 m solved on ESBC00DNK,
 /// docs/gnss.md).
 pub const DEFAULT_GLONASS_OFFSET_M: f64 = 7.0;
+/// Default Galileo − GPS receiver offset, m: the GGTO of the 2020-06-25
+/// navigation file (`GAGP` a0 = 2.357 ns). The same receiver on ESBC00DNK
+/// solves 0.04 m (its inter-system bias cancels it; docs/gnss.md); the
+/// simulator takes the broadcast value, which a filter cannot know.
+pub const DEFAULT_GALILEO_OFFSET_M: f64 = 0.707;
 /// Default elevation mask from the vehicle's local horizon, degrees (a
 /// vehicle antenna sees below the horizon; Ascent choice).
 pub const DEFAULT_GNSS_MASK_DEG: f64 = -5.0;
@@ -60,7 +65,9 @@ pub const DEFAULT_GNSS_GROSS_PROBABILITY: f64 = 0.002;
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct GnssSimConfig {
-    /// Systems tracked, by RINEX letter: `"GR"` (GPS + GLONASS), `"G"`, `"R"`.
+    /// Systems tracked, by RINEX letter: `"GR"` (GPS + GLONASS), `"G"`,
+    /// `"R"`, and with Galileo `"GE"`, `"GRE"`, … (tight mode then carries
+    /// a Galileo − GPS offset).
     pub systems: String,
     /// Measurement rate, Hz.
     pub rate_hz: f64,
@@ -72,6 +79,8 @@ pub struct GnssSimConfig {
     pub clock: ClockConfig,
     /// GLONASS − GPS receiver time offset, m.
     pub glonass_offset_m: f64,
+    /// Galileo − GPS receiver time offset, m.
+    pub galileo_offset_m: f64,
     /// Elevation mask from the vehicle's local horizon, degrees.
     pub elevation_mask_deg: f64,
     /// Height of the layer above the ellipsoid a line of sight must clear, m.
@@ -103,6 +112,7 @@ impl Default for GnssSimConfig {
             pseudorange_rate_sigma_mps: DEFAULT_PRR_SIGMA_MPS,
             clock: ClockConfig::default(),
             glonass_offset_m: DEFAULT_GLONASS_OFFSET_M,
+            galileo_offset_m: DEFAULT_GALILEO_OFFSET_M,
             elevation_mask_deg: DEFAULT_GNSS_MASK_DEG,
             blockage_height_m: DEFAULT_BLOCKAGE_HEIGHT_M,
             lock_loss_s: DEFAULT_LOCK_LOSS_S,
@@ -130,7 +140,7 @@ impl GnssSimConfig {
     pub fn system_list(&self) -> Vec<System> {
         let mut out: Vec<System> = (self.systems.chars())
             .filter_map(|c| match c {
-                'G' | 'R' => System::from_letter(c),
+                'G' | 'R' | 'E' => System::from_letter(c),
                 _ => None,
             })
             .collect();
@@ -140,11 +150,15 @@ impl GnssSimConfig {
 
     /// Checks the settings.
     pub fn validate(&self) -> Result<(), SensorConfigError> {
-        let ok_letters = !self.systems.is_empty() && self.systems.chars().all(|c| "GR".contains(c));
+        let ok_letters =
+            !self.systems.is_empty() && self.systems.chars().all(|c| "GRE".contains(c));
         if !ok_letters {
             return Err(SensorConfigError::new(
                 "gnss.systems",
-                format!("{:?}: use G (GPS) and/or R (GLONASS)", self.systems),
+                format!(
+                    "{:?}: use G (GPS), R (GLONASS) and/or E (Galileo)",
+                    self.systems
+                ),
             ));
         }
         check_positive("gnss.rate_hz", self.rate_hz)?;
@@ -157,6 +171,7 @@ impl GnssSimConfig {
         self.gross().validate("gnss")?;
         let finite = [
             ("gnss.glonass_offset_m", self.glonass_offset_m),
+            ("gnss.galileo_offset_m", self.galileo_offset_m),
             ("gnss.iono_truth_factor", self.iono_truth_factor),
         ];
         for (name, v) in finite {
@@ -290,8 +305,7 @@ pub fn simulate_gnss(
             clock_bias_m: clock.bias_m(),
             clock_drift_mps: clock.drift_mps(),
             glonass_offset_m: cfg.glonass_offset_m,
-            // `gnss.systems` has no Galileo yet: nothing reads it.
-            galileo_offset_m: 0.0,
+            galileo_offset_m: cfg.galileo_offset_m,
         };
         let epoch = truth.liftoff() + Duration::from_seconds(t_s);
         let seen = Sky {
