@@ -5,15 +5,19 @@
 //! Run: `CARGO_TARGET_DIR=/work/target-fusion cargo bench -p ascent-fusion`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+#[path = "../tests/common/mod.rs"]
+mod common;
+
 use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_core::hermite::Node;
 use ascent_core::nominal::Nominal;
-use ascent_fusion::state::{StateLayout, POS};
+use ascent_fusion::state::POS;
 use ascent_fusion::{
     Channel, ChannelError, ChannelId, Context, Dynamics, Filter, GateConfig, Kinematics,
     Linearization, Observation, ProcessModel,
 };
+use common::pva_clock;
 use divan::{black_box, Bencher};
 use hifitime::{Duration, Epoch};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
@@ -157,21 +161,4 @@ fn spd_check_12(bencher: Bencher) {
     let (f, _, _) = filter();
     let p = *f.covariance();
     bencher.bench_local(|| ascent_fusion::is_spd(black_box(&p)));
-}
-
-/// Position, velocity, acceleration, a two-state clock (TCXO) and one
-/// random-walk offset: 12 states, the shape of a tight GNSS filter.
-fn pva_clock(offset_q_per_s: f64) -> StateLayout {
-    use ascent_fusion::state::{Block, BlockModel};
-    StateLayout::PVA
-        .with(Block {
-            name: "clock",
-            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
-        })
-        .with(Block {
-            name: "offset",
-            model: BlockModel::RandomWalk {
-                q_per_s: offset_q_per_s,
-            },
-        })
 }

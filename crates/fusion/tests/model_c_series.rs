@@ -4,9 +4,12 @@
 //! equations by central finite differences.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
 use ascent_fusion::dynamics::{continuous_kinematics, kinematic_transition, van_loan};
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{Dynamics, Kinematics, ProcessModel};
+use common::pva_clock_bias;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 fn rel<const K: usize>(a: &SMatrix<f64, K, K>, b: &SMatrix<f64, K, K>) -> f64 {
@@ -236,36 +239,4 @@ fn predict_at_dt_zero_changes_nothing() {
     assert_eq!((*f.state(), *f.covariance()), (x, p));
     let h = f.take_history().expect("history");
     assert_eq!(h.steps.len(), 2);
-}
-
-/// Position, velocity, acceleration, a two-state clock (TCXO) and one
-/// random-walk offset: 12 states, the shape of a tight GNSS filter.
-fn pva_clock(offset_q_per_s: f64) -> StateLayout {
-    use ascent_fusion::state::{Block, BlockModel};
-    StateLayout::PVA
-        .with(Block {
-            name: "clock",
-            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
-        })
-        .with(Block {
-            name: "offset",
-            model: BlockModel::RandomWalk {
-                q_per_s: offset_q_per_s,
-            },
-        })
-}
-
-/// [`pva_clock`] and a three-state Gauss–Markov bias (τ 1 h, σ 2 m): 15.
-fn pva_clock_bias() -> StateLayout {
-    use ascent_fusion::state::{Block, BlockModel};
-    pva_clock(1e-4).with(Block {
-        name: "bias",
-        model: BlockModel::GaussMarkov3 {
-            process: ascent_fusion::GaussMarkov {
-                tau_s: 3600.0,
-                sigma: 2.0,
-            },
-            axis_ratio: [1.0; 3],
-        },
-    })
 }

@@ -8,11 +8,12 @@
 
 mod common;
 
-use ascent_fusion::state::StateLayout;
 use ascent_fusion::{
     Context, Dynamics, Filter, GateConfig, Kinematics, NoiseAdaptation, Observation, ProcessModel,
 };
-use common::{at, liftoff, toy_nominal, two_member_bank, AbsolutePosition, LinearChannel};
+use common::{
+    at, liftoff, pva_clock, toy_nominal, two_member_bank, AbsolutePosition, LinearChannel,
+};
 use nalgebra::{Matrix3, SMatrix, SVector, Vector3};
 use stats_alloc::{Region, StatsAlloc, INSTRUMENTED_SYSTEM};
 use std::alloc::System;
@@ -115,21 +116,4 @@ fn predict_and_process_do_not_allocate(bank: bool) {
         f.stats(pos).unwrap().rejected > 0,
         "the rejection path ran too"
     );
-}
-
-/// Position, velocity, acceleration, a two-state clock (TCXO) and one
-/// random-walk offset: 12 states, the shape of a tight GNSS filter.
-fn pva_clock(offset_q_per_s: f64) -> StateLayout {
-    use ascent_fusion::state::{Block, BlockModel};
-    StateLayout::PVA
-        .with(Block {
-            name: "clock",
-            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
-        })
-        .with(Block {
-            name: "offset",
-            model: BlockModel::RandomWalk {
-                q_per_s: offset_q_per_s,
-            },
-        })
 }

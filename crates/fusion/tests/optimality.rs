@@ -5,7 +5,7 @@ mod common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{Context, Filter, Gate, GateConfig, Kinematics, ProcessModel};
-use common::{at, liftoff, toy_nominal, LinearChannel};
+use common::{at, liftoff, pva_clock, toy_nominal, LinearChannel};
 use nalgebra::{Cholesky, SMatrix, SVector};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
@@ -111,21 +111,4 @@ fn scalar_random_walk_reaches_the_riccati_steady_state() {
     );
     // The other states are unaffected by this channel: still their priors grown by Q.
     assert!(filter.covariance()[(g, 0)].abs() < 1e-15);
-}
-
-/// Position, velocity, acceleration, a two-state clock (TCXO) and one
-/// random-walk offset: 12 states, the shape of a tight GNSS filter.
-fn pva_clock(offset_q_per_s: f64) -> StateLayout {
-    use ascent_fusion::state::{Block, BlockModel};
-    StateLayout::PVA
-        .with(Block {
-            name: "clock",
-            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
-        })
-        .with(Block {
-            name: "offset",
-            model: BlockModel::RandomWalk {
-                q_per_s: offset_q_per_s,
-            },
-        })
 }

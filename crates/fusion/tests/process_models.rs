@@ -3,9 +3,12 @@
 //! an independent fine-step integration of Φ̇ = AΦ, Q̇ = AQ + QAᵀ + LQcLᵀ.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+mod common;
+
 use ascent_fusion::dynamics::{continuous_kinematics, expm, van_loan};
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{Dynamics, Kinematics, ProcessModel};
+use common::pva_clock;
 use nalgebra::{Matrix3, SMatrix, Vector3};
 
 fn rel(a: f64, b: f64) -> f64 {
@@ -273,21 +276,4 @@ fn velocity_noise_matches_integration() {
     let mut bad = ProcessModel::new(kin);
     bad.velocity_noise_ssk_m2ps3 = [[1.0, 0.0, 0.0], [0.0, -1.0, 0.0], [0.0, 0.0, 1.0]];
     assert!(bad.check(&StateLayout::PVA).is_err());
-}
-
-/// Position, velocity, acceleration, a two-state clock (TCXO) and one
-/// random-walk offset: 12 states, the shape of a tight GNSS filter.
-fn pva_clock(offset_q_per_s: f64) -> StateLayout {
-    use ascent_fusion::state::{Block, BlockModel};
-    StateLayout::PVA
-        .with(Block {
-            name: "clock",
-            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
-        })
-        .with(Block {
-            name: "offset",
-            model: BlockModel::RandomWalk {
-                q_per_s: offset_q_per_s,
-            },
-        })
 }

@@ -7,7 +7,7 @@
 //! Galileo − GPS clock offset rather than taking from the header.
 
 use crate::error::{ErrorKind, GnssError};
-use crate::kepler::{require_lines, KeplerOrbit, GALILEO};
+use crate::kepler::{require_lines, BroadcastClock, KeplerOrbit, GALILEO};
 use crate::nav::RawRecord;
 use crate::sat::SatId;
 use crate::state::SatState;
@@ -155,16 +155,12 @@ impl GalileoEphemeris {
     /// Position and velocity (ECEF, GTRF ≈ ITRF at `t`) and clock at `t`,
     /// with the relativistic term and without the group delay, as for GPS.
     pub fn state_at(&self, t: Epoch) -> SatState {
-        let s = self.orbit.state_at(&GALILEO, t);
-        let (rel_s, rel_rate) = self.orbit.relativity(&GALILEO, &s);
-        let dt = (t - self.toc).to_seconds();
-        SatState {
-            pos_m: s.pos_m,
-            vel_mps: s.vel_mps,
-            clock_s: self.af0_s + self.af1 * dt + self.af2_per_s * dt * dt + rel_s,
-            clock_rate: self.af1 + 2.0 * self.af2_per_s * dt + rel_rate,
+        let clock = BroadcastClock {
+            toc: self.toc,
+            af_s: [self.af0_s, self.af1, self.af2_per_s],
             group_delay_s: self.e1_group_delay_s(),
-        }
+        };
+        self.orbit.broadcast_state(&GALILEO, &clock, t)
     }
 
     /// The record's reference time (toe).

@@ -3,7 +3,7 @@
 //! continuation, and the clock of 20.3.3.3.3.1).
 
 use crate::error::GnssError;
-use crate::kepler::{require_lines, KeplerOrbit, GPS};
+use crate::kepler::{require_lines, BroadcastClock, KeplerOrbit, GPS};
 use crate::nav::RawRecord;
 use crate::sat::SatId;
 use crate::state::SatState;
@@ -80,16 +80,12 @@ impl GpsEphemeris {
     /// The clock includes the relativistic term F·e·√A·sin E but not TGD
     /// (it is the dual-frequency reference that SP3 clocks also use).
     pub fn state_at(&self, t: Epoch) -> SatState {
-        let s = self.orbit.state_at(&GPS, t);
-        let (rel_s, rel_rate) = self.orbit.relativity(&GPS, &s);
-        let dt = (t - self.toc).to_seconds();
-        SatState {
-            pos_m: s.pos_m,
-            vel_mps: s.vel_mps,
-            clock_s: self.af0_s + self.af1 * dt + self.af2_per_s * dt * dt + rel_s,
-            clock_rate: self.af1 + 2.0 * self.af2_per_s * dt + rel_rate,
+        let clock = BroadcastClock {
+            toc: self.toc,
+            af_s: [self.af0_s, self.af1, self.af2_per_s],
             group_delay_s: self.tgd_s,
-        }
+        };
+        self.orbit.broadcast_state(&GPS, &clock, t)
     }
 
     /// The record's reference time (toe), used to pick the newest record.

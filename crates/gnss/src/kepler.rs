@@ -5,6 +5,7 @@
 use crate::error::{ErrorKind, GnssError};
 use crate::nav::RawRecord;
 use crate::sat::SatId;
+use crate::state::SatState;
 use hifitime::Epoch;
 use nalgebra::Vector3;
 
@@ -78,13 +79,13 @@ pub struct KeplerOrbit {
 }
 
 /// The orbit's answer at one instant.
-pub(crate) struct OrbitState {
-    pub pos_m: Vector3<f64>,
-    pub vel_mps: Vector3<f64>,
+struct OrbitState {
+    pos_m: Vector3<f64>,
+    vel_mps: Vector3<f64>,
     /// Eccentric anomaly E, rad.
-    pub ek_rad: f64,
+    ek_rad: f64,
     /// Ė, rad/s.
-    pub ek_dot_radps: f64,
+    ek_dot_radps: f64,
 }
 
 impl KeplerOrbit {
@@ -155,13 +156,13 @@ impl KeplerOrbit {
 
     /// Relativistic clock term F·e·√A·sin E and its rate (IS-GPS-200N
     /// 20.3.3.3.3.1; Galileo OS SIS ICD §5.1.4).
-    pub(crate) fn relativity(&self, c: &KeplerConstants, s: &OrbitState) -> (f64, f64) {
+    fn relativity(&self, c: &KeplerConstants, s: &OrbitState) -> (f64, f64) {
         let k = c.f_s_per_sqrtm * self.e * self.sqrt_a_sqrtm;
         (k * s.ek_rad.sin(), k * s.ek_rad.cos() * s.ek_dot_radps)
     }
 
     /// Earth-fixed position and velocity at the instant `t`.
-    pub(crate) fn state_at(&self, c: &KeplerConstants, t: Epoch) -> OrbitState {
+    fn state_at(&self, c: &KeplerConstants, t: Epoch) -> OrbitState {
         let tk = (t - self.toe).to_seconds();
         let (ek, n) = self.eccentric_anomaly(c, tk);
         let a = self.sqrt_a_sqrtm * self.sqrt_a_sqrtm;
@@ -201,6 +202,39 @@ impl KeplerOrbit {
             vel_mps: vel,
             ek_rad: ek,
             ek_dot_radps: e_dot,
+        }
+    }
+}
+
+/// The polynomial clock of a broadcast record: af0, af1, af2 at toc.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub(crate) struct BroadcastClock {
+    pub toc: Epoch,
+    pub af_s: [f64; 3],
+    /// The group delay its single-frequency user subtracts, s.
+    pub group_delay_s: f64,
+}
+
+impl KeplerOrbit {
+    /// Position, velocity and clock at `t`: af0 + af1·dt + af2·dt² plus
+    /// the relativistic term, without the group delay (which the state
+    /// carries for the user to subtract).
+    pub(crate) fn broadcast_state(
+        &self,
+        c: &KeplerConstants,
+        clock: &BroadcastClock,
+        t: Epoch,
+    ) -> SatState {
+        let s = self.state_at(c, t);
+        let (rel_s, rel_rate) = self.relativity(c, &s);
+        let dt = (t - clock.toc).to_seconds();
+        let [af0, af1, af2] = clock.af_s;
+        SatState {
+            pos_m: s.pos_m,
+            vel_mps: s.vel_mps,
+            clock_s: af0 + af1 * dt + af2 * dt * dt + rel_s,
+            clock_rate: af1 + 2.0 * af2 * dt + rel_rate,
+            group_delay_s: clock.group_delay_s,
         }
     }
 }

@@ -5,7 +5,7 @@ use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_core::hermite::Node;
 use ascent_core::nominal::Nominal;
-use ascent_fusion::state::POS;
+use ascent_fusion::state::{StateLayout, POS};
 use ascent_fusion::{
     Channel, ChannelError, Context, Linearization, ModelVariant, MultipleModel, Observation,
 };
@@ -210,4 +210,36 @@ pub fn two_member_bank(noise_scale: f64, tau_s: f64) -> MultipleModel {
         initial_probability: 0.1,
     };
     MultipleModel::new(vec![ModelVariant::base(60.0, 0.9), manoeuvre])
+}
+
+/// Position, velocity, acceleration, a two-state clock (TCXO) and one
+/// random-walk offset: 12 states, the shape of a tight GNSS filter.
+pub fn pva_clock(offset_q_per_s: f64) -> StateLayout {
+    use ascent_fusion::state::{Block, BlockModel};
+    StateLayout::PVA
+        .with(Block {
+            name: "clock",
+            model: BlockModel::Clock(ascent_fusion::ClockModel::tcxo()),
+        })
+        .with(Block {
+            name: "offset",
+            model: BlockModel::RandomWalk {
+                q_per_s: offset_q_per_s,
+            },
+        })
+}
+
+/// [`pva_clock`] and a three-state Gauss–Markov bias (τ 1 h, σ 2 m): 15.
+pub fn pva_clock_bias() -> StateLayout {
+    use ascent_fusion::state::{Block, BlockModel};
+    pva_clock(1e-4).with(Block {
+        name: "bias",
+        model: BlockModel::GaussMarkov3 {
+            process: ascent_fusion::GaussMarkov {
+                tau_s: 3600.0,
+                sigma: 2.0,
+            },
+            axis_ratio: [1.0; 3],
+        },
+    })
 }
