@@ -133,6 +133,23 @@ fn a_radar_measurement_with_two_epochs_is_refused_alone() {
     }
     let out = track(Mode::Radar, setup, &radar).unwrap();
     assert_eq!(count(&out, "epoch_mismatch"), 1);
+    // One vocabulary: a stable code, and the values in the detail.
+    let refused = out
+        .measurements
+        .iter()
+        .find(|r| r.reason == "epoch_mismatch")
+        .unwrap();
+    assert!(
+        refused.detail.starts_with("radar epoch "),
+        "{}",
+        refused.detail
+    );
+    let gated = out
+        .measurements
+        .iter()
+        .find(|r| r.reason == "innovation_gate")
+        .unwrap();
+    assert!(gated.detail.contains("|ν|/σ"), "{}", gated.detail);
     assert_eq!(count(&out, "time_reversed"), count(&clean, "time_reversed"));
     assert!(out.counts.used + 1 >= clean.counts.used);
     // The constructor cannot make the mismatch.

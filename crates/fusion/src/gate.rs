@@ -183,10 +183,51 @@ pub enum RejectReason {
 }
 
 impl RejectReason {
+    /// The stable code of the reason, as records and files write it; the
+    /// values concerned are in its [`Display`](std::fmt::Display) text.
+    pub fn code(&self) -> &'static str {
+        match self {
+            Self::ComponentGate { .. } => "innovation_gate",
+            Self::ChiSquare { .. } => "chi_square_gate",
+            Self::Channel(_) => "channel_error",
+            Self::TimeReversed { .. } => "time_reversed",
+            Self::BadDimension(_) => "bad_dimension",
+            Self::NotFinite => "not_finite",
+            Self::InnovationNotSpd => "innovation_not_spd",
+            Self::CovarianceNotSpd => "covariance_not_spd",
+            Self::UnknownChannel => "unknown_channel",
+        }
+    }
+
     /// Whether this is a verdict of the gate (the innovation was too large),
     /// as opposed to a failure to process the measurement at all.
     pub fn is_gate(&self) -> bool {
         matches!(self, Self::ComponentGate { .. } | Self::ChiSquare { .. })
+    }
+}
+
+impl std::fmt::Display for RejectReason {
+    /// The reason in words, with the values concerned.
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        match self {
+            Self::ComponentGate { row, ratio, k } => {
+                write!(f, "row {row}: |ν|/σ = {ratio:.2} beyond the gate's {k}")
+            }
+            Self::ChiSquare { nis, threshold } => {
+                write!(f, "NIS {nis:.2} beyond the χ² threshold {threshold:.2}")
+            }
+            Self::Channel(e) => write!(f, "{e}"),
+            Self::TimeReversed { filter_epoch } => {
+                write!(f, "earlier than the filter's epoch {filter_epoch}")
+            }
+            Self::BadDimension(n) => write!(f, "the channel gave {n} rows (1 to 6)"),
+            Self::NotFinite => write!(f, "the linearization holds a NaN or infinity"),
+            Self::InnovationNotSpd => write!(f, "HPHᵀ + R is not positive definite"),
+            Self::CovarianceNotSpd => {
+                write!(f, "the update would leave P not positive definite")
+            }
+            Self::UnknownChannel => write!(f, "no such channel in this filter"),
+        }
     }
 }
 

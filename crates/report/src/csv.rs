@@ -175,7 +175,7 @@ pub fn clock_csv(rows: &[TrajectoryRow]) -> Option<String> {
 }
 
 /// The header of `measurements_<mode>.csv`: `t_s,channel,kind,disposition,
-/// reason,origin,nu1..nu6,sigma1..sigma6,nis,gross,recovery`.
+/// reason,origin,nu1..nu6,sigma1..sigma6,nis,gross,recovery,detail`.
 pub fn measurements_header() -> String {
     let mut cols: Vec<String> = ["t_s", "channel", "kind", "disposition", "reason", "origin"]
         .iter()
@@ -186,6 +186,7 @@ pub fn measurements_header() -> String {
     cols.push("nis".into());
     cols.push("gross".into());
     cols.push("recovery".into());
+    cols.push("detail".into());
     cols.join(",")
 }
 
@@ -193,7 +194,9 @@ pub fn measurements_header() -> String {
 ///
 /// Unused component cells are empty; `gross` is `true`, `false` or empty
 /// (not simulated); `recovery` names the lock-out guard's rule where it
-/// fired (`stall`, `agreement`, `unrefuted`), empty elsewhere. A record with more than [`MAX_COMPONENTS`] innovation
+/// fired (`stall`, `agreement`, `unrefuted`), empty elsewhere; `detail`
+/// gives a rejection's values in words. A record with more than
+/// [`MAX_COMPONENTS`] innovation
 /// components is an error rather than a silently cut row.
 pub fn measurements_csv(records: &[MeasurementRecord]) -> Result<String, ReportError> {
     let mut out = measurements_header();
@@ -234,6 +237,8 @@ pub fn measurements_csv(records: &[MeasurementRecord]) -> Result<String, ReportE
         }
         out.push(',');
         out.push_str(r.recovery.map_or("", |rule| rule.as_str()));
+        out.push(',');
+        field(&mut out, &r.detail);
         out.push('\n');
     }
     Ok(out)
@@ -258,6 +263,6 @@ mod tests {
     fn header_has_all_component_columns() {
         let h = measurements_header();
         assert!(h.starts_with("t_s,channel,kind,disposition,reason,origin,nu1,"));
-        assert!(h.ends_with("sigma6,nis,gross,recovery"));
+        assert!(h.ends_with("sigma6,nis,gross,recovery,detail"));
     }
 }

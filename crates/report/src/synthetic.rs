@@ -156,6 +156,7 @@ pub fn measurements(mode: Mode) -> Vec<MeasurementRecord> {
                 kind: "radar".into(),
                 disposition,
                 reason,
+                detail: String::new(),
                 origin: "sim".into(),
                 innovation: vec![
                     12.0 * wiggle(i, 1.1),
@@ -198,6 +199,7 @@ pub fn measurements(mode: Mode) -> Vec<MeasurementRecord> {
                 kind: kind.into(),
                 disposition: DispositionKind::Used,
                 reason: String::new(),
+                detail: String::new(),
                 origin: "sim".into(),
                 nis: Some(
                     nu.iter()

@@ -6,7 +6,7 @@ use crate::config::{GateChoice, TrackConfig};
 use crate::input::{Measurement, Payload};
 use crate::setup::GnssSetup;
 use crate::TrackError;
-use ascent_fusion::{ChannelId, Filter, GateConfig, Observation, RejectReason};
+use ascent_fusion::{ChannelId, Filter, GateConfig, Observation};
 use ascent_gnss::channels::{PseudorangeChannel, PseudorangeRateChannel, PvtChannel};
 use ascent_gnss::SatId;
 use ascent_radar::channel::RadarChannel;
@@ -168,20 +168,5 @@ impl Channels {
             Payload::PseudorangeRate { sat, .. } => format!("prr:{sat}"),
             Payload::Pvt { .. } => "pvt".to_string(),
         }
-    }
-}
-
-/// A stable snake-case code for a filter rejection.
-pub fn reason_code(r: &RejectReason) -> String {
-    match r {
-        RejectReason::ComponentGate { .. } => "innovation_gate".into(),
-        RejectReason::ChiSquare { .. } => "chi_square_gate".into(),
-        RejectReason::Channel(e) => format!("channel_error: {e}"),
-        RejectReason::TimeReversed { .. } => "time_reversed".into(),
-        RejectReason::BadDimension(_) => "bad_dimension".into(),
-        RejectReason::NotFinite => "not_finite".into(),
-        RejectReason::InnovationNotSpd => "innovation_not_spd".into(),
-        RejectReason::CovarianceNotSpd => "covariance_not_spd".into(),
-        RejectReason::UnknownChannel => "unknown_channel".into(),
     }
 }

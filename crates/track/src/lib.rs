@@ -10,7 +10,9 @@
 //! velocity and acceleration in SSK); loose adds the GNSS position bias (the
 //! broadcast orbit and clock errors, nearly constant over a launch; 12
 //! states); tight adds to that the receiver clock bias, drift and the
-//! GLONASS − GPS offset (15 states).
+//! GLONASS − GPS offset (15 states), and a Galileo − GPS offset when the
+//! receiver tracks Galileo (16). The layouts are
+//! [`tuning::state_layout`]; the blocks are `ascent_gnss::blocks`.
 //!
 //! From memory, with no file: [`track`] runs a batch of [`Measurement`]s
 //! (made with [`Measurement::radar`], [`Measurement::pseudorange`], …)

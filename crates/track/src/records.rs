@@ -165,8 +165,12 @@ pub struct MeasurementRecord {
     pub kind: String,
     /// Used or rejected, and at which stage.
     pub disposition: DispositionKind,
-    /// Reason code when rejected (empty when used).
+    /// Reason code when rejected (empty when used): one stable vocabulary
+    /// for stage 1 (`docs/radar.md`) and stage 2 (`RejectReason::code`).
     pub reason: String,
+    /// The values concerned, in words (empty when used), e.g.
+    /// `row 0: |ν|/σ = 4.21 beyond the gate's 3`.
+    pub detail: String,
     /// Where it came from: `file:line`, `stream:line` or `sim`.
     pub origin: String,
     /// Innovations of the components used (measurement minus prediction).

@@ -333,6 +333,6 @@ fn not_used(m: &Measurement, liftoff: Epoch) -> Value {
 fn disposition(r: &MeasurementRecord, m: &Measurement) -> Value {
     json!({ "type": "disposition", "line": line_of(m),
         "t_s": r.t_s, "channel": r.channel, "kind": r.kind, "disposition": r.disposition.as_str(),
-        "reason": r.reason, "innovation": r.innovation, "innovation_sigma": r.innovation_sigma,
-        "recovery": r.recovery.map(|rule| rule.as_str()) })
+        "reason": r.reason, "detail": r.detail, "innovation": r.innovation,
+        "innovation_sigma": r.innovation_sigma, "recovery": r.recovery.map(|rule| rule.as_str()) })
 }

@@ -128,7 +128,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         // Only a measurement that passed stage 1 moves time on: a bad time
         // tag must not push the reports, or the filter, into the future.
         let outcome = match self.stage1(m) {
-            Err(rej) => Outcome::refused(rej.code.to_string()),
+            Err(rej) => Outcome::refused(rej.code, rej.detail),
             Ok(key) => {
                 self.report_until(self.setup.nominal.t_s(m.epoch), false);
                 self.stage2(m, key)
@@ -165,7 +165,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             .id(key, &mut self.filter, self.setup.gnss, self.setup.config)
         {
             Ok(id) => id,
-            Err(e) => return Outcome::refused(format!("no_channel: {e}")),
+            Err(e) => return Outcome::refused("no_channel", e),
         };
         let obs = self.channels.observation(key, m);
         let t_s = self.setup.nominal.t_s(m.epoch);
@@ -185,12 +185,9 @@ impl<'a, const N: usize> Tracker<'a, N> {
         }
         self.acquisition.count(&d);
         self.after_update(t_s);
-        let (kind, reason) = match &d.outcome {
-            Ok(()) => (DispositionKind::Used, String::new()),
-            Err(r) => (
-                DispositionKind::RejectedStage2,
-                crate::channels::reason_code(r),
-            ),
+        let (kind, reason, detail) = match &d.outcome {
+            Ok(()) => (DispositionKind::Used, "", String::new()),
+            Err(r) => (DispositionKind::RejectedStage2, r.code(), r.to_string()),
         };
         if d.is_used() && d.nis.is_finite() {
             self.nis.0 += d.nis;
@@ -199,6 +196,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         Outcome {
             kind,
             reason,
+            detail,
             channel: Some(id),
             disposition: Some(d),
         }
@@ -224,7 +222,8 @@ impl<'a, const N: usize> Tracker<'a, N> {
             channel,
             kind: m.payload.kind().to_string(),
             disposition: o.kind,
-            reason: o.reason.clone(),
+            reason: o.reason.to_string(),
+            detail: o.detail.clone(),
             origin: m.origin.clone(),
             innovation: d
                 .map(|d| d.innovation.as_slice()[..dim].to_vec())
@@ -371,7 +370,9 @@ impl<'a, const N: usize> Tracker<'a, N> {
 struct Outcome {
     kind: DispositionKind,
     /// The reason code of a rejection (empty when used).
-    reason: String,
+    reason: &'static str,
+    /// The values concerned, in words (empty when used).
+    detail: String,
     /// The filter channel, once stage 1 has passed it.
     channel: Option<ascent_fusion::ChannelId>,
     /// The filter's disposition, from stage 2.
@@ -380,10 +381,11 @@ struct Outcome {
 
 impl Outcome {
     /// Refused before the filter (stage 1, or no channel for it).
-    fn refused(reason: String) -> Self {
+    fn refused(reason: &'static str, detail: String) -> Self {
         Self {
             kind: DispositionKind::RejectedStage1,
             reason,
+            detail,
             channel: None,
             disposition: None,
         }
