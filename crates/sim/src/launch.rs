@@ -38,9 +38,9 @@ const SKY_TABLE_MARGIN_S: f64 = 10.0;
 /// Why a launch could not be simulated or tracked.
 #[derive(Debug, Error)]
 pub enum LaunchError {
-    /// The scenario's lift-off epoch or a value is wrong.
+    /// A scenario value is wrong.
     #[error("scenario: {0}")]
-    Scenario(String),
+    Scenario(#[from] crate::scenario::ScenarioValueError),
     /// The nominal could not be targeted.
     #[error("targeting the nominal: {0}")]
     Targeting(#[from] TargetingError),
@@ -96,9 +96,9 @@ pub struct Launch {
 /// The scenario's nominal ascent with its steering solved for the target
 /// orbit (deterministic).
 pub fn targeted_ascent(scenario: &Scenario) -> Result<Ascent, LaunchError> {
-    scenario.validate().map_err(LaunchError::Scenario)?;
+    scenario.validate()?;
     let liftoff = ascent_core::time::parse_epoch(&scenario.liftoff)
-        .map_err(|e| LaunchError::Scenario(e.to_string()))?;
+        .map_err(|e| crate::scenario::ScenarioValueError::Liftoff(e.to_string()))?;
     let site = LaunchSite {
         geodetic: Geodetic::from_degrees(
             scenario.site.lat_deg,

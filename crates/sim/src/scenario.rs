@@ -8,6 +8,7 @@ use crate::ascent::Guidance;
 use crate::dispersion::Dispersion;
 use crate::sensors::gnss::GnssSimConfig;
 use crate::sensors::radar::{Dropout, RadarSimConfig, TimeTagFault};
+use crate::sensors::SensorConfigError;
 use crate::stations::default_stations;
 use crate::targeting::TargetOrbit;
 use crate::vehicle::Vehicle;
@@ -94,12 +95,12 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value out of its physical range.
-    #[error("{source_name}: {message}")]
+    #[error("{source_name}: {problem}")]
     Invalid {
         /// The file.
         source_name: String,
         /// What is wrong.
-        message: String,
+        problem: ScenarioValueError,
     },
 }
 
@@ -168,9 +169,9 @@ impl Scenario {
         })?;
         scenario
             .validate()
-            .map_err(|message| ScenarioError::Invalid {
+            .map_err(|problem| ScenarioError::Invalid {
                 source_name: source.to_string(),
-                message,
+                problem,
             })?;
         Ok(scenario)
     }
@@ -181,30 +182,65 @@ impl Scenario {
     }
 
     /// Checks values that TOML types alone do not.
-    pub fn validate(&self) -> Result<(), String> {
-        ascent_core::time::parse_epoch(&self.liftoff).map_err(|e| format!("liftoff: {e}"))?;
+    pub fn validate(&self) -> Result<(), ScenarioValueError> {
+        ascent_core::time::parse_epoch(&self.liftoff)
+            .map_err(|e| ScenarioValueError::Liftoff(e.to_string()))?;
         if !(-90.0..=90.0).contains(&self.site.lat_deg)
             || !self.site.lon_deg.is_finite()
             || !self.site.alt_m.is_finite()
         {
-            return Err("site: latitude must be within ±90° and values finite".into());
+            return Err(ScenarioValueError::Site);
         }
         if !self.dispersion.is_valid() {
-            return Err("dispersion: every σ must be finite and ≥ 0".into());
+            return Err(ScenarioValueError::Dispersion);
         }
         if !(self.coast_s.is_finite() && self.coast_s > 0.0) {
-            return Err("coast_s must be > 0".into());
+            return Err(ScenarioValueError::Coast(self.coast_s));
         }
         for s in &self.stations {
             s.validate()
-                .map_err(|e| format!("station {}: {e}", s.name))?;
+                .map_err(|problem| ScenarioValueError::Station {
+                    name: s.name.clone(),
+                    problem,
+                })?;
         }
         self.radar
             .validate(&self.stations)
-            .map_err(|e| format!("radar: {e}"))?;
-        self.gnss.validate().map_err(|e| format!("gnss: {e}"))?;
+            .map_err(ScenarioValueError::Radar)?;
+        self.gnss.validate().map_err(ScenarioValueError::Gnss)?;
         Ok(())
     }
+}
+
+/// A scenario value that the TOML types allow but a launch cannot use.
+#[derive(Debug, Error, Clone, PartialEq)]
+pub enum ScenarioValueError {
+    /// The lift-off epoch does not parse.
+    #[error("liftoff: {0}")]
+    Liftoff(String),
+    /// The launch site is not a place on Earth.
+    #[error("site: latitude must be within ±90° and values finite")]
+    Site,
+    /// A dispersion σ is negative or not finite.
+    #[error("dispersion: every σ must be finite and ≥ 0")]
+    Dispersion,
+    /// The coast after cutoff is not a positive duration.
+    #[error("coast_s must be > 0 (is {0})")]
+    Coast(f64),
+    /// A station's values.
+    #[error("station {name}: {problem}")]
+    Station {
+        /// The station.
+        name: String,
+        /// What is wrong.
+        problem: ascent_radar::station::StationProblem,
+    },
+    /// A radar simulation setting.
+    #[error("radar: {0}")]
+    Radar(SensorConfigError),
+    /// A GNSS simulation setting.
+    #[error("gnss: {0}")]
+    Gnss(SensorConfigError),
 }
 
 #[cfg(test)]
