@@ -519,6 +519,8 @@ impl Tuning {
         let clock = layout.block(blocks::CLOCK);
         set(clock, c.initial_sigma_clock_bias_m);
         set(clock.map(|i| i + 1), c.initial_sigma_clock_drift_mps);
+        // Every inter-system offset starts from the one prior σ the
+        // configuration has (named for GLONASS, the first of them).
         for system in [System::Glonass, System::Galileo] {
             let offset = blocks::offset_name(system).and_then(|n| layout.block(n));
             set(offset, c.initial_sigma_glonass_offset_m);
