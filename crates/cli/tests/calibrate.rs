@@ -3,7 +3,7 @@
 //! calibrated stations file, which then tracks a new flight consistently.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use common::*;
 
 /// The default scenario with biases on its first two stations.

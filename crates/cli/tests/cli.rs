@@ -3,7 +3,7 @@
 
 use std::process::Command;
 
-mod common;
+use crate::common;
 use common::*;
 
 /// [`folder_with_scenario`] with one simulated launch in its `sim`;

@@ -5,7 +5,7 @@
 //! clock tight mode writes (`clock_tight.csv`) against single-epoch fixes.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use common::*;
 
 const NAV: &str = "testdata/gnss/ESBC00DNK_R_20201770000_01D_MN.rnx.gz";

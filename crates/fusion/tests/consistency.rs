@@ -4,7 +4,7 @@
 //! anything that is not a launch.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::consistency::{mean_chi2_band, nees};
 use ascent_fusion::state::StateLayout;

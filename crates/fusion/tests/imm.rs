@@ -5,7 +5,7 @@
 //! truth is closed-form kinematics, consistency is the χ² of the errors.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{

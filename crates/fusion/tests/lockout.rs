@@ -2,7 +2,7 @@
 //! faulty channel does not make the filter give up its estimate.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{

@@ -4,7 +4,7 @@
 //! equations by central finite differences.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::dynamics::{continuous_kinematics, kinematic_transition, van_loan};
 use ascent_fusion::state::StateLayout;

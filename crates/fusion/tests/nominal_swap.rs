@@ -2,7 +2,7 @@
 //! (nominal + deviation) is unchanged and measurements keep being used.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{Context, Filter, GateConfig, Kinematics, Observation, ProcessModel};

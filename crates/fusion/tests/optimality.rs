@@ -1,7 +1,7 @@
 //! The filter against closed-form optimal estimates of linear problems.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{Context, Filter, Gate, GateConfig, Kinematics, ProcessModel};

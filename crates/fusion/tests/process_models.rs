@@ -3,7 +3,7 @@
 //! an independent fine-step integration of Φ̇ = AΦ, Q̇ = AQ + QAᵀ + LQcLᵀ.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::dynamics::{continuous_kinematics, expm, van_loan};
 use ascent_fusion::state::StateLayout;

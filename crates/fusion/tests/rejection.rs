@@ -2,7 +2,7 @@
 //! theoretical rate; every measurement ends with a disposition.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{

@@ -2,7 +2,7 @@
 //! batch (whole-trajectory) least-squares solution of a linear problem.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{Context, Filter, Gate, GateConfig, Kinematics, ProcessModel, Smoother};

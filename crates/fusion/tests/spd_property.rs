@@ -15,7 +15,7 @@
 //! spread over 10⁻² … 10⁵ too (the last two tests: both failed before).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{

@@ -5,7 +5,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_gnss::error::ErrorKind;
 use ascent_gnss::nav::parse_nav;
 use ascent_gnss::obs::parse_obs;

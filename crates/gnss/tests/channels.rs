@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_core::earth::WGS84;
 use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;

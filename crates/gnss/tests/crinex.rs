@@ -4,7 +4,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_gnss::crinex::{decompress, is_compact};
 use common::*;
 use sha2::{Digest, Sha256};

@@ -4,7 +4,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_core::earth::{SPEED_OF_LIGHT_MPS as C, WGS84};
 use ascent_core::geodetic::Geodetic;
 use ascent_gnss::model::{predict, Corrections, Prediction, Receiver};

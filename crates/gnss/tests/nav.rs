@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_gnss::nav::{parse_nav, read_nav};
 use ascent_gnss::{Broadcast, SatId, System};
 use common::*;

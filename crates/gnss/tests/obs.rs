@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_gnss::obs::read_obs;
 use ascent_gnss::{SatId, System};
 use common::*;

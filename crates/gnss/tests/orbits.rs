@@ -4,7 +4,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_gnss::ephemeris::Record;
 use ascent_gnss::nav::{parse_nav, read_nav};
 use ascent_gnss::{Broadcast, SatId, SatelliteSource};

@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_gnss::nav::read_nav;
 use ascent_gnss::obs::read_obs;
 use ascent_gnss::spp::{solve_position, solve_velocity, SppConfig};

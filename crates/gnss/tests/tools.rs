@@ -3,7 +3,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-mod common;
+use crate::common;
 use ascent_core::time::parse_epoch;
 use ascent_gnss::nav::read_nav;
 use ascent_gnss::sp3::read_sp3;

@@ -4,7 +4,7 @@
 
 #![allow(clippy::unwrap_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::channel::{Channel, ChannelError, Context, Linearization, Observation};
 use ascent_fusion::state::StateLayout;

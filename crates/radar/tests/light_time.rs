@@ -6,7 +6,7 @@
 
 #![allow(clippy::unwrap_used)]
 
-mod common;
+use crate::common;
 
 use ascent_core::earth::{SPEED_OF_LIGHT_MPS, WGS84};
 use ascent_core::frames::LiftoffInertial;

@@ -5,7 +5,7 @@
 
 #![allow(clippy::unwrap_used)]
 
-mod common;
+use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_radar::geometry::wrap_pi;

@@ -1,7 +1,6 @@
 //! The truth both sensor tests observe: the default ascent (Baikonur,
 //! 2020-06-25T06:00:00 UTC, targeted to 200 × 240 km at 51.6°), flown as
-//! `tests/ascent.rs` flies it. Included by the `sensors_*` tests with
-//! `#[path]`; as a test target of its own it holds no tests.
+//! `tests/ascent.rs` flies it, shared by the `sensors_*` modules.
 
 #![allow(dead_code, clippy::unwrap_used, clippy::expect_used)]
 

@@ -22,8 +22,7 @@ use std::collections::BTreeMap;
 use std::path::PathBuf;
 use std::sync::OnceLock;
 
-#[path = "sensors_common.rs"]
-mod common;
+use crate::sensors_common as common;
 use common::{assert_noise, flight, stats, C};
 
 struct World {

@@ -4,8 +4,7 @@
 
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-#[path = "sensors_common.rs"]
-mod common;
+use crate::sensors_common as common;
 use common::{assert_noise, flight, stats, C};
 
 use ascent_core::earth::WGS84;

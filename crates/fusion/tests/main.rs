@@ -1,0 +1,16 @@
+//! The ascent-fusion integration tests as one binary: each file below is a
+//! module, so the suite links once (CI time and disk), not once per file.
+
+mod chi2_reference;
+mod common;
+mod consistency;
+mod imm;
+mod lockout;
+mod model_c_series;
+mod nominal_swap;
+mod optimality;
+mod process_models;
+mod process_step;
+mod rejection;
+mod smoother;
+mod spd_property;

@@ -1,0 +1,15 @@
+//! The workspace integration tests as one binary: each file below is a
+//! module, so the suite links once (CI time and disk), not once per file.
+
+mod aero;
+mod architecture;
+mod calibration;
+mod cutoff_watch;
+mod default_scenario;
+mod event_window;
+mod faults;
+mod galileo;
+mod real_flights;
+mod staging_window;
+mod stream;
+mod wild_tags;
