@@ -63,7 +63,7 @@ pub fn run(args: Args) -> Result<(), String> {
     let inputs: Vec<&Path> = args.runs.iter().map(PathBuf::as_path).collect();
     let dir = crate::outdir::begin(&args.out, args.force, &inputs)?;
     let started = std::time::Instant::now();
-    let result = calibrate_files(&flights, &options).map_err(|e| e.0)?;
+    let result = calibrate_files(&flights, &options).map_err(|e| e.to_string())?;
     let solve_s = started.elapsed().as_secs_f64();
     let write = |name: &str, text: String| {
         std::fs::write(dir.path().join(name), text).map_err(|e| format!("{name}: {e}"))

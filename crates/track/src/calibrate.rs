@@ -99,8 +99,7 @@ pub fn calibrate_files(
         skipped.push(s);
     }
     let names: Vec<String> = stations.iter().map(|s| s.name.clone()).collect();
-    let calibration = calibration::calibrate(&rows, &names, options)
-        .map_err(|e| ProcessError(format!("calibration: {e}")))?;
+    let calibration = calibration::calibrate(&rows, &names, options)?;
     let calibrated = calibration::apply(&stations, &calibration);
     Ok(FilesCalibration {
         stations,
@@ -121,14 +120,10 @@ struct Flight {
 }
 
 fn read_flight(files: &FlightFiles) -> Result<Flight, ProcessError> {
-    let nominal = Nominal::from_csv(&read(&files.nominal)?, &name(&files.nominal), None)
-        .map_err(|e| ProcessError(e.to_string()))?;
-    let stations = read_stations_csv(&read(&files.stations)?, &name(&files.stations))
-        .map_err(|e| ProcessError(e.to_string()))?;
-    let reference = read_truth(&read(&files.reference)?, &name(&files.reference), &nominal)
-        .map_err(|e| ProcessError(e.0))?;
-    let loaded = load_radar(&read(&files.radar)?, &name(&files.radar), None)
-        .map_err(|e| ProcessError(e.0))?;
+    let nominal = Nominal::from_csv(&read(&files.nominal)?, &name(&files.nominal), None)?;
+    let stations = read_stations_csv(&read(&files.stations)?, &name(&files.stations))?;
+    let reference = read_truth(&read(&files.reference)?, &name(&files.reference), &nominal)?;
+    let loaded = load_radar(&read(&files.radar)?, &name(&files.radar), None)?;
     let notes = loaded.notes;
     let radar = loaded
         .measurements
@@ -164,12 +159,11 @@ fn merge_stations(
         let apart_m = (a.ecef_m() - s.ecef_m()).norm();
         let known = |x: &Station| [x.range_bias_m, x.az_bias_rad, x.el_bias_rad, x.time_bias_s];
         if apart_m > SAME_STATION_M || known(a) != known(&s) {
-            return Err(ProcessError(format!(
-                "{}: station {:?} differs from the one of that name in an earlier flight \
-                 ({apart_m:.1} m apart, or other known biases)",
-                source.display(),
-                s.name,
-            )));
+            return Err(ProcessError::StationMismatch {
+                path: source.to_path_buf(),
+                name: s.name,
+                apart_m,
+            });
         }
         index.push(i);
     }

@@ -14,10 +14,58 @@ use ascent_radar::measurement::RadarMeasurement;
 use hifitime::Epoch;
 use thiserror::Error;
 
-/// A file that could not be read, with where.
+/// A file that could not be read, with where: the reader's own typed error,
+/// or the file and line and what is wrong there.
 #[derive(Debug, Error)]
-#[error("{0}")]
-pub struct FileError(pub String);
+#[non_exhaustive]
+pub enum FileError {
+    /// A radar file (CCSDS TDM or CSV) its reader refused.
+    #[error(transparent)]
+    Radar(#[from] ascent_radar::measurement::ReadError),
+    /// A RINEX file its reader refused.
+    #[error(transparent)]
+    Gnss(#[from] ascent_gnss::GnssError),
+    /// A file in the nominal's format (a truth) its reader refused.
+    #[error(transparent)]
+    Nominal(#[from] ascent_core::nominal::NominalReadError),
+    /// One line of a file.
+    #[error("{file}:{line}: {problem}")]
+    Line {
+        /// The file, as named to the reader.
+        file: String,
+        /// The line, from 1.
+        line: usize,
+        /// What is wrong there.
+        problem: String,
+    },
+    /// The file as a whole.
+    #[error("{file}: {problem}")]
+    File {
+        /// The file, as named to the reader.
+        file: String,
+        /// What is wrong with it.
+        problem: String,
+    },
+}
+
+impl FileError {
+    /// An error at `line` of `file`.
+    pub fn line(file: &str, line: usize, problem: impl Into<String>) -> Self {
+        Self::Line {
+            file: file.to_string(),
+            line,
+            problem: problem.into(),
+        }
+    }
+
+    /// An error of `file` as a whole.
+    pub fn file(file: &str, problem: impl Into<String>) -> Self {
+        Self::File {
+            file: file.to_string(),
+            problem: problem.into(),
+        }
+    }
+}
 
 /// Measurements read from a file, and what was left out of it and why.
 #[derive(Debug, Default)]
@@ -37,8 +85,7 @@ pub fn load_radar(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Load
         .unwrap_or("");
     let is_tdm = first.starts_with("CCSDS_TDM_VERS") || first.starts_with('<');
     if is_tdm {
-        let tdm =
-            ascent_radar::tdm::read_tdm(text, source).map_err(|e| FileError(e.to_string()))?;
+        let tdm = ascent_radar::tdm::read_tdm(text, source)?;
         let data = tdm.radar_measurements(source);
         let notes = data
             .skipped
@@ -57,8 +104,7 @@ pub fn load_radar(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Load
             notes,
         });
     }
-    let csv = ascent_radar::csv::read_radar_csv(text, source, epoch)
-        .map_err(|e| FileError(e.to_string()))?;
+    let csv = ascent_radar::csv::read_radar_csv(text, source, epoch)?;
     Ok(Loaded {
         measurements: by_station_in_time(csv.measurements),
         notes: Vec::new(),
@@ -89,7 +135,7 @@ pub fn load_obs(
     name: &str,
     satellites: Option<&dyn SatelliteSource>,
 ) -> Result<Loaded, FileError> {
-    let obs = ascent_gnss::obs::parse_obs(name, text).map_err(|e| FileError(e.to_string()))?;
+    let obs = ascent_gnss::obs::parse_obs(name, text)?;
     let mut out = Loaded::default();
     let tracked = |s: &&SatObs| matches!(s.sat.system, System::Gps | System::Glonass);
     let untracked = (obs.epochs.iter())

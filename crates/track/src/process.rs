@@ -1,7 +1,7 @@
 //! `ascent process`: recorded measurements from files through the pipeline.
 
 use crate::config::{Mode, TrackConfig};
-use crate::files::{load_obs, load_pvt, load_radar, Loaded};
+use crate::files::{load_obs, load_pvt, load_radar, FileError, Loaded};
 use crate::output::TrackOutput;
 use crate::run::{merge_by_time, track};
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
@@ -61,10 +61,75 @@ impl FileInputs {
     }
 }
 
-/// A file that could not be used, or a mode that lacks its inputs.
+/// A file that could not be used, or a mode that lacks its inputs: each
+/// reader's typed error, with the file (and line) it names.
 #[derive(Debug, Error)]
-#[error("{0}")]
-pub struct ProcessError(pub String);
+#[non_exhaustive]
+pub enum ProcessError {
+    /// A contract file with bytes that are not UTF-8.
+    #[error("{}:{line}: not UTF-8 text (byte {byte:#04x})", path.display())]
+    NotUtf8 {
+        /// The file.
+        path: PathBuf,
+        /// The line of the first such byte.
+        line: usize,
+        /// That byte.
+        byte: u8,
+    },
+    /// A file that could not be opened or read.
+    #[error("{}: {source}", path.display())]
+    Unreadable {
+        /// The file.
+        path: PathBuf,
+        /// Why.
+        source: ascent_io::text::TextError,
+    },
+    /// A measurement or truth file its reader refused.
+    #[error(transparent)]
+    File(#[from] FileError),
+    /// The nominal table.
+    #[error(transparent)]
+    Nominal(#[from] ascent_core::nominal::NominalReadError),
+    /// The stations file.
+    #[error(transparent)]
+    Stations(#[from] ascent_radar::station::StationError),
+    /// A RINEX or SP3 file.
+    #[error(transparent)]
+    Gnss(#[from] ascent_gnss::GnssError),
+    /// The reference state (CCSDS OPM).
+    #[error(transparent)]
+    Opm(#[from] ascent_orbit::opm::OpmError),
+    /// A reference state with no orbit (e.g. below the surface).
+    #[error("{file}: {source}")]
+    ReferenceOrbit {
+        /// The OPM file.
+        file: String,
+        /// Why it has no orbit.
+        source: ascent_orbit::OrbitError,
+    },
+    /// Precise orbits without the broadcast file their extras come from.
+    #[error("--sp3 needs --nav too (GLONASS channels, GPS group delays, Klobuchar)")]
+    Sp3WithoutNav,
+    /// Tight mode asked for without receiver observations and navigation data.
+    #[error("mode tight needs --nav and --gnss-obs")]
+    TightWithoutGnss,
+    /// The tracking run itself.
+    #[error(transparent)]
+    Track(#[from] crate::TrackError),
+    /// The calibration of station biases over several flights.
+    #[error("calibration: {0}")]
+    Calibration(#[from] ascent_radar::calibration::CalibrationError),
+    /// Two flights name one station with different places or known biases.
+    #[error("{}: station {name:?} differs from the one of that name in an earlier flight ({apart_m:.1} m apart, or other known biases)", path.display())]
+    StationMismatch {
+        /// The later flight's stations file.
+        path: PathBuf,
+        /// The station.
+        name: String,
+        /// How far apart the two are, m.
+        apart_m: f64,
+    },
+}
 
 /// The outputs per mode and the notes on lines not used.
 #[derive(Debug)]
@@ -79,24 +144,27 @@ pub struct Processed {
 /// any script; bytes that are not UTF-8 are an error at their line.
 pub(crate) fn read(path: &Path) -> Result<String, ProcessError> {
     ascent_io::text::read_utf8(path).map_err(|e| match e {
-        ascent_io::text::TextError::NotUtf8 { line, byte } => ProcessError(format!(
-            "{}:{line}: not UTF-8 text (byte {byte:#04x})",
-            path.display()
-        )),
-        other => ProcessError(format!("{}: {other}", path.display())),
+        ascent_io::text::TextError::NotUtf8 { line, byte } => ProcessError::NotUtf8 {
+            path: path.to_path_buf(),
+            line,
+            byte,
+        },
+        source => ProcessError::Unreadable {
+            path: path.to_path_buf(),
+            source,
+        },
     })
 }
 
 /// A RINEX file as ASCII text (its standard's character set).
 /// The SP3 file's orbits and clocks, with what only the broadcast file has.
 fn precise_orbits(path: &Path, broadcast: &Broadcast) -> Result<Sp3Source, ProcessError> {
-    let sp3 = ascent_gnss::sp3::parse_sp3(&path.display().to_string(), &read_rinex(path)?)
-        .map_err(|e| ProcessError(e.to_string()))?;
+    let sp3 = ascent_gnss::sp3::parse_sp3(&path.display().to_string(), &read_rinex(path)?)?;
     Ok(Sp3Source::new(&sp3).with_broadcast_extras(broadcast))
 }
 
 fn read_rinex(path: &Path) -> Result<String, ProcessError> {
-    ascent_gnss::text::read_path(path).map_err(|e| ProcessError(e.to_string()))
+    Ok(ascent_gnss::text::read_path(path)?)
 }
 
 /// The modes the inputs allow: radar always, loose with receiver solutions,
@@ -124,11 +192,9 @@ pub fn process_files(
         &read(&inputs.nominal)?,
         &name(&inputs.nominal),
         inputs.epoch,
-    )
-    .map_err(|e| ProcessError(e.to_string()))?;
+    )?;
     let stations: Vec<Station> =
-        read_stations_csv(&read(&inputs.stations)?, &name(&inputs.stations))
-            .map_err(|e| ProcessError(e.to_string()))?;
+        read_stations_csv(&read(&inputs.stations)?, &name(&inputs.stations))?;
     let mut notes = Vec::new();
     let mut sources = Vec::new();
     let mut take = |loaded: Loaded| {
@@ -136,12 +202,11 @@ pub fn process_files(
         sources.push(loaded.measurements);
     };
     for path in &inputs.radar {
-        take(load_radar(&read(path)?, &name(path), inputs.epoch).map_err(|e| ProcessError(e.0))?);
+        take(load_radar(&read(path)?, &name(path), inputs.epoch)?);
     }
     let gnss = match &inputs.nav {
         Some(path) => {
-            let nav = ascent_gnss::nav::parse_nav(&name(path), &read_rinex(path)?)
-                .map_err(|e| ProcessError(e.to_string()))?;
+            let nav = ascent_gnss::nav::parse_nav(&name(path), &read_rinex(path)?)?;
             let b = Broadcast::new(&nav);
             let klobuchar = b.klobuchar();
             let source: Arc<dyn ascent_gnss::SatelliteSource> = match &inputs.sp3 {
@@ -150,38 +215,34 @@ pub fn process_files(
             };
             Some(receiver.setup(source, klobuchar))
         }
-        None if inputs.sp3.is_some() => {
-            return Err(ProcessError(
-                "--sp3 needs --nav too (GLONASS channels, GPS group delays, Klobuchar)".into(),
-            ))
-        }
+        None if inputs.sp3.is_some() => return Err(ProcessError::Sp3WithoutNav),
         None => None,
     };
     if let Some(path) = &inputs.gnss_obs {
         let source = gnss.as_ref().map(|g: &GnssSetup| g.source.as_ref());
-        take(load_obs(&read_rinex(path)?, &name(path), source).map_err(|e| ProcessError(e.0))?);
+        take(load_obs(&read_rinex(path)?, &name(path), source)?);
     }
     if let Some(path) = &inputs.pvt {
-        take(load_pvt(&read(path)?, &name(path), inputs.epoch).map_err(|e| ProcessError(e.0))?);
+        take(load_pvt(&read(path)?, &name(path), inputs.epoch)?);
     }
     let measurements = merge_by_time(sources);
     let reference_orbit = match &inputs.reference {
         Some(path) => {
-            let state = ascent_orbit::opm::read_opm(&read(path)?, &name(path))
-                .map_err(|e| ProcessError(e.to_string()))?;
-            Some(
-                state
-                    .first_orbit(&ascent_core::earth::WGS84)
-                    .map_err(|e| ProcessError(format!("{}: {e}", name(path))))?,
-            )
+            let state = ascent_orbit::opm::read_opm(&read(path)?, &name(path))?;
+            let orbit = state.first_orbit(&ascent_core::earth::WGS84);
+            Some(orbit.map_err(|source| ProcessError::ReferenceOrbit {
+                file: name(path),
+                source,
+            })?)
         }
         None => None,
     };
     let truth = match &inputs.truth {
-        Some(path) => Some(
-            crate::truth_csv::read_truth(&read(path)?, &name(path), &nominal)
-                .map_err(|e| ProcessError(e.0))?,
-        ),
+        Some(path) => Some(crate::truth_csv::read_truth(
+            &read(path)?,
+            &name(path),
+            &nominal,
+        )?),
         None => None,
     };
     let setup = Setup {
@@ -197,9 +258,9 @@ pub fn process_files(
     let mut outputs = Vec::new();
     for &mode in modes {
         if mode == Mode::Tight && gnss.is_none() {
-            return Err(ProcessError("mode tight needs --nav and --gnss-obs".into()));
+            return Err(ProcessError::TightWithoutGnss);
         }
-        outputs.push(track(mode, setup, &measurements).map_err(|e| ProcessError(e.to_string()))?);
+        outputs.push(track(mode, setup, &measurements)?);
     }
     Ok(Processed { outputs, notes })
 }

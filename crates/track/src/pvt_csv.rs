@@ -34,7 +34,7 @@ pub const PVT_COVARIANCE: [&str; 12] = [
 /// Reads receiver solutions (see the module); `epoch`, if given, replaces
 /// the file's `# epoch:`.
 pub fn load_pvt(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Loaded, FileError> {
-    let err = |line: usize, what: String| FileError(format!("{source}:{line}: {what}"));
+    let err = |line: usize, what: String| FileError::line(source, line, what);
     let mut file_epoch = None;
     let mut columns: Option<Vec<String>> = None;
     let mut out = Loaded::default();

@@ -25,19 +25,22 @@ pub fn read_truth(text: &str, source: &str, nominal: &Nominal) -> Result<Nominal
         .take_while(|l| l.starts_with('#'))
         .any(|l| l.trim_start_matches('#').trim_start().starts_with("frame:"));
     if has_frame {
-        let truth = Nominal::from_csv(text, source, None).map_err(|e| FileError(e.to_string()))?;
+        let truth = Nominal::from_csv(text, source, None)?;
         let skew_s = (truth.liftoff() - nominal.liftoff()).to_seconds();
         if skew_s.abs() > SAME_EPOCH_S {
-            return Err(FileError(format!(
-                "{source}: its epoch is {skew_s:+.3} s from the nominal's ({})",
-                nominal.liftoff()
-            )));
+            return Err(FileError::file(
+                source,
+                format!(
+                    "its epoch is {skew_s:+.3} s from the nominal's ({})",
+                    nominal.liftoff()
+                ),
+            ));
         }
         return Ok(truth);
     }
     let nodes = trajectory_nodes(text, source)?;
     Nominal::from_ecef_nodes(*nominal.site(), nodes)
-        .map_err(|e| FileError(format!("{source}: {e}")))
+        .map_err(|e| FileError::file(source, e.to_string()))
 }
 
 /// The rows of a trajectory CSV as ECEF nodes.
@@ -49,14 +52,14 @@ fn trajectory_nodes(text: &str, source: &str) -> Result<Vec<Node>, FileError> {
         .filter(|(_, l)| !l.is_empty() && !l.starts_with('#'));
     let (header_line, header) = lines
         .next()
-        .ok_or_else(|| FileError(format!("{source}: no header line")))?;
+        .ok_or_else(|| FileError::file(source, "no header line"))?;
     let names: Vec<&str> = header.split(',').map(str::trim).collect();
     let index: Vec<usize> = COLUMNS
         .iter()
         .map(|want| {
             names.iter().position(|n| n == want).ok_or_else(|| {
-                FileError(format!(
-                    "{source}:{header_line}: no column {want} (a truth is a nominal CSV with `# frame:`, or t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps in ECEF)"
+                FileError::line(source, header_line, format!(
+                    "no column {want} (a truth is a nominal CSV with `# frame:`, or t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps in ECEF)"
                 ))
             })
         })
@@ -72,9 +75,11 @@ fn trajectory_nodes(text: &str, source: &str) -> Result<Vec<Node>, FileError> {
                     .ok()
                     .filter(|x| x.is_finite())
                     .ok_or_else(|| {
-                        FileError(format!(
-                            "{source}:{line}: {name} is not a finite number: {cell:?}"
-                        ))
+                        FileError::line(
+                            source,
+                            line,
+                            format!("{name} is not a finite number: {cell:?}"),
+                        )
                     })?;
             }
             let [t_s, x, y, z, vx, vy, vz] = v;

@@ -178,3 +178,84 @@ fn pvt_csv_keeps_the_fix_covariance_and_refuses_a_partial_one() {
         "{e}"
     );
 }
+
+/// `process_files` says which file failed, and how, as a value a caller can
+/// match on: the peer's good files with one of them broken at a time.
+#[test]
+fn process_errors_are_typed_and_name_the_file() {
+    use ascent_track::files::FileError;
+    use ascent_track::process::{process_files, FileInputs, ProcessError};
+    use ascent_track::{Mode, ReceiverModel, TrackConfig};
+    let peer = |f: &str| {
+        std::path::PathBuf::from(format!(
+            "{}/../../testdata/peer-ballistic/{f}",
+            env!("CARGO_MANIFEST_DIR")
+        ))
+    };
+    let dir = std::env::temp_dir().join(format!("ascent-typed-errors-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let good = FileInputs {
+        nominal: peer("nominal.csv"),
+        stations: peer("stations.csv"),
+        radar: vec![peer("radar.csv")],
+        ..Default::default()
+    };
+    let run = |inputs: &FileInputs, modes: &[Mode]| {
+        process_files(
+            inputs,
+            modes,
+            &TrackConfig::default(),
+            &ReceiverModel::default(),
+        )
+    };
+    assert!(run(&good, &[Mode::Radar]).is_ok());
+
+    let missing = FileInputs {
+        nominal: dir.join("absent.csv"),
+        ..good.clone()
+    };
+    let e = run(&missing, &[Mode::Radar]).unwrap_err();
+    assert!(
+        matches!(&e, ProcessError::Unreadable { path, .. } if path.ends_with("absent.csv")),
+        "{e}"
+    );
+
+    let latin1 = dir.join("stations.csv");
+    let mut bytes = std::fs::read(peer("stations.csv")).unwrap();
+    bytes.extend_from_slice(b"BETA\xe9,1,2,3\n");
+    std::fs::write(&latin1, &bytes).unwrap();
+    let lines = bytes.iter().filter(|&&b| b == b'\n').count();
+    let e = run(
+        &FileInputs {
+            stations: latin1,
+            ..good.clone()
+        },
+        &[Mode::Radar],
+    )
+    .unwrap_err();
+    assert!(
+        matches!(e, ProcessError::NotUtf8 { line, byte: 0xe9, .. } if line == lines),
+        "{e}"
+    );
+
+    let radar = dir.join("radar.csv");
+    let text = std::fs::read_to_string(peer("radar.csv")).unwrap();
+    std::fs::write(&radar, text.replacen("time_s", "tim_s", 1)).unwrap();
+    let e = run(
+        &FileInputs {
+            radar: vec![radar],
+            ..good.clone()
+        },
+        &[Mode::Radar],
+    )
+    .unwrap_err();
+    match &e {
+        ProcessError::File(FileError::Radar(r)) => assert_eq!(r.line, 2, "{e}"),
+        other => panic!("{other}"),
+    }
+    assert!(e.to_string().contains("radar.csv:2"), "{e}");
+
+    let e = run(&good, &[Mode::Tight]).unwrap_err();
+    assert!(matches!(e, ProcessError::TightWithoutGnss), "{e}");
+    std::fs::remove_dir_all(&dir).ok();
+}
