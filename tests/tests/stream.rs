@@ -113,5 +113,50 @@ fn receiver_fixes_keep_their_covariance_through_the_stream() {
     }
     let partial = r#"{"kind":"pvt","t_s":21.0,"x_m":1.0e6,"y_m":4.0e6,"z_m":4.5e6,"vx_mps":100.0,"vy_mps":200.0,"vz_mps":300.0,"cov_xx_m2":1.0}"#;
     let e = parse_line(partial, 7, liftoff).unwrap_err();
-    assert!(e.contains("1 of the 12"), "{e}");
+    assert!(
+        matches!(&e, ascent_track::stream::LineError::Covariance(c) if c.contains("1 of the 12")),
+        "{e}"
+    );
+}
+
+/// Every way a line can fail is a typed `LineError` naming the key or value
+/// concerned; its text is the `reason` of the line's error record.
+#[test]
+fn bad_lines_give_typed_errors() {
+    use ascent_track::stream::{parse_line, LineError};
+    let liftoff = hifitime::Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
+    let radar = r#"{"kind":"radar","t_s":1,"station":"A","range_m":1e5,"az_rad":1,"el_rad":0.5"#;
+    let cases: [(String, LineError); 8] = [
+        ("{\"kind\":".into(), LineError::NotJson(String::new())),
+        ("[1,2]".into(), LineError::NotObject),
+        (r#"{"t_s":1}"#.into(), LineError::Missing("kind")),
+        (
+            format!("{radar}}}").replace("\"t_s\":1", "\"t_s\":\"x\""),
+            LineError::NotFinite("t_s"),
+        ),
+        (
+            format!("{radar},\"extra\":1}}"),
+            LineError::UnknownKey("extra".into()),
+        ),
+        (
+            r#"{"kind":"pseudorange","t_s":1,"sat":"X99","pr_m":2e7}"#.into(),
+            LineError::UnknownSatellite("X99".into()),
+        ),
+        (
+            r#"{"kind":"lidar","t_s":1}"#.into(),
+            LineError::UnknownKind("lidar".into()),
+        ),
+        (
+            r#"{"kind":"pseudorange_rate","t_s":1,"sat":"G05"}"#.into(),
+            LineError::Missing("prr_mps"),
+        ),
+    ];
+    for (line, want) in cases {
+        let got = parse_line(&line, 3, liftoff).unwrap_err();
+        match (&got, &want) {
+            (LineError::NotJson(_), LineError::NotJson(_)) => {}
+            _ => assert_eq!(got, want, "{line}"),
+        }
+    }
+    assert!(parse_line(&format!("{radar}}}"), 3, liftoff).is_ok());
 }

@@ -27,7 +27,7 @@ pub fn simulate(scenario: &Path, out: &Path, seed: u64, force: bool) -> Result<(
     let scenario = load_scenario(Some(scenario))?;
     let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
     let launch = prepared.simulate(seed).map_err(|e| e.to_string())?;
-    let written = write_simulation(&prepared, &launch, dir.path())?;
+    let written = write_simulation(&prepared, &launch, dir.path()).map_err(|e| e.to_string())?;
     crate::outdir::commit(dir)?;
     say!(
         "{} measurements of seed {seed} written to {} ({} files)",

@@ -14,6 +14,7 @@ use ascent_track::{Measurement, Payload};
 use hifitime::Epoch;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
+use thiserror::Error;
 
 /// The files `simulate` writes, in this order.
 pub const FILES: [&str; 10] = [
@@ -29,13 +30,38 @@ pub const FILES: [&str; 10] = [
     "reference.opm",
 ];
 
+/// Why the simulation's files could not be written.
+#[derive(Debug, Error)]
+#[non_exhaustive]
+pub enum ExportError {
+    /// A directory or file could not be created or written.
+    #[error("{}: {source}", path.display())]
+    Io {
+        /// The directory or file.
+        path: PathBuf,
+        /// Why.
+        source: std::io::Error,
+    },
+    /// The scenario could not be written as TOML.
+    #[error("scenario.toml: {0}")]
+    Scenario(#[from] toml::ser::Error),
+    /// The truth does not reach the nominal's end, where the reference
+    /// state is taken.
+    #[error("reference.opm: {0}")]
+    Reference(#[from] ascent_core::nominal::OutsideNominal),
+}
+
 /// Writes a simulated launch into `dir`; returns the paths written.
 pub fn write_simulation(
     prepared: &Prepared,
     launch: &Launch,
     dir: &Path,
-) -> Result<Vec<PathBuf>, String> {
-    std::fs::create_dir_all(dir).map_err(|e| format!("{}: {e}", dir.display()))?;
+) -> Result<Vec<PathBuf>, ExportError> {
+    let io = |path: &Path| {
+        let path = path.to_path_buf();
+        move |source| ExportError::Io { path, source }
+    };
+    std::fs::create_dir_all(dir).map_err(io(dir))?;
     let liftoff = prepared.nominal.liftoff();
     let radar: Vec<RadarMeasurement> = launch
         .measurements
@@ -45,10 +71,7 @@ pub fn write_simulation(
             _ => None,
         })
         .collect();
-    let scenario = prepared
-        .scenario
-        .to_toml()
-        .map_err(|e| format!("scenario.toml: {e}"))?;
+    let scenario = prepared.scenario.to_toml()?;
     let options = TdmWriteOptions {
         originator: "ASCENT".into(),
         vehicle: "LAUNCHER".into(),
@@ -72,7 +95,7 @@ pub fn write_simulation(
     let mut written = Vec::new();
     for (name, text) in FILES.iter().zip(contents) {
         let path = dir.join(name);
-        std::fs::write(&path, text).map_err(|e| format!("{}: {e}", path.display()))?;
+        std::fs::write(&path, text).map_err(io(&path))?;
         written.push(path);
     }
     Ok(written)
@@ -117,12 +140,9 @@ fn observations(measurements: &[Measurement], source: &dyn SatelliteSource) -> S
 
 /// The true state at the nominal's end (the orbit epoch) as an OPM: the
 /// reference a later orbit determination would give.
-fn reference_opm(prepared: &Prepared, launch: &Launch) -> Result<String, String> {
+fn reference_opm(prepared: &Prepared, launch: &Launch) -> Result<String, ExportError> {
     let end_s = prepared.nominal.span_s().1;
-    let truth = launch
-        .truth
-        .state_at_s(end_s)
-        .map_err(|e| format!("reference.opm: {e}"))?;
+    let truth = launch.truth.state_at_s(end_s)?;
     let epoch = prepared.nominal.liftoff() + hifitime::Duration::from_seconds(end_s);
     Ok(ascent_orbit::opm::write_opm(
         "LAUNCHER",

@@ -2,6 +2,7 @@
 //! module, so the suite links once (CI time and disk), not once per file.
 
 mod ascent;
+mod export;
 mod flight_to_flight;
 mod montecarlo;
 mod sensors_common;

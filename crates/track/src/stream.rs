@@ -23,48 +23,80 @@ use nalgebra::Vector3;
 use serde_json::{json, Map, Value};
 use std::sync::Arc;
 use std::time::Instant;
+use thiserror::Error;
 
 /// Default reordering window, s of flight time.
 pub const DEFAULT_WINDOW_S: f64 = 2.0;
 
-fn number(obj: &Map<String, Value>, key: &str) -> Result<Option<f64>, String> {
+/// Why a stream line is not a measurement: the `reason` of its `error`
+/// record is this error's text.
+#[derive(Debug, Clone, PartialEq, Error)]
+#[non_exhaustive]
+pub enum LineError {
+    /// The line is not JSON.
+    #[error("not JSON: {0}")]
+    NotJson(String),
+    /// The line is JSON but not an object.
+    #[error("not a JSON object")]
+    NotObject,
+    /// A required key is absent (or null).
+    #[error("missing `{0}`")]
+    Missing(&'static str),
+    /// A number that is not one, or not finite.
+    #[error("`{0}` is not a finite number")]
+    NotFinite(&'static str),
+    /// A key this kind of line does not have.
+    #[error("unknown key `{0}`")]
+    UnknownKey(String),
+    /// A satellite that is not a RINEX id.
+    #[error("unknown satellite {0:?}")]
+    UnknownSatellite(String),
+    /// A `kind` other than radar, pseudorange, pseudorange_rate, pvt.
+    #[error("unknown kind {0:?}")]
+    UnknownKind(String),
+    /// A receiver fix's covariance given in part, or not one.
+    #[error("{0}")]
+    Covariance(String),
+}
+
+fn number(obj: &Map<String, Value>, key: &'static str) -> Result<Option<f64>, LineError> {
     match obj.get(key) {
         None | Some(Value::Null) => Ok(None),
         Some(v) => v
             .as_f64()
             .filter(|x| x.is_finite())
             .map(Some)
-            .ok_or_else(|| format!("`{key}` is not a finite number")),
+            .ok_or(LineError::NotFinite(key)),
     }
 }
 
-fn required(obj: &Map<String, Value>, key: &str) -> Result<f64, String> {
-    number(obj, key)?.ok_or_else(|| format!("missing `{key}`"))
+fn required(obj: &Map<String, Value>, key: &'static str) -> Result<f64, LineError> {
+    number(obj, key)?.ok_or(LineError::Missing(key))
 }
 
-fn check_keys(obj: &Map<String, Value>, allowed: &[&str]) -> Result<(), String> {
+fn check_keys(obj: &Map<String, Value>, allowed: &[&str]) -> Result<(), LineError> {
     match obj.keys().find(|k| !allowed.contains(&k.as_str())) {
-        Some(k) => Err(format!("unknown key `{k}`")),
+        Some(k) => Err(LineError::UnknownKey(k.clone())),
         None => Ok(()),
     }
 }
 
 /// Parses one stream line; `t_s` is seconds from `liftoff`.
-pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurement, String> {
-    let value: Value = serde_json::from_str(line).map_err(|e| format!("not JSON: {e}"))?;
-    let obj = value.as_object().ok_or("not a JSON object")?;
+pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurement, LineError> {
+    let value: Value = serde_json::from_str(line).map_err(|e| LineError::NotJson(e.to_string()))?;
+    let obj = value.as_object().ok_or(LineError::NotObject)?;
     let kind = obj
         .get("kind")
         .and_then(Value::as_str)
-        .ok_or("missing `kind`")?;
+        .ok_or(LineError::Missing("kind"))?;
     let t_s = required(obj, "t_s")?;
     let epoch = liftoff + Duration::from_seconds(t_s);
-    let sat = || -> Result<SatId, String> {
+    let sat = || -> Result<SatId, LineError> {
         let text = obj
             .get("sat")
             .and_then(Value::as_str)
-            .ok_or("missing `sat`")?;
-        SatId::parse(text).ok_or_else(|| format!("unknown satellite {text:?}"))
+            .ok_or(LineError::Missing("sat"))?;
+        SatId::parse(text).ok_or_else(|| LineError::UnknownSatellite(text.to_string()))
     };
     let payload = match kind {
         "radar" => {
@@ -75,7 +107,7 @@ pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurem
             let station = obj
                 .get("station")
                 .and_then(Value::as_str)
-                .ok_or("missing `station`")?
+                .ok_or(LineError::Missing("station"))?
                 .to_string();
             Payload::Radar(RadarMeasurement {
                 epoch,
@@ -118,7 +150,7 @@ pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurem
             ];
             let allowed: Vec<&str> = keys.iter().chain(&PVT_COVARIANCE).copied().collect();
             check_keys(obj, &allowed)?;
-            let v = |k: &str| required(obj, k);
+            let v = |k: &'static str| required(obj, k);
             let mut cov = [None; 12];
             for (slot, key) in cov.iter_mut().zip(PVT_COVARIANCE) {
                 *slot = number(obj, key)?;
@@ -128,10 +160,10 @@ pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurem
                 v_ecef_mps: Vector3::new(v("vx_mps")?, v("vy_mps")?, v("vz_mps")?),
                 sigma_pos_m: number(obj, "sigma_pos_m")?,
                 sigma_vel_mps: number(obj, "sigma_vel_mps")?,
-                covariance: covariance_of(cov)?,
+                covariance: covariance_of(cov).map_err(LineError::Covariance)?,
             }
         }
-        other => return Err(format!("unknown kind {other:?}")),
+        other => return Err(LineError::UnknownKind(other.to_string())),
     };
     Ok(Measurement {
         epoch,
@@ -194,7 +226,8 @@ impl<'a> StreamSession<'a> {
         let m = match parse_line(trimmed, line_no, self.liftoff) {
             Ok(m) => m,
             Err(reason) => {
-                return vec![json!({ "type": "error", "line": line_no, "reason": reason })]
+                let reason = reason.to_string();
+                return vec![json!({ "type": "error", "line": line_no, "reason": reason })];
             }
         };
         let pending = Pending {
