@@ -10,6 +10,7 @@ mod event_window;
 mod faults;
 mod galileo;
 mod real_flights;
+mod serde_gnss;
 mod staging_window;
 mod stream;
 mod wild_tags;

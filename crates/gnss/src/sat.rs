@@ -114,6 +114,45 @@ impl std::str::FromStr for SatId {
     }
 }
 
+/// `"G05"`, as RINEX writes it (feature `serde`).
+#[cfg(feature = "serde")]
+impl serde::Serialize for SatId {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.collect_str(self)
+    }
+}
+
+/// From `"G05"`, `"G5"` or `"R 5"`, as [`SatId::parse`] reads them.
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for SatId {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        Self::parse(&text)
+            .ok_or_else(|| serde::de::Error::custom(format!("unknown satellite {text:?}")))
+    }
+}
+
+/// The RINEX letter as a one-letter string, `"R"` (feature `serde`).
+#[cfg(feature = "serde")]
+impl serde::Serialize for System {
+    fn serialize<S: serde::Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_char(self.letter())
+    }
+}
+
+/// From a one-letter string, `"E"`.
+#[cfg(feature = "serde")]
+impl<'de> serde::Deserialize<'de> for System {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let text = String::deserialize(deserializer)?;
+        let mut chars = text.chars();
+        match (chars.next().and_then(System::from_letter), chars.next()) {
+            (Some(system), None) if text != " " => Ok(system),
+            _ => Err(serde::de::Error::custom(format!("unknown system {text:?}"))),
+        }
+    }
+}
+
 #[cfg(test)]
 #[allow(clippy::unwrap_used, clippy::expect_used)]
 mod tests {
