@@ -156,13 +156,13 @@ pub(crate) fn read(path: &Path) -> Result<String, ProcessError> {
     })
 }
 
-/// A RINEX file as ASCII text (its standard's character set).
 /// The SP3 file's orbits and clocks, with what only the broadcast file has.
 fn precise_orbits(path: &Path, broadcast: &Broadcast) -> Result<Sp3Source, ProcessError> {
     let sp3 = ascent_gnss::sp3::parse_sp3(&path.display().to_string(), &read_rinex(path)?)?;
     Ok(Sp3Source::new(&sp3).with_broadcast_extras(broadcast))
 }
 
+/// A RINEX file as ASCII text (its standard's character set).
 fn read_rinex(path: &Path) -> Result<String, ProcessError> {
     Ok(ascent_gnss::text::read_path(path)?)
 }
