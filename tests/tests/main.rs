@@ -11,6 +11,7 @@ mod faults;
 mod galileo;
 mod real_flights;
 mod serde_gnss;
+mod smoothing;
 mod staging_window;
 mod stream;
 mod wild_tags;

@@ -6,7 +6,7 @@
 //! goal of issue 16 is tighter, the comment says so.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use ascent_track::process::{process_files, FileInputs};
+use ascent_track::process::{process_files, process_files_with, FileInputs, ProcessOptions};
 use ascent_track::records::DispositionKind;
 use ascent_track::{Mode, ReceiverModel, TrackConfig, TrackOutput};
 use std::collections::HashSet;
@@ -39,8 +39,9 @@ fn crs9(mode: Mode) -> TrackOutput {
         truth: Some(data(case, "truth.csv")),
         ..FileInputs::default()
     };
-    let config = TrackConfig::default();
-    let mut out = process_files(&inputs, &[mode], &config, &ReceiverModel::default()).unwrap();
+    let (config, receiver) = (TrackConfig::default(), ReceiverModel::default());
+    let options = ProcessOptions { smooth: true };
+    let mut out = process_files_with(&inputs, &[mode], &config, &receiver, options).unwrap();
     out.outputs.remove(0)
 }
 
@@ -103,6 +104,16 @@ fn radar_tracks_a_real_flight_it_was_not_tuned_on() {
     assert!(beyond <= 0.07, "{beyond}");
     assert!((rejected as f64) < 0.015 * good as f64);
     assert!(run < 10 && gross_used == 0);
+    // After the flight, the smoother (--smooth) on the same run.
+    let s = out.smoothed.unwrap();
+    let (f, r) = (s.filtered, s.smoothed);
+    let (fe, re) = (
+        f.position_error_rms_m.unwrap(),
+        r.position_error_rms_m.unwrap(),
+    );
+    let nees = r.nees_mean.unwrap();
+    eprintln!("CRS-9 radar smoothed: position error RMS {fe:.1} → {re:.1} m, NEES {nees:.2}");
+    assert!(re < 0.8 * fe && nees < 9.0, "{re} vs {fe}, NEES {nees}");
 }
 
 /// Radar and receiver fixes on CRS-9: no lock-out of the receiver (the

@@ -115,6 +115,10 @@ enum Command {
         /// `t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps` in ECEF.
         #[arg(long)]
         truth: Option<PathBuf>,
+        /// Post-flight: also smooth the whole run (RTS) and write the
+        /// smoothed deviations and figure beside the filtered ones.
+        #[arg(long)]
+        smooth: bool,
         /// Output directory.
         #[arg(long)]
         out: PathBuf,
@@ -260,8 +264,8 @@ enum Command {
 fn process_command(
     scenario: Option<PathBuf>,
     mut inputs: ascent_track::process::FileInputs,
-    epoch: Option<String>,
-    mode: Option<String>,
+    options: ascent_track::process::ProcessOptions,
+    (epoch, mode): (Option<String>, Option<String>),
     out: PathBuf,
     force: bool,
 ) -> Result<(), String> {
@@ -275,6 +279,7 @@ fn process_command(
     recorded::process(recorded::ProcessArgs {
         scenario,
         inputs,
+        options,
         mode,
         out,
         force,
@@ -305,6 +310,7 @@ fn main() -> ExitCode {
             mode,
             reference,
             truth,
+            smooth,
             out,
         } => {
             let inputs = ascent_track::process::FileInputs {
@@ -319,7 +325,8 @@ fn main() -> ExitCode {
                 reference,
                 truth,
             };
-            process_command(scenario, inputs, epoch, mode, out, force)
+            let options = ascent_track::process::ProcessOptions { smooth };
+            process_command(scenario, inputs, options, (epoch, mode), out, force)
         }
         Command::Montecarlo {
             scenario,

@@ -5,7 +5,7 @@ use ascent_report::{summary_table, write_report_set, ReportSet};
 use ascent_sim::export::write_simulation;
 use ascent_sim::launch::Prepared;
 use ascent_sim::scenario::Scenario;
-use ascent_track::process::{available_modes, process_files, FileInputs};
+use ascent_track::process::{available_modes, process_files_with, FileInputs, ProcessOptions};
 use ascent_track::Mode;
 use std::path::{Path, PathBuf};
 
@@ -44,6 +44,8 @@ pub struct ProcessArgs {
     pub scenario: Option<PathBuf>,
     /// The input files.
     pub inputs: FileInputs,
+    /// Smoothing and the like.
+    pub options: ProcessOptions,
     /// Only this mode.
     pub mode: Option<Mode>,
     /// Output directory.
@@ -63,11 +65,12 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         Some(m) => vec![m],
         None => available_modes(&args.inputs),
     };
-    let processed = process_files(
+    let processed = process_files_with(
         &args.inputs,
         &modes,
         &scenario.filter,
         &scenario.receiver_model,
+        args.options,
     )
     .map_err(|e| e.to_string())?;
     for note in &processed.notes {

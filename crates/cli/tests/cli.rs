@@ -348,6 +348,7 @@ fn simulate_then_process_gives_the_report_set_without_truth() {
         &p("gnss_obs.rnx"),
         "--pvt",
         &p("pvt.csv"),
+        "--smooth",
         "--out",
         out.to_str().unwrap(),
     ]);
@@ -356,6 +357,19 @@ fn simulate_then_process_gives_the_report_set_without_truth() {
         stdout.contains("radar") && stdout.contains("loose") && stdout.contains("tight"),
         "{stdout}"
     );
+    // --smooth: the smoothed reports and their figure beside the filtered.
+    for f in [
+        "deviations_smoothed_tight.csv",
+        "figures/smoothed_radar.png",
+    ] {
+        assert!(out.join(f).is_file(), "{f} missing");
+    }
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let smoothing = &json["modes"]["radar"]["smoothing"];
+    let sigma = |k: &str| smoothing[k]["position_sigma_rms_m"].as_f64().unwrap();
+    assert!(sigma("smoothed") < sigma("filtered"), "{smoothing}");
+    assert!(smoothing["smoothed"]["position_error_rms_m"].is_null());
     let header = std::fs::read_to_string(out.join("deviations_tight.csv")).unwrap();
     assert!(!header.lines().next().unwrap().contains("true_dx_m"));
     let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();

@@ -124,3 +124,70 @@ fn empty_history_is_an_error() {
     let s = Smoother::<6>::new(ascent_fusion::History::default()).smooth();
     assert!(s.is_err());
 }
+
+/// A prior widened mid-run (`Filter::widen`, as acquisition does) stays in
+/// the history as process noise at its epoch: the smoother runs across it,
+/// and from there on agrees with a filter started afresh from the widened
+/// prior (the data before it say nothing the widened prior does not).
+#[test]
+fn widening_keeps_the_history_and_acts_as_a_fresh_prior() {
+    let nominal = toy_nominal();
+    let layout = StateLayout::PV;
+    let ctx = Context {
+        nominal: Some(&nominal),
+        layout: &layout,
+    };
+    let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.05 });
+    let t0 = liftoff();
+    let p0 = SMatrix::<f64, N, N>::identity() * 4.0;
+    let mut filter = Filter::<N>::new(layout, model, t0, SVector::zeros(), p0).unwrap();
+    filter.record_history(64);
+    let channel = LinearChannel::<N>::position(4.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(5);
+    let truth = SVector::<f64, N>::from_column_slice(&[40.0, -25.0, 10.0, 0.0, 0.0, 0.0]);
+    let data: Vec<_> = (3..=20)
+        .map(|k| channel.observe(at(t0, k as f64), &truth, &mut rng))
+        .collect();
+    let id = filter
+        .add_channel(
+            Box::new(LinearChannel::<N>::position(4.0)),
+            GateConfig { gate: Gate::Open },
+        )
+        .unwrap();
+    filter.predict_to(at(t0, 1.0)).unwrap();
+    filter.predict_to(at(t0, 2.0)).unwrap();
+    let widened = filter.covariance() * 400.0;
+    filter.widen(widened).unwrap();
+    assert_eq!(*filter.covariance(), widened);
+    let mut fresh = Filter::<N>::new(layout, model, at(t0, 2.0), *filter.state(), widened).unwrap();
+    fresh.record_history(64);
+    let fresh_id = fresh
+        .add_channel(Box::new(channel), GateConfig { gate: Gate::Open })
+        .unwrap();
+    for obs in &data {
+        assert!(filter.process(id, obs, &ctx).is_used());
+        assert!(fresh.process(fresh_id, obs, &ctx).is_used());
+    }
+    let whole = Smoother::new(filter.take_history().unwrap())
+        .smooth()
+        .unwrap();
+    let tail = Smoother::new(fresh.take_history().unwrap())
+        .smooth()
+        .unwrap();
+    assert_eq!(whole.len(), 3 + data.len(), "t = 0, 1, 2 and every datum");
+    for (w, f) in whole[2..].iter().zip(&tail) {
+        assert_eq!(w.epoch, f.epoch);
+        assert!((w.x - f.x).norm() < 1e-9 * f.x.norm().max(1.0));
+        assert!((w.p - f.p).norm() < 1e-9 * f.p.norm());
+    }
+    // Back across the widening the data pass only in the ratio of the
+    // priors: x̂ˢ(0) ≈ Φ⁻¹ x̂ˢ(2) / 400 when Q is small beside P.
+    for k in 0..3 {
+        let (early, late) = (whole[0].x[k], whole[2].x[k] - 2.0 * whole[2].x[k + 3]);
+        let ratio = early / late;
+        assert!(
+            (1.0 / 800.0..1.0 / 200.0).contains(&ratio),
+            "axis {k}: {early} / {late}"
+        );
+    }
+}

@@ -128,6 +128,36 @@ pub(crate) fn band(t: &[f64], lower: &[f64], upper: &[f64]) -> Vec<(f64, f64)> {
     pts
 }
 
+/// The plot corner with the fewest of `points` where a legend would sit
+/// (the outer 40 % of each axis), upper left when several are as empty.
+pub(crate) fn legend_corner(
+    points: impl Iterator<Item = (f64, f64)>,
+    (x_lo, x_hi): (f64, f64),
+    (y_lo, y_hi): (f64, f64),
+) -> SeriesLabelPosition {
+    let mut count = [0usize; 4];
+    for (x, y) in points {
+        let fx = (x - x_lo) / (x_hi - x_lo);
+        let fy = (y - y_lo) / (y_hi - y_lo);
+        let (left, right) = (fx < 0.4, fx > 0.6);
+        let (top, low) = (fy > 0.6, fy < 0.4);
+        for (i, hit) in [left && top, right && top, left && low, right && low]
+            .iter()
+            .enumerate()
+        {
+            count[i] += *hit as usize;
+        }
+    }
+    let corners = [
+        SeriesLabelPosition::UpperLeft,
+        SeriesLabelPosition::UpperRight,
+        SeriesLabelPosition::LowerLeft,
+        SeriesLabelPosition::LowerRight,
+    ];
+    let best = (0..4).min_by_key(|&i| count[i]).unwrap_or(0);
+    corners[best].clone()
+}
+
 /// A length in metres as people read it: `850 m`, `12.3 m`, `2.41 km`.
 pub(crate) fn metres(x: f64) -> String {
     let a = x.abs();

@@ -4,7 +4,7 @@
 //! and a mark at the right for the reference value, where a truth exists.
 
 pub use crate::canvas::FigureFormat;
-use crate::canvas::{band, font, metres, padded_range, render, Drawing};
+use crate::canvas::{band, font, legend_corner, metres, padded_range, render, Drawing};
 use crate::error::ReportError;
 use ascent_track::records::DeviationRow;
 use ascent_track::Mode;
@@ -223,7 +223,7 @@ fn draw_panel<DB: DrawingBackend>(
     }
     chart
         .configure_series_labels()
-        .position(legend_corner(p, (t_lo, t_hi), (y_lo, y_hi)))
+        .position(legend_corner(panel_points(p), (t_lo, t_hi), (y_lo, y_hi)))
         .background_style(WHITE.mix(0.85))
         .border_style(RGBColor(150, 150, 150))
         .label_font(font(16))
@@ -232,39 +232,12 @@ fn draw_panel<DB: DrawingBackend>(
     Ok(())
 }
 
-/// The plot corner with the fewest data points, for the legend
-/// (upper left when several are as empty).
-fn legend_corner(
-    p: &Panel,
-    (t_lo, t_hi): (f64, f64),
-    (y_lo, y_hi): (f64, f64),
-) -> SeriesLabelPosition {
-    let pts =
-        p.t.iter()
-            .zip(p.d.iter().zip(&p.s))
-            .flat_map(|(t, (d, s))| [(*t, *d), (*t, d - s), (*t, d + s)])
-            .chain(p.truth.iter().copied());
-    let mut count = [0usize; 4];
-    for (t, y) in pts {
-        let fx = (t - t_lo) / (t_hi - t_lo);
-        let fy = (y - y_lo) / (y_hi - y_lo);
-        let (left, right) = (fx < 0.4, fx > 0.6);
-        let (top, low) = (fy > 0.5, fy < 0.5);
-        for (i, hit) in [left && top, right && top, left && low, right && low]
-            .iter()
-            .enumerate()
-        {
-            count[i] += *hit as usize;
-        }
-    }
-    let corners = [
-        SeriesLabelPosition::UpperLeft,
-        SeriesLabelPosition::UpperRight,
-        SeriesLabelPosition::LowerLeft,
-        SeriesLabelPosition::LowerRight,
-    ];
-    let best = (0..4).min_by_key(|&i| count[i]).unwrap_or(0);
-    corners[best].clone()
+/// Every point a panel draws: estimate, band edges, truth.
+fn panel_points(p: &Panel) -> impl Iterator<Item = (f64, f64)> + '_ {
+    p.t.iter()
+        .zip(p.d.iter().zip(&p.s))
+        .flat_map(|(t, (d, s))| [(*t, *d), (*t, d - s), (*t, d + s)])
+        .chain(p.truth.iter().copied())
 }
 
 /// Puts `title` on top of `root`, shrinking the font until it fits the

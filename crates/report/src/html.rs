@@ -4,6 +4,7 @@
 
 use crate::ReportSet;
 use ascent_orbit::FirstOrbit;
+use ascent_track::smoothing::Smoothing;
 use ascent_track::TrackOutput;
 use std::fmt::Write as _;
 
@@ -110,7 +111,7 @@ fn counts(page: &mut String, outs: &[TrackOutput]) {
 }
 
 /// One mode's section: cutoff accuracy, first orbit, figure.
-fn mode_section(page: &mut String, o: &TrackOutput, svg: Option<&str>) {
+fn mode_section(page: &mut String, o: &TrackOutput, svg: Option<&str>, smoothed: Option<&str>) {
     let m = o.mode.as_str();
     let _ = writeln!(page, "<h2 id=\"mode-{m}\">Mode {m}</h2>");
     let c = &o.cutoff;
@@ -163,10 +164,55 @@ Files figures/deviation_{m}.svg and .png.</figcaption></figure>",
             inline_svg(svg, &label)
         );
     }
+    if let (Some(smoothing), Some(svg)) = (&o.smoothed, smoothed) {
+        smoothing_section(page, m, smoothing, svg);
+    }
 }
 
-/// The whole page; `svgs` holds `(mode, svg text)` of each figure 1.
-pub(crate) fn page(set: &ReportSet, svgs: &[(String, String)]) -> String {
+/// The smoothed run beside the filtered one: scores and figure.
+fn smoothing_section(page: &mut String, m: &str, s: &Smoothing, svg: &str) {
+    page.push_str(
+        "<table><caption>Post-flight: filtered and RTS-smoothed reports</caption>\n<tr><th></th>\
+<th>position error RMS, m</th><th>velocity error RMS, m/s</th><th>position σ RMS, m</th>\
+<th>velocity σ RMS, m/s</th><th>NEES mean</th></tr>\n",
+    );
+    for (name, r) in [("filtered", &s.filtered), ("smoothed", &s.smoothed)] {
+        let _ = writeln!(
+            page,
+            "<tr><th class=l>{name}</th><td>{}</td><td>{}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            num(r.position_error_rms_m, 1),
+            num(r.velocity_error_rms_mps, 3),
+            num(Some(r.position_sigma_rms_m), 1),
+            num(Some(r.velocity_sigma_rms_mps), 3),
+            num(r.nees_mean, 2),
+        );
+    }
+    page.push_str("</table>\n");
+    let label = format!("Filtered and smoothed position, mode {m}");
+    let _ = writeln!(
+        page,
+        "<figure>{}<figcaption>Mode {m} after the flight: the filtered and the RTS-smoothed position \
+on X, Y, Z of NSSK, m, with their ±1σ bands — errors against the truth where it is known, else the \
+filtered estimate minus the smoothed. Files deviations_smoothed_{m}.csv, figures/smoothed_{m}.svg \
+and .png.</figcaption></figure>",
+        inline_svg(svg, &label)
+    );
+}
+
+/// The SVG text of `mode` in a list of `(mode, svg text)`.
+fn svg_of<'a>(list: &'a [(String, String)], mode: &str) -> Option<&'a str> {
+    list.iter()
+        .find(|(m, _)| m == mode)
+        .map(|(_, s)| s.as_str())
+}
+
+/// The whole page; `svgs` and `smoothed` hold `(mode, svg text)` of each
+/// figure 1 and smoothing figure.
+pub(crate) fn page(
+    set: &ReportSet,
+    svgs: &[(String, String)],
+    smoothed: &[(String, String)],
+) -> String {
     let mut page = String::with_capacity(64 * 1024 + svgs.iter().map(|s| s.1.len()).sum::<usize>());
     let title = format!("Ascent tracking report — {}", esc(&set.scenario));
     let _ = writeln!(
@@ -191,11 +237,8 @@ NEES is per 6-dimensional state (expected 6); NIS per degree of freedom (expecte
     comparison(&mut page, &set.outputs);
     counts(&mut page, &set.outputs);
     for o in &set.outputs {
-        let svg = svgs
-            .iter()
-            .find(|(m, _)| m == o.mode.as_str())
-            .map(|(_, s)| s.as_str());
-        mode_section(&mut page, o, svg);
+        let mode = o.mode.as_str();
+        mode_section(&mut page, o, svg_of(svgs, mode), svg_of(smoothed, mode));
     }
     page.push_str("</body>\n</html>\n");
     page

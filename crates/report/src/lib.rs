@@ -30,6 +30,7 @@ mod error;
 mod figure;
 mod html;
 mod montecarlo;
+mod smoothed;
 mod summary;
 mod sweep;
 pub mod synthetic;
@@ -53,6 +54,7 @@ pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
 pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
 pub use crate::montecarlo::{montecarlo_page, ModeStats, PAPER_TABLE6_MEAN, PAPER_TABLE6_STD};
+pub use crate::smoothed::smoothed_figure;
 pub use crate::summary::summary_json;
 pub use crate::sweep::{sweep_figure, SweepLine, SweepSeries};
 pub use crate::table::summary_table;
@@ -111,19 +113,44 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
     let mut svgs = Vec::new();
     // Rasterising and encoding the PNGs is most of the report's time:
     // one mode per core.
-    let pngs: Vec<Result<Vec<u8>, ReportError>> = set
+    type Png = Result<Vec<u8>, ReportError>;
+    let pngs: Vec<(Png, Option<Png>)> = set
         .outputs
         .par_iter()
         .map(|out| {
             let title = figure::deviation_title(&set.scenario, out.mode);
-            deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Png)
+            let png = deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Png);
+            let smoothed = out.smoothed.as_ref().map(|smoothing| {
+                let title = smoothed::smoothed_title(&set.scenario, out.mode, set.truth);
+                let (rows, truth) = (&smoothing.deviations, set.truth);
+                smoothed_figure(&title, &out.deviations, rows, truth, FigureFormat::Png)
+            });
+            (png, smoothed)
         })
         .collect();
-    for (out, png) in set.outputs.iter().zip(pngs) {
+    let mut smoothed_svgs = Vec::new();
+    for (out, (png, smoothed_png)) in set.outputs.iter().zip(pngs) {
         let mode = out.mode.as_str();
         let path = dir.join(format!("deviations_{mode}.csv"));
         write_file(&path, deviations_csv(&out.deviations, set.truth).as_bytes())?;
         written.files.push(path);
+
+        if let (Some(smoothing), Some(png)) = (&out.smoothed, smoothed_png) {
+            let rows = &smoothing.deviations;
+            let path = dir.join(format!("deviations_smoothed_{mode}.csv"));
+            write_file(&path, deviations_csv(rows, set.truth).as_bytes())?;
+            written.files.push(path);
+            let path = figures.join(format!("smoothed_{mode}.svg"));
+            let title = smoothed::smoothed_title(&set.scenario, out.mode, set.truth);
+            let svg = smoothed_figure(&title, &out.deviations, rows, set.truth, FigureFormat::Svg)
+                .map_err(|e| e.at(&path))?;
+            write_file(&path, &svg)?;
+            smoothed_svgs.push((mode.to_string(), String::from_utf8_lossy(&svg).into_owned()));
+            written.files.push(path);
+            let path = figures.join(format!("smoothed_{mode}.png"));
+            write_file(&path, &png.map_err(|e| e.at(&path))?)?;
+            written.files.push(path);
+        }
 
         let path = dir.join(format!("trajectory_{mode}.csv"));
         write_file(&path, trajectory_csv(&out.trajectory).as_bytes())?;
@@ -175,7 +202,7 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
     written.files.push(path);
 
     let path = dir.join("report.html");
-    write_file(&path, html::page(set, &svgs).as_bytes())?;
+    write_file(&path, html::page(set, &svgs, &smoothed_svgs).as_bytes())?;
     written.files.push(path);
     Ok(written)
 }

@@ -5,6 +5,7 @@
 
 use crate::ReportSet;
 use ascent_orbit::FirstOrbit;
+use ascent_track::smoothing::ReportScores;
 use ascent_track::TrackOutput;
 use serde_json::{json, Map, Value};
 
@@ -25,6 +26,18 @@ fn orbit(o: Option<&FirstOrbit>) -> Value {
         "period_min": num(o.map(|o| o.period_min)),
         "period_osc_min": num(o.map(|o| o.period_osc_min)),
         "incl_deg": num(o.map(|o| o.incl_deg)),
+    })
+}
+
+/// The scores of a series of reports (filtered or smoothed).
+fn scores(s: &ReportScores) -> Value {
+    json!({
+        "reports": s.reports,
+        "position_error_rms_m": num(s.position_error_rms_m),
+        "velocity_error_rms_mps": num(s.velocity_error_rms_mps),
+        "position_sigma_rms_m": num(Some(s.position_sigma_rms_m)),
+        "velocity_sigma_rms_mps": num(Some(s.velocity_sigma_rms_mps)),
+        "nees_mean": num(s.nees_mean),
     })
 }
 
@@ -65,6 +78,10 @@ fn mode(out: &TrackOutput) -> Value {
         "recoveries": out.recoveries.iter().map(|r| json!({
             "t_s": r.t_s, "rule": r.rule.as_str(), "channel": r.channel,
         })).collect::<Vec<_>>(),
+        "smoothing": out.smoothed.as_ref().map(|s| json!({
+            "filtered": scores(&s.filtered),
+            "smoothed": scores(&s.smoothed),
+        })),
         "problems": out.problems(),
         "timing": {
             "process_s": num(Some(out.timing.process_s)),

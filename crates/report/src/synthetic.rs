@@ -12,6 +12,7 @@ use ascent_track::records::{
     CutoffSummary, DeviationRow, DispositionKind, MeasurementCounts, MeasurementRecord,
     OrbitSummary, TrajectoryRow,
 };
+use ascent_track::smoothing::{ReportScores, Smoothing};
 use ascent_track::{Consistency, Mode, Timing, TrackOutput};
 
 /// Powered flight, s.
@@ -278,11 +279,48 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
             axis_z2_mean: truth.then_some([1.1, 0.9, 1.0, 1.05, 0.95, 1.0]),
         },
         recoveries: vec![],
+        smoothed: None,
         timing: Timing {
             process_s: 0.004 * counts.received as f64 / 100.0,
             measurements_per_s: 25_000.0,
         },
     }
+}
+
+/// `out` smoothed after the flight, as `--smooth` gives it: at each report
+/// the error and σ shrink towards the truth (a third of σ at mid-flight,
+/// the filter's own at the end, where both have seen every datum).
+pub fn with_smoothing(mut out: TrackOutput) -> TrackOutput {
+    let end = out.deviations.last().map_or(1.0, |r| r.t_s.max(1.0));
+    let deviations: Vec<DeviationRow> = out
+        .deviations
+        .iter()
+        .map(|r| {
+            let k = 1.0 - (2.0 / 3.0) * (std::f64::consts::PI * r.t_s / end).sin();
+            let toward = |est: f64, truth: Option<f64>| truth.map_or(est, |t| t + k * (est - t));
+            DeviationRow {
+                dx_m: toward(r.dx_m, r.true_dx_m),
+                dy_m: toward(r.dy_m, r.true_dy_m),
+                dz_m: toward(r.dz_m, r.true_dz_m),
+                sx_m: k * r.sx_m,
+                sy_m: k * r.sy_m,
+                sz_m: k * r.sz_m,
+                dvx_mps: toward(r.dvx_mps, r.true_dvx_mps),
+                dvy_mps: toward(r.dvy_mps, r.true_dvy_mps),
+                dvz_mps: toward(r.dvz_mps, r.true_dvz_mps),
+                svx_mps: k * r.svx_mps,
+                svy_mps: k * r.svy_mps,
+                svz_mps: k * r.svz_mps,
+                ..*r
+            }
+        })
+        .collect();
+    out.smoothed = Some(Smoothing {
+        filtered: ReportScores::of(&out.deviations),
+        smoothed: ReportScores::of(&deviations),
+        deviations,
+    });
+    out
 }
 
 /// A report set of all three modes of the default-looking scenario.

@@ -421,3 +421,43 @@ fn errors_name_the_file_or_the_mode() {
     );
     assert!(err.to_string().contains("measurements_radar.csv"), "{err}");
 }
+
+/// A smoothed run (`--smooth`) adds its CSV, with the same columns, its
+/// figure and its scores; the others stay as they were.
+#[test]
+fn a_smoothed_run_adds_its_reports_figure_and_scores() {
+    let dir = TempDir::new("smoothed");
+    let mut set = synthetic::report_set(true);
+    set.outputs[0] = synthetic::with_smoothing(set.outputs[0].clone());
+    let written = write_report_set(&dir.0, &set).unwrap();
+    let names: Vec<String> = written
+        .files
+        .iter()
+        .map(|p| p.strip_prefix(&dir.0).unwrap().display().to_string())
+        .collect();
+    for f in [
+        "deviations_smoothed_radar.csv",
+        "figures/smoothed_radar.svg",
+        "figures/smoothed_radar.png",
+    ] {
+        assert!(names.iter().any(|n| n == f), "{f} not in {names:?}");
+    }
+    assert!(!names.iter().any(|n| n.contains("smoothed_loose")));
+    let (header, rows) = read_csv(&dir.0.join("deviations_smoothed_radar.csv"));
+    let (filtered_header, filtered) = read_csv(&dir.0.join("deviations_radar.csv"));
+    assert_eq!((header, rows.len()), (filtered_header, filtered.len()));
+    // σ no larger than the filter's at any report.
+    for (s, f) in rows.iter().zip(&filtered) {
+        assert!(self::f(&s[4]) <= self::f(&f[4]) + 1e-9, "{s:?} vs {f:?}");
+    }
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.0.join("summary.json")).unwrap())
+            .unwrap();
+    let smoothing = &v["modes"]["radar"]["smoothing"];
+    let error = |k: &str| smoothing[k]["position_error_rms_m"].as_f64().unwrap();
+    assert!(error("smoothed") < error("filtered"), "{smoothing}");
+    assert!(v["modes"]["loose"]["smoothing"].is_null());
+    let html = std::fs::read_to_string(dir.0.join("report.html")).unwrap();
+    assert_eq!(html.matches("<svg").count(), 4);
+    assert!(html.contains("RTS-smoothed"));
+}

@@ -90,16 +90,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
 
     // Radar only, with the default tuning (a scenario TOML's [filter]).
     let config = TrackConfig::default();
-    let setup = Setup {
-        nominal: &nominal,
-        stations: &stations,
-        gnss: None,
-        config: &config,
-        radar_options: Default::default(),
-        truth: None,
-        reference_orbit: None,
-        keep_records: true,
-    };
+    let setup = Setup::new(&nominal, &stations, &config);
     let out = track(Mode::Radar, setup, &measurements)?;
 
     println!("\n  t, s   ΔX, km (σ)         ΔY, km (σ)         ΔZ, km (σ)       NSSK, estimate − nominal");

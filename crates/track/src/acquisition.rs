@@ -43,7 +43,7 @@ impl Acquisition {
         let p = filter
             .covariance()
             .map_with_location(|i, j, v| v * scale(i) * scale(j));
-        filter.reset(filter.epoch(), *filter.state(), p).is_ok()
+        filter.widen(p).is_ok()
     }
 
     /// Counts a used measurement towards the warm-up.

@@ -20,6 +20,8 @@
 //! `with_gnss` / `with_truth`); [`Tracker`] takes them one at a time and
 //! [`any::AnyTracker`] chooses the state size from the mode at run time.
 //! `examples/outside/track-from-memory` is a whole program doing so.
+//! After the flight, `Setup::with_smoothing` adds the RTS-smoothed
+//! deviation at every report time ([`smoothing`], `TrackOutput::smoothed`).
 //!
 //! Recorded files through the pipeline (what `ascent process` does): a
 //! nominal table, stations and radar measurements, radar only. Every
@@ -64,6 +66,7 @@ pub mod records;
 pub mod report;
 pub mod run;
 pub mod setup;
+pub mod smoothing;
 pub mod stage1;
 pub mod stream;
 pub mod tracker;

@@ -54,6 +54,10 @@ pub struct TrackOutput {
     pub consistency: Consistency,
     /// Lock-out guard recoveries, in order.
     pub recoveries: Vec<GuardRecovery>,
+    /// The RTS-smoothed run, when the set-up asked for it
+    /// ([`crate::Setup::with_smoothing`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothed: Option<crate::smoothing::Smoothing>,
     /// Processing cost.
     pub timing: Timing,
 }

@@ -180,12 +180,31 @@ pub fn available_modes(inputs: &FileInputs) -> Vec<Mode> {
     modes
 }
 
+/// How to process, beyond the files and the tuning.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+pub struct ProcessOptions {
+    /// Smooth each mode's whole run (RTS) after filtering it
+    /// ([`TrackOutput::smoothed`]).
+    pub smooth: bool,
+}
+
 /// Reads every input and tracks it in each mode.
 pub fn process_files(
     inputs: &FileInputs,
     modes: &[Mode],
     config: &TrackConfig,
     receiver: &ReceiverModel,
+) -> Result<Processed, ProcessError> {
+    process_files_with(inputs, modes, config, receiver, ProcessOptions::default())
+}
+
+/// As [`process_files`], with `options`.
+pub fn process_files_with(
+    inputs: &FileInputs,
+    modes: &[Mode],
+    config: &TrackConfig,
+    receiver: &ReceiverModel,
+    options: ProcessOptions,
 ) -> Result<Processed, ProcessError> {
     let name = |p: &Path| p.display().to_string();
     let nominal = Nominal::from_csv(
@@ -254,6 +273,7 @@ pub fn process_files(
         truth: truth.as_ref(),
         reference_orbit,
         keep_records: true,
+        smooth: options.smooth,
     };
     let mut outputs = Vec::new();
     for &mode in modes {

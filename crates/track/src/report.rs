@@ -53,10 +53,22 @@ pub fn deviation_row<const N: usize>(
     truth: Option<&Nominal>,
     t_s: f64,
 ) -> Result<DeviationRow, OutsideNominal> {
+    let (x, p) = pos_vel(filter);
+    deviation_row_of(&x, &p, nominal, truth, t_s)
+}
+
+/// The deviation report at `t_s` of an SSK position-velocity deviation
+/// `x` with covariance `p` (a filtered or a smoothed estimate).
+pub fn deviation_row_of(
+    x: &Vector6<f64>,
+    p: &Matrix6<f64>,
+    nominal: &Nominal,
+    truth: Option<&Nominal>,
+    t_s: f64,
+) -> Result<DeviationRow, OutsideNominal> {
     let epoch = epoch_of(nominal, t_s);
     let nssk = nominal.nssk();
     let j = nssk.jacobian_from_ssk(epoch);
-    let (x, p) = pos_vel(filter);
     let d = j * x;
     let s = (j * p * j.transpose())
         .diagonal()

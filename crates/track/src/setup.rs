@@ -50,6 +50,9 @@ pub struct Setup<'a> {
     /// Keep a record per measurement (off for large Monte Carlo runs, which
     /// need only the counts).
     pub keep_records: bool,
+    /// Smooth the whole run at its end (RTS): the filter stores every
+    /// epoch's estimate, ≈ 3N² + 2N numbers a step.
+    pub smooth: bool,
 }
 
 impl<'a> Setup<'a> {
@@ -66,6 +69,7 @@ impl<'a> Setup<'a> {
             truth: None,
             reference_orbit: None,
             keep_records: true,
+            smooth: false,
         }
     }
 
@@ -89,6 +93,15 @@ impl<'a> Setup<'a> {
     pub fn without_records(self) -> Self {
         Self {
             keep_records: false,
+            ..self
+        }
+    }
+
+    /// With the RTS smoother over the whole run (post-flight): the output
+    /// carries the smoothed deviations beside the filtered ones.
+    pub fn with_smoothing(self) -> Self {
+        Self {
+            smooth: true,
             ..self
         }
     }

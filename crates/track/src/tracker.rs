@@ -20,6 +20,13 @@ use hifitime::{Duration, Epoch};
 use std::collections::HashMap;
 use std::time::Instant;
 
+/// Steps of the smoother's history reserved per report interval: a report
+/// and the epochs of a few measurements; a denser run grows the store.
+const HISTORY_STEPS_PER_REPORT: usize = 16;
+/// At most this many steps reserved up front (≈ 23 MB in tight mode),
+/// whatever the report interval.
+const HISTORY_RESERVE_MAX: usize = 4096;
+
 /// A running track in one mode with an `N`-state filter.
 pub struct Tracker<'a, const N: usize> {
     mode: Mode,
@@ -67,6 +74,13 @@ impl<'a, const N: usize> Tracker<'a, N> {
             nis: (0.0, 0),
             busy_s: 0.0,
         };
+        if setup.smooth {
+            let reports = setup.nominal.span_s().1 / setup.config.report_interval_s;
+            let steps = HISTORY_STEPS_PER_REPORT.saturating_mul(reports as usize);
+            tracker
+                .filter
+                .record_history(steps.min(HISTORY_RESERVE_MAX));
+        }
         tracker.channels.add_stations(
             &mut tracker.filter,
             setup.stations,
@@ -328,6 +342,15 @@ impl<'a, const N: usize> Tracker<'a, N> {
             self.setup.reference_orbit,
             end_s,
         )?;
+        let smoothed = match self.filter.take_history() {
+            Some(history) => Some(crate::smoothing::smooth(
+                history,
+                &self.deviations,
+                self.setup.nominal,
+                self.setup.truth,
+            )?),
+            None => None,
+        };
         self.busy_s += started.elapsed().as_secs_f64();
         let recoveries = self
             .filter
@@ -358,6 +381,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 axis_z2_mean: self.scored.axis_mean(),
             },
             recoveries,
+            smoothed,
             timing: Timing {
                 process_s: self.busy_s,
                 measurements_per_s: self.counts.received as f64 / self.busy_s.max(1e-9),

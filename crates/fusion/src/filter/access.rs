@@ -117,8 +117,37 @@ impl<const N: usize> Filter<N> {
     /// fix, or by an operator); channels, statistics and guard events stay,
     /// the guard's windows restart. A recorded history restarts too (no
     /// smoothing across a reset): take it first with
-    /// [`Filter::take_history`] to keep it.
+    /// [`Filter::take_history`] to keep it, or widen P with
+    /// [`Filter::widen`], which keeps it.
     pub fn reset(
+        &mut self,
+        epoch: Epoch,
+        x: SVector<f64, N>,
+        p: SMatrix<f64, N, N>,
+    ) -> Result<(), FusionError> {
+        self.restart(epoch, x, p)?;
+        if let Some(h) = &mut self.history {
+            h.steps.clear();
+            h.push_predicted(epoch, &SMatrix::identity(), &self.x, &self.p);
+        }
+        Ok(())
+    }
+
+    /// As [`Filter::reset`] at the current epoch and state, with the
+    /// covariance `p` (a prior the data contradict, widened): a recorded
+    /// history goes on, `p` − P entering it as process noise at this epoch
+    /// (as the guard's inflation), so the smoother runs across it.
+    pub fn widen(&mut self, p: SMatrix<f64, N, N>) -> Result<(), FusionError> {
+        let before = self.p;
+        self.restart(self.epoch, self.x, p)?;
+        if let Some(h) = &mut self.history {
+            h.inflate_last(&(self.p - before), &self.p);
+        }
+        Ok(())
+    }
+
+    /// The common part of a reset: checks, estimate, bank, guard windows.
+    fn restart(
         &mut self,
         epoch: Epoch,
         x: SVector<f64, N>,
@@ -144,10 +173,6 @@ impl<const N: usize> Filter<N> {
         for s in &mut self.slots {
             s.look = None;
             s.run.end();
-        }
-        if let Some(h) = &mut self.history {
-            h.steps.clear();
-            h.push_predicted(epoch, &SMatrix::identity(), &x, &p);
         }
         Ok(())
     }
