@@ -21,6 +21,7 @@
 
 pub mod elements;
 mod first_orbit;
+pub mod impact;
 pub mod oem;
 pub mod opm;
 pub mod propagate;

@@ -2,3 +2,4 @@
 //! module, so the suite links once (CI time and disk), not once per file.
 
 mod fuzz_regressions;
+mod impact;

@@ -1,0 +1,170 @@
+//! The instantaneous impact point (IIP) of range safety: where the vehicle
+//! would reach the ellipsoid if its thrust stopped now, by ballistic
+//! flight under point-mass and J2 gravity in vacuum (no drag: the IIP of
+//! the intact vehicle, as range safety computes it in real time), with its
+//! σ ellipse from the state covariance.
+//!
+//! The flight is propagated in the inertial frame that coincides with
+//! ECEF at the state's epoch (classical RK4, [`crate::propagate::rk4_step`]);
+//! the surface is crossed where the geodetic height changes sign (the
+//! ellipsoid is symmetric about the rotation axis, so the height needs no
+//! rotation), found by bisection inside the step; the longitude then
+//! takes off the Earth's rotation over the flight.
+
+use crate::propagate::rk4_step;
+use ascent_core::earth::Ellipsoid;
+use ascent_core::frames::LocalFrame;
+use ascent_core::geodetic::Geodetic;
+use nalgebra::{Matrix2, Matrix6, SMatrix, Vector3, Vector6};
+
+/// RK4 step of the ballistic flight, s: the local error (n h)⁵ is 5e-12
+/// of the state at LEO mean motion, and the flight's curvature near the
+/// surface is that of the same gravity.
+const STEP_S: f64 = 5.0;
+/// Bisections of the crossing step: 5 s / 2⁴⁰ is far below a metre.
+const BISECTIONS: usize = 40;
+/// Longest ballistic flight searched, in Keplerian periods: an orbit whose
+/// perigee dips below the surface meets it within one revolution.
+const MAX_FLIGHT_PERIODS: f64 = 1.1;
+/// Finite-difference steps of the IIP's Jacobian: position, m; velocity,
+/// m/s. Small beside any launch σ, large beside the bisection's precision.
+const DX_M: f64 = 1.0;
+const DV_MPS: f64 = 1e-3;
+
+/// Where and when a ballistic flight meets the ellipsoid.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpactPoint {
+    /// Geodetic latitude and longitude of the impact (height 0).
+    pub geodetic: Geodetic,
+    /// Flight time from the state to the impact, s.
+    pub flight_s: f64,
+    /// The impact point in ECEF at the impact time, m.
+    pub r_ecef_m: Vector3<f64>,
+}
+
+/// The IIP with its horizontal uncertainty.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct ImpactWithSigma {
+    /// The impact point of the state itself.
+    pub point: ImpactPoint,
+    /// Covariance of the impact's north and east position, m².
+    pub cov_ne_m2: Matrix2<f64>,
+}
+
+impl ImpactWithSigma {
+    /// The 1σ ellipse: semi-major and semi-minor axes, m, and the major
+    /// axis' azimuth from north towards east, rad in [0, π).
+    pub fn ellipse(&self) -> (f64, f64, f64) {
+        let c = &self.cov_ne_m2;
+        let (nn, ee, ne) = (c[(0, 0)], c[(1, 1)], c[(0, 1)]);
+        let mean = 0.5 * (nn + ee);
+        let half = (0.25 * (nn - ee).powi(2) + ne * ne).sqrt();
+        let azimuth = (0.5 * (2.0 * ne).atan2(nn - ee)).rem_euclid(std::f64::consts::PI);
+        (
+            (mean + half).max(0.0).sqrt(),
+            (mean - half).max(0.0).sqrt(),
+            azimuth,
+        )
+    }
+}
+
+/// The impact point of the ECEF state (r, v) on `ell`; `None` when the
+/// flight does not come down within a revolution (an orbit, or escape).
+/// A state at or below the surface impacts where it is.
+pub fn impact_point(
+    r_ecef_m: &Vector3<f64>,
+    v_ecef_mps: &Vector3<f64>,
+    ell: &Ellipsoid,
+) -> Option<ImpactPoint> {
+    let height =
+        |x: &Vector6<f64>| Geodetic::from_ecef(&x.fixed_rows::<3>(0).into_owned(), ell).alt_m;
+    let v_inertial = v_ecef_mps + ell.omega_ecef_radps().cross(r_ecef_m);
+    let mut x = Vector6::new(
+        r_ecef_m.x,
+        r_ecef_m.y,
+        r_ecef_m.z,
+        v_inertial.x,
+        v_inertial.y,
+        v_inertial.z,
+    );
+    if height(&x) <= 0.0 {
+        return Some(at_surface(&x, 0.0, ell));
+    }
+    let max_flight_s = MAX_FLIGHT_PERIODS * period_s(r_ecef_m, &v_inertial, ell)?;
+    let mut t_s = 0.0;
+    while t_s < max_flight_s {
+        let next = rk4_step(&x, STEP_S, ell);
+        if height(&next) <= 0.0 {
+            let (mut lo, mut hi) = (0.0, STEP_S);
+            for _ in 0..BISECTIONS {
+                let mid = 0.5 * (lo + hi);
+                if height(&rk4_step(&x, mid, ell)) > 0.0 {
+                    lo = mid;
+                } else {
+                    hi = mid;
+                }
+            }
+            let h = 0.5 * (lo + hi);
+            return Some(at_surface(&rk4_step(&x, h, ell), t_s + h, ell));
+        }
+        x = next;
+        t_s += STEP_S;
+    }
+    None
+}
+
+/// The impact point and its north-east covariance from the ECEF state's
+/// 6×6 covariance `p`, by the Jacobian of the impact position (central
+/// differences); `None` if the state or a neighbour does not come down.
+pub fn impact_with_sigma(
+    r_ecef_m: &Vector3<f64>,
+    v_ecef_mps: &Vector3<f64>,
+    p: &Matrix6<f64>,
+    ell: &Ellipsoid,
+) -> Option<ImpactWithSigma> {
+    let point = impact_point(r_ecef_m, v_ecef_mps, ell)?;
+    let frame = LocalFrame::station(&point.geodetic, ell);
+    let mut jacobian = SMatrix::<f64, 2, 6>::zeros();
+    for k in 0..6 {
+        let step = if k < 3 { DX_M } else { DV_MPS };
+        let mut plus = [*r_ecef_m, *v_ecef_mps];
+        let mut minus = plus;
+        plus[k / 3][k % 3] += step;
+        minus[k / 3][k % 3] -= step;
+        let a = impact_point(&plus[0], &plus[1], ell)?;
+        let b = impact_point(&minus[0], &minus[1], ell)?;
+        // North and east (the station frame's X and Z) of the difference.
+        let d = frame.vector_from_ecef(&(a.r_ecef_m - b.r_ecef_m)) / (2.0 * step);
+        jacobian[(0, k)] = d.x;
+        jacobian[(1, k)] = d.z;
+    }
+    let cov = jacobian * p * jacobian.transpose();
+    Some(ImpactWithSigma {
+        point,
+        cov_ne_m2: (cov + cov.transpose()) * 0.5,
+    })
+}
+
+/// The Keplerian period of the inertial state, s; `None` if unbound.
+fn period_s(r_m: &Vector3<f64>, v_mps: &Vector3<f64>, ell: &Ellipsoid) -> Option<f64> {
+    let energy = 0.5 * v_mps.norm_squared() - ell.gm_m3ps2 / r_m.norm();
+    (energy < 0.0).then(|| {
+        let a = -ell.gm_m3ps2 / (2.0 * energy);
+        std::f64::consts::TAU * (a * a * a / ell.gm_m3ps2).sqrt()
+    })
+}
+
+/// The inertial state `x` after `t_s` of flight, as a point on the surface
+/// of the rotated Earth.
+fn at_surface(x: &Vector6<f64>, t_s: f64, ell: &Ellipsoid) -> ImpactPoint {
+    let (s, c) = (ell.omega_radps * t_s).sin_cos();
+    // ECEF = R_z(−ω t) · inertial.
+    let r = Vector3::new(c * x[0] + s * x[1], -s * x[0] + c * x[1], x[2]);
+    let mut geodetic = Geodetic::from_ecef(&r, ell);
+    geodetic.alt_m = 0.0;
+    ImpactPoint {
+        geodetic,
+        flight_s: t_s,
+        r_ecef_m: geodetic.to_ecef(ell),
+    }
+}
