@@ -101,3 +101,38 @@ fn the_station_dropout_leaves_a_gap() {
     };
     assert!(!semi(375.0), "Semipalatinsk is out from 330 s to 420 s");
 }
+
+/// The instantaneous impact point at every report: at lift-off the pad
+/// itself, then downrange; the true state's IIP inside the estimate's 3σ
+/// ellipse (its major axis as the radius) at ≥ 95 % of the reports, and
+/// none once the vehicle is in orbit.
+#[test]
+fn impact_points_follow_the_flight_and_their_ellipses_hold_the_truth() {
+    for o in outputs() {
+        assert_eq!(o.impacts.len(), o.deviations.len(), "{}", o.mode);
+        let first = &o.impacts[0];
+        let pad = Scenario::default().site;
+        let (lat, lon) = (first.lat_deg.unwrap(), first.lon_deg.unwrap());
+        assert!(
+            (lat - pad.lat_deg).abs() < 0.01 && (lon - pad.lon_deg).abs() < 0.01,
+            "{lat} {lon}"
+        );
+        let scored: Vec<_> = o.impacts.iter().filter(|r| r.miss_m.is_some()).collect();
+        let inside = scored
+            .iter()
+            .filter(|r| r.miss_m.unwrap() <= 3.0 * r.sigma_major_m.unwrap())
+            .count();
+        assert!(scored.len() >= 40, "{}: {} scored", o.mode, scored.len());
+        assert!(
+            inside as f64 >= 0.95 * scored.len() as f64,
+            "{}: {inside}/{}",
+            o.mode,
+            scored.len()
+        );
+        assert!(
+            o.impacts.last().unwrap().lat_deg.is_none(),
+            "{}: in orbit at the end",
+            o.mode
+        );
+    }
+}

@@ -68,6 +68,12 @@ fn stream_equals_batch_and_every_line_has_a_record() {
         "every measurement and the unknown station"
     );
     assert!(of("report") >= 50);
+    // Each report carries the instantaneous impact point, as the batch's.
+    let reports: Vec<&Value> = out.iter().filter(|v| v["type"] == "report").collect();
+    let (first, iip) = (reports[5], &batch.impacts[5]);
+    assert_eq!(first["t_s"].as_f64(), Some(iip.t_s));
+    assert_eq!(first["impact"]["lat_deg"].as_f64(), iip.lat_deg);
+    assert!(first["impact"]["sigma_major_m"].as_f64().unwrap() > 0.0);
     let summary = out.iter().find(|v| v["type"] == "summary").unwrap();
     assert!(summary["latency_p99_ms"].as_f64().unwrap() < 50.0);
     // Every measurement line is received, the late one too (before, the

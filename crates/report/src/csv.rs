@@ -4,6 +4,7 @@
 //! gets back the very same `f64`; a missing value is an empty cell.
 
 use crate::error::ReportError;
+use ascent_track::impact::ImpactRow;
 use ascent_track::records::{DeviationRow, MeasurementRecord, TrajectoryRow};
 use std::fmt::Write as _;
 use std::path::PathBuf;
@@ -132,6 +133,53 @@ pub fn trajectory_csv(rows: &[TrajectoryRow]) -> String {
         out.push('\n');
     }
     out
+}
+
+/// The columns of `impact_<mode>.csv`: the instantaneous impact point of
+/// each report ([`ascent_track::impact::ImpactRow`]).
+pub const IMPACT_COLUMNS: [&str; 11] = [
+    "t_s",
+    "lat_deg",
+    "lon_deg",
+    "flight_s",
+    "sigma_major_m",
+    "sigma_minor_m",
+    "major_azimuth_deg",
+    "true_lat_deg",
+    "true_lon_deg",
+    "miss_m",
+    "in_orbit",
+];
+
+/// The text of `impact_<mode>.csv`; `None` when the run computed no
+/// impact points. `in_orbit` is `true` where the estimate does not come
+/// down within a revolution (the impact columns are then empty).
+pub fn impact_csv(rows: &[ImpactRow]) -> Option<String> {
+    if rows.is_empty() {
+        return None;
+    }
+    let mut out = IMPACT_COLUMNS.join(",");
+    out.push('\n');
+    for r in rows {
+        num(&mut out, r.t_s);
+        let values = [
+            r.lat_deg,
+            r.lon_deg,
+            r.flight_s,
+            r.sigma_major_m,
+            r.sigma_minor_m,
+            r.major_azimuth_deg,
+            r.true_lat_deg,
+            r.true_lon_deg,
+            r.miss_m,
+        ];
+        for v in values {
+            out.push(',');
+            opt(&mut out, v);
+        }
+        let _ = writeln!(out, ",{}", r.lat_deg.is_none());
+    }
+    Some(out)
 }
 
 /// The columns of `clock_<mode>.csv`.

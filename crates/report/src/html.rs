@@ -2,8 +2,9 @@
 //! and a little CSS, the figures inline as SVG, no script, no external
 //! resource.
 
-use crate::ReportSet;
+use crate::{ReportSet, Svgs};
 use ascent_orbit::FirstOrbit;
+use ascent_track::impact::ImpactRow;
 use ascent_track::smoothing::Smoothing;
 use ascent_track::TrackOutput;
 use std::fmt::Write as _;
@@ -111,7 +112,7 @@ fn counts(page: &mut String, outs: &[TrackOutput]) {
 }
 
 /// One mode's section: cutoff accuracy, first orbit, figure.
-fn mode_section(page: &mut String, o: &TrackOutput, svg: Option<&str>, smoothed: Option<&str>) {
+fn mode_section(page: &mut String, o: &TrackOutput, svg: Option<&str>) {
     let m = o.mode.as_str();
     let _ = writeln!(page, "<h2 id=\"mode-{m}\">Mode {m}</h2>");
     let c = &o.cutoff;
@@ -164,9 +165,40 @@ Files figures/deviation_{m}.svg and .png.</figcaption></figure>",
             inline_svg(svg, &label)
         );
     }
-    if let (Some(smoothing), Some(svg)) = (&o.smoothed, smoothed) {
-        smoothing_section(page, m, smoothing, svg);
+}
+
+/// The impact points of a mode: where the last one before orbit fell,
+/// how far from the true ones, and the map.
+fn impact_section(page: &mut String, m: &str, rows: &[ImpactRow], svg: &str) {
+    let last = rows.iter().rev().find(|r| r.lat_deg.is_some());
+    let misses: Vec<f64> = rows.iter().filter_map(|r| r.miss_m).collect();
+    let rms = (!misses.is_empty())
+        .then(|| (misses.iter().map(|x| x * x).sum::<f64>() / misses.len() as f64).sqrt());
+    if let Some(r) = last {
+        let _ = writeln!(
+            page,
+            "<p class=note>Instantaneous impact point at {} s, the last report before orbit: \
+{}° N, {}° E after {} s of ballistic flight, 1σ ellipse {} × {} m (major axis at {}°); \
+distance to the true state's impact point, RMS over the reports: {} m.</p>",
+            num(Some(r.t_s), 0),
+            num(r.lat_deg, 4),
+            num(r.lon_deg, 4),
+            num(r.flight_s, 0),
+            num(r.sigma_major_m, 0),
+            num(r.sigma_minor_m, 0),
+            num(r.major_azimuth_deg, 0),
+            num(rms, 0),
+        );
     }
+    let label = format!("Instantaneous impact points, mode {m}");
+    let _ = writeln!(
+        page,
+        "<figure>{}<figcaption>Mode {m}: the instantaneous impact point of the estimate at each report \
+(ballistic flight under J2 to the WGS-84 surface, no drag), its 3σ ellipse, and the true state's \
+(dashed), on longitude and latitude at equal ground scales. Files impact_{m}.csv, \
+figures/impact_{m}.svg and .png.</figcaption></figure>",
+        inline_svg(svg, &label)
+    );
 }
 
 /// The smoothed run beside the filtered one: scores and figure.
@@ -206,14 +238,13 @@ fn svg_of<'a>(list: &'a [(String, String)], mode: &str) -> Option<&'a str> {
         .map(|(_, s)| s.as_str())
 }
 
-/// The whole page; `svgs` and `smoothed` hold `(mode, svg text)` of each
-/// figure 1 and smoothing figure.
-pub(crate) fn page(
-    set: &ReportSet,
-    svgs: &[(String, String)],
-    smoothed: &[(String, String)],
-) -> String {
-    let mut page = String::with_capacity(64 * 1024 + svgs.iter().map(|s| s.1.len()).sum::<usize>());
+/// The whole page, with each mode's figures (`svgs`).
+pub(crate) fn page(set: &ReportSet, svgs: &Svgs) -> String {
+    let size: usize = [&svgs.deviation, &svgs.smoothed, &svgs.impact]
+        .iter()
+        .flat_map(|list| list.iter().map(|s| s.1.len()))
+        .sum();
+    let mut page = String::with_capacity(64 * 1024 + size);
     let title = format!("Ascent tracking report — {}", esc(&set.scenario));
     let _ = writeln!(
         page,
@@ -238,7 +269,13 @@ NEES is per 6-dimensional state (expected 6); NIS per degree of freedom (expecte
     counts(&mut page, &set.outputs);
     for o in &set.outputs {
         let mode = o.mode.as_str();
-        mode_section(&mut page, o, svg_of(svgs, mode), svg_of(smoothed, mode));
+        mode_section(&mut page, o, svg_of(&svgs.deviation, mode));
+        if let (Some(smoothing), Some(svg)) = (&o.smoothed, svg_of(&svgs.smoothed, mode)) {
+            smoothing_section(&mut page, mode, smoothing, svg);
+        }
+        if let Some(svg) = svg_of(&svgs.impact, mode) {
+            impact_section(&mut page, mode, &o.impacts, svg);
+        }
     }
     page.push_str("</body>\n</html>\n");
     page

@@ -29,6 +29,7 @@ mod envelope;
 mod error;
 mod figure;
 mod html;
+mod impact;
 mod montecarlo;
 mod smoothed;
 mod summary;
@@ -47,12 +48,14 @@ pub use ascent_track;
 pub use hifitime;
 
 pub use crate::csv::{
-    clock_csv, deviations_csv, measurements_csv, measurements_header, trajectory_csv,
-    CLOCK_COLUMNS, DEVIATION_COLUMNS, MAX_COMPONENTS, TRAJECTORY_COLUMNS, TRUTH_COLUMNS,
+    clock_csv, deviations_csv, impact_csv, measurements_csv, measurements_header, trajectory_csv,
+    CLOCK_COLUMNS, DEVIATION_COLUMNS, IMPACT_COLUMNS, MAX_COMPONENTS, TRAJECTORY_COLUMNS,
+    TRUTH_COLUMNS,
 };
 pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
 pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
+pub use crate::impact::impact_figure;
 pub use crate::montecarlo::{montecarlo_page, ModeStats, PAPER_TABLE6_MEAN, PAPER_TABLE6_STD};
 pub use crate::smoothed::smoothed_figure;
 pub use crate::summary::summary_json;
@@ -110,87 +113,31 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
     let figures = dir.join("figures");
     create_dir(&figures)?;
     let mut written = Written::default();
-    let mut svgs = Vec::new();
+    let mut svgs = Svgs::default();
     // Rasterising and encoding the PNGs is most of the report's time:
     // one mode per core.
-    type Png = Result<Vec<u8>, ReportError>;
-    let pngs: Vec<(Png, Option<Png>)> = set
+    let pngs: Vec<Figures> = set
         .outputs
         .par_iter()
-        .map(|out| {
-            let title = figure::deviation_title(&set.scenario, out.mode);
-            let png = deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Png);
-            let smoothed = out.smoothed.as_ref().map(|smoothing| {
-                let title = smoothed::smoothed_title(&set.scenario, out.mode, set.truth);
-                let (rows, truth) = (&smoothing.deviations, set.truth);
-                smoothed_figure(&title, &out.deviations, rows, truth, FigureFormat::Png)
-            });
-            (png, smoothed)
-        })
+        .map(|out| Figures::of(set, out, FigureFormat::Png))
         .collect();
-    let mut smoothed_svgs = Vec::new();
-    for (out, (png, smoothed_png)) in set.outputs.iter().zip(pngs) {
+    for (out, pngs) in set.outputs.iter().zip(pngs) {
+        write_tables(dir, out, set.truth, &mut written)?;
         let mode = out.mode.as_str();
-        let path = dir.join(format!("deviations_{mode}.csv"));
-        write_file(&path, deviations_csv(&out.deviations, set.truth).as_bytes())?;
-        written.files.push(path);
-
-        if let (Some(smoothing), Some(png)) = (&out.smoothed, smoothed_png) {
-            let rows = &smoothing.deviations;
-            let path = dir.join(format!("deviations_smoothed_{mode}.csv"));
-            write_file(&path, deviations_csv(rows, set.truth).as_bytes())?;
-            written.files.push(path);
-            let path = figures.join(format!("smoothed_{mode}.svg"));
-            let title = smoothed::smoothed_title(&set.scenario, out.mode, set.truth);
-            let svg = smoothed_figure(&title, &out.deviations, rows, set.truth, FigureFormat::Svg)
-                .map_err(|e| e.at(&path))?;
-            write_file(&path, &svg)?;
-            smoothed_svgs.push((mode.to_string(), String::from_utf8_lossy(&svg).into_owned()));
-            written.files.push(path);
-            let path = figures.join(format!("smoothed_{mode}.png"));
-            write_file(&path, &png.map_err(|e| e.at(&path))?)?;
-            written.files.push(path);
+        let vectors = Figures::of(set, out, FigureFormat::Svg);
+        let mut figure = |name: &str, svg, png| -> Result<String, ReportError> {
+            write_figure(&figures, &format!("{name}_{mode}"), svg, png, &mut written)
+        };
+        let svg = figure("deviation", vectors.deviation, pngs.deviation)?;
+        svgs.deviation.push((mode.to_string(), svg));
+        if let (Some(svg), Some(png)) = (vectors.smoothed, pngs.smoothed) {
+            svgs.smoothed
+                .push((mode.to_string(), figure("smoothed", svg, png)?));
         }
-
-        let path = dir.join(format!("trajectory_{mode}.csv"));
-        write_file(&path, trajectory_csv(&out.trajectory).as_bytes())?;
-        written.files.push(path);
-
-        if let Some(text) = clock_csv(&out.trajectory) {
-            let path = dir.join(format!("clock_{mode}.csv"));
-            write_file(&path, text.as_bytes())?;
-            written.files.push(path);
+        if let (Some(svg), Some(png)) = (vectors.impact, pngs.impact) {
+            svgs.impact
+                .push((mode.to_string(), figure("impact", svg, png)?));
         }
-
-        let path = dir.join(format!("measurements_{mode}.csv"));
-        let text = measurements_csv(&out.measurements).map_err(|e| e.at(&path))?;
-        write_file(&path, text.as_bytes())?;
-        written.files.push(path);
-
-        if let Some(state) = &out.cutoff.state {
-            let path = dir.join(format!("cutoff_{mode}.opm"));
-            write_file(&path, cutoff_opm(state).as_bytes())?;
-            written.files.push(path);
-            let liftoff = hifitime::Epoch::from_tai_seconds(state.epoch_tai_s - out.cutoff.t_s);
-            if let Some(text) = trajectory_oem(&out.trajectory, liftoff) {
-                let path = dir.join(format!("trajectory_{mode}.oem"));
-                write_file(&path, text.as_bytes())?;
-                written.files.push(path);
-            }
-        }
-
-        let title = figure::deviation_title(&set.scenario, out.mode);
-        let path = figures.join(format!("deviation_{mode}.svg"));
-        let svg = deviation_figure(&title, &out.deviations, set.truth, FigureFormat::Svg)
-            .map_err(|e| e.at(&path))?;
-        write_file(&path, &svg)?;
-        svgs.push((mode.to_string(), String::from_utf8_lossy(&svg).into_owned()));
-        written.files.push(path);
-
-        let path = figures.join(format!("deviation_{mode}.png"));
-        let png = png.map_err(|e| e.at(&path))?;
-        write_file(&path, &png)?;
-        written.files.push(path);
     }
     let path = dir.join("summary.json");
     let json = summary_json(set);
@@ -202,12 +149,111 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
     written.files.push(path);
 
     let path = dir.join("report.html");
-    write_file(&path, html::page(set, &svgs, &smoothed_svgs).as_bytes())?;
+    write_file(&path, html::page(set, &svgs).as_bytes())?;
     written.files.push(path);
     Ok(written)
 }
 
 /// The estimate at the orbit epoch with its covariance, as a CCSDS OPM.
+/// The figures of one mode in one format; the smoothed and impact-point
+/// ones only when the run has them.
+struct Figures {
+    deviation: Result<Vec<u8>, ReportError>,
+    smoothed: Option<Result<Vec<u8>, ReportError>>,
+    impact: Option<Result<Vec<u8>, ReportError>>,
+}
+
+impl Figures {
+    fn of(set: &ReportSet, out: &TrackOutput, format: FigureFormat) -> Self {
+        let title = figure::deviation_title(&set.scenario, out.mode);
+        let smoothed = out.smoothed.as_ref().map(|smoothing| {
+            let title = smoothed::smoothed_title(&set.scenario, out.mode, set.truth);
+            let (rows, truth) = (&smoothing.deviations, set.truth);
+            smoothed_figure(&title, &out.deviations, rows, truth, format)
+        });
+        let impact = (!out.impacts.is_empty()).then(|| {
+            let title = impact::impact_title(&set.scenario, out.mode);
+            impact_figure(&title, &out.impacts, format)
+        });
+        Self {
+            deviation: deviation_figure(&title, &out.deviations, set.truth, format),
+            smoothed,
+            impact,
+        }
+    }
+}
+
+/// The SVG text of each mode's figures, for the page: `(mode, svg)`.
+#[derive(Default)]
+pub(crate) struct Svgs {
+    pub(crate) deviation: Vec<(String, String)>,
+    pub(crate) smoothed: Vec<(String, String)>,
+    pub(crate) impact: Vec<(String, String)>,
+}
+
+/// Writes `figures/<stem>.svg` and `.png`; returns the SVG text.
+fn write_figure(
+    figures: &Path,
+    stem: &str,
+    svg: Result<Vec<u8>, ReportError>,
+    png: Result<Vec<u8>, ReportError>,
+    written: &mut Written,
+) -> Result<String, ReportError> {
+    let path = figures.join(format!("{stem}.svg"));
+    let svg = svg.map_err(|e| e.at(&path))?;
+    write_file(&path, &svg)?;
+    written.files.push(path);
+    let path = figures.join(format!("{stem}.png"));
+    write_file(&path, &png.map_err(|e| e.at(&path))?)?;
+    written.files.push(path);
+    Ok(String::from_utf8_lossy(&svg).into_owned())
+}
+
+/// Writes a mode's tables and CCSDS products.
+fn write_tables(
+    dir: &Path,
+    out: &TrackOutput,
+    truth: bool,
+    written: &mut Written,
+) -> Result<(), ReportError> {
+    let mode = out.mode.as_str();
+    let mut table = |name: String, text: &str| -> Result<(), ReportError> {
+        let path = dir.join(name);
+        write_file(&path, text.as_bytes())?;
+        written.files.push(path);
+        Ok(())
+    };
+    table(
+        format!("deviations_{mode}.csv"),
+        &deviations_csv(&out.deviations, truth),
+    )?;
+    if let Some(smoothing) = &out.smoothed {
+        let text = deviations_csv(&smoothing.deviations, truth);
+        table(format!("deviations_smoothed_{mode}.csv"), &text)?;
+    }
+    table(
+        format!("trajectory_{mode}.csv"),
+        &trajectory_csv(&out.trajectory),
+    )?;
+    if let Some(text) = impact_csv(&out.impacts) {
+        table(format!("impact_{mode}.csv"), &text)?;
+    }
+    if let Some(text) = clock_csv(&out.trajectory) {
+        table(format!("clock_{mode}.csv"), &text)?;
+    }
+    let name = format!("measurements_{mode}.csv");
+    let text = measurements_csv(&out.measurements).map_err(|e| e.at(&dir.join(&name)))?;
+    table(name, &text)?;
+    if let Some(state) = &out.cutoff.state {
+        table(format!("cutoff_{mode}.opm"), &cutoff_opm(state))?;
+        let liftoff = hifitime::Epoch::from_tai_seconds(state.epoch_tai_s - out.cutoff.t_s);
+        if let Some(text) = trajectory_oem(&out.trajectory, liftoff) {
+            table(format!("trajectory_{mode}.oem"), &text)?;
+        }
+    }
+    Ok(())
+}
+
 /// Spacing of the OEM's lines, s: the trajectory rows follow every
 /// measurement epoch; an ephemeris at 1 Hz keeps its file small.
 const OEM_STEP_S: f64 = 1.0;

@@ -8,6 +8,7 @@
 
 use crate::ReportSet;
 use ascent_orbit::FirstOrbit;
+use ascent_track::impact::ImpactRow;
 use ascent_track::records::{
     CutoffSummary, DeviationRow, DispositionKind, MeasurementCounts, MeasurementRecord,
     OrbitSummary, TrajectoryRow,
@@ -249,6 +250,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
     TrackOutput {
         mode,
         deviations: deviations(mode, truth),
+        impacts: vec![],
         trajectory: trajectory(mode),
         measurements,
         counts,
@@ -320,6 +322,37 @@ pub fn with_smoothing(mut out: TrackOutput) -> TrackOutput {
         smoothed: ReportScores::of(&deviations),
         deviations,
     });
+    out
+}
+
+/// `out` with an instantaneous impact point at each report: downrange of
+/// Baikonur along the flight azimuth, the ellipse growing with time, and
+/// in orbit (no impact) after cutoff.
+pub fn with_impacts(mut out: TrackOutput) -> TrackOutput {
+    let (sp, _) = scales(out.mode);
+    out.impacts = out
+        .deviations
+        .iter()
+        .map(|r| {
+            let u = r.t_s / CUTOFF_S;
+            let landed = u < 0.98;
+            let some = |x: f64| landed.then_some(x);
+            ImpactRow {
+                t_s: r.t_s,
+                lat_deg: some(45.92 + 6.0 * u.powi(2)),
+                lon_deg: some(63.34 + 80.0 * u.powi(3)),
+                flight_s: some(600.0 * u),
+                sigma_major_m: some(sp * (1.0 + 40.0 * u * u)),
+                sigma_minor_m: some(0.3 * sp * (1.0 + 10.0 * u)),
+                major_azimuth_deg: some(62.0),
+                true_lat_deg: r
+                    .true_dx_m
+                    .and_then(|_| some(45.92 + 6.0 * u.powi(2) + 1e-4)),
+                true_lon_deg: r.true_dx_m.and_then(|_| some(63.34 + 80.0 * u.powi(3))),
+                miss_m: r.true_dx_m.and_then(|_| some(11.1)),
+            }
+        })
+        .collect();
     out
 }
 

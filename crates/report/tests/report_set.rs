@@ -461,3 +461,31 @@ fn a_smoothed_run_adds_its_reports_figure_and_scores() {
     assert_eq!(html.matches("<svg").count(), 4);
     assert!(html.contains("RTS-smoothed"));
 }
+
+/// Impact points add their CSV (exact columns, `in_orbit` after cutoff)
+/// and the map; a mode without them has neither.
+#[test]
+fn impact_points_add_their_table_and_map() {
+    let dir = TempDir::new("impact");
+    let mut set = synthetic::report_set(true);
+    set.outputs[1] = synthetic::with_impacts(set.outputs[1].clone());
+    write_report_set(&dir.0, &set).unwrap();
+    let (header, rows) = read_csv(&dir.0.join("impact_loose.csv"));
+    assert_eq!(header.join(","), ascent_report::IMPACT_COLUMNS.join(","));
+    assert_eq!(
+        header.join(","),
+        "t_s,lat_deg,lon_deg,flight_s,sigma_major_m,sigma_minor_m,major_azimuth_deg,\
+true_lat_deg,true_lon_deg,miss_m,in_orbit"
+    );
+    assert_eq!(rows.len(), set.outputs[1].deviations.len());
+    let last = rows.last().unwrap();
+    assert_eq!((last[1].as_str(), last[10].as_str()), ("", "true"));
+    assert_eq!(rows[0][10], "false");
+    assert!((f(&rows[0][1]) - 45.92).abs() < 1e-12);
+    let png = std::fs::read(dir.0.join("figures/impact_loose.png")).unwrap();
+    assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
+    assert!(!dir.0.join("impact_radar.csv").exists());
+    let html = std::fs::read_to_string(dir.0.join("report.html")).unwrap();
+    assert!(html.contains("Instantaneous impact point at"));
+    assert_eq!(html.matches("<svg").count(), 4);
+}

@@ -62,6 +62,11 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.deviations())
     }
 
+    /// See [`Tracker::impacts`].
+    pub fn impacts(&self) -> &[crate::impact::ImpactRow] {
+        each!(self, t => t.impacts())
+    }
+
     /// See [`Tracker::latest_state`].
     pub fn latest_state(&self) -> Option<&TrajectoryRow> {
         each!(self, t => t.latest_state())

@@ -57,6 +57,7 @@ pub mod cutoff;
 pub mod export;
 pub mod files;
 pub mod forces;
+pub mod impact;
 pub mod input;
 pub mod latency;
 pub mod output;

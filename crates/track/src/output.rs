@@ -40,6 +40,10 @@ pub struct TrackOutput {
     pub mode: Mode,
     /// Deviation every report interval (`deviations_<mode>.csv`).
     pub deviations: Vec<DeviationRow>,
+    /// The instantaneous impact point of each report (`impact_<mode>.csv`;
+    /// empty when the set-up computes none).
+    #[serde(default)]
+    pub impacts: Vec<crate::impact::ImpactRow>,
     /// ECEF estimate after each measurement epoch (`trajectory_<mode>.csv`).
     pub trajectory: Vec<TrajectoryRow>,
     /// Every measurement and its disposition (`measurements_<mode>.csv`).

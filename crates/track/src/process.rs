@@ -274,6 +274,7 @@ pub fn process_files_with(
         reference_orbit,
         keep_records: true,
         smooth: options.smooth,
+        impact_points: true,
     };
     let mut outputs = Vec::new();
     for &mode in modes {

@@ -53,6 +53,9 @@ pub struct Setup<'a> {
     /// Smooth the whole run at its end (RTS): the filter stores every
     /// epoch's estimate, ≈ 3N² + 2N numbers a step.
     pub smooth: bool,
+    /// The instantaneous impact point at each report (range safety; 13
+    /// ballistic propagations a report, off in counts-only batch runs).
+    pub impact_points: bool,
 }
 
 impl<'a> Setup<'a> {
@@ -70,6 +73,7 @@ impl<'a> Setup<'a> {
             reference_orbit: None,
             keep_records: true,
             smooth: false,
+            impact_points: true,
         }
     }
 
@@ -89,10 +93,12 @@ impl<'a> Setup<'a> {
         }
     }
 
-    /// Counts only, no record per measurement (large Monte Carlo runs).
+    /// Counts only, no record per measurement and no impact points (large
+    /// Monte Carlo runs).
     pub fn without_records(self) -> Self {
         Self {
             keep_records: false,
+            impact_points: false,
             ..self
         }
     }

@@ -276,10 +276,13 @@ impl<'a> StreamSession<'a> {
     fn new_reports(&mut self) -> Vec<Value> {
         let rows = self.tracker.deviations();
         let mut out = Vec::new();
-        for row in rows.iter().skip(self.reports_sent) {
+        for (i, row) in rows.iter().enumerate().skip(self.reports_sent) {
             if row.t_s + 1e-9 >= self.next_report_s {
                 let mut v = serde_json::to_value(row).unwrap_or(Value::Null);
                 set(&mut v, "type", json!("report"));
+                if let Some(impact) = self.tracker.impacts().get(i) {
+                    set(&mut v, "impact", impact_json(impact));
+                }
                 if let Some(state) = self.tracker.latest_state() {
                     set(
                         &mut v,
@@ -314,9 +317,12 @@ impl<'a> StreamSession<'a> {
         let mut out = self.handle(due);
         let sent = self.reports_sent;
         let output = self.tracker.finish()?;
-        for row in output.deviations.iter().skip(sent) {
+        for (i, row) in output.deviations.iter().enumerate().skip(sent) {
             let mut v = serde_json::to_value(row).unwrap_or(Value::Null);
             set(&mut v, "type", json!("report"));
+            if let Some(impact) = output.impacts.get(i) {
+                set(&mut v, "impact", impact_json(impact));
+            }
             out.push(v);
         }
         if let Some(orbit) = &output.orbit {
@@ -355,6 +361,15 @@ fn line_of(m: &Measurement) -> usize {
         .trim_start_matches("stream:")
         .parse::<usize>()
         .unwrap_or(0)
+}
+
+/// A report's instantaneous impact point, without its repeated `t_s`.
+fn impact_json(impact: &crate::impact::ImpactRow) -> Value {
+    let mut v = serde_json::to_value(impact).unwrap_or(Value::Null);
+    if let Value::Object(map) = &mut v {
+        map.remove("t_s");
+    }
+    v
 }
 
 /// The record of a line of a kind this mode does not fuse.

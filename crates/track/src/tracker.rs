@@ -4,6 +4,7 @@
 use crate::acquisition::Acquisition;
 use crate::channels::{ChannelKey, Channels};
 use crate::config::Mode;
+use crate::impact::{impact_row, ImpactRow};
 use crate::input::{Measurement, Payload};
 use crate::output::{Consistency, GuardRecovery, Timing, TrackOutput};
 use crate::records::{
@@ -40,6 +41,7 @@ pub struct Tracker<'a, const N: usize> {
     acquisition: Acquisition,
     next_report_s: f64,
     deviations: Vec<DeviationRow>,
+    impacts: Vec<ImpactRow>,
     trajectory: Vec<TrajectoryRow>,
     records: Vec<MeasurementRecord>,
     counts: MeasurementCounts,
@@ -66,6 +68,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             acquisition: Acquisition::default(),
             next_report_s: 0.0,
             deviations: Vec::new(),
+            impacts: Vec::new(),
             trajectory: Vec::new(),
             records: Vec::new(),
             counts: MeasurementCounts::default(),
@@ -290,11 +293,22 @@ impl<'a, const N: usize> Tracker<'a, N> {
             self.scored.add(&z);
         }
         self.deviations.push(row);
+        if self.setup.impact_points {
+            let (nominal, truth) = (self.setup.nominal, self.setup.truth);
+            self.impacts
+                .push(impact_row(&self.filter, nominal, truth, t_s));
+        }
     }
 
     /// The deviation reports emitted so far.
     pub fn deviations(&self) -> &[DeviationRow] {
         &self.deviations
+    }
+
+    /// The impact point of each report so far (empty when the set-up
+    /// computes none), one per report.
+    pub fn impacts(&self) -> &[ImpactRow] {
+        &self.impacts
     }
 
     /// The ECEF estimate after the latest measurement epoch, if any.
@@ -369,6 +383,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         Ok(TrackOutput {
             mode: self.mode,
             deviations: self.deviations,
+            impacts: self.impacts,
             trajectory: self.trajectory,
             measurements: self.records,
             counts: self.counts,
