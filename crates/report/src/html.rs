@@ -243,7 +243,8 @@ pub(crate) fn page(set: &ReportSet, svgs: &Svgs) -> String {
     let size: usize = [&svgs.deviation, &svgs.smoothed, &svgs.impact]
         .iter()
         .flat_map(|list| list.iter().map(|s| s.1.len()))
-        .sum();
+        .sum::<usize>()
+        + svgs.modes.as_ref().map_or(0, String::len);
     let mut page = String::with_capacity(64 * 1024 + size);
     let title = format!("Ascent tracking report — {}", esc(&set.scenario));
     let _ = writeln!(
@@ -266,6 +267,19 @@ pub(crate) fn page(set: &ReportSet, svgs: &Svgs) -> String {
 tight = radar + pseudoranges and pseudorange-rates. NSSK: X along the aiming line, Y height, Z out of plane. \
 NEES is per 6-dimensional state (expected 6); NIS per degree of freedom (expected 1).</p>\n");
     comparison(&mut page, &set.outputs);
+    if let Some(svg) = &svgs.modes {
+        let what = if set.truth {
+            "|error| (solid) and 3σ (dashed)"
+        } else {
+            "3σ"
+        };
+        let _ = writeln!(
+            page,
+            "<figure>{}<figcaption>Every mode on the same axes: {what} of the position along X, Y, Z of NSSK, m, \
+log scale, against seconds from lift-off. Files figures/modes.svg and .png.</figcaption></figure>",
+            inline_svg(svg, "Modes compared: position error and 3σ")
+        );
+    }
     counts(&mut page, &set.outputs);
     for o in &set.outputs {
         let mode = o.mode.as_str();

@@ -30,6 +30,7 @@ mod error;
 mod figure;
 mod html;
 mod impact;
+mod modes;
 mod montecarlo;
 mod smoothed;
 mod summary;
@@ -56,6 +57,7 @@ pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
 pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
 pub use crate::impact::impact_figure;
+pub use crate::modes::modes_figure;
 pub use crate::montecarlo::{montecarlo_page, ModeStats, PAPER_TABLE6_MEAN, PAPER_TABLE6_STD};
 pub use crate::smoothed::smoothed_figure;
 pub use crate::summary::summary_json;
@@ -139,6 +141,12 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
                 .push((mode.to_string(), figure("impact", svg, png)?));
         }
     }
+    if !set.outputs.is_empty() {
+        let title = modes::modes_title(&set.scenario, set.truth);
+        let of = |format| modes_figure(&title, &set.outputs, set.truth, format);
+        let (svg, png) = (of(FigureFormat::Svg), of(FigureFormat::Png));
+        svgs.modes = Some(write_figure(&figures, "modes", svg, png, &mut written)?);
+    }
     let path = dir.join("summary.json");
     let json = summary_json(set);
     let text = serde_json::to_string_pretty(&json).map_err(|source| ReportError::Json {
@@ -189,6 +197,8 @@ pub(crate) struct Svgs {
     pub(crate) deviation: Vec<(String, String)>,
     pub(crate) smoothed: Vec<(String, String)>,
     pub(crate) impact: Vec<(String, String)>,
+    /// Every mode on one figure (`figures/modes.svg`).
+    pub(crate) modes: Option<String>,
 }
 
 /// Writes `figures/<stem>.svg` and `.png`; returns the SVG text.

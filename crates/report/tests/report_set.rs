@@ -124,7 +124,12 @@ fn every_file_is_written_with_the_exact_headers() {
             written.report_html(),
             Some(dir.0.join("report.html").as_path())
         );
-        assert_eq!(written.files.len(), 3 * 5 + 2);
+        for ext in ["svg", "png"] {
+            assert!(dir.0.join(format!("figures/modes.{ext}")).is_file());
+        }
+        // Per mode three tables and figure 1; the modes figure, the summary
+        // and the page.
+        assert_eq!(written.files.len(), 3 * 5 + 2 + 2);
         assert!(written.files.iter().all(|p| p.is_file()));
     }
 }
@@ -317,8 +322,10 @@ fn the_page_is_self_contained_and_embeds_the_figures() {
     ] {
         assert!(!lower.contains(bad), "page contains {bad:?}");
     }
-    assert_eq!(html.matches("<svg").count(), 3);
-    assert_eq!(html.matches("</svg>").count(), 3);
+    // Figure 1 of each mode and the modes compared.
+    assert_eq!(html.matches("<svg").count(), 4);
+    assert_eq!(html.matches("</svg>").count(), 4);
+    assert!(html.contains("Every mode on the same axes: |error| (solid) and 3σ (dashed)"));
     assert!(html.contains("a &lt;b&gt; &amp; c"));
     assert!(html.contains("table 6"));
     for mode in ["radar", "loose", "tight"] {
@@ -458,7 +465,7 @@ fn a_smoothed_run_adds_its_reports_figure_and_scores() {
     assert!(error("smoothed") < error("filtered"), "{smoothing}");
     assert!(v["modes"]["loose"]["smoothing"].is_null());
     let html = std::fs::read_to_string(dir.0.join("report.html")).unwrap();
-    assert_eq!(html.matches("<svg").count(), 4);
+    assert_eq!(html.matches("<svg").count(), 5);
     assert!(html.contains("RTS-smoothed"));
 }
 
@@ -487,5 +494,21 @@ true_lat_deg,true_lon_deg,miss_m,in_orbit"
     assert!(!dir.0.join("impact_radar.csv").exists());
     let html = std::fs::read_to_string(dir.0.join("report.html")).unwrap();
     assert!(html.contains("Instantaneous impact point at"));
-    assert_eq!(html.matches("<svg").count(), 4);
+    assert_eq!(html.matches("<svg").count(), 5);
+}
+
+/// The modes compared: every mode's 3σ, and its |error| only with a truth.
+#[test]
+fn the_modes_figure_draws_every_mode_and_errors_only_with_a_truth() {
+    for truth in [true, false] {
+        let set = synthetic::report_set(truth);
+        let svg =
+            ascent_report::modes_figure("t", &set.outputs, truth, ascent_report::FigureFormat::Svg)
+                .unwrap();
+        let svg = String::from_utf8(svg).unwrap();
+        for mode in ["radar", "loose", "tight"] {
+            assert!(svg.contains(&format!("{mode}: 3σ")), "{mode}");
+            assert_eq!(svg.contains(&format!("{mode}: |error|")), truth, "{mode}");
+        }
+    }
 }

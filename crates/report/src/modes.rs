@@ -1,0 +1,175 @@
+//! The figure a study ends with: every mode on the same axes, per NSSK
+//! position axis, the 3σ each mode claims and, with a truth, its |error|,
+//! in metres on a log scale (radar's hundreds of metres and tight's
+//! metres in one picture).
+
+use crate::canvas::{font, render, Drawing, FigureFormat};
+use crate::error::ReportError;
+use crate::figure::{titled, FIGURE_SIZE};
+use ascent_track::records::DeviationRow;
+use ascent_track::{Mode, TrackOutput};
+use plotters::coord::Shift;
+use plotters::prelude::*;
+
+/// The σ multiple drawn: an error beyond it is a 3σ outlier.
+const SIGMAS: f64 = 3.0;
+/// Floor of the log axis, m: errors below it are drawn on it.
+const FLOOR_M: f64 = 0.1;
+
+/// A mode's colour, the same in every panel.
+fn colour(mode: Mode) -> RGBColor {
+    match mode {
+        Mode::Radar => RGBColor(31, 90, 180),
+        Mode::Loose => RGBColor(40, 150, 60),
+        Mode::Tight => RGBColor(220, 110, 20),
+    }
+}
+
+/// One mode's curves on one axis: (t, 3σ) and (t, |error|).
+struct Curves {
+    mode: Mode,
+    sigma: Vec<(f64, f64)>,
+    error: Vec<(f64, f64)>,
+}
+
+struct ModesFigure<'a> {
+    title: &'a str,
+    panels: [(&'static str, Vec<Curves>); 3],
+}
+
+/// The title of the modes-compared figure.
+pub(crate) fn modes_title(scenario: &str, truth: bool) -> String {
+    let what = if truth { "|error| and 3σ" } else { "3σ" };
+    format!("{scenario}: {what} of the position, every mode, NSSK")
+}
+
+/// Draws the modes of `outputs` on one figure; `truth` adds the errors.
+pub fn modes_figure(
+    title: &str,
+    outputs: &[TrackOutput],
+    truth: bool,
+    format: FigureFormat,
+) -> Result<Vec<u8>, ReportError> {
+    type Pick = fn(&DeviationRow) -> (f64, f64, Option<f64>);
+    let picks: [(&'static str, Pick); 3] = [
+        ("X — along the aiming line", |r| {
+            (r.dx_m, r.sx_m, r.true_dx_m)
+        }),
+        ("Y — height", |r| (r.dy_m, r.sy_m, r.true_dy_m)),
+        ("Z — out of plane", |r| (r.dz_m, r.sz_m, r.true_dz_m)),
+    ];
+    let panels = picks.map(|(caption, pick)| {
+        let curves = outputs
+            .iter()
+            .map(|o| {
+                let rows = o.deviations.iter().map(|r| (r.t_s, pick(r)));
+                Curves {
+                    mode: o.mode,
+                    sigma: rows
+                        .clone()
+                        .map(|(t, (_, s, _))| (t, (SIGMAS * s).max(FLOOR_M)))
+                        .collect(),
+                    error: rows
+                        .filter_map(|(t, (d, _, tr))| {
+                            let tr = tr.filter(|_| truth)?;
+                            Some((t, (d - tr).abs().max(FLOOR_M)))
+                        })
+                        .collect(),
+                }
+            })
+            .collect();
+        (caption, curves)
+    });
+    render(&ModesFigure { title, panels }, FIGURE_SIZE, format)
+}
+
+impl Drawing for ModesFigure<'_> {
+    fn draw<DB: DrawingBackend>(&self, root: &DrawingArea<DB, Shift>) -> Result<(), String> {
+        root.fill(&WHITE).map_err(|e| e.to_string())?;
+        let body = titled(root, self.title)?;
+        let areas = body.split_evenly((3, 1));
+        let all = || self.panels.iter().flat_map(|(_, c)| c);
+        let points = || all().flat_map(|c| c.sigma.iter().chain(&c.error));
+        let t_hi = points().map(|p| p.0).fold(1.0, f64::max);
+        let y_hi = points().map(|p| p.1).fold(FLOOR_M * 10.0, f64::max) * 3.0;
+        for (i, ((caption, curves), area)) in self.panels.iter().zip(areas.iter()).enumerate() {
+            draw_panel(area, caption, curves, (t_hi, y_hi), (i == 0, i == 2))?;
+        }
+        Ok(())
+    }
+}
+
+fn draw_panel<DB: DrawingBackend>(
+    area: &DrawingArea<DB, Shift>,
+    caption: &str,
+    curves: &[Curves],
+    (t_hi, y_hi): (f64, f64),
+    (legend, bottom): (bool, bool),
+) -> Result<(), String> {
+    let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
+    let mut chart = ChartBuilder::on(area)
+        .caption(caption, font(21))
+        .margin_left(12)
+        .margin_right(24)
+        .margin_top(4)
+        .margin_bottom(if bottom { 4 } else { 10 })
+        .x_label_area_size(if bottom { 58 } else { 30 })
+        .y_label_area_size(96)
+        .build_cartesian_2d(0.0..t_hi, (FLOOR_M..y_hi).log_scale())
+        .map_err(e)?;
+    let x_fmt = |v: &f64| format!("{v:.0}");
+    let y_fmt = |v: &f64| crate::canvas::metres(*v);
+    let mut mesh = chart.configure_mesh();
+    mesh.light_line_style(RGBColor(240, 240, 240))
+        .max_light_lines(1)
+        .bold_line_style(RGBColor(200, 200, 200))
+        .x_labels(12)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .label_style(font(17))
+        .axis_desc_style(font(19))
+        .y_desc("m, log scale");
+    if bottom {
+        mesh.x_desc("t, s from lift-off");
+    }
+    mesh.draw().map_err(e)?;
+    for c in curves {
+        let colour = colour(c.mode);
+        let mode = c.mode.as_str();
+        chart
+            .draw_series(DashedLineSeries::new(
+                c.sigma.iter().copied(),
+                9,
+                6,
+                colour.stroke_width(2),
+            ))
+            .map_err(e)?
+            .label(format!("{mode}: {SIGMAS:.0}σ"))
+            .legend(move |(x, y)| PathElement::new([(x, y), (x + 8, y)], colour.stroke_width(2)));
+        if !c.error.is_empty() {
+            chart
+                .draw_series(LineSeries::new(
+                    c.error.iter().copied(),
+                    colour.mix(0.8).stroke_width(1),
+                ))
+                .map_err(e)?
+                .label(format!("{mode}: |error|"))
+                .legend(move |(x, y)| {
+                    PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(1))
+                });
+        }
+    }
+    if !legend {
+        return Ok(());
+    }
+    // One legend, on the top panel, for all three.
+    chart
+        .configure_series_labels()
+        .position(SeriesLabelPosition::LowerRight)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(150, 150, 150))
+        .label_font(font(15))
+        .draw()
+        .map_err(e)?;
+    Ok(())
+}
