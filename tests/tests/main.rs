@@ -8,6 +8,7 @@ mod cutoff_watch;
 mod default_scenario;
 mod event_window;
 mod faults;
+mod filter_options;
 mod galileo;
 mod real_flights;
 mod serde_gnss;

@@ -41,6 +41,7 @@ use serde::{Deserialize, Serialize};
 
 /// Parameters of the lock-out guard.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields)]
 pub struct LockoutGuard {
     /// Stall rule: seconds without a used measurement.
     pub stall_s: f64,

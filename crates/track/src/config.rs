@@ -1,5 +1,7 @@
 //! How the pipeline is set up: the mode, the filter's tuning and the gates.
 
+use ascent_fusion::LockoutGuard;
+use ascent_radar::model::ModelOptions;
 use serde::{Deserialize, Serialize};
 use std::fmt;
 use std::str::FromStr;
@@ -270,6 +272,16 @@ pub struct TrackConfig {
     /// scale R where its σ was given more than 3.2× too small
     /// ([`ascent_fusion::noise`]).
     pub adapt_measurement_noise: bool,
+    /// How the filter models a radar measurement: `light_time` =
+    /// `"two_way"` (the contract's convention, as the simulator measures)
+    /// or `"instantaneous"` (the paper's eq. 7); `refraction` = `"none"`
+    /// or `"bennett"` (docs/radar.md).
+    pub radar_model: ModelOptions,
+    /// The lock-out guard on (docs/fusion.md): a precise channel rejected
+    /// run after run while it agrees with itself widens P.
+    pub lockout_guard: bool,
+    /// The guard's rules and inflation.
+    pub guard: LockoutGuard,
 }
 
 impl Default for TrackConfig {
@@ -300,6 +312,9 @@ impl Default for TrackConfig {
             manoeuvre: ManoeuvreConfig::default(),
             dispersed: DispersedConfig::default(),
             adapt_measurement_noise: true,
+            radar_model: ModelOptions::default(),
+            lockout_guard: true,
+            guard: LockoutGuard::default(),
         }
     }
 }

@@ -269,7 +269,7 @@ pub fn process_files_with(
         stations: &stations,
         gnss: gnss.as_ref(),
         config,
-        radar_options: Default::default(),
+        radar_options: config.radar_model,
         truth: truth.as_ref(),
         reference_orbit,
         keep_records: true,

@@ -40,7 +40,8 @@ pub struct Setup<'a> {
     pub gnss: Option<&'a GnssSetup>,
     /// Filter tuning and gates.
     pub config: &'a TrackConfig,
-    /// Radar light-time and refraction options.
+    /// Radar light-time and refraction options (`Setup::new` takes the
+    /// tuning's `radar_model`).
     pub radar_options: ModelOptions,
     /// The true trajectory, in simulation: true deviations, errors, NEES.
     pub truth: Option<&'a Nominal>,
@@ -68,7 +69,7 @@ impl<'a> Setup<'a> {
             stations,
             gnss: None,
             config,
-            radar_options: ModelOptions::default(),
+            radar_options: config.radar_model,
             truth: None,
             reference_orbit: None,
             keep_records: true,

@@ -536,7 +536,7 @@ impl Tuning {
             self.in_air(nominal, 0.0),
         );
         let mut filter = Filter::new(layout, model, liftoff, SVector::zeros(), p0)?;
-        filter.set_guard(Some(ascent_fusion::LockoutGuard::default()));
+        filter.set_guard(self.config.lockout_guard.then_some(self.config.guard));
         if let Some(models) = self.bank() {
             filter.set_models(models)?;
         }

@@ -1,0 +1,78 @@
+//! The filter's options reachable from a scenario file (`[filter]`): the
+//! radar model's light time and refraction, the lock-out guard. Each is
+//! read from TOML and changes what the filter does on a simulated launch
+//! the way its physics says (the simulator measures two-way light time
+//! without refraction).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_radar::light_time::LightTimeModel;
+use ascent_radar::refraction::Refraction;
+use ascent_sim::launch::Prepared;
+use ascent_sim::scenario::Scenario;
+use ascent_track::{track, Mode};
+
+/// The radar-mode run of seed 4 under `scenario`'s filter.
+fn radar_run(scenario: &Scenario) -> ascent_track::TrackOutput {
+    let prepared = Prepared::new(scenario).unwrap();
+    let launch = prepared.simulate(4).unwrap();
+    let setup = prepared.setup(Some(&launch.truth), true);
+    track(Mode::Radar, setup, &launch.measurements).unwrap()
+}
+
+#[test]
+fn the_radar_model_and_the_guard_are_read_from_the_scenario() {
+    let default = Scenario::default();
+    assert_eq!(
+        default.filter.radar_model.light_time,
+        LightTimeModel::TwoWay
+    );
+    assert!(default.filter.lockout_guard);
+    let text = default.to_toml().unwrap();
+    let text = text
+        .replace("light_time = \"two_way\"", "light_time = \"instantaneous\"")
+        .replace("refraction = \"none\"", "refraction = \"bennett\"")
+        .replace("lockout_guard = true", "lockout_guard = false")
+        .replace("inflation = 100.0", "inflation = 25.0");
+    let s = Scenario::from_toml(&text, "test").unwrap();
+    assert_eq!(
+        s.filter.radar_model.light_time,
+        LightTimeModel::Instantaneous
+    );
+    assert_eq!(s.filter.radar_model.refraction, Refraction::Bennett);
+    assert!(!s.filter.lockout_guard);
+    assert_eq!(s.filter.guard.inflation, 25.0);
+    let bad = text.replace("refraction = \"bennett\"", "refraction = \"saastamoinen\"");
+    let err = Scenario::from_toml(&bad, "test").unwrap_err().to_string();
+    assert!(err.contains("saastamoinen"), "{err}");
+}
+
+/// Told the wrong light time (the paper's instantaneous model: the
+/// vehicle where it is at reception, not a few ms earlier, ṙ·τ ≈ 20 m at
+/// 7 km/s and 1000 km), the range innovations move by that much; told of a
+/// refraction the data do not have (Bennett: 3 mrad at 5° elevation, two
+/// angle σ), the NIS rises.
+#[test]
+fn a_wrong_radar_model_shows_in_the_innovations() {
+    let right = radar_run(&Scenario::default());
+    let mut s = Scenario::default();
+    s.filter.radar_model.light_time = LightTimeModel::Instantaneous;
+    let instantaneous = radar_run(&s);
+    let mut s = Scenario::default();
+    s.filter.radar_model.refraction = Refraction::Bennett;
+    let bennett = radar_run(&s);
+    // The same measurement's range innovation in both runs.
+    let shift = right
+        .measurements
+        .iter()
+        .zip(&instantaneous.measurements)
+        .filter_map(|(a, b)| Some((a.innovation.first()? - b.innovation.first()?).abs()))
+        .fold(0.0, f64::max);
+    let nis = |o: &ascent_track::TrackOutput| o.consistency.nis_mean.unwrap();
+    println!(
+        "largest range innovation shift {shift:.1} m; radar NIS two-way {:.2}, Bennett {:.2}",
+        nis(&right),
+        nis(&bennett)
+    );
+    assert!((5.0..100.0).contains(&shift), "{shift} m");
+    assert!(nis(&bennett) > 1.1 * nis(&right));
+}
