@@ -266,6 +266,15 @@ fn mode_stats(mode: &str, v: &serde_json::Value) -> ModeStats {
         nees: ["mean", "lower95", "upper95"].map(|k| f(&["nees", k])),
         gross: [u(&["gross", "injected"]), u(&["gross", "rejected"])],
         good_rejected_fraction: f(&["good_rejected_fraction"]),
+        channel_nis: v["channel_nis"]
+            .as_object()
+            .map(|groups| {
+                let band = |g: &serde_json::Value| {
+                    ["nis_per_dof", "lower95", "upper95"].map(|k| g[k].as_f64())
+                };
+                groups.iter().map(|(k, g)| (k.clone(), band(g))).collect()
+            })
+            .unwrap_or_default(),
     }
 }
 

@@ -33,6 +33,9 @@ pub struct ModeStats {
     pub gross: [u64; 2],
     /// Fraction of good measurements rejected.
     pub good_rejected_fraction: Option<f64>,
+    /// Per channel group: name, NIS per degree of freedom over every run,
+    /// and its 95 % band.
+    pub channel_nis: Vec<(String, [Option<f64>; 3])>,
 }
 
 fn table6_row(page: &mut String, label: &str, cells: [Option<f64>; 4]) {
@@ -106,6 +109,37 @@ fn accuracy(page: &mut String, modes: &[ModeStats]) {
     page.push_str("</table>\n");
 }
 
+/// NIS per channel group with its band, every mode.
+fn channel_nis(page: &mut String, modes: &[ModeStats]) {
+    if modes.iter().all(|m| m.channel_nis.is_empty()) {
+        return;
+    }
+    page.push_str(
+        "<table><caption>NIS per channel over every run (per degree of freedom; 1 when the \
+         measurement model is right, a few per cent less for the gate's cut tail)</caption>\n\
+         <tr><th class=l>mode</th><th class=l>channel</th><th>NIS</th><th>95 % band</th></tr>\n",
+    );
+    for m in modes {
+        for (group, [nis, lo, hi]) in &m.channel_nis {
+            let flag = match (nis, lo, hi) {
+                (Some(x), Some(l), _) if x < l => " (below)",
+                (Some(x), _, Some(h)) if x > h => " (above)",
+                _ => "",
+            };
+            let _ = writeln!(
+                page,
+                "<tr><th class=l>{}</th><td class=l>{}</td><td>{}{flag}</td><td>{} – {}</td></tr>",
+                esc(&m.mode),
+                esc(group),
+                num(*nis, 3),
+                num(*lo, 3),
+                num(*hi, 3),
+            );
+        }
+    }
+    page.push_str("</table>\n");
+}
+
 /// The page, self-contained like the run's `report.html`: `title`, the
 /// tables, and `figures` (SVG documents with their captions) inline.
 pub fn montecarlo_page(title: &str, modes: &[ModeStats], figures: &[(String, String)]) -> String {
@@ -120,6 +154,7 @@ pub fn montecarlo_page(title: &str, modes: &[ModeStats], figures: &[(String, Str
          the simulated rows are this scenario's dispersions and sensors.</p>\n",
     );
     accuracy(&mut page, modes);
+    channel_nis(&mut page, modes);
     page.push_str("<h2>Envelopes (the paper's figures 2–6)</h2>\n");
     for (svg, caption) in figures {
         let _ = writeln!(
@@ -146,6 +181,13 @@ mod tests {
             table6_mean: [Some(-1.0), Some(4.0), Some(0.04), Some(0.0)],
             table6_std: [Some(3.0), Some(28.8), None, Some(0.01)],
             nees: [Some(4.6), Some(5.53), Some(6.49)],
+            channel_nis: vec![
+                (
+                    "radar:Baikonur".into(),
+                    [Some(0.97), Some(0.95), Some(1.05)],
+                ),
+                ("pvt".into(), [Some(0.71), Some(0.97), Some(1.03)]),
+            ],
             ..ModeStats::default()
         };
         let tight = ModeStats {
@@ -161,6 +203,8 @@ mod tests {
         assert!(page.contains("<td>11.335</td>") && page.contains("<td>-0.661</td>"));
         assert!(page.contains("<td>—</td>"));
         assert_eq!(page.matches("(outside)").count(), 1);
+        assert!(page.contains("<td class=l>radar:Baikonur</td><td>0.970</td>"));
+        assert_eq!(page.matches("(below)").count(), 2, "pvt, in both modes");
         assert!(
             page.contains("<figure><svg role=\"img\" aria-label=\"radar X\"></svg>"),
             "{page}"

@@ -281,6 +281,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
             axis_z2_mean: truth.then_some([1.1, 0.9, 1.0, 1.05, 0.95, 1.0]),
         },
         recoveries: vec![],
+        channel_nis: vec![],
         smoothed: None,
         timing: Timing {
             process_s: 0.004 * counts.received as f64 / 100.0,

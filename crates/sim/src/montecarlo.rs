@@ -206,6 +206,19 @@ pub struct ModeAccumulator {
     pub gross_rejected: u64,
     /// Good measurements rejected.
     pub good_rejected: u64,
+    /// NIS per channel group (a radar station, or a GNSS observable).
+    #[serde(default)]
+    pub channel_nis: BTreeMap<String, NisAccumulator>,
+}
+
+/// One channel group's NIS over runs: each run's sum, and the total
+/// degrees of freedom.
+#[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
+pub struct NisAccumulator {
+    /// Each run's NIS sum.
+    pub nis: Sum,
+    /// Degrees of freedom over every run.
+    pub dof: u64,
 }
 
 impl ModeAccumulator {
@@ -224,6 +237,7 @@ impl ModeAccumulator {
             gross_injected: 0,
             gross_rejected: 0,
             good_rejected: 0,
+            channel_nis: BTreeMap::new(),
         }
     }
 
@@ -268,6 +282,11 @@ impl ModeAccumulator {
         self.gross_injected += c.gross_injected as u64;
         self.gross_rejected += c.gross_rejected as u64;
         self.good_rejected += c.good_rejected as u64;
+        for g in &out.channel_nis {
+            let acc = self.channel_nis.entry(g.group.clone()).or_default();
+            acc.nis.push(g.nis_sum);
+            acc.dof += g.dof;
+        }
     }
 
     /// Adds everything of `other` (same mode).
@@ -292,6 +311,11 @@ impl ModeAccumulator {
         self.gross_injected += other.gross_injected;
         self.gross_rejected += other.gross_rejected;
         self.good_rejected += other.good_rejected;
+        for (group, g) in &other.channel_nis {
+            let acc = self.channel_nis.entry(group.clone()).or_default();
+            acc.nis.merge(&g.nis);
+            acc.dof += g.dof;
+        }
     }
 }
 

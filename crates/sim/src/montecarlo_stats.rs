@@ -18,6 +18,31 @@ fn mean_of(m: &Moments) -> Option<f64> {
     m.mean()
 }
 
+/// Per channel group, the NIS per degree of freedom over every run with
+/// its 95 % χ² band (the innovations of a consistent filter are white, so
+/// the sum over D degrees of freedom is χ²(D); the 3σ gate, cutting the
+/// tail, lowers it by a few per cent).
+fn channel_nis(m: &ModeAccumulator) -> Value {
+    let groups: serde_json::Map<String, Value> = m
+        .channel_nis
+        .iter()
+        .filter(|(_, g)| g.dof > 0)
+        .map(|(group, g)| {
+            let dof = g.dof as usize;
+            let (lo, hi) = mean_chi2_band(dof, 1, NEES_CONFIDENCE);
+            let value = json!({
+                "nis_per_dof": g.nis.sum.value() / g.dof as f64,
+                "lower95": lo,
+                "upper95": hi,
+                "dof": g.dof,
+                "runs": g.nis.n,
+            });
+            (group.clone(), value)
+        })
+        .collect();
+    Value::Object(groups)
+}
+
 /// One mode's object of `stats.json`.
 fn mode_stats(m: &ModeAccumulator) -> Value {
     let o = &m.orbit_error;
@@ -63,6 +88,7 @@ fn mode_stats(m: &ModeAccumulator) -> Value {
             "injected": m.gross_injected,
             "rejected": m.gross_rejected,
         },
+        "channel_nis": channel_nis(m),
         "received": m.received,
         "good_rejected": m.good_rejected,
         "good_rejected_fraction": (good > 0).then(|| m.good_rejected as f64 / good as f64),

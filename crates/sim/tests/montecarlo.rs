@@ -54,7 +54,7 @@ fn shards(first: u64, runs: u64, count: u64, modes: &[Mode]) -> Accumulators {
     acc.unwrap()
 }
 
-fn check_merge(runs: u64, count: u64, modes: &[Mode]) {
+fn check_merge(runs: u64, count: u64, modes: &[Mode]) -> Value {
     let whole = run(prepared(), 100..100 + runs, modes, &|| {});
     let merged = shards(100, runs, count, modes);
     assert_eq!(merged.seeds, vec![[100, 100 + runs]]);
@@ -70,6 +70,7 @@ fn check_merge(runs: u64, count: u64, modes: &[Mode]) {
     let text = serde_json::to_string(&merged).unwrap();
     let back: Accumulators = serde_json::from_str(&text).unwrap();
     assert_eq!(back, merged);
+    w
 }
 
 #[test]
@@ -80,7 +81,21 @@ fn two_shards_of_four_merge_to_one_run_of_eight() {
 /// The check, 4 × 10 seeds, radar-only (no GNSS simulated: seconds).
 #[test]
 fn four_shards_of_ten_merge_to_one_run_of_forty() {
-    check_merge(40, 4, &[Mode::Radar]);
+    let stats = check_merge(40, 4, &[Mode::Radar]);
+    // Each station's NIS over the 40 launches: the simulator's noise is
+    // the filter's, so near 1, a little less for the gate's cut tail.
+    let groups = stats["radar"]["channel_nis"].as_object().unwrap();
+    assert_eq!(groups.len(), 8, "every station");
+    for (station, g) in groups {
+        let nis = g["nis_per_dof"].as_f64().unwrap();
+        println!(
+            "{station}: NIS {nis:.3} over {} dof, band {:.3}–{:.3}",
+            g["dof"],
+            g["lower95"].as_f64().unwrap(),
+            g["upper95"].as_f64().unwrap()
+        );
+        assert!((0.8..1.1).contains(&nis), "{station}: {nis}");
+    }
 }
 
 /// The same in every mode: a minute in the test profile, so run with

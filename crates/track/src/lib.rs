@@ -94,7 +94,7 @@ pub use nalgebra;
 
 pub use config::{GateChoice, Mode, TrackConfig};
 pub use input::{FixCovariance, Measurement, Payload};
-pub use output::{Consistency, GuardRecovery, Timing, TrackOutput};
+pub use output::{ChannelNis, Consistency, GuardRecovery, Timing, TrackOutput};
 pub use run::{merge_by_time, track};
 pub use setup::{GnssSetup, ReceiverModel, Setup};
 pub use tracker::Tracker;

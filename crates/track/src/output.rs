@@ -58,12 +58,60 @@ pub struct TrackOutput {
     pub consistency: Consistency,
     /// Lock-out guard recoveries, in order.
     pub recoveries: Vec<GuardRecovery>,
+    /// NIS of the used measurements per channel group (a radar station,
+    /// or one GNSS observable over every satellite), in name order.
+    #[serde(default)]
+    pub channel_nis: Vec<ChannelNis>,
     /// The RTS-smoothed run, when the set-up asked for it
     /// ([`crate::Setup::with_smoothing`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub smoothed: Option<crate::smoothing::Smoothing>,
     /// Processing cost.
     pub timing: Timing,
+}
+
+/// The NIS sum of one channel group over a run.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct ChannelNis {
+    /// `radar:<station>`, `pvt`, `pr` (pseudoranges) or `prr` (rates).
+    pub group: String,
+    /// Used measurements.
+    pub used: u64,
+    /// Sum of their NIS νᵀV⁻¹ν.
+    pub nis_sum: f64,
+    /// Sum of their dimensions (the NIS sum's expectation).
+    pub dof: u64,
+}
+
+impl ChannelNis {
+    /// The group of a filter channel: a radar station keeps its name, a
+    /// GNSS channel `pr:G05` belongs to `pr`.
+    pub fn group_of(channel: &str) -> &str {
+        if channel.starts_with("radar:") {
+            return channel;
+        }
+        channel.split(':').next().unwrap_or(channel)
+    }
+
+    /// Groups per-channel statistics, in group-name order.
+    pub fn of<'a>(
+        channels: impl IntoIterator<Item = (&'a str, &'a ascent_fusion::ChannelStats)>,
+    ) -> Vec<Self> {
+        let mut groups: std::collections::BTreeMap<&str, Self> = Default::default();
+        for (name, st) in channels {
+            let group = Self::group_of(name);
+            let g = groups.entry(group).or_insert_with(|| Self {
+                group: group.to_string(),
+                used: 0,
+                nis_sum: 0.0,
+                dof: 0,
+            });
+            g.used += st.used;
+            g.nis_sum += st.nis_sum;
+            g.dof += st.nis_dof;
+        }
+        groups.into_values().filter(|g| g.dof > 0).collect()
+    }
 }
 
 /// One firing of the lock-out guard ([`ascent_fusion::guard`]).

@@ -6,7 +6,7 @@ use crate::channels::{ChannelKey, Channels};
 use crate::config::Mode;
 use crate::impact::{impact_row, ImpactRow};
 use crate::input::{Measurement, Payload};
-use crate::output::{Consistency, GuardRecovery, Timing, TrackOutput};
+use crate::output::{ChannelNis, Consistency, GuardRecovery, Timing, TrackOutput};
 use crate::records::{
     DeviationRow, DispositionKind, MeasurementCounts, MeasurementRecord, TrajectoryRow,
 };
@@ -380,8 +380,11 @@ impl<'a, const N: usize> Tracker<'a, N> {
                     .to_string(),
             })
             .collect();
+        let health = self.channel_health();
+        let channel_nis = ChannelNis::of(health.iter().map(|(n, st)| (n.as_str(), st)));
         Ok(TrackOutput {
             mode: self.mode,
+            channel_nis,
             deviations: self.deviations,
             impacts: self.impacts,
             trajectory: self.trajectory,
