@@ -26,6 +26,10 @@ const BISECTIONS: usize = 40;
 /// Longest ballistic flight searched, in Keplerian periods: an orbit whose
 /// perigee dips below the surface meets it within one revolution.
 const MAX_FLIGHT_PERIODS: f64 = 1.1;
+/// An osculating perigee this far above the equatorial radius cannot
+/// reach the surface within a revolution (J2 moves the osculating perigee
+/// by a few km, docs/orbit.md): no flight is propagated.
+const PERIGEE_MARGIN_M: f64 = 20e3;
 /// Finite-difference steps of the IIP's Jacobian: position, m; velocity,
 /// m/s. Small beside any launch σ, large beside the bisection's precision.
 const DX_M: f64 = 1.0;
@@ -90,6 +94,9 @@ pub fn impact_point(
     if height(&x) <= 0.0 {
         return Some(at_surface(&x, 0.0, ell));
     }
+    if perigee_radius_m(r_ecef_m, &v_inertial, ell) > ell.a_m + PERIGEE_MARGIN_M {
+        return None;
+    }
     let max_flight_s = MAX_FLIGHT_PERIODS * period_s(r_ecef_m, &v_inertial, ell)?;
     let mut t_s = 0.0;
     while t_s < max_flight_s {
@@ -143,6 +150,20 @@ pub fn impact_with_sigma(
         point,
         cov_ne_m2: (cov + cov.transpose()) * 0.5,
     })
+}
+
+/// The osculating perigee radius of the inertial state, m (∞ if unbound).
+fn perigee_radius_m(r_m: &Vector3<f64>, v_mps: &Vector3<f64>, ell: &Ellipsoid) -> f64 {
+    let mu = ell.gm_m3ps2;
+    let energy = 0.5 * v_mps.norm_squared() - mu / r_m.norm();
+    if energy >= 0.0 {
+        return f64::INFINITY;
+    }
+    let a = -mu / (2.0 * energy);
+    let e = (1.0 - r_m.cross(v_mps).norm_squared() / (mu * a))
+        .max(0.0)
+        .sqrt();
+    a * (1.0 - e)
 }
 
 /// The Keplerian period of the inertial state, s; `None` if unbound.

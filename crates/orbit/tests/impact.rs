@@ -188,6 +188,11 @@ fn an_orbit_has_no_impact_and_a_grounded_state_impacts_where_it_is() {
     let r = Vector3::new(r0, 0.0, 0.0);
     let v = Vector3::new(0.0, v_circular - WGS84.omega_radps * r0, 0.0);
     assert!(impact_point(&r, &v, &WGS84).is_none());
+    // 3 % short of circular, the perigee is under the surface: it comes
+    // down, a long way on.
+    let short = Vector3::new(0.0, 0.97 * v_circular - WGS84.omega_radps * r0, 0.0);
+    let hit = impact_point(&r, &short, &WGS84).unwrap();
+    assert!(hit.flight_s > 600.0, "{}", hit.flight_s);
     let pad = Geodetic::from_degrees(45.9, 63.3, -1.0).to_ecef(&WGS84);
     let hit = impact_point(&pad, &Vector3::zeros(), &WGS84).unwrap();
     assert_eq!(hit.flight_s, 0.0);
