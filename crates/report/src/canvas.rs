@@ -2,6 +2,9 @@
 //! drawing code rendered to SVG or PNG, and small plotting helpers.
 
 use crate::error::ReportError;
+use ascent_track::records::DeviationRow;
+use plotters::coord::ranged1d::AsRangedCoord;
+use plotters::coord::types::RangedCoordf64;
 use plotters::coord::Shift;
 use plotters::prelude::*;
 use std::path::PathBuf;
@@ -126,6 +129,105 @@ pub(crate) fn band(t: &[f64], lower: &[f64], upper: &[f64]) -> Vec<(f64, f64)> {
     pts.extend(t.iter().copied().zip(lower.iter().copied()).rev());
     pts.retain(|(x, y)| x.is_finite() && y.is_finite());
     pts
+}
+
+/// A chart over the coordinates `X` × `Y` are made into.
+pub(crate) type PanelChart<'a, DB, X, Y> = ChartContext<
+    'a,
+    DB,
+    Cartesian2d<<X as AsRangedCoord>::CoordDescType, <Y as AsRangedCoord>::CoordDescType>,
+>;
+
+/// The chart of one of a figure's stacked panels: `caption` above, the
+/// figures' margins, room for the time axis' labels on the `bottom` panel.
+pub(crate) fn stacked_panel<'a, DB, X, Y>(
+    area: &'a DrawingArea<DB, Shift>,
+    caption: &str,
+    bottom: bool,
+    x: X,
+    y: Y,
+) -> Result<PanelChart<'a, DB, X, Y>, String>
+where
+    DB: DrawingBackend,
+    X: AsRangedCoord,
+    Y: AsRangedCoord,
+{
+    ChartBuilder::on(area)
+        .caption(caption, font(21))
+        .margin_left(12)
+        .margin_right(24)
+        .margin_top(4)
+        .margin_bottom(if bottom { 4 } else { 10 })
+        .x_label_area_size(if bottom { 58 } else { 30 })
+        .y_label_area_size(96)
+        .build_cartesian_2d(x, y)
+        .map_err(|e| e.to_string())
+}
+
+/// Draws the grid and labels of a stacked panel over time (s) and a
+/// linear axis: `y_fmt` labels it, `y_desc` names it, the `bottom` panel
+/// names the time axis.
+pub(crate) fn draw_time_mesh<'a, DB>(
+    chart: &mut ChartContext<'a, DB, Cartesian2d<RangedCoordf64, RangedCoordf64>>,
+    y_fmt: &dyn Fn(&f64) -> String,
+    y_desc: &str,
+    bottom: bool,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+{
+    let x_fmt = |v: &f64| format!("{v:.0}");
+    let mut mesh = chart.configure_mesh();
+    mesh.light_line_style(RGBColor(240, 240, 240))
+        .max_light_lines(1)
+        .bold_line_style(RGBColor(200, 200, 200))
+        .x_labels(12)
+        .y_labels(6)
+        .x_label_formatter(&x_fmt)
+        .y_label_formatter(&y_fmt)
+        .label_style(font(17))
+        .axis_desc_style(font(19))
+        .y_desc(y_desc);
+    if bottom {
+        mesh.x_desc("t, s from lift-off");
+    }
+    mesh.draw().map_err(|e| e.to_string())
+}
+
+/// Draws the chart's series labels at `position`, in the figures' style
+/// (`size` px text on a translucent white box).
+pub(crate) fn draw_legend<'a, DB, CT>(
+    chart: &mut ChartContext<'a, DB, CT>,
+    position: SeriesLabelPosition,
+    size: u32,
+) -> Result<(), String>
+where
+    DB: DrawingBackend + 'a,
+    CT: CoordTranslate,
+{
+    chart
+        .configure_series_labels()
+        .position(position)
+        .background_style(WHITE.mix(0.85))
+        .border_style(RGBColor(150, 150, 150))
+        .label_font(font(size))
+        .draw()
+        .map_err(|e| e.to_string())
+}
+
+/// What a figure reads of a report on one NSSK position axis: the
+/// estimated deviation, its σ and the true deviation, m.
+pub(crate) type AxisPick = fn(&DeviationRow) -> (f64, f64, Option<f64>);
+
+/// The three NSSK position axes: caption and what to read of a report.
+pub(crate) fn position_axes() -> [(&'static str, AxisPick); 3] {
+    [
+        ("X — along the aiming line", |r| {
+            (r.dx_m, r.sx_m, r.true_dx_m)
+        }),
+        ("Y — height", |r| (r.dy_m, r.sy_m, r.true_dy_m)),
+        ("Z — out of plane", |r| (r.dz_m, r.sz_m, r.true_dz_m)),
+    ]
 }
 
 /// The plot corner with the fewest of `points` where a legend would sit

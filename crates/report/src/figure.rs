@@ -4,7 +4,10 @@
 //! and a mark at the right for the reference value, where a truth exists.
 
 pub use crate::canvas::FigureFormat;
-use crate::canvas::{band, font, legend_corner, metres, padded_range, render, Drawing};
+use crate::canvas::{
+    band, draw_legend, draw_time_mesh, font, legend_corner, metres, padded_range, position_axes,
+    render, stacked_panel, Drawing,
+};
 use crate::error::ReportError;
 use ascent_track::records::DeviationRow;
 use ascent_track::Mode;
@@ -61,15 +64,11 @@ pub fn deviation_figure(
     truth: bool,
     format: FigureFormat,
 ) -> Result<Vec<u8>, ReportError> {
-    type Pick = fn(&DeviationRow) -> (f64, f64, Option<f64>);
-    let picks: [(&'static str, &'static str, Pick); 3] = [
-        ("X — along the aiming line", "ΔX, km", |r| {
-            (r.dx_m, r.sx_m, r.true_dx_m)
-        }),
-        ("Y — height", "ΔY, km", |r| (r.dy_m, r.sy_m, r.true_dy_m)),
-        ("Z — out of plane", "ΔZ, km", |r| {
-            (r.dz_m, r.sz_m, r.true_dz_m)
-        }),
+    let [x, y, z] = position_axes();
+    let picks = [
+        (x.0, "ΔX, km", x.1),
+        (y.0, "ΔY, km", y.1),
+        (z.0, "ΔZ, km", z.1),
     ];
     let panels = picks.map(|(caption, y_desc, pick)| {
         let mut p = Panel {
@@ -138,33 +137,9 @@ fn draw_panel<DB: DrawingBackend>(
             .chain([0.0]),
         0.08,
     );
-    let mut chart = ChartBuilder::on(area)
-        .caption(p.caption, font(21))
-        .margin_left(12)
-        .margin_right(24)
-        .margin_top(4)
-        .margin_bottom(if bottom { 4 } else { 10 })
-        .x_label_area_size(if bottom { 58 } else { 30 })
-        .y_label_area_size(96)
-        .build_cartesian_2d(t_lo..t_hi, y_lo..y_hi)
-        .map_err(e)?;
+    let mut chart = stacked_panel(area, p.caption, bottom, t_lo..t_hi, y_lo..y_hi)?;
     let y_fmt = |v: &f64| format_km(*v, y_hi - y_lo);
-    let x_fmt = |v: &f64| format!("{v:.0}");
-    let mut mesh = chart.configure_mesh();
-    mesh.light_line_style(RGBColor(240, 240, 240))
-        .max_light_lines(1)
-        .bold_line_style(RGBColor(200, 200, 200))
-        .x_labels(12)
-        .y_labels(6)
-        .y_label_formatter(&y_fmt)
-        .x_label_formatter(&x_fmt)
-        .label_style(font(17))
-        .axis_desc_style(font(19))
-        .y_desc(p.y_desc);
-    if bottom {
-        mesh.x_desc("t, s from lift-off");
-    }
-    mesh.draw().map_err(e)?;
+    draw_time_mesh(&mut chart, &y_fmt, p.y_desc, bottom)?;
 
     let sigma_end = p.s.last().map_or(f64::NAN, |s| s * 1000.0);
     let sigma_max = p.s.iter().copied().fold(0.0, f64::max);
@@ -221,14 +196,11 @@ fn draw_panel<DB: DrawingBackend>(
                 )
             });
     }
-    chart
-        .configure_series_labels()
-        .position(legend_corner(panel_points(p), (t_lo, t_hi), (y_lo, y_hi)))
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(150, 150, 150))
-        .label_font(font(16))
-        .draw()
-        .map_err(e)?;
+    draw_legend(
+        &mut chart,
+        legend_corner(panel_points(p), (t_lo, t_hi), (y_lo, y_hi)),
+        16,
+    )?;
     Ok(())
 }
 

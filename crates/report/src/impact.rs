@@ -2,7 +2,9 @@
 //! each report on a longitude–latitude map (equal scales at the mid
 //! latitude), its 3σ ellipse, and the true impact points where known.
 
-use crate::canvas::{font, legend_corner, metres, padded_range, render, Drawing, FigureFormat};
+use crate::canvas::{
+    draw_legend, font, legend_corner, metres, padded_range, render, Drawing, FigureFormat,
+};
 use crate::error::ReportError;
 use crate::figure::{titled, FIGURE_SIZE};
 use ascent_track::ascent_core::earth::WGS84;
@@ -204,14 +206,7 @@ impl ImpactFigure<'_> {
                 .label("distance to the true IIP")
                 .legend(|(x, y)| PathElement::new([(x, y), (x + 20, y)], TRUTH.stroke_width(2)));
         }
-        chart
-            .configure_series_labels()
-            .position(SeriesLabelPosition::UpperLeft)
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(150, 150, 150))
-            .label_font(font(15))
-            .draw()
-            .map_err(e)?;
+        draw_legend(&mut chart, SeriesLabelPosition::UpperLeft, 15)?;
         Ok(())
     }
 
@@ -305,14 +300,11 @@ impl ImpactFigure<'_> {
                 EmptyElement::at((*x, *y)) + Text::new(format!("{t:.0} s"), (6, -18), font(15))
             }))
             .map_err(e)?;
-        chart
-            .configure_series_labels()
-            .position(legend_corner(self.points(), (x_lo, x_hi), (y_lo, y_hi)))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(150, 150, 150))
-            .label_font(font(16))
-            .draw()
-            .map_err(e)?;
+        draw_legend(
+            &mut chart,
+            legend_corner(self.points(), (x_lo, x_hi), (y_lo, y_hi)),
+            16,
+        )?;
         Ok(())
     }
 }

@@ -3,10 +3,11 @@
 //! in metres on a log scale (radar's hundreds of metres and tight's
 //! metres in one picture).
 
-use crate::canvas::{font, render, Drawing, FigureFormat};
+use crate::canvas::{
+    draw_legend, font, position_axes, render, stacked_panel, Drawing, FigureFormat,
+};
 use crate::error::ReportError;
 use crate::figure::{titled, FIGURE_SIZE};
-use ascent_track::records::DeviationRow;
 use ascent_track::{Mode, TrackOutput};
 use plotters::coord::Shift;
 use plotters::prelude::*;
@@ -50,15 +51,7 @@ pub fn modes_figure(
     truth: bool,
     format: FigureFormat,
 ) -> Result<Vec<u8>, ReportError> {
-    type Pick = fn(&DeviationRow) -> (f64, f64, Option<f64>);
-    let picks: [(&'static str, Pick); 3] = [
-        ("X — along the aiming line", |r| {
-            (r.dx_m, r.sx_m, r.true_dx_m)
-        }),
-        ("Y — height", |r| (r.dy_m, r.sy_m, r.true_dy_m)),
-        ("Z — out of plane", |r| (r.dz_m, r.sz_m, r.true_dz_m)),
-    ];
-    let panels = picks.map(|(caption, pick)| {
+    let panels = position_axes().map(|(caption, pick)| {
         let curves = outputs
             .iter()
             .map(|o| {
@@ -107,16 +100,13 @@ fn draw_panel<DB: DrawingBackend>(
     (legend, bottom): (bool, bool),
 ) -> Result<(), String> {
     let e = |e: DrawingAreaErrorKind<DB::ErrorType>| e.to_string();
-    let mut chart = ChartBuilder::on(area)
-        .caption(caption, font(21))
-        .margin_left(12)
-        .margin_right(24)
-        .margin_top(4)
-        .margin_bottom(if bottom { 4 } else { 10 })
-        .x_label_area_size(if bottom { 58 } else { 30 })
-        .y_label_area_size(96)
-        .build_cartesian_2d(0.0..t_hi, (FLOOR_M..y_hi).log_scale())
-        .map_err(e)?;
+    let mut chart = stacked_panel(
+        area,
+        caption,
+        bottom,
+        0.0..t_hi,
+        (FLOOR_M..y_hi).log_scale(),
+    )?;
     let x_fmt = |v: &f64| format!("{v:.0}");
     let y_fmt = |v: &f64| crate::canvas::metres(*v);
     let mut mesh = chart.configure_mesh();
@@ -163,13 +153,6 @@ fn draw_panel<DB: DrawingBackend>(
         return Ok(());
     }
     // One legend, on the top panel, for all three.
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::LowerRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(150, 150, 150))
-        .label_font(font(15))
-        .draw()
-        .map_err(e)?;
+    draw_legend(&mut chart, SeriesLabelPosition::LowerRight, 15)?;
     Ok(())
 }

@@ -5,7 +5,8 @@
 //! estimate being the better reference the flight gives.
 
 use crate::canvas::{
-    band, font, legend_corner, metres, padded_range, render, Drawing, FigureFormat,
+    band, draw_legend, draw_time_mesh, legend_corner, metres, padded_range, position_axes, render,
+    stacked_panel, Drawing, FigureFormat,
 };
 use crate::error::ReportError;
 use crate::figure::{titled, FIGURE_SIZE};
@@ -32,7 +33,7 @@ pub(crate) fn smoothed_title(scenario: &str, mode: Mode, truth: bool) -> String 
 /// One axis: per report time the filtered and smoothed curves (m) and σ.
 #[derive(Default)]
 struct Panel {
-    caption: &'static str,
+    caption: String,
     t: Vec<f64>,
     filtered: Vec<f64>,
     filtered_sigma: Vec<f64>,
@@ -57,17 +58,9 @@ pub fn smoothed_figure(
     truth: bool,
     format: FigureFormat,
 ) -> Result<Vec<u8>, ReportError> {
-    type Pick = fn(&DeviationRow) -> (f64, f64, Option<f64>);
-    let picks: [(&'static str, Pick); 3] = [
-        ("X — along the aiming line, m", |r| {
-            (r.dx_m, r.sx_m, r.true_dx_m)
-        }),
-        ("Y — height, m", |r| (r.dy_m, r.sy_m, r.true_dy_m)),
-        ("Z — out of plane, m", |r| (r.dz_m, r.sz_m, r.true_dz_m)),
-    ];
-    let panels = picks.map(|(caption, pick)| {
+    let panels = position_axes().map(|(caption, pick)| {
         let mut p = Panel {
-            caption,
+            caption: format!("{caption}, m"),
             ..Panel::default()
         };
         let mut f = filtered.iter().peekable();
@@ -134,34 +127,11 @@ impl SmoothedFigure<'_> {
                 .chain([0.0]),
             0.08,
         );
-        let mut chart = ChartBuilder::on(area)
-            .caption(p.caption, font(21))
-            .margin_left(12)
-            .margin_right(24)
-            .margin_top(4)
-            .margin_bottom(if bottom { 4 } else { 10 })
-            .x_label_area_size(if bottom { 58 } else { 30 })
-            .y_label_area_size(96)
-            .build_cartesian_2d(t_lo..t_hi, y_lo..y_hi)
-            .map_err(e)?;
-        let x_fmt = |v: &f64| format!("{v:.0}");
+        let mut chart = stacked_panel(area, &p.caption, bottom, t_lo..t_hi, y_lo..y_hi)?;
         let decimals = if y_hi - y_lo >= 20.0 { 0 } else { 1 };
         let y_fmt = move |v: &f64| format!("{v:.decimals$}");
-        let mut mesh = chart.configure_mesh();
-        mesh.light_line_style(RGBColor(240, 240, 240))
-            .max_light_lines(1)
-            .bold_line_style(RGBColor(200, 200, 200))
-            .x_labels(12)
-            .y_labels(6)
-            .x_label_formatter(&x_fmt)
-            .y_label_formatter(&y_fmt)
-            .label_style(font(17))
-            .axis_desc_style(font(19))
-            .y_desc(if self.truth { "error, m" } else { "m" });
-        if bottom {
-            mesh.x_desc("t, s from lift-off");
-        }
-        mesh.draw().map_err(e)?;
+        let y_desc = if self.truth { "error, m" } else { "m" };
+        draw_time_mesh(&mut chart, &y_fmt, y_desc, bottom)?;
         for (sigma, colour, name) in [
             (&p.filtered_sigma, FILTERED, "filtered"),
             (&p.smoothed_sigma, SMOOTHED, "smoothed"),
@@ -199,14 +169,11 @@ impl SmoothedFigure<'_> {
                     PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(2))
                 });
         }
-        chart
-            .configure_series_labels()
-            .position(legend_corner(points(p), (t_lo, t_hi), (y_lo, y_hi)))
-            .background_style(WHITE.mix(0.85))
-            .border_style(RGBColor(150, 150, 150))
-            .label_font(font(16))
-            .draw()
-            .map_err(e)?;
+        draw_legend(
+            &mut chart,
+            legend_corner(points(p), (t_lo, t_hi), (y_lo, y_hi)),
+            16,
+        )?;
         Ok(())
     }
 }

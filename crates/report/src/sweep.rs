@@ -2,7 +2,7 @@
 //! accuracy at cutoff and σ(H_max) against the swept parameter, one line
 //! per mode.
 
-use crate::canvas::{font, render, Drawing, FigureFormat};
+use crate::canvas::{draw_legend, font, render, Drawing, FigureFormat};
 use crate::error::ReportError;
 use ascent_track::Mode;
 use plotters::coord::Shift;
@@ -296,14 +296,7 @@ fn draw_panel<DB: DrawingBackend>(
                     + Circle::new((12, 0), 5, colour.filled())
             });
     }
-    chart
-        .configure_series_labels()
-        .position(SeriesLabelPosition::UpperRight)
-        .background_style(WHITE.mix(0.85))
-        .border_style(RGBColor(150, 150, 150))
-        .label_font(font(16))
-        .draw()
-        .map_err(e)?;
+    draw_legend(&mut chart, SeriesLabelPosition::UpperRight, 16)?;
     Ok(())
 }
 
