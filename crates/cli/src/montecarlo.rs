@@ -3,7 +3,10 @@
 use crate::progress::Progress;
 use crate::recorded::load_scenario;
 use crate::say::say;
-use ascent_report::{envelope_figure, montecarlo_page, EnvelopeSeries, ModeStats};
+use ascent_report::{
+    envelope_figure, modes_envelope_figure, montecarlo_page, EnvelopeSeries, FigureFormat,
+    ModeEnvelope, ModeStats,
+};
 use ascent_sim::launch::Prepared;
 use ascent_sim::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
 use ascent_track::Mode;
@@ -278,6 +281,40 @@ fn mode_stats(mode: &str, v: &serde_json::Value) -> ModeStats {
     }
 }
 
+/// Writes `figures/modes.svg` and `.png`, every mode's mean σ and RMS
+/// error on the same axes; returns the SVG with its caption.
+fn modes_svg(out: &Path, acc: &Accumulators) -> Result<(String, String), String> {
+    let modes: Vec<ModeEnvelope> = acc
+        .modes
+        .iter()
+        .map(|m| ModeEnvelope {
+            mode: m.mode,
+            axes: [0, 1, 2].map(|k| {
+                let e = envelope(m, k);
+                (e.t_s, e.sigma_mean_m, e.error_rms_m)
+            }),
+        })
+        .collect();
+    let title = format!(
+        "{}: mean σ and RMS error of the position, every mode, NSSK",
+        acc.scenario
+    );
+    let svg =
+        modes_envelope_figure(&title, &modes, FigureFormat::Svg).map_err(|e| e.to_string())?;
+    let png =
+        modes_envelope_figure(&title, &modes, FigureFormat::Png).map_err(|e| e.to_string())?;
+    for (name, bytes) in [("modes.svg", &svg), ("modes.png", &png)] {
+        let path = out.join("figures").join(name);
+        std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
+    }
+    let caption =
+        "Every mode over the runs: mean filter σ (dashed) and RMS error (solid), m, log scale";
+    Ok((
+        String::from_utf8_lossy(&svg).into_owned(),
+        caption.to_string(),
+    ))
+}
+
 /// Writes `stats.json` and, when `figures`, the envelope figures and
 /// `report.html`.
 fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), String> {
@@ -316,6 +353,7 @@ fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), St
             images.push((svg, format!("{}, NSSK {}", m.mode, axis.to_uppercase())));
         }
     }
+    images.push(modes_svg(out, acc)?);
     let modes: Vec<ModeStats> = acc
         .modes
         .iter()

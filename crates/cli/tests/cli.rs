@@ -468,7 +468,11 @@ fn montecarlo_shards_merge_to_the_whole_run() {
                 .join(format!("figures/envelope_radar_{axis}.svg"));
             assert!(f.is_file(), "{f:?} missing");
         }
+        for f in ["figures/modes.svg", "figures/modes.png"] {
+            assert!(dir.join(name).join(f).is_file(), "{name}/{f} missing");
+        }
     }
+    assert!(page.contains("mean filter σ (dashed) and RMS error (solid)"));
     assert!(!dir.join("s0/figures").exists());
     // The same shard twice is refused.
     let (code, _, err) = ascent(&["merge", &sub("s0"), &sub("s0"), "--out", &sub("bad")]);

@@ -57,7 +57,7 @@ pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
 pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
 pub use crate::impact::impact_figure;
-pub use crate::modes::modes_figure;
+pub use crate::modes::{modes_envelope_figure, modes_figure, ModeEnvelope};
 pub use crate::montecarlo::{montecarlo_page, ModeStats, PAPER_TABLE6_MEAN, PAPER_TABLE6_STD};
 pub use crate::smoothed::smoothed_figure;
 pub use crate::summary::summary_json;

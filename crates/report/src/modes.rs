@@ -1,7 +1,8 @@
 //! The figure a study ends with: every mode on the same axes, per NSSK
 //! position axis, the 3σ each mode claims and, with a truth, its |error|,
 //! in metres on a log scale (radar's hundreds of metres and tight's
-//! metres in one picture).
+//! metres in one picture); over a Monte Carlo, the mean σ and the RMS
+//! error.
 
 use crate::canvas::{
     draw_legend, font, position_axes, render, stacked_panel, Drawing, FigureFormat,
@@ -36,6 +37,56 @@ struct Curves {
 struct ModesFigure<'a> {
     title: &'a str,
     panels: [(&'static str, Vec<Curves>); 3],
+    /// Legend names of the dashed (σ) and solid (error) curves.
+    names: [&'static str; 2],
+}
+
+/// One mode over a Monte Carlo, per NSSK position axis: report times,
+/// the mean filter σ and the RMS error over the runs, m.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModeEnvelope {
+    /// The mode.
+    pub mode: Mode,
+    /// X, Y, Z: (t_s, mean σ m, RMS error m), equal lengths.
+    pub axes: [(Vec<f64>, Vec<f64>, Vec<f64>); 3],
+}
+
+/// The Monte Carlo's figure of every mode: per axis the mean σ (dashed)
+/// and the RMS error (solid) over the runs, on the same log axes.
+pub fn modes_envelope_figure(
+    title: &str,
+    modes: &[ModeEnvelope],
+    format: FigureFormat,
+) -> Result<Vec<u8>, ReportError> {
+    let floor = |t: &[f64], v: &[f64]| -> Vec<(f64, f64)> {
+        t.iter().zip(v).map(|(t, v)| (*t, v.max(FLOOR_M))).collect()
+    };
+    let panel = |k: usize, caption: &'static str| {
+        let curves = modes
+            .iter()
+            .filter_map(|m| {
+                let (t, sigma, rms) = m.axes.get(k)?;
+                Some(Curves {
+                    mode: m.mode,
+                    sigma: floor(t, sigma),
+                    error: floor(t, rms),
+                })
+            })
+            .collect();
+        (caption, curves)
+    };
+    let [x, y, z] = position_axes().map(|(caption, _)| caption);
+    let panels = [panel(0, x), panel(1, y), panel(2, z)];
+    let names = ["mean σ", "RMS error"];
+    render(
+        &ModesFigure {
+            title,
+            panels,
+            names,
+        },
+        FIGURE_SIZE,
+        format,
+    )
 }
 
 /// The title of the modes-compared figure.
@@ -73,7 +124,16 @@ pub fn modes_figure(
             .collect();
         (caption, curves)
     });
-    render(&ModesFigure { title, panels }, FIGURE_SIZE, format)
+    let names = ["3σ", "|error|"];
+    render(
+        &ModesFigure {
+            title,
+            panels,
+            names,
+        },
+        FIGURE_SIZE,
+        format,
+    )
 }
 
 impl Drawing for ModesFigure<'_> {
@@ -86,7 +146,15 @@ impl Drawing for ModesFigure<'_> {
         let t_hi = points().map(|p| p.0).fold(1.0, f64::max);
         let y_hi = points().map(|p| p.1).fold(FLOOR_M * 10.0, f64::max) * 3.0;
         for (i, ((caption, curves), area)) in self.panels.iter().zip(areas.iter()).enumerate() {
-            draw_panel(area, caption, curves, (t_hi, y_hi), (i == 0, i == 2))?;
+            let (legend, bottom) = (i == 0, i == 2);
+            draw_panel(
+                area,
+                caption,
+                curves,
+                self.names,
+                (t_hi, y_hi),
+                (legend, bottom),
+            )?;
         }
         Ok(())
     }
@@ -96,6 +164,7 @@ fn draw_panel<DB: DrawingBackend>(
     area: &DrawingArea<DB, Shift>,
     caption: &str,
     curves: &[Curves],
+    [sigma_name, error_name]: [&str; 2],
     (t_hi, y_hi): (f64, f64),
     (legend, bottom): (bool, bool),
 ) -> Result<(), String> {
@@ -134,7 +203,7 @@ fn draw_panel<DB: DrawingBackend>(
                 colour.stroke_width(2),
             ))
             .map_err(e)?
-            .label(format!("{mode}: {SIGMAS:.0}σ"))
+            .label(format!("{mode}: {sigma_name}"))
             .legend(move |(x, y)| PathElement::new([(x, y), (x + 8, y)], colour.stroke_width(2)));
         if !c.error.is_empty() {
             chart
@@ -143,7 +212,7 @@ fn draw_panel<DB: DrawingBackend>(
                     colour.mix(0.8).stroke_width(1),
                 ))
                 .map_err(e)?
-                .label(format!("{mode}: |error|"))
+                .label(format!("{mode}: {error_name}"))
                 .legend(move |(x, y)| {
                     PathElement::new([(x, y), (x + 20, y)], colour.stroke_width(1))
                 });
