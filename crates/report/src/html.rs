@@ -171,9 +171,7 @@ Files figures/deviation_{m}.svg and .png.</figcaption></figure>",
 /// how far from the true ones, and the map.
 fn impact_section(page: &mut String, m: &str, rows: &[ImpactRow], svg: &str) {
     let last = rows.iter().rev().find(|r| r.lat_deg.is_some());
-    let misses: Vec<f64> = rows.iter().filter_map(|r| r.miss_m).collect();
-    let rms = (!misses.is_empty())
-        .then(|| (misses.iter().map(|x| x * x).sum::<f64>() / misses.len() as f64).sqrt());
+    let rms = crate::summary::miss_rms_m(rows);
     if let Some(r) = last {
         let _ = writeln!(
             page,

@@ -5,6 +5,7 @@
 
 use crate::ReportSet;
 use ascent_orbit::FirstOrbit;
+use ascent_track::impact::ImpactRow;
 use ascent_track::smoothing::ReportScores;
 use ascent_track::TrackOutput;
 use serde_json::{json, Map, Value};
@@ -27,6 +28,30 @@ fn orbit(o: Option<&FirstOrbit>) -> Value {
         "period_osc_min": num(o.map(|o| o.period_osc_min)),
         "incl_deg": num(o.map(|o| o.incl_deg)),
     })
+}
+
+/// The impact points in brief: the last report's before orbit, and the
+/// RMS distance to the true ones; `null` when the run computed none.
+fn impact(rows: &[ImpactRow]) -> Value {
+    let Some(last) = rows.iter().rev().find(|r| r.lat_deg.is_some()) else {
+        return Value::Null;
+    };
+    json!({
+        "last_t_s": last.t_s,
+        "lat_deg": num(last.lat_deg),
+        "lon_deg": num(last.lon_deg),
+        "sigma_major_m": num(last.sigma_major_m),
+        "sigma_minor_m": num(last.sigma_minor_m),
+        "miss_rms_m": num(miss_rms_m(rows)),
+    })
+}
+
+/// RMS over the reports of the distance between the estimated and the
+/// true impact points, m; `None` without a truth.
+pub(crate) fn miss_rms_m(rows: &[ImpactRow]) -> Option<f64> {
+    let misses: Vec<f64> = rows.iter().filter_map(|r| r.miss_m).collect();
+    (!misses.is_empty())
+        .then(|| (misses.iter().map(|x| x * x).sum::<f64>() / misses.len() as f64).sqrt())
 }
 
 /// The scores of a series of reports (filtered or smoothed).
@@ -78,6 +103,7 @@ fn mode(out: &TrackOutput) -> Value {
         "recoveries": out.recoveries.iter().map(|r| json!({
             "t_s": r.t_s, "rule": r.rule.as_str(), "channel": r.channel,
         })).collect::<Vec<_>>(),
+        "impact": impact(&out.impacts),
         "smoothing": out.smoothed.as_ref().map(|s| json!({
             "filtered": scores(&s.filtered),
             "smoothed": scores(&s.smoothed),

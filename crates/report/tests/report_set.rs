@@ -492,6 +492,16 @@ true_lat_deg,true_lon_deg,miss_m,in_orbit"
     let png = std::fs::read(dir.0.join("figures/impact_loose.png")).unwrap();
     assert_eq!(&png[..8], b"\x89PNG\r\n\x1a\n");
     assert!(!dir.0.join("impact_radar.csv").exists());
+    let v: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(dir.0.join("summary.json")).unwrap())
+            .unwrap();
+    let impact = &v["modes"]["loose"]["impact"];
+    assert!(
+        (impact["miss_rms_m"].as_f64().unwrap() - 11.1).abs() < 1e-9,
+        "{impact}"
+    );
+    assert!(impact["last_t_s"].as_f64().unwrap() < 530.0);
+    assert!(v["modes"]["radar"]["impact"].is_null());
     let html = std::fs::read_to_string(dir.0.join("report.html")).unwrap();
     assert!(html.contains("Instantaneous impact point at"));
     assert_eq!(html.matches("<svg").count(), 5);
