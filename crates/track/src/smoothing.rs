@@ -47,27 +47,26 @@ pub struct ReportScores {
 impl ReportScores {
     /// The scores of `rows`.
     pub fn of(rows: &[DeviationRow]) -> Self {
-        let mean = |v: &mut dyn Iterator<Item = f64>| {
-            let (sum, n) = v.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
-            (n > 0).then(|| sum / n as f64)
-        };
         let sq = |a: f64, b: f64, c: f64| a * a + b * b + c * c;
         let errors: Vec<[f64; 6]> = rows.iter().filter_map(error_of).collect();
+        let sigma_pos = rows.iter().map(|r| sq(r.sx_m, r.sy_m, r.sz_m));
+        let sigma_vel = rows.iter().map(|r| sq(r.svx_mps, r.svy_mps, r.svz_mps));
         Self {
             reports: rows.len(),
-            position_sigma_rms_m: mean(&mut rows.iter().map(|r| sq(r.sx_m, r.sy_m, r.sz_m)))
-                .map_or(f64::NAN, f64::sqrt),
-            velocity_sigma_rms_mps: mean(
-                &mut rows.iter().map(|r| sq(r.svx_mps, r.svy_mps, r.svz_mps)),
-            )
-            .map_or(f64::NAN, f64::sqrt),
-            position_error_rms_m: mean(&mut errors.iter().map(|e| sq(e[0], e[1], e[2])))
+            position_sigma_rms_m: mean(sigma_pos).map_or(f64::NAN, f64::sqrt),
+            velocity_sigma_rms_mps: mean(sigma_vel).map_or(f64::NAN, f64::sqrt),
+            position_error_rms_m: mean(errors.iter().map(|e| sq(e[0], e[1], e[2]))).map(f64::sqrt),
+            velocity_error_rms_mps: mean(errors.iter().map(|e| sq(e[3], e[4], e[5])))
                 .map(f64::sqrt),
-            velocity_error_rms_mps: mean(&mut errors.iter().map(|e| sq(e[3], e[4], e[5])))
-                .map(f64::sqrt),
-            nees_mean: mean(&mut rows.iter().filter_map(|r| r.nees)),
+            nees_mean: mean(rows.iter().filter_map(|r| r.nees)),
         }
     }
+}
+
+/// The mean of `values`; `None` when there are none.
+fn mean(values: impl Iterator<Item = f64>) -> Option<f64> {
+    let (sum, n) = values.fold((0.0, 0usize), |(s, n), x| (s + x, n + 1));
+    (n > 0).then(|| sum / n as f64)
 }
 
 /// Estimate − truth on the six NSSK axes; `None` without a full truth.
