@@ -4,6 +4,7 @@
 mod aero;
 mod architecture;
 mod calibration;
+mod contingency;
 mod cutoff_watch;
 mod default_scenario;
 mod event_window;

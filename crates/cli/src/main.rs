@@ -76,53 +76,7 @@ enum Command {
     },
     /// Process recorded measurements: the report set, with truth columns
     /// and consistency when `--truth` gives the true trajectory.
-    Process {
-        /// Scenario TOML for the filter tuning (default: the default scenario's).
-        #[arg(long)]
-        scenario: Option<PathBuf>,
-        /// Nominal trajectory CSV.
-        #[arg(long)]
-        nominal: PathBuf,
-        /// Stations CSV.
-        #[arg(long)]
-        stations: PathBuf,
-        /// Radar files (CSV or CCSDS TDM), one or more.
-        #[arg(long, required = true, num_args = 1..)]
-        radar: Vec<PathBuf>,
-        /// RINEX 3 navigation file.
-        #[arg(long)]
-        nav: Option<PathBuf>,
-        /// RINEX observation file (C1C, D1C; RINEX 2 or 3, Hatanaka or not).
-        #[arg(long = "gnss-obs")]
-        gnss_obs: Option<PathBuf>,
-        /// Precise orbits and clocks (SP3) for tight mode instead of the
-        /// broadcast ones (`--nav` still needed).
-        #[arg(long)]
-        sp3: Option<PathBuf>,
-        /// Receiver solutions CSV.
-        #[arg(long)]
-        pvt: Option<PathBuf>,
-        /// Epoch of the input files' times, e.g. `2024-03-20T12:00:00 UTC`.
-        #[arg(long)]
-        epoch: Option<String>,
-        /// Only this mode (radar, loose or tight).
-        #[arg(long)]
-        mode: Option<String>,
-        /// Reference state for the first orbit (CCSDS OPM, ITRF or TOD).
-        #[arg(long)]
-        reference: Option<PathBuf>,
-        /// True trajectory: a nominal-style CSV (`# frame:` SSK or ECEF) or
-        /// `t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps` in ECEF.
-        #[arg(long)]
-        truth: Option<PathBuf>,
-        /// Post-flight: also smooth the whole run (RTS) and write the
-        /// smoothed deviations and figure beside the filtered ones.
-        #[arg(long)]
-        smooth: bool,
-        /// Output directory.
-        #[arg(long)]
-        out: PathBuf,
-    },
+    Process(Box<ProcessArgs>),
     /// Many simulated launches of one nominal, in parallel: statistics and
     /// envelope figures; a shard writes mergeable partial statistics.
     Montecarlo {
@@ -260,6 +214,60 @@ enum Command {
     },
 }
 
+/// `ascent process`'s arguments.
+#[derive(clap::Args)]
+struct ProcessArgs {
+    /// Scenario TOML for the filter tuning (default: the default scenario's).
+    #[arg(long)]
+    scenario: Option<PathBuf>,
+    /// Nominal trajectory CSV.
+    #[arg(long)]
+    nominal: PathBuf,
+    /// Stations CSV.
+    #[arg(long)]
+    stations: PathBuf,
+    /// Radar files (CSV or CCSDS TDM), one or more.
+    #[arg(long, required = true, num_args = 1..)]
+    radar: Vec<PathBuf>,
+    /// RINEX 3 navigation file.
+    #[arg(long)]
+    nav: Option<PathBuf>,
+    /// RINEX observation file (C1C, D1C; RINEX 2 or 3, Hatanaka or not).
+    #[arg(long = "gnss-obs")]
+    gnss_obs: Option<PathBuf>,
+    /// Precise orbits and clocks (SP3) for tight mode instead of the
+    /// broadcast ones (`--nav` still needed).
+    #[arg(long)]
+    sp3: Option<PathBuf>,
+    /// Receiver solutions CSV.
+    #[arg(long)]
+    pvt: Option<PathBuf>,
+    /// Epoch of the input files' times, e.g. `2024-03-20T12:00:00 UTC`.
+    #[arg(long)]
+    epoch: Option<String>,
+    /// Only this mode (radar, loose or tight).
+    #[arg(long)]
+    mode: Option<String>,
+    /// Reference state for the first orbit (CCSDS OPM, ITRF or TOD).
+    #[arg(long)]
+    reference: Option<PathBuf>,
+    /// True trajectory: a nominal-style CSV (`# frame:` SSK or ECEF) or
+    /// `t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps` in ECEF.
+    #[arg(long)]
+    truth: Option<PathBuf>,
+    /// Post-flight: also smooth the whole run (RTS) and write the
+    /// smoothed deviations and figure beside the filtered ones.
+    #[arg(long)]
+    smooth: bool,
+    /// T=FILE: a contingency table (nominal CSV) takes over at T s from
+    /// lift-off, the deviation carried across; repeatable.
+    #[arg(long = "swap", value_parser = recorded::parse_swap)]
+    swaps: Vec<(f64, PathBuf)>,
+    /// Output directory.
+    #[arg(long)]
+    out: PathBuf,
+}
+
 /// Parses the `process` arguments that need it and runs the command.
 fn process_command(
     scenario: Option<PathBuf>,
@@ -297,22 +305,24 @@ fn main() -> ExitCode {
             out,
             seed,
         } => recorded::simulate(&scenario, &out, seed, force),
-        Command::Process {
-            scenario,
-            nominal,
-            stations,
-            radar,
-            nav,
-            gnss_obs,
-            sp3,
-            pvt,
-            epoch,
-            mode,
-            reference,
-            truth,
-            smooth,
-            out,
-        } => {
+        Command::Process(args) => {
+            let ProcessArgs {
+                scenario,
+                nominal,
+                stations,
+                radar,
+                nav,
+                gnss_obs,
+                sp3,
+                pvt,
+                epoch,
+                mode,
+                reference,
+                truth,
+                smooth,
+                swaps,
+                out,
+            } = *args;
             let inputs = ascent_track::process::FileInputs {
                 nominal,
                 stations,
@@ -324,6 +334,7 @@ fn main() -> ExitCode {
                 epoch: None,
                 reference,
                 truth,
+                swaps,
             };
             let options = ascent_track::process::ProcessOptions { smooth };
             process_command(scenario, inputs, options, (epoch, mode), out, force)

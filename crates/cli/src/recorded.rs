@@ -115,3 +115,18 @@ pub fn meaningful(set: &ReportSet, out: &Path) -> Result<(), String> {
         out.display()
     ))
 }
+
+/// `--swap T=FILE`: a time of flight, s (finite, ≥ 0), and a table.
+pub fn parse_swap(s: &str) -> Result<(f64, PathBuf), String> {
+    let (t, file) = s
+        .split_once('=')
+        .ok_or_else(|| format!("{s:?} is not T=FILE"))?;
+    let t_s: f64 = t
+        .trim()
+        .parse()
+        .map_err(|_| format!("{t:?} is not a time in seconds"))?;
+    if !(t_s.is_finite() && t_s >= 0.0) || file.is_empty() {
+        return Err(format!("{s:?}: need T ≥ 0 s and a file"));
+    }
+    Ok((t_s, PathBuf::from(file)))
+}

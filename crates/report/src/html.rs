@@ -6,6 +6,7 @@ use crate::{ReportSet, Svgs};
 use ascent_orbit::FirstOrbit;
 use ascent_track::impact::ImpactRow;
 use ascent_track::smoothing::Smoothing;
+use ascent_track::swap::SwapRecord;
 use ascent_track::TrackOutput;
 use std::fmt::Write as _;
 
@@ -199,6 +200,45 @@ figures/impact_{m}.svg and .png.</figcaption></figure>",
     );
 }
 
+/// The contingency tables taken over in flight, when there were any.
+fn swap_section(page: &mut String, m: &str, swaps: &[SwapRecord]) {
+    if swaps.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        page,
+        "<table><caption>Mode {m}: nominal tables swapped in flight (the deviation carried across; \
+reports from each time on are against the new table)</caption>\n<tr><th>t, s</th><th class=l>table</th>\
+<th class=l>taken</th><th>|Δr| of the tables, m</th><th>|Δv|, m/s</th><th>|Δa|, m/s²</th></tr>"
+    );
+    for w in swaps {
+        let taken = if w.applied {
+            "yes".to_string()
+        } else {
+            format!("no: {}", esc(&w.reason))
+        };
+        let _ = writeln!(
+            page,
+            "<tr><td>{:.1}</td><td class=l>{}</td><td class=l>{taken}</td><td>{}</td><td>{}</td><td>{}</td></tr>",
+            w.t_s,
+            esc(&w.table),
+            fmt_opt(w.table_offset_pos_m, 1),
+            fmt_opt(w.table_offset_vel_mps, 2),
+            fmt_opt(w.table_offset_acc_mps2, 3),
+        );
+    }
+    page.push_str("</table>\n");
+}
+
+/// A finite number to `digits` decimals, else a dash.
+fn fmt_opt(x: f64, digits: usize) -> String {
+    if x.is_finite() {
+        format!("{x:.digits$}")
+    } else {
+        "–".into()
+    }
+}
+
 /// The smoothed run beside the filtered one: scores and figure.
 fn smoothing_section(page: &mut String, m: &str, s: &Smoothing, svg: &str) {
     page.push_str(
@@ -282,6 +322,7 @@ log scale, against seconds from lift-off. Files figures/modes.svg and .png.</fig
     for o in &set.outputs {
         let mode = o.mode.as_str();
         mode_section(&mut page, o, svg_of(&svgs.deviation, mode));
+        swap_section(&mut page, mode, &o.swaps);
         if let (Some(smoothing), Some(svg)) = (&o.smoothed, svg_of(&svgs.smoothed, mode)) {
             smoothing_section(&mut page, mode, smoothing, svg);
         }

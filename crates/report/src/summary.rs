@@ -104,6 +104,15 @@ fn mode(out: &TrackOutput) -> Value {
             "t_s": r.t_s, "rule": r.rule.as_str(), "channel": r.channel,
         })).collect::<Vec<_>>(),
         "impact": impact(&out.impacts),
+        "swaps": out.swaps.iter().map(|w| json!({
+            "t_s": w.t_s,
+            "table": w.table,
+            "applied": w.applied,
+            "reason": w.reason,
+            "table_offset_pos_m": num(Some(w.table_offset_pos_m)),
+            "table_offset_vel_mps": num(Some(w.table_offset_vel_mps)),
+            "table_offset_acc_mps2": num(Some(w.table_offset_acc_mps2)),
+        })).collect::<Vec<_>>(),
         "smoothing": out.smoothed.as_ref().map(|s| json!({
             "filtered": scores(&s.filtered),
             "smoothed": scores(&s.smoothed),

@@ -283,6 +283,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
         recoveries: vec![],
         channel_nis: vec![],
         smoothed: None,
+        swaps: Vec::new(),
         timing: Timing {
             process_s: 0.004 * counts.received as f64 / 100.0,
             measurements_per_s: 25_000.0,

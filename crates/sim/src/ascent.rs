@@ -6,6 +6,7 @@
 //! end exactly on every event); the result is written in ECEF.
 
 use crate::atmosphere::air;
+use crate::contingency::Contingency;
 use crate::variation::{Burner, Variation};
 use crate::vehicle::{Stage, Vehicle};
 use ascent_core::earth::{Ellipsoid, WGS84};
@@ -110,6 +111,8 @@ pub struct Ascent {
     pub site: LaunchSite,
     /// Free flight kept after cutoff, s.
     pub coast_s: f64,
+    /// A stage's thrust changed in flight (none on a normal flight).
+    pub contingency: Option<Contingency>,
 }
 
 /// Which stages burn and what the vehicle weighs over one step.
@@ -164,7 +167,7 @@ impl Model<'_> {
         let (start_s, stage) = match burner {
             Burner::Boosters => (0.0, &v.boosters),
             Burner::Core => (0.0, &v.core),
-            Burner::Upper => (v.core.burn_time_s(), &v.upper),
+            Burner::Upper => (self.ascent.burnout_s(Burner::Core), &v.upper),
         };
         self.ascent
             .variation
@@ -241,6 +244,32 @@ impl Ascent {
         fly::fly(self)
     }
 
+    /// When `burner` burns out: its propellant over its flow, a
+    /// contingency's change of flow included (the third stage lights at
+    /// the core's burnout).
+    pub fn burnout_s(&self, burner: Burner) -> f64 {
+        let v = &self.vehicle;
+        let (start_s, stage) = match burner {
+            Burner::Boosters => (0.0, &v.boosters),
+            Burner::Core => (0.0, &v.core),
+            Burner::Upper => (self.burnout_s(Burner::Core), &v.upper),
+        };
+        let end_s = start_s + stage.burn_time_s();
+        self.contingency
+            .map_or(end_s, |c| c.burnout_s(burner, start_s, end_s))
+    }
+
+    /// `burner`'s stage as it burns over a step from `t_s`: thrust and
+    /// flow scaled once a contingency has struck it.
+    fn stage_at(&self, burner: Burner, stage: Stage, t_s: f64) -> Stage {
+        let k = self.contingency.map_or(1.0, |c| c.factor(burner, t_s));
+        Stage {
+            thrust_vac_n: stage.thrust_vac_n * k,
+            thrust_sl_n: stage.thrust_sl_n * k,
+            ..stage
+        }
+    }
+
     /// The site with the guidance's azimuth.
     pub fn launch_site(&self) -> LaunchSite {
         LaunchSite {
@@ -257,7 +286,7 @@ impl Ascent {
             ell: WGS84,
             inertial: LiftoffInertial::new(site.liftoff, &WGS84),
             inertial_from_nssk: c0.transpose(),
-            t1_s: self.vehicle.boosters.burn_time_s(),
+            t1_s: self.burnout_s(Burner::Boosters),
         }
     }
 }

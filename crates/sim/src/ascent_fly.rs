@@ -5,23 +5,41 @@ use super::{Ascent, AscentError, Event, Flight, Model, Phase, State, CUTOFF_BISE
 use crate::variation::Burner;
 use ascent_core::earth::WGS84;
 
-/// Fixed events: (time, name, mass dropped there).
-fn schedule(a: &Ascent) -> Vec<(f64, &'static str, f64)> {
+/// The name of a contingency's event.
+pub const CONTINGENCY_EVENT: &str = "contingency";
+
+/// A fixed event: its time, name, the mass dropped there, and whether the
+/// force jumps there (a drop or a contingency: two nodes at its time).
+type Scheduled = (f64, &'static str, f64, bool);
+
+/// The fixed events, in time order.
+fn schedule(a: &Ascent) -> Vec<Scheduled> {
     let v = &a.vehicle;
+    let drop = |t_s: f64, name: &'static str, kg: f64| (t_s, name, kg, kg > 0.0);
     let mut events = vec![
-        (a.guidance.vertical_s, "pitch-over start", 0.0),
-        (
-            v.boosters.burn_time_s(),
+        drop(a.guidance.vertical_s, "pitch-over start", 0.0),
+        drop(
+            a.burnout_s(Burner::Boosters),
             "strap-on separation",
             v.boosters.dry_kg,
         ),
-        (v.fairing_jettison_s, "fairing jettison", v.fairing_kg),
-        (
-            v.core.burn_time_s(),
+        drop(v.fairing_jettison_s, "fairing jettison", v.fairing_kg),
+        drop(
+            a.burnout_s(Burner::Core),
             "core cutoff and separation",
             v.core.dry_kg,
         ),
     ];
+    // Only while its stage burns does a contingency change the force.
+    if let Some(c) = a.contingency {
+        let start_s = match c.stage {
+            Burner::Upper => a.burnout_s(Burner::Core),
+            Burner::Boosters | Burner::Core => 0.0,
+        };
+        if start_s < c.at_s && c.at_s < a.burnout_s(c.stage) {
+            events.push((c.at_s, CONTINGENCY_EVENT, 0.0, true));
+        }
+    }
     events.sort_by(|x, y| x.0.total_cmp(&y.0));
     events
 }
@@ -29,9 +47,12 @@ fn schedule(a: &Ascent) -> Vec<(f64, &'static str, f64)> {
 /// Stages burning just after `t_s` (before cutoff).
 fn phase_at(a: &Ascent, t_s: f64, cut_off: bool) -> Phase {
     let v = &a.vehicle;
-    let boosters = (t_s < v.boosters.burn_time_s()).then_some((Burner::Boosters, v.boosters));
-    let core = (t_s < v.core.burn_time_s()).then_some((Burner::Core, v.core));
-    let upper = (!cut_off && t_s >= v.core.burn_time_s()).then_some((Burner::Upper, v.upper));
+    let core_out_s = a.burnout_s(Burner::Core);
+    let burning = |b: Burner, stage| (b, a.stage_at(b, stage, t_s));
+    let boosters =
+        (t_s < a.burnout_s(Burner::Boosters)).then(|| burning(Burner::Boosters, v.boosters));
+    let core = (t_s < core_out_s).then(|| burning(Burner::Core, v.core));
+    let upper = (!cut_off && t_s >= core_out_s).then(|| burning(Burner::Upper, v.upper));
     Phase {
         burning: if core.is_some() {
             [boosters, core]
@@ -61,9 +82,8 @@ fn check(a: &Ascent) -> Result<(), AscentError> {
             "thrusts, Isp, propellant, payload and target must be positive".into(),
         ));
     }
-    if !(v.boosters.burn_time_s() < v.core.burn_time_s()
-        && a.guidance.vertical_s < v.boosters.burn_time_s())
-    {
+    let boosters_out_s = a.burnout_s(Burner::Boosters);
+    if !(boosters_out_s < a.burnout_s(Burner::Core) && a.guidance.vertical_s < boosters_out_s) {
         return Err(AscentError::Invalid(
             "need vertical rise < strap-on burnout < core burnout".into(),
         ));
@@ -83,7 +103,8 @@ pub(super) fn fly(a: &Ascent) -> Result<Flight, AscentError> {
     let mut nodes = vec![m.node(t, &x, &phase_at(a, t, false))];
     let mut events = Vec::new();
     let mut pending = schedule(a).into_iter().peekable();
-    let upper_burnout_s = a.vehicle.core.burn_time_s() + a.vehicle.upper.burn_time_s();
+    let upper_burnout_s = a.burnout_s(Burner::Upper);
+    let core_burnout_s = a.burnout_s(Burner::Core);
     let mut cutoff: Option<f64> = None;
     loop {
         let end_s = cutoff.map(|c| c + a.coast_s);
@@ -102,7 +123,7 @@ pub(super) fn fly(a: &Ascent) -> Result<Flight, AscentError> {
         let phase = phase_at(a, t, cutoff.is_some());
         let mut next = m.rk4(t, &x, h, &phase);
         let mut h_taken = h;
-        let burning_upper = cutoff.is_none() && t >= a.vehicle.core.burn_time_s();
+        let burning_upper = cutoff.is_none() && t >= core_burnout_s;
         let cut_now = burning_upper && m.semi_major_axis_m(&next) >= a.cutoff_semi_major_axis_m;
         if cut_now {
             h_taken = cutoff_within(&m, t, &x, h, &phase, a.cutoff_semi_major_axis_m);
@@ -129,13 +150,13 @@ pub(super) fn fly(a: &Ascent) -> Result<Flight, AscentError> {
             });
         }
         if pending.peek().is_some_and(|e| e.0 <= t) {
-            if let Some((_, name, drop_kg)) = pending.next() {
+            if let Some((_, name, drop_kg, force_jumps)) = pending.next() {
                 x.2 -= drop_kg;
                 events.push(Event {
                     name: name.into(),
                     t_s: t,
                 });
-                if drop_kg > 0.0 {
+                if force_jumps {
                     nodes.push(m.node(t, &x, &phase_at(a, t, cutoff.is_some())));
                 }
             }

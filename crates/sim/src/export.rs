@@ -51,6 +51,10 @@ pub enum ExportError {
     Reference(#[from] ascent_core::nominal::OutsideNominal),
 }
 
+/// The contingency table `simulate` writes beside [`FILES`] when the
+/// scenario has a `[contingency]`.
+pub const CONTINGENCY_FILE: &str = "nominal_contingency.csv";
+
 /// Writes a simulated launch into `dir`; returns the paths written.
 pub fn write_simulation(
     prepared: &Prepared,
@@ -98,6 +102,11 @@ pub fn write_simulation(
         std::fs::write(&path, text).map_err(io(&path))?;
         written.push(path);
     }
+    if let Some(table) = &prepared.contingency_nominal {
+        let path = dir.join(CONTINGENCY_FILE);
+        std::fs::write(&path, table.to_csv()).map_err(io(&path))?;
+        written.push(path);
+    }
     Ok(written)
 }
 
@@ -138,10 +147,10 @@ fn observations(measurements: &[Measurement], source: &dyn SatelliteSource) -> S
     write_obs("ASCENT-SIM", &epochs, &channels)
 }
 
-/// The true state at the nominal's end (the orbit epoch) as an OPM: the
-/// reference a later orbit determination would give.
+/// The true state at the end of the table the flight follows (the orbit
+/// epoch) as an OPM: the reference a later orbit determination would give.
 fn reference_opm(prepared: &Prepared, launch: &Launch) -> Result<String, ExportError> {
-    let end_s = prepared.nominal.span_s().1;
+    let end_s = prepared.flown_nominal().span_s().1;
     let truth = launch.truth.state_at_s(end_s)?;
     let epoch = prepared.nominal.liftoff() + hifitime::Duration::from_seconds(end_s);
     Ok(ascent_orbit::opm::write_opm(

@@ -69,6 +69,9 @@ pub struct Prepared {
     pub nominal: Nominal,
     /// The nominal's events.
     pub events: Vec<Event>,
+    /// With a `[contingency]`: the nominal flight with it, the table an
+    /// operator swaps in (`ascent process --swap`).
+    pub contingency_nominal: Option<Nominal>,
     /// True and broadcast GNSS orbits.
     pub gnss: GnssTruth,
     /// The true orbits tabulated over the flight (for speed; µm-exact).
@@ -116,6 +119,7 @@ pub fn targeted_ascent(scenario: &Scenario) -> Result<Ascent, LaunchError> {
         cutoff_semi_major_axis_m: scenario.target.semi_major_axis_m(),
         site,
         coast_s: scenario.coast_s,
+        contingency: None,
     };
     Ok(target(&base, &scenario.target)?)
 }
@@ -126,8 +130,21 @@ impl Prepared {
         let ascent = targeted_ascent(scenario)?;
         let flight = ascent.fly()?;
         let nominal = flight.to_nominal(ascent.launch_site())?;
+        let contingency_nominal = match scenario.contingency {
+            Some(c) => {
+                let struck = Ascent {
+                    contingency: Some(c),
+                    ..ascent
+                };
+                Some(struck.fly()?.to_nominal(struck.launch_site())?)
+            }
+            None => None,
+        };
         let gnss = GnssTruth::load(&scenario.gnss_data)?;
-        let (first_s, last_s) = nominal.span_s();
+        let (first_s, mut last_s) = nominal.span_s();
+        if let Some(table) = &contingency_nominal {
+            last_s = last_s.max(table.span_s().1);
+        }
         let at = |t_s: f64| nominal.liftoff() + hifitime::Duration::from_seconds(t_s);
         let (start, end) = (
             at(first_s - SKY_TABLE_MARGIN_S),
@@ -161,6 +178,7 @@ impl Prepared {
             ascent,
             nominal,
             events: flight.events,
+            contingency_nominal,
             gnss,
             truth_sats,
             broadcast_sats,
@@ -177,6 +195,7 @@ impl Prepared {
         let mut draws = 0;
         loop {
             let mut ascent = dispersion.apply(&self.ascent, rng);
+            ascent.contingency = self.scenario.contingency;
             // The truth flies on past the nominal's end, whenever its cutoff
             // came (a flight-to-flight third stage may cut off a minute or
             // more early).
@@ -222,9 +241,10 @@ impl Prepared {
             .filter(|e| e.name.contains("separation"))
             .map(|e| e.t_s)
             .collect();
-        // Sensors are simulated over the nominal's span: the truth flies on
-        // only so that it can be compared at the nominal's end.
-        let end_s = self.nominal.span_s().1;
+        // Sensors are simulated over the span of the table the flight
+        // follows: the truth flies on only so that it can be compared at
+        // that table's end.
+        let end_s = self.flown_nominal().span_s().1;
         let sky = Constellation {
             truth: self.truth_sats.as_ref(),
             broadcast: &self.gnss.broadcast,
@@ -246,6 +266,12 @@ impl Prepared {
             events: flight.events,
             measurements,
         })
+    }
+
+    /// The table the flights follow: the contingency's when the scenario
+    /// has one, else the nominal.
+    pub fn flown_nominal(&self) -> &Nominal {
+        self.contingency_nominal.as_ref().unwrap_or(&self.nominal)
     }
 
     /// Tracks a launch in one mode.

@@ -50,6 +50,7 @@
 pub mod ascent;
 /// The standard atmosphere, now in `ascent_core` (the filter uses it too).
 pub use ascent_core::atmosphere;
+pub mod contingency;
 pub mod dispersion;
 pub mod exact_sum;
 pub mod export;

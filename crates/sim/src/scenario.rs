@@ -5,6 +5,7 @@
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
 use crate::ascent::Guidance;
+use crate::contingency::Contingency;
 use crate::dispersion::Dispersion;
 use crate::sensors::gnss::GnssSimConfig;
 use crate::sensors::radar::{Dropout, RadarSimConfig, TimeTagFault};
@@ -62,6 +63,10 @@ pub struct Scenario {
     /// Dispersions of the real flight.
     #[serde(default)]
     pub dispersion: Dispersion,
+    /// A stage's thrust changed in flight, on every launch's truth (none
+    /// by default; `[contingency]` with `at_s`, `stage`, `thrust_rel`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub contingency: Option<Contingency>,
     /// Tracking stations.
     pub stations: Vec<Station>,
     /// Radar simulation: faults, dropouts.
@@ -127,6 +132,7 @@ impl Default for Scenario {
             },
             coast_s: 30.0,
             dispersion: Dispersion::default(),
+            contingency: None,
             stations: default_stations(),
             radar: default_radar_faults(),
             gnss: GnssSimConfig::default(),
@@ -194,6 +200,9 @@ impl Scenario {
         if !self.dispersion.is_valid() {
             return Err(ScenarioValueError::Dispersion);
         }
+        if let Some(c) = &self.contingency {
+            c.validate().map_err(ScenarioValueError::Contingency)?;
+        }
         if !(self.coast_s.is_finite() && self.coast_s > 0.0) {
             return Err(ScenarioValueError::Coast(self.coast_s));
         }
@@ -241,6 +250,9 @@ pub enum ScenarioValueError {
     /// A GNSS simulation setting.
     #[error("gnss: {0}")]
     Gnss(SensorConfigError),
+    /// The contingency's values.
+    #[error(transparent)]
+    Contingency(crate::contingency::ContingencyError),
 }
 
 #[cfg(test)]

@@ -9,10 +9,12 @@
 //! over it (the mass flow follows the throttle, so the stage still burns
 //! out at its nominal time); the steering over the planned flight.
 
+use serde::{Deserialize, Serialize};
 use std::f64::consts::TAU;
 
 /// Which stage burns.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+#[serde(rename_all = "lowercase")]
 pub enum Burner {
     /// The strap-on boosters (first stage).
     Boosters,

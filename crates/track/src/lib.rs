@@ -70,6 +70,7 @@ pub mod setup;
 pub mod smoothing;
 pub mod stage1;
 pub mod stream;
+pub mod swap;
 pub mod tracker;
 pub mod truth_csv;
 pub mod tuning;
@@ -110,4 +111,7 @@ pub enum TrackError {
     /// The run asked for the nominal outside its table.
     #[error(transparent)]
     Outside(#[from] ascent_core::nominal::OutsideNominal),
+    /// A contingency table that cannot take over.
+    #[error(transparent)]
+    Swap(#[from] swap::SwapError),
 }

@@ -66,6 +66,9 @@ pub struct TrackOutput {
     /// ([`crate::Setup::with_smoothing`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub smoothed: Option<crate::smoothing::Smoothing>,
+    /// Contingency tables taken over in flight (or refused), in order.
+    #[serde(default)]
+    pub swaps: Vec<crate::swap::SwapRecord>,
     /// Processing cost.
     pub timing: Timing,
 }

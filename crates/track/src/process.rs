@@ -5,6 +5,7 @@ use crate::files::{load_obs, load_pvt, load_radar, FileError, Loaded};
 use crate::output::TrackOutput;
 use crate::run::{merge_by_time, track};
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
+use crate::swap::NominalSwap;
 use ascent_core::nominal::Nominal;
 use ascent_gnss::Broadcast;
 use ascent_gnss::Sp3Source;
@@ -40,6 +41,9 @@ pub struct FileInputs {
     /// The true trajectory ([`crate::truth_csv`]): errors, error/σ and NEES
     /// in every report.
     pub truth: Option<PathBuf>,
+    /// Contingency tables (nominal CSVs) taking over at their times, s from
+    /// lift-off ([`crate::swap`]).
+    pub swaps: Vec<(f64, PathBuf)>,
 }
 
 impl FileInputs {
@@ -57,6 +61,7 @@ impl FileInputs {
             .into_iter()
             .chain(self.radar.iter().map(PathBuf::as_path))
             .chain(one.into_iter().flatten().map(PathBuf::as_path))
+            .chain(self.swaps.iter().map(|(_, p)| p.as_path()))
             .collect()
     }
 }
@@ -214,6 +219,22 @@ pub fn process_files_with(
     )?;
     let stations: Vec<Station> =
         read_stations_csv(&read(&inputs.stations)?, &name(&inputs.stations))?;
+    let tables = inputs
+        .swaps
+        .iter()
+        .map(|(t_s, path)| {
+            let table = Nominal::from_csv(&read(path)?, &name(path), inputs.epoch)?;
+            Ok((*t_s, name(path), table))
+        })
+        .collect::<Result<Vec<_>, ProcessError>>()?;
+    let swaps: Vec<NominalSwap<'_>> = tables
+        .iter()
+        .map(|(t_s, name, nominal)| NominalSwap {
+            t_s: *t_s,
+            nominal,
+            name,
+        })
+        .collect();
     let mut notes = Vec::new();
     let mut sources = Vec::new();
     let mut take = |loaded: Loaded| {
@@ -275,6 +296,7 @@ pub fn process_files_with(
         keep_records: true,
         smooth: options.smooth,
         impact_points: true,
+        swaps: &swaps,
     };
     let mut outputs = Vec::new();
     for &mode in modes {

@@ -57,6 +57,8 @@ pub struct Setup<'a> {
     /// The instantaneous impact point at each report (range safety; 13
     /// ballistic propagations a report, off in counts-only batch runs).
     pub impact_points: bool,
+    /// Contingency tables to take over in flight ([`crate::swap`]).
+    pub swaps: &'a [crate::swap::NominalSwap<'a>],
 }
 
 impl<'a> Setup<'a> {
@@ -75,6 +77,7 @@ impl<'a> Setup<'a> {
             keep_records: true,
             smooth: false,
             impact_points: true,
+            swaps: &[],
         }
     }
 
@@ -102,6 +105,11 @@ impl<'a> Setup<'a> {
             impact_points: false,
             ..self
         }
+    }
+
+    /// With contingency tables taking over at their times.
+    pub fn with_swaps(self, swaps: &'a [crate::swap::NominalSwap<'a>]) -> Self {
+        Self { swaps, ..self }
     }
 
     /// With the RTS smoother over the whole run (post-flight): the output

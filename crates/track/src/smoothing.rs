@@ -8,6 +8,7 @@
 
 use crate::records::DeviationRow;
 use crate::report::deviation_row_of;
+use crate::swap::TablesInForce;
 use crate::TrackError;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{History, Smoother};
@@ -83,15 +84,17 @@ pub fn error_of(r: &DeviationRow) -> Option<[f64; 6]> {
 
 /// Smooths `history` and reads it out at the times of `reports`: at each,
 /// the last smoothed step at that epoch (the filter was predicted there to
-/// report, so the step exists). A report time with no step is left out.
+/// report, so the step exists), against the table in force then. A report
+/// time with no step is left out.
 pub fn smooth<const N: usize>(
     history: History<N>,
     reports: &[DeviationRow],
-    nominal: &Nominal,
+    tables: &TablesInForce<'_>,
     truth: Option<&Nominal>,
 ) -> Result<Smoothing, TrackError> {
     let steps = Smoother::new(history).smooth()?;
-    let epoch_of = |t_s: f64| -> Epoch { nominal.liftoff() + Duration::from_seconds(t_s) };
+    let liftoff = tables.at(f64::NEG_INFINITY).liftoff();
+    let epoch_of = |t_s: f64| -> Epoch { liftoff + Duration::from_seconds(t_s) };
     let mut deviations = Vec::with_capacity(reports.len());
     let mut filtered = Vec::with_capacity(reports.len());
     let mut j = 0;
@@ -105,6 +108,7 @@ pub fn smooth<const N: usize>(
         };
         let x = step.x.fixed_rows::<6>(0).into_owned();
         let p = step.p.fixed_view::<6, 6>(0, 0).into_owned();
+        let nominal = tables.at(report.t_s);
         deviations.push(deviation_row_of(&x, &p, nominal, truth, report.t_s)?);
         filtered.push(*report);
     }

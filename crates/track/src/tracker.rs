@@ -13,6 +13,7 @@ use crate::records::{
 use crate::report::{cutoff_and_orbit, deviation_row, trajectory_row};
 use crate::setup::Setup;
 use crate::stage1::{check_order, check_values, Stage1Reject};
+use crate::swap::{check_swap, table_offset, NominalSwap, SwapError, SwapRecord, TablesInForce};
 use crate::tuning::Tuning;
 use crate::TrackError;
 use ascent_fusion::{Context, Disposition, Filter, StateLayout};
@@ -49,6 +50,10 @@ pub struct Tracker<'a, const N: usize> {
     scored: ScoredReports,
     nis: (f64, usize),
     busy_s: f64,
+    /// Swaps still to come, in time order.
+    pending_swaps: Vec<NominalSwap<'a>>,
+    swaps: Vec<SwapRecord>,
+    tables: TablesInForce<'a>,
 }
 
 impl<'a, const N: usize> Tracker<'a, N> {
@@ -76,7 +81,13 @@ impl<'a, const N: usize> Tracker<'a, N> {
             scored: ScoredReports::default(),
             nis: (0.0, 0),
             busy_s: 0.0,
+            pending_swaps: Vec::new(),
+            swaps: Vec::new(),
+            tables: TablesInForce::new(setup.nominal),
         };
+        for swap in setup.swaps {
+            tracker.schedule_swap(*swap)?;
+        }
         if setup.smooth {
             let reports = setup.nominal.span_s().1 / setup.config.report_interval_s;
             let steps = HISTORY_STEPS_PER_REPORT.saturating_mul(reports as usize);
@@ -147,7 +158,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         let outcome = match self.stage1(m) {
             Err(rej) => Outcome::refused(rej.code, rej.detail),
             Ok(key) => {
-                self.report_until(self.setup.nominal.t_s(m.epoch), false);
+                self.advance_to(self.setup.nominal.t_s(m.epoch), false);
                 self.stage2(m, key)
             }
         };
@@ -257,6 +268,105 @@ impl<'a, const N: usize> Tracker<'a, N> {
         }
     }
 
+    /// Schedules a table to take over at `swap.t_s` (a stream's
+    /// `swap_nominal` record; `Setup::swaps` are scheduled at the start).
+    /// Refused when the filter is past that time or the tables do not fit
+    /// ([`check_swap`]).
+    pub fn schedule_swap(&mut self, swap: NominalSwap<'a>) -> Result<(), SwapError> {
+        let at = self.pending_swaps.partition_point(|s| s.t_s <= swap.t_s);
+        let current = at
+            .checked_sub(1)
+            .and_then(|i| self.pending_swaps.get(i))
+            .map_or(self.setup.nominal, |s| s.nominal);
+        check_swap(current, &swap)?;
+        let filter_t_s = self.setup.nominal.t_s(self.filter.epoch());
+        if swap.t_s < filter_t_s {
+            return Err(SwapError::Late {
+                table: swap.name.to_string(),
+                t_s: swap.t_s,
+                filter_t_s,
+            });
+        }
+        self.pending_swaps.insert(at, swap);
+        Ok(())
+    }
+
+    /// The swaps taken (or refused at their time) so far.
+    pub fn swaps(&self) -> &[SwapRecord] {
+        &self.swaps
+    }
+
+    /// Moves the run on to `t_s`: the reports before each swap due by
+    /// then, the swap, and the reports after it.
+    fn advance_to(&mut self, t_s: f64, inclusive: bool) {
+        while let Some(swap) = self.pending_swaps.first().copied() {
+            if swap.t_s > t_s.min(self.setup.nominal.span_s().1) {
+                break;
+            }
+            self.pending_swaps.remove(0);
+            self.report_until(swap.t_s, false);
+            let record = self.swap_now(&swap);
+            self.swaps.push(record);
+        }
+        self.report_until(t_s, inclusive);
+    }
+
+    /// Swaps scheduled after the end of the table the run ended on.
+    fn drop_swaps_past_the_end(&mut self) {
+        let end_s = self.setup.nominal.span_s().1;
+        for swap in std::mem::take(&mut self.pending_swaps) {
+            let mut record = refused_swap(&swap, "after the end of the table in force".into());
+            record.reason = format!("{} ({end_s:.3} s)", record.reason);
+            self.swaps.push(record);
+        }
+    }
+
+    /// Takes `swap` now: the filter predicted to its time, the deviation
+    /// carried to the new table ([`crate::swap`]), the schedule rebuilt.
+    fn swap_now(&mut self, swap: &NominalSwap<'a>) -> SwapRecord {
+        let old = self.setup.nominal;
+        let t_s = swap.t_s;
+        let epoch = old.liftoff() + Duration::from_seconds(t_s);
+        if epoch > self.filter.epoch() {
+            self.tuning.apply(&mut self.filter, old, t_s);
+            let predicted = match self.tuning.dynamics(old, t_s) {
+                Some(dynamics) => self.filter.predict_to_with(epoch, &dynamics),
+                None => self.filter.predict_to(epoch),
+            };
+            if let Err(e) = predicted {
+                return refused_swap(swap, e.to_string());
+            }
+        }
+        let offset = match table_offset(old, swap.nominal, t_s) {
+            Ok(offset) => offset,
+            Err(e) => return refused_swap(swap, e.to_string()),
+        };
+        if let Err(e) = self.filter.swap_nominal(old, swap.nominal) {
+            return refused_swap(swap, e.to_string());
+        }
+        if let Some(acc) = self.layout.acc() {
+            let da = offset[2];
+            let mut p = *self.filter.covariance();
+            let mut block = p.fixed_view_mut::<3, 3>(acc, acc);
+            block += da * da.transpose();
+            // Widening a positive definite P by a rank-one term keeps it so.
+            let _ = self.filter.widen(p);
+        }
+        self.tuning = self.tuning.swapped(swap.nominal, t_s);
+        self.setup.nominal = swap.nominal;
+        self.window = FlightWindow::of_nominal(swap.nominal);
+        self.tables.push(t_s, swap.nominal);
+        SwapRecord {
+            t_s,
+            table: swap.name.to_string(),
+            applied: true,
+            reason: String::new(),
+            table_offset_pos_m: offset[0].norm(),
+            table_offset_vel_mps: offset[1].norm(),
+            table_offset_acc_mps2: offset[2].norm(),
+        }
+    }
+
     /// Emits the reports at every interval up to `t_s` (inclusive when
     /// `inclusive`), predicting the filter to each.
     fn report_until(&mut self, t_s: f64, inclusive: bool) {
@@ -338,8 +448,16 @@ impl<'a, const N: usize> Tracker<'a, N> {
     /// state there and the first orbit.
     pub fn finish(mut self) -> Result<TrackOutput, TrackError> {
         let started = Instant::now();
+        // A swap may move the end: on to the end of the table in force.
+        loop {
+            let end_s = self.setup.nominal.span_s().1;
+            self.advance_to(end_s, true);
+            if self.setup.nominal.span_s().1 == end_s {
+                break;
+            }
+        }
+        self.drop_swaps_past_the_end();
         let (_, end_s) = self.setup.nominal.span_s();
-        self.report_until(end_s, true);
         let end = self.setup.nominal.liftoff() + Duration::from_seconds(end_s);
         if self.filter.epoch() < end {
             self.tuning
@@ -360,7 +478,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             Some(history) => Some(crate::smoothing::smooth(
                 history,
                 &self.deviations,
-                self.setup.nominal,
+                &self.tables,
                 self.setup.truth,
             )?),
             None => None,
@@ -400,6 +518,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             },
             recoveries,
             smoothed,
+            swaps: self.swaps,
             timing: Timing {
                 process_s: self.busy_s,
                 measurements_per_s: self.counts.received as f64 / self.busy_s.max(1e-9),
@@ -458,5 +577,18 @@ impl ScoredReports {
 
     fn axis_mean(&self) -> Option<[f64; 6]> {
         (self.count > 0).then(|| self.z2.map(|s| s / self.count as f64))
+    }
+}
+
+/// A swap that could not be taken: the table in force stays.
+fn refused_swap(swap: &NominalSwap<'_>, reason: String) -> SwapRecord {
+    SwapRecord {
+        t_s: swap.t_s,
+        table: swap.name.to_string(),
+        applied: false,
+        reason,
+        table_offset_pos_m: f64::NAN,
+        table_offset_vel_mps: f64::NAN,
+        table_offset_acc_mps2: f64::NAN,
     }
 }

@@ -135,6 +135,17 @@ impl Tuning {
         }
     }
 
+    /// The schedule of a table swapped in at `t_s`
+    /// ([`crate::swap`]): its events up to then count as passed (the swap
+    /// says the vehicle is on this table now) and its cutoff watch starts
+    /// afresh; the coast's drag level carries over.
+    pub fn swapped(&self, nominal: &Nominal, t_s: f64) -> Self {
+        let mut next = Self::new(&self.config, nominal);
+        next.next_event = next.events.iter().take_while(|e| e.t_s <= t_s).count();
+        next.coast_drag_mps2 = self.coast_drag_mps2;
+        next
+    }
+
     /// Whether event `i` is the nominal's cutoff taken exactly at its time.
     fn exact(&self, i: usize) -> bool {
         i + 1 == self.events.len() && self.cutoff.is_some_and(|c| c.exact())

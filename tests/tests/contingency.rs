@@ -1,0 +1,176 @@
+//! A contingency in flight (the third stage loses a fifth of its thrust
+//! at 400 s) and the operator's swap to the contingency table
+//! (`Setup::with_swaps`, `ascent process --swap`).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_sim::contingency::Contingency;
+use ascent_sim::launch::{Launch, Prepared};
+use ascent_sim::scenario::Scenario;
+use ascent_sim::variation::Burner;
+use ascent_track::forces::specific_force_ssk;
+use ascent_track::swap::{NominalSwap, SwapError};
+use ascent_track::{track, Mode, TrackError, TrackOutput};
+use std::sync::OnceLock;
+
+const AT_S: f64 = 400.0;
+const THRUST_REL: f64 = -0.2;
+/// The swap, 49.5 s after the event: the tables are kilometres apart,
+/// and no measurement shares its time (they come on whole seconds), so
+/// the report there shows the state carried, before any update.
+const SWAP_S: f64 = 449.5;
+/// Reports this often, s, so that one falls on the swap.
+const REPORT_S: f64 = 0.5;
+/// The tables' free flight after cutoff, s (the scenario's `coast_s`).
+const COAST_S: f64 = 30.0;
+
+fn prepared() -> &'static (Prepared, Launch) {
+    static CELL: OnceLock<(Prepared, Launch)> = OnceLock::new();
+    CELL.get_or_init(|| {
+        let scenario = Scenario {
+            filter: ascent_track::TrackConfig {
+                report_interval_s: REPORT_S,
+                ..Default::default()
+            },
+            contingency: Some(Contingency {
+                at_s: AT_S,
+                stage: Burner::Upper,
+                thrust_rel: THRUST_REL,
+            }),
+            ..Scenario::default()
+        };
+        let prepared = Prepared::new(&scenario).unwrap();
+        let launch = prepared.simulate(3).unwrap();
+        (prepared, launch)
+    })
+}
+
+fn run(mode: Mode, swap_s: Option<f64>) -> Result<TrackOutput, TrackError> {
+    let (p, launch) = prepared();
+    let table = p.contingency_nominal.as_ref().unwrap();
+    let swaps: Vec<NominalSwap> = swap_s
+        .map(|t_s| NominalSwap {
+            t_s,
+            nominal: table,
+            name: "contingency",
+        })
+        .into_iter()
+        .collect();
+    let setup = p.setup(Some(&launch.truth), true).with_swaps(&swaps);
+    track(mode, setup, &launch.measurements)
+}
+
+/// The contingency table is the nominal flight up to the event; there the
+/// specific force drops by the thrust's factor (same mass, no air at
+/// 400 s), and the rest of the burn stretches by 1/0.8, as the rocket
+/// equation says for the same Δv from the same propellant (gravity losses
+/// of a nearly horizontal burn are second order).
+#[test]
+fn the_contingency_table_follows_the_rocket_equation() {
+    let (p, _) = prepared();
+    let (nominal, table) = (&p.nominal, p.contingency_nominal.as_ref().unwrap());
+    let before = AT_S - 10.0;
+    let (r0, r1) = (
+        nominal.state_ssk(before).unwrap().0,
+        table.state_ssk(before).unwrap().0,
+    );
+    assert!((r0 - r1).norm() < 1e-6, "{}", (r0 - r1).norm());
+    let f_before = specific_force_ssk(table, AT_S - 1e-3).unwrap().norm();
+    let f_after = specific_force_ssk(table, AT_S).unwrap().norm();
+    let ratio = f_after / f_before;
+    assert!((ratio - (1.0 + THRUST_REL)).abs() < 1e-3, "{ratio}");
+    let cutoff = |n: &ascent_sim::ascent_core::nominal::Nominal| n.span_s().1 - COAST_S;
+    let expected_s = AT_S + (cutoff(nominal) - AT_S) / (1.0 + THRUST_REL);
+    let got_s = cutoff(table);
+    assert!(
+        (got_s - expected_s).abs() < 0.01 * (expected_s - AT_S),
+        "cutoff {got_s:.2} s, rocket equation {expected_s:.2} s"
+    );
+}
+
+/// The swap carries the estimate: at the swap time the reported deviation
+/// moves by exactly the tables' offset (the absolute state stays), and
+/// from then on the run follows the table the vehicle flies: every
+/// measurement up to its end is taken, and the first orbit comes out
+/// closer to the truth than without the swap.
+#[test]
+fn a_swap_carries_the_estimate_and_follows_the_contingency() {
+    for mode in [Mode::Radar, Mode::Loose] {
+        let plain = run(mode, None).unwrap();
+        let swapped = run(mode, Some(SWAP_S)).unwrap();
+        let at = |o: &TrackOutput| *o.deviations.iter().find(|r| r.t_s == SWAP_S).unwrap();
+        let (a, b) = (at(&plain), at(&swapped));
+        let moved =
+            ((b.dx_m - a.dx_m).powi(2) + (b.dy_m - a.dy_m).powi(2) + (b.dz_m - a.dz_m).powi(2))
+                .sqrt();
+        let record = &swapped.swaps[0];
+        assert!(record.applied, "{record:?}");
+        assert!(record.table_offset_pos_m > 1e3, "{record:?}");
+        assert!(
+            (moved - record.table_offset_pos_m).abs() < 1e-3,
+            "{mode}: moved {moved} m, tables {} m apart",
+            record.table_offset_pos_m
+        );
+        let outside = |o: &TrackOutput| {
+            o.measurements
+                .iter()
+                .filter(|m| m.reason == "outside_window")
+                .count()
+        };
+        assert_eq!(outside(&swapped), 0, "{mode}");
+        assert!(outside(&plain) > 0, "{mode}");
+        let orbit_error = |o: &TrackOutput| {
+            let e = o.orbit.as_ref().unwrap().error.unwrap();
+            e.hmin_km.abs().max(e.hmax_km.abs())
+        };
+        let (e0, e1) = (orbit_error(&plain), orbit_error(&swapped));
+        assert!(e1 < 0.5 * e0, "{mode}: orbit error {e0:.3} → {e1:.3} km");
+        let nees = swapped.consistency.nees_mean.unwrap();
+        assert!(nees < 12.0, "{mode}: NEES {nees:.2}");
+        let nees0 = plain.consistency.nees_mean.unwrap();
+        eprintln!(
+            "{mode}: orbit error {e0:.3} → {e1:.3} km with the swap, NEES {nees0:.2} → {nees:.2}"
+        );
+    }
+}
+
+/// A table of another launch frame, or a swap time outside the tables,
+/// is refused before the run, by name.
+#[test]
+fn a_swap_that_cannot_fit_is_refused() {
+    let (p, launch) = prepared();
+    let other = Prepared::new(&Scenario {
+        liftoff: "2020-06-25T07:00:00 UTC".into(),
+        ..Scenario::default()
+    })
+    .unwrap();
+    for (t_s, table, want) in [
+        (SWAP_S, &other.nominal, "launch site"),
+        (
+            1e5,
+            p.contingency_nominal.as_ref().unwrap(),
+            "outside the span",
+        ),
+    ] {
+        let swaps = [NominalSwap {
+            t_s,
+            nominal: table,
+            name: "B.csv",
+        }];
+        let setup = p.setup(None, true).with_swaps(&swaps);
+        let e = track(Mode::Radar, setup, &launch.measurements).unwrap_err();
+        assert!(matches!(e, TrackError::Swap(_)), "{e}");
+        let text = e.to_string();
+        assert!(text.contains("B.csv") && text.contains(want), "{text}");
+    }
+    assert!(matches!(
+        ascent_track::swap::check_swap(
+            &p.nominal,
+            &NominalSwap {
+                t_s: f64::NAN,
+                nominal: &p.nominal,
+                name: "x"
+            }
+        ),
+        Err(SwapError::NotFinite { .. })
+    ));
+}
