@@ -174,3 +174,56 @@ fn a_swap_that_cannot_fit_is_refused() {
         Err(SwapError::NotFinite { .. })
     ));
 }
+
+/// The stream's `swap_nominal` line does what `--swap` does: the same
+/// swap record and the same last report as the batch run; a table the
+/// session was not given, or a time already passed, is an error record.
+#[test]
+fn a_stream_swap_line_matches_the_batch_swap() {
+    use ascent_track::stream::StreamSession;
+    let (p, launch) = prepared();
+    let table = p.contingency_nominal.clone().unwrap();
+    let tables = vec![("engine-out".to_string(), table)];
+    let setup = p.setup(Some(&launch.truth), true);
+    let mut session = StreamSession::new(Mode::Loose, setup, 2.0, REPORT_S)
+        .unwrap()
+        .with_tables(&tables);
+    let text = ascent_track::export::stream_ndjson(&launch.measurements, p.nominal.liftoff());
+    let mut records = Vec::new();
+    let mut swap_sent = false;
+    for (i, line) in text.lines().enumerate() {
+        records.extend(session.line(line, i + 1));
+        if !swap_sent && line.contains("\"t_s\":300") {
+            let swap = format!(r#"{{"kind":"swap_nominal","t_s":{SWAP_S},"table":"engine-out"}}"#);
+            records.extend(session.line(&swap, 100_000));
+            records.extend(session.line(
+                r#"{"kind":"swap_nominal","t_s":500,"table":"abort"}"#,
+                100_001,
+            ));
+            records.extend(session.line(
+                r#"{"kind":"swap_nominal","t_s":100,"table":"engine-out"}"#,
+                100_002,
+            ));
+            swap_sent = true;
+        }
+    }
+    records.extend(session.finish().unwrap());
+    let of_type = |t: &'static str| records.iter().filter(move |r| r["type"] == t);
+    assert_eq!(of_type("swap_scheduled").count(), 1);
+    let errors: Vec<String> = of_type("error")
+        .filter(|r| r["line"].as_u64() > Some(99_999))
+        .map(|r| r["reason"].to_string())
+        .collect();
+    assert_eq!(errors.len(), 2, "{errors:?}");
+    assert!(errors[0].contains("no table \\\"abort\\\""), "{errors:?}");
+    assert!(errors[1].contains("already at"), "{errors:?}");
+    let swaps: Vec<_> = of_type("swap").collect();
+    let batch = run(Mode::Loose, Some(SWAP_S)).unwrap();
+    assert_eq!(swaps.len(), 1);
+    let offset = swaps[0]["table_offset_pos_m"].as_f64().unwrap();
+    assert!((offset - batch.swaps[0].table_offset_pos_m).abs() < 1e-9);
+    let last = of_type("report").next_back().unwrap();
+    let end = batch.deviations.last().unwrap();
+    assert_eq!(last["t_s"].as_f64(), Some(end.t_s));
+    assert!((last["dy_m"].as_f64().unwrap() - end.dy_m).abs() < 1e-6);
+}

@@ -151,6 +151,11 @@ enum Command {
         /// come back after the last one left.
         #[arg(long, default_value_t = 10.0)]
         reconnect_s: f64,
+        /// NAME=FILE: a contingency table (nominal CSV) that a
+        /// `{"kind":"swap_nominal","t_s":..,"table":"NAME"}` line may swap
+        /// in; repeatable.
+        #[arg(long = "table", value_parser = stream::parse_table)]
+        tables: Vec<(String, PathBuf)>,
     },
     /// Merge shard outputs (their accumulators.json, or a sweep's
     /// sweep_accumulators.json) into the statistics a single run gives.
@@ -387,6 +392,7 @@ fn main() -> ExitCode {
             every,
             mode,
             reconnect_s,
+            tables,
         } => mode
             .parse::<ascent_track::Mode>()
             .map_err(|e| format!("--mode: {e}"))
@@ -397,6 +403,7 @@ fn main() -> ExitCode {
                     every_s: every,
                     mode,
                     reconnect_s,
+                    tables: &tables,
                 })
             }),
         Command::Calibrate {

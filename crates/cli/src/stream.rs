@@ -7,13 +7,14 @@
 //! dispositions and the summary is written.
 
 use ascent_sim::launch::Prepared;
+use ascent_track::ascent_core::nominal::Nominal;
 use ascent_track::setup::Setup;
 use ascent_track::stream::{StreamSession, DEFAULT_WINDOW_S};
 use ascent_track::Mode;
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, ErrorKind, Write};
 use std::net::TcpListener;
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
 use std::sync::{mpsc, Arc};
 use std::time::{Duration, Instant};
@@ -46,6 +47,32 @@ pub struct StreamArgs<'a> {
     /// How long, s, the session waits for a client to come back after the
     /// last one left.
     pub reconnect_s: f64,
+    /// Contingency tables by name, for `swap_nominal` lines.
+    pub tables: &'a [(String, PathBuf)],
+}
+
+/// `--table NAME=FILE`.
+pub fn parse_table(s: &str) -> Result<(String, PathBuf), String> {
+    match s.split_once('=') {
+        Some((name, file)) if !name.trim().is_empty() && !file.is_empty() => {
+            Ok((name.trim().to_string(), PathBuf::from(file)))
+        }
+        _ => Err(format!("{s:?} is not NAME=FILE")),
+    }
+}
+
+/// The contingency tables, read as nominal CSVs.
+fn load_tables(tables: &[(String, PathBuf)]) -> Result<Vec<(String, Nominal)>, String> {
+    tables
+        .iter()
+        .map(|(name, path)| {
+            let text =
+                ascent_io::text::read_utf8(path).map_err(|e| format!("{}: {e}", path.display()))?;
+            let table = Nominal::from_csv(&text, &path.display().to_string(), None)
+                .map_err(|e| e.to_string())?;
+            Ok((name.clone(), table))
+        })
+        .collect()
 }
 
 /// Runs a stream session until its input ends or a signal arrives.
@@ -54,6 +81,7 @@ pub fn run(args: StreamArgs<'_>) -> Result<(), String> {
     check_interval("--reconnect-s", args.reconnect_s, true)?;
     let scenario = crate::recorded::load_scenario(Some(args.scenario))?;
     let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
+    let tables = load_tables(args.tables)?;
     // Reports come from the tracker's report rows: an --every below their
     // interval needs rows that often (before, 2 s gave a report every 10 s).
     let mut config = prepared.scenario.filter;
@@ -63,7 +91,8 @@ pub fn run(args: StreamArgs<'_>) -> Result<(), String> {
         ..prepared.setup(None, false)
     };
     let mut session = StreamSession::new(args.mode, setup, DEFAULT_WINDOW_S, args.every_s)
-        .map_err(|e| e.to_string())?;
+        .map_err(|e| e.to_string())?
+        .with_tables(&tables);
     let (tx, rx) = mpsc::sync_channel::<Item>(QUEUE_LINES);
     // The flag holds the signal even when the queue is full; the item
     // wakes a session waiting for input.

@@ -77,6 +77,19 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.channel_health())
     }
 
+    /// See [`Tracker::schedule_swap`].
+    pub fn schedule_swap(
+        &mut self,
+        swap: crate::swap::NominalSwap<'a>,
+    ) -> Result<(), crate::swap::SwapError> {
+        each!(self, t => t.schedule_swap(swap))
+    }
+
+    /// See [`Tracker::swaps`].
+    pub fn swaps(&self) -> &[crate::swap::SwapRecord] {
+        each!(self, t => t.swaps())
+    }
+
     /// See [`Tracker::finish`].
     pub fn finish(self) -> Result<TrackOutput, TrackError> {
         each!(self, t => t.finish())

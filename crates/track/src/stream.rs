@@ -15,7 +15,9 @@ use crate::pvt_csv::{covariance_of, PVT_COVARIANCE};
 use crate::records::MeasurementRecord;
 use crate::setup::Setup;
 use crate::stage1::Reorder;
+use crate::swap::{NominalSwap, SwapRecord};
 use crate::TrackError;
+use ascent_core::nominal::Nominal;
 use ascent_gnss::SatId;
 use ascent_radar::measurement::{Origin, RadarMeasurement};
 use hifitime::{Duration, Epoch};
@@ -81,14 +83,73 @@ fn check_keys(obj: &Map<String, Value>, allowed: &[&str]) -> Result<(), LineErro
     }
 }
 
-/// Parses one stream line; `t_s` is seconds from `liftoff`.
-pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurement, LineError> {
+/// The `kind` of the stream's control record: a contingency table takes
+/// over (`{"kind":"swap_nominal","t_s":..,"table":"NAME"}`, NAME one of
+/// the tables the session was given).
+pub const SWAP_KIND: &str = "swap_nominal";
+
+/// A stream line: a measurement, or a nominal swap.
+#[derive(Debug, Clone)]
+pub enum StreamLine {
+    /// A measurement.
+    Measurement(Measurement),
+    /// A contingency table to take over at `t_s`.
+    Swap {
+        /// When, s from lift-off.
+        t_s: f64,
+        /// The table's name.
+        table: String,
+    },
+}
+
+/// A line as a JSON object, with its `kind`.
+fn object_of(line: &str) -> Result<(Map<String, Value>, String), LineError> {
     let value: Value = serde_json::from_str(line).map_err(|e| LineError::NotJson(e.to_string()))?;
-    let obj = value.as_object().ok_or(LineError::NotObject)?;
+    let Value::Object(obj) = value else {
+        return Err(LineError::NotObject);
+    };
     let kind = obj
         .get("kind")
         .and_then(Value::as_str)
-        .ok_or(LineError::Missing("kind"))?;
+        .ok_or(LineError::Missing("kind"))?
+        .to_string();
+    Ok((obj, kind))
+}
+
+/// Parses one stream line, a measurement or a swap; `t_s` is seconds from
+/// `liftoff`.
+pub fn parse_stream_line(
+    line: &str,
+    line_no: usize,
+    liftoff: Epoch,
+) -> Result<StreamLine, LineError> {
+    let (obj, kind) = object_of(line)?;
+    if kind != SWAP_KIND {
+        return measurement_of(&obj, &kind, line_no, liftoff).map(StreamLine::Measurement);
+    }
+    check_keys(&obj, &["kind", "t_s", "table"])?;
+    let table = obj
+        .get("table")
+        .and_then(Value::as_str)
+        .ok_or(LineError::Missing("table"))?;
+    Ok(StreamLine::Swap {
+        t_s: required(&obj, "t_s")?,
+        table: table.to_string(),
+    })
+}
+
+/// Parses one stream measurement line; `t_s` is seconds from `liftoff`.
+pub fn parse_line(line: &str, line_no: usize, liftoff: Epoch) -> Result<Measurement, LineError> {
+    let (obj, kind) = object_of(line)?;
+    measurement_of(&obj, &kind, line_no, liftoff)
+}
+
+fn measurement_of(
+    obj: &Map<String, Value>,
+    kind: &str,
+    line_no: usize,
+    liftoff: Epoch,
+) -> Result<Measurement, LineError> {
     let t_s = required(obj, "t_s")?;
     let epoch = liftoff + Duration::from_seconds(t_s);
     let sat = || -> Result<SatId, LineError> {
@@ -193,6 +254,9 @@ pub struct StreamSession<'a> {
     reports_sent: usize,
     next_report_s: f64,
     latencies: LatencyHistogram,
+    /// The contingency tables a `swap_nominal` line may name.
+    tables: &'a [(String, Nominal)],
+    swaps_sent: usize,
 }
 
 impl<'a> StreamSession<'a> {
@@ -213,7 +277,32 @@ impl<'a> StreamSession<'a> {
             reports_sent: 0,
             next_report_s: 0.0,
             latencies: LatencyHistogram::default(),
+            tables: &[],
+            swaps_sent: 0,
         })
+    }
+
+    /// With contingency tables, by name, for `swap_nominal` lines.
+    pub fn with_tables(self, tables: &'a [(String, Nominal)]) -> Self {
+        Self { tables, ..self }
+    }
+
+    /// A `swap_nominal` line: the table scheduled at its time (a
+    /// `swap_scheduled` record; the `swap` record follows when it is
+    /// taken), or an `error` record naming the line.
+    fn swap_line(&mut self, t_s: f64, name: &str, line_no: usize) -> Vec<Value> {
+        let Some((name, nominal)) = self.tables.iter().find(|(n, _)| n == name) else {
+            let known: Vec<&str> = self.tables.iter().map(|(n, _)| n.as_str()).collect();
+            let reason = format!("no table {name:?} (known: {})", known.join(", "));
+            return vec![json!({ "type": "error", "line": line_no, "reason": reason })];
+        };
+        let swap = NominalSwap { t_s, nominal, name };
+        match self.tracker.schedule_swap(swap) {
+            Ok(()) => vec![
+                json!({ "type": "swap_scheduled", "line": line_no, "t_s": t_s, "table": name }),
+            ],
+            Err(e) => vec![json!({ "type": "error", "line": line_no, "reason": e.to_string() })],
+        }
     }
 
     /// Takes one input line; returns the output records it gives rise to.
@@ -223,8 +312,9 @@ impl<'a> StreamSession<'a> {
         if trimmed.is_empty() {
             return Vec::new();
         }
-        let m = match parse_line(trimmed, line_no, self.liftoff) {
-            Ok(m) => m,
+        let m = match parse_stream_line(trimmed, line_no, self.liftoff) {
+            Ok(StreamLine::Measurement(m)) => m,
+            Ok(StreamLine::Swap { t_s, table }) => return self.swap_line(t_s, &table, line_no),
             Err(reason) => {
                 let reason = reason.to_string();
                 return vec![json!({ "type": "error", "line": line_no, "reason": reason })];
@@ -268,6 +358,7 @@ impl<'a> StreamSession<'a> {
                     out.push(not_used(&p.measurement, self.liftoff));
                 }
             }
+            out.extend(swap_records(self.tracker.swaps(), &mut self.swaps_sent));
             out.extend(self.new_reports());
         }
         out
@@ -317,6 +408,7 @@ impl<'a> StreamSession<'a> {
         let mut out = self.handle(due);
         let sent = self.reports_sent;
         let output = self.tracker.finish()?;
+        out.extend(swap_records(&output.swaps, &mut self.swaps_sent));
         for (i, row) in output.deviations.iter().enumerate().skip(sent) {
             let mut v = serde_json::to_value(row).unwrap_or(Value::Null);
             set(&mut v, "type", json!("report"));
@@ -370,6 +462,21 @@ fn impact_json(impact: &crate::impact::ImpactRow) -> Value {
         map.remove("t_s");
     }
     v
+}
+
+/// The swaps taken since `sent` of them were sent, as `swap` records.
+fn swap_records(taken: &[SwapRecord], sent: &mut usize) -> Vec<Value> {
+    let out = taken
+        .iter()
+        .skip(*sent)
+        .map(|w| {
+            let mut v = serde_json::to_value(w).unwrap_or(Value::Null);
+            set(&mut v, "type", json!("swap"));
+            v
+        })
+        .collect();
+    *sent = (*sent).max(taken.len());
+    out
 }
 
 /// The record of a line of a kind this mode does not fuse.
