@@ -1081,3 +1081,70 @@ fn a_closed_pipe_ends_quietly() {
     assert_eq!(out.status.code(), Some(0), "{err}");
     assert!(err.is_empty(), "{err}");
 }
+
+/// A scenario with a `[contingency]`: `simulate` writes the contingency
+/// table, `process --swap T=FILE` takes it over (summary.json `swaps`, the
+/// report's table), and a `--swap` that is not T=FILE is a usage error.
+#[test]
+fn process_swaps_to_the_contingency_table() {
+    let dir = std::env::temp_dir().join(format!("ascent-swap-test-{}", std::process::id()));
+    std::fs::create_dir_all(&dir).unwrap();
+    let (_, toml, _) = ascent(&["scenario", "default"]);
+    let toml =
+        format!("{toml}\n[contingency]\nat_s = 400.0\nstage = \"upper\"\nthrust_rel = -0.2\n");
+    let scenario = dir.join("scenario.toml");
+    std::fs::write(&scenario, toml).unwrap();
+    let sim = dir.join("sim");
+    let (code, _, err) = ascent(&[
+        "simulate",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--out",
+        sim.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let table = sim.join("nominal_contingency.csv");
+    let swap = format!("450={}", table.display());
+    let [nominal, stations, radar] = sim_files(&sim);
+    let out = dir.join("report");
+    let run = |swap: &str, out: &std::path::Path| {
+        ascent(&[
+            "process",
+            "--nominal",
+            &nominal,
+            "--stations",
+            &stations,
+            "--radar",
+            &radar,
+            "--mode",
+            "radar",
+            "--swap",
+            swap,
+            "--out",
+            out.to_str().unwrap(),
+        ])
+    };
+    let (code, _, err) = run(&swap, &out);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
+    let swaps = &json["modes"]["radar"]["swaps"];
+    assert_eq!(swaps[0]["applied"], true, "{swaps}");
+    assert_eq!(swaps[0]["t_s"], 450.0, "{swaps}");
+    assert!(
+        swaps[0]["table_offset_pos_m"].as_f64().unwrap() > 1e3,
+        "{swaps}"
+    );
+    let html = std::fs::read_to_string(out.join("report.html")).unwrap();
+    assert!(
+        html.contains("swapped in flight"),
+        "no swap table in the report"
+    );
+    assert_eq!(run("soon", &dir.join("bad")).0, 2);
+    let (code, _, err) = run("1e6=".to_string().as_str(), &dir.join("bad"));
+    assert_eq!(code, 2, "{err}");
+    let (code, _, err) = run(&format!("1e6={}", table.display()), &dir.join("late"));
+    assert_eq!(code, 1);
+    assert!(err.contains("outside the span"), "{err}");
+    std::fs::remove_dir_all(&dir).ok();
+}
