@@ -256,6 +256,12 @@ pub struct Disposition {
     pub sigma: SVector<f64, MAX_OBS_DIM>,
     /// Normalized innovation squared νᵀ V⁻¹ ν (NaN if not computed).
     pub nis: f64,
+    /// ln p(z | the data before it) under the filter's model, up to the
+    /// −(dim/2)·ln 2π every model shares (NaN if not computed): for a bank
+    /// of models ln Σⱼ μⱼ Lⱼ over its members' ε-contaminated likelihoods,
+    /// else −(νᵀV⁻¹ν + ln det V)/2. Rejected measurements have one too:
+    /// it is how a bank of trackers on different tables compares them.
+    pub log_likelihood: f64,
     /// Whether the lock-out guard inflated the covariance on this measurement.
     pub recovered: bool,
 }
@@ -277,6 +283,7 @@ impl Disposition {
             innovation: SVector::zeros(),
             sigma: SVector::zeros(),
             nis: f64::NAN,
+            log_likelihood: f64::NAN,
             recovered: false,
         }
     }

@@ -112,3 +112,61 @@ fn scalar_random_walk_reaches_the_riccati_steady_state() {
     // The other states are unaffected by this channel: still their priors grown by Q.
     assert!(filter.covariance()[(g, 0)].abs() < 1e-15);
 }
+
+/// The prediction-error decomposition: the dispositions' log-likelihoods
+/// summed over a run are ln N(z; H x̄, S) of all measurements at once, S
+/// the covariance of the stacked measurements of a deterministic
+/// constant-velocity state (per axis S_ij = σr² + tᵢtⱼσv² + δᵢⱼσ²), up to
+/// the (3n/2)·ln 2π the dispositions leave out.
+#[test]
+fn log_likelihoods_sum_to_the_batch_density() {
+    let nominal = toy_nominal();
+    let layout = StateLayout::PV;
+    let ctx = Context {
+        nominal: Some(&nominal),
+        layout: &layout,
+    };
+    let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.0 });
+    let (sigma_r, sigma_v, sigma) = (100.0, 10.0, 5.0);
+    let p0 = SMatrix::<f64, 6, 6>::from_diagonal(&SVector::from_column_slice(&[
+        sigma_r * sigma_r,
+        sigma_r * sigma_r,
+        sigma_r * sigma_r,
+        sigma_v * sigma_v,
+        sigma_v * sigma_v,
+        sigma_v * sigma_v,
+    ]));
+    let t0 = liftoff();
+    let mut filter = Filter::<6>::new(layout, model, t0, SVector::zeros(), p0).unwrap();
+    let channel = LinearChannel::<6>::position(sigma);
+    let truth0 = SVector::<f64, 6>::from_column_slice(&[40.0, -80.0, 20.0, 3.0, -2.0, 1.0]);
+    let mut rng = ChaCha8Rng::seed_from_u64(7);
+    let times: Vec<f64> = (1..=20).map(|k| k as f64 * 3.0).collect();
+    let obs: Vec<_> = times
+        .iter()
+        .map(|&t| channel.observe(at(t0, t), &(transition(t) * truth0), &mut rng))
+        .collect();
+    let id = filter.add_channel(Box::new(channel), OPEN).unwrap();
+    let summed: f64 = obs
+        .iter()
+        .map(|o| filter.process(id, o, &ctx).log_likelihood)
+        .sum();
+    let n = times.len();
+    let batch: f64 = (0..3)
+        .map(|axis| {
+            let s = nalgebra::DMatrix::from_fn(n, n, |i, j| {
+                sigma_r * sigma_r
+                    + times[i] * times[j] * sigma_v * sigma_v
+                    + if i == j { sigma * sigma } else { 0.0 }
+            });
+            let z = nalgebra::DVector::from_fn(n, |i, _| obs[i].value[axis]);
+            let chol = nalgebra::Cholesky::new(s).unwrap();
+            let ln_det: f64 = chol.l().diagonal().iter().map(|d| 2.0 * d.ln()).sum();
+            -0.5 * (z.dot(&chol.solve(&z)) + ln_det)
+        })
+        .sum();
+    assert!(
+        (summed - batch).abs() < 1e-8 * batch.abs(),
+        "sequential {summed}, batch {batch}"
+    );
+}

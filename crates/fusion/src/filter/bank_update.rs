@@ -59,6 +59,7 @@ impl<const N: usize> Filter<N> {
         disposition.sigma = mixed.sigma;
         disposition.nis = mixed.nis;
         let log_likelihood = self.log_likelihoods(&mixed);
+        disposition.log_likelihood = self.mixture_log_likelihood(&log_likelihood);
         if let Err(reason) = verdict {
             // A rejected measurement moves no estimate, but it still says
             // which model predicted it better: without that, a bank whose
@@ -131,6 +132,24 @@ impl<const N: usize> Filter<N> {
                 .contaminated(p.log_likelihood(), mixed.gross_log_likelihood),
             _ => f64::NEG_INFINITY,
         })
+    }
+
+    /// ln Σⱼ μⱼ exp(ℓⱼ): the bank's predictive likelihood of the
+    /// measurement from its members' (ℓⱼ) and their weights before it.
+    fn mixture_log_likelihood(&self, log_likelihood: &[f64; MAX_MODELS]) -> f64 {
+        let Some(bank) = &self.bank else {
+            return f64::NAN;
+        };
+        let terms = || {
+            (0..bank.k())
+                .filter(|&j| bank.mu[j] > 0.0)
+                .map(|j| bank.mu[j].ln() + log_likelihood[j])
+        };
+        let top = terms().fold(f64::NEG_INFINITY, f64::max);
+        if !top.is_finite() {
+            return top;
+        }
+        top + terms().map(|l| (l - top).exp()).sum::<f64>().ln()
     }
 
     /// Updates every member (all or none), re-weighs them by their

@@ -350,6 +350,7 @@ impl<const N: usize> Filter<N> {
         }
         disposition.sigma = prep.sigma;
         disposition.nis = prep.nis;
+        disposition.log_likelihood = prep.log_likelihood();
         let stats = &mut self.slots[i].stats;
         match verdict {
             Err(reason) => {
