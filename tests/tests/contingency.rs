@@ -227,3 +227,78 @@ fn a_stream_swap_line_matches_the_batch_swap() {
     assert_eq!(last["t_s"].as_f64(), Some(end.t_s));
     assert!((last["dy_m"].as_f64().unwrap() - end.dy_m).abs() < 1e-6);
 }
+
+/// The bank of the nominal and the contingency table, tracked side by
+/// side, on `launch`: the switches and the run of the table chosen.
+fn bank_run(launch: &Launch, mode: Mode) -> ascent_track::bank::BankOutput {
+    let (p, _) = prepared();
+    let tables = [
+        ("nominal", &p.nominal),
+        ("engine-out", p.contingency_nominal.as_ref().unwrap()),
+    ];
+    let setup = p.setup(Some(&launch.truth), true);
+    ascent_track::bank::track_bank(
+        mode,
+        setup,
+        &tables,
+        &launch.measurements,
+        ascent_track::bank::BankConfig::default(),
+    )
+    .unwrap()
+}
+
+/// The automatic choice: on the contingency flight the bank switches to
+/// the engine-out table within 20 s of the event, in every mode, and the
+/// chosen run stays consistent; on nominal flights of the default
+/// scenario it never switches.
+#[test]
+fn the_bank_switches_within_20_s_and_never_on_a_nominal_flight() {
+    let (_, launch) = prepared();
+    for mode in [Mode::Loose, Mode::Tight, Mode::Radar] {
+        let bank = bank_run(launch, mode);
+        let trace: Vec<String> = bank
+            .record
+            .rows
+            .iter()
+            .filter(|r| r.t_s > 380.0 && r.t_s < 600.0)
+            .step_by(10)
+            .map(|r| format!("{:.0}:{:.3}", r.t_s, r.probabilities[1]))
+            .collect();
+        eprintln!("{mode} {}", trace.join(" "));
+        let s = &bank.record.switches;
+        assert_eq!(s.len(), 1, "{mode}: {s:?}");
+        assert_eq!(s[0].to, "engine-out");
+        let delay_s = s[0].t_s - AT_S;
+        assert!(
+            (0.0..=20.0).contains(&delay_s),
+            "{mode}: switched {delay_s:.1} s after"
+        );
+        let chosen = bank.into_chosen().unwrap();
+        let nees = chosen.consistency.nees_mean.unwrap();
+        assert!(nees < 12.0, "{mode}: NEES {nees:.2}");
+        eprintln!("{mode}: switched {delay_s:.1} s after the event, NEES {nees:.2}");
+    }
+    let normal = Prepared::new(&Scenario {
+        filter: prepared().0.scenario.filter,
+        ..Scenario::default()
+    })
+    .unwrap();
+    for seed in 1..=6 {
+        let launch = normal.simulate(seed).unwrap();
+        for mode in [Mode::Radar, Mode::Loose] {
+            let bank = bank_run(&launch, mode);
+            let worst = bank
+                .record
+                .rows
+                .iter()
+                .map(|r| r.probabilities[1])
+                .fold(0.0, f64::max);
+            assert!(
+                bank.record.switches.is_empty(),
+                "seed {seed} {mode}: {:?}",
+                bank.record.switches
+            );
+            eprintln!("seed {seed} {mode}: engine-out at most {worst:.3}");
+        }
+    }
+}

@@ -284,6 +284,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
         channel_nis: vec![],
         smoothed: None,
         swaps: Vec::new(),
+        bank: None,
         timing: Timing {
             process_s: 0.004 * counts.received as f64 / 100.0,
             measurements_per_s: 25_000.0,

@@ -85,6 +85,11 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.schedule_swap(swap))
     }
 
+    /// See [`Tracker::last_log_likelihood`].
+    pub fn last_log_likelihood(&self) -> f64 {
+        each!(self, t => t.last_log_likelihood())
+    }
+
     /// See [`Tracker::swaps`].
     pub fn swaps(&self) -> &[crate::swap::SwapRecord] {
         each!(self, t => t.swaps())

@@ -50,6 +50,7 @@
 
 pub mod acquisition;
 pub mod any;
+pub mod bank;
 pub mod calibrate;
 pub mod channels;
 pub mod config;

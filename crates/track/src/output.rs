@@ -69,6 +69,10 @@ pub struct TrackOutput {
     /// Contingency tables taken over in flight (or refused), in order.
     #[serde(default)]
     pub swaps: Vec<crate::swap::SwapRecord>,
+    /// With a bank of tables: their probabilities and switches (this run
+    /// is the table in use at the end, [`crate::bank`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bank: Option<crate::bank::BankRecord>,
     /// Processing cost.
     pub timing: Timing,
 }

@@ -54,6 +54,9 @@ pub struct Tracker<'a, const N: usize> {
     pending_swaps: Vec<NominalSwap<'a>>,
     swaps: Vec<SwapRecord>,
     tables: TablesInForce<'a>,
+    /// ln p(z | data before it) of the last measurement, NaN when it
+    /// did not reach stage 2.
+    last_log_likelihood: f64,
 }
 
 impl<'a, const N: usize> Tracker<'a, N> {
@@ -84,6 +87,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             pending_swaps: Vec::new(),
             swaps: Vec::new(),
             tables: TablesInForce::new(setup.nominal),
+            last_log_likelihood: f64::NAN,
         };
         for swap in setup.swaps {
             tracker.schedule_swap(*swap)?;
@@ -153,6 +157,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             return None;
         }
         let started = Instant::now();
+        self.last_log_likelihood = f64::NAN;
         // Only a measurement that passed stage 1 moves time on: a bad time
         // tag must not push the reports, or the filter, into the future.
         let outcome = match self.stage1(m) {
@@ -212,6 +217,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             d = self.filter.process(id, &obs, &ctx);
         }
         self.acquisition.count(&d);
+        self.last_log_likelihood = d.log_likelihood;
         self.after_update(t_s);
         let (kind, reason, detail) = match &d.outcome {
             Ok(()) => (DispositionKind::Used, "", String::new()),
@@ -289,6 +295,13 @@ impl<'a, const N: usize> Tracker<'a, N> {
         }
         self.pending_swaps.insert(at, swap);
         Ok(())
+    }
+
+    /// ln p(z | the data before it) of the last measurement pushed, up to
+    /// −(dim/2)·ln 2π (`Disposition::log_likelihood`); NaN when it did not
+    /// reach the filter. A bank of tables compares trackers by it.
+    pub fn last_log_likelihood(&self) -> f64 {
+        self.last_log_likelihood
     }
 
     /// The swaps taken (or refused at their time) so far.
@@ -519,6 +532,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             recoveries,
             smoothed,
             swaps: self.swaps,
+            bank: None,
             timing: Timing {
                 process_s: self.busy_s,
                 measurements_per_s: self.counts.received as f64 / self.busy_s.max(1e-9),
