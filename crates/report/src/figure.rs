@@ -22,6 +22,8 @@ pub const FIGURE_SIZE: (u32, u32) = (1200, 900);
 const EST: RGBColor = RGBColor(31, 90, 180);
 /// Colour of the truth and the reference mark.
 const TRUTH: RGBColor = RGBColor(200, 40, 30);
+/// Colour of the lines at nominal swaps.
+const SWAP: RGBColor = RGBColor(90, 90, 90);
 
 /// The title of a mode's figure.
 pub(crate) fn deviation_title(scenario: &str, mode: Mode) -> String {
@@ -47,6 +49,9 @@ struct Panel {
     s: Vec<f64>,
     /// True deviation, km (only rows that have it).
     truth: Vec<(f64, f64)>,
+    /// Times of the nominal swaps taken, s: the deviation is from the new
+    /// table after each, so the curves may jump there.
+    swaps_s: Vec<f64>,
 }
 
 struct DeviationFigure<'a> {
@@ -55,13 +60,15 @@ struct DeviationFigure<'a> {
 }
 
 /// Draws figure 1 for the rows of one mode; `truth` adds the dashed true
-/// deviation and the reference mark (the true deviation at the last time).
+/// deviation and the reference mark (the true deviation at the last time);
+/// a vertical line marks each nominal swap in `swaps_s`.
 ///
 /// Rows are expected in time order; an empty table gives empty axes.
 pub fn deviation_figure(
     title: &str,
     rows: &[DeviationRow],
     truth: bool,
+    swaps_s: &[f64],
     format: FigureFormat,
 ) -> Result<Vec<u8>, ReportError> {
     let [x, y, z] = position_axes();
@@ -78,6 +85,7 @@ pub fn deviation_figure(
             d: Vec::with_capacity(rows.len()),
             s: Vec::with_capacity(rows.len()),
             truth: Vec::new(),
+            swaps_s: swaps_s.to_vec(),
         };
         for r in rows {
             let (d, s, tr) = pick(r);
@@ -176,6 +184,20 @@ fn draw_panel<DB: DrawingBackend>(
             .map_err(e)?
             .label("truth − nominal")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 8, y)], TRUTH.stroke_width(2)));
+    }
+    for (k, &t) in p.swaps_s.iter().enumerate() {
+        let line = chart
+            .draw_series(DashedLineSeries::new(
+                [(t, y_lo), (t, y_hi)],
+                5,
+                4,
+                SWAP.stroke_width(2),
+            ))
+            .map_err(e)?;
+        if k == 0 {
+            line.label("nominal table swapped")
+                .legend(|(x, y)| PathElement::new([(x, y), (x + 8, y)], SWAP.stroke_width(2)));
+        }
     }
     if let Some(&(_, reference)) = p.truth.last() {
         // A left-pointing triangle at the right edge, tip on the value.

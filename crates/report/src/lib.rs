@@ -179,12 +179,18 @@ impl Figures {
             let (rows, truth) = (&smoothing.deviations, set.truth);
             smoothed_figure(&title, &out.deviations, rows, truth, format)
         });
+        let swaps_s: Vec<f64> = out
+            .swaps
+            .iter()
+            .filter(|w| w.applied)
+            .map(|w| w.t_s)
+            .collect();
         let impact = (!out.impacts.is_empty()).then(|| {
             let title = impact::impact_title(&set.scenario, out.mode);
             impact_figure(&title, &out.impacts, format)
         });
         Self {
-            deviation: deviation_figure(&title, &out.deviations, set.truth, format),
+            deviation: deviation_figure(&title, &out.deviations, set.truth, &swaps_s, format),
             smoothed,
             impact,
         }
