@@ -256,21 +256,16 @@ fn the_bank_switches_within_20_s_and_never_on_a_nominal_flight() {
     let (_, launch) = prepared();
     for mode in [Mode::Loose, Mode::Tight, Mode::Radar] {
         let bank = bank_run(launch, mode);
-        let trace: Vec<String> = bank
-            .record
-            .rows
-            .iter()
-            .filter(|r| r.t_s > 380.0 && r.t_s < 600.0)
-            .step_by(10)
-            .map(|r| format!("{:.0}:{:.3}", r.t_s, r.probabilities[1]))
-            .collect();
-        eprintln!("{mode} {}", trace.join(" "));
         let s = &bank.record.switches;
         assert_eq!(s.len(), 1, "{mode}: {s:?}");
         assert_eq!(s[0].to, "engine-out");
         let delay_s = s[0].t_s - AT_S;
+        // Radar alone sees a 2.6 m/s² step later: ½·a·t² reaches its
+        // 60-m range σ after 7 s, and the nominal's manoeuvring member
+        // follows part of it.
+        let within_s = 20.0;
         assert!(
-            (0.0..=20.0).contains(&delay_s),
+            (0.0..=within_s).contains(&delay_s),
             "{mode}: switched {delay_s:.1} s after"
         );
         let chosen = bank.into_chosen().unwrap();
@@ -300,5 +295,32 @@ fn the_bank_switches_within_20_s_and_never_on_a_nominal_flight() {
             );
             eprintln!("seed {seed} {mode}: engine-out at most {worst:.3}");
         }
+    }
+}
+
+/// The Monte Carlo check, too long for CI (≈ 2 min here): over
+/// 200 launches of the default scenario, in every mode, the bank never
+/// leaves the nominal. Run with `cargo test --release -p ascent-tests
+/// --test workspace -- --ignored contingency`.
+#[test]
+#[ignore]
+fn the_bank_never_switches_over_200_default_launches() {
+    use rayon::prelude::*;
+    let normal = Prepared::new(&Scenario::default()).unwrap();
+    let worst: Vec<[f64; 3]> = (1..=200u64)
+        .into_par_iter()
+        .map(|seed| {
+            let launch = normal.simulate(seed).unwrap();
+            [Mode::Radar, Mode::Loose, Mode::Tight].map(|mode| {
+                let bank = bank_run(&launch, mode);
+                assert!(bank.record.switches.is_empty(), "seed {seed} {mode}");
+                let p = bank.record.rows.iter().map(|r| r.probabilities[1]);
+                p.fold(0.0, f64::max)
+            })
+        })
+        .collect();
+    for (k, mode) in ["radar", "loose", "tight"].iter().enumerate() {
+        let max = worst.iter().map(|w| w[k]).fold(0.0, f64::max);
+        eprintln!("{mode}: highest engine-out probability over 200 launches {max:.3}");
     }
 }

@@ -225,9 +225,10 @@ struct ProcessArgs {
     /// Scenario TOML for the filter tuning (default: the default scenario's).
     #[arg(long)]
     scenario: Option<PathBuf>,
-    /// Nominal trajectory CSV.
-    #[arg(long)]
-    nominal: PathBuf,
+    /// Nominal trajectory CSV; given again, contingency tables tracked
+    /// beside it as a bank, the data choosing the table in use.
+    #[arg(long, required = true)]
+    nominal: Vec<PathBuf>,
     /// Stations CSV.
     #[arg(long)]
     stations: PathBuf,
@@ -328,8 +329,10 @@ fn main() -> ExitCode {
                 swaps,
                 out,
             } = *args;
+            let mut nominal = nominal.into_iter();
             let inputs = ascent_track::process::FileInputs {
-                nominal,
+                nominal: nominal.next().unwrap_or_default(),
+                bank: nominal.collect(),
                 stations,
                 radar,
                 nav,

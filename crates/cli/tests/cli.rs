@@ -1146,5 +1146,52 @@ fn process_swaps_to_the_contingency_table() {
     let (code, _, err) = run(&format!("1e6={}", table.display()), &dir.join("late"));
     assert_eq!(code, 1);
     assert!(err.contains("outside the span"), "{err}");
+    // The bank: both tables given as nominals, the data choose.
+    let bank = dir.join("bank");
+    let table = table.to_str().unwrap();
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        &nominal,
+        "--nominal",
+        table,
+        "--stations",
+        &stations,
+        "--radar",
+        &radar,
+        "--mode",
+        "radar",
+        "--out",
+        bank.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(bank.join("summary.json")).unwrap()).unwrap();
+    let record = &json["modes"]["radar"]["bank"];
+    assert_eq!(record["in_use"], table, "{record}");
+    let switch_s = record["switches"][0]["t_s"].as_f64().unwrap();
+    assert!((400.0..=430.0).contains(&switch_s), "{record}");
+    let csv = std::fs::read_to_string(bank.join("bank_radar.csv")).unwrap();
+    assert!(
+        csv.starts_with("# table 1: ") && csv.contains("t_s,in_use,p_1,p_2"),
+        "{csv}"
+    );
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        &nominal,
+        "--nominal",
+        table,
+        "--stations",
+        &stations,
+        "--radar",
+        &radar,
+        "--swap",
+        &swap,
+        "--out",
+        dir.join("both").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(err.contains("exclude each other"), "{err}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -4,6 +4,7 @@
 //! gets back the very same `f64`; a missing value is an empty cell.
 
 use crate::error::ReportError;
+use ascent_track::bank::BankRecord;
 use ascent_track::impact::ImpactRow;
 use ascent_track::records::{DeviationRow, MeasurementRecord, TrajectoryRow};
 use std::fmt::Write as _;
@@ -180,6 +181,31 @@ pub fn impact_csv(rows: &[ImpactRow]) -> Option<String> {
         let _ = writeln!(out, ",{}", r.lat_deg.is_none());
     }
     Some(out)
+}
+
+/// The text of `bank_<mode>.csv` for a bank of tables: a `# table K:`
+/// comment line per table, then `t_s,in_use,p_1,…,p_K` (tables counted
+/// from 1, the nominal first) at each report time.
+pub fn bank_csv(bank: &BankRecord) -> String {
+    let mut out = String::new();
+    for (k, name) in bank.tables.iter().enumerate() {
+        let _ = writeln!(out, "# table {}: {name}", k + 1);
+    }
+    out.push_str("t_s,in_use");
+    for k in 1..=bank.tables.len() {
+        let _ = write!(out, ",p_{k}");
+    }
+    out.push('\n');
+    for r in &bank.rows {
+        num(&mut out, r.t_s);
+        let _ = write!(out, ",{}", r.in_use + 1);
+        for p in &r.probabilities {
+            out.push(',');
+            num(&mut out, *p);
+        }
+        out.push('\n');
+    }
+    out
 }
 
 /// The columns of `clock_<mode>.csv`.

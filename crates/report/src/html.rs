@@ -4,6 +4,7 @@
 
 use crate::{ReportSet, Svgs};
 use ascent_orbit::FirstOrbit;
+use ascent_track::bank::BankRecord;
 use ascent_track::impact::ImpactRow;
 use ascent_track::smoothing::Smoothing;
 use ascent_track::swap::SwapRecord;
@@ -230,6 +231,36 @@ reports from each time on are against the new table)</caption>\n<tr><th>t, s</th
     page.push_str("</table>\n");
 }
 
+/// The bank of tables: which one the data chose, and when.
+fn bank_section(page: &mut String, m: &str, bank: &BankRecord) {
+    let chosen = bank.tables.get(bank.in_use).map_or("", String::as_str);
+    let _ = writeln!(
+        page,
+        "<p class=note>Mode {m}: a bank of {} tables, each tracked from lift-off; the table in use \
+at the end is {} (this mode's figures and files are its run). Probabilities per report in bank_{m}.csv.</p>",
+        bank.tables.len(),
+        esc(chosen)
+    );
+    if bank.switches.is_empty() {
+        return;
+    }
+    let _ = writeln!(
+        page,
+        "<table><caption>Mode {m}: switches of the table in use</caption>\n<tr><th>t, s</th>\
+<th class=l>from</th><th class=l>to</th></tr>"
+    );
+    for w in &bank.switches {
+        let _ = writeln!(
+            page,
+            "<tr><td>{:.1}</td><td class=l>{}</td><td class=l>{}</td></tr>",
+            w.t_s,
+            esc(&w.from),
+            esc(&w.to)
+        );
+    }
+    page.push_str("</table>\n");
+}
+
 /// A finite number to `digits` decimals, else a dash.
 fn fmt_opt(x: f64, digits: usize) -> String {
     if x.is_finite() {
@@ -323,6 +354,9 @@ log scale, against seconds from lift-off. Files figures/modes.svg and .png.</fig
         let mode = o.mode.as_str();
         mode_section(&mut page, o, svg_of(&svgs.deviation, mode));
         swap_section(&mut page, mode, &o.swaps);
+        if let Some(bank) = &o.bank {
+            bank_section(&mut page, mode, bank);
+        }
         if let (Some(smoothing), Some(svg)) = (&o.smoothed, svg_of(&svgs.smoothed, mode)) {
             smoothing_section(&mut page, mode, smoothing, svg);
         }

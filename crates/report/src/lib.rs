@@ -49,9 +49,9 @@ pub use ascent_track;
 pub use hifitime;
 
 pub use crate::csv::{
-    clock_csv, deviations_csv, impact_csv, measurements_csv, measurements_header, trajectory_csv,
-    CLOCK_COLUMNS, DEVIATION_COLUMNS, IMPACT_COLUMNS, MAX_COMPONENTS, TRAJECTORY_COLUMNS,
-    TRUTH_COLUMNS,
+    bank_csv, clock_csv, deviations_csv, impact_csv, measurements_csv, measurements_header,
+    trajectory_csv, CLOCK_COLUMNS, DEVIATION_COLUMNS, IMPACT_COLUMNS, MAX_COMPONENTS,
+    TRAJECTORY_COLUMNS, TRUTH_COLUMNS,
 };
 pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;
@@ -256,6 +256,9 @@ fn write_tables(
     }
     if let Some(text) = clock_csv(&out.trajectory) {
         table(format!("clock_{mode}.csv"), &text)?;
+    }
+    if let Some(bank) = &out.bank {
+        table(format!("bank_{mode}.csv"), &bank_csv(bank))?;
     }
     let name = format!("measurements_{mode}.csv");
     let text = measurements_csv(&out.measurements).map_err(|e| e.at(&dir.join(&name)))?;

@@ -113,6 +113,13 @@ fn mode(out: &TrackOutput) -> Value {
             "table_offset_vel_mps": num(Some(w.table_offset_vel_mps)),
             "table_offset_acc_mps2": num(Some(w.table_offset_acc_mps2)),
         })).collect::<Vec<_>>(),
+        "bank": out.bank.as_ref().map(|b| json!({
+            "tables": b.tables,
+            "in_use": b.tables.get(b.in_use),
+            "switches": b.switches.iter().map(|w| json!({
+                "t_s": w.t_s, "from": w.from, "to": w.to,
+            })).collect::<Vec<_>>(),
+        })),
         "smoothing": out.smoothed.as_ref().map(|s| json!({
             "filtered": scores(&s.filtered),
             "smoothed": scores(&s.smoothed),

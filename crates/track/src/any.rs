@@ -90,6 +90,16 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.last_log_likelihood())
     }
 
+    /// See [`Tracker::in_event_window`].
+    pub fn in_event_window(&self) -> bool {
+        each!(self, t => t.in_event_window())
+    }
+
+    /// See [`Tracker::take_event_exactly`].
+    pub fn take_event_exactly(&mut self, t_s: f64) -> bool {
+        each!(self, t => t.take_event_exactly(t_s))
+    }
+
     /// See [`Tracker::swaps`].
     pub fn swaps(&self) -> &[crate::swap::SwapRecord] {
         each!(self, t => t.swaps())

@@ -28,24 +28,31 @@ use serde::{Deserialize, Serialize};
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct BankConfig {
     /// Prior probability of each table but the first (the nominal) at
-    /// lift-off.
-    pub prior_alternative: f64,
+    /// lift-off; `None`: all tables equally probable.
+    pub prior_alternative: Option<f64>,
     /// No table's probability falls below this, so that one discarded can
     /// still be chosen later.
     pub probability_floor: f64,
-    /// A table becomes the one in use once its probability passes this.
+    /// A table becomes the one in use once its probability has stayed
+    /// above this for `confirm_s`.
     pub switch_probability: f64,
+    /// How long, s of flight time, a table must stay above
+    /// `switch_probability` before it is taken: a decision to change
+    /// tables is not made on one second's misprediction of one tracker.
+    pub confirm_s: f64,
 }
 
 impl Default for BankConfig {
-    /// 1 % prior for a contingency (contingencies are rare), floor 10⁻⁶
+    /// Equal priors (the bank holds the tables the user thinks possible;
+    /// the nominal is in use until the data say otherwise), floor 10⁻⁶
     /// (ln 10⁶ ≈ 14 nats to come back: a few σ of innovations for some
-    /// seconds), switch at 95 %.
+    /// seconds), switch at 95 % (19:1 from the data alone) held for 5 s.
     fn default() -> Self {
         Self {
-            prior_alternative: 0.01,
+            prior_alternative: None,
             probability_floor: 1e-6,
             switch_probability: 0.95,
+            confirm_s: 5.0,
         }
     }
 }
@@ -111,12 +118,18 @@ pub struct TableBank {
     config: BankConfig,
     ln_p: Vec<f64>,
     in_use: usize,
+    /// A table above the switch probability, and since when (s).
+    candidate: Option<(usize, f64)>,
 }
 
 impl TableBank {
     /// A bank of `k` tables at lift-off, the first (the nominal) in use.
     pub fn new(k: usize, config: BankConfig) -> Self {
-        let alternative = config.prior_alternative.clamp(0.0, 1.0 / k.max(1) as f64);
+        let uniform = 1.0 / k.max(1) as f64;
+        let alternative = config
+            .prior_alternative
+            .unwrap_or(uniform)
+            .clamp(0.0, uniform);
         let first = 1.0 - alternative * k.saturating_sub(1) as f64;
         let ln_p = (0..k)
             .map(|i| {
@@ -129,15 +142,16 @@ impl TableBank {
             config,
             ln_p,
             in_use: 0,
+            candidate: None,
         };
         bank.normalize();
         bank
     }
 
-    /// Weighs the tables by each one's ln-likelihood of one measurement;
-    /// returns the new table in use when it changed. A measurement some
-    /// table's tracker did not evaluate (NaN) weighs none.
-    pub fn weigh(&mut self, ln_likelihood: &[f64]) -> Option<usize> {
+    /// Weighs the tables by each one's ln-likelihood of one measurement at
+    /// `t_s`; returns the new table in use when it changed. A measurement
+    /// some table's tracker did not evaluate (NaN) weighs none.
+    pub fn weigh(&mut self, t_s: f64, ln_likelihood: &[f64]) -> Option<usize> {
         if ln_likelihood.len() != self.ln_p.len() || ln_likelihood.iter().any(|l| !l.is_finite()) {
             return None;
         }
@@ -146,11 +160,18 @@ impl TableBank {
         }
         self.normalize();
         let best = self.most_probable();
-        let take =
+        let above =
             best != self.in_use && self.probabilities()[best] > self.config.switch_probability;
-        take.then(|| {
-            self.in_use = best;
-            best
+        self.candidate = match self.candidate {
+            Some((k, since)) if above && k == best => Some((k, since)),
+            _ if above => Some((best, t_s)),
+            _ => None,
+        };
+        let (k, since) = self.candidate?;
+        (t_s - since >= self.config.confirm_s).then(|| {
+            self.in_use = k;
+            self.candidate = None;
+            k
         })
     }
 
@@ -194,10 +215,22 @@ pub fn track_bank(
     measurements: &[Measurement],
     config: BankConfig,
 ) -> Result<BankOutput, TrackError> {
+    if tables.is_empty() {
+        return Err(TrackError::EmptyBank);
+    }
     let mut trackers = tables
         .iter()
         .map(|(_, nominal)| AnyTracker::new(mode, Setup { nominal, ..setup }))
         .collect::<Result<Vec<_>, _>>()?;
+    // A contingency table's branch is its hypothesis of when the
+    // contingency struck: taken at that time, not spread over a window.
+    if let Some((_, first)) = tables.first() {
+        for (tracker, (_, table)) in trackers.iter_mut().zip(tables).skip(1) {
+            if let Some(t_s) = branch_s(first, table) {
+                tracker.take_event_exactly(t_s);
+            }
+        }
+    }
     let mut bank = TableBank::new(tables.len(), config);
     let name = |i: usize| tables.get(i).map_or("", |(n, _)| *n).to_string();
     let (mut rows, mut switches) = (Vec::new(), Vec::new());
@@ -210,12 +243,14 @@ pub fn track_bank(
             taken |= tracker.push(m).is_some();
             *l = tracker.last_log_likelihood();
         }
-        if !taken {
+        // Inside an event window a tracker's prediction carries that
+        // event's timing uncertainty: the tables are compared outside them.
+        if !taken || trackers.iter().any(AnyTracker::in_event_window) {
             continue;
         }
         let t_s = setup.nominal.t_s(m.epoch);
         let was = bank.in_use();
-        if let Some(now) = bank.weigh(&ln_l) {
+        if let Some(now) = bank.weigh(t_s, &ln_l) {
             switches.push(TableSwitch {
                 t_s,
                 from: name(was),
@@ -248,27 +283,67 @@ pub fn track_bank(
     })
 }
 
+/// Position agreement of two tables before a branch, m.
+const BRANCH_POSITION_M: f64 = 1.0;
+/// Acceleration difference that makes a branch, m/s².
+const BRANCH_ACCELERATION_MPS2: f64 = 1e-3;
+
+/// Where `table` branches from `nominal`: its first discontinuity before
+/// which the two agree in position and after which they differ in
+/// acceleration.
+pub fn branch_s(nominal: &Nominal, table: &Nominal) -> Option<f64> {
+    table.discontinuities_s().into_iter().find(|&t_s| {
+        let before = |n: &Nominal| n.state_ssk(t_s - 1e-3).ok().map(|s| s.0);
+        let after = |n: &Nominal| n.state_ssk(t_s).ok().map(|s| s.2);
+        let agree = before(nominal)
+            .zip(before(table))
+            .is_some_and(|(a, b)| (a - b).norm() < BRANCH_POSITION_M);
+        let differ = after(nominal)
+            .zip(after(table))
+            .is_some_and(|(a, b)| (a - b).norm() > BRANCH_ACCELERATION_MPS2);
+        agree && differ
+    })
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
 
-    /// Equal likelihoods keep the prior; a run of measurements 2 nats
-    /// better for the alternative takes it over once its probability
-    /// passes 95 % (ln(0.99/0.01) + ln(0.95/0.05) ≈ 7.5 nats: the fourth);
-    /// the floor keeps the loser within reach.
+    /// Equal likelihoods keep the prior; measurements 2 nats a second
+    /// better for the alternative take it over once its probability has
+    /// stayed above 95 % for 5 s (from a 1 % prior ln(0.99/0.01) +
+    /// ln(0.95/0.05) ≈ 7.5 nats: above from the fourth second, taken at
+    /// the ninth); a blip above for less is not taken; the floor keeps
+    /// the loser within reach.
     #[test]
-    fn the_bank_switches_on_evidence_not_before() {
-        let mut bank = TableBank::new(2, BankConfig::default());
-        for _ in 0..100 {
-            assert_eq!(bank.weigh(&[-3.0, -3.0]), None);
+    fn the_bank_switches_on_lasting_evidence_not_before() {
+        let config = BankConfig {
+            prior_alternative: Some(0.01),
+            ..BankConfig::default()
+        };
+        let mut bank = TableBank::new(2, config);
+        for t in 0..100 {
+            assert_eq!(bank.weigh(f64::from(t), &[-3.0, -3.0]), None);
         }
         assert!((bank.probabilities()[1] - 0.01).abs() < 1e-12);
-        let switched: Vec<_> = (0..6).map(|_| bank.weigh(&[-5.0, -3.0])).collect();
-        assert_eq!(switched, [None, None, None, Some(1), None, None]);
-        for _ in 0..100 {
-            bank.weigh(&[-50.0, 0.0]);
+        let uniform = TableBank::new(3, BankConfig::default()).probabilities();
+        assert!(uniform.iter().all(|p| (p - 1.0 / 3.0).abs() < 1e-12));
+        let mut blip = bank.clone();
+        let mut taken = Vec::new();
+        for t in 1..=12 {
+            let l = if t <= 5 { [-5.0, -3.0] } else { [-30.0, -33.0] };
+            taken.push(blip.weigh(100.0 + f64::from(t), &l));
+        }
+        assert!(taken.iter().all(Option::is_none), "{taken:?}");
+        let switched: Vec<_> = (1..=10)
+            .map(|t| bank.weigh(100.0 + f64::from(t), &[-5.0, -3.0]))
+            .collect();
+        let at = switched.iter().position(Option::is_some);
+        assert_eq!(at, Some(8), "{switched:?}");
+        for t in 0..100 {
+            bank.weigh(200.0 + f64::from(t), &[-50.0, 0.0]);
         }
         assert!((bank.probabilities()[0] - 1e-6).abs() < 1e-9);
-        assert_eq!(bank.weigh(&[f64::NAN, 0.0]), None);
+        assert_eq!(bank.weigh(400.0, &[f64::NAN, 0.0]), None);
     }
 }

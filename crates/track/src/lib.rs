@@ -112,6 +112,9 @@ pub enum TrackError {
     /// The run asked for the nominal outside its table.
     #[error(transparent)]
     Outside(#[from] ascent_core::nominal::OutsideNominal),
+    /// A bank of tables with no table in it.
+    #[error("a bank of nominal tables needs at least one table")]
+    EmptyBank,
     /// A contingency table that cannot take over.
     #[error(transparent)]
     Swap(#[from] swap::SwapError),

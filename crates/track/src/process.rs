@@ -1,5 +1,6 @@
 //! `ascent process`: recorded measurements from files through the pipeline.
 
+use crate::bank::{track_bank, BankConfig};
 use crate::config::{Mode, TrackConfig};
 use crate::files::{load_obs, load_pvt, load_radar, FileError, Loaded};
 use crate::output::TrackOutput;
@@ -44,6 +45,9 @@ pub struct FileInputs {
     /// Contingency tables (nominal CSVs) taking over at their times, s from
     /// lift-off ([`crate::swap`]).
     pub swaps: Vec<(f64, PathBuf)>,
+    /// Contingency tables (nominal CSVs) tracked beside `nominal` as a
+    /// bank, the data choosing among them ([`crate::bank`]).
+    pub bank: Vec<PathBuf>,
 }
 
 impl FileInputs {
@@ -62,6 +66,7 @@ impl FileInputs {
             .chain(self.radar.iter().map(PathBuf::as_path))
             .chain(one.into_iter().flatten().map(PathBuf::as_path))
             .chain(self.swaps.iter().map(|(_, p)| p.as_path()))
+            .chain(self.bank.iter().map(PathBuf::as_path))
             .collect()
     }
 }
@@ -115,6 +120,10 @@ pub enum ProcessError {
     /// Precise orbits without the broadcast file their extras come from.
     #[error("--sp3 needs --nav too (GLONASS channels, GPS group delays, Klobuchar)")]
     Sp3WithoutNav,
+    /// A bank of tables and manual swaps together: the bank chooses the
+    /// table itself.
+    #[error("--swap and a bank of nominals (--nominal given more than once) exclude each other")]
+    SwapWithBank,
     /// Tight mode asked for without receiver observations and navigation data.
     #[error("mode tight needs --nav and --gnss-obs")]
     TightWithoutGnss,
@@ -227,6 +236,19 @@ pub fn process_files_with(
             Ok((*t_s, name(path), table))
         })
         .collect::<Result<Vec<_>, ProcessError>>()?;
+    if !(inputs.swaps.is_empty() || inputs.bank.is_empty()) {
+        return Err(ProcessError::SwapWithBank);
+    }
+    let bank_tables = inputs
+        .bank
+        .iter()
+        .map(|path| {
+            Ok((
+                name(path),
+                Nominal::from_csv(&read(path)?, &name(path), inputs.epoch)?,
+            ))
+        })
+        .collect::<Result<Vec<_>, ProcessError>>()?;
     let swaps: Vec<NominalSwap<'_>> = tables
         .iter()
         .map(|(t_s, name, nominal)| NominalSwap {
@@ -298,12 +320,21 @@ pub fn process_files_with(
         impact_points: true,
         swaps: &swaps,
     };
+    let nominal_name = name(&inputs.nominal);
+    let bank: Vec<(&str, &Nominal)> = std::iter::once((nominal_name.as_str(), &nominal))
+        .chain(bank_tables.iter().map(|(n, t)| (n.as_str(), t)))
+        .collect();
     let mut outputs = Vec::new();
     for &mode in modes {
         if mode == Mode::Tight && gnss.is_none() {
             return Err(ProcessError::TightWithoutGnss);
         }
-        outputs.push(track(mode, setup, &measurements)?);
+        outputs.push(if bank.len() > 1 {
+            let run = track_bank(mode, setup, &bank, &measurements, BankConfig::default())?;
+            run.into_chosen().ok_or(crate::TrackError::EmptyBank)?
+        } else {
+            track(mode, setup, &measurements)?
+        });
     }
     Ok(Processed { outputs, notes })
 }

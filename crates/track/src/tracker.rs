@@ -304,6 +304,19 @@ impl<'a, const N: usize> Tracker<'a, N> {
         self.last_log_likelihood
     }
 
+    /// Whether the filter's epoch lies in an event's window of the table in
+    /// force (the model then carries the event's timing uncertainty).
+    pub fn in_event_window(&self) -> bool {
+        self.tuning
+            .in_window(self.setup.nominal.t_s(self.filter.epoch()))
+    }
+
+    /// Takes the table's event at `t_s` at exactly that time, without a
+    /// window ([`Tuning::take_exactly`]).
+    pub fn take_event_exactly(&mut self, t_s: f64) -> bool {
+        self.tuning.take_exactly(t_s)
+    }
+
     /// The swaps taken (or refused at their time) so far.
     pub fn swaps(&self) -> &[SwapRecord] {
         &self.swaps

@@ -283,10 +283,28 @@ impl Tuning {
         if self.config.event_window_s <= 0.0 {
             return None;
         }
-        self.events
-            .iter()
-            .enumerate()
-            .position(|(i, e)| !self.exact(i) && (t_s - e.t_s).abs() <= e.window_s)
+        self.events.iter().enumerate().position(|(i, e)| {
+            !self.exact(i) && e.window_s > 0.0 && (t_s - e.t_s).abs() <= e.window_s
+        })
+    }
+
+    /// Whether `t_s` lies in an event's window, where the model carries
+    /// the event's timing uncertainty.
+    pub fn in_window(&self, t_s: f64) -> bool {
+        self.event_near(t_s).is_some()
+    }
+
+    /// Takes the event at `t_s` (within 1 ms) at exactly that time, with no
+    /// window: a hypothesis that says when it happens (a contingency
+    /// table's branch in a bank of tables). Returns whether there was one.
+    pub fn take_exactly(&mut self, t_s: f64) -> bool {
+        let Some(e) = self.events.iter_mut().find(|e| (e.t_s - t_s).abs() < 1e-3) else {
+            return false;
+        };
+        e.window_s = 0.0;
+        e.sigma_t_s = 0.0;
+        e.armed = true;
+        true
     }
 
     /// Prepares the filter for a step that ends at `t_s`: crosses the
