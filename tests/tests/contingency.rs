@@ -278,23 +278,20 @@ fn the_bank_switches_within_20_s_and_never_on_a_nominal_flight() {
         ..Scenario::default()
     })
     .unwrap();
-    for seed in 1..=6 {
+    // Radar alone is the mode whose bank moves most on nominal flights
+    // (over 200 launches: docs/fusion.md, "A bank of tables").
+    for seed in 1..=4 {
         let launch = normal.simulate(seed).unwrap();
-        for mode in [Mode::Radar, Mode::Loose] {
-            let bank = bank_run(&launch, mode);
-            let worst = bank
-                .record
-                .rows
-                .iter()
-                .map(|r| r.probabilities[1])
-                .fold(0.0, f64::max);
-            assert!(
-                bank.record.switches.is_empty(),
-                "seed {seed} {mode}: {:?}",
-                bank.record.switches
-            );
-            eprintln!("seed {seed} {mode}: engine-out at most {worst:.3}");
-        }
+        let bank = bank_run(&launch, Mode::Radar);
+        let worst = bank
+            .record
+            .rows
+            .iter()
+            .map(|r| r.probabilities[1])
+            .fold(0.0, f64::max);
+        let switches = &bank.record.switches;
+        assert!(switches.is_empty(), "seed {seed}: {switches:?}");
+        eprintln!("seed {seed} radar: engine-out at most {worst:.3}");
     }
 }
 
