@@ -76,3 +76,47 @@ fn a_wrong_radar_model_shows_in_the_innovations() {
     assert!((5.0..100.0).contains(&shift), "{shift} m");
     assert!(nis(&bennett) > 1.1 * nis(&right));
 }
+
+/// `[filter] impact_ballistic_kgpm2`: the impact points with the drag of
+/// a body that light. In the air (before 120 s) drag brings the IIP back
+/// towards the pad; above it (after 300 s) it changes little.
+#[test]
+fn impact_points_with_drag_are_read_from_the_scenario() {
+    let text = Scenario::default().to_toml().unwrap();
+    assert!(
+        text.contains("impact_ballistic_kgpm2 = 0.0"),
+        "not in the default scenario"
+    );
+    let s = Scenario::from_toml(
+        &text.replace(
+            "impact_ballistic_kgpm2 = 0.0",
+            "impact_ballistic_kgpm2 = 650.0",
+        ),
+        "test",
+    )
+    .unwrap();
+    let (vacuum, drag) = (radar_run(&Scenario::default()), radar_run(&s));
+    let site = ascent_sim::ascent_core::geodetic::Geodetic::from_degrees(45.92, 63.34, 0.0);
+    let earth = ascent_sim::ascent_core::earth::WGS84;
+    let range_km = |row: &ascent_track::impact::ImpactRow| {
+        let p = ascent_sim::ascent_core::geodetic::Geodetic::from_degrees(
+            row.lat_deg.unwrap(),
+            row.lon_deg.unwrap(),
+            0.0,
+        );
+        (p.to_ecef(&earth) - site.to_ecef(&earth)).norm() / 1e3
+    };
+    let at =
+        |o: &ascent_track::TrackOutput, t: f64| *o.impacts.iter().find(|r| r.t_s == t).unwrap();
+    let (v, d) = (range_km(&at(&vacuum, 60.0)), range_km(&at(&drag, 60.0)));
+    assert!(
+        d < 0.8 * v,
+        "at 60 s: {d:.1} km with drag, {v:.1} km in vacuum"
+    );
+    let (v, d) = (range_km(&at(&vacuum, 300.0)), range_km(&at(&drag, 300.0)));
+    assert!(
+        d < v && d > 0.9 * v,
+        "at 300 s: {d:.1} km with drag, {v:.1} km in vacuum"
+    );
+    eprintln!("IIP range from the pad at 300 s: {d:.1} km with drag, {v:.1} km in vacuum");
+}

@@ -1,8 +1,9 @@
 //! The instantaneous impact point (IIP) of range safety: where the vehicle
 //! would reach the ellipsoid if its thrust stopped now, by ballistic
-//! flight under point-mass and J2 gravity in vacuum (no drag: the IIP of
-//! the intact vehicle, as range safety computes it in real time), with its
-//! σ ellipse from the state covariance.
+//! flight under point-mass and J2 gravity, in vacuum (the IIP of the
+//! intact vehicle, as range safety computes it in real time) or with the
+//! drag of a given ballistic coefficient in the US 1976 air
+//! ([`Ballistic`]), with its σ ellipse from the state covariance.
 //!
 //! The flight is propagated in the inertial frame that coincides with
 //! ECEF at the state's epoch (classical RK4, [`crate::propagate::rk4_step`]);
@@ -12,15 +13,23 @@
 //! takes off the Earth's rotation over the flight.
 
 use crate::propagate::rk4_step;
+use ascent_core::atmosphere::air;
 use ascent_core::earth::Ellipsoid;
 use ascent_core::frames::LocalFrame;
 use ascent_core::geodetic::Geodetic;
+use ascent_core::gravity::acceleration_j2;
 use nalgebra::{Matrix2, Matrix6, SMatrix, Vector3, Vector6};
 
 /// RK4 step of the ballistic flight, s: the local error (n h)⁵ is 5e-12
 /// of the state at LEO mean motion, and the flight's curvature near the
 /// surface is that of the same gravity.
 const STEP_S: f64 = 5.0;
+/// RK4 step with drag below [`AIR_TOP_M`], s: a reentering body
+/// decelerates by tens of g over a few seconds.
+const AIR_STEP_S: f64 = 0.5;
+/// Height below which drag is integrated with [`AIR_STEP_S`], m: above
+/// it the US 1976 density is below 2·10⁻⁸ kg/m³.
+const AIR_TOP_M: f64 = 120e3;
 /// Bisections of the crossing step: 5 s / 2⁴⁰ is far below a metre.
 const BISECTIONS: usize = 40;
 /// Longest ballistic flight searched, in Keplerian periods: an orbit whose
@@ -34,6 +43,46 @@ const PERIGEE_MARGIN_M: f64 = 20e3;
 /// m/s. Small beside any launch σ, large beside the bisection's precision.
 const DX_M: f64 = 1.0;
 const DV_MPS: f64 = 1e-3;
+
+/// What the ballistic flight feels besides gravity.
+#[derive(Debug, Clone, Copy, PartialEq, Default)]
+pub struct Ballistic {
+    /// Ballistic coefficient m/(C_D·A), kg/m²: drag −½ρ|vₐ|vₐ/B with vₐ
+    /// the velocity through the air, which turns with the Earth; `None`:
+    /// vacuum.
+    pub ballistic_kgpm2: Option<f64>,
+}
+
+impl Ballistic {
+    /// One RK4 step of `h_s` of the inertial state `x`.
+    fn step(&self, x: &Vector6<f64>, h_s: f64, ell: &Ellipsoid) -> Vector6<f64> {
+        let Some(b) = self.ballistic_kgpm2 else {
+            return rk4_step(x, h_s, ell);
+        };
+        let f = |x: &Vector6<f64>| {
+            let r = x.fixed_rows::<3>(0).into_owned();
+            let v = x.fixed_rows::<3>(3).into_owned();
+            let v_air = v - ell.omega_ecef_radps().cross(&r);
+            let rho = air(Geodetic::from_ecef(&r, ell).alt_m).density_kgpm3;
+            let a = acceleration_j2(&r, ell) - v_air * (0.5 * rho * v_air.norm() / b);
+            Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
+        };
+        let k1 = f(x);
+        let k2 = f(&(x + k1 * (h_s / 2.0)));
+        let k3 = f(&(x + k2 * (h_s / 2.0)));
+        let k4 = f(&(x + k3 * h_s));
+        x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h_s / 6.0)
+    }
+
+    /// The step to take from height `alt_m`.
+    fn step_s(&self, alt_m: f64) -> f64 {
+        if self.ballistic_kgpm2.is_some() && alt_m < AIR_TOP_M {
+            AIR_STEP_S
+        } else {
+            STEP_S
+        }
+    }
+}
 
 /// Where and when a ballistic flight meets the ellipsoid.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -72,13 +121,23 @@ impl ImpactWithSigma {
     }
 }
 
-/// The impact point of the ECEF state (r, v) on `ell`; `None` when the
-/// flight does not come down within a revolution (an orbit, or escape).
-/// A state at or below the surface impacts where it is.
+/// The impact point of the ECEF state (r, v) on `ell` in vacuum; `None`
+/// when the flight does not come down within a revolution (an orbit, or
+/// escape). A state at or below the surface impacts where it is.
 pub fn impact_point(
     r_ecef_m: &Vector3<f64>,
     v_ecef_mps: &Vector3<f64>,
     ell: &Ellipsoid,
+) -> Option<ImpactPoint> {
+    impact_point_with(r_ecef_m, v_ecef_mps, ell, &Ballistic::default())
+}
+
+/// As [`impact_point`], for the flight `ballistic` describes.
+pub fn impact_point_with(
+    r_ecef_m: &Vector3<f64>,
+    v_ecef_mps: &Vector3<f64>,
+    ell: &Ellipsoid,
+    ballistic: &Ballistic,
 ) -> Option<ImpactPoint> {
     let height =
         |x: &Vector6<f64>| Geodetic::from_ecef(&x.fixed_rows::<3>(0).into_owned(), ell).alt_m;
@@ -100,22 +159,23 @@ pub fn impact_point(
     let max_flight_s = MAX_FLIGHT_PERIODS * period_s(r_ecef_m, &v_inertial, ell)?;
     let mut t_s = 0.0;
     while t_s < max_flight_s {
-        let next = rk4_step(&x, STEP_S, ell);
+        let step_s = ballistic.step_s(height(&x));
+        let next = ballistic.step(&x, step_s, ell);
         if height(&next) <= 0.0 {
-            let (mut lo, mut hi) = (0.0, STEP_S);
+            let (mut lo, mut hi) = (0.0, step_s);
             for _ in 0..BISECTIONS {
                 let mid = 0.5 * (lo + hi);
-                if height(&rk4_step(&x, mid, ell)) > 0.0 {
+                if height(&ballistic.step(&x, mid, ell)) > 0.0 {
                     lo = mid;
                 } else {
                     hi = mid;
                 }
             }
             let h = 0.5 * (lo + hi);
-            return Some(at_surface(&rk4_step(&x, h, ell), t_s + h, ell));
+            return Some(at_surface(&ballistic.step(&x, h, ell), t_s + h, ell));
         }
         x = next;
-        t_s += STEP_S;
+        t_s += step_s;
     }
     None
 }
@@ -123,13 +183,25 @@ pub fn impact_point(
 /// The impact point and its north-east covariance from the ECEF state's
 /// 6×6 covariance `p`, by the Jacobian of the impact position (central
 /// differences); `None` if the state or a neighbour does not come down.
+/// In vacuum.
 pub fn impact_with_sigma(
     r_ecef_m: &Vector3<f64>,
     v_ecef_mps: &Vector3<f64>,
     p: &Matrix6<f64>,
     ell: &Ellipsoid,
 ) -> Option<ImpactWithSigma> {
-    let point = impact_point(r_ecef_m, v_ecef_mps, ell)?;
+    impact_with_sigma_with(r_ecef_m, v_ecef_mps, p, ell, &Ballistic::default())
+}
+
+/// As [`impact_with_sigma`], for the flight `ballistic` describes.
+pub fn impact_with_sigma_with(
+    r_ecef_m: &Vector3<f64>,
+    v_ecef_mps: &Vector3<f64>,
+    p: &Matrix6<f64>,
+    ell: &Ellipsoid,
+    ballistic: &Ballistic,
+) -> Option<ImpactWithSigma> {
+    let point = impact_point_with(r_ecef_m, v_ecef_mps, ell, ballistic)?;
     let frame = LocalFrame::station(&point.geodetic, ell);
     let mut jacobian = SMatrix::<f64, 2, 6>::zeros();
     for k in 0..6 {
@@ -138,8 +210,8 @@ pub fn impact_with_sigma(
         let mut minus = plus;
         plus[k / 3][k % 3] += step;
         minus[k / 3][k % 3] -= step;
-        let a = impact_point(&plus[0], &plus[1], ell)?;
-        let b = impact_point(&minus[0], &minus[1], ell)?;
+        let a = impact_point_with(&plus[0], &plus[1], ell, ballistic)?;
+        let b = impact_point_with(&minus[0], &minus[1], ell, ballistic)?;
         // North and east (the station frame's X and Z) of the difference.
         let d = frame.vector_from_ecef(&(a.r_ecef_m - b.r_ecef_m)) / (2.0 * step);
         jacobian[(0, k)] = d.x;

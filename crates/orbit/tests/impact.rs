@@ -223,3 +223,79 @@ fn the_ellipse_of_a_covariance_by_hand() {
     assert!((a - 3f64.sqrt()).abs() < 1e-12 && (b - 1.0).abs() < 1e-12);
     assert!((az - PI / 4.0).abs() < 1e-12);
 }
+
+/// With drag: the flight of a stage-1 separation's state (the one above,
+/// 100 km up at 3 km/s) and of one low in the air (30 km, 1.2 km/s, as
+/// at 70 s of flight), against the same rotating-frame integration with
+/// the drag of air at rest in that frame, −½ρ|v|v/B (20-ms steps). Drag
+/// shortens the flight; a ballistic coefficient so large that drag
+/// vanishes gives the vacuum answer.
+#[test]
+fn the_impact_with_drag_agrees_with_a_rotating_frame_integration() {
+    use ascent_core::atmosphere::air;
+    use ascent_orbit::impact::{impact_point_with, Ballistic};
+    let b_kgpm2 = 650.0;
+    let low = {
+        let site = Geodetic::from_degrees(46.2, 63.8, 30e3);
+        let frame = LocalFrame::launch(&site, 50f64.to_radians(), &WGS84);
+        let (s, c) = 35f64.to_radians().sin_cos();
+        let v = frame.vector_to_ecef(&Vector3::new(1200.0 * c, 1200.0 * s, 0.0));
+        (site.to_ecef(&WGS84), v)
+    };
+    let w = WGS84.omega_ecef_radps();
+    let f = |x: &Vector6<f64>| {
+        let (r, v) = (
+            x.fixed_rows::<3>(0).into_owned(),
+            x.fixed_rows::<3>(3).into_owned(),
+        );
+        let rho = air(Geodetic::from_ecef(&r, &WGS84).alt_m).density_kgpm3;
+        let a = acceleration_j2(&r, &WGS84)
+            - 2.0 * w.cross(&v)
+            - w.cross(&w.cross(&r))
+            - v * (0.5 * rho * v.norm() / b_kgpm2);
+        Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
+    };
+    let height =
+        |x: &Vector6<f64>| Geodetic::from_ecef(&x.fixed_rows::<3>(0).into_owned(), &WGS84).alt_m;
+    let drag = Ballistic {
+        ballistic_kgpm2: Some(b_kgpm2),
+    };
+    for (r, v) in [suborbital(&WGS84), low] {
+        let iip = impact_point_with(&r, &v, &WGS84, &drag).unwrap();
+        let h = 0.02;
+        let mut x = Vector6::new(r.x, r.y, r.z, v.x, v.y, v.z);
+        let mut t = 0.0;
+        let expected = loop {
+            let k1 = f(&x);
+            let k2 = f(&(x + k1 * (h / 2.0)));
+            let k3 = f(&(x + k2 * (h / 2.0)));
+            let k4 = f(&(x + k3 * h));
+            let next = x + (k1 + 2.0 * k2 + 2.0 * k3 + k4) * (h / 6.0);
+            if height(&next) <= 0.0 {
+                let s = height(&x) / (height(&x) - height(&next));
+                let at = Geodetic::from_ecef(
+                    &(x + (next - x) * s).fixed_rows::<3>(0).into_owned(),
+                    &WGS84,
+                );
+                break (Geodetic { alt_m: 0.0, ..at }.to_ecef(&WGS84), t + s * h);
+            }
+            x = next;
+            t += h;
+        };
+        let miss = (iip.r_ecef_m - expected.0).norm();
+        let vacuum = impact_point(&r, &v, &WGS84).unwrap();
+        let shortened = (vacuum.r_ecef_m - iip.r_ecef_m).norm();
+        println!(
+            "with drag: {miss:.2} m and {:.3} s from the rotating-frame answer; {shortened:.0} m short of the vacuum IIP",
+            (iip.flight_s - expected.1).abs()
+        );
+        assert!(miss < 1.0, "{miss} m");
+        assert!((iip.flight_s - expected.1).abs() < 0.01);
+        assert!(shortened > 1e3, "{shortened} m");
+        let thin = Ballistic {
+            ballistic_kgpm2: Some(1e15),
+        };
+        let same = impact_point_with(&r, &v, &WGS84, &thin).unwrap();
+        assert!((same.r_ecef_m - vacuum.r_ecef_m).norm() < 1.0);
+    }
+}

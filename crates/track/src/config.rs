@@ -264,6 +264,11 @@ pub struct TrackConfig {
     /// allowed as acceleration noise (a flight whose coast starts far below
     /// the nominal's meets air the nominal never did). 0: none.
     pub coast_ballistic_kgpm2: f64,
+    /// Ballistic coefficient m/(C_D·A) of the impact points' ballistic
+    /// flight, kg/m² (`impact_<mode>.csv`, [`ascent_orbit::impact`]): 0 is
+    /// vacuum, the IIP of the intact vehicle as range safety computes it
+    /// in real time; a value gives the drag of a body that light.
+    pub impact_ballistic_kgpm2: f64,
     /// The manoeuvring member of the multiple-model bank.
     pub manoeuvre: ManoeuvreConfig,
     /// The dispersed-flight member of the bank.
@@ -309,6 +314,7 @@ impl Default for TrackConfig {
             gate: GateChoice::Component { k: 3.0 },
             gravity_gradient: true,
             coast_ballistic_kgpm2: DEFAULT_COAST_BALLISTIC_KGPM2,
+            impact_ballistic_kgpm2: 0.0,
             manoeuvre: ManoeuvreConfig::default(),
             dispersed: DispersedConfig::default(),
             adapt_measurement_noise: true,

@@ -1,13 +1,14 @@
 //! Range safety: the instantaneous impact point (IIP) of the estimate at
 //! each report, with its σ ellipse, and the true one where a truth is
 //! known ([`ascent_orbit::impact`]: ballistic flight under J2 to the
-//! WGS-84 surface, no drag).
+//! WGS-84 surface, in vacuum or with the drag of
+//! `TrackConfig::impact_ballistic_kgpm2`).
 
 use crate::report::ecef_estimate;
 use ascent_core::earth::WGS84;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::Filter;
-use ascent_orbit::impact::{impact_point, impact_with_sigma};
+use ascent_orbit::impact::{impact_point_with, impact_with_sigma_with, Ballistic};
 use serde::{Deserialize, Serialize};
 
 /// One row of `impact_<mode>.csv`: the IIP at a report time. The impact
@@ -37,20 +38,30 @@ pub struct ImpactRow {
     pub miss_m: Option<f64>,
 }
 
+/// The ballistic flight of a ballistic coefficient `b_kgpm2` (0 or less:
+/// vacuum).
+pub fn ballistic(b_kgpm2: f64) -> Ballistic {
+    Ballistic {
+        ballistic_kgpm2: (b_kgpm2 > 0.0).then_some(b_kgpm2),
+    }
+}
+
 /// The IIP row of the filter's estimate at `t_s` (the filter must be at
-/// that epoch); the truth's IIP when `truth` covers `t_s`.
+/// that epoch) for the flight `flight`; the truth's IIP when `truth`
+/// covers `t_s`.
 pub fn impact_row<const N: usize>(
     filter: &Filter<N>,
     nominal: &Nominal,
     truth: Option<&Nominal>,
     t_s: f64,
+    flight: &Ballistic,
 ) -> ImpactRow {
     let estimate = ecef_estimate(filter, nominal, t_s)
         .ok()
-        .and_then(|(r, v, p)| impact_with_sigma(&r, &v, &p, &WGS84));
+        .and_then(|(r, v, p)| impact_with_sigma_with(&r, &v, &p, &WGS84, flight));
     let true_point = truth
         .and_then(|t| t.state_at_s(t_s).ok())
-        .and_then(|s| impact_point(&s.r_ecef_m, &s.v_ecef_mps, &WGS84));
+        .and_then(|s| impact_point_with(&s.r_ecef_m, &s.v_ecef_mps, &WGS84, flight));
     let ellipse = estimate.map(|e| e.ellipse());
     let deg = |p: Option<f64>| p.map(f64::to_degrees);
     ImpactRow {

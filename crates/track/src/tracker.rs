@@ -431,8 +431,9 @@ impl<'a, const N: usize> Tracker<'a, N> {
         self.deviations.push(row);
         if self.setup.impact_points {
             let (nominal, truth) = (self.setup.nominal, self.setup.truth);
+            let flight = crate::impact::ballistic(self.setup.config.impact_ballistic_kgpm2);
             self.impacts
-                .push(impact_row(&self.filter, nominal, truth, t_s));
+                .push(impact_row(&self.filter, nominal, truth, t_s, &flight));
         }
     }
 
