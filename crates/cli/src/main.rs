@@ -312,40 +312,24 @@ fn main() -> ExitCode {
             seed,
         } => recorded::simulate(&scenario, &out, seed, force),
         Command::Process(args) => {
-            let ProcessArgs {
-                scenario,
-                nominal,
-                stations,
-                radar,
-                nav,
-                gnss_obs,
-                sp3,
-                pvt,
-                epoch,
-                mode,
-                reference,
-                truth,
-                smooth,
-                swaps,
-                out,
-            } = *args;
-            let mut nominal = nominal.into_iter();
+            let a = *args;
+            let mut nominal = a.nominal.into_iter();
             let inputs = ascent_track::process::FileInputs {
                 nominal: nominal.next().unwrap_or_default(),
                 bank: nominal.collect(),
-                stations,
-                radar,
-                nav,
-                gnss_obs,
-                sp3,
-                pvt,
+                stations: a.stations,
+                radar: a.radar,
+                nav: a.nav,
+                gnss_obs: a.gnss_obs,
+                sp3: a.sp3,
+                pvt: a.pvt,
                 epoch: None,
-                reference,
-                truth,
-                swaps,
+                reference: a.reference,
+                truth: a.truth,
+                swaps: a.swaps,
             };
-            let options = ascent_track::process::ProcessOptions { smooth };
-            process_command(scenario, inputs, options, (epoch, mode), out, force)
+            let options = ascent_track::process::ProcessOptions { smooth: a.smooth };
+            process_command(a.scenario, inputs, options, (a.epoch, a.mode), a.out, force)
         }
         Command::Montecarlo {
             scenario,

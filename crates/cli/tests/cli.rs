@@ -1107,23 +1107,15 @@ fn process_swaps_to_the_contingency_table() {
     let swap = format!("450={}", table.display());
     let [nominal, stations, radar] = sim_files(&sim);
     let out = dir.join("report");
-    let run = |swap: &str, out: &std::path::Path| {
-        ascent(&[
-            "process",
-            "--nominal",
-            &nominal,
-            "--stations",
-            &stations,
-            "--radar",
-            &radar,
-            "--mode",
-            "radar",
-            "--swap",
-            swap,
-            "--out",
-            out.to_str().unwrap(),
-        ])
+    // Radar-mode `process` on the simulated files, with `extra` arguments.
+    let process = |extra: &[&str], out: &std::path::Path| {
+        let mut args = vec!["process", "--stations", &stations, "--radar", &radar];
+        args.extend(["--mode", "radar", "--nominal", &nominal]);
+        args.extend(extra);
+        args.extend(["--out", out.to_str().unwrap()]);
+        ascent(&args)
     };
+    let run = |swap: &str, out: &std::path::Path| process(&["--swap", swap], out);
     let (code, _, err) = run(&swap, &out);
     assert_eq!(code, 0, "{err}");
     let json: serde_json::Value =
@@ -1141,7 +1133,7 @@ fn process_swaps_to_the_contingency_table() {
         "no swap table in the report"
     );
     assert_eq!(run("soon", &dir.join("bad")).0, 2);
-    let (code, _, err) = run("1e6=".to_string().as_str(), &dir.join("bad"));
+    let (code, _, err) = run("1e6=", &dir.join("bad"));
     assert_eq!(code, 2, "{err}");
     let (code, _, err) = run(&format!("1e6={}", table.display()), &dir.join("late"));
     assert_eq!(code, 1);
@@ -1149,21 +1141,7 @@ fn process_swaps_to_the_contingency_table() {
     // The bank: both tables given as nominals, the data choose.
     let bank = dir.join("bank");
     let table = table.to_str().unwrap();
-    let (code, _, err) = ascent(&[
-        "process",
-        "--nominal",
-        &nominal,
-        "--nominal",
-        table,
-        "--stations",
-        &stations,
-        "--radar",
-        &radar,
-        "--mode",
-        "radar",
-        "--out",
-        bank.to_str().unwrap(),
-    ]);
+    let (code, _, err) = process(&["--nominal", table], &bank);
     assert_eq!(code, 0, "{err}");
     let json: serde_json::Value =
         serde_json::from_str(&std::fs::read_to_string(bank.join("summary.json")).unwrap()).unwrap();
@@ -1176,21 +1154,7 @@ fn process_swaps_to_the_contingency_table() {
         csv.starts_with("# table 1: ") && csv.contains("t_s,in_use,p_1,p_2"),
         "{csv}"
     );
-    let (code, _, err) = ascent(&[
-        "process",
-        "--nominal",
-        &nominal,
-        "--nominal",
-        table,
-        "--stations",
-        &stations,
-        "--radar",
-        &radar,
-        "--swap",
-        &swap,
-        "--out",
-        dir.join("both").to_str().unwrap(),
-    ]);
+    let (code, _, err) = process(&["--nominal", table, "--swap", &swap], &dir.join("both"));
     assert_eq!(code, 1);
     assert!(err.contains("exclude each other"), "{err}");
     std::fs::remove_dir_all(&dir).ok();

@@ -87,25 +87,32 @@ fn the_impact_is_where_the_conic_meets_the_sphere() {
     assert!(iip.flight_s > 300.0 && miss.is_finite());
 }
 
-/// The same flight over WGS-84 with J2, integrated in the rotating frame
-/// with steps of 20 ms and the crossing interpolated linearly.
-#[test]
-fn the_impact_agrees_with_a_rotating_frame_integration() {
-    let (r, v) = suborbital(&WGS84);
-    let iip = impact_point(&r, &v, &WGS84).unwrap();
+/// The flight of the ECEF state (r, v) over WGS-84 with J2, integrated
+/// in the rotating frame (Coriolis and centrifugal terms, and with a
+/// ballistic coefficient the drag of air at rest in that frame,
+/// −½ρ|v|v/B) by RK4 at 20-ms steps, the crossing interpolated linearly:
+/// the impact point in ECEF and the flight time.
+fn rotating_frame_flight(
+    r: &Vector3<f64>,
+    v: &Vector3<f64>,
+    ballistic_kgpm2: Option<f64>,
+) -> (Vector3<f64>, f64) {
     let w = WGS84.omega_ecef_radps();
+    let height =
+        |x: &Vector6<f64>| Geodetic::from_ecef(&x.fixed_rows::<3>(0).into_owned(), &WGS84).alt_m;
     let f = |x: &Vector6<f64>| {
         let (r, v) = (
             x.fixed_rows::<3>(0).into_owned(),
             x.fixed_rows::<3>(3).into_owned(),
         );
-        let a = acceleration_j2(&r, &WGS84) - 2.0 * w.cross(&v) - w.cross(&w.cross(&r));
+        let drag = ballistic_kgpm2.map_or(0.0, |b| {
+            0.5 * ascent_core::atmosphere::air(height(x)).density_kgpm3 * v.norm() / b
+        });
+        let a = acceleration_j2(&r, &WGS84) - 2.0 * w.cross(&v) - w.cross(&w.cross(&r)) - v * drag;
         Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
     };
     let h = 0.02;
     let mut x = Vector6::new(r.x, r.y, r.z, v.x, v.y, v.z);
-    let height =
-        |x: &Vector6<f64>| Geodetic::from_ecef(&x.fixed_rows::<3>(0).into_owned(), &WGS84).alt_m;
     let mut t = 0.0;
     loop {
         let k1 = f(&x);
@@ -115,27 +122,32 @@ fn the_impact_agrees_with_a_rotating_frame_integration() {
         let next = x + (k1 + 2.0 * k2 + 2.0 * k3 + k4) * (h / 6.0);
         if height(&next) <= 0.0 {
             let s = height(&x) / (height(&x) - height(&next));
-            let at = x + (next - x) * s;
-            let expected = Geodetic::from_ecef(&at.fixed_rows::<3>(0).into_owned(), &WGS84);
-            let miss = (iip.r_ecef_m
-                - Geodetic {
-                    alt_m: 0.0,
-                    ..expected
-                }
-                .to_ecef(&WGS84))
-            .norm();
-            println!(
-                "IIP after {:.3} s vs {:.3} s: {miss:.3} m apart",
-                iip.flight_s,
-                t + s * h
-            );
-            assert!(miss < 1.0, "{miss} m");
-            assert!((iip.flight_s - (t + s * h)).abs() < 1e-3);
-            return;
+            let at = (x + (next - x) * s).fixed_rows::<3>(0).into_owned();
+            let ground = Geodetic {
+                alt_m: 0.0,
+                ..Geodetic::from_ecef(&at, &WGS84)
+            };
+            return (ground.to_ecef(&WGS84), t + s * h);
         }
         x = next;
         t += h;
     }
+}
+
+/// The same flight over WGS-84 with J2, against the rotating-frame
+/// integration.
+#[test]
+fn the_impact_agrees_with_a_rotating_frame_integration() {
+    let (r, v) = suborbital(&WGS84);
+    let iip = impact_point(&r, &v, &WGS84).unwrap();
+    let (expected, flight_s) = rotating_frame_flight(&r, &v, None);
+    let miss = (iip.r_ecef_m - expected).norm();
+    println!(
+        "IIP after {:.3} s vs {flight_s:.3} s: {miss:.3} m apart",
+        iip.flight_s
+    );
+    assert!(miss < 1.0, "{miss} m");
+    assert!((iip.flight_s - flight_s).abs() < 1e-3);
 }
 
 #[test]
@@ -226,13 +238,11 @@ fn the_ellipse_of_a_covariance_by_hand() {
 
 /// With drag: the flight of a stage-1 separation's state (the one above,
 /// 100 km up at 3 km/s) and of one low in the air (30 km, 1.2 km/s, as
-/// at 70 s of flight), against the same rotating-frame integration with
-/// the drag of air at rest in that frame, −½ρ|v|v/B (20-ms steps). Drag
-/// shortens the flight; a ballistic coefficient so large that drag
+/// at 70 s of flight), against the rotating-frame integration with drag.
+/// Drag shortens the flight; a ballistic coefficient so large that drag
 /// vanishes gives the vacuum answer.
 #[test]
 fn the_impact_with_drag_agrees_with_a_rotating_frame_integration() {
-    use ascent_core::atmosphere::air;
     use ascent_orbit::impact::{impact_point_with, Ballistic};
     let b_kgpm2 = 650.0;
     let low = {
@@ -242,55 +252,21 @@ fn the_impact_with_drag_agrees_with_a_rotating_frame_integration() {
         let v = frame.vector_to_ecef(&Vector3::new(1200.0 * c, 1200.0 * s, 0.0));
         (site.to_ecef(&WGS84), v)
     };
-    let w = WGS84.omega_ecef_radps();
-    let f = |x: &Vector6<f64>| {
-        let (r, v) = (
-            x.fixed_rows::<3>(0).into_owned(),
-            x.fixed_rows::<3>(3).into_owned(),
-        );
-        let rho = air(Geodetic::from_ecef(&r, &WGS84).alt_m).density_kgpm3;
-        let a = acceleration_j2(&r, &WGS84)
-            - 2.0 * w.cross(&v)
-            - w.cross(&w.cross(&r))
-            - v * (0.5 * rho * v.norm() / b_kgpm2);
-        Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
-    };
-    let height =
-        |x: &Vector6<f64>| Geodetic::from_ecef(&x.fixed_rows::<3>(0).into_owned(), &WGS84).alt_m;
     let drag = Ballistic {
         ballistic_kgpm2: Some(b_kgpm2),
     };
     for (r, v) in [suborbital(&WGS84), low] {
         let iip = impact_point_with(&r, &v, &WGS84, &drag).unwrap();
-        let h = 0.02;
-        let mut x = Vector6::new(r.x, r.y, r.z, v.x, v.y, v.z);
-        let mut t = 0.0;
-        let expected = loop {
-            let k1 = f(&x);
-            let k2 = f(&(x + k1 * (h / 2.0)));
-            let k3 = f(&(x + k2 * (h / 2.0)));
-            let k4 = f(&(x + k3 * h));
-            let next = x + (k1 + 2.0 * k2 + 2.0 * k3 + k4) * (h / 6.0);
-            if height(&next) <= 0.0 {
-                let s = height(&x) / (height(&x) - height(&next));
-                let at = Geodetic::from_ecef(
-                    &(x + (next - x) * s).fixed_rows::<3>(0).into_owned(),
-                    &WGS84,
-                );
-                break (Geodetic { alt_m: 0.0, ..at }.to_ecef(&WGS84), t + s * h);
-            }
-            x = next;
-            t += h;
-        };
-        let miss = (iip.r_ecef_m - expected.0).norm();
+        let (expected, flight_s) = rotating_frame_flight(&r, &v, Some(b_kgpm2));
+        let miss = (iip.r_ecef_m - expected).norm();
         let vacuum = impact_point(&r, &v, &WGS84).unwrap();
         let shortened = (vacuum.r_ecef_m - iip.r_ecef_m).norm();
         println!(
             "with drag: {miss:.2} m and {:.3} s from the rotating-frame answer; {shortened:.0} m short of the vacuum IIP",
-            (iip.flight_s - expected.1).abs()
+            (iip.flight_s - flight_s).abs()
         );
         assert!(miss < 1.0, "{miss} m");
-        assert!((iip.flight_s - expected.1).abs() < 0.01);
+        assert!((iip.flight_s - flight_s).abs() < 0.01);
         assert!(shortened > 1e3, "{shortened} m");
         let thin = Ballistic {
             ballistic_kgpm2: Some(1e15),

@@ -60,7 +60,7 @@ impl Default for BankConfig {
 /// The bank at one report time.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct BankRow {
-    /// s from lift-off (the last measurement at or before the report time).
+    /// s from lift-off: the first measurement at or after a report time.
     pub t_s: f64,
     /// Each table's probability, in the bank's order.
     pub probabilities: Vec<f64>,
@@ -243,19 +243,21 @@ pub fn track_bank(
             taken |= tracker.push(m).is_some();
             *l = tracker.last_log_likelihood();
         }
-        // Inside an event window a tracker's prediction carries that
-        // event's timing uncertainty: the tables are compared outside them.
-        if !taken || trackers.iter().any(AnyTracker::in_event_window) {
+        if !taken {
             continue;
         }
         let t_s = setup.nominal.t_s(m.epoch);
-        let was = bank.in_use();
-        if let Some(now) = bank.weigh(t_s, &ln_l) {
-            switches.push(TableSwitch {
-                t_s,
-                from: name(was),
-                to: name(now),
-            });
+        // Inside an event window a tracker's prediction carries that
+        // event's timing uncertainty: the tables are compared outside them.
+        if !trackers.iter().any(AnyTracker::in_event_window) {
+            let was = bank.in_use();
+            if let Some(now) = bank.weigh(t_s, &ln_l) {
+                switches.push(TableSwitch {
+                    t_s,
+                    from: name(was),
+                    to: name(now),
+                });
+            }
         }
         if t_s >= next_row_s {
             rows.push(BankRow {
