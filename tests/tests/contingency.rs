@@ -321,3 +321,52 @@ fn the_bank_never_switches_over_200_default_launches() {
         eprintln!("{mode}: highest engine-out probability over 200 launches {max:.3}");
     }
 }
+
+/// The stream's bank (`StreamSession::with_bank`, `ascent stream --bank`)
+/// does what the batch bank does: one `table_switch` record at the batch
+/// bank's switch time, the last report that of the chosen run, and
+/// `swap_nominal` lines refused.
+#[test]
+fn the_stream_bank_switches_as_the_batch_bank_does() {
+    use ascent_track::stream::StreamSession;
+    let (p, launch) = prepared();
+    let tables = vec![(
+        "engine-out".to_string(),
+        p.contingency_nominal.clone().unwrap(),
+    )];
+    let setup = p.setup(Some(&launch.truth), true);
+    let mut session = StreamSession::with_bank(Mode::Loose, setup, &tables, 2.0, 10.0).unwrap();
+    let text = ascent_track::export::stream_ndjson(&launch.measurements, p.nominal.liftoff());
+    let mut records = Vec::new();
+    for (i, line) in text.lines().enumerate() {
+        records.extend(session.line(line, i + 1));
+    }
+    records.extend(session.line(
+        r#"{"kind":"swap_nominal","t_s":590,"table":"engine-out"}"#,
+        100_000,
+    ));
+    records.extend(session.finish().unwrap());
+    let switches: Vec<_> = records
+        .iter()
+        .filter(|r| r["type"] == "table_switch")
+        .collect();
+    let batch = bank_run(launch, Mode::Loose);
+    assert_eq!(switches.len(), 1, "{switches:?}");
+    assert_eq!(
+        switches[0]["t_s"].as_f64(),
+        Some(batch.record.switches[0].t_s)
+    );
+    assert_eq!(switches[0]["to"], "engine-out");
+    let refused = records.iter().find(|r| r["line"] == 100_000).unwrap();
+    assert!(
+        refused["reason"]
+            .to_string()
+            .contains("chooses the table itself"),
+        "{refused}"
+    );
+    let chosen = batch.into_chosen().unwrap();
+    let last = records.iter().rfind(|r| r["type"] == "report").unwrap();
+    let end = chosen.deviations.last().unwrap();
+    assert_eq!(last["t_s"].as_f64(), Some(end.t_s));
+    assert!((last["dx_m"].as_f64().unwrap() - end.dx_m).abs() < 1e-6);
+}

@@ -156,6 +156,11 @@ enum Command {
         /// in; repeatable.
         #[arg(long = "table", value_parser = stream::parse_table)]
         tables: Vec<(String, PathBuf)>,
+        /// Track the --table tables beside the nominal as a bank, the data
+        /// choosing the table in use (`table_switch` records), instead of
+        /// swapping them in on `swap_nominal` lines.
+        #[arg(long)]
+        bank: bool,
     },
     /// Merge shard outputs (their accumulators.json, or a sweep's
     /// sweep_accumulators.json) into the statistics a single run gives.
@@ -380,6 +385,7 @@ fn main() -> ExitCode {
             mode,
             reconnect_s,
             tables,
+            bank,
         } => mode
             .parse::<ascent_track::Mode>()
             .map_err(|e| format!("--mode: {e}"))
@@ -391,6 +397,7 @@ fn main() -> ExitCode {
                     mode,
                     reconnect_s,
                     tables: &tables,
+                    bank,
                 })
             }),
         Command::Calibrate {

@@ -49,6 +49,8 @@ pub struct StreamArgs<'a> {
     pub reconnect_s: f64,
     /// Contingency tables by name, for `swap_nominal` lines.
     pub tables: &'a [(String, PathBuf)],
+    /// Track the tables as a bank beside the nominal instead.
+    pub bank: bool,
 }
 
 /// `--table NAME=FILE`.
@@ -90,9 +92,16 @@ pub fn run(args: StreamArgs<'_>) -> Result<(), String> {
         config: &config,
         ..prepared.setup(None, false)
     };
-    let mut session = StreamSession::new(args.mode, setup, DEFAULT_WINDOW_S, args.every_s)
-        .map_err(|e| e.to_string())?
-        .with_tables(&tables);
+    let mut session = if args.bank {
+        if tables.is_empty() {
+            return Err("--bank needs at least one --table".into());
+        }
+        StreamSession::with_bank(args.mode, setup, &tables, DEFAULT_WINDOW_S, args.every_s)
+    } else {
+        StreamSession::new(args.mode, setup, DEFAULT_WINDOW_S, args.every_s)
+            .map(|s| s.with_tables(&tables))
+    }
+    .map_err(|e| e.to_string())?;
     let (tx, rx) = mpsc::sync_channel::<Item>(QUEUE_LINES);
     // The flag holds the signal even when the queue is full; the item
     // wakes a session waiting for input.

@@ -1157,5 +1157,14 @@ fn process_swaps_to_the_contingency_table() {
     let (code, _, err) = process(&["--nominal", table, "--swap", &swap], &dir.join("both"));
     assert_eq!(code, 1);
     assert!(err.contains("exclude each other"), "{err}");
+    // The stream's bank needs its tables.
+    let sc = scenario.to_str().unwrap();
+    let (code, _, err) = ascent(&["stream", "--scenario", sc, "--bank"]);
+    assert_eq!(code, 1);
+    assert!(err.contains("--bank needs"), "{err}");
+    let named = format!("engine-out={table}");
+    let (code, out, err) = ascent(&["stream", "--scenario", sc, "--bank", "--table", &named]);
+    assert_eq!(code, 0, "{err}");
+    assert!(out.contains("\"type\":\"summary\""), "{out}");
     std::fs::remove_dir_all(&dir).ok();
 }

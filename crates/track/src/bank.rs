@@ -19,6 +19,7 @@ use crate::any::AnyTracker;
 use crate::config::Mode;
 use crate::input::Measurement;
 use crate::output::TrackOutput;
+use crate::records::MeasurementRecord;
 use crate::setup::Setup;
 use crate::TrackError;
 use ascent_core::nominal::Nominal;
@@ -205,6 +206,129 @@ impl TableBank {
     }
 }
 
+/// The bank's trackers, fed one measurement at a time (batch and stream).
+pub struct TrackerBank<'a> {
+    names: Vec<String>,
+    trackers: Vec<AnyTracker<'a>>,
+    bank: TableBank,
+    rows: Vec<BankRow>,
+    switches: Vec<TableSwitch>,
+    liftoff: hifitime::Epoch,
+    step_s: f64,
+    next_row_s: f64,
+    ln_l: Vec<f64>,
+}
+
+impl<'a> TrackerBank<'a> {
+    /// A tracker in `mode` for each of `tables` (name and table, the
+    /// nominal first); `setup` gives the rest (its own nominal is not
+    /// used).
+    pub fn new(
+        mode: Mode,
+        setup: Setup<'a>,
+        tables: &[(&str, &'a Nominal)],
+        config: BankConfig,
+    ) -> Result<Self, TrackError> {
+        let Some((_, first)) = tables.first() else {
+            return Err(TrackError::EmptyBank);
+        };
+        let mut trackers = tables
+            .iter()
+            .map(|(_, nominal)| AnyTracker::new(mode, Setup { nominal, ..setup }))
+            .collect::<Result<Vec<_>, _>>()?;
+        // A contingency table's branch is its hypothesis of when the
+        // contingency struck: taken at that time, not spread over a window.
+        for (tracker, (_, table)) in trackers.iter_mut().zip(tables).skip(1) {
+            if let Some(t_s) = branch_s(first, table) {
+                tracker.take_event_exactly(t_s);
+            }
+        }
+        Ok(Self {
+            names: tables.iter().map(|(n, _)| n.to_string()).collect(),
+            trackers,
+            bank: TableBank::new(tables.len(), config),
+            rows: Vec::new(),
+            switches: Vec::new(),
+            liftoff: first.liftoff(),
+            step_s: setup.config.report_interval_s,
+            next_row_s: 0.0,
+            ln_l: vec![f64::NAN; tables.len()],
+        })
+    }
+
+    /// Gives `m` to every tracker and weighs the tables by it; returns the
+    /// record of the tracker in use (after a switch it makes, the new
+    /// one's), `None` if this mode does not take its kind.
+    pub fn push(&mut self, m: &Measurement) -> Option<MeasurementRecord> {
+        let mut records: Vec<Option<MeasurementRecord>> = Vec::with_capacity(self.trackers.len());
+        for (tracker, l) in self.trackers.iter_mut().zip(&mut self.ln_l) {
+            records.push(tracker.push(m));
+            *l = tracker.last_log_likelihood();
+        }
+        if records.iter().all(Option::is_none) {
+            return None;
+        }
+        let t_s = (m.epoch - self.liftoff).to_seconds();
+        // Inside an event window a tracker's prediction carries that
+        // event's timing uncertainty: the tables are compared outside them.
+        if !self.trackers.iter().any(AnyTracker::in_event_window) {
+            let was = self.bank.in_use();
+            if let Some(now) = self.bank.weigh(t_s, &self.ln_l) {
+                let name = |i: usize| self.names.get(i).cloned().unwrap_or_default();
+                self.switches.push(TableSwitch {
+                    t_s,
+                    from: name(was),
+                    to: name(now),
+                });
+            }
+        }
+        if t_s >= self.next_row_s {
+            self.rows.push(BankRow {
+                t_s,
+                probabilities: self.bank.probabilities(),
+                in_use: self.bank.in_use(),
+            });
+            while self.next_row_s <= t_s {
+                self.next_row_s += self.step_s;
+            }
+        }
+        records.into_iter().nth(self.bank.in_use()).flatten()
+    }
+
+    /// The tracker of the table in use.
+    pub fn in_use(&self) -> Option<&AnyTracker<'a>> {
+        self.trackers.get(self.bank.in_use())
+    }
+
+    /// The switches so far.
+    pub fn switches(&self) -> &[TableSwitch] {
+        &self.switches
+    }
+
+    /// The names of the tables, the nominal first.
+    pub fn names(&self) -> &[String] {
+        &self.names
+    }
+
+    /// Ends every tracker's run.
+    pub fn finish(self) -> Result<BankOutput, TrackError> {
+        let outputs = self
+            .trackers
+            .into_iter()
+            .map(AnyTracker::finish)
+            .collect::<Result<Vec<_>, _>>()?;
+        Ok(BankOutput {
+            record: BankRecord {
+                tables: self.names,
+                rows: self.rows,
+                switches: self.switches,
+                in_use: self.bank.in_use(),
+            },
+            outputs,
+        })
+    }
+}
+
 /// Tracks `measurements` (time-ordered) in `mode` against each of
 /// `tables` (name and table, the nominal first), with the bank choosing
 /// among them; `setup` gives the rest (its own nominal is not used).
@@ -215,74 +339,11 @@ pub fn track_bank(
     measurements: &[Measurement],
     config: BankConfig,
 ) -> Result<BankOutput, TrackError> {
-    if tables.is_empty() {
-        return Err(TrackError::EmptyBank);
-    }
-    let mut trackers = tables
-        .iter()
-        .map(|(_, nominal)| AnyTracker::new(mode, Setup { nominal, ..setup }))
-        .collect::<Result<Vec<_>, _>>()?;
-    // A contingency table's branch is its hypothesis of when the
-    // contingency struck: taken at that time, not spread over a window.
-    if let Some((_, first)) = tables.first() {
-        for (tracker, (_, table)) in trackers.iter_mut().zip(tables).skip(1) {
-            if let Some(t_s) = branch_s(first, table) {
-                tracker.take_event_exactly(t_s);
-            }
-        }
-    }
-    let mut bank = TableBank::new(tables.len(), config);
-    let name = |i: usize| tables.get(i).map_or("", |(n, _)| *n).to_string();
-    let (mut rows, mut switches) = (Vec::new(), Vec::new());
-    let step_s = setup.config.report_interval_s;
-    let mut next_row_s = 0.0;
-    let mut ln_l = vec![f64::NAN; tables.len()];
+    let mut bank = TrackerBank::new(mode, setup, tables, config)?;
     for m in measurements {
-        let mut taken = false;
-        for (tracker, l) in trackers.iter_mut().zip(&mut ln_l) {
-            taken |= tracker.push(m).is_some();
-            *l = tracker.last_log_likelihood();
-        }
-        if !taken {
-            continue;
-        }
-        let t_s = setup.nominal.t_s(m.epoch);
-        // Inside an event window a tracker's prediction carries that
-        // event's timing uncertainty: the tables are compared outside them.
-        if !trackers.iter().any(AnyTracker::in_event_window) {
-            let was = bank.in_use();
-            if let Some(now) = bank.weigh(t_s, &ln_l) {
-                switches.push(TableSwitch {
-                    t_s,
-                    from: name(was),
-                    to: name(now),
-                });
-            }
-        }
-        if t_s >= next_row_s {
-            rows.push(BankRow {
-                t_s,
-                probabilities: bank.probabilities(),
-                in_use: bank.in_use(),
-            });
-            while next_row_s <= t_s {
-                next_row_s += step_s;
-            }
-        }
+        bank.push(m);
     }
-    let outputs = trackers
-        .into_iter()
-        .map(AnyTracker::finish)
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(BankOutput {
-        record: BankRecord {
-            tables: tables.iter().map(|(n, _)| n.to_string()).collect(),
-            rows,
-            switches,
-            in_use: bank.in_use(),
-        },
-        outputs,
-    })
+    bank.finish()
 }
 
 /// Position agreement of two tables before a branch, m.

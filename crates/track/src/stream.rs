@@ -7,7 +7,6 @@
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
-use crate::any::AnyTracker;
 use crate::config::Mode;
 use crate::input::{Measurement, Payload};
 use crate::latency::LatencyHistogram;
@@ -16,6 +15,10 @@ use crate::records::MeasurementRecord;
 use crate::setup::Setup;
 use crate::stage1::Reorder;
 use crate::swap::{NominalSwap, SwapRecord};
+use engine::Engine;
+
+#[path = "stream_engine.rs"]
+mod engine;
 use crate::TrackError;
 use ascent_core::nominal::Nominal;
 use ascent_gnss::SatId;
@@ -242,7 +245,7 @@ struct Pending {
 
 /// The stream session of one mode.
 pub struct StreamSession<'a> {
-    tracker: AnyTracker<'a>,
+    tracker: Engine<'a>,
     liftoff: Epoch,
     window_s: f64,
     every_s: f64,
@@ -257,6 +260,7 @@ pub struct StreamSession<'a> {
     /// The contingency tables a `swap_nominal` line may name.
     tables: &'a [(String, Nominal)],
     swaps_sent: usize,
+    switches_sent: usize,
 }
 
 impl<'a> StreamSession<'a> {
@@ -268,7 +272,7 @@ impl<'a> StreamSession<'a> {
         every_s: f64,
     ) -> Result<Self, TrackError> {
         Ok(Self {
-            tracker: AnyTracker::new(mode, setup)?,
+            tracker: Engine::one(mode, setup)?,
             liftoff: setup.nominal.liftoff(),
             window_s,
             every_s,
@@ -279,6 +283,29 @@ impl<'a> StreamSession<'a> {
             latencies: LatencyHistogram::default(),
             tables: &[],
             swaps_sent: 0,
+            switches_sent: 0,
+        })
+    }
+
+    /// A session whose `tables` (by name) are tracked beside the nominal
+    /// as a bank ([`crate::bank`]): the reports are the table in use's, a
+    /// `table_switch` record marks each change, and `swap_nominal` lines
+    /// are refused.
+    pub fn with_bank(
+        mode: Mode,
+        setup: Setup<'a>,
+        tables: &'a [(String, Nominal)],
+        window_s: f64,
+        every_s: f64,
+    ) -> Result<Self, TrackError> {
+        let named: Vec<(&str, &'a Nominal)> = std::iter::once(("nominal", setup.nominal))
+            .chain(tables.iter().map(|(n, t)| (n.as_str(), t)))
+            .collect();
+        let session = Self::new(mode, setup, window_s, every_s)?;
+        Ok(Self {
+            tracker: Engine::bank(mode, setup, &named)?,
+            tables,
+            ..session
         })
     }
 
@@ -359,8 +386,21 @@ impl<'a> StreamSession<'a> {
                 }
             }
             out.extend(swap_records(self.tracker.swaps(), &mut self.swaps_sent));
+            out.extend(self.new_switches());
             out.extend(self.new_reports());
         }
+        out
+    }
+
+    /// The bank's switches since the last call, as `table_switch` records.
+    fn new_switches(&mut self) -> Vec<Value> {
+        let switches = self.tracker.switches();
+        let out = switches
+            .iter()
+            .skip(self.switches_sent)
+            .map(|w| json!({ "type": "table_switch", "t_s": w.t_s, "from": w.from, "to": w.to }))
+            .collect();
+        self.switches_sent = switches.len();
         out
     }
 

@@ -84,6 +84,12 @@ pub enum SwapError {
         /// Its last time, s.
         last_s: f64,
     },
+    /// The session tracks a bank of tables, which chooses the table itself.
+    #[error("swap to {table}: this session's bank of tables chooses the table itself")]
+    Bank {
+        /// The table.
+        table: String,
+    },
     /// The filter has already passed the swap time.
     #[error("swap to {table} at {t_s:.3} s: the filter is already at {filter_t_s:.3} s")]
     Late {
