@@ -305,11 +305,6 @@ impl<'a> TrackerBank<'a> {
         &self.switches
     }
 
-    /// The names of the tables, the nominal first.
-    pub fn names(&self) -> &[String] {
-        &self.names
-    }
-
     /// Ends every tracker's run.
     pub fn finish(self) -> Result<BankOutput, TrackError> {
         let outputs = self

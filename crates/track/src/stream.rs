@@ -271,9 +271,15 @@ impl<'a> StreamSession<'a> {
         window_s: f64,
         every_s: f64,
     ) -> Result<Self, TrackError> {
-        Ok(Self {
-            tracker: Engine::one(mode, setup)?,
-            liftoff: setup.nominal.liftoff(),
+        let engine = Engine::one(mode, setup)?;
+        Ok(Self::on(engine, setup.nominal.liftoff(), window_s, every_s))
+    }
+
+    /// A session on `tracker`, nothing received yet.
+    fn on(tracker: Engine<'a>, liftoff: Epoch, window_s: f64, every_s: f64) -> Self {
+        Self {
+            tracker,
+            liftoff,
             window_s,
             every_s,
             order: Reorder::new(window_s),
@@ -284,7 +290,7 @@ impl<'a> StreamSession<'a> {
             tables: &[],
             swaps_sent: 0,
             switches_sent: 0,
-        })
+        }
     }
 
     /// A session whose `tables` (by name) are tracked beside the nominal
@@ -301,12 +307,9 @@ impl<'a> StreamSession<'a> {
         let named: Vec<(&str, &'a Nominal)> = std::iter::once(("nominal", setup.nominal))
             .chain(tables.iter().map(|(n, t)| (n.as_str(), t)))
             .collect();
-        let session = Self::new(mode, setup, window_s, every_s)?;
-        Ok(Self {
-            tracker: Engine::bank(mode, setup, &named)?,
-            tables,
-            ..session
-        })
+        let engine = Engine::bank(mode, setup, &named)?;
+        let session = Self::on(engine, setup.nominal.liftoff(), window_s, every_s);
+        Ok(Self { tables, ..session })
     }
 
     /// With contingency tables, by name, for `swap_nominal` lines.
