@@ -339,6 +339,11 @@ fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), St
                 std_m: e.std_m,
                 sigma_mean_m: e.sigma_mean_m,
                 error_rms_m: Some(e.error_rms_m),
+                bound_m: e
+                    .bound_mean_m
+                    .iter()
+                    .any(|b| b.is_finite())
+                    .then_some(e.bound_mean_m),
             };
             let path = out
                 .join("figures")

@@ -138,6 +138,7 @@ fn write_outputs(out: &Path, acc: &SweepAccumulators, figures: bool) -> Result<(
                     mode,
                     position_rms_m: c.position_rms_m,
                     sigma_hmax_km: c.sigma_hmax_km,
+                    position_bound_m: c.position_bound_m,
                 }
             })
             .collect(),

@@ -1,6 +1,7 @@
 //! The ascent-fusion integration tests as one binary: each file below is a
 //! module, so the suite links once (CI time and disk), not once per file.
 
+mod bound;
 mod chi2_reference;
 mod common;
 mod consistency;

@@ -29,6 +29,7 @@ fn main() -> Result<(), Box<dyn std::error::Error>> {
         std_m: u.iter().map(|u| 2400.0 * u * u).collect(),
         sigma_mean_m: u.iter().map(|u| 120.0 + 300.0 * u).collect(),
         error_rms_m: Some(u.iter().map(|u| 110.0 + 320.0 * u).collect()),
+        bound_m: Some(u.iter().map(|u| 80.0 + 220.0 * u).collect()),
         t_s: t,
     };
     for ext in ["svg", "png"] {

@@ -27,6 +27,18 @@ pub const TRUTH_COLUMNS: [&str; 7] = [
     "nees",
 ];
 
+/// Columns appended to `deviations_<mode>.csv` when the posterior
+/// Cramér–Rao bound was computed (`[filter] posterior_bound`): √ of the
+/// bound per NSSK axis.
+pub const BOUND_COLUMNS: [&str; 6] = [
+    "bound_sx_m",
+    "bound_sy_m",
+    "bound_sz_m",
+    "bound_svx_mps",
+    "bound_svy_mps",
+    "bound_svz_mps",
+];
+
 /// Columns of `trajectory_<mode>.csv`, in order.
 pub const TRAJECTORY_COLUMNS: [&str; 10] = [
     "t_s",
@@ -69,12 +81,18 @@ fn field(line: &mut String, s: &str) {
 }
 
 /// The text of `deviations_<mode>.csv`; with `truth`, the truth columns
-/// too (empty cells where a row has none).
+/// too (empty cells where a row has none), and the bound's columns when
+/// a row has the bound.
 pub fn deviations_csv(rows: &[DeviationRow], truth: bool) -> String {
     let mut out = DEVIATION_COLUMNS.join(",");
     if truth {
         out.push(',');
         out.push_str(&TRUTH_COLUMNS.join(","));
+    }
+    let bound = rows.iter().any(|r| r.bound_sigma.is_some());
+    if bound {
+        out.push(',');
+        out.push_str(&BOUND_COLUMNS.join(","));
     }
     out.push('\n');
     for r in rows {
@@ -101,6 +119,12 @@ pub fn deviations_csv(rows: &[DeviationRow], truth: bool) -> String {
             for v in truths {
                 out.push(',');
                 opt(&mut out, v);
+            }
+        }
+        if bound {
+            for k in 0..BOUND_COLUMNS.len() {
+                out.push(',');
+                opt(&mut out, r.bound_sigma.map(|b| b[k]));
             }
         }
         out.push('\n');

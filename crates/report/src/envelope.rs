@@ -29,6 +29,10 @@ pub struct EnvelopeSeries {
     /// RMS over runs of estimate − truth, m, if known (drawn dashed beside
     /// the filter σ).
     pub error_rms_m: Option<Vec<f64>>,
+    /// Mean over runs of √ of the posterior Cramér–Rao bound, m, if
+    /// computed (drawn dotted beside the mean filter σ; a NaN is a time
+    /// without it).
+    pub bound_m: Option<Vec<f64>>,
 }
 
 impl EnvelopeSeries {
@@ -48,6 +52,9 @@ impl EnvelopeSeries {
         if let Some(r) = &self.error_rms_m {
             lens.push(("error_rms_m", r.len()));
         }
+        if let Some(b) = &self.bound_m {
+            lens.push(("bound_m", b.len()));
+        }
         for (name, len) in lens {
             if len != n {
                 return Err(format!("{name} has {len} points, t_s has {n}"));
@@ -64,6 +71,7 @@ const MEAN: RGBColor = RGBColor(31, 90, 180);
 const ACC: RGBColor = RGBColor(20, 120, 60);
 const ERR: RGBColor = RGBColor(200, 40, 30);
 const GREY_C: RGBColor = RGBColor(150, 150, 150);
+const BOUND: RGBColor = RGBColor(110, 60, 160);
 
 /// Draws one axis's envelope figure into `path`: SVG, or PNG when the
 /// path ends in `.png`. The parent directory is created if missing.
@@ -167,7 +175,14 @@ impl Drawing for Envelope<'_> {
             .map_err(e)?;
 
         let rms = s.error_rms_m.as_deref().unwrap_or(&[]);
-        let (_, a_hi) = padded_range(s.sigma_mean_m.iter().chain(rms).copied().chain([0.0]), 0.08);
+        let bound: Vec<(f64, f64)> = t
+            .iter()
+            .zip(s.bound_m.as_deref().unwrap_or(&[]))
+            .map(|(t, b)| (*t, *b))
+            .filter(|(_, b)| b.is_finite())
+            .collect();
+        let values = s.sigma_mean_m.iter().chain(rms).copied();
+        let (_, a_hi) = padded_range(values.chain(bound.iter().map(|p| p.1)).chain([0.0]), 0.08);
         let mut acc = ChartBuilder::on(&bottom)
             .caption(format!("Estimation accuracy along {}", s.axis), font(21))
             .margin(12)
@@ -206,6 +221,17 @@ impl Drawing for Envelope<'_> {
             .map_err(e)?
             .label("RMS of estimate − truth")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 8, y)], ERR.stroke_width(2)));
+        }
+        if !bound.is_empty() {
+            acc.draw_series(DashedLineSeries::new(
+                bound.iter().copied(),
+                2,
+                5,
+                BOUND.stroke_width(3),
+            ))
+            .map_err(e)?
+            .label("mean √ posterior Cramér–Rao bound")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 3, y)], BOUND.stroke_width(3)));
         }
         acc.configure_series_labels()
             .position(SeriesLabelPosition::LowerRight)

@@ -50,8 +50,8 @@ pub use hifitime;
 
 pub use crate::csv::{
     bank_csv, clock_csv, deviations_csv, impact_csv, measurements_csv, measurements_header,
-    trajectory_csv, CLOCK_COLUMNS, DEVIATION_COLUMNS, IMPACT_COLUMNS, MAX_COMPONENTS,
-    TRAJECTORY_COLUMNS, TRUTH_COLUMNS,
+    trajectory_csv, BOUND_COLUMNS, CLOCK_COLUMNS, DEVIATION_COLUMNS, IMPACT_COLUMNS,
+    MAX_COMPONENTS, TRAJECTORY_COLUMNS, TRUTH_COLUMNS,
 };
 pub use crate::envelope::{envelope_figure, EnvelopeSeries};
 pub use crate::error::ReportError;

@@ -19,6 +19,10 @@ pub struct SweepLine {
     pub position_rms_m: Vec<Option<f64>>,
     /// Standard deviation over runs of the apogee height error, km.
     pub sigma_hmax_km: Vec<Option<f64>>,
+    /// √ of the mean posterior Cramér–Rao bound of the position at
+    /// cutoff, m, where computed (`[filter] posterior_bound`; drawn dashed
+    /// under the RMS).
+    pub position_bound_m: Vec<Option<f64>>,
 }
 
 /// What a sweep figure shows.
@@ -48,7 +52,8 @@ impl SweepSeries {
             }
         }
         for l in &self.lines {
-            if l.position_rms_m.len() != n || l.sigma_hmax_km.len() != n {
+            let lens = [&l.position_rms_m, &l.sigma_hmax_km, &l.position_bound_m];
+            if lens.iter().any(|v| v.len() != n) {
                 return Err(format!("mode {}: not {n} values", l.mode));
             }
         }
@@ -130,6 +135,8 @@ struct Panel<'a> {
     caption: &'a str,
     y_desc: &'a str,
     values: Vec<(Mode, &'a [Option<f64>])>,
+    /// Bounds under `values`, drawn dashed in the mode's colour.
+    bounds: Vec<(Mode, &'a [Option<f64>])>,
 }
 
 impl Drawing for SweepFigure<'_> {
@@ -146,6 +153,11 @@ impl Drawing for SweepFigure<'_> {
                 .iter()
                 .map(|l| (l.mode, l.position_rms_m.as_slice()))
                 .collect(),
+            bounds: s
+                .lines
+                .iter()
+                .map(|l| (l.mode, l.position_bound_m.as_slice()))
+                .collect(),
         };
         let hmax = Panel {
             caption: "Apogee height error, σ over runs (table 6's σ(H_max))",
@@ -155,6 +167,7 @@ impl Drawing for SweepFigure<'_> {
                 .iter()
                 .map(|l| (l.mode, l.sigma_hmax_km.as_slice()))
                 .collect(),
+            bounds: Vec::new(),
         };
         draw_panel(&top, s, &pos, false)?;
         draw_panel(&bottom, s, &hmax, true)
@@ -194,6 +207,7 @@ fn draw_panel<DB: DrawingBackend>(
     let positive = p
         .values
         .iter()
+        .chain(&p.bounds)
         .flat_map(|(_, v)| v.iter().flatten().copied())
         .filter(|v| v.is_finite() && *v > 0.0);
     let (mut lo, mut hi) = (f64::INFINITY, f64::NEG_INFINITY);
@@ -266,13 +280,35 @@ fn draw_panel<DB: DrawingBackend>(
     }
     mesh.draw().map_err(e)?;
 
-    for (mode, values) in &p.values {
-        let colour = mode_colour(*mode);
-        let pts: Vec<Option<(f64, f64)>> = x
-            .iter()
+    let points = |values: &[Option<f64>]| -> Vec<Option<(f64, f64)>> {
+        x.iter()
             .zip(values.iter())
             .map(|(x, v)| v.filter(|v| v.is_finite() && *v > 0.0).map(|v| (*x, v)))
-            .collect();
+            .collect()
+    };
+    let mut dashed = false;
+    for (mode, values) in &p.bounds {
+        let colour = mode_colour(*mode);
+        for run in points(values).split(Option::is_none) {
+            let run: Vec<(f64, f64)> = run.iter().flatten().copied().collect();
+            if run.len() > 1 {
+                dashed = true;
+                chart
+                    .draw_series(DashedLineSeries::new(run, 8, 6, colour.stroke_width(2)))
+                    .map_err(e)?;
+            }
+        }
+    }
+    if dashed {
+        chart
+            .draw_series(std::iter::empty::<Circle<(f64, f64), i32>>())
+            .map_err(e)?
+            .label("dashed: √ posterior Cramér–Rao bound")
+            .legend(|(x, y)| PathElement::new([(x, y), (x + 8, y)], BLACK.stroke_width(2)));
+    }
+    for (mode, values) in &p.values {
+        let colour = mode_colour(*mode);
+        let pts = points(values);
         // A line through each run of consecutive defined points.
         for run in pts.split(Option::is_none) {
             let run: Vec<(f64, f64)> = run.iter().flatten().copied().collect();
@@ -377,11 +413,13 @@ mod tests {
                     mode: Mode::Radar,
                     position_rms_m: vec![Some(300.0); 3],
                     sigma_hmax_km: vec![Some(9.0), None, Some(9.5)],
+                    position_bound_m: vec![None; 3],
                 },
                 SweepLine {
                     mode: Mode::Tight,
                     position_rms_m: vec![Some(2.0), Some(5.0), Some(20.0)],
                     sigma_hmax_km: vec![Some(0.01), Some(0.03), Some(0.1)],
+                    position_bound_m: vec![Some(1.5), Some(4.0), Some(15.0)],
                 },
             ],
         }
@@ -400,6 +438,7 @@ mod tests {
         let svg = std::fs::read_to_string(dir.join("sweep_true.svg")).unwrap();
         assert!(svg.contains("position RMS, m") && svg.contains("σ(H_max), km"));
         assert!(svg.contains("tight — radar + pseudoranges and rates"));
+        assert!(svg.contains("dashed: √ posterior Cramér–Rao bound"));
         assert!(
             svg.contains(">\n10\n<") && svg.contains(">\n0.5\n<"),
             "ticks at the values"
@@ -413,6 +452,10 @@ mod tests {
         s.lines[0].position_rms_m.pop();
         let e = sweep_figure(Path::new("x.svg"), "t", &s).unwrap_err();
         assert!(e.to_string().contains("radar"), "{e}");
+        let mut s = series(true);
+        s.lines[1].position_bound_m.pop();
+        let e = sweep_figure(Path::new("x.svg"), "t", &s).unwrap_err();
+        assert!(e.to_string().contains("tight"), "{e}");
     }
 
     #[test]

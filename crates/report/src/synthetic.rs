@@ -81,6 +81,7 @@ pub fn deviations(mode: Mode, truth: bool) -> Vec<DeviationRow> {
                 true_dvy_mps: truth.then_some(v[1]),
                 true_dvz_mps: truth.then_some(v[2]),
                 nees: truth.then_some(6.0),
+                bound_sigma: None,
             }
         })
         .collect()
@@ -260,6 +261,8 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
             velocity_error_mps: truth.then_some(0.9 * sv),
             position_sigma_m: sp,
             velocity_sigma_mps: sv,
+            position_bound_m: None,
+            velocity_bound_mps: None,
             state: None,
         },
         orbit: Some(OrbitSummary {

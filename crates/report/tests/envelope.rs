@@ -14,6 +14,7 @@ fn series(n: usize) -> EnvelopeSeries {
         std_m: u.iter().map(|u| 1800.0 * u * u).collect(),
         sigma_mean_m: u.iter().map(|u| 90.0 + 250.0 * u).collect(),
         error_rms_m: None,
+        bound_m: None,
         t_s: t,
     }
 }
@@ -37,8 +38,18 @@ fn envelope_svg_and_png_are_written() {
     ] {
         assert!(svg.contains(text), "svg lacks {text:?}");
     }
+    assert!(!svg.contains("Cramér–Rao"), "no bound, no bound line");
     let mut s = series(54);
     s.error_rms_m = Some(s.sigma_mean_m.iter().map(|x| 1.1 * x).collect());
+    // A bound at most times (NaN where a run had none: not drawn there).
+    let mut bound: Vec<f64> = s.sigma_mean_m.iter().map(|x| 0.8 * x).collect();
+    bound[3] = f64::NAN;
+    s.bound_m = Some(bound);
+    let bound_path = dir.join("figures/envelope_radar_y_bound.svg");
+    envelope_figure(&bound_path, "Radar mode, 100 runs — Y", &s).unwrap();
+    let svg = std::fs::read_to_string(&bound_path).unwrap();
+    assert!(svg.contains("posterior Cramér–Rao bound"));
+    assert!(!svg.contains("NaN"));
     let png_path = dir.join("figures/envelope_radar_y.png");
     envelope_figure(&png_path, "Radar mode, 100 runs — Y", &s).unwrap();
     let png = std::fs::read(&png_path).unwrap();
@@ -55,6 +66,10 @@ fn unequal_series_are_refused_with_the_path() {
     assert!(matches!(err, ReportError::BadSeries { .. }));
     assert!(err.to_string().contains("never-written-envelope.svg"));
     assert!(err.to_string().contains("std_m"));
+    let mut s = series(10);
+    s.bound_m = Some(vec![1.0; 9]);
+    let err = envelope_figure(&path, "bad", &s).unwrap_err();
+    assert!(err.to_string().contains("bound_m has 9 points"));
     assert!(!path.exists());
     let err = envelope_figure(&path, "empty", &EnvelopeSeries::default()).unwrap_err();
     assert!(err.to_string().contains("no time point"));

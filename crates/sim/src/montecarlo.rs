@@ -138,6 +138,13 @@ pub struct AxisBin {
     pub sigma: Sum,
     /// Squared estimation error (estimate − truth)², m².
     pub error_sq: Sum,
+    /// √ of the posterior Cramér–Rao bound, m (runs that computed it:
+    /// `[filter] posterior_bound`): its mean is the filter σ's peer.
+    #[serde(default)]
+    pub bound_sigma: Sum,
+    /// The bound's variance, m²: its mean bounds the mean squared error.
+    #[serde(default)]
+    pub bound_var: Sum,
 }
 
 impl AxisBin {
@@ -145,6 +152,8 @@ impl AxisBin {
         self.true_dev.merge(&other.true_dev);
         self.sigma.merge(&other.sigma);
         self.error_sq.merge(&other.error_sq);
+        self.bound_sigma.merge(&other.bound_sigma);
+        self.bound_var.merge(&other.bound_var);
     }
 }
 
@@ -196,6 +205,12 @@ pub struct ModeAccumulator {
     pub cutoff_position_sq: Sum,
     /// Squared velocity error at the orbit epoch, (m/s)².
     pub cutoff_velocity_sq: Sum,
+    /// The bound's position variance (trace) at the orbit epoch, m².
+    #[serde(default)]
+    pub cutoff_position_bound_sq: Sum,
+    /// The bound's velocity variance (trace) at the orbit epoch, (m/s)².
+    #[serde(default)]
+    pub cutoff_velocity_bound_sq: Sum,
     /// Each run's mean NEES (6 degrees of freedom).
     pub nees: Sum,
     /// Measurements received.
@@ -232,6 +247,8 @@ impl ModeAccumulator {
             orbit_error: OrbitMoments::default(),
             cutoff_position_sq: Sum::default(),
             cutoff_velocity_sq: Sum::default(),
+            cutoff_position_bound_sq: Sum::default(),
+            cutoff_velocity_bound_sq: Sum::default(),
             nees: Sum::default(),
             received: 0,
             gross_injected: 0,
@@ -259,6 +276,10 @@ impl ModeAccumulator {
                 axis.true_dev.push(t);
                 axis.sigma.push(sigma[k]);
                 axis.error_sq.push((est[k] - t).powi(2));
+                if let Some(b) = row.bound_sigma {
+                    axis.bound_sigma.push(b[k]);
+                    axis.bound_var.push(b[k] * b[k]);
+                }
             }
         }
         if let Some(e) = out.orbit.and_then(|o| o.error) {
@@ -273,6 +294,12 @@ impl ModeAccumulator {
         }
         if let Some(v) = out.cutoff.velocity_error_mps {
             self.cutoff_velocity_sq.push(v * v);
+        }
+        if let Some(b) = out.cutoff.position_bound_m {
+            self.cutoff_position_bound_sq.push(b * b);
+        }
+        if let Some(b) = out.cutoff.velocity_bound_mps {
+            self.cutoff_velocity_bound_sq.push(b * b);
         }
         if let Some(n) = out.consistency.nees_mean {
             self.nees.push(n);
@@ -306,6 +333,10 @@ impl ModeAccumulator {
         self.orbit_error.merge(&other.orbit_error);
         self.cutoff_position_sq.merge(&other.cutoff_position_sq);
         self.cutoff_velocity_sq.merge(&other.cutoff_velocity_sq);
+        self.cutoff_position_bound_sq
+            .merge(&other.cutoff_position_bound_sq);
+        self.cutoff_velocity_bound_sq
+            .merge(&other.cutoff_velocity_bound_sq);
         self.nees.merge(&other.nees);
         self.received += other.received;
         self.gross_injected += other.gross_injected;

@@ -43,6 +43,34 @@ fn channel_nis(m: &ModeAccumulator) -> Value {
     Value::Object(groups)
 }
 
+/// Per report time and NSSK axis, RMS error, mean filter σ, and the
+/// posterior Cramér–Rao bound as the mean of its √ (the σ's peer) and as
+/// √ of its mean (the RMS error's: E[e²] ≥ E[bound]), null where no run
+/// computed it: `{ "t_s": [..], "x": { "error_rms_m", "sigma_mean_m",
+/// "bound_mean_m", "bound_rms_m" }, "y": .., "z": .. }`.
+fn envelopes_json(m: &ModeAccumulator) -> Value {
+    let mut out = serde_json::Map::new();
+    for (k, axis) in ["x", "y", "z"].iter().enumerate() {
+        let e = envelope(m, k);
+        if k == 0 {
+            out.insert("t_s".into(), json!(e.t_s));
+        }
+        let known = |v: &[f64]| -> Vec<Option<f64>> {
+            v.iter().map(|b| b.is_finite().then_some(*b)).collect()
+        };
+        out.insert(
+            (*axis).into(),
+            json!({
+                "error_rms_m": e.error_rms_m,
+                "sigma_mean_m": e.sigma_mean_m,
+                "bound_mean_m": known(&e.bound_mean_m),
+                "bound_rms_m": known(&e.bound_rms_m),
+            }),
+        );
+    }
+    Value::Object(out)
+}
+
 /// One mode's object of `stats.json`.
 fn mode_stats(m: &ModeAccumulator) -> Value {
     let o = &m.orbit_error;
@@ -76,7 +104,10 @@ fn mode_stats(m: &ModeAccumulator) -> Value {
         "cutoff": {
             "position_rms_m": rms(&m.cutoff_position_sq),
             "velocity_rms_mps": rms(&m.cutoff_velocity_sq),
+            "position_bound_m": rms(&m.cutoff_position_bound_sq),
+            "velocity_bound_mps": rms(&m.cutoff_velocity_bound_sq),
         },
+        "envelopes": envelopes_json(m),
         "nees": {
             "mean": nees_mean,
             "lower95": lower,
@@ -137,6 +168,12 @@ pub struct Envelope {
     pub sigma_mean_m: Vec<f64>,
     /// RMS of estimate − truth, m.
     pub error_rms_m: Vec<f64>,
+    /// Mean of √ of the posterior Cramér–Rao bound, m: the peer of
+    /// `sigma_mean_m` (NaN at a time no run computed it).
+    pub bound_mean_m: Vec<f64>,
+    /// √ of the mean bound, m: what `error_rms_m` cannot go below when
+    /// the flights follow the filter's model (NaN likewise).
+    pub bound_rms_m: Vec<f64>,
 }
 
 /// The envelope of axis `axis` (0 X, 1 Y, 2 Z) of a mode's accumulator,
@@ -157,6 +194,9 @@ pub fn envelope(m: &ModeAccumulator, axis: usize) -> Envelope {
         e.std_m.push(a.true_dev.std().unwrap_or(0.0));
         e.sigma_mean_m.push(a.sigma.mean().unwrap_or(0.0));
         e.error_rms_m.push(rms(&a.error_sq).unwrap_or(0.0));
+        e.bound_mean_m
+            .push(a.bound_sigma.mean().unwrap_or(f64::NAN));
+        e.bound_rms_m.push(rms(&a.bound_var).unwrap_or(f64::NAN));
     }
     e
 }

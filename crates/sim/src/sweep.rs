@@ -504,6 +504,7 @@ impl SweepAccumulators {
             c.position_rms_m.push(at("/cutoff/position_rms_m"));
             c.velocity_rms_mps.push(at("/cutoff/velocity_rms_mps"));
             c.sigma_hmax_km.push(at("/table6/std/hmax_km"));
+            c.position_bound_m.push(at("/cutoff/position_bound_m"));
         }
         c
     }
@@ -560,6 +561,9 @@ pub struct Curve {
     pub velocity_rms_mps: Vec<Option<f64>>,
     /// Standard deviation over runs of the apogee height error, km.
     pub sigma_hmax_km: Vec<Option<f64>>,
+    /// √ of the mean posterior Cramér–Rao bound of the cutoff position, m,
+    /// where computed.
+    pub position_bound_m: Vec<Option<f64>>,
 }
 
 #[cfg(test)]

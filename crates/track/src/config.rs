@@ -287,6 +287,10 @@ pub struct TrackConfig {
     pub lockout_guard: bool,
     /// The guard's rules and inflation.
     pub guard: LockoutGuard,
+    /// Where a truth is known (simulation, `--truth`), also compute the
+    /// posterior Cramér–Rao bound of this model along it (`crate::bound`):
+    /// a second covariance recursion, so about twice the filter's work.
+    pub posterior_bound: bool,
 }
 
 impl Default for TrackConfig {
@@ -321,6 +325,7 @@ impl Default for TrackConfig {
             radar_model: ModelOptions::default(),
             lockout_guard: true,
             guard: LockoutGuard::default(),
+            posterior_bound: false,
         }
     }
 }

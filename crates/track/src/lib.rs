@@ -51,6 +51,7 @@
 pub mod acquisition;
 pub mod any;
 pub mod bank;
+mod bound;
 pub mod calibrate;
 pub mod channels;
 pub mod config;

@@ -50,6 +50,11 @@ pub struct DeviationRow {
     /// covariance (simulation only; χ² with 6 degrees of freedom when the
     /// filter is consistent).
     pub nees: Option<f64>,
+    /// √ of the posterior Cramér–Rao bound per NSSK axis, (x, y, z) m and
+    /// (vx, vy, vz) m/s, where it is computed (`[filter] posterior_bound`
+    /// with a truth; `crate::bound`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub bound_sigma: Option<[f64; 6]>,
 }
 
 impl DeviationRow {
@@ -199,6 +204,13 @@ pub struct CutoffSummary {
     pub position_sigma_m: f64,
     /// √trace of the velocity covariance, m/s.
     pub velocity_sigma_mps: f64,
+    /// √trace of the position block of the posterior Cramér–Rao bound, m,
+    /// where it is computed.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub position_bound_m: Option<f64>,
+    /// √trace of its velocity block, m/s.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub velocity_bound_mps: Option<f64>,
     /// The estimate itself, for the OPM product (`cutoff_<mode>.opm`).
     #[serde(default)]
     pub state: Option<CutoffState>,
@@ -314,6 +326,7 @@ mod tests {
             true_dvy_mps: None,
             true_dvz_mps: None,
             nees: None,
+            bound_sigma: None,
         };
         assert_eq!(row.truth_within_sigmas(3.0), Some(true));
         // x is 2.9 σ off: inside 3 σ, outside 2 σ.

@@ -101,6 +101,7 @@ pub fn deviation_row_of(
         true_dvy_mps: truth_nssk.map(|t| t[4]),
         true_dvz_mps: truth_nssk.map(|t| t[5]),
         nees,
+        bound_sigma: None,
     })
 }
 
@@ -192,6 +193,8 @@ pub fn cutoff_and_orbit<const N: usize>(
         velocity_error_mps: true_state.map(|s| (v - s.v_ecef_mps).norm()),
         position_sigma_m: trace_sigma(&p, 0),
         velocity_sigma_mps: trace_sigma(&p, 3),
+        position_bound_m: None,
+        velocity_bound_mps: None,
         state: Some(CutoffState {
             epoch_tai_s: (nominal.liftoff() + Duration::from_seconds(t_s)).to_tai_seconds(),
             r_ecef_m: r.into(),

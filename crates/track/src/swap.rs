@@ -11,7 +11,10 @@
 //! Δa Δaᵀ, so either the estimate's acceleration or the new table's lies
 //! within 1σ and the measurements choose.
 
+use crate::tuning::Tuning;
 use ascent_core::nominal::Nominal;
+use ascent_fusion::Filter;
+use hifitime::Duration;
 use nalgebra::Vector3;
 use serde::{Deserialize, Serialize};
 use thiserror::Error;
@@ -142,6 +145,38 @@ pub fn table_offset(
     let (r0, v0, a0) = old.state_ssk(t_s)?;
     let (r1, v1, a1) = new.state_ssk(t_s)?;
     Ok([r1 - r0, v1 - v0, a1 - a0])
+}
+
+/// Carries `filter` from table `old` to `new` at `t_s`: predicted there on
+/// the old table, the deviation re-expressed against the new one, the
+/// acceleration covariance widened by Δa Δaᵀ, and the schedule rebuilt
+/// from the new table (its events up to `t_s` passed). Returns the
+/// tables' offset (new − old: position, velocity, acceleration, SSK);
+/// on an error the filter is as far as it got and the reason is said.
+pub(crate) fn carry_across<const N: usize>(
+    filter: &mut Filter<N>,
+    tuning: &mut Tuning,
+    old: &Nominal,
+    new: &Nominal,
+    t_s: f64,
+) -> Result<[Vector3<f64>; 3], String> {
+    if old.liftoff() + Duration::from_seconds(t_s) > filter.epoch() {
+        tuning
+            .predict(filter, old, t_s)
+            .map_err(|e| e.to_string())?;
+    }
+    let offset = table_offset(old, new, t_s).map_err(|e| e.to_string())?;
+    filter.swap_nominal(old, new).map_err(|e| e.to_string())?;
+    if let Some(acc) = filter.layout().acc() {
+        let da = offset[2];
+        let mut p = *filter.covariance();
+        let mut block = p.fixed_view_mut::<3, 3>(acc, acc);
+        block += da * da.transpose();
+        // Widening a positive definite P by a rank-one term keeps it so.
+        let _ = filter.widen(p);
+    }
+    *tuning = tuning.swapped(new, t_s);
+    Ok(offset)
 }
 
 /// The tables in force over a run: the first from lift-off, each swap's

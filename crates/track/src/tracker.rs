@@ -2,6 +2,7 @@
 //! time order; dispositions, reports and the final state out.
 
 use crate::acquisition::Acquisition;
+use crate::bound::Bound;
 use crate::channels::{ChannelKey, Channels};
 use crate::config::Mode;
 use crate::impact::{impact_row, ImpactRow};
@@ -13,7 +14,7 @@ use crate::records::{
 use crate::report::{cutoff_and_orbit, deviation_row, trajectory_row};
 use crate::setup::Setup;
 use crate::stage1::{check_order, check_values, Stage1Reject};
-use crate::swap::{check_swap, table_offset, NominalSwap, SwapError, SwapRecord, TablesInForce};
+use crate::swap::{carry_across, check_swap, NominalSwap, SwapError, SwapRecord, TablesInForce};
 use crate::tuning::Tuning;
 use crate::TrackError;
 use ascent_fusion::{Context, Disposition, Filter, StateLayout};
@@ -57,6 +58,8 @@ pub struct Tracker<'a, const N: usize> {
     /// ln p(z | data before it) of the last measurement, NaN when it
     /// did not reach stage 2.
     last_log_likelihood: f64,
+    /// The posterior Cramér–Rao bound along the truth, when asked for.
+    bound: Option<Bound<N>>,
 }
 
 impl<'a, const N: usize> Tracker<'a, N> {
@@ -64,6 +67,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
     pub fn new(mode: Mode, setup: Setup<'a>, layout: StateLayout) -> Result<Self, TrackError> {
         let tuning = Tuning::new(setup.config, setup.nominal);
         let filter = tuning.initial_filter::<N>(layout, setup.nominal)?;
+        let bound = Bound::new(&setup, layout)?;
         let mut tracker = Self {
             mode,
             setup,
@@ -88,6 +92,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             swaps: Vec::new(),
             tables: TablesInForce::new(setup.nominal),
             last_log_likelihood: f64::NAN,
+            bound,
         };
         for swap in setup.swaps {
             tracker.schedule_swap(*swap)?;
@@ -217,6 +222,10 @@ impl<'a, const N: usize> Tracker<'a, N> {
             d = self.filter.process(id, &obs, &ctx);
         }
         self.acquisition.count(&d);
+        // The bound takes every measurement offered but the injected faults.
+        if let (Some(bound), false) = (&mut self.bound, m.fault == Some(true)) {
+            bound.update(&self.setup, &self.tuning, key, m, t_s);
+        }
         self.last_log_likelihood = d.log_likelihood;
         self.after_update(t_s);
         let (kind, reason, detail) = match &d.outcome {
@@ -352,33 +361,17 @@ impl<'a, const N: usize> Tracker<'a, N> {
     fn swap_now(&mut self, swap: &NominalSwap<'a>) -> SwapRecord {
         let old = self.setup.nominal;
         let t_s = swap.t_s;
-        let epoch = old.liftoff() + Duration::from_seconds(t_s);
-        if epoch > self.filter.epoch() {
-            self.tuning.apply(&mut self.filter, old, t_s);
-            let predicted = match self.tuning.dynamics(old, t_s) {
-                Some(dynamics) => self.filter.predict_to_with(epoch, &dynamics),
-                None => self.filter.predict_to(epoch),
-            };
-            if let Err(e) = predicted {
-                return refused_swap(swap, e.to_string());
+        let offset = match carry_across(&mut self.filter, &mut self.tuning, old, swap.nominal, t_s)
+        {
+            Ok(offset) => offset,
+            Err(reason) => return refused_swap(swap, reason),
+        };
+        // A bound that could not follow the swap ends (its rows go empty).
+        if let Some(bound) = &mut self.bound {
+            if bound.swap(old, swap.nominal, t_s).is_err() {
+                self.bound = None;
             }
         }
-        let offset = match table_offset(old, swap.nominal, t_s) {
-            Ok(offset) => offset,
-            Err(e) => return refused_swap(swap, e.to_string()),
-        };
-        if let Err(e) = self.filter.swap_nominal(old, swap.nominal) {
-            return refused_swap(swap, e.to_string());
-        }
-        if let Some(acc) = self.layout.acc() {
-            let da = offset[2];
-            let mut p = *self.filter.covariance();
-            let mut block = p.fixed_view_mut::<3, 3>(acc, acc);
-            block += da * da.transpose();
-            // Widening a positive definite P by a rank-one term keeps it so.
-            let _ = self.filter.widen(p);
-        }
-        self.tuning = self.tuning.swapped(swap.nominal, t_s);
         self.setup.nominal = swap.nominal;
         self.window = FlightWindow::of_nominal(swap.nominal);
         self.tables.push(t_s, swap.nominal);
@@ -404,12 +397,8 @@ impl<'a, const N: usize> Tracker<'a, N> {
             let t = self.next_report_s;
             let epoch = self.setup.nominal.liftoff() + Duration::from_seconds(t);
             if epoch >= self.filter.epoch() {
-                self.tuning.apply(&mut self.filter, self.setup.nominal, t);
-                let predicted = match self.tuning.dynamics(self.setup.nominal, t) {
-                    Some(dynamics) => self.filter.predict_to_with(epoch, &dynamics),
-                    None => self.filter.predict_to(epoch),
-                };
-                if predicted.is_ok() {
+                let nominal = self.setup.nominal;
+                if self.tuning.predict(&mut self.filter, nominal, t).is_ok() {
                     self.emit_report(t);
                 }
             }
@@ -418,9 +407,13 @@ impl<'a, const N: usize> Tracker<'a, N> {
     }
 
     fn emit_report(&mut self, t_s: f64) {
-        let Ok(row) = deviation_row(&self.filter, self.setup.nominal, self.setup.truth, t_s) else {
+        let Ok(mut row) = deviation_row(&self.filter, self.setup.nominal, self.setup.truth, t_s)
+        else {
             return;
         };
+        if let Some(bound) = &mut self.bound {
+            row.bound_sigma = bound.sigma_at(self.setup.nominal, t_s);
+        }
         if let Some(nees) = row.nees {
             self.nees.0 += nees;
             self.nees.1 += 1;
@@ -488,19 +481,19 @@ impl<'a, const N: usize> Tracker<'a, N> {
         let end = self.setup.nominal.liftoff() + Duration::from_seconds(end_s);
         if self.filter.epoch() < end {
             self.tuning
-                .apply(&mut self.filter, self.setup.nominal, end_s);
-            match self.tuning.dynamics(self.setup.nominal, end_s) {
-                Some(dynamics) => self.filter.predict_to_with(end, &dynamics)?,
-                None => self.filter.predict_to(end)?,
-            }
+                .predict(&mut self.filter, self.setup.nominal, end_s)?;
         }
-        let (cutoff, orbit) = cutoff_and_orbit(
+        let (mut cutoff, orbit) = cutoff_and_orbit(
             &self.filter,
             self.setup.nominal,
             self.setup.truth,
             self.setup.reference_orbit,
             end_s,
         )?;
+        if let Some(bound) = &mut self.bound {
+            (cutoff.position_bound_m, cutoff.velocity_bound_mps) =
+                bound.cutoff_sigma(self.setup.nominal, end_s);
+        }
         let smoothed = match self.filter.take_history() {
             Some(history) => Some(crate::smoothing::smooth(
                 history,

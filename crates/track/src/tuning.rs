@@ -307,6 +307,21 @@ impl Tuning {
         true
     }
 
+    /// Takes the event timing `other` (the same table's schedule) has
+    /// armed from its estimate: the posterior bound's schedule times the
+    /// events as the tracker's filter does, not from the truth (whose
+    /// acceleration across a staging off the nominal's would widen every
+    /// window to its limit).
+    pub(crate) fn adopt_event_timing(&mut self, other: &Tuning) {
+        for (mine, theirs) in self.events.iter_mut().zip(&other.events) {
+            if theirs.armed && !mine.armed && (mine.t_s - theirs.t_s).abs() < 1e-9 {
+                mine.sigma_t_s = theirs.sigma_t_s;
+                mine.window_s = theirs.window_s;
+                mine.armed = true;
+            }
+        }
+    }
+
     /// Prepares the filter for a step that ends at `t_s`: crosses the
     /// events before it (predicting to each and applying its jump) and sets
     /// the model for the step.
@@ -506,6 +521,23 @@ impl Tuning {
             }
         }
         let _ = filter.apply_step(&phi, &SMatrix::zeros());
+    }
+
+    /// Predicts `filter` to `t_s` of `nominal` under this schedule: the
+    /// events before it crossed ([`Tuning::apply`]), then the step with
+    /// model (c) when enabled.
+    pub fn predict<const N: usize>(
+        &mut self,
+        filter: &mut Filter<N>,
+        nominal: &Nominal,
+        t_s: f64,
+    ) -> Result<(), ascent_fusion::FusionError> {
+        self.apply(filter, nominal, t_s);
+        let epoch = nominal.liftoff() + Duration::from_seconds(t_s);
+        match self.dynamics(nominal, t_s) {
+            Some(dynamics) => filter.predict_to_with(epoch, &dynamics),
+            None => filter.predict_to(epoch),
+        }
     }
 
     /// Model (c)'s terms at the nominal position at `t_s`, when enabled.

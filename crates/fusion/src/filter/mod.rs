@@ -18,6 +18,7 @@ use crate::update::{all_finite, is_spd, prepare};
 mod access;
 mod bank;
 mod bank_update;
+mod bound;
 mod refute;
 use bank::Bank;
 use hifitime::Epoch;
