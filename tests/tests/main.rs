@@ -3,6 +3,7 @@
 
 mod aero;
 mod architecture;
+mod bound;
 mod calibration;
 mod contingency;
 mod cutoff_watch;

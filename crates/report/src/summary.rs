@@ -78,6 +78,8 @@ fn mode(out: &TrackOutput) -> Value {
             "velocity_error_mps": num(c.velocity_error_mps),
             "position_sigma_m": num(Some(c.position_sigma_m)),
             "velocity_sigma_mps": num(Some(c.velocity_sigma_mps)),
+            "position_bound_m": num(c.position_bound_m),
+            "velocity_bound_mps": num(c.velocity_bound_mps),
         },
         "orbit": {
             "estimated": orbit(o.map(|o| &o.estimated)),

@@ -52,7 +52,7 @@ pub struct DeviationRow {
     pub nees: Option<f64>,
     /// √ of the posterior Cramér–Rao bound per NSSK axis, (x, y, z) m and
     /// (vx, vy, vz) m/s, where it is computed (`[filter] posterior_bound`
-    /// with a truth; `crate::bound`).
+    /// with a truth; docs/fusion.md).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub bound_sigma: Option<[f64; 6]>,
 }
