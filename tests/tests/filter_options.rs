@@ -120,3 +120,115 @@ fn impact_points_with_drag_are_read_from_the_scenario() {
     );
     eprintln!("IIP range from the pad at 300 s: {d:.1} km with drag, {v:.1} km in vacuum");
 }
+
+/// The motion models (`[filter] motion_model`) from the scenario: the
+/// paper's (a) drops the acceleration states from every mode's layout;
+/// each model tracks a launch in every mode (the 6- to 16-state filters)
+/// to within its σ.
+#[test]
+fn every_motion_model_tracks_in_every_mode() {
+    use ascent_track::tuning::state_layout;
+    use ascent_track::MotionModel;
+    let text = Scenario::default().to_toml().unwrap();
+    assert!(text.contains("motion_model = \"thrust_following\""));
+    for (name, model, dims) in [
+        (
+            "thrust_following",
+            MotionModel::ThrustFollowing,
+            [9, 12, 15],
+        ),
+        (
+            "random_walk_acceleration",
+            MotionModel::RandomWalkAcceleration,
+            [9, 12, 15],
+        ),
+        (
+            "white_acceleration",
+            MotionModel::WhiteAcceleration,
+            [6, 9, 12],
+        ),
+    ] {
+        let toml = text.replace(
+            "motion_model = \"thrust_following\"",
+            &format!("motion_model = \"{name}\""),
+        );
+        let s = Scenario::from_toml(&toml, "test").unwrap();
+        assert_eq!(s.filter.motion_model, model);
+        let systems = [ascent_gnss::System::Gps, ascent_gnss::System::Glonass];
+        for (mode, dim) in Mode::ALL.iter().zip(dims) {
+            assert_eq!(
+                state_layout(*mode, &s.filter, &systems).dim(),
+                dim,
+                "{name} {mode}"
+            );
+        }
+        let prepared = Prepared::new(&s).unwrap();
+        let launch = prepared.simulate(2).unwrap();
+        for mode in Mode::ALL {
+            // The stream's and the bank's trackers take every size too.
+            let setup = prepared.setup(None, false);
+            assert!(ascent_track::any::AnyTracker::new(mode, setup).is_ok());
+            let out = prepared.track(&launch, mode, false).unwrap();
+            let nees = out.consistency.nees_mean.unwrap();
+            assert!(
+                nees.is_finite() && nees < 12.0,
+                "{name} {mode}: NEES {nees}"
+            );
+            let (e, s3) = (
+                out.cutoff.position_error_m.unwrap(),
+                3.0 * out.cutoff.position_sigma_m,
+            );
+            assert!(e < s3, "{name} {mode}: cutoff error {e:.1} m, 3σ {s3:.1} m");
+        }
+    }
+    let bad = text.replace(
+        "motion_model = \"thrust_following\"",
+        "motion_model = \"singer\"",
+    );
+    let err = Scenario::from_toml(&bad, "test").unwrap_err().to_string();
+    assert!(err.contains("singer"), "{err}");
+}
+
+/// (a)'s white acceleration of density 2σ²τ never understates the
+/// default's Gauss–Markov velocity spread over t ≤ 2τ (2σ²τ·t ≥ σ²t²):
+/// predicted from lift-off with no measurement, its velocity σ is the
+/// larger on every axis.
+#[test]
+fn the_white_acceleration_is_looser_than_the_gauss_markov_it_stands_for() {
+    use ascent_track::tuning::{state_layout, Tuning};
+    use ascent_track::MotionModel;
+    let prepared = Prepared::new(&Scenario::default()).unwrap();
+    let nominal = &prepared.nominal;
+    let sigma_v = |model: MotionModel, t_s: f64| -> [f64; 3] {
+        let config = ascent_track::TrackConfig {
+            motion_model: model,
+            ..Default::default()
+        };
+        let layout = state_layout(Mode::Radar, &config, &[]);
+        let mut tuning = Tuning::new(&config, nominal);
+        let s = if layout.dim() == 6 {
+            let mut f = tuning.initial_filter::<6>(layout, nominal).unwrap();
+            tuning.predict(&mut f, nominal, t_s).unwrap();
+            f.sigma().fixed_rows::<3>(3).into_owned()
+        } else {
+            let mut f = tuning.initial_filter::<9>(layout, nominal).unwrap();
+            tuning.predict(&mut f, nominal, t_s).unwrap();
+            f.sigma().fixed_rows::<3>(3).into_owned()
+        };
+        [s[0], s[1], s[2]]
+    };
+    for t_s in [20.0, 60.0, 100.0] {
+        let (white, gm) = (
+            sigma_v(MotionModel::WhiteAcceleration, t_s),
+            sigma_v(MotionModel::ThrustFollowing, t_s),
+        );
+        for k in 0..3 {
+            assert!(
+                white[k] >= gm[k],
+                "t = {t_s} s axis {k}: {} < {}",
+                white[k],
+                gm[k]
+            );
+        }
+    }
+}

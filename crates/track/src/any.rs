@@ -5,46 +5,63 @@ use crate::config::Mode;
 use crate::input::Measurement;
 use crate::output::TrackOutput;
 use crate::records::{DeviationRow, MeasurementRecord, TrajectoryRow};
-use crate::run::{layout_of, N_LOOSE, N_RADAR, N_TIGHT, N_TIGHT_GALILEO};
+use crate::run::{layout_of, with_state_size};
 use crate::setup::Setup;
 use crate::tracker::Tracker;
 use crate::TrackError;
 
-/// A running tracker in one of the three modes.
+/// A running tracker of any mode, one variant per state size: radar 9,
+/// loose 12, tight 15 (16 with Galileo), each 3 fewer without the
+/// acceleration states (`MotionModel::WhiteAcceleration`).
 pub enum AnyTracker<'a> {
-    /// Radar only, 9 states.
-    Radar(Box<Tracker<'a, N_RADAR>>),
-    /// Loose, 12 states.
-    Loose(Box<Tracker<'a, N_LOOSE>>),
-    /// Tight (GPS and GLONASS), 15 states.
-    Tight(Box<Tracker<'a, N_TIGHT>>),
-    /// Tight with Galileo too (its offset added), 16 states.
-    TightGalileo(Box<Tracker<'a, N_TIGHT_GALILEO>>),
+    /// 6 states: radar without acceleration.
+    N6(Box<Tracker<'a, 6>>),
+    /// 9 states: radar, or loose without acceleration.
+    N9(Box<Tracker<'a, 9>>),
+    /// 12 states: loose, or tight without acceleration.
+    N12(Box<Tracker<'a, 12>>),
+    /// 13 states: tight with Galileo, without acceleration.
+    N13(Box<Tracker<'a, 13>>),
+    /// 15 states: tight (GPS and GLONASS).
+    N15(Box<Tracker<'a, 15>>),
+    /// 16 states: tight with Galileo's offset too.
+    N16(Box<Tracker<'a, 16>>),
 }
 
 macro_rules! each {
     ($self:expr, $t:ident => $e:expr) => {
         match $self {
-            AnyTracker::Radar($t) => $e,
-            AnyTracker::Loose($t) => $e,
-            AnyTracker::Tight($t) => $e,
-            AnyTracker::TightGalileo($t) => $e,
+            AnyTracker::N6($t) => $e,
+            AnyTracker::N9($t) => $e,
+            AnyTracker::N12($t) => $e,
+            AnyTracker::N13($t) => $e,
+            AnyTracker::N15($t) => $e,
+            AnyTracker::N16($t) => $e,
         }
     };
 }
+
+/// The variant of a tracker of `N` states.
+trait Wrap<'a> {
+    fn wrap(self) -> AnyTracker<'a>;
+}
+
+macro_rules! wrap {
+    ($($n:literal => $v:ident),*) => {
+        $(impl<'a> Wrap<'a> for Tracker<'a, $n> {
+            fn wrap(self) -> AnyTracker<'a> {
+                AnyTracker::$v(Box::new(self))
+            }
+        })*
+    };
+}
+wrap!(6 => N6, 9 => N9, 12 => N12, 13 => N13, 15 => N15, 16 => N16);
 
 impl<'a> AnyTracker<'a> {
     /// A tracker for `mode` at lift-off.
     pub fn new(mode: Mode, setup: Setup<'a>) -> Result<Self, TrackError> {
         let layout = layout_of(mode, &setup);
-        Ok(match mode {
-            Mode::Radar => Self::Radar(Box::new(Tracker::new(mode, setup, layout)?)),
-            Mode::Loose => Self::Loose(Box::new(Tracker::new(mode, setup, layout)?)),
-            Mode::Tight if layout.dim() == N_TIGHT_GALILEO => {
-                Self::TightGalileo(Box::new(Tracker::new(mode, setup, layout)?))
-            }
-            Mode::Tight => Self::Tight(Box::new(Tracker::new(mode, setup, layout)?)),
-        })
+        with_state_size!(layout.dim(), N => Ok(Tracker::<N>::new(mode, setup, layout)?.wrap()))
     }
 
     /// See [`Tracker::push`].

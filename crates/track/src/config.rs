@@ -52,6 +52,30 @@ impl FromStr for Mode {
     }
 }
 
+/// How the deviation's kinematics are modelled (docs/fusion.md, "Process
+/// models"): the paper's (a) and (b); each is (c) as well when
+/// `gravity_gradient` adds the gravity gradient and Earth-rotation terms.
+/// Every choice keeps the schedule of the acceleration's covariance (it
+/// follows the nominal specific force, the event windows).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum MotionModel {
+    /// The default: the deviation acceleration a state, a Gauss–Markov
+    /// process of correlation time `acceleration_tau_s` that belongs to
+    /// the thrust (turns and scales with the specific force, starts afresh
+    /// at a staging, follows the real engine past the nominal's cutoff).
+    #[default]
+    ThrustFollowing,
+    /// (b): the acceleration a state driven by white jerk, a random walk
+    /// with the Gauss–Markov's driving noise 2σ²/τ and no decay.
+    RandomWalkAcceleration,
+    /// (a): position and velocity only (paper eq. 5), the deviation
+    /// acceleration white noise of density 2σ²τ, the Gauss–Markov's at low
+    /// frequency. It never understates the Gauss–Markov's velocity spread
+    /// over t ≤ 2τ (2σ²τ·t ≥ σ²t²), so it is consistent but loose.
+    WhiteAcceleration,
+}
+
 /// The stage-2 test applied to every channel.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(rename_all = "snake_case", tag = "rule")]
@@ -257,6 +281,10 @@ pub struct TrackConfig {
     pub gnss_bias_tau_s: f64,
     /// The stage-2 test.
     pub gate: GateChoice,
+    /// The kinematics of the deviation: `"thrust_following"` (the
+    /// default), `"random_walk_acceleration"` (the paper's (b)) or
+    /// `"white_acceleration"` ((a): 6 kinematic states).
+    pub motion_model: MotionModel,
     /// Model (c): gravity gradient and Earth-rotation terms in the prediction.
     pub gravity_gradient: bool,
     /// Least ballistic coefficient m/(C_D·A) of the coasting vehicle,
@@ -317,6 +345,7 @@ impl Default for TrackConfig {
             gnss_bias_axis_ratio: DEFAULT_GNSS_BIAS_AXIS_RATIO,
             gnss_bias_tau_s: 3600.0,
             gate: GateChoice::Component { k: 3.0 },
+            motion_model: MotionModel::default(),
             gravity_gradient: true,
             coast_ballistic_kgpm2: DEFAULT_COAST_BALLISTIC_KGPM2,
             impact_ballistic_kgpm2: 0.0,

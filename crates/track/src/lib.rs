@@ -95,7 +95,7 @@ pub use hifitime;
 #[doc(no_inline)]
 pub use nalgebra;
 
-pub use config::{GateChoice, Mode, TrackConfig};
+pub use config::{GateChoice, Mode, MotionModel, TrackConfig};
 pub use input::{FixCovariance, Measurement, Payload};
 pub use output::{ChannelNis, Consistency, GuardRecovery, Timing, TrackOutput};
 pub use run::{merge_by_time, track};

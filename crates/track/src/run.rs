@@ -20,6 +20,42 @@ pub const N_TIGHT: usize = 15;
 /// State size of tight mode with Galileo: its offset added.
 pub const N_TIGHT_GALILEO: usize = 16;
 
+/// Evaluates `$body` with the const `$n` bound to the state size `$dim`:
+/// the sizes above, and each less the three acceleration states
+/// (`MotionModel::WhiteAcceleration`). Any other size is given 16, which
+/// the filter then refuses with the sizes named (`FusionError::StateSize`).
+macro_rules! with_state_size {
+    ($dim:expr, $n:ident => $body:expr) => {
+        match $dim {
+            6 => {
+                const $n: usize = 6;
+                $body
+            }
+            9 => {
+                const $n: usize = 9;
+                $body
+            }
+            12 => {
+                const $n: usize = 12;
+                $body
+            }
+            13 => {
+                const $n: usize = 13;
+                $body
+            }
+            15 => {
+                const $n: usize = 15;
+                $body
+            }
+            _ => {
+                const $n: usize = 16;
+                $body
+            }
+        }
+    };
+}
+pub(crate) use with_state_size;
+
 /// Reordering window of the batch pipeline, s of tag time: the stream's
 /// default ([`crate::stream::DEFAULT_WINDOW_S`]), so that a batch and a
 /// stream of the same lines give the same result.
@@ -36,14 +72,7 @@ pub fn track(
     setup: Setup<'_>,
     measurements: &[Measurement],
 ) -> Result<TrackOutput, TrackError> {
-    match mode {
-        Mode::Radar => run::<N_RADAR>(mode, setup, measurements),
-        Mode::Loose => run::<N_LOOSE>(mode, setup, measurements),
-        Mode::Tight if tight_dim(&setup) == N_TIGHT_GALILEO => {
-            run::<N_TIGHT_GALILEO>(mode, setup, measurements)
-        }
-        Mode::Tight => run::<N_TIGHT>(mode, setup, measurements),
-    }
+    with_state_size!(layout_of(mode, &setup).dim(), N => run::<N>(mode, setup, measurements))
 }
 
 fn run<const N: usize>(
@@ -119,9 +148,4 @@ fn merge_keys(source: &[Measurement]) -> Vec<Epoch> {
 pub fn layout_of(mode: Mode, setup: &Setup<'_>) -> ascent_fusion::StateLayout {
     let systems = setup.gnss.map_or(&[][..], |g| g.systems.as_slice());
     state_layout(mode, setup.config, systems)
-}
-
-/// The tight layout's size for this set-up.
-fn tight_dim(setup: &Setup<'_>) -> usize {
-    layout_of(Mode::Tight, setup).dim()
 }

@@ -20,7 +20,7 @@
 //!   deviation of the next stage starts afresh.
 //! - Model (c)'s gravity-gradient and Earth-rotation terms.
 
-use crate::config::{Mode, TrackConfig};
+use crate::config::{Mode, MotionModel, TrackConfig};
 use crate::cutoff::{CutoffState, CutoffWatch};
 use crate::forces::{aero_rate, aero_total_change, dynamic_pressure_pa, specific_force_ssk};
 use crate::TrackError;
@@ -196,18 +196,27 @@ impl Tuning {
         };
         let mut shape = self.acceleration_cov(nominal, t_s);
         let mut velocity_noise = Matrix3::zeros();
+        // The event's acceleration noise in a model without acceleration
+        // states: white, of the density that leaves the velocity the spread
+        // a jerk density d gives over the window T, d·T³/3 (σ_e² T²/3 in
+        // all), added to the velocity noise.
+        let white = self.config.motion_model == MotionModel::WhiteAcceleration;
         if let Some(e) = near.and_then(|i| self.events.get(i)) {
             let two_w = 2.0 * e.window_s;
             // A jerk density that lets the acceleration uncertainty grow by
             // σ_e² over the window, whatever τ (Q_c = 2·shape/τ).
             let density = self.config.event_acceleration_sigma_mps2.powi(2) / two_w;
-            shape += density * tau_s / 2.0 * Matrix3::identity();
+            if white {
+                velocity_noise += density * two_w * two_w / 3.0 * Matrix3::identity();
+            } else {
+                shape += density * tau_s / 2.0 * Matrix3::identity();
+            }
             // Until the real event has come, the deviation acceleration along
             // the jump J is 0 or ±J: a velocity kick J·δt at an unknown
             // instant in the window, taken as white velocity noise along J
             // whose variance over the window is J·Jᵀ·σ_t².
             let j = e.jump_ssk_mps2;
-            velocity_noise = j * j.transpose() * (e.sigma_t_s.powi(2) / two_w);
+            velocity_noise += j * j.transpose() * (e.sigma_t_s.powi(2) / two_w);
         }
         // A drag-coefficient error is a random constant b times the known
         // profile g = k·q·|f|: its acceleration changes as b·ġ. Taken as a
@@ -218,10 +227,19 @@ impl Tuning {
             let density = rate.abs() * self.aero_jerk_mps2;
             shape += back * back.transpose() * (density * tau_s / 2.0);
         }
-        // Unit σ: the shape carries the covariance (m²/s⁴).
-        let mut model = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
-            tau_s,
-            sigma_mps2: 1.0,
+        // Unit σ: the shape carries the covariance (m²/s⁴); a white
+        // acceleration takes the Gauss–Markov's low-frequency density 2σ²τ.
+        let mut model = ProcessModel::new(match self.config.motion_model {
+            MotionModel::ThrustFollowing => Kinematics::GaussMarkovAcceleration {
+                tau_s,
+                sigma_mps2: 1.0,
+            },
+            MotionModel::RandomWalkAcceleration => Kinematics::RandomWalkAcceleration {
+                q_m2ps5: 2.0 / tau_s,
+            },
+            MotionModel::WhiteAcceleration => Kinematics::WhiteAcceleration {
+                q_m2ps3: 2.0 * tau_s,
+            },
         });
         model.velocity_noise_ssk_m2ps3 = rows(&velocity_noise);
         model.acceleration_shape_ssk = rows(&shape);
@@ -664,9 +682,10 @@ fn add_block<const N: usize>(p: &mut SMatrix<f64, N, N>, at: usize, block: &Matr
 }
 
 /// The state layout of `mode`: radar carries position, velocity and
-/// acceleration (9 states); loose adds the GNSS position bias (12); tight
-/// the receiver clock, the GLONASS − GPS offset, a Galileo − GPS offset
-/// when `systems` has Galileo, and the bias (15 or 16).
+/// acceleration (9 states; 6 without acceleration under
+/// [`MotionModel::WhiteAcceleration`]); loose adds the GNSS position bias
+/// (12); tight the receiver clock, the GLONASS − GPS offset, a Galileo −
+/// GPS offset when `systems` has Galileo, and the bias (15 or 16).
 pub fn state_layout(mode: Mode, config: &TrackConfig, systems: &[System]) -> StateLayout {
     let bias = blocks::position_bias(
         GaussMarkov {
@@ -675,11 +694,15 @@ pub fn state_layout(mode: Mode, config: &TrackConfig, systems: &[System]) -> Sta
         },
         config.gnss_bias_axis_ratio,
     );
+    let kinematic = match config.motion_model {
+        MotionModel::WhiteAcceleration => StateLayout::PV,
+        _ => StateLayout::PVA,
+    };
     match mode {
-        Mode::Radar => StateLayout::PVA,
-        Mode::Loose => blocks::loose(StateLayout::PVA, bias),
+        Mode::Radar => kinematic,
+        Mode::Loose => blocks::loose(kinematic, bias),
         Mode::Tight => blocks::tight(
-            StateLayout::PVA,
+            kinematic,
             ClockModel::tcxo(),
             &tight_systems(systems),
             blocks::OFFSET_Q_M2PS,
