@@ -70,11 +70,16 @@ pub enum MotionModel {
     /// with the Gauss–Markov's driving noise 2σ²/τ and no decay.
     RandomWalkAcceleration,
     /// (a): position and velocity only (paper eq. 5), the deviation
-    /// acceleration white noise of density 2σ²τ, the Gauss–Markov's at low
-    /// frequency. It never understates the Gauss–Markov's velocity spread
-    /// over t ≤ 2τ (2σ²τ·t ≥ σ²t²), so it is consistent but loose.
+    /// acceleration white noise of density 2σ²H (H the horizon
+    /// `white_acceleration_horizon_s`, at most τ): the velocity spread of
+    /// an acceleration error σ held constant, σ²t², is reached at t = 2H
+    /// and exceeded before. Jerk terms (aerodynamics, events) act over H.
     WhiteAcceleration,
 }
+
+/// Default horizon of the white-acceleration model, s (see
+/// [`TrackConfig::white_acceleration_horizon_s`]).
+pub const DEFAULT_WHITE_ACCELERATION_HORIZON_S: f64 = 60.0;
 
 /// The stage-2 test applied to every channel.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -285,6 +290,11 @@ pub struct TrackConfig {
     /// default), `"random_walk_acceleration"` (the paper's (b)) or
     /// `"white_acceleration"` ((a): 6 kinematic states).
     pub motion_model: MotionModel,
+    /// Under `"white_acceleration"`, the horizon H of the white density
+    /// 2σ²H, s (capped at the correlation time τ): how long an
+    /// acceleration error is taken to act as one (docs/fusion.md, "Motion
+    /// models from the scenario").
+    pub white_acceleration_horizon_s: f64,
     /// Model (c): gravity gradient and Earth-rotation terms in the prediction.
     pub gravity_gradient: bool,
     /// Least ballistic coefficient m/(C_D·A) of the coasting vehicle,
@@ -346,6 +356,7 @@ impl Default for TrackConfig {
             gnss_bias_tau_s: 3600.0,
             gate: GateChoice::Component { k: 3.0 },
             motion_model: MotionModel::default(),
+            white_acceleration_horizon_s: DEFAULT_WHITE_ACCELERATION_HORIZON_S,
             gravity_gradient: true,
             coast_ballistic_kgpm2: DEFAULT_COAST_BALLISTIC_KGPM2,
             impact_ballistic_kgpm2: 0.0,

@@ -201,6 +201,7 @@ impl Tuning {
         // a jerk density d gives over the window T, d·T³/3 (σ_e² T²/3 in
         // all), added to the velocity noise.
         let white = self.config.motion_model == MotionModel::WhiteAcceleration;
+        let horizon_s = tau_s.min(self.config.white_acceleration_horizon_s.max(0.0));
         if let Some(e) = near.and_then(|i| self.events.get(i)) {
             let two_w = 2.0 * e.window_s;
             // A jerk density that lets the acceleration uncertainty grow by
@@ -223,9 +224,17 @@ impl Tuning {
         // jerk density along the velocity, |ġ|·∫|ġ|dt (the variance of the
         // change it has built up by the end of the atmosphere is then
         // (∫|ġ|dt)², a constant b's).
+        // Without acceleration states the jerk acts over the horizon H:
+        // white acceleration of density d·H²/3 (d·H³/3 of velocity variance
+        // by H, as the jerk gives).
         if let Some((rate, back)) = aero_rate(nominal, t_s, self.config.aero_sigma_rel_per_kpa) {
             let density = rate.abs() * self.aero_jerk_mps2;
-            shape += back * back.transpose() * (density * tau_s / 2.0);
+            let jerk = back * back.transpose() * density;
+            if white {
+                velocity_noise += jerk * (horizon_s * horizon_s / 3.0);
+            } else {
+                shape += jerk * (tau_s / 2.0);
+            }
         }
         // Unit σ: the shape carries the covariance (m²/s⁴); a white
         // acceleration takes the Gauss–Markov's low-frequency density 2σ²τ.
@@ -238,7 +247,7 @@ impl Tuning {
                 q_m2ps5: 2.0 / tau_s,
             },
             MotionModel::WhiteAcceleration => Kinematics::WhiteAcceleration {
-                q_m2ps3: 2.0 * tau_s,
+                q_m2ps3: 2.0 * horizon_s,
             },
         });
         model.velocity_noise_ssk_m2ps3 = rows(&velocity_noise);
