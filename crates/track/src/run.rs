@@ -26,27 +26,14 @@ pub const N_TIGHT_GALILEO: usize = 16;
 /// the filter then refuses with the sizes named (`FusionError::StateSize`).
 macro_rules! with_state_size {
     ($dim:expr, $n:ident => $body:expr) => {
+        with_state_size!(@sizes $dim, $n, $body; 6, 9, 12, 13, 15)
+    };
+    (@sizes $dim:expr, $n:ident, $body:expr; $($size:literal),*) => {
         match $dim {
-            6 => {
-                const $n: usize = 6;
+            $($size => {
+                const $n: usize = $size;
                 $body
-            }
-            9 => {
-                const $n: usize = 9;
-                $body
-            }
-            12 => {
-                const $n: usize = 12;
-                $body
-            }
-            13 => {
-                const $n: usize = 13;
-                $body
-            }
-            15 => {
-                const $n: usize = 15;
-                $body
-            }
+            })*
             _ => {
                 const $n: usize = 16;
                 $body
