@@ -231,7 +231,8 @@ struct ProcessArgs {
     #[arg(long)]
     scenario: Option<PathBuf>,
     /// Nominal trajectory CSV; given again, contingency tables tracked
-    /// beside it as a bank, the data choosing the table in use.
+    /// beside it as a bank, the data choosing the table in use. A folder
+    /// stands for its .csv tables in name order.
     #[arg(long, required = true)]
     nominal: Vec<PathBuf>,
     /// Stations CSV.
@@ -305,6 +306,27 @@ fn process_command(
     })
 }
 
+/// `ascent process`: its arguments to the pipeline's inputs.
+fn process_from(a: ProcessArgs, force: bool) -> Result<(), String> {
+    let mut nominal = recorded::expand_tables(a.nominal)?.into_iter();
+    let inputs = ascent_track::process::FileInputs {
+        nominal: nominal.next().unwrap_or_default(),
+        bank: nominal.collect(),
+        stations: a.stations,
+        radar: a.radar,
+        nav: a.nav,
+        gnss_obs: a.gnss_obs,
+        sp3: a.sp3,
+        pvt: a.pvt,
+        epoch: None,
+        reference: a.reference,
+        truth: a.truth,
+        swaps: a.swaps,
+    };
+    let options = ascent_track::process::ProcessOptions { smooth: a.smooth };
+    process_command(a.scenario, inputs, options, (a.epoch, a.mode), a.out, force)
+}
+
 fn main() -> ExitCode {
     let cli = Cli::parse();
     let force = cli.force;
@@ -316,26 +338,7 @@ fn main() -> ExitCode {
             out,
             seed,
         } => recorded::simulate(&scenario, &out, seed, force),
-        Command::Process(args) => {
-            let a = *args;
-            let mut nominal = a.nominal.into_iter();
-            let inputs = ascent_track::process::FileInputs {
-                nominal: nominal.next().unwrap_or_default(),
-                bank: nominal.collect(),
-                stations: a.stations,
-                radar: a.radar,
-                nav: a.nav,
-                gnss_obs: a.gnss_obs,
-                sp3: a.sp3,
-                pvt: a.pvt,
-                epoch: None,
-                reference: a.reference,
-                truth: a.truth,
-                swaps: a.swaps,
-            };
-            let options = ascent_track::process::ProcessOptions { smooth: a.smooth };
-            process_command(a.scenario, inputs, options, (a.epoch, a.mode), a.out, force)
-        }
+        Command::Process(args) => process_from(*args, force),
         Command::Montecarlo {
             scenario,
             runs,

@@ -116,6 +116,34 @@ pub fn meaningful(set: &ReportSet, out: &Path) -> Result<(), String> {
     ))
 }
 
+/// The tables of `--nominal`, each given as a file or a folder: a folder
+/// stands for its `.csv` files in name order (a bank of contingency
+/// tables kept together). The first table is the nominal.
+pub fn expand_tables(given: Vec<PathBuf>) -> Result<Vec<PathBuf>, String> {
+    let mut tables = Vec::with_capacity(given.len());
+    for path in given {
+        if !path.is_dir() {
+            tables.push(path);
+            continue;
+        }
+        let entries =
+            std::fs::read_dir(&path).map_err(|e| format!("--nominal {}: {e}", path.display()))?;
+        let mut csv: Vec<PathBuf> = entries
+            .filter_map(|e| e.ok().map(|e| e.path()))
+            .filter(|p| p.is_file() && p.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")))
+            .collect();
+        if csv.is_empty() {
+            return Err(format!(
+                "--nominal {}: a folder with no .csv table",
+                path.display()
+            ));
+        }
+        csv.sort();
+        tables.extend(csv);
+    }
+    Ok(tables)
+}
+
 /// `--swap T=FILE`: a time of flight, s (finite, ≥ 0), and a table.
 pub fn parse_swap(s: &str) -> Result<(f64, PathBuf), String> {
     let (t, file) = s

@@ -1154,6 +1154,35 @@ fn process_swaps_to_the_contingency_table() {
         csv.starts_with("# table 1: ") && csv.contains("t_s,in_use,p_1,p_2"),
         "{csv}"
     );
+    // The same bank from a folder of tables (its .csv files in name order).
+    let folder = dir.join("tables");
+    std::fs::create_dir_all(&folder).unwrap();
+    std::fs::copy(table, folder.join("a_engine_out.csv")).unwrap();
+    std::fs::write(folder.join("notes.txt"), "not a table").unwrap();
+    let from_folder = dir.join("bank_folder");
+    let (code, _, err) = process(&["--nominal", folder.to_str().unwrap()], &from_folder);
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(from_folder.join("summary.json")).unwrap())
+            .unwrap();
+    let folder_record = &json["modes"]["radar"]["bank"];
+    let switch = &folder_record["switches"][0];
+    assert_eq!(
+        switch["t_s"], record["switches"][0]["t_s"],
+        "{folder_record}"
+    );
+    let to = switch["to"].as_str().unwrap();
+    assert!(to.ends_with("a_engine_out.csv"), "{folder_record}");
+    assert_eq!(
+        folder_record["tables"].as_array().unwrap().len(),
+        2,
+        "notes.txt is no table"
+    );
+    let empty = dir.join("no_tables");
+    std::fs::create_dir_all(&empty).unwrap();
+    let (code, _, err) = process(&["--nominal", empty.to_str().unwrap()], &dir.join("none"));
+    assert_eq!(code, 1);
+    assert!(err.contains("a folder with no .csv table"), "{err}");
     let (code, _, err) = process(&["--nominal", table, "--swap", &swap], &dir.join("both"));
     assert_eq!(code, 1);
     assert!(err.contains("exclude each other"), "{err}");
