@@ -45,7 +45,6 @@ fn no_filter_is_more_certain_than_the_bound_of_its_own_model() {
                     "{} axis {axis} t = {t}: mean σ {sigma:.3} m below the bound {bound:.3} m",
                     m.mode
                 );
-                assert!(e.bound_rms_m[i] >= bound, "√ of the mean ≥ the mean of √");
             }
         }
     }

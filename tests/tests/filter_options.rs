@@ -123,7 +123,8 @@ fn impact_points_with_drag_are_read_from_the_scenario() {
 
 /// The motion models (`[filter] motion_model`) from the scenario: the
 /// paper's (a) drops the acceleration states from every mode's layout;
-/// each model tracks a launch in every mode (the 6- to 16-state filters)
+/// each model tracks a launch in every mode (the 6- to 15-state filters;
+/// 13 and 16 are tight with Galileo)
 /// to within its σ.
 #[test]
 fn every_motion_model_tracks_in_every_mode() {

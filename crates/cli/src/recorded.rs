@@ -116,22 +116,30 @@ pub fn meaningful(set: &ReportSet, out: &Path) -> Result<(), String> {
     ))
 }
 
-/// The tables of `--nominal`, each given as a file or a folder: a folder
-/// stands for its `.csv` files in name order (a bank of contingency
-/// tables kept together). The first table is the nominal.
+/// The tables of `--nominal`: the first is the nominal, a file; each
+/// after it a file or a folder, which stands for its `.csv` files in name
+/// order (a bank of contingency tables kept together). A table given
+/// twice is tracked once.
 pub fn expand_tables(given: Vec<PathBuf>) -> Result<Vec<PathBuf>, String> {
-    let mut tables = Vec::with_capacity(given.len());
+    let mut tables: Vec<PathBuf> = Vec::with_capacity(given.len());
     for path in given {
         if !path.is_dir() {
             tables.push(path);
             continue;
         }
+        if tables.is_empty() {
+            return Err(format!(
+                "--nominal {}: the first --nominal is the nominal table, a file; a folder gives the bank's other tables",
+                path.display()
+            ));
+        }
         let entries =
             std::fs::read_dir(&path).map_err(|e| format!("--nominal {}: {e}", path.display()))?;
         let mut csv: Vec<PathBuf> = entries
-            .filter_map(|e| e.ok().map(|e| e.path()))
-            .filter(|p| p.is_file() && p.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")))
-            .collect();
+            .map(|e| e.map(|e| e.path()))
+            .collect::<Result<_, _>>()
+            .map_err(|e| format!("--nominal {}: {e}", path.display()))?;
+        csv.retain(|p| p.is_file() && p.extension().is_some_and(|x| x.eq_ignore_ascii_case("csv")));
         if csv.is_empty() {
             return Err(format!(
                 "--nominal {}: a folder with no .csv table",
@@ -141,6 +149,8 @@ pub fn expand_tables(given: Vec<PathBuf>) -> Result<Vec<PathBuf>, String> {
         csv.sort();
         tables.extend(csv);
     }
+    let mut seen = std::collections::HashSet::new();
+    tables.retain(|t| seen.insert(std::fs::canonicalize(t).unwrap_or_else(|_| t.clone())));
     Ok(tables)
 }
 

@@ -1183,6 +1183,46 @@ fn process_swaps_to_the_contingency_table() {
     let (code, _, err) = process(&["--nominal", empty.to_str().unwrap()], &dir.join("none"));
     assert_eq!(code, 1);
     assert!(err.contains("a folder with no .csv table"), "{err}");
+    // The nominal itself must be a file; a table given twice counts once.
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        folder.to_str().unwrap(),
+        "--stations",
+        &stations,
+        "--radar",
+        &radar,
+        "--out",
+        dir.join("first").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    assert!(
+        err.contains("the first --nominal is the nominal table"),
+        "{err}"
+    );
+    let twice = dir.join("twice");
+    let copy = folder.join("a_engine_out.csv");
+    let copy = copy.to_str().unwrap();
+    let (code, _, err) = process(
+        &[
+            "--nominal",
+            copy,
+            "--nominal",
+            &folder.display().to_string(),
+        ],
+        &twice,
+    );
+    assert_eq!(code, 0, "{err}");
+    let json: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(twice.join("summary.json")).unwrap())
+            .unwrap();
+    assert_eq!(
+        json["modes"]["radar"]["bank"]["tables"]
+            .as_array()
+            .unwrap()
+            .len(),
+        2
+    );
     let (code, _, err) = process(&["--nominal", table, "--swap", &swap], &dir.join("both"));
     assert_eq!(code, 1);
     assert!(err.contains("exclude each other"), "{err}");

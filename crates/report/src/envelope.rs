@@ -175,14 +175,15 @@ impl Drawing for Envelope<'_> {
             .map_err(e)?;
 
         let rms = s.error_rms_m.as_deref().unwrap_or(&[]);
-        let bound: Vec<(f64, f64)> = t
+        // The bound's points, None at a time without it (the line breaks).
+        let bound: Vec<Option<(f64, f64)>> = t
             .iter()
             .zip(s.bound_m.as_deref().unwrap_or(&[]))
-            .map(|(t, b)| (*t, *b))
-            .filter(|(_, b)| b.is_finite())
+            .map(|(t, b)| b.is_finite().then_some((*t, *b)))
             .collect();
         let values = s.sigma_mean_m.iter().chain(rms).copied();
-        let (_, a_hi) = padded_range(values.chain(bound.iter().map(|p| p.1)).chain([0.0]), 0.08);
+        let bound_values = bound.iter().flatten().map(|p| p.1);
+        let (_, a_hi) = padded_range(values.chain(bound_values).chain([0.0]), 0.08);
         let mut acc = ChartBuilder::on(&bottom)
             .caption(format!("Estimation accuracy along {}", s.axis), font(21))
             .margin(12)
@@ -222,16 +223,22 @@ impl Drawing for Envelope<'_> {
             .label("RMS of estimate − truth")
             .legend(|(x, y)| PathElement::new([(x, y), (x + 8, y)], ERR.stroke_width(2)));
         }
-        if !bound.is_empty() {
-            acc.draw_series(DashedLineSeries::new(
-                bound.iter().copied(),
-                2,
-                5,
-                BOUND.stroke_width(3),
-            ))
-            .map_err(e)?
-            .label("mean √ posterior Cramér–Rao bound")
-            .legend(|(x, y)| PathElement::new([(x, y), (x + 3, y)], BOUND.stroke_width(3)));
+        let mut labelled = false;
+        for run in bound.split(Option::is_none).filter(|r| !r.is_empty()) {
+            let drawn = acc
+                .draw_series(DashedLineSeries::new(
+                    run.iter().flatten().copied(),
+                    2,
+                    5,
+                    BOUND.stroke_width(3),
+                ))
+                .map_err(e)?;
+            if !labelled {
+                labelled = true;
+                drawn
+                    .label("mean √ posterior Cramér–Rao bound")
+                    .legend(|(x, y)| PathElement::new([(x, y), (x + 3, y)], BOUND.stroke_width(3)));
+            }
         }
         acc.configure_series_labels()
             .position(SeriesLabelPosition::LowerRight)

@@ -101,6 +101,7 @@ fn mode(out: &TrackOutput) -> Value {
             "nis_mean": num(out.consistency.nis_mean),
             "beyond_3sigma_share": num(out.consistency.beyond_3sigma_share),
             "axis_z2_mean": out.consistency.axis_z2_mean.map(|a| a.to_vec()),
+            "bound_skipped": out.consistency.bound_skipped,
         },
         "recoveries": out.recoveries.iter().map(|r| json!({
             "t_s": r.t_s, "rule": r.rule.as_str(), "channel": r.channel,

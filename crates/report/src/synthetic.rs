@@ -282,6 +282,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
             nis_mean: Some(1.04),
             beyond_3sigma_share: truth.then_some(0.02),
             axis_z2_mean: truth.then_some([1.1, 0.9, 1.0, 1.05, 0.95, 1.0]),
+            bound_skipped: None,
         },
         recoveries: vec![],
         channel_nis: vec![],

@@ -41,7 +41,7 @@ fn envelope_svg_and_png_are_written() {
     assert!(!svg.contains("Cramér–Rao"), "no bound, no bound line");
     let mut s = series(54);
     s.error_rms_m = Some(s.sigma_mean_m.iter().map(|x| 1.1 * x).collect());
-    // A bound at most times (NaN where a run had none: not drawn there).
+    // A bound at most times (NaN where no run had it: the line breaks).
     let mut bound: Vec<f64> = s.sigma_mean_m.iter().map(|x| 0.8 * x).collect();
     bound[3] = f64::NAN;
     s.bound_m = Some(bound);

@@ -206,6 +206,10 @@ impl Scenario {
         if !(self.coast_s.is_finite() && self.coast_s > 0.0) {
             return Err(ScenarioValueError::Coast(self.coast_s));
         }
+        let horizon_s = self.filter.white_acceleration_horizon_s;
+        if !(horizon_s.is_finite() && horizon_s > 0.0) {
+            return Err(ScenarioValueError::Horizon(horizon_s));
+        }
         for s in &self.stations {
             s.validate()
                 .map_err(|problem| ScenarioValueError::Station {
@@ -236,6 +240,9 @@ pub enum ScenarioValueError {
     /// The coast after cutoff is not a positive duration.
     #[error("coast_s must be > 0 (is {0})")]
     Coast(f64),
+    /// The white-acceleration model's horizon is not a positive duration.
+    #[error("filter.white_acceleration_horizon_s must be > 0 (is {0})")]
+    Horizon(f64),
     /// A station's values.
     #[error("station {name}: {problem}")]
     Station {

@@ -9,8 +9,12 @@
 //! the tracker's filter was offered, except the injected gross errors:
 //! no gate, no lock-out guard, no noise adaptation, each channel
 //! linearized at the true state ([`ascent_fusion::Filter::bound_update`]).
-//! The schedule's choices that read the estimate (event timing, coast
-//! drag, the cutoff watch) read the truth.
+//! Its stagings are timed as the tracker's filter armed them (from the
+//! truth, a staging off the nominal's time reads as tens of m/s² and would
+//! widen every window to its limit); the coast drag and the cutoff watch
+//! read the truth. A measurement whose channel cannot be formed at the
+//! truth is left out and counted (`Consistency::bound_skipped`); a bound
+//! whose covariance fails ends, its report rows empty from then on.
 //!
 //! What it says: the filter's σ above the bound is what gating, the bank
 //! and linearizing at the estimate cost; its RMS error above its σ is
@@ -31,7 +35,7 @@ use crate::swap::carry_across;
 use crate::tuning::Tuning;
 use crate::TrackError;
 use ascent_core::nominal::Nominal;
-use ascent_fusion::{Context, Filter, StateLayout};
+use ascent_fusion::{Context, Filter, RejectReason, StateLayout};
 use hifitime::Duration;
 use nalgebra::{SVector, Vector3};
 
@@ -42,6 +46,11 @@ pub(crate) struct Bound<const N: usize> {
     tuning: Tuning,
     config: TrackConfig,
     layout: StateLayout,
+    /// Measurements left out: their channel could not form them at the truth.
+    skipped: usize,
+    /// The recursion failed (a covariance not positive definite): no more
+    /// bound from then on.
+    ended: bool,
 }
 
 /// The tracker's configuration as one model: no bank, no guard, no noise
@@ -65,7 +74,7 @@ impl<const N: usize> Bound<N> {
             return Ok(None);
         }
         let config = one_model(setup.config);
-        let tuning = Tuning::new(&config, setup.nominal);
+        let tuning = Tuning::new(&config, setup.nominal).following();
         let mut filter = tuning.initial_filter::<N>(layout, setup.nominal)?;
         let mut channels = Channels::default();
         channels.add_stations(&mut filter, setup.stations, setup.radar_options, &config)?;
@@ -75,7 +84,14 @@ impl<const N: usize> Bound<N> {
             tuning,
             config,
             layout,
+            skipped: 0,
+            ended: false,
         }))
+    }
+
+    /// Measurements the bound left out so far.
+    pub(crate) fn skipped(&self) -> usize {
+        self.skipped
     }
 
     /// Adds measurement `m` (channel `key`, at `t_s` of `setup.nominal`),
@@ -93,10 +109,14 @@ impl<const N: usize> Bound<N> {
         let (Some(truth), nominal) = (setup.truth, setup.nominal) else {
             return;
         };
+        if self.ended {
+            return;
+        }
         let Ok(id) = self
             .channels
             .id(key, &mut self.filter, setup.gnss, &self.config)
         else {
+            self.skipped += 1;
             return;
         };
         let obs = self.channels.observation(key, m);
@@ -104,21 +124,29 @@ impl<const N: usize> Bound<N> {
         self.tuning.apply(&mut self.filter, nominal, t_s);
         let dynamics = self.tuning.dynamics(nominal, t_s);
         let Some(x_true) = self.true_state(nominal, truth, t_s, dynamics.as_ref()) else {
+            self.skipped += 1;
             return;
         };
         let ctx = Context {
             nominal: Some(nominal),
             layout: &self.layout,
         };
-        let _ = self
+        match self
             .filter
-            .bound_update(id, &obs, &ctx, dynamics.as_ref(), &x_true);
+            .bound_update(id, &obs, &ctx, dynamics.as_ref(), &x_true)
+        {
+            Ok(()) => {}
+            Err(RejectReason::CovarianceNotSpd | RejectReason::TimeReversed { .. }) => {
+                self.ended = true;
+            }
+            Err(_) => self.skipped += 1,
+        }
     }
 
     /// The filter's state with the deviation part (position, velocity,
     /// acceleration) replaced by the truth's at `t_s`. The acceleration
-    /// state is what the model does not explain: with model (c) the
-    /// gravity difference G·δr is the model's, not the state's.
+    /// state is what the model does not explain: with model (c),
+    /// (G − [ω×]²)δr − 2[ω×]δv is the model's, not the state's.
     fn true_state(
         &self,
         nominal: &Nominal,
@@ -130,8 +158,11 @@ impl<const N: usize> Bound<N> {
         let ssk = nominal.ssk();
         let dr = ssk.vector_from_ecef(&(t.r_ecef_m - n.r_ecef_m));
         let dv = ssk.vector_from_ecef(&(t.v_ecef_mps - n.v_ecef_mps));
-        let gravity = dynamics.map_or_else(Vector3::zeros, |d| d.gravity_gradient_ssk * dr);
-        let da = ssk.vector_from_ecef(&(t.a_ecef_mps2 - n.a_ecef_mps2)) - gravity;
+        let explained = dynamics.map_or_else(Vector3::zeros, |d| {
+            let w = d.omega_ssk_radps;
+            d.gravity_gradient_ssk * dr - w.cross(&w.cross(&dr)) - 2.0 * w.cross(&dv)
+        });
+        let da = ssk.vector_from_ecef(&(t.a_ecef_mps2 - n.a_ecef_mps2)) - explained;
         let mut x = *self.filter.state();
         let mut put = |at: usize, v: &Vector3<f64>| {
             for k in 0..3 {
@@ -148,16 +179,26 @@ impl<const N: usize> Bound<N> {
         Some(x)
     }
 
-    /// Moves the bound on to `t_s` (never back).
-    fn reach(&mut self, nominal: &Nominal, t_s: f64) -> bool {
+    /// Moves the bound on to `t_s` (never back) on the tracker's
+    /// `schedule`; false once the bound has ended.
+    fn reach(&mut self, nominal: &Nominal, schedule: &Tuning, t_s: f64) -> bool {
         let epoch = nominal.liftoff() + Duration::from_seconds(t_s);
-        epoch <= self.filter.epoch() || self.tuning.predict(&mut self.filter, nominal, t_s).is_ok()
+        if !self.ended && epoch > self.filter.epoch() {
+            self.tuning.adopt_event_timing(schedule);
+            self.ended = self.tuning.predict(&mut self.filter, nominal, t_s).is_err();
+        }
+        !self.ended
     }
 
     /// √ of the bound per NSSK axis at report time `t_s`: (x, y, z) m,
     /// (vx, vy, vz) m/s.
-    pub(crate) fn sigma_at(&mut self, nominal: &Nominal, t_s: f64) -> Option<[f64; 6]> {
-        if !self.reach(nominal, t_s) {
+    pub(crate) fn sigma_at(
+        &mut self,
+        nominal: &Nominal,
+        schedule: &Tuning,
+        t_s: f64,
+    ) -> Option<[f64; 6]> {
+        if !self.reach(nominal, schedule, t_s) {
             return None;
         }
         let x = self.filter.state().fixed_rows::<6>(0).into_owned();
@@ -175,9 +216,10 @@ impl<const N: usize> Bound<N> {
     pub(crate) fn cutoff_sigma(
         &mut self,
         nominal: &Nominal,
+        schedule: &Tuning,
         t_s: f64,
     ) -> (Option<f64>, Option<f64>) {
-        if !self.reach(nominal, t_s) {
+        if !self.reach(nominal, schedule, t_s) {
             return (None, None);
         }
         let p = self.filter.covariance();
@@ -191,8 +233,21 @@ impl<const N: usize> Bound<N> {
         (Some(trace(0)), Some(trace(3)))
     }
 
-    /// Carries the bound across a swap of tables, as the tracker's filter.
-    pub(crate) fn swap(&mut self, old: &Nominal, new: &Nominal, t_s: f64) -> Result<(), String> {
-        carry_across(&mut self.filter, &mut self.tuning, old, new, t_s).map(|_| ())
+    /// Carries the bound across a swap of tables, as the tracker's filter
+    /// (`schedule`: the tracker's on the old table); on an error it ends.
+    pub(crate) fn swap(
+        &mut self,
+        old: &Nominal,
+        new: &Nominal,
+        schedule: &Tuning,
+        t_s: f64,
+    ) -> Result<(), String> {
+        if self.ended {
+            return Err("it had ended before".into());
+        }
+        self.tuning.adopt_event_timing(schedule);
+        let carried = carry_across(&mut self.filter, &mut self.tuning, old, new, t_s);
+        self.ended = carried.is_err();
+        carried.map(|_| ())
     }
 }

@@ -73,7 +73,8 @@ pub enum MotionModel {
     /// acceleration white noise of density 2σ²H (H the horizon
     /// `white_acceleration_horizon_s`, at most τ): the velocity spread of
     /// an acceleration error σ held constant, σ²t², is reached at t = 2H
-    /// and exceeded before. Jerk terms (aerodynamics, events) act over H.
+    /// and exceeded before. The aerodynamic jerk acts over H, an event's
+    /// over its window, both as velocity noise.
     WhiteAcceleration,
 }
 

@@ -22,6 +22,12 @@ pub struct Consistency {
     /// vz (1 each when consistent; with a truth).
     #[serde(default)]
     pub axis_z2_mean: Option<[f64; 6]>,
+    /// Where the posterior Cramér–Rao bound was computed: the measurements
+    /// it could not take at the truth (their channel could not form them
+    /// there), left out of it. A bound that failed outright ends, and its
+    /// rows from then on are empty.
+    #[serde(default)]
+    pub bound_skipped: Option<usize>,
 }
 
 /// Wall-clock cost of the run (not part of any test).

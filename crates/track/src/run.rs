@@ -23,7 +23,8 @@ pub const N_TIGHT_GALILEO: usize = 16;
 /// Evaluates `$body` with the const `$n` bound to the state size `$dim`:
 /// the sizes above, and each less the three acceleration states
 /// (`MotionModel::WhiteAcceleration`). Any other size is given 16, which
-/// the filter then refuses with the sizes named (`FusionError::StateSize`).
+/// the filter then refuses (`FusionError::StateSize`, naming 16 and the
+/// layout's size).
 macro_rules! with_state_size {
     ($dim:expr, $n:ident => $body:expr) => {
         with_state_size!(@sizes $dim, $n, $body; 6, 9, 12, 13, 15)

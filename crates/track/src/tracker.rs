@@ -361,15 +361,20 @@ impl<'a, const N: usize> Tracker<'a, N> {
     fn swap_now(&mut self, swap: &NominalSwap<'a>) -> SwapRecord {
         let old = self.setup.nominal;
         let t_s = swap.t_s;
+        // The bound follows on the old table's schedule as the tracker ran it
+        // (a swap is rare: the copy is no per-measurement cost).
+        let schedule = self.bound.as_ref().map(|_| self.tuning.clone());
         let offset = match carry_across(&mut self.filter, &mut self.tuning, old, swap.nominal, t_s)
         {
             Ok(offset) => offset,
             Err(reason) => return refused_swap(swap, reason),
         };
-        // A bound that could not follow the swap ends (its rows go empty).
-        if let Some(bound) = &mut self.bound {
-            if bound.swap(old, swap.nominal, t_s).is_err() {
-                self.bound = None;
+        // A bound that cannot follow the swap ends (its rows go empty), and
+        // the swap's record says so.
+        let mut reason = String::new();
+        if let (Some(bound), Some(schedule)) = (&mut self.bound, &schedule) {
+            if let Err(e) = bound.swap(old, swap.nominal, schedule, t_s) {
+                reason = format!("the posterior bound ends here: {e}");
             }
         }
         self.setup.nominal = swap.nominal;
@@ -379,7 +384,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             t_s,
             table: swap.name.to_string(),
             applied: true,
-            reason: String::new(),
+            reason,
             table_offset_pos_m: offset[0].norm(),
             table_offset_vel_mps: offset[1].norm(),
             table_offset_acc_mps2: offset[2].norm(),
@@ -412,7 +417,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             return;
         };
         if let Some(bound) = &mut self.bound {
-            row.bound_sigma = bound.sigma_at(self.setup.nominal, t_s);
+            row.bound_sigma = bound.sigma_at(self.setup.nominal, &self.tuning, t_s);
         }
         if let Some(nees) = row.nees {
             self.nees.0 += nees;
@@ -492,7 +497,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         )?;
         if let Some(bound) = &mut self.bound {
             (cutoff.position_bound_m, cutoff.velocity_bound_mps) =
-                bound.cutoff_sigma(self.setup.nominal, end_s);
+                bound.cutoff_sigma(self.setup.nominal, &self.tuning, end_s);
         }
         let smoothed = match self.filter.take_history() {
             Some(history) => Some(crate::smoothing::smooth(
@@ -535,6 +540,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 nis_mean: (self.nis.1 > 0).then(|| self.nis.0 / self.nis.1 as f64),
                 beyond_3sigma_share: self.scored.beyond_share(),
                 axis_z2_mean: self.scored.axis_mean(),
+                bound_skipped: self.bound.as_ref().map(Bound::skipped),
             },
             recoveries,
             smoothed,

@@ -96,6 +96,9 @@ pub struct Tuning {
     /// σ of the drag at the estimate's height on a coast, m/s², as last
     /// set in the model.
     coast_drag_mps2: f64,
+    /// Whether a staging's timing is armed from this schedule's own filter
+    /// (off for the posterior bound's, which takes the tracker's).
+    arms_itself: bool,
 }
 
 impl Tuning {
@@ -132,6 +135,7 @@ impl Tuning {
             checked_s: None,
             cutoff,
             coast_drag_mps2: 0.0,
+            arms_itself: true,
         }
     }
 
@@ -143,7 +147,16 @@ impl Tuning {
         let mut next = Self::new(&self.config, nominal);
         next.next_event = next.events.iter().take_while(|e| e.t_s <= t_s).count();
         next.coast_drag_mps2 = self.coast_drag_mps2;
+        next.arms_itself = self.arms_itself;
         next
+    }
+
+    /// This schedule, timing its stagings only as another schedule of the
+    /// same table armed them ([`Tuning::adopt_event_timing`]), never from
+    /// its own filter.
+    pub(crate) fn following(mut self) -> Self {
+        self.arms_itself = false;
+        self
     }
 
     /// Whether event `i` is the nominal's cutoff taken exactly at its time.
@@ -237,7 +250,7 @@ impl Tuning {
             }
         }
         // Unit σ: the shape carries the covariance (m²/s⁴); a white
-        // acceleration takes the Gauss–Markov's low-frequency density 2σ²τ.
+        // acceleration takes the density 2σ²H.
         let mut model = ProcessModel::new(match self.config.motion_model {
             MotionModel::ThrustFollowing => Kinematics::GaussMarkovAcceleration {
                 tau_s,
@@ -451,7 +464,11 @@ impl Tuning {
         };
         let widest_s = self.config.event_window_s * MAX_WINDOW_WIDENING;
         let t = nominal.t_s(filter.epoch());
-        let off = e.armed || !e.staging || i >= last || self.config.event_time_sigma_s <= 0.0;
+        let off = !self.arms_itself
+            || e.armed
+            || !e.staging
+            || i >= last
+            || self.config.event_time_sigma_s <= 0.0;
         if off || t < e.t_s - widest_s {
             return;
         }

@@ -28,9 +28,11 @@ impl<const N: usize> Filter<N> {
     /// `x_true`, where a process model that reads the estimate (event
     /// timing, coast drag) then looks.
     ///
-    /// Use a filter built for the bound, with one process model: no
-    /// multiple-model bank ([`Filter::set_models`]), no lock-out guard,
-    /// no noise adaptation. Its covariance is then the bound.
+    /// The bound is of one process model, given every measurement as
+    /// the channel states it: a multiple-model bank
+    /// ([`Filter::set_models`]) is dropped at the first step, and the
+    /// gate, the lock-out guard and the noise adaptation are never asked.
+    /// Use a filter built for the bound: its covariance is then the bound.
     pub fn bound_update(
         &mut self,
         id: ChannelId,
@@ -43,6 +45,7 @@ impl<const N: usize> Filter<N> {
         if i >= self.slots.len() {
             return Err(RejectReason::UnknownChannel);
         }
+        self.bank = None;
         self.advance(obs.epoch, dynamics).map_err(|e| match e {
             FusionError::TimeReversed { filter, .. } => RejectReason::TimeReversed {
                 filter_epoch: filter,
