@@ -243,6 +243,12 @@ fn print_summary(acc: &Accumulators) {
                 m.failed_seeds
             );
         }
+        for (seed, reason) in &m.lost_seeds {
+            eprintln!(
+                "warning: seed {seed} in mode {} is left out, its result meaningless: {reason}",
+                m.mode
+            );
+        }
     }
 }
 

@@ -197,6 +197,11 @@ pub struct ModeAccumulator {
     pub runs: u64,
     /// Seeds whose simulation or tracking failed (not in any statistic).
     pub failed_seeds: Vec<u64>,
+    /// Seeds whose run finished but says nothing about the flight
+    /// (`TrackOutput::problems`: nothing used, the vehicle lost), with the
+    /// first reason; not in any statistic.
+    #[serde(default)]
+    pub lost_seeds: Vec<(u64, String)>,
     /// Report times, keyed by milliseconds from lift-off.
     pub bins: BTreeMap<i64, TimeBin>,
     /// Orbit error over the runs that reached a closed orbit.
@@ -243,6 +248,7 @@ impl ModeAccumulator {
             mode,
             runs: 0,
             failed_seeds: Vec::new(),
+            lost_seeds: Vec::new(),
             bins: BTreeMap::new(),
             orbit_error: OrbitMoments::default(),
             cutoff_position_sq: Sum::default(),
@@ -255,6 +261,16 @@ impl ModeAccumulator {
             gross_rejected: 0,
             good_rejected: 0,
             channel_nis: BTreeMap::new(),
+        }
+    }
+
+    /// Adds the run of `seed`, or, when its result is meaningless
+    /// (`TrackOutput::problems`), records the seed as lost instead: one
+    /// diverged run would otherwise own every RMS.
+    pub fn add_seed(&mut self, seed: u64, out: &TrackOutput) {
+        match out.problems().into_iter().next() {
+            Some(reason) => self.lost_seeds.push((seed, reason)),
+            None => self.add_run(out),
         }
     }
 
@@ -321,6 +337,8 @@ impl ModeAccumulator {
         self.runs += other.runs;
         self.failed_seeds.extend_from_slice(&other.failed_seeds);
         self.failed_seeds.sort_unstable();
+        self.lost_seeds.extend_from_slice(&other.lost_seeds);
+        self.lost_seeds.sort_by_key(|(seed, _)| *seed);
         for (key, bin) in &other.bins {
             let mine = self.bins.entry(*key).or_insert_with(|| TimeBin {
                 t_s: bin.t_s,
@@ -515,7 +533,7 @@ fn one_seed(prepared: &Prepared, seed: u64, modes: &[Mode]) -> Accumulators {
             .as_ref()
             .and_then(|l| prepared.track(l, m.mode, false).ok());
         match out {
-            Some(out) => m.add_run(&out),
+            Some(out) => m.add_seed(seed, &out),
             None => m.failed_seeds.push(seed),
         }
     }

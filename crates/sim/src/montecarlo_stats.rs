@@ -86,6 +86,12 @@ fn mode_stats(m: &ModeAccumulator) -> Value {
         "runs": m.runs,
         "failed": m.failed_seeds.len(),
         "failed_seeds": m.failed_seeds,
+        "lost": m.lost_seeds.len(),
+        "lost_seeds": m
+            .lost_seeds
+            .iter()
+            .map(|(seed, reason)| json!({ "seed": seed, "reason": reason }))
+            .collect::<Vec<_>>(),
         "table6": {
             "runs": o.hmax_km.n,
             "mean": {

@@ -179,3 +179,29 @@ fn a_study_with_a_missing_part_is_incomplete() {
     b.study = Some([1, 7]);
     assert!(merge(&a, &b).is_err());
 }
+
+/// A run that finished but says nothing about the flight (here a gate
+/// that passes nothing, so no measurement is used) is recorded as lost,
+/// with its reason, and kept out of every statistic: one diverged run
+/// would otherwise own every RMS.
+#[test]
+fn a_meaningless_run_is_lost_not_averaged() {
+    let mut scenario = Scenario::default();
+    scenario.filter.gate = ascent_track::GateChoice::Component { k: 1e-9 };
+    scenario.filter.lockout_guard = false;
+    let p = Prepared::new(&scenario).unwrap();
+    let acc = run(&p, 4..6, &[Mode::Radar], &|| {});
+    let m = &acc.modes[0];
+    assert_eq!(m.runs, 0);
+    assert_eq!(m.lost_seeds.len(), 2, "{:?}", m.lost_seeds);
+    assert_eq!(m.lost_seeds[0].0, 4);
+    assert!(
+        m.lost_seeds[0].1.contains("no measurement was used"),
+        "{:?}",
+        m.lost_seeds
+    );
+    let s = stats(&acc);
+    assert_eq!(s["radar"]["lost"], 2);
+    assert_eq!(s["radar"]["lost_seeds"][1]["seed"], 5);
+    assert!(s["radar"]["cutoff"]["position_rms_m"].is_null());
+}
