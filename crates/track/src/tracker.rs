@@ -361,8 +361,14 @@ impl<'a, const N: usize> Tracker<'a, N> {
     fn swap_now(&mut self, swap: &NominalSwap<'a>) -> SwapRecord {
         let old = self.setup.nominal;
         let t_s = swap.t_s;
-        // The bound follows on the old table's schedule as the tracker ran it
-        // (a swap is rare: the copy is no per-measurement cost).
+        // Predicted to T on the old table first, so that the bound can follow
+        // on that schedule as the tracker ran it, up to T (a swap is rare:
+        // the copy is no per-measurement cost).
+        if old.liftoff() + Duration::from_seconds(t_s) > self.filter.epoch() {
+            if let Err(e) = self.tuning.predict(&mut self.filter, old, t_s) {
+                return refused_swap(swap, e.to_string());
+            }
+        }
         let schedule = self.bound.as_ref().map(|_| self.tuning.clone());
         let offset = match carry_across(&mut self.filter, &mut self.tuning, old, swap.nominal, t_s)
         {
