@@ -1,11 +1,11 @@
 //! `ascent simulate` and `ascent process`.
 
 use crate::say::say;
-use ascent_report::{summary_table, write_report_set, ReportSet};
+use ascent_report::{summary_table, write_report_set_streamed, ReportSet, RowFiles};
 use ascent_sim::export::write_simulation;
 use ascent_sim::launch::Prepared;
 use ascent_sim::scenario::Scenario;
-use ascent_track::process::{available_modes, process_files_with, FileInputs, ProcessOptions};
+use ascent_track::process::{available_modes, process_files_to, FileInputs, ProcessOptions};
 use ascent_track::Mode;
 use std::path::{Path, PathBuf};
 
@@ -65,14 +65,27 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         Some(m) => vec![m],
         None => available_modes(&args.inputs),
     };
-    let processed = process_files_with(
+    // Each mode's row tables are written as it runs: memory does not grow
+    // with the inputs.
+    let mut sinks = modes
+        .iter()
+        .map(|&mode| RowFiles::create(dir.path(), mode))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
+    let processed = process_files_to(
         &args.inputs,
         &modes,
         &scenario.filter,
         &scenario.receiver_model,
         args.options,
+        Some(&mut sinks),
     )
     .map_err(|e| e.to_string())?;
+    let streamed = sinks
+        .into_iter()
+        .map(RowFiles::close)
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
     for note in &processed.notes {
         eprintln!("note: {note}");
     }
@@ -88,7 +101,7 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         outputs: processed.outputs,
         truth: args.inputs.truth.is_some(),
     };
-    write_report_set(dir.path(), &set).map_err(|e| e.to_string())?;
+    write_report_set_streamed(dir.path(), &set, &streamed).map_err(|e| e.to_string())?;
     crate::outdir::commit(dir)?;
     say!("{}", summary_table(&set));
     meaningful(&set, &args.out)

@@ -4,6 +4,9 @@
 //! ratio), plain, gzip or Unix `compress` ([`lzw`]), a byte-order mark
 //! dropped, as UTF-8 or as ASCII.
 //!
+//! [`lines`]: the same, line by line in bounded memory, for inputs too
+//! large to hold.
+//!
 //! [`outdir`]: an output folder is complete or absent. A run writes into a
 //! staging folder beside `--out`, under a lock; when everything is written
 //! it adds a manifest (files, sizes, SHA-256, command, version) and renames
@@ -25,6 +28,7 @@
 
 #![forbid(unsafe_code)]
 
+pub mod lines;
 pub mod lzw;
 pub mod outdir;
 pub mod text;

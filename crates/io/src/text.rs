@@ -42,6 +42,15 @@ pub enum TextError {
     /// An input beyond the size limit.
     #[error("too large: {0}")]
     TooLarge(String),
+    /// A line longer than [`crate::lines::MAX_LINE_BYTES`], at this 1-based
+    /// line (read no further).
+    #[error("line {line}: longer than {max} bytes")]
+    LineTooLong {
+        /// The line.
+        line: usize,
+        /// The limit, bytes.
+        max: usize,
+    },
     /// Bytes that are not UTF-8, at this 1-based line.
     #[error("line {line}: not UTF-8 text (byte {byte:#04x})")]
     NotUtf8 {
@@ -116,7 +125,7 @@ fn strip_bom(mut raw: Vec<u8>) -> Vec<u8> {
 }
 
 /// The bytes, decompressed when they start with the gzip or `.Z` magic.
-fn decompressed(bytes: &[u8]) -> Result<Vec<u8>, TextError> {
+pub(crate) fn decompressed(bytes: &[u8]) -> Result<Vec<u8>, TextError> {
     if bytes.starts_with(&[0x1f, 0x8b]) {
         gunzip(bytes)
     } else if bytes.starts_with(&crate::lzw::MAGIC) {

@@ -56,56 +56,99 @@ pub fn read_radar_csv(
     source: &str,
     epoch_override: Option<Epoch>,
 ) -> Result<RadarCsv, ReadError> {
-    let err = |line, kind| ReadError::new(source, line, kind);
-    let mut epoch = epoch_override;
-    let mut header: Option<(usize, Vec<&str>)> = None;
-    let mut rows = Vec::new();
+    let mut reader = RadarCsvRows::new(source, epoch_override);
+    let mut measurements = Vec::new();
     for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
+        measurements.extend(reader.line(i + 1, raw)?);
+    }
+    Ok(RadarCsv {
+        epoch: reader.finish()?,
+        measurements,
+    })
+}
+
+/// The radar CSV read one line at a time, so that a file of any length is
+/// read in bounded memory ([`read_radar_csv`] is this over a whole text).
+///
+/// ```
+/// use ascent_radar::csv::RadarCsvRows;
+/// let mut rows = RadarCsvRows::new("radar.csv", None);
+/// assert!(rows.line(1, "# epoch: 2024-03-20T12:00:00 UTC")?.is_none());
+/// assert!(rows.line(2, "time_s,station,range_m")?.is_none());
+/// let m = rows.line(3, "10.5,Tyuratam,120000")?.expect("a row");
+/// assert_eq!((m.range_m, m.origin.line), (Some(120000.0), 3));
+/// rows.finish()?;
+/// # Ok::<(), ascent_radar::measurement::ReadError>(())
+/// ```
+#[derive(Debug, Clone)]
+pub struct RadarCsvRows {
+    source: Arc<str>,
+    epoch_override: Option<Epoch>,
+    epoch: Option<Epoch>,
+    /// The header's columns, once read, with the epoch they count from.
+    columns: Option<(Vec<Column>, Epoch)>,
+}
+
+impl RadarCsvRows {
+    /// A reader of the file `source` (named in errors and origins);
+    /// `epoch_override` replaces the file's `# epoch:`.
+    pub fn new(source: &str, epoch_override: Option<Epoch>) -> Self {
+        Self {
+            source: source.into(),
+            epoch_override,
+            epoch: epoch_override,
+            columns: None,
+        }
+    }
+
+    /// Takes line `line` (1-based) of the file: a data row gives its
+    /// measurement; a comment, blank or header line gives none.
+    pub fn line(&mut self, line: usize, raw: &str) -> Result<Option<RadarMeasurement>, ReadError> {
+        let err = |kind| ReadError::new(&self.source, line, kind);
         let trimmed = raw.trim();
         if trimmed.is_empty() {
-            continue;
+            return Ok(None);
         }
         if trimmed.starts_with('#') {
             if let Some(("epoch", value)) = comment_key_value(trimmed) {
-                if header.is_some() {
+                if self.columns.is_some() {
                     let kind = ReadErrorKind::Structure("`# epoch:` after the header".into());
-                    return Err(err(line, kind));
+                    return Err(err(kind));
                 }
                 let parsed = parse_epoch(value).map_err(|e| {
-                    err(
-                        line,
-                        ReadErrorKind::BadEpoch {
-                            text: excerpt(value, 60),
-                            reason: e.reason,
-                        },
-                    )
+                    err(ReadErrorKind::BadEpoch {
+                        text: excerpt(value, 60),
+                        reason: e.reason,
+                    })
                 })?;
-                epoch = epoch_override.or(Some(parsed));
+                self.epoch = self.epoch_override.or(Some(parsed));
             }
-            continue;
+            return Ok(None);
         }
-        match &header {
-            None => header = Some((line, parse_header(trimmed).map_err(|k| err(line, k))?)),
-            Some(_) => rows.push((line, trimmed)),
+        match &self.columns {
+            Some((columns, epoch)) => parse_row(trimmed, columns, *epoch, &self.source, line)
+                .map(Some)
+                .map_err(err),
+            None => {
+                let names = parse_header(trimmed).map_err(err)?;
+                let epoch = self.epoch.ok_or_else(|| err(ReadErrorKind::MissingEpoch))?;
+                self.columns = Some((names.iter().map(|n| Column::of(n)).collect(), epoch));
+                Ok(None)
+            }
         }
     }
-    let Some((header_line, names)) = header else {
-        return Err(err(0, ReadErrorKind::Header("no header line".into())));
-    };
-    let columns: Vec<Column> = names.iter().map(|n| Column::of(n)).collect();
-    let epoch = epoch.ok_or_else(|| err(header_line, ReadErrorKind::MissingEpoch))?;
-    let source_name: Arc<str> = source.into();
-    let measurements = rows
-        .into_iter()
-        .map(|(line, row)| {
-            parse_row(row, &columns, epoch, &source_name, line).map_err(|k| err(line, k))
-        })
-        .collect::<Result<Vec<_>, _>>()?;
-    Ok(RadarCsv {
-        epoch,
-        measurements,
-    })
+
+    /// Ends the file: its epoch, or an error if it had no header line.
+    pub fn finish(&self) -> Result<Epoch, ReadError> {
+        match &self.columns {
+            Some((_, epoch)) => Ok(*epoch),
+            None => Err(ReadError::new(
+                &self.source,
+                0,
+                ReadErrorKind::Header("no header line".into()),
+            )),
+        }
+    }
 }
 
 fn parse_header(line: &str) -> Result<Vec<&str>, ReadErrorKind> {

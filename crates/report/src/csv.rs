@@ -137,27 +137,32 @@ pub fn trajectory_csv(rows: &[TrajectoryRow]) -> String {
     let mut out = TRAJECTORY_COLUMNS.join(",");
     out.push('\n');
     for r in rows {
-        let values = [
-            r.t_s,
-            r.x_m,
-            r.y_m,
-            r.z_m,
-            r.vx_mps,
-            r.vy_mps,
-            r.vz_mps,
-            r.sigma_pos_m,
-            r.sigma_vel_mps,
-            r.p_manoeuvre,
-        ];
-        for (i, v) in values.iter().enumerate() {
-            if i > 0 {
-                out.push(',');
-            }
-            num(&mut out, *v);
-        }
-        out.push('\n');
+        trajectory_line(&mut out, r);
     }
     out
+}
+
+/// One row of `trajectory_<mode>.csv`, with its newline.
+pub fn trajectory_line(out: &mut String, r: &TrajectoryRow) {
+    let values = [
+        r.t_s,
+        r.x_m,
+        r.y_m,
+        r.z_m,
+        r.vx_mps,
+        r.vy_mps,
+        r.vz_mps,
+        r.sigma_pos_m,
+        r.sigma_vel_mps,
+        r.p_manoeuvre,
+    ];
+    for (i, v) in values.iter().enumerate() {
+        if i > 0 {
+            out.push(',');
+        }
+        num(out, *v);
+    }
+    out.push('\n');
 }
 
 /// The columns of `impact_<mode>.csv`: the instantaneous impact point of
@@ -251,25 +256,34 @@ pub fn clock_csv(rows: &[TrajectoryRow]) -> Option<String> {
     let mut out = CLOCK_COLUMNS.join(",");
     out.push('\n');
     let mut any = false;
-    for (t_s, c) in rows.iter().filter_map(|r| r.clock.map(|c| (r.t_s, c))) {
-        any = true;
-        num(&mut out, t_s);
-        for v in [c.bias_m.0, c.bias_m.1, c.drift_mps.0, c.drift_mps.1] {
-            out.push(',');
-            num(&mut out, v);
-        }
-        for v in [
-            c.glonass_offset_m.map(|g| g.0),
-            c.glonass_offset_m.map(|g| g.1),
-            c.galileo_offset_m.map(|g| g.0),
-            c.galileo_offset_m.map(|g| g.1),
-        ] {
-            out.push(',');
-            opt(&mut out, v);
-        }
-        out.push('\n');
+    for r in rows {
+        any |= clock_line(&mut out, r);
     }
     any.then_some(out)
+}
+
+/// The row of `clock_<mode>.csv` of a trajectory row with a clock
+/// estimate, with its newline; false (nothing written) for one without.
+pub fn clock_line(out: &mut String, r: &TrajectoryRow) -> bool {
+    let Some(c) = r.clock else {
+        return false;
+    };
+    num(out, r.t_s);
+    for v in [c.bias_m.0, c.bias_m.1, c.drift_mps.0, c.drift_mps.1] {
+        out.push(',');
+        num(out, v);
+    }
+    for v in [
+        c.glonass_offset_m.map(|g| g.0),
+        c.glonass_offset_m.map(|g| g.1),
+        c.galileo_offset_m.map(|g| g.0),
+        c.galileo_offset_m.map(|g| g.1),
+    ] {
+        out.push(',');
+        opt(out, v);
+    }
+    out.push('\n');
+    true
 }
 
 /// The header of `measurements_<mode>.csv`: `t_s,channel,kind,disposition,
@@ -300,46 +314,53 @@ pub fn measurements_csv(records: &[MeasurementRecord]) -> Result<String, ReportE
     let mut out = measurements_header();
     out.push('\n');
     for r in records {
-        let count = r.innovation.len().max(r.innovation_sigma.len());
-        if count > MAX_COMPONENTS {
-            return Err(ReportError::TooManyComponents {
-                path: PathBuf::new(),
-                t_s: r.t_s,
-                channel: r.channel.clone(),
-                count,
-                max: MAX_COMPONENTS,
-            });
-        }
-        num(&mut out, r.t_s);
-        for s in [
-            r.channel.as_str(),
-            r.kind.as_str(),
-            r.disposition.as_str(),
-            r.reason.as_str(),
-            r.origin.as_str(),
-        ] {
-            out.push(',');
-            field(&mut out, s);
-        }
-        for values in [&r.innovation, &r.innovation_sigma] {
-            for i in 0..MAX_COMPONENTS {
-                out.push(',');
-                opt(&mut out, values.get(i).copied());
-            }
-        }
-        out.push(',');
-        opt(&mut out, r.nis);
-        out.push(',');
-        if let Some(g) = r.gross {
-            out.push_str(if g { "true" } else { "false" });
-        }
-        out.push(',');
-        out.push_str(r.recovery.map_or("", |rule| rule.as_str()));
-        out.push(',');
-        field(&mut out, &r.detail);
-        out.push('\n');
+        measurement_line(&mut out, r)?;
     }
     Ok(out)
+}
+
+/// One row of `measurements_<mode>.csv`, with its newline (see
+/// [`measurements_csv`]).
+pub fn measurement_line(out: &mut String, r: &MeasurementRecord) -> Result<(), ReportError> {
+    let count = r.innovation.len().max(r.innovation_sigma.len());
+    if count > MAX_COMPONENTS {
+        return Err(ReportError::TooManyComponents {
+            path: PathBuf::new(),
+            t_s: r.t_s,
+            channel: r.channel.clone(),
+            count,
+            max: MAX_COMPONENTS,
+        });
+    }
+    num(out, r.t_s);
+    for s in [
+        r.channel.as_str(),
+        r.kind.as_str(),
+        r.disposition.as_str(),
+        r.reason.as_str(),
+        r.origin.as_str(),
+    ] {
+        out.push(',');
+        field(out, s);
+    }
+    for values in [&r.innovation, &r.innovation_sigma] {
+        for i in 0..MAX_COMPONENTS {
+            out.push(',');
+            opt(out, values.get(i).copied());
+        }
+    }
+    out.push(',');
+    opt(out, r.nis);
+    out.push(',');
+    if let Some(g) = r.gross {
+        out.push_str(if g { "true" } else { "false" });
+    }
+    out.push(',');
+    out.push_str(r.recovery.map_or("", |rule| rule.as_str()));
+    out.push(',');
+    field(out, &r.detail);
+    out.push('\n');
+    Ok(())
 }
 
 #[cfg(test)]

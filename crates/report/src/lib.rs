@@ -32,6 +32,7 @@ mod html;
 mod impact;
 mod modes;
 mod montecarlo;
+mod rows;
 mod smoothed;
 mod summary;
 mod sweep;
@@ -59,6 +60,7 @@ pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
 pub use crate::impact::impact_figure;
 pub use crate::modes::{modes_envelope_figure, modes_figure, ModeEnvelope};
 pub use crate::montecarlo::{montecarlo_page, ModeStats, PAPER_TABLE6_MEAN, PAPER_TABLE6_STD};
+pub use crate::rows::{RowFiles, StreamedRows};
 pub use crate::smoothed::smoothed_figure;
 pub use crate::summary::summary_json;
 pub use crate::sweep::{sweep_figure, SweepLine, SweepSeries};
@@ -104,6 +106,17 @@ impl Written {
 ///
 /// Files are overwritten. An error names the file it was writing.
 pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportError> {
+    write_report_set_streamed(dir, set, &[])
+}
+
+/// As [`write_report_set`], for modes whose row tables were written as
+/// they ran ([`RowFiles`]): those tables are not written again, and the
+/// OEM is written from the rows `streamed` kept.
+pub fn write_report_set_streamed(
+    dir: &Path,
+    set: &ReportSet,
+    streamed: &[StreamedRows],
+) -> Result<Written, ReportError> {
     let mut seen = BTreeSet::new();
     for out in &set.outputs {
         if !seen.insert(out.mode) {
@@ -124,7 +137,8 @@ pub fn write_report_set(dir: &Path, set: &ReportSet) -> Result<Written, ReportEr
         .map(|out| Figures::of(set, out, FigureFormat::Png))
         .collect();
     for (out, pngs) in set.outputs.iter().zip(pngs) {
-        write_tables(dir, out, set.truth, &mut written)?;
+        let rows = streamed.iter().find(|s| s.mode == out.mode);
+        write_tables(dir, out, set.truth, rows, &mut written)?;
         let mode = out.mode.as_str();
         let vectors = Figures::of(set, out, FigureFormat::Svg);
         let mut figure = |name: &str, svg, png| -> Result<String, ReportError> {
@@ -230,6 +244,7 @@ fn write_tables(
     dir: &Path,
     out: &TrackOutput,
     truth: bool,
+    streamed: Option<&StreamedRows>,
     written: &mut Written,
 ) -> Result<(), ReportError> {
     let mode = out.mode.as_str();
@@ -247,36 +262,91 @@ fn write_tables(
         let text = deviations_csv(&smoothing.deviations, truth);
         table(format!("deviations_smoothed_{mode}.csv"), &text)?;
     }
-    table(
-        format!("trajectory_{mode}.csv"),
-        &trajectory_csv(&out.trajectory),
-    )?;
     if let Some(text) = impact_csv(&out.impacts) {
         table(format!("impact_{mode}.csv"), &text)?;
-    }
-    if let Some(text) = clock_csv(&out.trajectory) {
-        table(format!("clock_{mode}.csv"), &text)?;
     }
     if let Some(bank) = &out.bank {
         table(format!("bank_{mode}.csv"), &bank_csv(bank))?;
     }
-    let name = format!("measurements_{mode}.csv");
-    let text = measurements_csv(&out.measurements).map_err(|e| e.at(&dir.join(&name)))?;
-    table(name, &text)?;
+    let trajectory = match streamed {
+        Some(rows) => {
+            written.files.extend(rows.files.iter().cloned());
+            &rows.oem
+        }
+        None => {
+            write_row_tables(dir, out, written)?;
+            &out.trajectory
+        }
+    };
     if let Some(state) = &out.cutoff.state {
-        table(format!("cutoff_{mode}.opm"), &cutoff_opm(state))?;
+        let path = dir.join(format!("cutoff_{mode}.opm"));
+        write_file(&path, cutoff_opm(state).as_bytes())?;
+        written.files.push(path);
         let liftoff = hifitime::Epoch::from_tai_seconds(state.epoch_tai_s - out.cutoff.t_s);
-        if let Some(text) = trajectory_oem(&out.trajectory, liftoff) {
-            table(format!("trajectory_{mode}.oem"), &text)?;
+        if let Some(text) = trajectory_oem(trajectory, liftoff) {
+            let path = dir.join(format!("trajectory_{mode}.oem"));
+            write_file(&path, text.as_bytes())?;
+            written.files.push(path);
         }
     }
     Ok(())
+}
+
+/// Writes a mode's per-measurement tables from the rows its run kept.
+fn write_row_tables(
+    dir: &Path,
+    out: &TrackOutput,
+    written: &mut Written,
+) -> Result<(), ReportError> {
+    let mode = out.mode.as_str();
+    let mut table = |name: String, text: &str| -> Result<(), ReportError> {
+        let path = dir.join(name);
+        write_file(&path, text.as_bytes())?;
+        written.files.push(path);
+        Ok(())
+    };
+    table(
+        format!("trajectory_{mode}.csv"),
+        &trajectory_csv(&out.trajectory),
+    )?;
+    if let Some(text) = clock_csv(&out.trajectory) {
+        table(format!("clock_{mode}.csv"), &text)?;
+    }
+    let name = format!("measurements_{mode}.csv");
+    let text = measurements_csv(&out.measurements).map_err(|e| e.at(&dir.join(&name)))?;
+    table(name, &text)
 }
 
 /// Spacing of the OEM's lines, s: the trajectory rows follow every
 /// measurement epoch; an ephemeris at 1 Hz keeps its file small.
 const OEM_STEP_S: f64 = 1.0;
 const OEM_SLACK_S: f64 = 1e-3;
+
+/// Which trajectory rows the OEM keeps: the first, then each at least
+/// [`OEM_STEP_S`] after the last kept (keeping a kept set keeps it all).
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct OemThinning {
+    next_s: f64,
+}
+
+impl Default for OemThinning {
+    fn default() -> Self {
+        Self {
+            next_s: f64::NEG_INFINITY,
+        }
+    }
+}
+
+impl OemThinning {
+    pub(crate) fn keep(&mut self, t_s: f64) -> bool {
+        // A millisecond of slack: receiver epochs drift by ns per second.
+        let keep = t_s >= self.next_s - OEM_SLACK_S;
+        if keep {
+            self.next_s = t_s + OEM_STEP_S;
+        }
+        keep
+    }
+}
 
 /// The estimated trajectory as a CCSDS OEM with its covariance, a line
 /// per second (`liftoff` turns seconds from lift-off into epochs; it is
@@ -285,17 +355,10 @@ fn trajectory_oem(
     rows: &[ascent_track::records::TrajectoryRow],
     liftoff: hifitime::Epoch,
 ) -> Option<String> {
-    let mut next_s = f64::NEG_INFINITY;
+    let mut thinning = OemThinning::default();
     let lines: Vec<ascent_orbit::oem::OemLine> = rows
         .iter()
-        .filter(|r| {
-            // A millisecond of slack: receiver epochs drift by ns per second.
-            let keep = r.t_s >= next_s - OEM_SLACK_S;
-            if keep {
-                next_s = r.t_s + OEM_STEP_S;
-            }
-            keep
-        })
+        .filter(|r| thinning.keep(r.t_s))
         .map(|r| ascent_orbit::oem::OemLine {
             epoch: liftoff + hifitime::Duration::from_seconds(r.t_s),
             r_m: [r.x_m, r.y_m, r.z_m].into(),

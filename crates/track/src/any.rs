@@ -122,6 +122,16 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.swaps())
     }
 
+    /// See [`Tracker::push_counted`].
+    pub fn push_counted(&mut self, m: &Measurement) -> Option<crate::records::DispositionKind> {
+        each!(self, t => t.push_counted(m))
+    }
+
+    /// See [`Tracker::set_sink`].
+    pub fn set_sink(&mut self, sink: &'a mut (dyn crate::RowSink + Send)) {
+        each!(self, t => t.set_sink(sink))
+    }
+
     /// See [`Tracker::finish`].
     pub fn finish(self) -> Result<TrackOutput, TrackError> {
         each!(self, t => t.finish())

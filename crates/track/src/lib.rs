@@ -57,6 +57,7 @@ pub mod channels;
 pub mod config;
 pub mod cutoff;
 pub mod export;
+pub mod feed;
 pub mod files;
 pub mod forces;
 pub mod impact;
@@ -69,6 +70,7 @@ pub mod records;
 pub mod report;
 pub mod run;
 pub mod setup;
+pub mod sink;
 pub mod smoothing;
 pub mod stage1;
 pub mod stream;
@@ -98,8 +100,9 @@ pub use nalgebra;
 pub use config::{GateChoice, Mode, MotionModel, TrackConfig};
 pub use input::{FixCovariance, Measurement, Payload};
 pub use output::{ChannelNis, Consistency, GuardRecovery, Timing, TrackOutput};
-pub use run::{merge_by_time, track};
+pub use run::{merge_by_time, track, track_modes};
 pub use setup::{GnssSetup, ReceiverModel, Setup};
+pub use sink::RowSink;
 pub use tracker::Tracker;
 
 use thiserror::Error;
@@ -119,4 +122,7 @@ pub enum TrackError {
     /// A contingency table that cannot take over.
     #[error(transparent)]
     Swap(#[from] swap::SwapError),
+    /// The run's rows could not be written ([`RowSink`]).
+    #[error("writing the rows: {0}")]
+    Rows(#[source] std::io::Error),
 }

@@ -2,9 +2,10 @@
 
 use crate::bank::{track_bank, BankConfig};
 use crate::config::{Mode, TrackConfig};
+use crate::feed::{radar_sources, Feed};
 use crate::files::{load_obs, load_pvt, load_radar, FileError, Loaded};
 use crate::output::TrackOutput;
-use crate::run::{merge_by_time, track};
+use crate::run::track_modes;
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
 use crate::swap::NominalSwap;
 use ascent_core::nominal::Nominal;
@@ -220,6 +221,36 @@ pub fn process_files_with(
     receiver: &ReceiverModel,
     options: ProcessOptions,
 ) -> Result<Processed, ProcessError> {
+    process_files_to::<NoSink>(inputs, modes, config, receiver, options, None)
+}
+
+/// No sink: the rows stay in the outputs.
+enum NoSink {}
+
+impl crate::RowSink for NoSink {
+    fn measurement(&mut self, _: &crate::records::MeasurementRecord) -> std::io::Result<()> {
+        match *self {}
+    }
+
+    fn trajectory(&mut self, _: &crate::records::TrajectoryRow) -> std::io::Result<()> {
+        match *self {}
+    }
+}
+
+/// As [`process_files_with`], each mode's rows (measurement records and
+/// trajectory) sent to its sink in `sinks` (one per mode, in order) instead
+/// of kept in its output. The inputs are then read as they are tracked
+/// where they can be (radar CSV in time order, [`crate::feed`]), all modes
+/// in one pass, and memory does not grow with their length. A bank of
+/// tables still holds its measurements.
+pub fn process_files_to<S: crate::RowSink + Send>(
+    inputs: &FileInputs,
+    modes: &[Mode],
+    config: &TrackConfig,
+    receiver: &ReceiverModel,
+    options: ProcessOptions,
+    sinks: Option<&mut [S]>,
+) -> Result<Processed, ProcessError> {
     let name = |p: &Path| p.display().to_string();
     let nominal = Nominal::from_csv(
         &read(&inputs.nominal)?,
@@ -258,14 +289,12 @@ pub fn process_files_with(
         })
         .collect();
     let mut notes = Vec::new();
-    let mut sources = Vec::new();
+    let load = |path: &Path| Ok(load_radar(&read(path)?, &name(path), inputs.epoch)?);
+    let mut sources = radar_sources(&inputs.radar, inputs.epoch, load, &mut notes)?;
     let mut take = |loaded: Loaded| {
         notes.extend(loaded.notes);
-        sources.push(loaded.measurements);
+        sources.push(loaded.measurements.into());
     };
-    for path in &inputs.radar {
-        take(load_radar(&read(path)?, &name(path), inputs.epoch)?);
-    }
     let gnss = match &inputs.nav {
         Some(path) => {
             let nav = ascent_gnss::nav::parse_nav(&name(path), &read_rinex(path)?)?;
@@ -287,7 +316,7 @@ pub fn process_files_with(
     if let Some(path) = &inputs.pvt {
         take(load_pvt(&read(path)?, &name(path), inputs.epoch)?);
     }
-    let measurements = merge_by_time(sources);
+    let feed = Feed::new(sources)?;
     let reference_orbit = match &inputs.reference {
         Some(path) => {
             let state = ascent_orbit::opm::read_opm(&read(path)?, &name(path))?;
@@ -324,17 +353,41 @@ pub fn process_files_with(
     let bank: Vec<(&str, &Nominal)> = std::iter::once((nominal_name.as_str(), &nominal))
         .chain(bank_tables.iter().map(|(n, t)| (n.as_str(), t)))
         .collect();
-    let mut outputs = Vec::new();
-    for &mode in modes {
-        if mode == Mode::Tight && gnss.is_none() {
-            return Err(ProcessError::TightWithoutGnss);
-        }
-        outputs.push(if bank.len() > 1 {
-            let run = track_bank(mode, setup, &bank, &measurements, BankConfig::default())?;
-            run.into_chosen().ok_or(crate::TrackError::EmptyBank)?
-        } else {
-            track(mode, setup, &measurements)?
+    if modes.contains(&Mode::Tight) && gnss.is_none() {
+        return Err(ProcessError::TightWithoutGnss);
+    }
+    let mut sinks = sinks;
+    if bank.len() == 1 {
+        let sinks = sinks.map(|s| {
+            s.iter_mut()
+                .map(|s| s as &mut (dyn crate::RowSink + Send))
+                .collect()
         });
+        let feed = feed.map(|m| m.map_err(ProcessError::from));
+        let outputs = track_modes(modes, setup, feed, sinks)?;
+        return Ok(Processed { outputs, notes });
+    }
+    let measurements = feed.collect::<Result<Vec<_>, _>>()?;
+    let mut outputs = Vec::new();
+    for (k, &mode) in modes.iter().enumerate() {
+        let run = track_bank(mode, setup, &bank, &measurements, BankConfig::default())?;
+        let mut out = run.into_chosen().ok_or(crate::TrackError::EmptyBank)?;
+        if let Some(sink) = sinks.as_deref_mut().and_then(|s| s.get_mut(k)) {
+            send_rows(&mut out, sink).map_err(crate::TrackError::Rows)?;
+        }
+        outputs.push(out);
     }
     Ok(Processed { outputs, notes })
+}
+
+/// Moves a run's kept rows into `sink` (a bank chooses its run at the end,
+/// so its rows are kept until then).
+fn send_rows(out: &mut TrackOutput, sink: &mut impl crate::RowSink) -> std::io::Result<()> {
+    for record in std::mem::take(&mut out.measurements) {
+        sink.measurement(&record)?;
+    }
+    for row in std::mem::take(&mut out.trajectory) {
+        sink.trajectory(&row)?;
+    }
+    Ok(())
 }

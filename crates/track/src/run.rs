@@ -1,14 +1,17 @@
 //! Running a whole batch of measurements through the pipeline.
 
+use crate::any::AnyTracker;
 use crate::config::Mode;
+use crate::feed::{Feed, Source};
 use crate::input::Measurement;
 use crate::output::TrackOutput;
 use crate::setup::Setup;
+use crate::sink::RowSink;
 use crate::stage1::Reorder;
-use crate::tracker::Tracker;
 use crate::tuning::state_layout;
 use crate::TrackError;
-use hifitime::Epoch;
+use std::borrow::Borrow;
+use std::rc::Rc;
 
 /// State size of the radar mode: position, velocity, acceleration.
 pub const N_RADAR: usize = 9;
@@ -60,34 +63,82 @@ pub fn track(
     setup: Setup<'_>,
     measurements: &[Measurement],
 ) -> Result<TrackOutput, TrackError> {
-    with_state_size!(layout_of(mode, &setup).dim(), N => run::<N>(mode, setup, measurements))
+    let mut lane = Lane::new(AnyTracker::new(mode, setup)?);
+    for m in measurements {
+        lane.push(m);
+    }
+    lane.finish()
 }
 
-fn run<const N: usize>(
-    mode: Mode,
-    setup: Setup<'_>,
-    measurements: &[Measurement],
-) -> Result<TrackOutput, TrackError> {
-    let mut tracker = Tracker::<N>::new(mode, setup, layout_of(mode, &setup))?;
-    let mut order = Reorder::new(REORDER_WINDOW_S);
-    let mut due = Vec::new();
-    for m in measurements {
-        if !tracker.in_window(m.epoch) {
-            tracker.push_counted(m);
-            continue;
-        }
-        if let Some(late) = order.push(m.epoch, m, &mut due) {
-            due.push(late);
-        }
-        for m in due.drain(..) {
-            tracker.push_counted(m);
+/// Tracks one flight in each of `modes` in one pass over `feed`, so that
+/// the feed is read once and need not be held: the same outputs as
+/// [`track`] per mode on the feed collected. `sinks`, when given, has one
+/// sink per mode, in order, which takes that mode's rows
+/// ([`crate::Tracker::set_sink`]). The feed's first error ends the run.
+pub fn track_modes<'a, E: From<TrackError>>(
+    modes: &[Mode],
+    setup: Setup<'a>,
+    feed: impl Iterator<Item = Result<Measurement, E>>,
+    sinks: Option<Vec<&'a mut (dyn RowSink + Send)>>,
+) -> Result<Vec<TrackOutput>, E> {
+    let mut lanes = modes
+        .iter()
+        .map(|&mode| Ok(Lane::new(AnyTracker::new(mode, setup)?)))
+        .collect::<Result<Vec<_>, TrackError>>()?;
+    for (lane, sink) in lanes.iter_mut().zip(sinks.into_iter().flatten()) {
+        lane.tracker.set_sink(sink);
+    }
+    for m in feed {
+        let m = Rc::new(m?);
+        for lane in &mut lanes {
+            lane.push(Rc::clone(&m));
         }
     }
-    order.finish(&mut due);
-    for m in due {
-        tracker.push_counted(m);
+    Ok(lanes
+        .into_iter()
+        .map(Lane::finish)
+        .collect::<Result<_, _>>()?)
+}
+
+/// One mode's tracker behind its reordering window: measurements out of
+/// tag order by up to [`REORDER_WINDOW_S`] are put back in order; one
+/// outside the flight window goes straight to stage 1.
+struct Lane<'a, T> {
+    tracker: AnyTracker<'a>,
+    order: Reorder<T>,
+    due: Vec<T>,
+}
+
+impl<'a, T: Borrow<Measurement>> Lane<'a, T> {
+    fn new(tracker: AnyTracker<'a>) -> Self {
+        Self {
+            tracker,
+            order: Reorder::new(REORDER_WINDOW_S),
+            due: Vec::new(),
+        }
     }
-    tracker.finish()
+
+    fn push(&mut self, m: T) {
+        let epoch = m.borrow().epoch;
+        if !self.tracker.in_window(epoch) {
+            self.tracker.push_counted(m.borrow());
+            return;
+        }
+        if let Some(late) = self.order.push(epoch, m, &mut self.due) {
+            self.due.push(late);
+        }
+        for m in self.due.drain(..) {
+            self.tracker.push_counted(m.borrow());
+        }
+    }
+
+    fn finish(mut self) -> Result<TrackOutput, TrackError> {
+        self.order.finish(&mut self.due);
+        for m in self.due.drain(..) {
+            self.tracker.push_counted(m.borrow());
+        }
+        self.tracker.finish()
+    }
 }
 
 /// Merges several time-ordered sources (files, stations) into one stream
@@ -99,37 +150,11 @@ fn run<const N: usize>(
 /// 1 to reject alone, instead of holding back the rest of its source until
 /// every other source has run out (when all of it would be `time_reversed`).
 pub fn merge_by_time(sources: Vec<Vec<Measurement>>) -> Vec<Measurement> {
-    let total = sources.iter().map(Vec::len).sum();
-    let mut heads: Vec<_> = sources
-        .into_iter()
-        .map(|s| {
-            let keys = merge_keys(&s);
-            keys.into_iter().zip(s).peekable()
-        })
-        .collect();
-    let mut out = Vec::with_capacity(total);
-    loop {
-        let next = heads
-            .iter_mut()
-            .enumerate()
-            .filter_map(|(i, h)| h.peek().map(|(key, _)| (i, *key)))
-            .min_by(|a, b| a.1.cmp(&b.1).then(a.0.cmp(&b.0)));
-        match next.and_then(|(i, _)| heads.get_mut(i)?.next()) {
-            Some((_, m)) => out.push(m),
-            None => break,
-        }
-    }
-    out
-}
-
-/// Each item's merge key: the earlier of its tag and the next item's.
-fn merge_keys(source: &[Measurement]) -> Vec<Epoch> {
-    let next = source.iter().skip(1).map(|m| Some(m.epoch)).chain([None]);
-    source
-        .iter()
-        .zip(next)
-        .map(|(m, n)| n.map_or(m.epoch, |n| n.min(m.epoch)))
-        .collect()
+    let sources = sources.into_iter().map(Source::from).collect();
+    // Sources in memory cannot fail.
+    Feed::new(sources)
+        .map(|feed| feed.flatten().collect())
+        .unwrap_or_default()
 }
 
 /// The state layout of `mode` for this set-up (its receiver's systems).

@@ -13,6 +13,7 @@ use crate::records::{
 };
 use crate::report::{cutoff_and_orbit, deviation_row, trajectory_row};
 use crate::setup::Setup;
+use crate::sink::RowSink;
 use crate::stage1::{check_order, check_values, Stage1Reject};
 use crate::swap::{carry_across, check_swap, NominalSwap, SwapError, SwapRecord, TablesInForce};
 use crate::tuning::Tuning;
@@ -44,8 +45,11 @@ pub struct Tracker<'a, const N: usize> {
     next_report_s: f64,
     deviations: Vec<DeviationRow>,
     impacts: Vec<ImpactRow>,
-    trajectory: Vec<TrajectoryRow>,
-    records: Vec<MeasurementRecord>,
+    /// The rows in memory, or the sink they go to.
+    rows: Rows<'a>,
+    /// The estimate after the latest measurement epoch, until a later
+    /// epoch's replaces it.
+    latest: Option<TrajectoryRow>,
     counts: MeasurementCounts,
     nees: (f64, usize),
     scored: ScoredReports,
@@ -81,8 +85,8 @@ impl<'a, const N: usize> Tracker<'a, N> {
             next_report_s: 0.0,
             deviations: Vec::new(),
             impacts: Vec::new(),
-            trajectory: Vec::new(),
-            records: Vec::new(),
+            rows: Rows::Kept(Vec::new(), Vec::new()),
+            latest: None,
             counts: MeasurementCounts::default(),
             nees: (0.0, 0),
             scored: ScoredReports::default(),
@@ -139,7 +143,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         let outcome = self.handle(m)?;
         let record = self.record(m, &outcome);
         if self.setup.keep_records {
-            self.records.push(record.clone());
+            self.rows.measurement(&record);
         }
         Some(record)
     }
@@ -151,7 +155,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         let outcome = self.handle(m)?;
         if self.setup.keep_records {
             let record = self.record(m, &outcome);
-            self.records.push(record);
+            self.rows.measurement_owned(record);
         }
         Some(outcome.kind)
     }
@@ -247,9 +251,8 @@ impl<'a, const N: usize> Tracker<'a, N> {
 
     fn after_update(&mut self, t_s: f64) {
         let row = trajectory_row(&self.filter, self.setup.nominal, t_s);
-        match self.trajectory.last_mut() {
-            Some(last) if last.t_s == t_s => *last = row,
-            _ => self.trajectory.push(row),
+        if let Some(done) = self.latest.replace(row).filter(|last| last.t_s != t_s) {
+            self.rows.trajectory(done);
         }
     }
 
@@ -454,7 +457,15 @@ impl<'a, const N: usize> Tracker<'a, N> {
 
     /// The ECEF estimate after the latest measurement epoch, if any.
     pub fn latest_state(&self) -> Option<&TrajectoryRow> {
-        self.trajectory.last()
+        self.latest.as_ref()
+    }
+
+    /// Sends this run's rows (measurement records, trajectory) to `sink` as
+    /// they are made instead of keeping them in its output, whose
+    /// `measurements` and `trajectory` then stay empty. Rows made before
+    /// this call stay in memory.
+    pub fn set_sink(&mut self, sink: &'a mut (dyn RowSink + Send)) {
+        self.rows = Rows::Sink { sink, error: None };
     }
 
     /// Health of every channel so far: name and its filter statistics.
@@ -479,6 +490,10 @@ impl<'a, const N: usize> Tracker<'a, N> {
     /// state there and the first orbit.
     pub fn finish(mut self) -> Result<TrackOutput, TrackError> {
         let started = Instant::now();
+        if let Some(last) = self.latest.take() {
+            self.rows.trajectory(last);
+        }
+        let (records, trajectory) = self.rows.take()?;
         // A swap may move the end: on to the end of the table in force.
         loop {
             let end_s = self.setup.nominal.span_s().1;
@@ -536,8 +551,8 @@ impl<'a, const N: usize> Tracker<'a, N> {
             channel_nis,
             deviations: self.deviations,
             impacts: self.impacts,
-            trajectory: self.trajectory,
-            measurements: self.records,
+            trajectory,
+            measurements: records,
             counts: self.counts,
             cutoff,
             orbit,
@@ -557,6 +572,61 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 measurements_per_s: self.counts.received as f64 / self.busy_s.max(1e-9),
             },
         })
+    }
+}
+
+/// Where a run's rows go: kept for its output, or sent to a sink (the first
+/// error the sink gave is kept, and nothing more is sent).
+enum Rows<'a> {
+    Kept(Vec<MeasurementRecord>, Vec<TrajectoryRow>),
+    Sink {
+        sink: &'a mut (dyn RowSink + Send),
+        error: Option<std::io::Error>,
+    },
+}
+
+impl Rows<'_> {
+    fn measurement(&mut self, record: &MeasurementRecord) {
+        match self {
+            Self::Kept(records, _) => records.push(record.clone()),
+            Self::Sink { sink, error } => send(error, |s| sink.measurement(s), record),
+        }
+    }
+
+    fn measurement_owned(&mut self, record: MeasurementRecord) {
+        match self {
+            Self::Kept(records, _) => records.push(record),
+            Self::Sink { sink, error } => send(error, |s| sink.measurement(s), &record),
+        }
+    }
+
+    fn trajectory(&mut self, row: TrajectoryRow) {
+        match self {
+            Self::Kept(_, rows) => rows.push(row),
+            Self::Sink { sink, error } => send(error, |s| sink.trajectory(s), &row),
+        }
+    }
+
+    /// The rows kept (none with a sink), or the sink's error.
+    fn take(&mut self) -> Result<(Vec<MeasurementRecord>, Vec<TrajectoryRow>), TrackError> {
+        match self {
+            Self::Kept(records, rows) => Ok((std::mem::take(records), std::mem::take(rows))),
+            Self::Sink { error, .. } => match error.take() {
+                Some(e) => Err(TrackError::Rows(e)),
+                None => Ok((Vec::new(), Vec::new())),
+            },
+        }
+    }
+}
+
+/// Sends one row unless the sink has failed before; keeps its first error.
+fn send<T>(
+    error: &mut Option<std::io::Error>,
+    write: impl FnOnce(&T) -> std::io::Result<()>,
+    row: &T,
+) {
+    if error.is_none() {
+        *error = write(row).err();
     }
 }
 

@@ -1,0 +1,233 @@
+//! A file read line by line in bounded memory: plain or gzip decompressed
+//! as it is read (a `.Z` file is small by nature and decompressed whole,
+//! within [`crate::text`]'s limits), a leading byte-order mark dropped,
+//! each line checked as UTF-8 and held only up to [`MAX_LINE_BYTES`].
+//!
+//! A batch run reads its largest inputs this way, so its memory does not
+//! grow with the file: the whole-file readers of [`crate::text`] hold the
+//! text (up to [`crate::text::MAX_INPUT_BYTES`]).
+//!
+//! ```
+//! use ascent_io::lines::Utf8Lines;
+//! let path = std::env::temp_dir().join(format!("ascent-lines-doc-{}", std::process::id()));
+//! std::fs::write(&path, "\u{feff}a,1\nБайконур,2\r\n")?;
+//! let mut lines = Utf8Lines::open(&path)?;
+//! assert_eq!(lines.next_line().transpose()?, Some((1, "a,1")));
+//! assert_eq!(lines.next_line().transpose()?, Some((2, "Байконур,2")));
+//! assert_eq!(lines.next_line().transpose()?, None);
+//! # std::fs::remove_file(&path).ok();
+//! # Ok::<(), Box<dyn std::error::Error>>(())
+//! ```
+
+use crate::text::{TextError, GZIP_RATIO_FREE_BYTES, MAX_GZIP_RATIO};
+use std::io::{BufRead, BufReader, Read};
+use std::path::Path;
+
+/// Longest line held, bytes (without its newline). The contract's rows
+/// are under 200 bytes; a longer line is an error at its line, read no
+/// further than this.
+pub const MAX_LINE_BYTES: usize = 1 << 20;
+
+/// Read buffer, bytes.
+const BUFFER_BYTES: usize = 1 << 16;
+
+/// The UTF-8 byte-order mark some editors put first.
+const BOM: &[u8] = b"\xEF\xBB\xBF";
+
+/// A text file's lines, one at a time (a lending reader: each line is
+/// borrowed until the next call).
+pub struct Utf8Lines {
+    reader: Box<dyn BufRead + Send>,
+    line: usize,
+    buffer: Vec<u8>,
+    /// Decompressed bytes read so far, and the most the compressed size
+    /// allows ([`MAX_GZIP_RATIO`]); `None` for a plain file.
+    inflated: Option<(u64, u64)>,
+    done: bool,
+}
+
+impl std::fmt::Debug for Utf8Lines {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.debug_struct("Utf8Lines")
+            .field("line", &self.line)
+            .finish_non_exhaustive()
+    }
+}
+
+impl Utf8Lines {
+    /// Opens `path`; gzip and `.Z` are recognised by their magic bytes.
+    pub fn open(path: &Path) -> Result<Self, TextError> {
+        let io = |e: std::io::Error| TextError::Io(e.to_string());
+        let file = std::fs::File::open(path).map_err(io)?;
+        let size = file.metadata().map_err(io)?.len();
+        let mut file = BufReader::with_capacity(BUFFER_BYTES, file);
+        let magic = file.fill_buf().map_err(io)?;
+        let (reader, inflated): (Box<dyn BufRead + Send>, _) = if magic.starts_with(&[0x1f, 0x8b]) {
+            let decoder = flate2::bufread::MultiGzDecoder::new(file);
+            let cap = size.saturating_mul(MAX_GZIP_RATIO);
+            (
+                Box::new(BufReader::with_capacity(BUFFER_BYTES, decoder)),
+                Some((0, cap)),
+            )
+        } else if magic.starts_with(&crate::lzw::MAGIC) {
+            let text = crate::text::read_bounded(path)?;
+            let plain = crate::text::decompressed(&text)?;
+            (Box::new(std::io::Cursor::new(plain)), None)
+        } else {
+            (Box::new(file), None)
+        };
+        Ok(Self {
+            reader,
+            line: 0,
+            buffer: Vec::with_capacity(256),
+            inflated,
+            done: false,
+        })
+    }
+
+    /// The next line (its 1-based number and text, without the line end),
+    /// or `None` at the end of the file. After an error, `None`.
+    pub fn next_line(&mut self) -> Option<Result<(usize, &str), TextError>> {
+        if self.done {
+            return None;
+        }
+        match self.fill() {
+            Ok(true) => {}
+            Ok(false) => {
+                self.done = true;
+                return None;
+            }
+            Err(e) => {
+                self.done = true;
+                return Some(Err(e));
+            }
+        }
+        let line = self.line;
+        let mut bytes = self.buffer.as_slice();
+        if line == 1 {
+            bytes = bytes.strip_prefix(BOM).unwrap_or(bytes);
+        }
+        match std::str::from_utf8(bytes) {
+            Ok(text) => Some(Ok((line, text))),
+            Err(e) => {
+                self.done = true;
+                let byte = bytes.get(e.valid_up_to()).copied().unwrap_or(0);
+                Some(Err(TextError::NotUtf8 { line, byte }))
+            }
+        }
+    }
+
+    /// Reads the next line into the buffer without its line end; false at
+    /// the end of the file.
+    fn fill(&mut self) -> Result<bool, TextError> {
+        self.buffer.clear();
+        let limit = MAX_LINE_BYTES as u64 + 1;
+        let n = (&mut self.reader)
+            .take(limit)
+            .read_until(b'\n', &mut self.buffer)
+            .map_err(|e| match self.inflated {
+                Some(_) => TextError::Gzip(e.to_string()),
+                None => TextError::Io(e.to_string()),
+            })?;
+        if n == 0 {
+            return Ok(false);
+        }
+        self.line += 1;
+        self.count_inflated(n as u64)?;
+        if self.buffer.last() == Some(&b'\n') {
+            self.buffer.pop();
+            if self.buffer.last() == Some(&b'\r') {
+                self.buffer.pop();
+            }
+        } else if self.buffer.len() > MAX_LINE_BYTES {
+            return Err(TextError::LineTooLong {
+                line: self.line,
+                max: MAX_LINE_BYTES,
+            });
+        }
+        Ok(true)
+    }
+
+    /// The gzip ratio limit, judged as the file decompresses.
+    fn count_inflated(&mut self, n: u64) -> Result<(), TextError> {
+        let Some((read, cap)) = &mut self.inflated else {
+            return Ok(());
+        };
+        *read += n;
+        if *read > GZIP_RATIO_FREE_BYTES && *read > *cap {
+            return Err(TextError::Gzip(format!(
+                "decompresses more than {MAX_GZIP_RATIO}× its size \
+                 (a compression bomb, not a data file)"
+            )));
+        }
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use std::io::Write;
+
+    fn file(name: &str, bytes: &[u8]) -> std::path::PathBuf {
+        let path = std::env::temp_dir().join(format!("ascent-lines-{}-{name}", std::process::id()));
+        std::fs::write(&path, bytes).unwrap();
+        path
+    }
+
+    fn all(path: &Path) -> Result<Vec<(usize, String)>, TextError> {
+        let mut lines = Utf8Lines::open(path)?;
+        let mut out = Vec::new();
+        while let Some(line) = lines.next_line() {
+            let (n, text) = line?;
+            out.push((n, text.to_string()));
+        }
+        Ok(out)
+    }
+
+    #[test]
+    fn lines_equal_the_whole_file_readers_text() {
+        let text = "\u{feff}# epoch: x\n\nБайконур,1\r\nlast without newline";
+        let path = file("plain", text.as_bytes());
+        let whole = crate::text::read_utf8(&path).unwrap();
+        let expected: Vec<(usize, String)> = (1..).zip(whole.lines().map(String::from)).collect();
+        assert_eq!(all(&path).unwrap(), expected);
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        gz.write_all(text.as_bytes()).unwrap();
+        let gz_path = file("gz", &gz.finish().unwrap());
+        assert_eq!(all(&gz_path).unwrap(), expected);
+        std::fs::remove_file(path).ok();
+        std::fs::remove_file(gz_path).ok();
+    }
+
+    #[test]
+    fn a_long_line_bad_bytes_and_a_bomb_are_errors_at_their_line() {
+        let mut long = b"a\n".to_vec();
+        long.extend(vec![b'x'; MAX_LINE_BYTES + 10]);
+        let path = file("long", &long);
+        let err = all(&path).unwrap_err();
+        assert_eq!(
+            err,
+            TextError::LineTooLong {
+                line: 2,
+                max: MAX_LINE_BYTES
+            }
+        );
+        let path2 = file("latin1", b"a\nBaik\xf4nur\n");
+        assert_eq!(
+            all(&path2).unwrap_err(),
+            TextError::NotUtf8 {
+                line: 2,
+                byte: 0xf4
+            }
+        );
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+        gz.write_all(&vec![b'\n'; 64 << 20]).unwrap();
+        let path3 = file("bomb", &gz.finish().unwrap());
+        assert!(matches!(all(&path3), Err(TextError::Gzip(m)) if m.contains("bomb")));
+        for p in [path, path2, path3] {
+            std::fs::remove_file(p).ok();
+        }
+    }
+}

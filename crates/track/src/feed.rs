@@ -1,0 +1,238 @@
+//! Measurements of several sources merged into one stream by time tag, one
+//! at a time: a batch's inputs can be tracked without holding them.
+//!
+//! A source is either measurements in memory (a TDM, a RINEX file, a
+//! simulation) or a radar CSV read as it is tracked ([`RadarCsvStream`]).
+//! Each item is merged at the earlier of its tag and its successor's
+//! ([`crate::run::merge_by_time`], which is this feed collected).
+
+// Input path (issue #10): no indexing or string slicing that can panic.
+#![deny(clippy::indexing_slicing, clippy::string_slice)]
+
+use crate::files::FileError;
+use crate::input::Measurement;
+use ascent_io::lines::Utf8Lines;
+use ascent_io::text::TextError;
+use ascent_radar::csv::RadarCsvRows;
+use hifitime::Epoch;
+use std::collections::{HashMap, VecDeque};
+use std::path::{Path, PathBuf};
+
+/// One source of a [`Feed`].
+#[derive(Debug)]
+pub enum Source {
+    /// Measurements in memory, in their source's order.
+    Memory(std::vec::IntoIter<Measurement>),
+    /// A radar CSV read as the feed goes.
+    RadarCsv(Box<RadarCsvStream>),
+}
+
+impl Source {
+    fn pull(&mut self) -> Result<Option<Measurement>, FileError> {
+        match self {
+            Self::Memory(items) => Ok(items.next()),
+            Self::RadarCsv(stream) => stream.pull(),
+        }
+    }
+}
+
+impl From<Vec<Measurement>> for Source {
+    fn from(items: Vec<Measurement>) -> Self {
+        Self::Memory(items.into_iter())
+    }
+}
+
+/// Several sources merged by time tag, each in its own order: an iterator
+/// of measurements (or of the first error a source gave, after which it
+/// ends).
+#[derive(Debug)]
+pub struct Feed {
+    heads: Vec<Head>,
+    failed: bool,
+}
+
+/// A source with its next two items: the merge key of the first is the
+/// earlier of the two tags.
+#[derive(Debug)]
+struct Head {
+    source: Source,
+    now: Option<Measurement>,
+    next: Option<Measurement>,
+}
+
+impl Head {
+    fn key(&self) -> Option<Epoch> {
+        let now = self.now.as_ref()?.epoch;
+        Some(self.next.as_ref().map_or(now, |n| n.epoch.min(now)))
+    }
+}
+
+impl Feed {
+    /// A feed of `sources`; reads the first two items of each.
+    pub fn new(sources: Vec<Source>) -> Result<Self, FileError> {
+        let heads = sources
+            .into_iter()
+            .map(|mut source| {
+                let now = source.pull()?;
+                let next = source.pull()?;
+                Ok(Head { source, now, next })
+            })
+            .collect::<Result<_, FileError>>()?;
+        Ok(Self {
+            heads,
+            failed: false,
+        })
+    }
+}
+
+impl Iterator for Feed {
+    type Item = Result<Measurement, FileError>;
+
+    fn next(&mut self) -> Option<Self::Item> {
+        if self.failed {
+            return None;
+        }
+        // Earliest key; on a tie the earlier source.
+        let head = self
+            .heads
+            .iter_mut()
+            .filter_map(|h| h.key().map(|k| (k, h)))
+            .min_by(|a, b| a.0.cmp(&b.0))
+            .map(|(_, h)| h)?;
+        let item = head.now.take();
+        head.now = head.next.take();
+        match head.source.pull() {
+            Ok(next) => head.next = next,
+            Err(e) => {
+                self.failed = true;
+                return Some(Err(e));
+            }
+        }
+        item.map(Ok)
+    }
+}
+
+/// A radar CSV read as it is tracked, in the order
+/// [`crate::files::load_radar`] gives: by time, and at one tag by station
+/// in the order the stations first appear. Only a file in time order
+/// streams ([`RadarCsvStream::open`]); a file of one station after another
+/// is read whole.
+#[derive(Debug)]
+pub struct RadarCsvStream {
+    lines: Utf8Lines,
+    rows: RadarCsvRows,
+    name: String,
+    /// Each station's place in the order of first appearance.
+    stations: HashMap<String, usize>,
+    /// The rows of the tag being read, and those released in order.
+    group: Vec<(usize, Measurement)>,
+    ready: VecDeque<Measurement>,
+}
+
+impl RadarCsvStream {
+    /// The radar file at `path` (named `name` in errors and origins) as a
+    /// stream; `None` when it is not a radar CSV (a TDM) or its tags go
+    /// back anywhere. The whole file is read once here: an error in it is
+    /// found before anything is tracked.
+    pub fn open(path: &Path, name: &str, epoch: Option<Epoch>) -> Result<Option<Self>, FileError> {
+        let mut lines = open_lines(path, name)?;
+        let mut rows = RadarCsvRows::new(name, epoch);
+        let mut last: Option<Epoch> = None;
+        let mut ordered = true;
+        let mut first_line = true;
+        while let Some(line) = lines.next_line() {
+            let (n, text) = line.map_err(|e| text_error(name, e))?;
+            if first_line && !text.trim().is_empty() {
+                first_line = false;
+                let t = text.trim();
+                if t.starts_with("CCSDS_TDM_VERS") || t.starts_with('<') {
+                    return Ok(None);
+                }
+            }
+            if let Some(m) = rows.line(n, text)? {
+                ordered &= last.is_none_or(|l| m.epoch >= l);
+                last = Some(m.epoch);
+            }
+        }
+        rows.finish()?;
+        if !ordered {
+            return Ok(None);
+        }
+        Ok(Some(Self {
+            lines: open_lines(path, name)?,
+            rows: RadarCsvRows::new(name, epoch),
+            name: name.to_string(),
+            stations: HashMap::new(),
+            group: Vec::new(),
+            ready: VecDeque::new(),
+        }))
+    }
+
+    fn pull(&mut self) -> Result<Option<Measurement>, FileError> {
+        while self.ready.is_empty() {
+            let Some(line) = self.lines.next_line() else {
+                self.release();
+                break;
+            };
+            let (n, text) = line.map_err(|e| text_error(&self.name, e))?;
+            let Some(m) = self.rows.line(n, text)? else {
+                continue;
+            };
+            if self.group.first().is_some_and(|(_, g)| g.epoch != m.epoch) {
+                self.release();
+            }
+            let count = self.stations.len();
+            let station = *self.stations.entry(m.station.clone()).or_insert(count);
+            self.group.push((station, Measurement::radar(m)));
+        }
+        Ok(self.ready.pop_front())
+    }
+
+    /// Releases the rows of one tag, by station (a stable sort: a
+    /// station's rows keep the file's order).
+    fn release(&mut self) {
+        self.group.sort_by_key(|(station, _)| *station);
+        self.ready.extend(self.group.drain(..).map(|(_, m)| m));
+    }
+}
+
+fn open_lines(path: &Path, name: &str) -> Result<Utf8Lines, FileError> {
+    Utf8Lines::open(path).map_err(|e| text_error(name, e))
+}
+
+/// A text error of `file` in the words of the whole-file readers.
+fn text_error(file: &str, e: TextError) -> FileError {
+    match e {
+        TextError::NotUtf8 { line, byte } => {
+            FileError::line(file, line, format!("not UTF-8 text (byte {byte:#04x})"))
+        }
+        TextError::LineTooLong { line, max } => {
+            FileError::line(file, line, format!("longer than {max} bytes"))
+        }
+        other => FileError::file(file, other.to_string()),
+    }
+}
+
+/// The radar files of a run as sources: each a stream where it can be
+/// ([`RadarCsvStream::open`]), else read whole by `load` (which gives its
+/// notes too).
+pub fn radar_sources(
+    paths: &[PathBuf],
+    epoch: Option<Epoch>,
+    mut load: impl FnMut(&Path) -> Result<crate::files::Loaded, crate::process::ProcessError>,
+    notes: &mut Vec<String>,
+) -> Result<Vec<Source>, crate::process::ProcessError> {
+    let mut sources = Vec::with_capacity(paths.len());
+    for path in paths {
+        let name = path.display().to_string();
+        match RadarCsvStream::open(path, &name, epoch)? {
+            Some(stream) => sources.push(Source::RadarCsv(Box::new(stream))),
+            None => {
+                let loaded = load(path)?;
+                notes.extend(loaded.notes);
+                sources.push(loaded.measurements.into());
+            }
+        }
+    }
+    Ok(sources)
+}
