@@ -12,6 +12,7 @@ mod event_window;
 mod faults;
 mod filter_options;
 mod galileo;
+mod one_pass;
 mod real_flights;
 mod serde_gnss;
 mod smoothing;

@@ -522,3 +522,77 @@ fn the_modes_figure_draws_every_mode_and_errors_only_with_a_truth() {
         }
     }
 }
+
+#[test]
+fn tables_written_as_the_run_goes_equal_those_written_at_the_end() {
+    use ascent_track::RowSink;
+    let mut kept = synthetic::report_set(true);
+    // Tight mode's rows carry the receiver clock (`clock_tight.csv`).
+    let tight = kept
+        .outputs
+        .iter_mut()
+        .find(|o| o.mode == Mode::Tight)
+        .unwrap();
+    for (k, r) in tight.trajectory.iter_mut().enumerate() {
+        r.clock = Some(ascent_track::records::ClockEstimate {
+            bias_m: (k as f64, 1.5),
+            drift_mps: (0.1, 0.01),
+            glonass_offset_m: Some((3.0, 0.5)),
+            galileo_offset_m: None,
+        });
+    }
+    // And each a state at cutoff, so that the OEM is written.
+    for out in &mut kept.outputs {
+        let last = *out.trajectory.last().unwrap();
+        let mut covariance = [[0.0; 6]; 6];
+        (0..6).for_each(|i| covariance[i][i] = 1.0 + i as f64);
+        out.cutoff.state = Some(ascent_track::records::CutoffState {
+            epoch_tai_s: 3.8e9 + last.t_s,
+            r_ecef_m: [last.x_m, last.y_m, last.z_m],
+            v_ecef_mps: [last.vx_mps, last.vy_mps, last.vz_mps],
+            covariance,
+        });
+        out.cutoff.t_s = last.t_s;
+    }
+    let held = TempDir::new("rows-held");
+    write_report_set(&held.0, &kept).unwrap();
+    // The same runs, their rows sent to files as they come.
+    let streamed_dir = TempDir::new("rows-streamed");
+    let mut set = kept.clone();
+    let mut streamed = Vec::new();
+    for out in &mut set.outputs {
+        let mut files = ascent_report::RowFiles::create(&streamed_dir.0, out.mode).unwrap();
+        for r in std::mem::take(&mut out.measurements) {
+            files.measurement(&r).unwrap();
+        }
+        for r in std::mem::take(&mut out.trajectory) {
+            files.trajectory(&r).unwrap();
+        }
+        streamed.push(files.close().unwrap());
+    }
+    ascent_report::write_report_set_streamed(&streamed_dir.0, &set, &streamed).unwrap();
+    let names = |dir: &Path| {
+        let mut v: Vec<_> = std::fs::read_dir(dir)
+            .unwrap()
+            .map(|e| e.unwrap().file_name())
+            .collect();
+        v.sort();
+        v
+    };
+    assert_eq!(names(&held.0), names(&streamed_dir.0));
+    for name in ["clock_tight.csv", "trajectory_loose.oem"] {
+        assert!(names(&held.0).iter().any(|n| n == name), "{name}");
+    }
+    for name in names(&held.0) {
+        let (a, b) = (held.0.join(&name), streamed_dir.0.join(&name));
+        if a.is_file() {
+            assert!(
+                std::fs::read(&a).unwrap() == std::fs::read(&b).unwrap(),
+                "{name:?} differs"
+            );
+        }
+    }
+    // A table already there is never overwritten.
+    let again = ascent_report::RowFiles::create(&streamed_dir.0, Mode::Radar);
+    assert!(matches!(again, Err(ReportError::Io { .. })));
+}

@@ -1,0 +1,118 @@
+//! `ascent process` reads, tracks and writes as a stream: its memory does
+//! not grow with the radar file, and the tables are those of a run that
+//! held everything (issue 21, "memory flat in the input"; issue 18, 12).
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use crate::common::{ascent, folder_with_scenario};
+use std::path::Path;
+use std::process::{Command, Stdio};
+
+/// Densifies a radar CSV: between each station's consecutive rows (at most
+/// `gap_s` apart), `k` rows interpolated linearly, in time order; comment
+/// and header lines kept.
+fn densify(src: &Path, dst: &Path, k: usize, gap_s: f64) -> usize {
+    let text = std::fs::read_to_string(src).unwrap();
+    let mut head = String::new();
+    let mut by_station: Vec<(String, Vec<[f64; 4]>)> = Vec::new();
+    for line in text.lines() {
+        if !line.starts_with(|c: char| c.is_ascii_digit()) {
+            head.push_str(line);
+            head.push('\n');
+            continue;
+        }
+        let cells: Vec<&str> = line.split(',').collect();
+        let value = |i: usize| cells[i].parse::<f64>().unwrap_or(f64::NAN);
+        let row = [value(0), value(2), value(3), value(4)];
+        match by_station.iter_mut().find(|(s, _)| s == cells[1]) {
+            Some((_, rows)) => rows.push(row),
+            None => by_station.push((cells[1].to_string(), vec![row])),
+        }
+    }
+    let mut rows: Vec<(f64, usize, [f64; 3])> = Vec::new();
+    for (s, (_, list)) in by_station.iter().enumerate() {
+        for pair in list.windows(2) {
+            let (a, b) = (pair[0], pair[1]);
+            let steps = if b[0] - a[0] <= gap_s { k } else { 1 };
+            for j in 0..steps {
+                let f = j as f64 / steps as f64;
+                let at = |i: usize| a[i] + f * (b[i] - a[i]);
+                rows.push((at(0), s, [at(1), at(2), at(3)]));
+            }
+        }
+    }
+    rows.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let cell = |v: f64| {
+        if v.is_nan() {
+            String::new()
+        } else {
+            format!("{v:?}")
+        }
+    };
+    let mut out = head;
+    for (t, s, v) in &rows {
+        let name = &by_station[*s].0;
+        out.push_str(&format!(
+            "{t:?},{name},{},{},{}\n",
+            cell(v[0]),
+            cell(v[1]),
+            cell(v[2])
+        ));
+    }
+    std::fs::write(dst, out).unwrap();
+    rows.len()
+}
+
+/// Runs `ascent process` in radar mode; its peak resident memory, kB
+/// (Linux `VmHWM`, read until the process ends: it only grows).
+fn process_peak_kb(sim: &Path, radar: &Path, out: &Path) -> u64 {
+    let s = |name: &str| sim.join(name).to_str().unwrap().to_string();
+    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+        .args(["process", "--nominal", &s("nominal.csv")])
+        .args(["--stations", &s("stations.csv"), "--mode", "radar"])
+        .arg("--radar")
+        .arg(radar)
+        .arg("--out")
+        .arg(out)
+        .stdout(Stdio::null())
+        .stderr(Stdio::null())
+        .spawn()
+        .unwrap();
+    let mut peak_kb = 0;
+    loop {
+        let status = std::fs::read_to_string(format!("/proc/{}/status", child.id()));
+        let hwm = status.ok().and_then(|text| {
+            let line = text.lines().find(|l| l.starts_with("VmHWM:"))?.to_string();
+            line.split_whitespace().nth(1)?.parse::<u64>().ok()
+        });
+        peak_kb = peak_kb.max(hwm.unwrap_or(0));
+        if let Some(status) = child.try_wait().unwrap() {
+            assert!(status.success(), "process failed on {}", radar.display());
+            return peak_kb;
+        }
+        std::thread::sleep(std::time::Duration::from_millis(2));
+    }
+}
+
+#[test]
+fn process_memory_does_not_grow_with_the_radar_file() {
+    let (dir, scenario) = folder_with_scenario("streaming");
+    let sim = dir.join("sim");
+    let sc = scenario.to_str().unwrap();
+    let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let dense = dir.join("dense.csv");
+    // 2 s between a station's rows: 40 steps of 50 ms, ≈ 48 000 rows.
+    let rows = densify(&sim.join("radar.csv"), &dense, 40, 2.5);
+    assert!(rows > 40_000, "{rows} rows");
+    let small_kb = process_peak_kb(&sim, &sim.join("radar.csv"), &dir.join("small"));
+    let dense_kb = process_peak_kb(&sim, &dense, &dir.join("dense"));
+    // Before, every row and record was held: ≈ 670 bytes a row, 40× the
+    // rows gave ≈ 45 MB against 13 MB.
+    assert!(
+        dense_kb < 2 * small_kb,
+        "{rows} rows: peak {dense_kb} kB against {small_kb} kB for the flight's own file"
+    );
+    let measured = std::fs::read_to_string(dir.join("dense/measurements_radar.csv")).unwrap();
+    assert_eq!(measured.lines().count(), rows + 1, "a record per row");
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -1,0 +1,82 @@
+//! The batch feed: a radar CSV read as it is tracked gives the very
+//! measurements, in the very order, of the file read whole.
+#![allow(clippy::unwrap_used, clippy::expect_used)]
+
+use ascent_track::feed::{Feed, RadarCsvStream, Source};
+use ascent_track::files::load_radar;
+use ascent_track::{merge_by_time, Measurement};
+use std::path::{Path, PathBuf};
+
+fn file(name: &str, text: &str) -> PathBuf {
+    let path = std::env::temp_dir().join(format!("ascent-feed-{}-{name}", std::process::id()));
+    std::fs::write(&path, text).unwrap();
+    path
+}
+
+/// What a comparison needs of a measurement: its tag and its file line.
+fn keys(ms: &[Measurement]) -> Vec<(String, String)> {
+    ms.iter()
+        .map(|m| (m.epoch.to_string(), m.origin.clone()))
+        .collect()
+}
+
+fn streamed(path: &Path, name: &str) -> Option<Vec<Measurement>> {
+    let stream = RadarCsvStream::open(path, name, None).unwrap()?;
+    let feed = Feed::new(vec![Source::RadarCsv(Box::new(stream))]).unwrap();
+    Some(feed.collect::<Result<_, _>>().unwrap())
+}
+
+const HEAD: &str = "# epoch: 2024-03-20T12:00:00 UTC\ntime_s,station,range_m\n";
+
+#[test]
+fn a_file_in_time_order_streams_as_it_reads_whole() {
+    // At 2 s the second station comes first in the file; whole, the file
+    // gives the stations in the order they first appear.
+    let text = format!("{HEAD}1,A,100\n1,B,200\n2,B,201\n2,A,101\n2,C,300\n3,A,102\n");
+    let path = file("ordered.csv", &text);
+    let whole = load_radar(&text, "r.csv", None).unwrap().measurements;
+    let stream = streamed(&path, "r.csv").expect("a file in time order streams");
+    assert_eq!(keys(&stream), keys(&whole));
+    assert_eq!(
+        stream.iter().map(|m| m.origin.as_str()).collect::<Vec<_>>(),
+        ["r.csv:3", "r.csv:4", "r.csv:6", "r.csv:5", "r.csv:7", "r.csv:8"]
+    );
+    // Beside a source in memory, merged as the whole-file sources are.
+    let other = load_radar(&format!("{HEAD}1.5,D,1\n2,D,2\n"), "d.csv", None)
+        .unwrap()
+        .measurements;
+    let stream = RadarCsvStream::open(&path, "r.csv", None).unwrap().unwrap();
+    let sources = vec![Source::RadarCsv(Box::new(stream)), other.clone().into()];
+    let merged: Vec<_> = Feed::new(sources).unwrap().map(Result::unwrap).collect();
+    assert_eq!(keys(&merged), keys(&merge_by_time(vec![whole, other])));
+    std::fs::remove_file(path).ok();
+}
+
+#[test]
+fn a_file_out_of_order_a_tdm_or_a_bad_row_does_not_stream() {
+    // One station after another: read whole (its stations merged by time).
+    let blocks = file("blocks.csv", &format!("{HEAD}1,A,1\n2,A,2\n1,B,1\n2,B,2\n"));
+    assert!(RadarCsvStream::open(&blocks, "b.csv", None)
+        .unwrap()
+        .is_none());
+    let tdm = file("tdm.txt", "CCSDS_TDM_VERS = 2.0\n");
+    assert!(RadarCsvStream::open(&tdm, "t.tdm", None).unwrap().is_none());
+    // A bad row is found before anything is tracked, at its line.
+    let bad = file("bad.csv", &format!("{HEAD}1,A,1\n2,A,x\n"));
+    let err = RadarCsvStream::open(&bad, "bad.csv", None).unwrap_err();
+    assert!(err.to_string().starts_with("bad.csv:4"), "{err}");
+    let latin1 = file(
+        "latin1.csv",
+        "# epoch: 2024-03-20T12:00:00 UTC\ntime_s,station\n1,Baik\u{f4}nur\n",
+    );
+    std::fs::write(
+        &latin1,
+        b"# epoch: 2024-03-20T12:00:00 UTC\ntime_s,station\n1,Baik\xf4nur\n",
+    )
+    .unwrap();
+    let err = RadarCsvStream::open(&latin1, "l.csv", None).unwrap_err();
+    assert_eq!(err.to_string(), "l.csv:3: not UTF-8 text (byte 0xf4)");
+    for p in [blocks, tdm, bad, latin1] {
+        std::fs::remove_file(p).ok();
+    }
+}
