@@ -23,7 +23,7 @@ import resource
 
 p = argparse.ArgumentParser()
 p.add_argument("--ascent", default="target/release/ascent")
-args = p.parse_args()
+args, _ = p.parse_known_args()
 ascent = os.path.abspath(args.ascent)
 base = subprocess.run([ascent, "scenario", "default"], capture_output=True, text=True, check=True).stdout
 
@@ -89,11 +89,12 @@ def run(label, scenario):
               flush=True)
 
 
-print("| variant | radar rows | wall | peak RSS | per row |")
-print("|---|---|---|---|---|")
-for s in (30, 300):
-    run(f"coast {s} s", with_coast(base, s))
-for hz in (1, 5, 20):
-    run(f"rate {hz} Hz", with_rate(base, hz))
-for n in (16, 32, 50):
-    run(f"{n} stations", with_stations(base, n))
+if __name__ == "__main__":
+    print("| variant | radar rows | wall | peak RSS | per row |")
+    print("|---|---|---|---|---|")
+    for s in (30, 300):
+        run(f"coast {s} s", with_coast(base, s))
+    for hz in (1, 5, 20):
+        run(f"rate {hz} Hz", with_rate(base, hz))
+    for n in (16, 32, 50):
+        run(f"{n} stations", with_stations(base, n))

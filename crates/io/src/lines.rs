@@ -60,18 +60,37 @@ impl Utf8Lines {
         let io = |e: std::io::Error| TextError::Io(e.to_string());
         let file = std::fs::File::open(path).map_err(io)?;
         let size = file.metadata().map_err(io)?.len();
-        let mut file = BufReader::with_capacity(BUFFER_BYTES, file);
+        Self::from_reader(file, size)
+    }
+
+    /// The lines of any byte source of `size_bytes` (the compressed size,
+    /// which the gzip ratio is judged against); gzip and `.Z` are
+    /// recognised by their magic bytes.
+    pub fn from_reader(
+        source: impl Read + Send + 'static,
+        size_bytes: u64,
+    ) -> Result<Self, TextError> {
+        let io = |e: std::io::Error| TextError::Io(e.to_string());
+        let mut file = BufReader::with_capacity(BUFFER_BYTES, source);
         let magic = file.fill_buf().map_err(io)?;
         let (reader, inflated): (Box<dyn BufRead + Send>, _) = if magic.starts_with(&[0x1f, 0x8b]) {
             let decoder = flate2::bufread::MultiGzDecoder::new(file);
-            let cap = size.saturating_mul(MAX_GZIP_RATIO);
+            let cap = size_bytes.saturating_mul(MAX_GZIP_RATIO);
             (
                 Box::new(BufReader::with_capacity(BUFFER_BYTES, decoder)),
                 Some((0, cap)),
             )
         } else if magic.starts_with(&crate::lzw::MAGIC) {
-            let text = crate::text::read_bounded(path)?;
-            let plain = crate::text::decompressed(&text)?;
+            let mut bytes = Vec::new();
+            file.take(crate::text::MAX_INPUT_BYTES + 1)
+                .read_to_end(&mut bytes)
+                .map_err(io)?;
+            if bytes.len() as u64 > crate::text::MAX_INPUT_BYTES {
+                return Err(TextError::TooLarge(
+                    "file larger than the input limit".into(),
+                ));
+            }
+            let plain = crate::text::decompressed(&bytes)?;
             (Box::new(std::io::Cursor::new(plain)), None)
         } else {
             (Box::new(file), None)
