@@ -117,7 +117,7 @@ fn apply(bytes: &mut Vec<u8>, edit: &Edit) {
 fn gzip(plain: &[u8], g: &Gzip) -> Vec<u8> {
     let mut out = Vec::new();
     let members = 1 + g.members as usize % 3;
-    let mut zeros = vec![0u8; (g.zeros as usize) % (64 << 20)];
+    let mut zeros = vec![0u8; (g.zeros as usize) % (20 << 20)];
     let mut data = plain.to_vec();
     data.append(&mut zeros);
     let chunk = data.len().div_ceil(members).max(1);
