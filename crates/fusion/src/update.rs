@@ -10,7 +10,7 @@
 use crate::channel::{Linearization, MAX_OBS_DIM};
 use crate::gate::RejectReason;
 use crate::small_chol::SmallCholesky;
-use nalgebra::{SMatrix, SVector};
+use nalgebra::{Cholesky, SMatrix, SVector};
 
 /// A linearization cut to M rows, with V factored and the NIS computed.
 pub(crate) struct Prepared<const N: usize, const M: usize> {
@@ -108,7 +108,7 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
 
 /// m ← (m + mᵀ)/2 in place, entry for entry the same numbers as the
 /// expression (the sum is commutative; the diagonal is (a + a)/2 too).
-pub(crate) fn symmetrize<const N: usize>(m: &mut SMatrix<f64, N, N>) {
+fn symmetrize<const N: usize>(m: &mut SMatrix<f64, N, N>) {
     for j in 0..N {
         for i in j..N {
             let s = (m[(i, j)] + m[(j, i)]) * 0.5;
@@ -142,37 +142,8 @@ fn sub_outer<const N: usize, const M: usize>(
 /// diagonal. A NaN fails a pivot's square root; an infinity off the
 /// diagonal drives a later pivot to −∞, and one on it gives an infinite
 /// factor diagonal.
-///
-/// Factored in place on a copy, column by column, stopping at the first
-/// pivot that is not positive and finite: the check runs after every
-/// update of every bank member, and nalgebra's general `Cholesky` (which
-/// also keeps the factor) cost 9 % of a Monte Carlo launch.
 pub fn is_spd<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
-    let mut l = *p;
-    let a = l.as_mut_slice();
-    // Column-major: entry (i, j) at j·N + i; column k of L at k·N.
-    for j in 0..N {
-        let mut pivot = a[j * N + j];
-        for k in 0..j {
-            pivot -= a[k * N + j] * a[k * N + j];
-        }
-        // Also false for a NaN pivot.
-        if !(pivot > 0.0 && pivot.is_finite()) {
-            return false;
-        }
-        let d = pivot.sqrt();
-        a[j * N + j] = d;
-        for k in 0..j {
-            let ljk = a[k * N + j];
-            for i in j + 1..N {
-                a[j * N + i] -= a[k * N + i] * ljk;
-            }
-        }
-        for v in &mut a[j * N + j + 1..(j + 1) * N] {
-            *v /= d;
-        }
-    }
-    true
+    Cholesky::new(*p).is_some_and(|c| c.l_dirty().diagonal().iter().all(|d| d.is_finite()))
 }
 
 /// Whether every value is finite: NaN and ±∞ propagate through a sum
@@ -216,35 +187,5 @@ mod tests {
         assert!(
             super::all_finite(&[1.0; 7]) && !super::all_finite(&[1.0, 2.0, 3.0, 4.0, f64::NAN])
         );
-    }
-
-    #[test]
-    fn spd_check_agrees_with_nalgebra_on_random_15x15() {
-        // G Gᵀ + s I over a range of s: SPD, near-singular and indefinite,
-        // scaled over 12 decades (the filter's m² to (m/s²)² mix).
-        let mut seed = 0x9e37_79b9_7f4a_7c15u64;
-        let mut next = move || {
-            seed ^= seed << 13;
-            seed ^= seed >> 7;
-            seed ^= seed << 17;
-            (seed >> 11) as f64 / (1u64 << 53) as f64 - 0.5
-        };
-        let (mut spd, mut not) = (0, 0);
-        for trial in 0..2000 {
-            let g = SMatrix::<f64, 15, 15>::from_fn(|_, _| next());
-            let shift = (trial % 7) as f64 * 0.05 - 0.15;
-            let d = |i: usize| 10f64.powi((i % 7) as i32 - 3);
-            let scale = SMatrix::<f64, 15, 15>::from_fn(|i, j| d(i) * d(j));
-            let m = (g * g.transpose() * 0.01 + SMatrix::<f64, 15, 15>::identity() * shift)
-                .component_mul(&scale);
-            let expected = nalgebra::Cholesky::new(m).is_some();
-            assert_eq!(is_spd(&m), expected, "trial {trial}");
-            if expected {
-                spd += 1;
-            } else {
-                not += 1;
-            }
-        }
-        assert!(spd > 200 && not > 200, "{spd} SPD, {not} not");
     }
 }

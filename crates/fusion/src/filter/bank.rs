@@ -9,7 +9,6 @@ use crate::error::FusionError;
 use crate::imm::{MultipleModel, MAX_MODELS};
 use crate::process::ProcessModel;
 use crate::state::StateLayout;
-use crate::update::symmetrize;
 use nalgebra::{SMatrix, SVector};
 
 /// A mode probability never falls below this (numerical floor: a mode
@@ -96,26 +95,15 @@ impl<const N: usize> Bank<N> {
 
     /// The moment-matched mixture of the members: x = Σ μⱼ xⱼ,
     /// P = Σ μⱼ (Pⱼ + (xⱼ − x)(xⱼ − x)ᵀ).
-    ///
-    /// Entry by entry, with no temporary matrices (the same numbers as
-    /// `p += (Pⱼ + d dᵀ)·μⱼ`, then `(p + pᵀ)/2`): it runs after every used
-    /// measurement, and the temporaries' copies were 4 % of a launch.
     pub(crate) fn combined(&self) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
         let k = self.k();
         let x: SVector<f64, N> = (0..k).map(|j| self.x[j] * self.mu[j]).sum();
         let mut p = SMatrix::<f64, N, N>::zeros();
         for j in 0..k {
             let d = self.x[j] - x;
-            let mu = self.mu[j];
-            let columns = p.as_mut_slice().chunks_exact_mut(N);
-            for ((out, pj), dc) in columns.zip(self.p[j].as_slice().chunks_exact(N)).zip(&d) {
-                for ((o, v), dr) in out.iter_mut().zip(pj).zip(&d) {
-                    *o += (v + dr * dc) * mu;
-                }
-            }
+            p += (self.p[j] + d * d.transpose()) * self.mu[j];
         }
-        symmetrize(&mut p);
-        (x, p)
+        (x, (p + p.transpose()) * 0.5)
     }
 
     /// Multiplies each member's probability by its likelihood
