@@ -248,25 +248,22 @@ fn write_tables(
     written: &mut Written,
 ) -> Result<(), ReportError> {
     let mode = out.mode.as_str();
-    let mut table = |name: String, text: &str| -> Result<(), ReportError> {
-        let path = dir.join(name);
-        write_file(&path, text.as_bytes())?;
-        written.files.push(path);
-        Ok(())
-    };
-    table(
-        format!("deviations_{mode}.csv"),
-        &deviations_csv(&out.deviations, truth),
-    )?;
+    let text = deviations_csv(&out.deviations, truth);
+    write_table(dir, format!("deviations_{mode}.csv"), &text, written)?;
     if let Some(smoothing) = &out.smoothed {
         let text = deviations_csv(&smoothing.deviations, truth);
-        table(format!("deviations_smoothed_{mode}.csv"), &text)?;
+        write_table(
+            dir,
+            format!("deviations_smoothed_{mode}.csv"),
+            &text,
+            written,
+        )?;
     }
     if let Some(text) = impact_csv(&out.impacts) {
-        table(format!("impact_{mode}.csv"), &text)?;
+        write_table(dir, format!("impact_{mode}.csv"), &text, written)?;
     }
     if let Some(bank) = &out.bank {
-        table(format!("bank_{mode}.csv"), &bank_csv(bank))?;
+        write_table(dir, format!("bank_{mode}.csv"), &bank_csv(bank), written)?;
     }
     let trajectory = match streamed {
         Some(rows) => {
@@ -279,14 +276,15 @@ fn write_tables(
         }
     };
     if let Some(state) = &out.cutoff.state {
-        let path = dir.join(format!("cutoff_{mode}.opm"));
-        write_file(&path, cutoff_opm(state).as_bytes())?;
-        written.files.push(path);
+        write_table(
+            dir,
+            format!("cutoff_{mode}.opm"),
+            &cutoff_opm(state),
+            written,
+        )?;
         let liftoff = hifitime::Epoch::from_tai_seconds(state.epoch_tai_s - out.cutoff.t_s);
         if let Some(text) = trajectory_oem(trajectory, liftoff) {
-            let path = dir.join(format!("trajectory_{mode}.oem"));
-            write_file(&path, text.as_bytes())?;
-            written.files.push(path);
+            write_table(dir, format!("trajectory_{mode}.oem"), &text, written)?;
         }
     }
     Ok(())
@@ -299,22 +297,27 @@ fn write_row_tables(
     written: &mut Written,
 ) -> Result<(), ReportError> {
     let mode = out.mode.as_str();
-    let mut table = |name: String, text: &str| -> Result<(), ReportError> {
-        let path = dir.join(name);
-        write_file(&path, text.as_bytes())?;
-        written.files.push(path);
-        Ok(())
-    };
-    table(
-        format!("trajectory_{mode}.csv"),
-        &trajectory_csv(&out.trajectory),
-    )?;
+    let text = trajectory_csv(&out.trajectory);
+    write_table(dir, format!("trajectory_{mode}.csv"), &text, written)?;
     if let Some(text) = clock_csv(&out.trajectory) {
-        table(format!("clock_{mode}.csv"), &text)?;
+        write_table(dir, format!("clock_{mode}.csv"), &text, written)?;
     }
     let name = format!("measurements_{mode}.csv");
     let text = measurements_csv(&out.measurements).map_err(|e| e.at(&dir.join(&name)))?;
-    table(name, &text)
+    write_table(dir, name, &text, written)
+}
+
+/// Writes `text` as `dir/name` and lists the file in `written`.
+fn write_table(
+    dir: &Path,
+    name: String,
+    text: &str,
+    written: &mut Written,
+) -> Result<(), ReportError> {
+    let path = dir.join(name);
+    write_file(&path, text.as_bytes())?;
+    written.files.push(path);
+    Ok(())
 }
 
 /// Spacing of the OEM's lines, s: the trajectory rows follow every
