@@ -32,9 +32,19 @@ enum Reader {
 #[derive(Debug, Arbitrary)]
 enum Edit {
     /// `depth` elements named after `name` opened (and maybe closed) at `at`.
-    Nest { at: u16, depth: u16, name: u8, close: bool },
+    Nest {
+        at: u16,
+        depth: u16,
+        name: u8,
+        close: bool,
+    },
     /// A line of `len` copies of `byte` at `at`, with or without newline.
-    LongLine { at: u16, byte: u8, len: u32, newline: bool },
+    LongLine {
+        at: u16,
+        byte: u8,
+        len: u32,
+        newline: bool,
+    },
     /// Bytes inserted at `at`.
     Insert { at: u16, bytes: Vec<u8> },
     /// The file cut at `at`.
@@ -85,7 +95,12 @@ fn seed(reader: &Reader, k: u8) -> &'static [u8] {
 fn apply(bytes: &mut Vec<u8>, edit: &Edit) {
     let at = |a: u16, len: usize| (a as usize).min(len);
     match edit {
-        Edit::Nest { at: a, depth, name, close } => {
+        Edit::Nest {
+            at: a,
+            depth,
+            name,
+            close,
+        } => {
             let depth = (*depth as usize).min(MAX_DEPTH);
             let tag = format!("e{}", name % 4);
             let mut nest = format!("<{tag}>").repeat(depth);
@@ -95,7 +110,12 @@ fn apply(bytes: &mut Vec<u8>, edit: &Edit) {
             let i = at(*a, bytes.len());
             bytes.splice(i..i, nest.into_bytes());
         }
-        Edit::LongLine { at: a, byte, len, newline } => {
+        Edit::LongLine {
+            at: a,
+            byte,
+            len,
+            newline,
+        } => {
             let mut line = vec![*byte; (*len as usize) % MAX_BUILT_LINE];
             if *newline {
                 line.push(b'\n');
@@ -133,7 +153,8 @@ fn gzip(plain: &[u8], g: &Gzip) -> Vec<u8> {
 
 /// The streaming radar CSV path: `Some(count)` when it reads the file.
 fn radar_streamed(bytes: &[u8]) -> Option<usize> {
-    let mut lines = Utf8Lines::from_reader(std::io::Cursor::new(bytes.to_vec()), bytes.len() as u64).ok()?;
+    let mut lines =
+        Utf8Lines::from_reader(std::io::Cursor::new(bytes.to_vec()), bytes.len() as u64).ok()?;
     let mut rows = RadarCsvRows::new(SOURCE, Some(epoch()));
     let mut count = 0;
     while let Some(line) = lines.next_line() {
@@ -155,10 +176,17 @@ fuzz_target!(|input: Input| {
     let whole = ascent_io::text::utf8(&bytes);
     match input.reader {
         Reader::RadarCsv => {
-            let read = whole.as_ref().ok().and_then(|t| read_radar_csv(t, SOURCE, Some(epoch())).ok());
+            let read = whole
+                .as_ref()
+                .ok()
+                .and_then(|t| read_radar_csv(t, SOURCE, Some(epoch())).ok());
             if let Some(count) = radar_streamed(&bytes) {
                 let whole = read.expect("the stream read a file the whole-file path refuses");
-                assert_eq!(count, whole.measurements.len(), "stream and whole file differ");
+                assert_eq!(
+                    count,
+                    whole.measurements.len(),
+                    "stream and whole file differ"
+                );
             }
         }
         Reader::Tdm => {
