@@ -81,21 +81,49 @@ pub(crate) fn render(
     }
 }
 
-/// Encodes an RGB buffer as PNG.
+/// zlib level of the figures' image data: 1 of 9, miniz's greedy fast
+/// path. On the report set of one radar run (3 PNGs, `callgrind`), against
+/// the png crate's own `Default` (level 6, fed a row at a time): 58 M
+/// instructions instead of 639 M, files 300 kB instead of 217 kB (level 3:
+/// 350 M, 221 kB). The pixels are the same (docs/performance.md).
+const PNG_DEFLATE_LEVEL: u32 = 1;
+
+/// Encodes an RGB buffer as PNG: the png crate writes the header and the
+/// end, the image data is filtered here (PNG's Sub filter, the crate's
+/// default) and deflated in one call. The crate's own path feeds zlib a
+/// row at a time, and flate2 zeroes its 32 KiB output buffer on every
+/// write: 28 % of the instructions of `ascent process` went there.
 fn encode_png(rgb: &[u8], size: (u32, u32)) -> Result<Vec<u8>, ReportError> {
-    let mut out = Vec::new();
+    let row_bytes = size.0 as usize * 3;
+    let mut filtered = Vec::with_capacity(rgb.len() + size.1 as usize);
+    for row in rgb.chunks_exact(row_bytes.max(1)) {
+        filtered.push(png::FilterType::Sub as u8);
+        // Sub: each byte less the byte one pixel (3 bytes) to its left.
+        filtered.extend(row.iter().take(3));
+        filtered.extend(
+            row.iter()
+                .zip(row.iter().skip(3))
+                .map(|(left, b)| b.wrapping_sub(*left)),
+        );
+    }
+    let zlib = {
+        use std::io::Write as _;
+        let level = flate2::Compression::new(PNG_DEFLATE_LEVEL);
+        let mut z = flate2::write::ZlibEncoder::new(Vec::with_capacity(rgb.len() / 8), level);
+        z.write_all(&filtered)
+            .and_then(|()| z.finish())
+            .map_err(|e| plot_error(format!("PNG data: {e}")))?
+    };
+    let mut out = Vec::with_capacity(zlib.len() + 64);
     {
         let mut enc = png::Encoder::new(&mut out, size.0, size.1);
         enc.set_color(png::ColorType::Rgb);
         enc.set_depth(png::BitDepth::Eight);
-        // Fast deflate: Best took 29 % of `ascent demo` (1.4 G of 4.9 G
-        // instructions) for files ≈ 15 % smaller.
-        enc.set_compression(png::Compression::Default);
         let mut writer = enc
             .write_header()
             .map_err(|e| plot_error(format!("PNG header: {e}")))?;
         writer
-            .write_image_data(rgb)
+            .write_chunk(png::chunk::IDAT, &zlib)
             .map_err(|e| plot_error(format!("PNG data: {e}")))?;
         writer
             .finish()
@@ -291,6 +319,21 @@ mod tests {
         let (lo, hi) = padded_range([5.0, 5.0].into_iter(), 0.1);
         assert!(lo < 5.0 && hi > 5.0);
         assert_eq!(padded_range([f64::NAN].into_iter(), 0.1), (-1.0, 1.0));
+    }
+
+    #[test]
+    fn png_decodes_to_the_pixels_encoded() {
+        // An odd size and every byte value, so that the Sub filter wraps.
+        let size = (37, 11);
+        let rgb: Vec<u8> = (0..37 * 11 * 3).map(|i| (i * 7 % 256) as u8).collect();
+        let png_bytes = encode_png(&rgb, size).unwrap();
+        let decoder = png::Decoder::new(std::io::Cursor::new(png_bytes));
+        let mut reader = decoder.read_info().unwrap();
+        let mut out = vec![0; reader.output_buffer_size()];
+        let info = reader.next_frame(&mut out).unwrap();
+        assert_eq!((info.width, info.height), size);
+        assert_eq!(info.color_type, png::ColorType::Rgb);
+        assert_eq!(&out[..info.buffer_size()], &rgb[..]);
     }
 
     #[test]
