@@ -200,16 +200,10 @@ fn open_lines(path: &Path, name: &str) -> Result<Utf8Lines, FileError> {
     Utf8Lines::open(path).map_err(|e| text_error(name, e))
 }
 
-/// A text error of `file` in the words of the whole-file readers.
-fn text_error(file: &str, e: TextError) -> FileError {
-    match e {
-        TextError::NotUtf8 { line, byte } => {
-            FileError::line(file, line, format!("not UTF-8 text (byte {byte:#04x})"))
-        }
-        TextError::LineTooLong { line, max } => {
-            FileError::line(file, line, format!("longer than {max} bytes"))
-        }
-        other => FileError::file(file, other.to_string()),
+fn text_error(file: &str, source: TextError) -> FileError {
+    FileError::Text {
+        file: file.to_string(),
+        source,
     }
 }
 
@@ -222,10 +216,30 @@ pub fn radar_sources(
     mut load: impl FnMut(&Path) -> Result<crate::files::Loaded, crate::process::ProcessError>,
     notes: &mut Vec<String>,
 ) -> Result<Vec<Source>, crate::process::ProcessError> {
+    use crate::process::ProcessError;
     let mut sources = Vec::with_capacity(paths.len());
     for path in paths {
         let name = path.display().to_string();
-        match RadarCsvStream::open(path, &name, epoch)? {
+        // The typed errors of the whole-file reader for the same bytes.
+        let opened = RadarCsvStream::open(path, &name, epoch).map_err(|e| match e {
+            FileError::Text {
+                source: TextError::NotUtf8 { line, byte },
+                ..
+            } => ProcessError::NotUtf8 {
+                path: path.clone(),
+                line,
+                byte,
+            },
+            FileError::Text {
+                source: source @ TextError::Io(_),
+                ..
+            } => ProcessError::Unreadable {
+                path: path.clone(),
+                source,
+            },
+            other => other.into(),
+        })?;
+        match opened {
             Some(stream) => sources.push(Source::RadarCsv(Box::new(stream))),
             None => {
                 let loaded = load(path)?;

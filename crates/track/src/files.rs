@@ -38,6 +38,15 @@ pub enum FileError {
         /// What is wrong there.
         problem: String,
     },
+    /// A file read line by line whose text could not be read: bytes that
+    /// are not UTF-8, a line over the limit, a broken gzip stream.
+    #[error("{file}:{}", text_detail(source))]
+    Text {
+        /// The file, as named to the reader.
+        file: String,
+        /// What the line reader found.
+        source: ascent_io::text::TextError,
+    },
     /// The file as a whole.
     #[error("{file}: {problem}")]
     File {
@@ -46,6 +55,17 @@ pub enum FileError {
         /// What is wrong with it.
         problem: String,
     },
+}
+
+/// A text error after `file:`, in the words of the whole-file readers
+/// (`3: not UTF-8 text (byte 0xf4)`).
+fn text_detail(e: &ascent_io::text::TextError) -> String {
+    use ascent_io::text::TextError;
+    match e {
+        TextError::NotUtf8 { line, byte } => format!("{line}: not UTF-8 text (byte {byte:#04x})"),
+        TextError::LineTooLong { line, max } => format!("{line}: longer than {max} bytes"),
+        other => format!(" {other}"),
+    }
 }
 
 impl FileError {

@@ -255,6 +255,23 @@ fn process_errors_are_typed_and_name_the_file() {
     }
     assert!(e.to_string().contains("radar.csv:2"), "{e}");
 
+    // The radar CSV is read as a stream; its bytes give the whole-file
+    // readers' typed error all the same.
+    let latin1_radar = dir.join("radar_latin1.csv");
+    let mut bytes = std::fs::read(peer("radar.csv")).unwrap();
+    let lines = bytes.iter().filter(|&&b| b == b'\n').count();
+    bytes.extend_from_slice(b"600,Baik\xf4nur,1,2,3\n");
+    std::fs::write(&latin1_radar, &bytes).unwrap();
+    let inputs = FileInputs {
+        radar: vec![latin1_radar.clone()],
+        ..good.clone()
+    };
+    let e = run(&inputs, &[Mode::Radar]).unwrap_err();
+    assert!(
+        matches!(&e, ProcessError::NotUtf8 { path, line, byte: 0xf4 } if *line == lines + 1 && *path == latin1_radar),
+        "{e}"
+    );
+
     let e = run(&good, &[Mode::Tight]).unwrap_err();
     assert!(matches!(e, ProcessError::TightWithoutGnss), "{e}");
     std::fs::remove_dir_all(&dir).ok();
