@@ -27,7 +27,11 @@ fuzz_target!(|data: &[u8]| {
         let _ = parse_line(line, i + 1, liftoff);
     }
     let mode = [Mode::Radar, Mode::Loose, Mode::Tight][data.len() % 3];
-    let Ok(mut session) = StreamSession::new(mode, prepared.setup(None, false), 2.0, 10.0) else {
+    // Impact points cost ≈ 5 M instructions a report (the target ran at
+    // ≈ 120 inputs/s with them): one input in eight computes them.
+    let mut setup = prepared.setup(None, false);
+    setup.impact_points = data.len() % 8 == 0;
+    let Ok(mut session) = StreamSession::new(mode, setup, 2.0, 10.0) else {
         return;
     };
     for (i, line) in text.lines().enumerate().take(256) {
