@@ -3,7 +3,7 @@
 mode on 5 k and on 5 M radar rows of one flight; peak RSS, wall time and
 rows per second, whole command and tracking alone (`timing`).
 
-    python3 benches/scaling/flat_memory.py [--ascent target/release/ascent] [--rows 5000000]
+    python3 benches/scaling/flat_memory.py [--ascent target/release/ascent] [--interpolate 16]
 
 The flight: the default scenario with 50 stations at 20 Hz (the station
 copies of `cost_growth.py`), simulated once (≈ 315 k rows); each station's

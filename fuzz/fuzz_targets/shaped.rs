@@ -11,6 +11,7 @@
 use ascent_fuzz::{epoch, SOURCE};
 use ascent_io::lines::Utf8Lines;
 use ascent_radar::csv::{read_radar_csv, RadarCsvRows};
+use ascent_radar::measurement::RadarMeasurement;
 use libfuzzer_sys::arbitrary::{self, Arbitrary};
 use libfuzzer_sys::fuzz_target;
 use std::io::Write;
@@ -151,18 +152,33 @@ fn gzip(plain: &[u8], g: &Gzip) -> Vec<u8> {
     out
 }
 
-/// The streaming radar CSV path: `Some(count)` when it reads the file.
-fn radar_streamed(bytes: &[u8]) -> Option<usize> {
+/// What two readings of one row must agree on (bits, so that a NaN
+/// compares equal to itself).
+type RowKey = (String, String, [Option<u64>; 3], usize);
+
+fn key(m: &RadarMeasurement) -> RowKey {
+    let bits = |v: Option<f64>| v.map(f64::to_bits);
+    let values = [bits(m.range_m), bits(m.az_rad), bits(m.el_rad)];
+    (
+        m.epoch.to_string(),
+        m.station.clone(),
+        values,
+        m.origin.line,
+    )
+}
+
+/// The streaming radar CSV path: the rows' keys when it reads the file.
+fn radar_streamed(bytes: &[u8]) -> Option<Vec<RowKey>> {
     let mut lines =
         Utf8Lines::from_reader(std::io::Cursor::new(bytes.to_vec()), bytes.len() as u64).ok()?;
     let mut rows = RadarCsvRows::new(SOURCE, Some(epoch()));
-    let mut count = 0;
+    let mut keys = Vec::new();
     while let Some(line) = lines.next_line() {
         let (n, text) = line.ok()?;
-        count += rows.line(n, text).ok()?.is_some() as usize;
+        keys.extend(rows.line(n, text).ok()?.as_ref().map(key));
     }
     rows.finish().ok()?;
-    Some(count)
+    Some(keys)
 }
 
 fuzz_target!(|input: Input| {
@@ -180,13 +196,10 @@ fuzz_target!(|input: Input| {
                 .as_ref()
                 .ok()
                 .and_then(|t| read_radar_csv(t, SOURCE, Some(epoch())).ok());
-            if let Some(count) = radar_streamed(&bytes) {
+            if let Some(keys) = radar_streamed(&bytes) {
                 let whole = read.expect("the stream read a file the whole-file path refuses");
-                assert_eq!(
-                    count,
-                    whole.measurements.len(),
-                    "stream and whole file differ"
-                );
+                let whole: Vec<RowKey> = whole.measurements.iter().map(key).collect();
+                assert_eq!(keys, whole, "stream and whole file differ");
             }
         }
         Reader::Tdm => {

@@ -87,3 +87,31 @@ fn a_sink_that_fails_fails_the_run_with_its_error() {
     // Nothing more was sent after the failure.
     assert_eq!(full.0, 10);
 }
+
+#[test]
+fn a_covariance_that_is_not_spd_is_a_problem_without_the_records() {
+    let prepared = Prepared::new(&Scenario::default()).unwrap();
+    let launch = prepared.simulate(2).unwrap();
+    let mut out = track(
+        Mode::Radar,
+        prepared.setup(None, true),
+        &launch.measurements,
+    )
+    .unwrap();
+    assert!(out.problems().is_empty(), "{:?}", out.problems());
+    // Counted from the reason as the record is made, as a sink leaves the
+    // records list empty.
+    let mut record = out.measurements[0].clone();
+    record.reason = "covariance_not_spd".into();
+    let counts = ascent_track::records::MeasurementCounts::of(&[record]);
+    assert_eq!(counts.covariance_not_spd, 1);
+    out.measurements.clear();
+    out.counts.covariance_not_spd = 2;
+    let problems = out.problems();
+    assert!(
+        problems
+            .iter()
+            .any(|p| p.contains("2 measurements met a covariance")),
+        "{problems:?}"
+    );
+}

@@ -1,6 +1,9 @@
 //! `ascent process` reads, tracks and writes as a stream: its memory does
-//! not grow with the radar file, and the tables are those of a run that
-//! held everything (issue 21, "memory flat in the input"; issue 18, 12).
+//! not grow with the radar file, and every row gets its record (issue 21,
+//! "memory flat in the input"; issue 18, 12). That the streamed tables are
+//! those of a run that held everything is `report`'s
+//! `tables_written_as_the_run_goes_equal_those_written_at_the_end` and the
+//! workspace's `one_pass_over_all_modes_equals_a_pass_per_mode`.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use crate::common::{ascent, folder_with_scenario};
@@ -62,11 +65,21 @@ fn densify(src: &Path, dst: &Path, k: usize, gap_s: f64) -> usize {
     rows.len()
 }
 
-/// Runs `ascent process` in radar mode; its peak resident memory, kB
-/// (Linux `VmHWM`, read until the process ends: it only grows).
+/// Runs `ascent process` in radar mode; its peak resident memory, kB:
+/// GNU time's maximum RSS where `/usr/bin/time` exists, else Linux
+/// `VmHWM` read until the process ends (it only grows; the last
+/// milliseconds can be missed).
 fn process_peak_kb(sim: &Path, radar: &Path, out: &Path) -> u64 {
     let s = |name: &str| sim.join(name).to_str().unwrap().to_string();
-    let mut child = Command::new(env!("CARGO_BIN_EXE_ascent"))
+    let time = Path::new("/usr/bin/time");
+    let mut command = if time.exists() {
+        let mut c = Command::new(time);
+        c.args(["-f", "%M"]).arg(env!("CARGO_BIN_EXE_ascent"));
+        c
+    } else {
+        Command::new(env!("CARGO_BIN_EXE_ascent"))
+    };
+    let mut child = command
         .args(["process", "--nominal", &s("nominal.csv")])
         .args(["--stations", &s("stations.csv"), "--mode", "radar"])
         .arg("--radar")
@@ -74,9 +87,23 @@ fn process_peak_kb(sim: &Path, radar: &Path, out: &Path) -> u64 {
         .arg("--out")
         .arg(out)
         .stdout(Stdio::null())
-        .stderr(Stdio::null())
+        .stderr(if time.exists() {
+            Stdio::piped()
+        } else {
+            Stdio::null()
+        })
         .spawn()
         .unwrap();
+    if time.exists() {
+        let out = child.wait_with_output().unwrap();
+        assert!(
+            out.status.success(),
+            "process failed on {}",
+            radar.display()
+        );
+        let text = String::from_utf8_lossy(&out.stderr);
+        return text.lines().last().unwrap().trim().parse().unwrap();
+    }
     let mut peak_kb = 0;
     loop {
         let status = std::fs::read_to_string(format!("/proc/{}/status", child.id()));

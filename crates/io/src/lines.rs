@@ -140,7 +140,9 @@ impl Utf8Lines {
     /// the end of the file.
     fn fill(&mut self) -> Result<bool, TextError> {
         self.buffer.clear();
-        let limit = MAX_LINE_BYTES as u64 + 1;
+        // The limit and the line end ("\r\n"): a line of exactly
+        // MAX_LINE_BYTES is read whole.
+        let limit = MAX_LINE_BYTES as u64 + 2;
         let n = (&mut self.reader)
             .take(limit)
             .read_until(b'\n', &mut self.buffer)
@@ -153,12 +155,14 @@ impl Utf8Lines {
         }
         self.line += 1;
         self.count_inflated(n as u64)?;
-        if self.buffer.last() == Some(&b'\n') {
+        let ended = self.buffer.last() == Some(&b'\n');
+        if ended {
             self.buffer.pop();
             if self.buffer.last() == Some(&b'\r') {
                 self.buffer.pop();
             }
-        } else if self.buffer.len() > MAX_LINE_BYTES {
+        }
+        if self.buffer.len() > MAX_LINE_BYTES {
             return Err(TextError::LineTooLong {
                 line: self.line,
                 max: MAX_LINE_BYTES,
@@ -218,6 +222,21 @@ mod tests {
         assert_eq!(all(&gz_path).unwrap(), expected);
         std::fs::remove_file(path).ok();
         std::fs::remove_file(gz_path).ok();
+    }
+
+    #[test]
+    fn a_line_of_exactly_the_limit_is_read_whole_with_either_line_end() {
+        for end in [&b"\n"[..], b"\r\n"] {
+            let mut bytes = vec![b'y'; MAX_LINE_BYTES];
+            bytes.extend_from_slice(end);
+            bytes.extend_from_slice(b"z\n");
+            let path = file("exact", &bytes);
+            let lines = all(&path).unwrap();
+            assert_eq!(lines.len(), 2);
+            assert_eq!(lines[0].1.len(), MAX_LINE_BYTES);
+            assert_eq!(lines[1], (2, "z".to_string()));
+            std::fs::remove_file(path).ok();
+        }
     }
 
     #[test]

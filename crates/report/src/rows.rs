@@ -112,25 +112,39 @@ impl RowFiles {
     }
 }
 
+impl Table {
+    /// Writes `line`; an error names the file.
+    fn write(&mut self, line: &str) -> std::io::Result<()> {
+        let path = &self.path;
+        (self.file.write_all(line.as_bytes()))
+            .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", path.display())))
+    }
+}
+
 impl RowSink for RowFiles {
     fn measurement(&mut self, record: &MeasurementRecord) -> std::io::Result<()> {
         self.line.clear();
-        measurement_line(&mut self.line, record).map_err(std::io::Error::other)?;
-        self.measurements.file.write_all(self.line.as_bytes())
+        measurement_line(&mut self.line, record)
+            .map_err(|e| std::io::Error::other(e.at(&self.measurements.path)))?;
+        self.measurements.write(&self.line)
     }
 
     fn trajectory(&mut self, row: &TrajectoryRow) -> std::io::Result<()> {
         self.line.clear();
         trajectory_line(&mut self.line, row);
-        self.trajectory.file.write_all(self.line.as_bytes())?;
+        self.trajectory.write(&self.line)?;
         self.line.clear();
         if clock_line(&mut self.line, row) {
             if self.clock.is_none() {
                 let path = self.dir.join(format!("clock_{}.csv", self.mode.as_str()));
-                self.clock = Some(Table::create(path, &CLOCK_COLUMNS.join(","))?);
+                let opened = Table::create(path.clone(), &CLOCK_COLUMNS.join(","));
+                let named = |e: std::io::Error| {
+                    std::io::Error::new(e.kind(), format!("{}: {e}", path.display()))
+                };
+                self.clock = Some(opened.map_err(named)?);
             }
             if let Some(clock) = &mut self.clock {
-                clock.file.write_all(self.line.as_bytes())?;
+                clock.write(&self.line)?;
             }
         }
         if self.thinning.keep(row.t_s) {

@@ -95,6 +95,7 @@ fn mode(out: &TrackOutput) -> Value {
             "gross_injected": n.gross_injected,
             "gross_rejected": n.gross_rejected,
             "good_rejected": n.good_rejected,
+            "covariance_not_spd": n.covariance_not_spd,
         },
         "consistency": {
             "nees_mean": num(out.consistency.nees_mean),

@@ -132,6 +132,11 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.set_sink(sink))
     }
 
+    /// See [`Tracker::rows_failed`].
+    pub fn rows_failed(&self) -> bool {
+        each!(self, t => t.rows_failed())
+    }
+
     /// See [`Tracker::finish`].
     pub fn finish(self) -> Result<TrackOutput, TrackError> {
         each!(self, t => t.finish())

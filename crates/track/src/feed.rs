@@ -2,7 +2,8 @@
 //! at a time: a batch's inputs can be tracked without holding them.
 //!
 //! A source is either measurements in memory (a TDM, a RINEX file, a
-//! simulation) or a radar CSV read as it is tracked ([`RadarCsvStream`]).
+//! simulation) or a CSV read as it is tracked ([`RadarCsvStream`],
+//! [`PvtCsvStream`]).
 //! Each item is merged at the earlier of its tag and its successor's
 //! ([`crate::run::merge_by_time`], which is this feed collected).
 
@@ -11,6 +12,8 @@
 
 use crate::files::FileError;
 use crate::input::Measurement;
+use crate::process::ProcessError;
+use crate::pvt_csv::PvtCsvRows;
 use ascent_io::lines::Utf8Lines;
 use ascent_io::text::TextError;
 use ascent_radar::csv::RadarCsvRows;
@@ -25,6 +28,8 @@ pub enum Source {
     Memory(std::vec::IntoIter<Measurement>),
     /// A radar CSV read as the feed goes.
     RadarCsv(Box<RadarCsvStream>),
+    /// Receiver solutions (CSV) read as the feed goes.
+    PvtCsv(Box<PvtCsvStream>),
 }
 
 impl Source {
@@ -32,6 +37,7 @@ impl Source {
         match self {
             Self::Memory(items) => Ok(items.next()),
             Self::RadarCsv(stream) => stream.pull(),
+            Self::PvtCsv(stream) => stream.pull(),
         }
     }
 }
@@ -141,7 +147,11 @@ impl RadarCsvStream {
         let mut ordered = true;
         let mut first_line = true;
         while let Some(line) = lines.next_line() {
-            let (n, text) = line.map_err(|e| text_error(name, e))?;
+            let (n, text) = match line {
+                // A TDM in XML may be one long line: read whole.
+                Err(TextError::LineTooLong { .. }) if first_line => return Ok(None),
+                other => other.map_err(|e| text_error(name, e))?,
+            };
             if first_line && !text.trim().is_empty() {
                 first_line = false;
                 let t = text.trim();
@@ -196,6 +206,46 @@ impl RadarCsvStream {
     }
 }
 
+/// Receiver solutions (the contract's CSV) read as they are tracked, in
+/// the file's order ([`crate::files::load_pvt`] over the whole text gives
+/// the same fixes).
+#[derive(Debug)]
+pub struct PvtCsvStream {
+    lines: Utf8Lines,
+    rows: PvtCsvRows,
+    name: String,
+}
+
+impl PvtCsvStream {
+    /// The receiver-solution file at `path` (named `name` in errors and
+    /// origins) as a stream. The whole file is read once here: an error in
+    /// it is found before anything is tracked.
+    pub fn open(path: &Path, name: &str, epoch: Option<Epoch>) -> Result<Self, FileError> {
+        let mut lines = open_lines(path, name)?;
+        let mut rows = PvtCsvRows::new(name, epoch);
+        while let Some(line) = lines.next_line() {
+            let (n, text) = line.map_err(|e| text_error(name, e))?;
+            rows.line(n, text)?;
+        }
+        rows.finish()?;
+        Ok(Self {
+            lines: open_lines(path, name)?,
+            rows: PvtCsvRows::new(name, epoch),
+            name: name.to_string(),
+        })
+    }
+
+    fn pull(&mut self) -> Result<Option<Measurement>, FileError> {
+        while let Some(line) = self.lines.next_line() {
+            let (n, text) = line.map_err(|e| text_error(&self.name, e))?;
+            if let Some(m) = self.rows.line(n, text)? {
+                return Ok(Some(m));
+            }
+        }
+        Ok(None)
+    }
+}
+
 fn open_lines(path: &Path, name: &str) -> Result<Utf8Lines, FileError> {
     Utf8Lines::open(path).map_err(|e| text_error(name, e))
 }
@@ -213,32 +263,13 @@ fn text_error(file: &str, source: TextError) -> FileError {
 pub fn radar_sources(
     paths: &[PathBuf],
     epoch: Option<Epoch>,
-    mut load: impl FnMut(&Path) -> Result<crate::files::Loaded, crate::process::ProcessError>,
+    mut load: impl FnMut(&Path) -> Result<crate::files::Loaded, ProcessError>,
     notes: &mut Vec<String>,
-) -> Result<Vec<Source>, crate::process::ProcessError> {
-    use crate::process::ProcessError;
+) -> Result<Vec<Source>, ProcessError> {
     let mut sources = Vec::with_capacity(paths.len());
     for path in paths {
         let name = path.display().to_string();
-        // The typed errors of the whole-file reader for the same bytes.
-        let opened = RadarCsvStream::open(path, &name, epoch).map_err(|e| match e {
-            FileError::Text {
-                source: TextError::NotUtf8 { line, byte },
-                ..
-            } => ProcessError::NotUtf8 {
-                path: path.clone(),
-                line,
-                byte,
-            },
-            FileError::Text {
-                source: source @ TextError::Io(_),
-                ..
-            } => ProcessError::Unreadable {
-                path: path.clone(),
-                source,
-            },
-            other => other.into(),
-        })?;
+        let opened = RadarCsvStream::open(path, &name, epoch).map_err(|e| typed(path, e))?;
         match opened {
             Some(stream) => sources.push(Source::RadarCsv(Box::new(stream))),
             None => {
@@ -249,4 +280,35 @@ pub fn radar_sources(
         }
     }
     Ok(sources)
+}
+
+/// Receiver solutions as a source read as it is tracked.
+pub fn pvt_source(path: &Path, epoch: Option<Epoch>) -> Result<Source, ProcessError> {
+    let stream = PvtCsvStream::open(path, &path.display().to_string(), epoch);
+    Ok(Source::PvtCsv(Box::new(
+        stream.map_err(|e| typed(path, e))?,
+    )))
+}
+
+/// The typed error the whole-file readers give for the same bytes.
+fn typed(path: &Path, e: FileError) -> ProcessError {
+    match e {
+        FileError::Text {
+            source: TextError::NotUtf8 { line, byte },
+            ..
+        } => ProcessError::NotUtf8 {
+            path: path.to_path_buf(),
+            line,
+            byte,
+        },
+        FileError::Text {
+            source: source @ TextError::LineTooLong { .. },
+            file,
+        } => ProcessError::File(FileError::Text { file, source }),
+        FileError::Text { source, .. } => ProcessError::Unreadable {
+            path: path.to_path_buf(),
+            source,
+        },
+        other => other.into(),
+    }
 }

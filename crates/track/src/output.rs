@@ -164,11 +164,8 @@ impl TrackOutput {
                 self.cutoff.t_s
             ));
         }
-        let not_spd = self
-            .measurements
-            .iter()
-            .filter(|m| m.reason.ends_with("_not_spd"))
-            .count();
+        // Counted as they came: the records may have gone to a sink.
+        let not_spd = n.covariance_not_spd;
         if not_spd > 0 {
             out.push(format!(
                 "{not_spd} measurements met a covariance that is not positive definite"

@@ -2,8 +2,8 @@
 
 use crate::bank::{track_bank, BankConfig};
 use crate::config::{Mode, TrackConfig};
-use crate::feed::{radar_sources, Feed};
-use crate::files::{load_obs, load_pvt, load_radar, FileError, Loaded};
+use crate::feed::{pvt_source, radar_sources, Feed};
+use crate::files::{load_obs, load_radar, FileError, Loaded};
 use crate::output::TrackOutput;
 use crate::run::track_modes;
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
@@ -314,7 +314,7 @@ pub fn process_files_to<S: crate::RowSink + Send>(
         take(load_obs(&read_rinex(path)?, &name(path), source)?);
     }
     if let Some(path) = &inputs.pvt {
-        take(load_pvt(&read(path)?, &name(path), inputs.epoch)?);
+        sources.push(pvt_source(path, inputs.epoch)?);
     }
     let feed = Feed::new(sources)?;
     let reference_orbit = match &inputs.reference {

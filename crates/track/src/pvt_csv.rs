@@ -34,39 +34,77 @@ pub const PVT_COVARIANCE: [&str; 12] = [
 /// Reads receiver solutions (see the module); `epoch`, if given, replaces
 /// the file's `# epoch:`.
 pub fn load_pvt(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Loaded, FileError> {
-    let err = |line: usize, what: String| FileError::line(source, line, what);
-    let mut file_epoch = None;
-    let mut columns: Option<Vec<String>> = None;
+    let mut rows = PvtCsvRows::new(source, epoch);
     let mut out = Loaded::default();
     for (i, raw) in text.lines().enumerate() {
-        let (line, t) = (i + 1, raw.trim());
+        out.measurements.extend(rows.line(i + 1, raw)?);
+    }
+    rows.finish()?;
+    Ok(out)
+}
+
+/// The receiver-solution CSV read one line at a time, so that a file of
+/// any length is read in bounded memory ([`load_pvt`] is this over a whole
+/// text).
+#[derive(Debug, Clone)]
+pub struct PvtCsvRows {
+    source: String,
+    epoch: Option<Epoch>,
+    file_epoch: Option<Epoch>,
+    columns: Option<Vec<String>>,
+}
+
+impl PvtCsvRows {
+    /// A reader of the file `source` (named in errors and origins); `epoch`,
+    /// if given, replaces the file's `# epoch:`.
+    pub fn new(source: &str, epoch: Option<Epoch>) -> Self {
+        Self {
+            source: source.to_string(),
+            epoch,
+            file_epoch: None,
+            columns: None,
+        }
+    }
+
+    /// Takes line `line` (1-based) of the file: a data row gives its fix;
+    /// a comment, blank or header line gives none.
+    pub fn line(&mut self, line: usize, raw: &str) -> Result<Option<Measurement>, FileError> {
+        let err = |what: String| FileError::line(&self.source, line, what);
+        let t = raw.trim();
         if t.is_empty() {
-            continue;
+            return Ok(None);
         }
         if let Some(c) = t.strip_prefix('#') {
             if let Some(v) = c.trim().strip_prefix("epoch:") {
-                file_epoch =
-                    Some(ascent_core::time::parse_epoch(v).map_err(|e| err(line, e.to_string()))?);
+                let parsed = ascent_core::time::parse_epoch(v).map_err(|e| err(e.to_string()))?;
+                self.file_epoch = Some(parsed);
             }
-            continue;
+            return Ok(None);
         }
-        let Some(cols) = &columns else {
-            columns = Some(pvt_columns(t).map_err(|w| err(line, w))?);
-            continue;
+        let Some(cols) = &self.columns else {
+            self.columns = Some(pvt_columns(t).map_err(err)?);
+            return Ok(None);
         };
-        let t0 = epoch
-            .or(file_epoch)
-            .ok_or_else(|| err(line, "no `# epoch:` line and no --epoch".into()))?;
-        out.measurements
-            .push(pvt_row(t, cols, t0, source, line).map_err(|w| err(line, w))?);
+        let t0 = self
+            .epoch
+            .or(self.file_epoch)
+            .ok_or_else(|| err("no `# epoch:` line and no --epoch".into()))?;
+        pvt_row(t, cols, t0, &self.source, line)
+            .map(Some)
+            .map_err(err)
     }
-    if columns.is_none() {
-        return Err(err(
-            0,
-            "no column header (time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps)".into(),
-        ));
+
+    /// Ends the file: an error if it had no column header.
+    pub fn finish(&self) -> Result<(), FileError> {
+        match self.columns {
+            Some(_) => Ok(()),
+            None => Err(FileError::line(
+                &self.source,
+                0,
+                "no column header (time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps)",
+            )),
+        }
     }
-    Ok(out)
 }
 
 fn is_optional(name: &str) -> bool {

@@ -261,6 +261,11 @@ pub struct MeasurementCounts {
     pub gross_rejected: usize,
     /// Good measurements rejected.
     pub good_rejected: usize,
+    /// Measurements the filter refused because a covariance was not
+    /// positive definite (a `*_not_spd` reason): the run's result is then
+    /// meaningless ([`crate::TrackOutput::problems`]).
+    #[serde(default)]
+    pub covariance_not_spd: usize,
 }
 
 impl MeasurementCounts {
@@ -276,6 +281,12 @@ impl MeasurementCounts {
     /// Counts one more record.
     pub fn add(&mut self, r: &MeasurementRecord) {
         self.add_kind(r.disposition, r.gross);
+        self.add_reason(&r.reason);
+    }
+
+    /// Counts a rejection's reason code where a count is kept for it.
+    pub fn add_reason(&mut self, reason: &str) {
+        self.covariance_not_spd += reason.ends_with("_not_spd") as usize;
     }
 
     /// Counts one measurement by its disposition and, in simulation,

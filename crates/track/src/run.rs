@@ -85,13 +85,24 @@ pub fn track_modes<'a, E: From<TrackError>>(
         .iter()
         .map(|&mode| Ok(Lane::new(AnyTracker::new(mode, setup)?)))
         .collect::<Result<Vec<_>, TrackError>>()?;
-    for (lane, sink) in lanes.iter_mut().zip(sinks.into_iter().flatten()) {
-        lane.tracker.set_sink(sink);
+    if let Some(sinks) = sinks {
+        if sinks.len() != lanes.len() {
+            let e = format!("{} sinks for {} modes", sinks.len(), lanes.len());
+            return Err(TrackError::Rows(std::io::Error::other(e)).into());
+        }
+        for (lane, sink) in lanes.iter_mut().zip(sinks) {
+            lane.tracker.set_sink(sink);
+        }
     }
     for m in feed {
         let m = Rc::new(m?);
         for lane in &mut lanes {
             lane.push(Rc::clone(&m));
+        }
+        // A sink that failed (a full disk) ends the run now, not after the
+        // rest of the input: `finish` returns its error.
+        if lanes.iter().any(|l| l.tracker.rows_failed()) {
+            break;
         }
     }
     Ok(lanes

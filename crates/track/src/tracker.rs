@@ -178,6 +178,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         };
         self.busy_s += started.elapsed().as_secs_f64();
         self.counts.add_kind(outcome.kind, m.fault);
+        self.counts.add_reason(outcome.reason);
         Some(outcome)
     }
 
@@ -462,10 +463,22 @@ impl<'a, const N: usize> Tracker<'a, N> {
 
     /// Sends this run's rows (measurement records, trajectory) to `sink` as
     /// they are made instead of keeping them in its output, whose
-    /// `measurements` and `trajectory` then stay empty. Rows made before
-    /// this call stay in memory.
+    /// `measurements` and `trajectory` then stay empty. Rows kept before
+    /// this call go to the sink first.
     pub fn set_sink(&mut self, sink: &'a mut (dyn RowSink + Send)) {
-        self.rows = Rows::Sink { sink, error: None };
+        let kept = std::mem::replace(&mut self.rows, Rows::Sink { sink, error: None });
+        if let Rows::Kept(records, trajectory) = kept {
+            records
+                .into_iter()
+                .for_each(|r| self.rows.measurement_owned(r));
+            trajectory.into_iter().for_each(|r| self.rows.trajectory(r));
+        }
+    }
+
+    /// Whether the sink has failed (the run's rows are no longer written;
+    /// [`Self::finish`] returns the error).
+    pub fn rows_failed(&self) -> bool {
+        matches!(self.rows, Rows::Sink { error: Some(_), .. })
     }
 
     /// Health of every channel so far: name and its filter statistics.

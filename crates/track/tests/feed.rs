@@ -65,10 +65,8 @@ fn a_file_out_of_order_a_tdm_or_a_bad_row_does_not_stream() {
     let bad = file("bad.csv", &format!("{HEAD}1,A,1\n2,A,x\n"));
     let err = RadarCsvStream::open(&bad, "bad.csv", None).unwrap_err();
     assert!(err.to_string().starts_with("bad.csv:4"), "{err}");
-    let latin1 = file(
-        "latin1.csv",
-        "# epoch: 2024-03-20T12:00:00 UTC\ntime_s,station\n1,Baik\u{f4}nur\n",
-    );
+    let latin1 =
+        std::env::temp_dir().join(format!("ascent-feed-{}-latin1.csv", std::process::id()));
     std::fs::write(
         &latin1,
         b"# epoch: 2024-03-20T12:00:00 UTC\ntime_s,station\n1,Baik\xf4nur\n",
@@ -79,4 +77,26 @@ fn a_file_out_of_order_a_tdm_or_a_bad_row_does_not_stream() {
     for p in [blocks, tdm, bad, latin1] {
         std::fs::remove_file(p).ok();
     }
+}
+
+#[test]
+fn receiver_solutions_stream_as_they_read_whole() {
+    let text = "# epoch: 2020-06-25T06:00:00 UTC\n\
+                time_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m\n\
+                1,6.5e6,0,0,0,7500,0,3\n\n2,6.5e6,7500,0,0,7500,0,\n0.5,6.5e6,1,0,0,7500,0,3\n";
+    let path = file("pvt.csv", text);
+    let whole = ascent_track::files::load_pvt(text, "p.csv", None)
+        .unwrap()
+        .measurements;
+    let stream = ascent_track::feed::PvtCsvStream::open(&path, "p.csv", None).unwrap();
+    let feed = Feed::new(vec![Source::PvtCsv(Box::new(stream))]).unwrap();
+    let streamed: Vec<Measurement> = feed.collect::<Result<_, _>>().unwrap();
+    assert_eq!(streamed.len(), 3);
+    assert_eq!(keys(&streamed), keys(&merge_by_time(vec![whole])));
+    // A bad row is found when the file is opened, at its line.
+    let bad = file("pvt_bad.csv", &text.replace("2,6.5e6,7500", "2,x,7500"));
+    let err = ascent_track::feed::PvtCsvStream::open(&bad, "b.csv", None).unwrap_err();
+    assert!(err.to_string().starts_with("b.csv:5"), "{err}");
+    std::fs::remove_file(path).ok();
+    std::fs::remove_file(bad).ok();
 }
