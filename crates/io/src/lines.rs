@@ -65,7 +65,8 @@ impl Utf8Lines {
 
     /// The lines of any byte source of `size_bytes` (the compressed size,
     /// which the gzip ratio is judged against); gzip and `.Z` are
-    /// recognised by their magic bytes.
+    /// recognised by their magic bytes in the first read (a source that
+    /// gives fewer than two bytes to its first read is taken as plain).
     pub fn from_reader(
         source: impl Read + Send + 'static,
         size_bytes: u64,

@@ -79,6 +79,20 @@ fn epoch_override_and_errors() {
     let e = read_radar_csv(&no_epoch, "r.csv", None).unwrap_err();
     assert_eq!(e.kind, ReadErrorKind::MissingEpoch);
     assert!(read_radar_csv(&no_epoch, "r.csv", Some(other)).is_ok());
+    // Read a line at a time, the first error in the file is the one given:
+    // a header with no epoch before it is refused at the header, whatever
+    // comes after (an `# epoch:` after the header included).
+    let late_epoch = format!("{no_epoch}# epoch: 1998-01-29T16:33:42 UTC\n");
+    let e = read_radar_csv(&late_epoch, "r.csv", None).unwrap_err();
+    assert_eq!(e.kind, ReadErrorKind::MissingEpoch);
+    assert_eq!(
+        e.line,
+        no_epoch
+            .lines()
+            .position(|l| l.starts_with("time_s"))
+            .unwrap()
+            + 1
+    );
     let bad = text.replace("12500.5", "12500.5.5");
     let e = read_radar_csv(&bad, "r.csv", None).unwrap_err();
     assert_eq!(e.line, 4);
