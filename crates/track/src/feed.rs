@@ -118,6 +118,10 @@ impl Iterator for Feed {
     }
 }
 
+/// Most rows of one tag held to be put in station order: the reordering
+/// window's own bound ([`crate::stage1::MAX_REORDER_ITEMS`]).
+const MAX_TAG_GROUP: usize = crate::stage1::MAX_REORDER_ITEMS;
+
 /// A radar CSV read as it is tracked, in the order
 /// [`crate::files::load_radar`] gives: by time, and at one tag by station
 /// in the order the stations first appear. Only a file in time order
@@ -188,7 +192,11 @@ impl RadarCsvStream {
             let Some(m) = self.rows.line(n, text)? else {
                 continue;
             };
-            if self.group.first().is_some_and(|(_, g)| g.epoch != m.epoch) {
+            // A new tag releases the last; so does a group at its bound (a
+            // hostile file of rows at one tag), where the reordering window
+            // would release them anyway.
+            let full = self.group.len() >= MAX_TAG_GROUP;
+            if full || self.group.first().is_some_and(|(_, g)| g.epoch != m.epoch) {
                 self.release();
             }
             let count = self.stations.len();
