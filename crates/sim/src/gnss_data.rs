@@ -53,12 +53,21 @@ fn text_of(
 impl GnssTruth {
     /// Loads the scenario's files, or the built-in pair.
     pub fn load(data: &GnssData) -> Result<Self, GnssTruthError> {
-        let (nav_name, nav_text) =
-            text_of(data.nav_file.as_deref(), BUILTIN_NAV, BUILTIN_NAV_NAME)?;
-        let (sp3_name, sp3_text) =
-            text_of(data.sp3_file.as_deref(), BUILTIN_SP3, BUILTIN_SP3_NAME)?;
-        let nav = ascent_gnss::nav::parse_nav(&nav_name, &nav_text)?;
-        let sp3 = ascent_gnss::sp3::parse_sp3(&sp3_name, &sp3_text)?;
+        // The two files are independent: read side by side (the navigation
+        // file's error first when both fail, as when read one after the other).
+        let (nav, sp3) = rayon::join(
+            || {
+                let (name, text) =
+                    text_of(data.nav_file.as_deref(), BUILTIN_NAV, BUILTIN_NAV_NAME)?;
+                ascent_gnss::nav::parse_nav(&name, &text)
+            },
+            || {
+                let (name, text) =
+                    text_of(data.sp3_file.as_deref(), BUILTIN_SP3, BUILTIN_SP3_NAME)?;
+                ascent_gnss::sp3::parse_sp3(&name, &text)
+            },
+        );
+        let (nav, sp3) = (nav?, sp3?);
         let broadcast = Broadcast::new(&nav);
         // The truth carries the broadcast's GPS TGD and GLONASS channels, so
         // the filter's TGD correction cancels a real group delay.

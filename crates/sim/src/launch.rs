@@ -124,23 +124,34 @@ pub fn targeted_ascent(scenario: &Scenario) -> Result<Ascent, LaunchError> {
     Ok(target(&base, &scenario.target)?)
 }
 
+/// The targeted ascent, its flight and nominal table, and the table of its
+/// contingency if the scenario has one.
+fn plan(scenario: &Scenario) -> Result<(Ascent, Flight, Nominal, Option<Nominal>), LaunchError> {
+    let ascent = targeted_ascent(scenario)?;
+    let flight = ascent.fly()?;
+    let nominal = flight.to_nominal(ascent.launch_site())?;
+    let contingency_nominal = match scenario.contingency {
+        Some(c) => {
+            let struck = Ascent {
+                contingency: Some(c),
+                ..ascent
+            };
+            Some(struck.fly()?.to_nominal(struck.launch_site())?)
+        }
+        None => None,
+    };
+    Ok((ascent, flight, nominal, contingency_nominal))
+}
+
 impl Prepared {
     /// Targets the nominal and loads the GNSS data of a scenario.
     pub fn new(scenario: &Scenario) -> Result<Self, LaunchError> {
-        let ascent = targeted_ascent(scenario)?;
-        let flight = ascent.fly()?;
-        let nominal = flight.to_nominal(ascent.launch_site())?;
-        let contingency_nominal = match scenario.contingency {
-            Some(c) => {
-                let struck = Ascent {
-                    contingency: Some(c),
-                    ..ascent
-                };
-                Some(struck.fly()?.to_nominal(struck.launch_site())?)
-            }
-            None => None,
-        };
-        let gnss = GnssTruth::load(&scenario.gnss_data)?;
+        // The nominal and the GNSS data do not depend on each other: prepared
+        // side by side (the nominal's error first when both fail).
+        let (planned, gnss) =
+            rayon::join(|| plan(scenario), || GnssTruth::load(&scenario.gnss_data));
+        let (ascent, flight, nominal, contingency_nominal) = planned?;
+        let gnss = gnss?;
         let (first_s, mut last_s) = nominal.span_s();
         if let Some(table) = &contingency_nominal {
             last_s = last_s.max(table.span_s().1);
@@ -155,20 +166,28 @@ impl Prepared {
         let sats: Vec<_> = (gnss.broadcast.sats())
             .filter(|s| systems.contains(&s.system))
             .collect();
-        let truth_sats = Arc::new(SatelliteTable::new(
-            gnss.precise.clone(),
-            sats.iter().copied(),
-            start,
-            end,
-            step_s,
-        ));
-        let broadcast_sats = Arc::new(SatelliteTable::new(
-            gnss.broadcast.clone(),
-            sats,
-            start,
-            end,
-            step_s,
-        ));
+        let (truth_sats, broadcast_sats) = rayon::join(
+            || {
+                let source = gnss.precise.clone();
+                Arc::new(SatelliteTable::new(
+                    source,
+                    sats.iter().copied(),
+                    start,
+                    end,
+                    step_s,
+                ))
+            },
+            || {
+                let source = gnss.broadcast.clone();
+                Arc::new(SatelliteTable::new(
+                    source,
+                    sats.iter().copied(),
+                    start,
+                    end,
+                    step_s,
+                ))
+            },
+        );
         let receiver = GnssSetup {
             systems,
             ..(scenario.receiver_model).setup(broadcast_sats.clone(), gnss.broadcast.klobuchar())

@@ -2,7 +2,7 @@
 //! measurements, in the very order, of the file read whole.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use ascent_track::feed::{Feed, RadarCsvStream, Source};
+use ascent_track::feed::{Feed, RadarCsvStream, Source, MAX_STATION_READERS};
 use ascent_track::files::load_radar;
 use ascent_track::{merge_by_time, Measurement};
 use std::path::{Path, PathBuf};
@@ -53,12 +53,31 @@ fn a_file_in_time_order_streams_as_it_reads_whole() {
 }
 
 #[test]
-fn a_file_out_of_order_a_tdm_or_a_bad_row_does_not_stream() {
-    // One station after another: read whole (its stations merged by time).
-    let blocks = file("blocks.csv", &format!("{HEAD}1,A,1\n2,A,2\n1,B,1\n2,B,2\n"));
-    assert!(RadarCsvStream::open(&blocks, "b.csv", None)
+fn a_file_of_one_station_after_another_streams_as_it_reads_whole() {
+    // Blocks per station; B's own tags go back once (3 then 2.5: the
+    // tracker refuses it as time-reversed, so its place in the order
+    // matters); C's rows sit between B's.
+    let text =
+        format!("{HEAD}1,A,1\n2,A,2\n4,A,4\n\n# B\n1,B,1\n3,B,3\n2,C,9\n2.5,B,2\n3,B,4\n0.5,C,8\n");
+    let path = file("blocks.csv", &text);
+    let whole = load_radar(&text, "b.csv", None).unwrap().measurements;
+    let stream = streamed(&path, "b.csv").expect("three stations stream");
+    assert_eq!(keys(&stream), keys(&whole));
+    assert_eq!(stream.len(), 9);
+    // More stations than readers: read whole.
+    let many: String = (0..=MAX_STATION_READERS)
+        .map(|i| format!("2,S{i},1\n1,S{i},1\n"))
+        .collect();
+    let many = file("many.csv", &format!("{HEAD}{many}"));
+    assert!(RadarCsvStream::open(&many, "m.csv", None)
         .unwrap()
         .is_none());
+    std::fs::remove_file(path).ok();
+    std::fs::remove_file(many).ok();
+}
+
+#[test]
+fn a_tdm_or_a_bad_row_does_not_stream() {
     let tdm = file("tdm.txt", "CCSDS_TDM_VERS = 2.0\n");
     assert!(RadarCsvStream::open(&tdm, "t.tdm", None).unwrap().is_none());
     // A bad row is found before anything is tracked, at its line.
@@ -74,7 +93,7 @@ fn a_file_out_of_order_a_tdm_or_a_bad_row_does_not_stream() {
     .unwrap();
     let err = RadarCsvStream::open(&latin1, "l.csv", None).unwrap_err();
     assert_eq!(err.to_string(), "l.csv:3: not UTF-8 text (byte 0xf4)");
-    for p in [blocks, tdm, bad, latin1] {
+    for p in [tdm, bad, latin1] {
         std::fs::remove_file(p).ok();
     }
 }

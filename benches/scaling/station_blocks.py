@@ -1,0 +1,83 @@
+#!/usr/bin/env python3
+"""Batch memory on a radar CSV of one station after another (issue 18/21):
+`ascent process` in radar mode on the default flight's radar rows written
+as station blocks, and on the same blocks with each row interpolated 400x
+in time (about 0.5 M rows); wall time and peak RSS (GNU time).
+
+    python3 benches/scaling/station_blocks.py [--ascent target/release/ascent] [--compare OLD_BINARY]
+
+With --compare, the same runs with another binary, and its measurement,
+deviation and trajectory tables compared byte for byte.
+"""
+import argparse
+import collections
+import filecmp
+import os
+import subprocess
+import tempfile
+
+p = argparse.ArgumentParser()
+p.add_argument("--ascent", default="target/release/ascent")
+p.add_argument("--compare", default=None)
+p.add_argument("--interpolate", type=int, default=400)
+args = p.parse_args()
+
+
+def blocks(src, dst, k):
+    """The rows of `src` grouped by station (first appearance), each pair
+    of a station's consecutive rows interpolated k times (k = 1: as is)."""
+    head, rows = [], collections.OrderedDict()
+    for line in open(src):
+        if not line[:1].isdigit():
+            head.append(line)
+            continue
+        cells = line.rstrip("\n").split(",")
+        rows.setdefault(cells[1], []).append(cells)
+    out = []
+    for station, cells in rows.items():
+        if k == 1:
+            out += [",".join(c) + "\n" for c in cells]
+            continue
+        for a, b in zip(cells, cells[1:]):
+            ta, tb = float(a[0]), float(b[0])
+            for i in range(k):
+                f = i / k
+                vals = ["" if x == "" or y == "" else repr(float(x) + (float(y) - float(x)) * f)
+                        for x, y in zip(a[2:], b[2:])]
+                out.append("%.4f,%s,%s\n" % (ta + (tb - ta) * f, station, ",".join(vals)))
+    with open(dst, "w") as f:
+        f.write("".join(head) + "".join(out))
+    return len(out)
+
+
+def run(binary, sim, radar, out):
+    cmd = ["/usr/bin/time", "-f", "%e %M", binary, "process", "--nominal",
+           os.path.join(sim, "nominal.csv"), "--stations", os.path.join(sim, "stations.csv"),
+           "--radar", radar, "--mode", "radar", "--out", out]
+    r = subprocess.run(cmd, capture_output=True, text=True, check=True)
+    wall, kb = r.stderr.strip().splitlines()[-1].split()
+    return float(wall), int(kb) / 1000.0
+
+
+with tempfile.TemporaryDirectory() as tmp:
+    scenario = os.path.join(tmp, "s.toml")
+    with open(scenario, "w") as f:
+        subprocess.run([args.ascent, "scenario", "default"], stdout=f, check=True)
+    sim = os.path.join(tmp, "sim")
+    subprocess.run([args.ascent, "simulate", "--scenario", scenario, "--out", sim],
+                   capture_output=True, check=True)
+    for name, k in (("blocks", 1), ("long_blocks", args.interpolate)):
+        radar = os.path.join(tmp, name + ".csv")
+        n = blocks(os.path.join(sim, "radar.csv"), radar, k)
+        for label, binary in (("this", args.ascent), ("compare", args.compare)):
+            if binary is None:
+                continue
+            out = os.path.join(tmp, f"{label}_{name}")
+            wall, mb = run(binary, sim, radar, out)
+            print(f"{name}: {n} rows, {label}: {wall:.2f} s, peak RSS {mb:.1f} MB")
+        if args.compare:
+            tables = ["measurements_radar.csv", "deviations_radar.csv", "trajectory_radar.csv"]
+            same = all(filecmp.cmp(os.path.join(tmp, f"this_{name}", t),
+                                   os.path.join(tmp, f"compare_{name}", t), shallow=False)
+                       for t in tables)
+            print(f"{name}: tables byte for byte the same: {same}")
