@@ -4,6 +4,7 @@
 use ascent_fusion::channel::{Observation, MAX_OBS_DIM};
 use hifitime::Epoch;
 use nalgebra::SVector;
+use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 use thiserror::Error;
 
@@ -15,16 +16,19 @@ pub const AZIMUTH: usize = 1;
 pub const ELEVATION: usize = 2;
 
 /// Where a measurement came from, for dispositions and messages.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
 pub struct Origin {
     /// File (or stream) name.
+    #[serde(with = "arc_str")]
     pub source_name: Arc<str>,
     /// 1-based line of the measurement (its first line in a TDM).
     pub line: usize,
 }
 
-/// One radar measurement vector: any of range, azimuth, elevation.
-#[derive(Debug, Clone, PartialEq)]
+/// One radar measurement vector: any of range, azimuth, elevation
+/// (serde: the epoch as hifitime writes it, `"2020-06-25T06:00:18 GPST"`;
+/// an absent component is `null`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct RadarMeasurement {
     /// Time tag (reception), GPST.
     pub epoch: Epoch,
@@ -169,4 +173,18 @@ pub fn as_text<'a>(bytes: &'a [u8], source_name: &str) -> Result<&'a str, ReadEr
             .count();
         ReadError::new(source_name, line, ReadErrorKind::NotText)
     })
+}
+
+/// A shared file name as a plain string.
+mod arc_str {
+    use serde::{Deserialize, Deserializer, Serializer};
+    use std::sync::Arc;
+
+    pub fn serialize<S: Serializer>(name: &Arc<str>, serializer: S) -> Result<S::Ok, S::Error> {
+        serializer.serialize_str(name)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(deserializer: D) -> Result<Arc<str>, D::Error> {
+        String::deserialize(deserializer).map(Arc::from)
+    }
 }

@@ -8,9 +8,12 @@ use ascent_gnss::SatId;
 use ascent_radar::measurement::RadarMeasurement;
 use hifitime::Epoch;
 use nalgebra::{Matrix3, Matrix6, Vector3};
+use serde::{Deserialize, Serialize};
 
-/// What was measured.
-#[derive(Debug, Clone, PartialEq)]
+/// What was measured (serde: tagged by the contract's `kind`; vectors as
+/// `[x, y, z]`, matrices as rows).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(tag = "kind", rename_all = "snake_case")]
 pub enum Payload {
     /// A radar station's range / azimuth / elevation (any subset).
     Radar(RadarMeasurement),
@@ -31,8 +34,10 @@ pub enum Payload {
     /// The receiver's own position-velocity solution, ECEF.
     Pvt {
         /// Position, m.
+        #[serde(with = "vector3")]
         r_ecef_m: Vector3<f64>,
         /// Velocity, m/s.
+        #[serde(with = "vector3")]
         v_ecef_mps: Vector3<f64>,
         /// 1σ per position axis, m, if the receiver gives it.
         sigma_pos_m: Option<f64>,
@@ -48,11 +53,13 @@ pub enum Payload {
 /// A receiver fix's covariance, ECEF, as receivers report it (e.g. u-blox
 /// UBX-NAV-COV, there in NED): position and velocity blocks, their cross
 /// terms taken as zero.
-#[derive(Debug, Clone, Copy, PartialEq)]
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct FixCovariance {
     /// Position covariance, m².
+    #[serde(with = "matrix3")]
     pub pos_m2: Matrix3<f64>,
     /// Velocity covariance, m²/s².
+    #[serde(with = "matrix3")]
     pub vel_m2ps2: Matrix3<f64>,
 }
 
@@ -88,8 +95,10 @@ impl Payload {
     }
 }
 
-/// One measurement with its time tag and where it came from.
-#[derive(Debug, Clone, PartialEq)]
+/// One measurement with its time tag and where it came from (serde: the
+/// epoch as hifitime writes it, `"2020-06-25T06:00:18 GPST"`; the payload
+/// as an object with its `kind`).
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Measurement {
     /// Time tag (GPST).
     pub epoch: Epoch,
@@ -155,5 +164,41 @@ impl Measurement {
             origin: origin.into(),
             fault: None,
         }
+    }
+}
+
+/// A 3-vector as `[x, y, z]` (nalgebra's own serde is a feature Ascent
+/// does not turn on).
+mod vector3 {
+    use nalgebra::Vector3;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(v: &Vector3<f64>, serializer: S) -> Result<S::Ok, S::Error> {
+        serde::Serialize::serialize(&[v.x, v.y, v.z], serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Vector3<f64>, D::Error> {
+        <[f64; 3]>::deserialize(deserializer).map(Vector3::from)
+    }
+}
+
+/// A 3 × 3 matrix as its rows.
+mod matrix3 {
+    use nalgebra::Matrix3;
+    use serde::{Deserialize, Deserializer, Serializer};
+
+    pub fn serialize<S: Serializer>(m: &Matrix3<f64>, serializer: S) -> Result<S::Ok, S::Error> {
+        // nalgebra's arrays are columns: the transpose's are the rows.
+        let rows: [[f64; 3]; 3] = m.transpose().into();
+        serde::Serialize::serialize(&rows, serializer)
+    }
+
+    pub fn deserialize<'de, D: Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Matrix3<f64>, D::Error> {
+        let rows = <[[f64; 3]; 3]>::deserialize(deserializer)?;
+        Ok(Matrix3::from(rows).transpose())
     }
 }

@@ -4,3 +4,4 @@
 mod ballistic_arc;
 mod feed;
 mod files;
+mod serde_form;
