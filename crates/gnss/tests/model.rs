@@ -7,7 +7,7 @@
 use crate::common;
 use ascent_core::earth::{SPEED_OF_LIGHT_MPS as C, WGS84};
 use ascent_core::geodetic::Geodetic;
-use ascent_gnss::model::{predict, Corrections, Prediction, Receiver};
+use ascent_gnss::model::{predict, predict_observables, Corrections, Prediction, Receiver};
 use ascent_gnss::nav::read_nav;
 use ascent_gnss::{Broadcast, SatId};
 use common::*;
@@ -138,6 +138,51 @@ fn partials_with_atmosphere_match_finite_differences() {
     check_partials(100.0, corr, 2e-6);
     check_partials(5_000.0, corr, 2e-6);
     check_partials(250e3, corr, 2e-7);
+}
+
+/// The simulator's values without partials are predict's, to the bit.
+#[test]
+fn observables_are_the_predicted_values_to_the_bit() {
+    let (b, t) = setup();
+    let corr = Corrections {
+        klobuchar: b.klobuchar(),
+        troposphere: true,
+    };
+    let rx = vehicle(1_000.0);
+    let sats = visible(&b, t, &rx);
+    assert!(sats.len() >= 8, "{} satellites", sats.len());
+    for sat in sats {
+        let p = predict(&b, sat, t, &rx, &corr).unwrap();
+        let o = predict_observables(&b, sat, t, &rx, &corr).unwrap();
+        let bits = |v: [f64; 6]| v.map(f64::to_bits);
+        assert_eq!(
+            bits([
+                o.pr_m,
+                o.prr_mps,
+                o.elevation_rad,
+                o.azimuth_rad,
+                o.iono_m,
+                o.tropo_m
+            ]),
+            bits([
+                p.pr_m,
+                p.prr_mps,
+                p.elevation_rad,
+                p.azimuth_rad,
+                p.iono_m,
+                p.tropo_m
+            ]),
+            "{sat}"
+        );
+        assert!(
+            o.iono_m > 0.0 && o.tropo_m > 0.0,
+            "{sat}: the atmosphere applied"
+        );
+        assert_eq!(
+            (o.transmit, o.light_time_s, o.sat),
+            (p.transmit, p.light_time_s, p.sat)
+        );
+    }
 }
 
 /// prr is the time derivative of pr along the receiver's motion.

@@ -8,4 +8,6 @@ pub mod iono;
 mod range;
 pub mod tropo;
 
-pub use range::{predict, wavelength_m, Corrections, Prediction, Receiver};
+pub use range::{
+    predict, predict_observables, wavelength_m, Corrections, Observables, Prediction, Receiver,
+};

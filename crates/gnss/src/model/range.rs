@@ -173,6 +173,30 @@ fn north_up_east(g: &Geodetic) -> [Vector3<f64>; 3] {
     ]
 }
 
+/// What a simulated receiver measures of one satellite: [`predict`]'s
+/// values without its partials.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Observables {
+    /// Predicted pseudorange, m.
+    pub pr_m: f64,
+    /// Predicted pseudorange rate, m/s.
+    pub prr_mps: f64,
+    /// Elevation of the satellite above the receiver's horizon, rad.
+    pub elevation_rad: f64,
+    /// Azimuth from north towards east, rad.
+    pub azimuth_rad: f64,
+    /// Ionospheric delay applied, m.
+    pub iono_m: f64,
+    /// Tropospheric delay applied, m.
+    pub tropo_m: f64,
+    /// Transmission instant (GPST, to the nanosecond).
+    pub transmit: Epoch,
+    /// Signal flight time t_r − t_s, s (unrounded).
+    pub light_time_s: f64,
+    /// Satellite state at transmission (transmit-time ECEF).
+    pub sat: SatState,
+}
+
 /// Predicts pseudorange and pseudorange-rate of `sat` for a receiver time
 /// tag `t` (GPST) and receiver state `rx`, with partials.
 pub fn predict(
@@ -181,6 +205,43 @@ pub fn predict(
     t: Epoch,
     rx: &Receiver,
     corr: &Corrections,
+) -> Result<Prediction, EphemerisError> {
+    predict_with(src, sat, t, rx, corr, true)
+}
+
+/// As [`predict`], the values only, to the bit the same: for a simulator,
+/// which needs no partials (they are most of the cost: two more Klobuchar
+/// evaluations, the light-time factor's derivatives).
+pub fn predict_observables(
+    src: &dyn SatelliteSource,
+    sat: SatId,
+    t: Epoch,
+    rx: &Receiver,
+    corr: &Corrections,
+) -> Result<Observables, EphemerisError> {
+    let p = predict_with(src, sat, t, rx, corr, false)?;
+    Ok(Observables {
+        pr_m: p.pr_m,
+        prr_mps: p.prr_mps,
+        elevation_rad: p.elevation_rad,
+        azimuth_rad: p.azimuth_rad,
+        iono_m: p.iono_m,
+        tropo_m: p.tropo_m,
+        transmit: p.transmit,
+        light_time_s: p.light_time_s,
+        sat: p.sat,
+    })
+}
+
+/// [`predict`]; without `partials` every partial is NaN (never handed out:
+/// [`predict_observables`] drops them).
+fn predict_with(
+    src: &dyn SatelliteSource,
+    sat: SatId,
+    t: Epoch,
+    rx: &Receiver,
+    corr: &Corrections,
+    partials: bool,
 ) -> Result<Prediction, EphemerisError> {
     let finite = rx
         .pos_m
@@ -221,23 +282,53 @@ pub fn predict(
         .dot(&east)
         .atan2(u.dot(&north))
         .rem_euclid(std::f64::consts::TAU);
-    let (iono_m, diono) = iono_delay(corr, sat, src, &geo, elevation_rad, azimuth_rad, t);
+    let (iono_m, diono) = iono_delay(
+        corr,
+        sat,
+        src,
+        &geo,
+        (elevation_rad, azimuth_rad),
+        t,
+        partials,
+    );
     let (tropo_m, dtropo) = if corr.troposphere {
         tropo::slant_delay_m(geo.alt_m, elevation_rad)
     } else {
         (0.0, [0.0; 2])
     };
+    let offset = rx.offset_m(sat.system);
+    let pr_m = g + b - C * (s.clock_s - s.group_delay_s) + iono_m + tropo_m + offset.unwrap_or(0.0);
+    let prr_mps = k * u.dot(&(v_s - rx.vel_mps)) + rx.clock_drift_mps - C * s.clock_rate;
+    let transmit = t_r - Duration::from_seconds(tau);
+    if !partials {
+        let nan = Vector3::repeat(f64::NAN);
+        return Ok(Prediction {
+            pr_m,
+            prr_mps,
+            dpr_dpos: nan,
+            dpr_dvel: nan,
+            dpr_dbias: f64::NAN,
+            dpr_doffset: f64::NAN,
+            dprr_dpos: nan,
+            dprr_dvel: nan,
+            dprr_ddrift: f64::NAN,
+            dprr_dbias: f64::NAN,
+            elevation_rad,
+            azimuth_rad,
+            iono_m,
+            tropo_m,
+            transmit,
+            light_time_s: tau,
+            sat: s,
+        });
+    }
     let datmo_dr = if corr.klobuchar.is_some() || corr.troposphere {
         up * (diono[0] + dtropo[0]) + d_elevation_d_r(&u, &up, g, &geo) * (diono[1] + dtropo[1])
     } else {
         Vector3::zeros()
     };
-    let offset = rx.offset_m(sat.system);
-
     let cr = 1.0 + s.clock_rate;
     let dpr_dpos = dg_dr * cr + datmo_dr;
-    let pr_m = g + b - C * (s.clock_s - s.group_delay_s) + iono_m + tropo_m + offset.unwrap_or(0.0);
-    let prr_mps = k * u.dot(&(v_s - rx.vel_mps)) + rx.clock_drift_mps - C * s.clock_rate;
     let proj = Matrix3::identity() - u * u.transpose();
     let a_s = sat_accel(&f, &v_s);
     // R₃ v_s changes with τ, and τ with the antenna: dτ/dr = −k û / c.
@@ -266,7 +357,7 @@ pub fn predict(
         azimuth_rad,
         iono_m,
         tropo_m,
-        transmit: t_r - Duration::from_seconds(tau),
+        transmit,
         light_time_s: tau,
         sat: s,
     })
@@ -315,9 +406,9 @@ fn iono_delay(
     sat: SatId,
     src: &dyn SatelliteSource,
     geo: &Geodetic,
-    el: f64,
-    az: f64,
+    (el, az): (f64, f64),
     t: Epoch,
+    derivatives: bool,
 ) -> (f64, [f64; 2]) {
     let Some(k) = corr.klobuchar else {
         return (0.0, [0.0; 2]);
@@ -326,7 +417,11 @@ fn iono_delay(
     let delay = |e: f64| iono::klobuchar_delay_s(&k, geo.lat_rad, geo.lon_rad, e, az, sow) * C;
     let l1 = delay(el);
     let h = 1e-6;
-    let dl1_de = (delay(el + h) - delay(el - h)) / (2.0 * h);
+    let dl1_de = if derivatives {
+        (delay(el + h) - delay(el - h)) / (2.0 * h)
+    } else {
+        f64::NAN
+    };
     let scale = match sat.system {
         System::Glonass => {
             let f = src.glonass_channel(sat).map_or(1602.0e6, glonass_l1_hz);

@@ -29,7 +29,7 @@ use super::radar::{DEFAULT_GROSS_MAX_SIGMA, DEFAULT_GROSS_MIN_SIGMA};
 use super::visibility::{satellite_visible, DEFAULT_BLOCKAGE_HEIGHT_M};
 use super::{check_positive, gaussian, sort_by_epoch, GrossErrors, SensorConfigError, SIM_ORIGIN};
 use ascent_core::nominal::Nominal;
-use ascent_gnss::model::{predict, wavelength_m, Corrections, Receiver};
+use ascent_gnss::model::{predict_observables, wavelength_m, Corrections, Receiver};
 use ascent_gnss::obs::{ObsEpoch, SatObs};
 use ascent_gnss::spp::SppConfig;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, System};
@@ -377,7 +377,7 @@ impl Sky<'_> {
             if self.sky.receiver.sat_state(sat, epoch).is_err() {
                 continue;
             }
-            let Ok(p) = predict(self.sky.truth, sat, epoch, rx, &corr) else {
+            let Ok(p) = predict_observables(self.sky.truth, sat, epoch, rx, &corr) else {
                 continue;
             };
             if !satellite_visible(
