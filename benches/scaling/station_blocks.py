@@ -1,8 +1,10 @@
 #!/usr/bin/env python3
-"""Batch memory on a radar CSV of one station after another (issue 18/21):
+"""Batch memory on radar files of one station after another (issue 18/21):
 `ascent process` in radar mode on the default flight's radar rows written
-as station blocks, and on the same blocks with each row interpolated 400x
-in time (about 0.5 M rows); wall time and peak RSS (GNU time).
+as station blocks, on the same blocks with each row interpolated 400x in
+time (about 0.5 M rows), and on the simulator's KVN TDM (a segment per
+station) with each epoch interpolated 100x (about 0.3 M lines); wall time
+and peak RSS (GNU time).
 
     python3 benches/scaling/station_blocks.py [--ascent target/release/ascent] [--compare OLD_BINARY]
 
@@ -11,6 +13,8 @@ deviation and trajectory tables compared byte for byte.
 """
 import argparse
 import collections
+import datetime
+import re
 import filecmp
 import os
 import subprocess
@@ -50,6 +54,37 @@ def blocks(src, dst, k):
     return len(out)
 
 
+def dense_tdm(src, dst, k):
+    """The TDM `src` with each pair of consecutive epochs of a segment
+    interpolated k times (RANGE, ANGLE_1, ANGLE_2)."""
+    out, rows, in_data = [], [], False
+    for line in open(src).read().split("\n"):
+        t = line.strip()
+        if t == "DATA_START":
+            in_data, rows = True, []
+        elif t == "DATA_STOP":
+            in_data = False
+            for (ta, a), (tb, b) in zip(rows, rows[1:]):
+                for i in range(k):
+                    f = i / k
+                    stamp = (ta + (tb - ta) * f).strftime("%Y-%m-%dT%H:%M:%S.%f")
+                    out += [f"{kw} = {stamp} {a[kw] + (b[kw] - a[kw]) * f!r}"
+                            for kw in ("RANGE", "ANGLE_1", "ANGLE_2") if kw in a and kw in b]
+        elif in_data:
+            m = re.match(r"(\w+) = (\S+) (\S+)", t)
+            if m:
+                kw, stamp, value = m.groups()
+                epoch = datetime.datetime.fromisoformat(stamp[:26])
+                if not rows or rows[-1][0] != epoch:
+                    rows.append((epoch, {}))
+                rows[-1][1][kw] = float(value)
+            continue
+        out.append(line)
+    with open(dst, "w") as f:
+        f.write("\n".join(out))
+    return len(out)
+
+
 def run(binary, sim, radar, out):
     cmd = ["/usr/bin/time", "-f", "%e %M", binary, "process", "--nominal",
            os.path.join(sim, "nominal.csv"), "--stations", os.path.join(sim, "stations.csv"),
@@ -66,15 +101,23 @@ with tempfile.TemporaryDirectory() as tmp:
     sim = os.path.join(tmp, "sim")
     subprocess.run([args.ascent, "simulate", "--scenario", scenario, "--out", sim],
                    capture_output=True, check=True)
-    for name, k in (("blocks", 1), ("long_blocks", args.interpolate)):
-        radar = os.path.join(tmp, name + ".csv")
-        n = blocks(os.path.join(sim, "radar.csv"), radar, k)
+    cases = (("blocks", 1), ("long_blocks", args.interpolate), ("tdm", 1), ("long_tdm", 100))
+    for name, k in cases:
+        if name.endswith("tdm"):
+            radar = os.path.join(tmp, name + ".tdm")
+            n = dense_tdm(os.path.join(sim, "radar.tdm"), radar, k) if k > 1 else None
+            if n is None:
+                radar = os.path.join(sim, "radar.tdm")
+                n = sum(1 for _ in open(radar))
+        else:
+            radar = os.path.join(tmp, name + ".csv")
+            n = blocks(os.path.join(sim, "radar.csv"), radar, k)
         for label, binary in (("this", args.ascent), ("compare", args.compare)):
             if binary is None:
                 continue
             out = os.path.join(tmp, f"{label}_{name}")
             wall, mb = run(binary, sim, radar, out)
-            print(f"{name}: {n} rows, {label}: {wall:.2f} s, peak RSS {mb:.1f} MB")
+            print(f"{name}: {n} lines, {label}: {wall:.2f} s, peak RSS {mb:.1f} MB")
         if args.compare:
             tables = ["measurements_radar.csv", "deviations_radar.csv", "trajectory_radar.csv"]
             same = all(filecmp.cmp(os.path.join(tmp, f"this_{name}", t),

@@ -107,18 +107,7 @@ pub fn load_radar(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Load
     if is_tdm {
         let tdm = ascent_radar::tdm::read_tdm(text, source)?;
         let data = tdm.radar_measurements(source);
-        let notes = data
-            .skipped
-            .iter()
-            .map(|s| {
-                format!(
-                    "{source}:{}: {} skipped: {}",
-                    s.line,
-                    s.keyword,
-                    s.reason.code()
-                )
-            })
-            .collect();
+        let notes = data.skipped.iter().map(|s| skip_note(source, s)).collect();
         return Ok(Loaded {
             measurements: by_station_in_time(data.measurements),
             notes,
@@ -129,6 +118,16 @@ pub fn load_radar(text: &str, source: &str, epoch: Option<Epoch>) -> Result<Load
         measurements: by_station_in_time(csv.measurements),
         notes: Vec::new(),
     })
+}
+
+/// The note a TDM data line not used gives.
+pub(crate) fn skip_note(source: &str, s: &ascent_radar::tdm::Skipped) -> String {
+    format!(
+        "{source}:{}: {} skipped: {}",
+        s.line,
+        s.keyword,
+        s.reason.code()
+    )
 }
 
 /// One file may hold several stations one after another (a TDM writes a

@@ -2,7 +2,7 @@
 //! measurements, in the very order, of the file read whole.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use ascent_track::feed::{Feed, RadarCsvStream, Source, MAX_STATION_READERS};
+use ascent_track::feed::{Feed, RadarCsvStream, Source, TdmKvnStream, MAX_STATION_READERS};
 use ascent_track::files::load_radar;
 use ascent_track::{merge_by_time, Measurement};
 use std::path::{Path, PathBuf};
@@ -118,4 +118,71 @@ fn receiver_solutions_stream_as_they_read_whole() {
     assert!(err.to_string().starts_with("b.csv:5"), "{err}");
     std::fs::remove_file(path).ok();
     std::fs::remove_file(bad).ok();
+}
+
+/// A KVN segment of `station` with range and az/el at `epochs` (s after
+/// 12:00), and one Doppler line (not used: a note).
+fn segment(station: &str, epochs: &[u32], transmit: bool) -> String {
+    let tag = if transmit {
+        "TIMETAG_REF = TRANSMIT\n"
+    } else {
+        ""
+    };
+    let mut s = format!(
+        "META_START\nTIME_SYSTEM = UTC\nPARTICIPANT_1 = {station}\nPARTICIPANT_2 = LV\n\
+         MODE = SEQUENTIAL\nPATH = 1,2,1\nANGLE_TYPE = AZEL\nRANGE_UNITS = km\n{tag}META_STOP\nDATA_START\n"
+    );
+    for e in epochs {
+        let t = format!("2024-03-20T12:{:02}:{:02}", e / 60, e % 60);
+        s += &format!(
+            "RANGE = {t} {}.5\nANGLE_1 = {t} 10.0\nANGLE_2 = {t} 20.0\n",
+            100 + e
+        );
+        s += &format!("RECEIVE_FREQ_2 = {t} 2.2e9\n");
+    }
+    s + "DATA_STOP\n"
+}
+
+#[test]
+fn a_tdm_in_kvn_streams_as_it_reads_whole() {
+    // A's passes around B's; C's tags are at transmission (moved to
+    // reception); each station's measurements merge by time.
+    let text = format!(
+        "CCSDS_TDM_VERS = 2.0\nCREATION_DATE = 2024-03-20T13:00:00\nORIGINATOR = TEST\n{}{}{}{}",
+        segment("A", &[1, 2, 3], false),
+        segment("B", &[2, 4], false),
+        segment("C", &[0, 5], true),
+        segment("A", &[6, 7], false),
+    );
+    let path = file("kvn.tdm", &text);
+    let whole = load_radar(&text, "k.tdm", None).unwrap();
+    let mut stream = TdmKvnStream::open(&path, "k.tdm")
+        .unwrap()
+        .expect("a KVN TDM streams");
+    assert_eq!(stream.take_notes(), whole.notes);
+    assert_eq!(whole.notes.len(), 9, "every RECEIVE_FREQ_2 line noted");
+    let feed = Feed::new(vec![Source::TdmKvn(Box::new(stream))]).unwrap();
+    let streamed: Vec<Measurement> = feed.collect::<Result<_, _>>().unwrap();
+    assert_eq!(keys(&streamed), keys(&whole.measurements));
+    assert_eq!(streamed, whole.measurements);
+    assert_eq!(streamed.len(), 9);
+    // XML, a radar CSV and a broken TDM.
+    let xml = file("x.xml", "<?xml version=\"1.0\"?>\n<tdm/>\n");
+    assert!(TdmKvnStream::open(&xml, "x.xml").unwrap().is_none());
+    let csv = file("c.csv", &format!("{HEAD}1,A,1\n"));
+    assert!(TdmKvnStream::open(&csv, "c.csv").unwrap().is_none());
+    let open = file(
+        "open.tdm",
+        &text.replace(
+            "DATA_STOP\nMETA_START\nTIME_SYSTEM = UTC\nPARTICIPANT_1 = C",
+            "META_START\nTIME_SYSTEM = UTC\nPARTICIPANT_1 = C",
+        ),
+    );
+    let err = TdmKvnStream::open(&open, "o.tdm").unwrap_err();
+    let whole_err =
+        load_radar(&std::fs::read_to_string(&open).unwrap(), "o.tdm", None).unwrap_err();
+    assert_eq!(err.to_string(), whole_err.to_string());
+    for p in [path, xml, csv, open] {
+        std::fs::remove_file(p).ok();
+    }
 }

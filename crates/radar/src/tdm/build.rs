@@ -58,8 +58,9 @@ const NUMERIC: [&str; 16] = [
     "CORRECTION_TRANSMIT",
 ];
 
-pub(crate) struct Builder<'s> {
-    source: &'s str,
+#[derive(Debug)]
+pub(crate) struct Builder {
+    source: String,
     format: TdmFormat,
     state: State,
     version: String,
@@ -68,12 +69,14 @@ pub(crate) struct Builder<'s> {
     meta: Vec<(String, String, usize)>,
     meta_comments: Vec<String>,
     last_line: usize,
+    /// Segments closed and taken out by [`Builder::take_closed`].
+    closed: usize,
 }
 
-impl<'s> Builder<'s> {
-    pub(crate) fn new(source: &'s str, format: TdmFormat) -> Self {
+impl Builder {
+    pub(crate) fn new(source: &str, format: TdmFormat) -> Self {
         Self {
-            source,
+            source: source.to_string(),
             format,
             state: State::Start,
             version: String::new(),
@@ -82,11 +85,12 @@ impl<'s> Builder<'s> {
             meta: Vec::new(),
             meta_comments: Vec::new(),
             last_line: 0,
+            closed: 0,
         }
     }
 
     fn err(&self, line: usize, kind: ReadErrorKind) -> ReadError {
-        ReadError::new(self.source, line, kind)
+        ReadError::new(&self.source, line, kind)
     }
 
     fn structure(&self, line: usize, what: &str) -> ReadError {
@@ -153,7 +157,7 @@ impl<'s> Builder<'s> {
     }
 
     fn check_header(&self, line: usize) -> Result<(), ReadError> {
-        if self.segments.is_empty() {
+        if self.segments.is_empty() && self.closed == 0 {
             for (k, v) in [
                 ("CREATION_DATE", &self.header.creation_date),
                 ("ORIGINATOR", &self.header.originator),
@@ -307,6 +311,17 @@ impl<'s> Builder<'s> {
             });
         }
         Ok(())
+    }
+
+    /// The segment a `DataStop` just closed, taken out (a reader that
+    /// streams keeps one segment at a time).
+    pub(crate) fn take_closed(&mut self) -> Option<Segment> {
+        if self.state == State::AfterData {
+            self.closed += 1;
+            self.segments.pop()
+        } else {
+            None
+        }
     }
 
     /// Ends the message; every block must be closed.

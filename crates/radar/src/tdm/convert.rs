@@ -145,59 +145,73 @@ impl Tdm {
         let source: Arc<str> = source.into();
         let mut out = RadarData::default();
         for segment in &self.segments {
-            let rules = Rules::of(segment);
-            let first = out.measurements.len();
-            // (epoch, measurement index) of the measurements of this segment.
-            let mut open: Vec<(Epoch, usize)> = Vec::new();
-            for d in &segment.data {
-                let (k, value) = match rules.map(d) {
-                    Ok(x) => x,
-                    Err(reason) => {
-                        out.skipped.push(Skipped {
-                            keyword: d.keyword.clone(),
-                            line: d.line,
-                            reason,
-                        });
-                        continue;
-                    }
-                };
-                // Measurement `i` exists and has no value for component `k` yet.
-                let free = |i: usize| {
-                    (out.measurements.get(i)).is_some_and(|m| m.values().get(k) == Some(&None))
-                };
-                let slot = open.iter().rev().find(|&&(e, i)| e == d.epoch && free(i));
-                let i = match slot {
-                    Some(&(_, i)) => i,
-                    None => {
-                        out.measurements.push(RadarMeasurement {
-                            epoch: d.epoch,
-                            station: rules.station.unwrap_or_default().to_string(),
-                            range_m: None,
-                            az_rad: None,
-                            el_rad: None,
-                            origin: Origin {
-                                source_name: source.clone(),
-                                line: d.line,
-                            },
-                        });
-                        open.push((d.epoch, out.measurements.len() - 1));
-                        out.measurements.len() - 1
-                    }
-                };
-                // Always some: `i` was found or pushed just now, `k` comes from `map`.
-                if let Some(v) = out
-                    .measurements
-                    .get_mut(i)
-                    .and_then(|m| component_mut(m, k))
-                {
-                    *v = Some(value);
-                }
-            }
-            if rules.transmit_tag {
-                move_to_reception(&mut out, first);
-            }
+            segment.add_radar_measurements(&source, &mut out);
         }
         out
+    }
+}
+
+impl Segment {
+    /// The radar measurements of this segment alone, and its data lines
+    /// skipped (what [`Tdm::radar_measurements`] gives of it).
+    pub fn radar_measurements(&self, source: &str) -> RadarData {
+        let mut out = RadarData::default();
+        self.add_radar_measurements(&source.into(), &mut out);
+        out
+    }
+
+    fn add_radar_measurements(&self, source: &Arc<str>, out: &mut RadarData) {
+        let rules = Rules::of(self);
+        let first = out.measurements.len();
+        // (epoch, measurement index) of the measurements of this segment.
+        let mut open: Vec<(Epoch, usize)> = Vec::new();
+        for d in &self.data {
+            let (k, value) = match rules.map(d) {
+                Ok(x) => x,
+                Err(reason) => {
+                    out.skipped.push(Skipped {
+                        keyword: d.keyword.clone(),
+                        line: d.line,
+                        reason,
+                    });
+                    continue;
+                }
+            };
+            // Measurement `i` exists and has no value for component `k` yet.
+            let free = |i: usize| {
+                (out.measurements.get(i)).is_some_and(|m| m.values().get(k) == Some(&None))
+            };
+            let slot = open.iter().rev().find(|&&(e, i)| e == d.epoch && free(i));
+            let i = match slot {
+                Some(&(_, i)) => i,
+                None => {
+                    out.measurements.push(RadarMeasurement {
+                        epoch: d.epoch,
+                        station: rules.station.unwrap_or_default().to_string(),
+                        range_m: None,
+                        az_rad: None,
+                        el_rad: None,
+                        origin: Origin {
+                            source_name: source.clone(),
+                            line: d.line,
+                        },
+                    });
+                    open.push((d.epoch, out.measurements.len() - 1));
+                    out.measurements.len() - 1
+                }
+            };
+            // Always some: `i` was found or pushed just now, `k` comes from `map`.
+            if let Some(v) = out
+                .measurements
+                .get_mut(i)
+                .and_then(|m| component_mut(m, k))
+            {
+                *v = Some(value);
+            }
+        }
+        if rules.transmit_tag {
+            move_to_reception(out, first);
+        }
     }
 }
 

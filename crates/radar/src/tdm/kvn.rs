@@ -3,7 +3,7 @@
 //! `KEYWORD = epoch value`.
 
 use super::build::{Builder, Event};
-use super::{Tdm, TdmFormat};
+use super::{Segment, Tdm, TdmFormat};
 use crate::measurement::{ReadError, ReadErrorKind};
 use crate::text::excerpt;
 
@@ -12,30 +12,79 @@ pub fn read_tdm_kvn(text: &str, source: &str) -> Result<Tdm, ReadError> {
     let mut builder = Builder::new(source, TdmFormat::Kvn);
     let mut in_data = false;
     for (i, raw) in text.lines().enumerate() {
-        let line = i + 1;
-        let t = raw.trim();
-        if t.is_empty() {
-            continue;
+        if let Some(event) = event(raw, i + 1, source, &mut in_data)? {
+            builder.push(i + 1, event)?;
         }
-        let event = match t {
-            "META_START" => Event::MetaStart,
-            "META_STOP" => Event::MetaStop,
-            "DATA_START" => {
-                in_data = true;
-                Event::DataStart
-            }
-            "DATA_STOP" => {
-                in_data = false;
-                Event::DataStop
-            }
-            _ => match comment_text(t) {
-                Some(text) => Event::Comment(text.trim().to_string()),
-                None => key_value(t, in_data).map_err(|kind| ReadError::new(source, line, kind))?,
-            },
-        };
-        builder.push(line, event)?;
     }
     builder.finish()
+}
+
+/// A TDM in KVN fed one line at a time, handing out each segment as its
+/// `DATA_STOP` closes it: the same checks as [`read_tdm_kvn`], with one
+/// segment held.
+#[derive(Debug)]
+pub struct TdmKvnSegments {
+    builder: Builder,
+    source: String,
+    in_data: bool,
+}
+
+impl TdmKvnSegments {
+    /// A reader of the file `source` (named in errors).
+    pub fn new(source: &str) -> Self {
+        Self {
+            builder: Builder::new(source, TdmFormat::Kvn),
+            source: source.to_string(),
+            in_data: false,
+        }
+    }
+
+    /// Takes line `line` (1-based); the segment it closes, if it closes one.
+    pub fn line(&mut self, line: usize, raw: &str) -> Result<Option<Segment>, ReadError> {
+        match event(raw, line, &self.source, &mut self.in_data)? {
+            Some(event) => {
+                self.builder.push(line, event)?;
+                Ok(self.builder.take_closed())
+            }
+            None => Ok(None),
+        }
+    }
+
+    /// Ends the message: an error if a block is left open or there was no
+    /// segment.
+    pub fn finish(self) -> Result<(), ReadError> {
+        self.builder.finish().map(|_| ())
+    }
+}
+
+/// The event of one KVN line (`None` for a blank line).
+fn event(
+    raw: &str,
+    line: usize,
+    source: &str,
+    in_data: &mut bool,
+) -> Result<Option<Event>, ReadError> {
+    let t = raw.trim();
+    if t.is_empty() {
+        return Ok(None);
+    }
+    let event = match t {
+        "META_START" => Event::MetaStart,
+        "META_STOP" => Event::MetaStop,
+        "DATA_START" => {
+            *in_data = true;
+            Event::DataStart
+        }
+        "DATA_STOP" => {
+            *in_data = false;
+            Event::DataStop
+        }
+        _ => match comment_text(t) {
+            Some(text) => Event::Comment(text.trim().to_string()),
+            None => key_value(t, *in_data).map_err(|kind| ReadError::new(source, line, kind))?,
+        },
+    };
+    Ok(Some(event))
 }
 
 /// The text of a `COMMENT` line (`COMMENT` alone, or followed by a blank).

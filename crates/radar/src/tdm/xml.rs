@@ -114,7 +114,7 @@ fn elements<'a, 'i>(node: Node<'a, 'i>) -> impl Iterator<Item = Node<'a, 'i>> {
 struct XmlReader<'d, 'i, 's> {
     doc: &'d Document<'i>,
     source: &'s str,
-    builder: Builder<'s>,
+    builder: Builder,
 }
 
 impl XmlReader<'_, '_, '_> {
