@@ -11,7 +11,7 @@ use crate::targeting::{target, TargetingError};
 use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_core::nominal::{Nominal, NominalBuildError};
-use ascent_gnss::{Broadcast, SatelliteTable, Sp3Source};
+use ascent_gnss::{Broadcast, SatId, SatelliteSource, SatelliteTable, Sp3Source};
 use ascent_track::{
     merge_by_time, track, GnssSetup, Measurement, Mode, Setup, TrackError, TrackOutput,
 };
@@ -143,6 +143,22 @@ fn plan(scenario: &Scenario) -> Result<(Ascent, Flight, Nominal, Option<Nominal>
     Ok((ascent, flight, nominal, contingency_nominal))
 }
 
+/// `source` tabulated for `sats` over `window` at the default step.
+fn sky_table<S: SatelliteSource>(
+    source: Arc<S>,
+    sats: &[SatId],
+    (start, end): (hifitime::Epoch, hifitime::Epoch),
+) -> Arc<SatelliteTable<S>> {
+    let step_s = ascent_gnss::table::DEFAULT_STEP_S;
+    Arc::new(SatelliteTable::new(
+        source,
+        sats.iter().copied(),
+        start,
+        end,
+        step_s,
+    ))
+}
+
 impl Prepared {
     /// Targets the nominal and loads the GNSS data of a scenario.
     pub fn new(scenario: &Scenario) -> Result<Self, LaunchError> {
@@ -161,32 +177,13 @@ impl Prepared {
             at(first_s - SKY_TABLE_MARGIN_S),
             at(last_s + SKY_TABLE_MARGIN_S),
         );
-        let step_s = ascent_gnss::table::DEFAULT_STEP_S;
         let systems = scenario.gnss.system_list();
         let sats: Vec<_> = (gnss.broadcast.sats())
             .filter(|s| systems.contains(&s.system))
             .collect();
         let (truth_sats, broadcast_sats) = rayon::join(
-            || {
-                let source = gnss.precise.clone();
-                Arc::new(SatelliteTable::new(
-                    source,
-                    sats.iter().copied(),
-                    start,
-                    end,
-                    step_s,
-                ))
-            },
-            || {
-                let source = gnss.broadcast.clone();
-                Arc::new(SatelliteTable::new(
-                    source,
-                    sats.iter().copied(),
-                    start,
-                    end,
-                    step_s,
-                ))
-            },
+            || sky_table(gnss.precise.clone(), &sats, (start, end)),
+            || sky_table(gnss.broadcast.clone(), &sats, (start, end)),
         );
         let receiver = GnssSetup {
             systems,

@@ -8,6 +8,4 @@ pub mod iono;
 mod range;
 pub mod tropo;
 
-pub use range::{
-    predict, predict_observables, wavelength_m, Corrections, Observables, Prediction, Receiver,
-};
+pub use range::{predict, predict_observables, wavelength_m, Corrections, Prediction, Receiver};

@@ -173,30 +173,6 @@ fn north_up_east(g: &Geodetic) -> [Vector3<f64>; 3] {
     ]
 }
 
-/// What a simulated receiver measures of one satellite: [`predict`]'s
-/// values without its partials.
-#[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Observables {
-    /// Predicted pseudorange, m.
-    pub pr_m: f64,
-    /// Predicted pseudorange rate, m/s.
-    pub prr_mps: f64,
-    /// Elevation of the satellite above the receiver's horizon, rad.
-    pub elevation_rad: f64,
-    /// Azimuth from north towards east, rad.
-    pub azimuth_rad: f64,
-    /// Ionospheric delay applied, m.
-    pub iono_m: f64,
-    /// Tropospheric delay applied, m.
-    pub tropo_m: f64,
-    /// Transmission instant (GPST, to the nanosecond).
-    pub transmit: Epoch,
-    /// Signal flight time t_r − t_s, s (unrounded).
-    pub light_time_s: f64,
-    /// Satellite state at transmission (transmit-time ECEF).
-    pub sat: SatState,
-}
-
 /// Predicts pseudorange and pseudorange-rate of `sat` for a receiver time
 /// tag `t` (GPST) and receiver state `rx`, with partials.
 pub fn predict(
@@ -209,32 +185,20 @@ pub fn predict(
     predict_with(src, sat, t, rx, corr, true)
 }
 
-/// As [`predict`], the values only, to the bit the same: for a simulator,
-/// which needs no partials (they are most of the cost: two more Klobuchar
-/// evaluations, the light-time factor's derivatives).
+/// As [`predict`], the values to the bit the same, every partial NaN: for
+/// a simulator, which needs no partials (they are most of the cost: two
+/// more Klobuchar evaluations, the light-time factor's derivatives).
 pub fn predict_observables(
     src: &dyn SatelliteSource,
     sat: SatId,
     t: Epoch,
     rx: &Receiver,
     corr: &Corrections,
-) -> Result<Observables, EphemerisError> {
-    let p = predict_with(src, sat, t, rx, corr, false)?;
-    Ok(Observables {
-        pr_m: p.pr_m,
-        prr_mps: p.prr_mps,
-        elevation_rad: p.elevation_rad,
-        azimuth_rad: p.azimuth_rad,
-        iono_m: p.iono_m,
-        tropo_m: p.tropo_m,
-        transmit: p.transmit,
-        light_time_s: p.light_time_s,
-        sat: p.sat,
-    })
+) -> Result<Prediction, EphemerisError> {
+    predict_with(src, sat, t, rx, corr, false)
 }
 
-/// [`predict`]; without `partials` every partial is NaN (never handed out:
-/// [`predict_observables`] drops them).
+/// [`predict`]; without `partials` every partial is NaN.
 fn predict_with(
     src: &dyn SatelliteSource,
     sat: SatId,
