@@ -178,6 +178,10 @@ fn observables_are_the_predicted_values_to_the_bit() {
             o.iono_m > 0.0 && o.tropo_m > 0.0,
             "{sat}: the atmosphere applied"
         );
+        assert!(
+            o.dpr_dpos.x.is_nan() && o.dprr_dbias.is_nan(),
+            "{sat}: no partials"
+        );
         assert_eq!(
             (o.transmit, o.light_time_s, o.sat),
             (p.transmit, p.light_time_s, p.sat)
