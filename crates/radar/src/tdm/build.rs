@@ -89,6 +89,11 @@ impl Builder {
         }
     }
 
+    /// The file's name, as errors give it.
+    pub(crate) fn source(&self) -> &str {
+        &self.source
+    }
+
     fn err(&self, line: usize, kind: ReadErrorKind) -> ReadError {
         ReadError::new(&self.source, line, kind)
     }

@@ -25,7 +25,6 @@ pub fn read_tdm_kvn(text: &str, source: &str) -> Result<Tdm, ReadError> {
 #[derive(Debug)]
 pub struct TdmKvnSegments {
     builder: Builder,
-    source: String,
     in_data: bool,
 }
 
@@ -34,14 +33,13 @@ impl TdmKvnSegments {
     pub fn new(source: &str) -> Self {
         Self {
             builder: Builder::new(source, TdmFormat::Kvn),
-            source: source.to_string(),
             in_data: false,
         }
     }
 
     /// Takes line `line` (1-based); the segment it closes, if it closes one.
     pub fn line(&mut self, line: usize, raw: &str) -> Result<Option<Segment>, ReadError> {
-        match event(raw, line, &self.source, &mut self.in_data)? {
+        match event(raw, line, self.builder.source(), &mut self.in_data)? {
             Some(event) => {
                 self.builder.push(line, event)?;
                 Ok(self.builder.take_closed())
