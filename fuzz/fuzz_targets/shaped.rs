@@ -3,9 +3,10 @@
 //! deep, lines longer than any limit, gzip (several members, cut short,
 //! bombs of repeated bytes), bytes inserted, the file cut. Each reshaped
 //! file goes through the whole-file path (`ascent_io::text::utf8`, then
-//! the reader) and, for the radar CSV, the streaming path
-//! (`ascent_io::lines::Utf8Lines` → `RadarCsvRows`), which must accept no
-//! file the whole-file path refuses and give the same measurements.
+//! the reader) and, for the radar CSV and the TDM in KVN, the streaming
+//! path (`ascent_io::lines::Utf8Lines` → `RadarCsvRows` or
+//! `TdmKvnSegments`), which must accept no file the whole-file path
+//! refuses and give the same measurements.
 #![no_main]
 
 use ascent_fuzz::{epoch, SOURCE};
@@ -181,6 +182,23 @@ fn radar_streamed(bytes: &[u8]) -> Option<Vec<RowKey>> {
     Some(keys)
 }
 
+/// The streaming TDM (KVN) path: the measurements' keys, segment by
+/// segment, when it reads the file.
+fn tdm_streamed(bytes: &[u8]) -> Option<Vec<RowKey>> {
+    let mut lines =
+        Utf8Lines::from_reader(std::io::Cursor::new(bytes.to_vec()), bytes.len() as u64).ok()?;
+    let mut segments = ascent_radar::tdm::TdmKvnSegments::new(SOURCE);
+    let mut keys = Vec::new();
+    while let Some(line) = lines.next_line() {
+        let (n, text) = line.ok()?;
+        if let Some(segment) = segments.line(n, text).ok()? {
+            keys.extend(segment.radar_measurements(SOURCE).measurements.iter().map(key));
+        }
+    }
+    segments.finish().ok()?;
+    Some(keys)
+}
+
 fuzz_target!(|input: Input| {
     let mut bytes = seed(&input.reader, input.seed).to_vec();
     for edit in input.edits.iter().take(8) {
@@ -203,8 +221,15 @@ fuzz_target!(|input: Input| {
             }
         }
         Reader::Tdm => {
-            if let Ok(text) = &whole {
-                let _ = ascent_radar::tdm::read_tdm(text, SOURCE);
+            let read = whole
+                .as_ref()
+                .ok()
+                .and_then(|t| ascent_radar::tdm::read_tdm(t, SOURCE).ok());
+            if let Some(keys) = tdm_streamed(&bytes) {
+                let whole = read.expect("the stream read a TDM the whole-file path refuses");
+                let whole = whole.radar_measurements(SOURCE).measurements;
+                let whole: Vec<RowKey> = whole.iter().map(key).collect();
+                assert_eq!(keys, whole, "stream and whole TDM differ");
             }
             let _ = ascent_radar::inspect::inspect(&bytes, SOURCE, None);
         }
