@@ -21,7 +21,7 @@
 use ascent_sim::launch::{Launch, Prepared};
 use ascent_sim::scenario::Scenario;
 use ascent_track::records::{DeviationRow, DispositionKind, MeasurementRecord};
-use ascent_track::{track, Measurement, Mode, Payload, TrackConfig, TrackOutput};
+use ascent_track::{track, GnssMeasurement, Measurement, Mode, Payload, TrackConfig, TrackOutput};
 use hifitime::Duration;
 use std::sync::OnceLock;
 
@@ -71,10 +71,11 @@ fn takes(mode: Mode, m: &Measurement) -> bool {
     matches!(
         (mode, &m.payload),
         (_, Payload::Radar(_))
-            | (Mode::Loose, Payload::Pvt { .. })
+            | (Mode::Loose, Payload::Gnss(GnssMeasurement::Pvt { .. }))
             | (
                 Mode::Tight,
-                Payload::Pseudorange { .. } | Payload::PseudorangeRate { .. }
+                Payload::Gnss(GnssMeasurement::Pseudorange { .. })
+                    | Payload::Gnss(GnssMeasurement::PseudorangeRate { .. })
             )
     )
 }
@@ -513,9 +514,9 @@ fn nan_in_a_field() {
     for (i, m) in inputs.iter_mut().enumerate() {
         let slot = match &m.payload {
             Payload::Radar(_) => 0,
-            Payload::Pseudorange { .. } => 1,
-            Payload::PseudorangeRate { .. } => 2,
-            Payload::Pvt { .. } => 3,
+            Payload::Gnss(GnssMeasurement::Pseudorange { .. }) => 1,
+            Payload::Gnss(GnssMeasurement::PseudorangeRate { .. }) => 2,
+            Payload::Gnss(GnssMeasurement::Pvt { .. }) => 3,
         };
         seen[slot] += 1;
         // Every 97th of a kind, ten of each at most.
@@ -533,9 +534,9 @@ fn nan_in_a_field() {
                     None => continue,
                 }
             }
-            Payload::Pseudorange { pr_m, .. } => *pr_m = f64::NAN,
-            Payload::PseudorangeRate { prr_mps, .. } => *prr_mps = f64::NAN,
-            Payload::Pvt { v_ecef_mps, .. } => v_ecef_mps.y = f64::NAN,
+            Payload::Gnss(GnssMeasurement::Pseudorange { pr_m, .. }) => *pr_m = f64::NAN,
+            Payload::Gnss(GnssMeasurement::PseudorangeRate { prr_mps, .. }) => *prr_mps = f64::NAN,
+            Payload::Gnss(GnssMeasurement::Pvt { v_ecef_mps, .. }) => v_ecef_mps.y = f64::NAN,
         }
         nan_at.push((i, slot));
     }

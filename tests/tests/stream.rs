@@ -109,7 +109,12 @@ fn receiver_fixes_keep_their_covariance_through_the_stream() {
     let fixes: Vec<_> = launch
         .measurements
         .iter()
-        .filter(|m| matches!(m.payload, ascent_track::Payload::Pvt { .. }))
+        .filter(|m| {
+            matches!(
+                m.payload,
+                ascent_track::Payload::Gnss(ascent_track::GnssMeasurement::Pvt { .. })
+            )
+        })
         .collect();
     assert!(fixes.len() > 400);
     for (i, m) in fixes.iter().enumerate() {

@@ -95,7 +95,7 @@ fn looks_like_pvt(text: &str) -> bool {
 
 /// How many fixes, over what span, with what σ or covariance.
 fn describe_pvt(text: &str, name: &str) -> Result<String, String> {
-    use ascent_track::Payload;
+    use ascent_track::{GnssMeasurement, Payload};
     let loaded = ascent_track::files::load_pvt(text, name, None).map_err(|e| e.to_string())?;
     let fixes = &loaded.measurements;
     let (Some(first), Some(last)) = (fixes.first(), fixes.last()) else {
@@ -106,10 +106,10 @@ fn describe_pvt(text: &str, name: &str) -> Result<String, String> {
         .filter(|m| {
             matches!(
                 &m.payload,
-                Payload::Pvt {
+                Payload::Gnss(GnssMeasurement::Pvt {
                     covariance: Some(_),
                     ..
-                }
+                })
             )
         })
         .count();
@@ -118,10 +118,10 @@ fn describe_pvt(text: &str, name: &str) -> Result<String, String> {
         .filter(|m| {
             matches!(
                 &m.payload,
-                Payload::Pvt {
+                Payload::Gnss(GnssMeasurement::Pvt {
                     sigma_pos_m: Some(_),
                     ..
-                }
+                })
             )
         })
         .count();

@@ -10,6 +10,8 @@
 //! * [`gate`] — per-channel rejection and the [`gate::Disposition`] every
 //!   measurement ends with; [`guard`] — recovery from lock-out;
 //! * [`imm`] — an interacting multiple model over process-noise levels;
+//! * [`sensor`] — the one trait a sensor crate implements to feed a
+//!   pipeline: channel keys, stage-1 checks, observations, channels;
 //! * [`noise`] — measurement noise estimated from the innovations;
 //! * [`smoother`] — RTS over a recorded [`history::History`];
 //! * [`consistency`] and [`chi2`] — NEES/NIS and χ² quantiles.
@@ -72,6 +74,7 @@ pub mod imm;
 mod kinematics;
 pub mod noise;
 pub mod process;
+pub mod sensor;
 mod small_chol;
 pub mod smoother;
 pub mod state;
@@ -98,6 +101,7 @@ pub use history::History;
 pub use imm::{ModelVariant, MultipleModel};
 pub use noise::NoiseAdaptation;
 pub use process::{ClockModel, GaussMarkov, Kinematics, ProcessModel};
+pub use sensor::{ChannelKey, Refusal, Sensor};
 pub use smoother::{Smoothed, Smoother};
 pub use state::StateLayout;
 pub use stats::ChannelStats;

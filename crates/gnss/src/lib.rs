@@ -8,8 +8,10 @@
 //!
 //! Every reader returns a [`GnssError`] naming `file:line` for bad input;
 //! none panics. Receiver models are in [`model`], single-point positioning
-//! in [`spp`], the fusion-filter channels in [`channels`] and the library
-//! side of `ascent ephemeris` / `ascent inspect` in [`tools`].
+//! in [`spp`], the fusion-filter channels in [`channels`], the receiver's
+//! measurements with their stage-1 checks in [`measurement`] and the
+//! receiver as a pipeline's [`ascent_fusion::Sensor`] in [`sensor`]; the
+//! library side of `ascent ephemeris` / `ascent inspect` is in [`tools`].
 //!
 //! ```
 //! use ascent_gnss::{nav::read_nav, Broadcast, SatId, SatelliteSource};
@@ -35,6 +37,7 @@ pub mod glonass;
 pub mod gps;
 mod inspect;
 pub mod kepler;
+pub mod measurement;
 pub mod model;
 pub mod nav;
 pub mod nav2;
@@ -43,6 +46,7 @@ pub mod obs2;
 mod obs_header;
 pub mod obs_writer;
 pub mod sat;
+pub mod sensor;
 pub mod sp3;
 pub mod sp3_source;
 pub mod spp;
@@ -65,7 +69,9 @@ pub use nalgebra;
 
 pub use ephemeris::{Broadcast, SatelliteSource};
 pub use error::{EphemerisError, ErrorKind, GnssError};
+pub use measurement::{FixCovariance, GnssMeasurement};
 pub use sat::{SatId, System};
+pub use sensor::{GnssSensor, GnssSetup};
 pub use sp3_source::Sp3Source;
 pub use state::SatState;
 pub use table::SatelliteTable;

@@ -228,13 +228,38 @@ fn edit_one<'a>(
 /// ranges. Time order across a station's measurements is the caller's
 /// (see [`edit_stage1`] for a batch); a streaming pipeline keeps it itself.
 pub fn check_measurement(m: &RadarMeasurement, s: &Station, window: &FlightWindow) -> Disposition {
+    match check_present(m, s) {
+        Err(d) => d,
+        Ok(_) if m.epoch < window.start || m.epoch > window.end => {
+            reject(RejectReason::OutsideWindow, format!("{}", m.epoch))
+        }
+        Ok(_) => check_station_values(m, s),
+    }
+}
+
+/// The checks of [`check_measurement`] but the flight window, for a
+/// pipeline that judges every sensor's time tags itself
+/// ([`crate::sensor::RadarSensor`]).
+pub fn check_station_values(m: &RadarMeasurement, s: &Station) -> Disposition {
+    let present = check_present(m, s);
+    match present.and_then(|used| check_values(m, s).map(|()| used)) {
+        Ok(used) => Disposition::Accepted {
+            unused: m.present_mask() & !used,
+        },
+        Err(d) => d,
+    }
+}
+
+/// Finite values, and at least one the station measures: the mask of
+/// those used.
+fn check_present(m: &RadarMeasurement, s: &Station) -> Result<u8, Disposition> {
     use RejectReason::*;
     let present = m.present_mask();
     let used = present & s.measures.mask();
     let names = ["range_m", "az_rad", "el_rad"];
     for (v, name) in m.values().iter().zip(names) {
         if let Some(v) = v.filter(|v| !v.is_finite()) {
-            return reject(NotFinite, format!("{name} = {v}"));
+            return Err(reject(NotFinite, format!("{name} = {v}")));
         }
     }
     if used == 0 {
@@ -242,17 +267,9 @@ pub fn check_measurement(m: &RadarMeasurement, s: &Station, window: &FlightWindo
             "present {present:03b}, station measures {}",
             s.measures.to_text()
         );
-        return reject(NoValue, detail);
+        return Err(reject(NoValue, detail));
     }
-    if m.epoch < window.start || m.epoch > window.end {
-        return reject(OutsideWindow, format!("{}", m.epoch));
-    }
-    match check_values(m, s) {
-        Ok(()) => Disposition::Accepted {
-            unused: present & !used,
-        },
-        Err(d) => d,
-    }
+    Ok(used)
 }
 
 /// An azimuth reading brought into [0, 2π) (e.g. −10° → 350°), for

@@ -32,6 +32,7 @@ pub mod light_time;
 pub mod measurement;
 pub mod model;
 pub mod refraction;
+pub mod sensor;
 pub mod station;
 mod station_csv;
 mod station_toml;

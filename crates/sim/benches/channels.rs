@@ -19,7 +19,7 @@ use ascent_sim::launch::{Launch, Prepared};
 use ascent_sim::scenario::Scenario;
 use ascent_track::run::layout_of;
 use ascent_track::tuning::Tuning;
-use ascent_track::{Mode, Payload};
+use ascent_track::{GnssMeasurement, Mode, Payload};
 use divan::{black_box, Bencher};
 use std::sync::OnceLock;
 
@@ -82,7 +82,9 @@ fn pseudorange_case() -> (Filter<15>, ascent_fusion::ChannelId, Observation) {
         .measurements
         .iter()
         .find_map(|m| match m.payload {
-            Payload::Pseudorange { sat, pr_m } if p.nominal.t_s(m.epoch) >= 60.0 => {
+            Payload::Gnss(GnssMeasurement::Pseudorange { sat, pr_m })
+                if p.nominal.t_s(m.epoch) >= 60.0 =>
+            {
                 Some((sat, m.epoch, pr_m))
             }
             _ => None,

@@ -10,7 +10,7 @@ use ascent_radar::measurement::RadarMeasurement;
 use ascent_radar::station::write_stations_csv;
 use ascent_radar::tdm::{radar_tdm, write_tdm_kvn, TdmWriteOptions, TimeSystem};
 use ascent_track::export::{pvt_csv, stream_ndjson};
-use ascent_track::{Measurement, Payload};
+use ascent_track::{GnssMeasurement, Measurement, Payload};
 use hifitime::Epoch;
 use std::collections::BTreeMap;
 use std::path::{Path, PathBuf};
@@ -116,8 +116,10 @@ fn observations(measurements: &[Measurement], source: &dyn SatelliteSource) -> S
     let mut channels = BTreeMap::new();
     for m in measurements {
         let (sat, pr, prr) = match &m.payload {
-            Payload::Pseudorange { sat, pr_m } => (*sat, Some(*pr_m), None),
-            Payload::PseudorangeRate { sat, prr_mps } => (*sat, None, Some(*prr_mps)),
+            Payload::Gnss(GnssMeasurement::Pseudorange { sat, pr_m }) => (*sat, Some(*pr_m), None),
+            Payload::Gnss(GnssMeasurement::PseudorangeRate { sat, prr_mps }) => {
+                (*sat, None, Some(*prr_mps))
+            }
             _ => continue,
         };
         let channel = source.glonass_channel(sat);

@@ -13,7 +13,7 @@ use ascent_gnss::sp3::read_sp3;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, Sp3Source, System};
 use ascent_sim::sensors::clock::ClockConfig;
 use ascent_sim::sensors::{simulate_gnss, Constellation, GnssSimConfig};
-use ascent_track::{Measurement, Payload};
+use ascent_track::{GnssMeasurement, Measurement, Payload};
 use hifitime::Duration;
 use nalgebra::{Matrix3, Vector3};
 use rand::SeedableRng;
@@ -146,10 +146,10 @@ fn sensors_gnss_noise_is_zero_mean_with_the_configured_sigma() {
         let t = w.truth.t_s(m.epoch);
         let (b, _) = clock_at(&cfg, t);
         match &m.payload {
-            Payload::Pseudorange { sat, pr_m } if m.fault == Some(false) => {
+            Payload::Gnss(GnssMeasurement::Pseudorange { sat, pr_m }) if m.fault == Some(false) => {
                 pr_res.push(pr_m - independent_pr(*sat, t, b, cfg.glonass_offset_m).0);
             }
-            Payload::PseudorangeRate { sat, prr_mps } => {
+            Payload::Gnss(GnssMeasurement::PseudorangeRate { sat, prr_mps }) => {
                 let h = 0.05;
                 let (b1, _) = clock_at(&cfg, t + h);
                 let (b0, _) = clock_at(&cfg, t - h);
@@ -174,7 +174,7 @@ fn sensors_gnss_gross_errors_come_at_the_configured_rate_and_size() {
     let w = world();
     let (mut n, mut faults) = (0usize, 0usize);
     for m in vacuum_run() {
-        let Payload::Pseudorange { sat, pr_m } = &m.payload else {
+        let Payload::Gnss(GnssMeasurement::Pseudorange { sat, pr_m }) = &m.payload else {
             assert_eq!(m.fault, Some(false), "only pseudoranges get gross errors");
             continue;
         };
@@ -218,7 +218,7 @@ fn sensors_gnss_measures_exactly_the_visible_satellites() {
     let mask = cfg.elevation_mask_deg.to_radians();
     let mut seen: BTreeMap<i64, Vec<SatId>> = BTreeMap::new();
     for m in default_run() {
-        if let Payload::Pseudorange { sat, .. } = &m.payload {
+        if let Payload::Gnss(GnssMeasurement::Pseudorange { sat, .. }) = &m.payload {
             let t = w.truth.t_s(m.epoch);
             seen.entry(t.round() as i64).or_default().push(*sat);
             let (_, x, r) = independent_pr(*sat, t, cfg.clock.initial_bias_m, 0.0);
@@ -299,13 +299,13 @@ fn sensors_gnss_receiver_solutions_are_within_metres_of_the_truth() {
     let w = world();
     let (mut pos, mut vel, mut sig) = (Vec::new(), Vec::new(), Vec::new());
     for m in default_run() {
-        if let Payload::Pvt {
+        if let Payload::Gnss(GnssMeasurement::Pvt {
             r_ecef_m,
             v_ecef_mps,
             sigma_pos_m,
             sigma_vel_mps,
             ..
-        } = &m.payload
+        }) = &m.payload
         {
             let s = w.truth.state_at(m.epoch).unwrap();
             pos.push((r_ecef_m - s.r_ecef_m).norm());
@@ -336,12 +336,12 @@ fn sensors_gnss_fix_covariance_matches_the_noise_of_the_fixes() {
     let w = world();
     let mut fixes = Vec::new();
     for m in default_run() {
-        if let Payload::Pvt {
+        if let Payload::Gnss(GnssMeasurement::Pvt {
             r_ecef_m,
             v_ecef_mps,
             covariance: Some(c),
             ..
-        } = &m.payload
+        }) = &m.payload
         {
             let s = w.truth.state_at(m.epoch).unwrap();
             fixes.push((
@@ -395,11 +395,11 @@ fn sensors_gnss_is_time_ordered_and_deterministic_per_seed() {
         7,
     );
     assert!(gps_only.iter().all(|m| match &m.payload {
-        Payload::Pseudorange { sat, .. } | Payload::PseudorangeRate { sat, .. } =>
-            sat.system == System::Gps,
+        Payload::Gnss(GnssMeasurement::Pseudorange { sat, .. })
+        | Payload::Gnss(GnssMeasurement::PseudorangeRate { sat, .. }) => sat.system == System::Gps,
         _ => true,
     }));
     assert!(gps_only
         .iter()
-        .any(|m| matches!(m.payload, Payload::Pvt { .. })));
+        .any(|m| matches!(m.payload, Payload::Gnss(GnssMeasurement::Pvt { .. }))));
 }

@@ -21,7 +21,7 @@
 use ascent_core::nominal::Nominal;
 use ascent_fusion::Context;
 use ascent_radar::station::{read_stations_csv, Station};
-use ascent_track::channels::Channels;
+use ascent_track::channels::{Channels, Sensors};
 use ascent_track::files::load_radar;
 use ascent_track::process::{process_files, FileInputs};
 use ascent_track::run::{layout_of, N_RADAR};
@@ -79,18 +79,19 @@ fn core_filter(bencher: divan::Bencher) {
         let mut filter = tuning
             .initial_filter::<N_RADAR>(layout, &c.nominal)
             .expect("filter");
+        let sensors = Sensors::of(&setup);
         let mut channels = Channels::default();
         channels
-            .add_stations(&mut filter, &c.stations, Default::default(), &c.config)
+            .add_initial(&mut filter, &sensors, &c.config)
             .expect("channels");
         let ctx = Context::with_nominal(&c.nominal, &layout);
         let mut used = 0usize;
         for m in &c.measurements {
-            let key = channels.key_of(&m.payload, &c.stations).expect("station");
+            let key = sensors.key(&m.payload).expect("station");
             let id = channels
-                .id(key, &mut filter, None, &c.config)
+                .id(key, &m.payload, &sensors, &mut filter, &c.config)
                 .expect("channel");
-            let obs = channels.observation(key, m);
+            let obs = sensors.observation(key, &m.payload, m.epoch);
             let t_s = c.nominal.t_s(m.epoch);
             tuning.apply(&mut filter, &c.nominal, t_s);
             let d = match tuning.dynamics(&c.nominal, t_s) {

@@ -26,7 +26,7 @@
 //! flights' geometries differ by kilometres over hundreds, so this is the
 //! bound of the whole ensemble to well within the spread of the runs.
 
-use crate::channels::{ChannelKey, Channels};
+use crate::channels::{Channels, Sensors};
 use crate::config::{ManoeuvreConfig, TrackConfig};
 use crate::input::Measurement;
 use crate::report::deviation_row_of;
@@ -35,6 +35,7 @@ use crate::swap::carry_across;
 use crate::tuning::Tuning;
 use crate::TrackError;
 use ascent_core::nominal::Nominal;
+use ascent_fusion::ChannelKey;
 use ascent_fusion::{Context, Filter, RejectReason, StateLayout};
 use hifitime::Duration;
 use nalgebra::{SVector, Vector3};
@@ -77,7 +78,7 @@ impl<const N: usize> Bound<N> {
         let tuning = Tuning::new(&config, setup.nominal).following();
         let mut filter = tuning.initial_filter::<N>(layout, setup.nominal)?;
         let mut channels = Channels::default();
-        channels.add_stations(&mut filter, setup.stations, setup.radar_options, &config)?;
+        channels.add_initial(&mut filter, &Sensors::of(setup), &config)?;
         Ok(Some(Self {
             filter,
             channels,
@@ -102,6 +103,7 @@ impl<const N: usize> Bound<N> {
         &mut self,
         setup: &Setup<'_>,
         schedule: &Tuning,
+        sensors: &Sensors<'_>,
         key: ChannelKey,
         m: &Measurement,
         t_s: f64,
@@ -112,14 +114,12 @@ impl<const N: usize> Bound<N> {
         if self.ended {
             return;
         }
-        let Ok(id) = self
-            .channels
-            .id(key, &mut self.filter, setup.gnss, &self.config)
-        else {
+        let made = (self.channels).id(key, &m.payload, sensors, &mut self.filter, &self.config);
+        let Ok(id) = made else {
             self.skipped += 1;
             return;
         };
-        let obs = self.channels.observation(key, m);
+        let obs = sensors.observation(key, &m.payload, m.epoch);
         self.tuning.adopt_event_timing(schedule);
         self.tuning.apply(&mut self.filter, nominal, t_s);
         let dynamics = self.tuning.dynamics(nominal, t_s);

@@ -2,7 +2,7 @@
 //! CSV, and every measurement as the time-ordered NDJSON stream that
 //! `ascent stream` reads (CONTRACT, "Stream records").
 
-use crate::input::{Measurement, Payload};
+use crate::input::{GnssMeasurement, Measurement, Payload};
 use crate::pvt_csv::{upper_triangle, PVT_COVARIANCE};
 use hifitime::Epoch;
 use serde_json::{json, Value};
@@ -17,13 +17,13 @@ pub fn pvt_csv(measurements: &[Measurement], epoch: Epoch) -> String {
     out.push('\n');
     let opt = |v: &Option<f64>| v.map(|x| x.to_string()).unwrap_or_default();
     for m in measurements {
-        if let Payload::Pvt {
+        if let Payload::Gnss(GnssMeasurement::Pvt {
             r_ecef_m: r,
             v_ecef_mps: v,
             sigma_pos_m,
             sigma_vel_mps,
             covariance,
-        } = &m.payload
+        }) = &m.payload
         {
             let t = (m.epoch - epoch).to_seconds();
             let cov: Vec<String> = match covariance {
@@ -68,19 +68,19 @@ pub fn stream_record(m: &Measurement, liftoff: Epoch) -> Value {
             }
             v
         }
-        Payload::Pseudorange { sat, pr_m } => {
+        Payload::Gnss(GnssMeasurement::Pseudorange { sat, pr_m }) => {
             json!({ "kind": "pseudorange", "t_s": t_s, "sat": sat.to_string(), "pr_m": pr_m })
         }
-        Payload::PseudorangeRate { sat, prr_mps } => {
+        Payload::Gnss(GnssMeasurement::PseudorangeRate { sat, prr_mps }) => {
             json!({ "kind": "pseudorange_rate", "t_s": t_s, "sat": sat.to_string(), "prr_mps": prr_mps })
         }
-        Payload::Pvt {
+        Payload::Gnss(GnssMeasurement::Pvt {
             r_ecef_m: r,
             v_ecef_mps: v,
             sigma_pos_m,
             sigma_vel_mps,
             covariance,
-        } => {
+        }) => {
             let mut out = json!({
                 "kind": "pvt", "t_s": t_s,
                 "x_m": r.x, "y_m": r.y, "z_m": r.z, "vx_mps": v.x, "vy_mps": v.y, "vz_mps": v.z,

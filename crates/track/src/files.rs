@@ -6,7 +6,7 @@
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
-use crate::input::{Measurement, Payload};
+use crate::input::{GnssMeasurement, Measurement, Payload};
 use ascent_gnss::model::wavelength_m;
 use ascent_gnss::obs::SatObs;
 use ascent_gnss::{SatelliteSource, System};
@@ -170,7 +170,7 @@ pub fn load_obs(
         let origin = format!("{name}:epoch {}", k + 1);
         for s in e.sats.iter().filter(tracked) {
             if let Some(pr_m) = s.c1c_m {
-                let payload = Payload::Pseudorange { sat: s.sat, pr_m };
+                let payload = Payload::Gnss(GnssMeasurement::Pseudorange { sat: s.sat, pr_m });
                 out.measurements.push(Measurement {
                     epoch: e.epoch,
                     payload,
@@ -187,10 +187,10 @@ pub fn load_obs(
                 .or_else(|| satellites.and_then(|src| src.glonass_channel(s.sat)));
             match wavelength_m(s.sat, channel) {
                 Some(lambda_m) => {
-                    let payload = Payload::PseudorangeRate {
+                    let payload = Payload::Gnss(GnssMeasurement::PseudorangeRate {
                         sat: s.sat,
                         prr_mps: -lambda_m * d_hz,
-                    };
+                    });
                     out.measurements.push(Measurement {
                         epoch: e.epoch,
                         payload,

@@ -98,7 +98,7 @@ pub use hifitime;
 pub use nalgebra;
 
 pub use config::{GateChoice, Mode, MotionModel, TrackConfig};
-pub use input::{FixCovariance, Measurement, Payload};
+pub use input::{FixCovariance, GnssMeasurement, Measurement, Payload};
 pub use output::{ChannelNis, Consistency, GuardRecovery, Timing, TrackOutput};
 pub use run::{merge_by_time, track, track_modes};
 pub use setup::{GnssSetup, ReceiverModel, Setup};
@@ -122,6 +122,9 @@ pub enum TrackError {
     /// A contingency table that cannot take over.
     #[error(transparent)]
     Swap(#[from] swap::SwapError),
+    /// A sensor could not make one of its channels.
+    #[error("sensor: {0}")]
+    Sensor(#[from] ascent_fusion::Refusal),
     /// The run's rows could not be written ([`RowSink`]).
     #[error("writing the rows: {0}")]
     Rows(#[source] std::io::Error),

@@ -7,7 +7,7 @@
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
 use crate::files::{FileError, Loaded};
-use crate::input::{FixCovariance, Measurement, Payload};
+use crate::input::{FixCovariance, GnssMeasurement, Measurement, Payload};
 use hifitime::{Duration, Epoch};
 use nalgebra::{Matrix3, Vector3};
 
@@ -245,13 +245,13 @@ fn pvt_row(
             row.fields.len()
         ));
     }
-    let payload = Payload::Pvt {
+    let payload = Payload::Gnss(GnssMeasurement::Pvt {
         r_ecef_m: Vector3::new(row.req("x_m")?, row.req("y_m")?, row.req("z_m")?),
         v_ecef_mps: Vector3::new(row.req("vx_mps")?, row.req("vy_mps")?, row.req("vz_mps")?),
         sigma_pos_m: row.get("sigma_pos_m")?,
         sigma_vel_mps: row.get("sigma_vel_mps")?,
         covariance: row.covariance()?,
-    };
+    });
     let t_s = row.req("time_s")?;
     if !t_s.is_finite() {
         return Err(format!("time_s = {t_s} is not finite"));

@@ -9,25 +9,7 @@ use ascent_radar::station::Station;
 use serde::{Deserialize, Serialize};
 use std::sync::Arc;
 
-/// The receiver as the filter models it.
-#[derive(Clone)]
-pub struct GnssSetup {
-    /// Satellite orbits and clocks the receiver model uses (broadcast).
-    pub source: Arc<dyn SatelliteSource>,
-    /// Ionosphere and troposphere corrections applied in the model.
-    pub corrections: Corrections,
-    /// Pseudorange 1σ, m (receiver noise plus broadcast orbit and clock error).
-    pub pseudorange_sigma_m: f64,
-    /// Pseudorange-rate 1σ, m/s.
-    pub pseudorange_rate_sigma_mps: f64,
-    /// Receiver-solution position 1σ per axis, m, when a solution gives none.
-    pub pvt_sigma_pos_m: f64,
-    /// Receiver-solution velocity 1σ per axis, m/s, when a solution gives none.
-    pub pvt_sigma_vel_mps: f64,
-    /// The systems the receiver tracks: tight mode carries a time offset
-    /// for each besides GPS (GLONASS always, Galileo when listed).
-    pub systems: Vec<System>,
-}
+pub use ascent_gnss::GnssSetup;
 
 /// Everything fixed for a run.
 #[derive(Clone, Copy)]

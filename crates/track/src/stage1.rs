@@ -1,138 +1,33 @@
 //! Stage-1 editing (paper section 6): checks that do not depend on the
-//! estimate. Radar values are checked by `ascent_radar::edit`; GNSS values
-//! here; time-tag order per channel and against the filter for every kind.
+//! estimate, the same for every sensor: the flight window, then the
+//! sensor's own value checks (`ascent_fusion::Sensor::check`, e.g.
+//! `ascent_radar::edit`), then time-tag order per channel and against the
+//! filter.
 
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
-use crate::input::{Measurement, Payload};
-use ascent_core::earth::WGS84;
-use ascent_radar::edit::{check_measurement, Disposition, FlightWindow};
-use ascent_radar::station::Station;
+pub use ascent_fusion::Refusal;
+use ascent_radar::edit::FlightWindow;
 use hifitime::{Duration, Epoch};
 use std::collections::VecDeque;
 
-/// Shortest pseudorange accepted, m: a GNSS satellite (≥ 19,100 km up)
-/// seen from low Earth orbit, less a generous clock bias.
-const PR_MIN_M: f64 = 1.5e7;
-/// Longest pseudorange accepted, m: to a satellite beyond the limb from
-/// 1000 km up (≈ 30,000 km), plus a 10 ms receiver clock bias.
-const PR_MAX_M: f64 = 3.0e7 + 3.0e6;
-/// Largest pseudorange-rate magnitude accepted, m/s: LEO speed plus
-/// GNSS satellite speed plus a drift of a few hundred m/s.
-const PRR_MAX_MPS: f64 = 15_000.0;
-/// Receiver solutions must lie between 10 km below the ellipsoid's
-/// semi-minor axis and 3000 km above its semi-major axis, m.
-const PVT_RADIUS_RANGE_M: (f64, f64) = (
-    WGS84.a_m * (1.0 - WGS84.flattening) - 1e4,
-    WGS84.a_m + 3.0e6,
-);
-/// Largest receiver-solution speed accepted, m/s (escape speed at LEO).
-const PVT_SPEED_MAX_MPS: f64 = 11_500.0;
-
-/// A stage-1 rejection: a stable code and a detail in words.
-#[derive(Debug, Clone, PartialEq)]
-pub struct Stage1Reject {
-    /// Snake-case reason code.
-    pub code: &'static str,
-    /// The offending value, in words.
-    pub detail: String,
-}
-
-fn reject(code: &'static str, detail: String) -> Stage1Reject {
-    Stage1Reject { code, detail }
-}
-
-/// Checks a measurement's values and its time against the flight window.
-pub fn check_values(
-    m: &Measurement,
-    stations: &[Station],
-    window: &FlightWindow,
-) -> Result<(), Stage1Reject> {
-    if m.epoch < window.start || m.epoch > window.end {
-        return Err(reject("outside_window", format!("{}", m.epoch)));
-    }
-    match &m.payload {
-        Payload::Radar(r) => {
-            if r.epoch != m.epoch {
-                return Err(reject(
-                    "epoch_mismatch",
-                    format!(
-                        "radar epoch {} against the measurement's {}",
-                        r.epoch, m.epoch
-                    ),
-                ));
-            }
-            let station = stations
-                .iter()
-                .find(|s| s.name == r.station)
-                .ok_or_else(|| reject("unknown_station", format!("station {:?}", r.station)))?;
-            match check_measurement(r, station, window) {
-                Disposition::Accepted { .. } => Ok(()),
-                Disposition::Rejected { reason, detail } => Err(reject(reason.code(), detail)),
-            }
-        }
-        Payload::Pseudorange { pr_m, .. } => in_range("pr_m", *pr_m, PR_MIN_M, PR_MAX_M),
-        Payload::PseudorangeRate { prr_mps, .. } => {
-            in_range("prr_mps", *prr_mps, -PRR_MAX_MPS, PRR_MAX_MPS)
-        }
-        Payload::Pvt {
-            r_ecef_m,
-            v_ecef_mps,
-            sigma_pos_m,
-            sigma_vel_mps,
-            covariance,
-        } => {
-            let all_finite = r_ecef_m
-                .iter()
-                .chain(v_ecef_mps.iter())
-                .all(|v| v.is_finite());
-            let sigmas_ok = [sigma_pos_m, sigma_vel_mps]
-                .iter()
-                .all(|s| s.is_none_or(|s| s.is_finite() && s > 0.0));
-            if !all_finite || !sigmas_ok {
-                return Err(reject(
-                    "not_finite",
-                    "a position, velocity or σ is not a finite positive number".into(),
-                ));
-            }
-            if covariance.as_ref().is_some_and(|c| !c.is_valid()) {
-                return Err(reject(
-                    "bad_covariance",
-                    "the fix covariance is not finite, symmetric and positive definite".into(),
-                ));
-            }
-            in_range(
-                "radius_m",
-                r_ecef_m.norm(),
-                PVT_RADIUS_RANGE_M.0,
-                PVT_RADIUS_RANGE_M.1,
-            )?;
-            in_range("speed_mps", v_ecef_mps.norm(), 0.0, PVT_SPEED_MAX_MPS)
-        }
-    }
-}
-
-fn in_range(name: &str, v: f64, lo: f64, hi: f64) -> Result<(), Stage1Reject> {
-    if !v.is_finite() {
-        return Err(reject("not_finite", format!("{name} = {v}")));
-    }
-    if !(lo..=hi).contains(&v) {
-        return Err(reject(
-            "out_of_range",
-            format!("{name} = {v} outside [{lo}, {hi}]"),
-        ));
+/// Checks a time tag against the flight window.
+pub fn check_window(epoch: Epoch, window: &FlightWindow) -> Result<(), Refusal> {
+    if epoch < window.start || epoch > window.end {
+        return Err(Refusal::new("outside_window", format!("{epoch}")));
     }
     Ok(())
 }
 
 /// Time-tag order of one channel: strictly increasing.
-pub fn check_order(epoch: Epoch, last: Option<Epoch>) -> Result<(), Stage1Reject> {
+pub fn check_order(epoch: Epoch, last: Option<Epoch>) -> Result<(), Refusal> {
     match last {
-        Some(prev) if epoch == prev => Err(reject("duplicate_time", format!("{epoch}"))),
-        Some(prev) if epoch < prev => {
-            Err(reject("time_not_increasing", format!("{epoch} < {prev}")))
-        }
+        Some(prev) if epoch == prev => Err(Refusal::new("duplicate_time", format!("{epoch}"))),
+        Some(prev) if epoch < prev => Err(Refusal::new(
+            "time_not_increasing",
+            format!("{epoch} < {prev}"),
+        )),
         _ => Ok(()),
     }
 }
@@ -295,56 +190,17 @@ mod tests {
     }
 
     #[test]
-    fn pvt_limits_admit_a_launch_and_refuse_nonsense() {
-        assert!(in_range(
-            "r",
-            WGS84.a_m + 200e3,
-            PVT_RADIUS_RANGE_M.0,
-            PVT_RADIUS_RANGE_M.1
-        )
-        .is_ok());
-        assert!(in_range("r", 1.0, PVT_RADIUS_RANGE_M.0, PVT_RADIUS_RANGE_M.1).is_err());
-        assert_eq!(
-            in_range("r", f64::NAN, 0.0, 1.0).unwrap_err().code,
-            "not_finite"
-        );
-    }
-
-    #[test]
-    fn a_fix_covariance_that_is_not_positive_definite_is_refused() {
-        use crate::input::FixCovariance;
-        use nalgebra::{Matrix3, Vector3};
+    fn the_window_refuses_tags_outside_the_flight() {
         let t = Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
         let window = FlightWindow {
             start: t,
             end: t + Duration::from_seconds(600.0),
         };
-        let fix = |pos_m2: Matrix3<f64>| Measurement {
-            epoch: t + Duration::from_seconds(10.0),
-            payload: Payload::Pvt {
-                r_ecef_m: Vector3::new(WGS84.a_m + 10e3, 0.0, 0.0),
-                v_ecef_mps: Vector3::new(0.0, 500.0, 0.0),
-                sigma_pos_m: None,
-                sigma_vel_mps: None,
-                covariance: Some(Box::new(FixCovariance {
-                    pos_m2,
-                    vel_m2ps2: Matrix3::identity() * 1e-3,
-                })),
-            },
-            origin: "test".into(),
-            fault: None,
-        };
-        assert!(check_values(&fix(Matrix3::identity()), &[], &window).is_ok());
-        // Correlation 2 between x and y; an asymmetric one; a NaN.
-        let mut bad = [Matrix3::identity(); 3];
-        bad[0][(0, 1)] = 2.0;
-        bad[0][(1, 0)] = 2.0;
-        bad[1][(0, 1)] = 0.5;
-        bad[2][(2, 2)] = f64::NAN;
-        for m in bad {
-            let e = check_values(&fix(m), &[], &window).unwrap_err();
-            assert_eq!(e.code, "bad_covariance", "{m}");
-        }
+        assert!(check_window(t + Duration::from_seconds(600.0), &window).is_ok());
+        let late = check_window(t + Duration::from_seconds(600.001), &window);
+        assert_eq!(late.unwrap_err().code, "outside_window");
+        let early = check_window(t - Duration::from_seconds(1e-3), &window);
+        assert_eq!(early.unwrap_err().code, "outside_window");
     }
 
     #[test]

@@ -8,7 +8,7 @@
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
 use crate::config::Mode;
-use crate::input::{Measurement, Payload};
+use crate::input::{GnssMeasurement, Measurement, Payload};
 use crate::latency::LatencyHistogram;
 use crate::pvt_csv::{covariance_of, PVT_COVARIANCE};
 use crate::records::MeasurementRecord;
@@ -187,17 +187,17 @@ fn measurement_of(
         }
         "pseudorange" => {
             check_keys(obj, &["kind", "t_s", "sat", "pr_m"])?;
-            Payload::Pseudorange {
+            Payload::Gnss(GnssMeasurement::Pseudorange {
                 sat: sat()?,
                 pr_m: required(obj, "pr_m")?,
-            }
+            })
         }
         "pseudorange_rate" => {
             check_keys(obj, &["kind", "t_s", "sat", "prr_mps"])?;
-            Payload::PseudorangeRate {
+            Payload::Gnss(GnssMeasurement::PseudorangeRate {
                 sat: sat()?,
                 prr_mps: required(obj, "prr_mps")?,
-            }
+            })
         }
         "pvt" => {
             let keys = [
@@ -219,13 +219,13 @@ fn measurement_of(
             for (slot, key) in cov.iter_mut().zip(PVT_COVARIANCE) {
                 *slot = number(obj, key)?;
             }
-            Payload::Pvt {
+            Payload::Gnss(GnssMeasurement::Pvt {
                 r_ecef_m: Vector3::new(v("x_m")?, v("y_m")?, v("z_m")?),
                 v_ecef_mps: Vector3::new(v("vx_mps")?, v("vy_mps")?, v("vz_mps")?),
                 sigma_pos_m: number(obj, "sigma_pos_m")?,
                 sigma_vel_mps: number(obj, "sigma_vel_mps")?,
                 covariance: covariance_of(cov).map_err(LineError::Covariance)?,
-            }
+            })
         }
         other => return Err(LineError::UnknownKind(other.to_string())),
     };

@@ -3,7 +3,7 @@
 
 use crate::acquisition::Acquisition;
 use crate::bound::Bound;
-use crate::channels::{ChannelKey, Channels};
+use crate::channels::{Channels, Sensors};
 use crate::config::Mode;
 use crate::impact::{impact_row, ImpactRow};
 use crate::input::{Measurement, Payload};
@@ -14,11 +14,11 @@ use crate::records::{
 use crate::report::{cutoff_and_orbit, deviation_row, trajectory_row};
 use crate::setup::Setup;
 use crate::sink::RowSink;
-use crate::stage1::{check_order, check_values, Stage1Reject};
+use crate::stage1::{check_order, check_window, Refusal};
 use crate::swap::{carry_across, check_swap, NominalSwap, SwapError, SwapRecord, TablesInForce};
 use crate::tuning::Tuning;
 use crate::TrackError;
-use ascent_fusion::{Context, Disposition, Filter, StateLayout};
+use ascent_fusion::{ChannelKey, Context, Disposition, Filter, StateLayout};
 use ascent_radar::edit::FlightWindow;
 use hifitime::{Duration, Epoch};
 use std::collections::HashMap;
@@ -38,6 +38,8 @@ pub struct Tracker<'a, const N: usize> {
     layout: StateLayout,
     filter: Filter<N>,
     channels: Channels,
+    /// The sensors that make the channels and judge their measurements.
+    sensors: Sensors<'a>,
     last_epoch: HashMap<ChannelKey, Epoch>,
     window: FlightWindow,
     tuning: Tuning,
@@ -78,6 +80,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             layout,
             filter,
             channels: Channels::default(),
+            sensors: Sensors::of(&setup),
             last_epoch: HashMap::new(),
             window: FlightWindow::of_nominal(setup.nominal),
             tuning,
@@ -108,26 +111,22 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 .filter
                 .record_history(steps.min(HISTORY_RESERVE_MAX));
         }
-        tracker.channels.add_stations(
-            &mut tracker.filter,
-            setup.stations,
-            setup.radar_options,
-            setup.config,
-        )?;
+        tracker
+            .channels
+            .add_initial(&mut tracker.filter, &tracker.sensors, setup.config)?;
         Ok(tracker)
     }
 
     /// Whether this mode fuses measurements of this kind.
     pub fn takes(&self, payload: &Payload) -> bool {
-        matches!(
-            (self.mode, payload),
-            (_, Payload::Radar(_))
-                | (Mode::Loose, Payload::Pvt { .. })
-                | (
-                    Mode::Tight,
-                    Payload::Pseudorange { .. } | Payload::PseudorangeRate { .. }
-                )
-        )
+        match payload {
+            Payload::Radar(_) => true,
+            Payload::Gnss(g) => match self.mode {
+                Mode::Radar => false,
+                Mode::Loose => g.is_fix(),
+                Mode::Tight => !g.is_fix(),
+            },
+        }
     }
 
     /// Whether `epoch` lies in the flight window (the nominal's span): a
@@ -182,35 +181,33 @@ impl<'a, const N: usize> Tracker<'a, N> {
         Some(outcome)
     }
 
-    fn stage1(&mut self, m: &Measurement) -> Result<ChannelKey, Stage1Reject> {
-        check_values(m, self.setup.stations, &self.window)?;
-        let key = self
-            .channels
-            .key_of(&m.payload, self.setup.stations)
-            .map_err(|detail| Stage1Reject {
-                code: "unknown_channel",
-                detail,
-            })?;
+    fn stage1(&mut self, m: &Measurement) -> Result<ChannelKey, Refusal> {
+        check_window(m.epoch, &self.window)?;
+        let key = self.sensors.key(&m.payload)?;
+        self.sensors.check(key, &m.payload, m.epoch)?;
         check_order(m.epoch, self.last_epoch.get(&key).copied())?;
         if m.epoch < self.filter.epoch() {
-            return Err(Stage1Reject {
-                code: "time_reversed",
-                detail: format!("{} before the filter's epoch", m.epoch),
-            });
+            return Err(Refusal::new(
+                "time_reversed",
+                format!("{} before the filter's epoch", m.epoch),
+            ));
         }
         self.last_epoch.insert(key, m.epoch);
         Ok(key)
     }
 
     fn stage2(&mut self, m: &Measurement, key: ChannelKey) -> Outcome {
-        let id = match self
-            .channels
-            .id(key, &mut self.filter, self.setup.gnss, self.setup.config)
-        {
+        let id = match self.channels.id(
+            key,
+            &m.payload,
+            &self.sensors,
+            &mut self.filter,
+            self.setup.config,
+        ) {
             Ok(id) => id,
-            Err(e) => return Outcome::refused("no_channel", e),
+            Err(e) => return Outcome::refused(e.code, e.detail),
         };
-        let obs = self.channels.observation(key, m);
+        let obs = self.sensors.observation(key, &m.payload, m.epoch);
         let t_s = self.setup.nominal.t_s(m.epoch);
         self.tuning.apply(&mut self.filter, self.setup.nominal, t_s);
         let ctx = Context {
@@ -229,7 +226,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         self.acquisition.count(&d);
         // The bound takes every measurement offered but the injected faults.
         if let (Some(bound), false) = (&mut self.bound, m.fault == Some(true)) {
-            bound.update(&self.setup, &self.tuning, key, m, t_s);
+            bound.update(&self.setup, &self.tuning, &self.sensors, key, m, t_s);
         }
         self.last_log_likelihood = d.log_likelihood;
         self.after_update(t_s);
@@ -263,7 +260,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
         let channel = o
             .channel
             .and_then(|id| self.filter.channel_name(id))
-            .map_or_else(|| self.channels.default_name(&m.payload), str::to_string);
+            .map_or_else(|| self.sensors.channel_name(&m.payload), str::to_string);
         MeasurementRecord {
             t_s: self.setup.nominal.t_s(m.epoch),
             channel,

@@ -3,7 +3,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ascent_track::files::{load_obs, load_pvt, load_radar};
-use ascent_track::Payload;
+use ascent_track::{GnssMeasurement, Payload};
 
 fn testdata(path: &str) -> String {
     std::fs::read_to_string(format!(
@@ -20,10 +20,10 @@ fn obs_file_gives_every_c1c_and_d1c() {
     let loaded = load_obs(&text, "esbc.rnx", None).unwrap();
     let count =
         |f: fn(&Payload) -> bool| loaded.measurements.iter().filter(|m| f(&m.payload)).count();
-    let pr = count(|p| matches!(p, Payload::Pseudorange { .. }));
-    let prr = count(|p| matches!(p, Payload::PseudorangeRate { .. }));
+    let pr = count(|p| matches!(p, Payload::Gnss(GnssMeasurement::Pseudorange { .. })));
+    let prr = count(|p| matches!(p, Payload::Gnss(GnssMeasurement::PseudorangeRate { .. })));
     let glonass_pr = count(
-        |p| matches!(p, Payload::Pseudorange { sat, .. } if sat.system == ascent_gnss::System::Glonass),
+        |p| matches!(p, Payload::Gnss(GnssMeasurement::Pseudorange { sat, .. }) if sat.system == ascent_gnss::System::Glonass),
     );
     assert_eq!((pr, glonass_pr), (663 + 539, 539));
     // Every D1C (as many as C1C) is either a rate or a note saying why not;
@@ -39,7 +39,7 @@ fn obs_file_gives_every_c1c_and_d1c() {
     assert_eq!(prr + per_record.len(), 663 + 539);
     // A static receiver: pseudorange-rates are satellite range rates, < 1 km/s.
     for m in &loaded.measurements {
-        if let Payload::PseudorangeRate { prr_mps, .. } = m.payload {
+        if let Payload::Gnss(GnssMeasurement::PseudorangeRate { prr_mps, .. }) = m.payload {
             assert!(prr_mps.abs() < 1_000.0, "{prr_mps}");
         }
     }
@@ -66,7 +66,7 @@ fn pvt_csv_reads_and_refuses_with_line_numbers() {
     let loaded = load_pvt(good, "pvt.csv", None).unwrap();
     assert_eq!(loaded.measurements.len(), 2);
     match &loaded.measurements[1].payload {
-        Payload::Pvt { sigma_pos_m, .. } => assert_eq!(*sigma_pos_m, None),
+        Payload::Gnss(GnssMeasurement::Pvt { sigma_pos_m, .. }) => assert_eq!(*sigma_pos_m, None),
         other => panic!("{other:?}"),
     }
     for (bad, line) in [
@@ -138,13 +138,13 @@ fn pvt_csv_keeps_the_fix_covariance_and_refuses_a_partial_one() {
     let vel = pos * 1e-3;
     let fix = |t_s: f64, covariance: Option<Box<FixCovariance>>| Measurement {
         epoch: epoch + hifitime::Duration::from_seconds(t_s),
-        payload: Payload::Pvt {
+        payload: Payload::Gnss(GnssMeasurement::Pvt {
             r_ecef_m: Vector3::new(1.0e6, 4.5e6, 4.4e6),
             v_ecef_mps: Vector3::new(7.0e3, 1.0, 2.0),
             sigma_pos_m: Some(1.0),
             sigma_vel_mps: Some(0.03),
             covariance,
-        },
+        }),
         origin: "sim".into(),
         fault: None,
     };
@@ -155,7 +155,7 @@ fn pvt_csv_keeps_the_fix_covariance_and_refuses_a_partial_one() {
     let written = pvt_csv(&[fix(1.0, Some(Box::new(cov))), fix(2.0, None)], epoch);
     let back = load_pvt(&written, "pvt.csv", None).unwrap().measurements;
     let covariance_of = |m: &Measurement| match &m.payload {
-        Payload::Pvt { covariance, .. } => covariance.clone(),
+        Payload::Gnss(GnssMeasurement::Pvt { covariance, .. }) => covariance.clone(),
         other => panic!("{other:?}"),
     };
     assert_eq!(covariance_of(&back[0]).as_deref(), Some(&cov));

@@ -5,7 +5,7 @@
 use ascent_gnss::SatId;
 use ascent_radar::measurement::{Origin, RadarMeasurement};
 use ascent_track::input::FixCovariance;
-use ascent_track::{Measurement, Payload};
+use ascent_track::{GnssMeasurement, Measurement, Payload};
 use hifitime::Epoch;
 use nalgebra::{Matrix3, Vector3};
 use serde_json::json;
@@ -25,7 +25,7 @@ fn a_receiver_fix_is_written_with_its_kind_rows_and_epoch() {
         Vector3::new(0.0, 7500.0, 0.0),
         "pvt.csv:3",
     );
-    if let Payload::Pvt { covariance, .. } = &mut m.payload {
+    if let Payload::Gnss(GnssMeasurement::Pvt { covariance, .. }) = &mut m.payload {
         *covariance = Some(Box::new(FixCovariance {
             pos_m2,
             vel_m2ps2: Matrix3::identity() * 0.01,
@@ -35,6 +35,7 @@ fn a_receiver_fix_is_written_with_its_kind_rows_and_epoch() {
     let expected = json!({
         "epoch": "2020-06-25T06:00:36.500000000 GPST",
         "payload": {
+            "sensor": "gnss",
             "kind": "pvt",
             "r_ecef_m": [6.5e6, -1.0, 2.5],
             "v_ecef_mps": [0.0, 7500.0, 0.0],
@@ -58,7 +59,7 @@ fn hand_written_radar_and_gnss_measurements_read_back() {
     let radar: Measurement = serde_json::from_value(json!({
         "epoch": "2020-06-25T06:00:36.500000000 GPST",
         "payload": {
-            "kind": "radar",
+            "sensor": "radar",
             "epoch": "2020-06-25T06:00:36.500000000 GPST",
             "station": "Baikonur",
             "range_m": 6177.25,
@@ -87,7 +88,7 @@ fn hand_written_radar_and_gnss_measurements_read_back() {
 
     let pr: Measurement = serde_json::from_value(json!({
         "epoch": "2020-06-25T06:00:36.500000000 GPST",
-        "payload": { "kind": "pseudorange", "sat": "R07", "pr_m": 2.1e7 },
+        "payload": { "sensor": "gnss", "kind": "pseudorange", "sat": "R07", "pr_m": 2.1e7 },
         "origin": "obs.rnx:epoch 1",
         "fault": null
     }))
@@ -96,12 +97,17 @@ fn hand_written_radar_and_gnss_measurements_read_back() {
         pr,
         Measurement::pseudorange(epoch(), SatId::glonass(7), 2.1e7, "obs.rnx:epoch 1")
     );
-    // A satellite that does not exist and an unknown kind are refused.
+    // A satellite that does not exist, an unknown kind and an unknown
+    // sensor are refused.
     let bad_sat = json!({ "epoch": "2020-06-25T06:00:36 GPST",
-        "payload": { "kind": "pseudorange_rate", "sat": "X01", "prr_mps": 1.0 },
+        "payload": { "sensor": "gnss", "kind": "pseudorange_rate", "sat": "X01", "prr_mps": 1.0 },
         "origin": "x", "fault": null });
     assert!(serde_json::from_value::<Measurement>(bad_sat).is_err());
     let bad_kind = json!({ "epoch": "2020-06-25T06:00:36 GPST",
-        "payload": { "kind": "doppler", "hz": 1.0 }, "origin": "x", "fault": null });
+        "payload": { "sensor": "gnss", "kind": "doppler", "hz": 1.0 }, "origin": "x", "fault": null });
     assert!(serde_json::from_value::<Measurement>(bad_kind).is_err());
+    let bad_sensor = json!({ "epoch": "2020-06-25T06:00:36 GPST",
+        "payload": { "sensor": "sonar", "kind": "pseudorange", "sat": "G01", "pr_m": 2.1e7 },
+        "origin": "x", "fault": null });
+    assert!(serde_json::from_value::<Measurement>(bad_sensor).is_err());
 }

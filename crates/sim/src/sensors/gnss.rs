@@ -33,7 +33,7 @@ use ascent_gnss::model::{predict_observables, wavelength_m, Corrections, Receive
 use ascent_gnss::obs::{ObsEpoch, SatObs};
 use ascent_gnss::spp::SppConfig;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, System};
-use ascent_track::{FixCovariance, Measurement, Payload};
+use ascent_track::{FixCovariance, GnssMeasurement, Measurement, Payload};
 use hifitime::{Duration, Epoch};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -324,7 +324,7 @@ pub fn simulate_gnss(
                 let fault = fix.used.iter().any(|s| gross_sats.contains(s));
                 out.push(Measurement {
                     epoch: fix.epoch,
-                    payload: Payload::Pvt {
+                    payload: Payload::Gnss(GnssMeasurement::Pvt {
                         r_ecef_m: fix.r_ecef_m,
                         v_ecef_mps: fix.v_ecef_mps,
                         sigma_pos_m: Some(fix.sigma_pos_m),
@@ -333,7 +333,7 @@ pub fn simulate_gnss(
                             pos_m2: fix.pos_cov_m2,
                             vel_m2ps2: fix.vel_cov_m2ps2,
                         })),
-                    },
+                    }),
                     origin: SIM_ORIGIN.to_string(),
                     fault: Some(fault),
                 });
@@ -407,12 +407,12 @@ impl Sky<'_> {
             });
             out.push(gnss_measurement(
                 epoch,
-                Payload::Pseudorange { sat, pr_m },
+                Payload::Gnss(GnssMeasurement::Pseudorange { sat, pr_m }),
                 gross.is_some(),
             ));
             out.push(gnss_measurement(
                 epoch,
-                Payload::PseudorangeRate { sat, prr_mps },
+                Payload::Gnss(GnssMeasurement::PseudorangeRate { sat, prr_mps }),
                 false,
             ));
         }
