@@ -8,6 +8,7 @@ mod calibration;
 mod contingency;
 mod cutoff_watch;
 mod default_scenario;
+mod doppler;
 mod event_window;
 mod faults;
 mod filter_options;

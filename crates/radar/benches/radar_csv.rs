@@ -73,17 +73,15 @@ fn read_with_csv_crate(text: &str, epoch: Epoch) -> Vec<RadarMeasurement> {
         let line = r.position().map_or(0, |p| p.line() as usize);
         let t_s: f64 = number(r.get(0)).expect("time");
         let tag = epoch + Duration::from_seconds(t_s);
-        out.push(RadarMeasurement {
-            epoch: tag,
-            station: r.get(1).unwrap_or("").to_string(),
-            range_m: number(r.get(2)),
-            az_rad: number(r.get(3)),
-            el_rad: number(r.get(4)),
-            origin: Origin {
-                source_name: Arc::clone(&source),
-                line,
-            },
-        });
+        let origin = Origin {
+            source_name: Arc::clone(&source),
+            line,
+        };
+        let mut m = RadarMeasurement::new(tag, r.get(1).unwrap_or(""), origin);
+        for k in 0..3 {
+            m.set(k, number(r.get(2 + k)));
+        }
+        out.push(m);
     }
     out
 }

@@ -1,12 +1,13 @@
 //! One filter channel per radar station: `impl Channel<N> for RadarChannel`.
 //!
-//! Components: 0 range (m), 1 azimuth (rad), 2 elevation (rad); a row is
+//! Components: 0 range (m), 1 azimuth (rad), 2 elevation (rad), 3
+//! range-rate (m/s); a row is
 //! formed for each component present in the observation and measured by
 //! the station. R is diagonal: the station's σ², or the observation's own
 //! σ where it gives one. The azimuth innovation is wrapped to (−π, π].
 
 use crate::geometry::wrap_pi;
-use crate::measurement::{RadarMeasurement, AZIMUTH};
+use crate::measurement::{RadarMeasurement, AZIMUTH, COMPONENTS};
 use crate::model::{ModelOptions, RadarModel};
 use crate::station::Station;
 use ascent_fusion::channel::{Channel, ChannelError, Context, Linearization, Observation};
@@ -72,13 +73,14 @@ impl<const N: usize> Channel<N> for RadarChannel {
         out: &mut Linearization<N>,
     ) -> Result<(), ChannelError> {
         let mask = self.station.measures.mask();
-        if !(0..3).any(|k| obs.has(k) && mask & (1 << k) != 0) {
+        if !(0..COMPONENTS).any(|k| obs.has(k) && mask & (1 << k) != 0) {
             return Err(ChannelError::Empty);
         }
         let nominal = ctx.nominal()?;
         let t_s = nominal.t_s(obs.epoch);
         let p = self.model.predict(nominal, ctx.layout, t_s, x)?;
-        let predicted = [p.value.range_m, p.value.az_rad, p.value.el_rad];
+        let v = p.value;
+        let predicted = [v.range_m, v.az_rad, v.el_rad, p.range_rate_mps];
         *out = Linearization::default();
         let mut row = 0;
         for (k, &h_k) in predicted.iter().enumerate() {

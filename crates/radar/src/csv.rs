@@ -1,6 +1,7 @@
 //! The contract's radar CSV: `time_s,station,range_m,az_rad,el_rad`, times
 //! in seconds from the `# epoch:` comment line (or an override), an empty
-//! cell for a value not measured.
+//! cell for a value not measured; Ascent's optional `range_rate_mps`
+//! column after them.
 //!
 //! ```
 //! use ascent_radar::csv::read_radar_csv;
@@ -22,7 +23,9 @@
 // checks); and its errors name file, line and column in the contract's
 // words. The other contract CSV readers split cells the same way.
 
-use crate::measurement::{Origin, RadarMeasurement, ReadError, ReadErrorKind};
+use crate::measurement::{
+    Origin, RadarMeasurement, ReadError, ReadErrorKind, COMPONENT_KEYS, RANGE_RATE,
+};
 use crate::text::{cells, comment_key_value, excerpt};
 use ascent_core::time::{format_gpst, parse_epoch};
 use hifitime::{Duration, Epoch};
@@ -33,6 +36,9 @@ pub const MAX_ABS_TIME_S: f64 = 3.2e7;
 
 /// The columns, in the contract's order; `time_s` and `station` are required.
 pub const COLUMNS: [&str; 5] = ["time_s", "station", "range_m", "az_rad", "el_rad"];
+/// Ascent's column beyond the contract's, written only when a measurement
+/// has a range-rate.
+pub const RANGE_RATE_COLUMN: &str = COMPONENT_KEYS[RANGE_RATE];
 
 /// A radar CSV as read.
 #[derive(Debug, Clone, PartialEq)]
@@ -159,7 +165,7 @@ fn parse_header(line: &str) -> Result<Vec<&str>, ReadErrorKind> {
         }
     }
     for (i, c) in columns.iter().enumerate() {
-        if !COLUMNS.contains(c) {
+        if !COLUMNS.contains(c) && *c != RANGE_RATE_COLUMN {
             return Err(ReadErrorKind::Header(format!(
                 "unknown column {:?}",
                 excerpt(c, 40)
@@ -189,9 +195,8 @@ fn number(field: &str, cell: &str) -> Result<Option<f64>, ReadErrorKind> {
 enum Column {
     Time,
     Station,
-    Range,
-    Azimuth,
-    Elevation,
+    /// Measurement component k ([`COMPONENT_KEYS`]).
+    Value(usize),
 }
 
 impl Column {
@@ -199,9 +204,7 @@ impl Column {
         match name {
             "time_s" => Self::Time,
             "station" => Self::Station,
-            "range_m" => Self::Range,
-            "az_rad" => Self::Azimuth,
-            _ => Self::Elevation,
+            _ => Self::Value(COMPONENT_KEYS.iter().position(|k| *k == name).unwrap_or(0)),
         }
     }
 
@@ -209,9 +212,7 @@ impl Column {
         match self {
             Self::Time => "time_s",
             Self::Station => "station",
-            Self::Range => "range_m",
-            Self::Azimuth => "az_rad",
-            Self::Elevation => "el_rad",
+            Self::Value(k) => COMPONENT_KEYS.get(k).copied().unwrap_or_default(),
         }
     }
 }
@@ -223,17 +224,11 @@ fn parse_row(
     source_name: &Arc<str>,
     line: usize,
 ) -> Result<RadarMeasurement, ReadErrorKind> {
-    let mut m = RadarMeasurement {
-        epoch,
-        station: String::new(),
-        range_m: None,
-        az_rad: None,
-        el_rad: None,
-        origin: Origin {
-            source_name: source_name.clone(),
-            line,
-        },
+    let origin = Origin {
+        source_name: source_name.clone(),
+        line,
     };
+    let mut m = RadarMeasurement::new(epoch, String::new(), origin);
     let mut found = 0;
     for (k, cell) in row.split(',').map(str::trim).enumerate() {
         found = k + 1;
@@ -263,9 +258,7 @@ fn parse_row(
                 }
                 m.epoch = epoch + Duration::from_seconds(t);
             }
-            Column::Range => m.range_m = number(field, cell)?,
-            Column::Azimuth => m.az_rad = number(field, cell)?,
-            Column::Elevation => m.el_rad = number(field, cell)?,
+            Column::Value(k) => m.set(k, number(field, cell)?),
         }
     }
     if found != columns.len() {
@@ -278,19 +271,31 @@ fn parse_row(
 }
 
 /// Writes measurements as the radar CSV [`read_radar_csv`] reads, times in
-/// seconds from `epoch` (written in GPST).
+/// seconds from `epoch` (written in GPST); the range-rate column only when
+/// a measurement has one.
 pub fn write_radar_csv(measurements: &[RadarMeasurement], epoch: Epoch) -> String {
-    let mut out = format!("# epoch: {}\n{}\n", format_gpst(epoch), COLUMNS.join(","));
+    let doppler = measurements.iter().any(|m| m.range_rate_mps.is_some());
+    let mut out = format!("# epoch: {}\n{}", format_gpst(epoch), COLUMNS.join(","));
+    if doppler {
+        out.push(',');
+        out.push_str(RANGE_RATE_COLUMN);
+    }
+    out.push('\n');
     let cell = |v: Option<f64>| v.map(|x| format!("{x:?}")).unwrap_or_default();
     for m in measurements {
         out.push_str(&format!(
-            "{:?},{},{},{},{}\n",
+            "{:?},{},{},{},{}",
             (m.epoch - epoch).to_seconds(),
             m.station,
             cell(m.range_m),
             cell(m.az_rad),
             cell(m.el_rad)
         ));
+        if doppler {
+            out.push(',');
+            out.push_str(&cell(m.range_rate_mps));
+        }
+        out.push('\n');
     }
     out
 }

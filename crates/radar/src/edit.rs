@@ -4,7 +4,7 @@
 //! stable `reason` of the contract's `measurements_<mode>.csv`.
 
 use crate::geometry::wrap_two_pi;
-use crate::measurement::RadarMeasurement;
+use crate::measurement::{RadarMeasurement, COMPONENT_KEYS};
 use crate::station::{Station, MIN_DOCUMENTED_EL_DEG};
 use ascent_core::nominal::Nominal;
 use hifitime::{Duration, Epoch};
@@ -36,11 +36,19 @@ pub enum RejectReason {
     ElevationOutOfRange,
     /// Elevation below the station's mask.
     BelowElevationMask,
+    /// Range-rate faster than anything in Earth orbit
+    /// ([`MAX_RANGE_RATE_MPS`]).
+    RangeRateOutOfRange,
 }
+
+/// Largest range-rate magnitude accepted, m/s: escape speed at the
+/// surface (11.2 km/s) with margin; nothing a station tracks to orbit
+/// recedes or approaches faster.
+pub const MAX_RANGE_RATE_MPS: f64 = 12_000.0;
 
 impl RejectReason {
     /// Every reason, in check order.
-    pub const ALL: [Self; 11] = [
+    pub const ALL: [Self; 12] = [
         Self::UnknownStation,
         Self::NoValue,
         Self::NotFinite,
@@ -52,6 +60,7 @@ impl RejectReason {
         Self::AzimuthOutOfRange,
         Self::ElevationOutOfRange,
         Self::BelowElevationMask,
+        Self::RangeRateOutOfRange,
     ];
 
     /// Stable snake_case code (a public interface: never renamed).
@@ -68,6 +77,7 @@ impl RejectReason {
             Self::AzimuthOutOfRange => "azimuth_out_of_range",
             Self::ElevationOutOfRange => "elevation_out_of_range",
             Self::BelowElevationMask => "below_elevation_mask",
+            Self::RangeRateOutOfRange => "range_rate_out_of_range",
         }
     }
 
@@ -85,6 +95,7 @@ impl RejectReason {
             Self::AzimuthOutOfRange => "azimuth outside [0, 2π)",
             Self::ElevationOutOfRange => "elevation outside [-5°, 90°]",
             Self::BelowElevationMask => "elevation below the station's mask",
+            Self::RangeRateOutOfRange => "range-rate beyond ±12 km/s",
         }
     }
 }
@@ -173,6 +184,14 @@ fn check_values(m: &RadarMeasurement, s: &Station) -> Result<(), Disposition> {
             return Err(reject(BelowElevationMask, detail));
         }
     }
+    if let Some(rr) = m.range_rate_mps {
+        if rr.abs() > MAX_RANGE_RATE_MPS {
+            return Err(reject(
+                RangeRateOutOfRange,
+                format!("range_rate_mps = {rr}"),
+            ));
+        }
+    }
     Ok(())
 }
 
@@ -256,8 +275,7 @@ fn check_present(m: &RadarMeasurement, s: &Station) -> Result<u8, Disposition> {
     use RejectReason::*;
     let present = m.present_mask();
     let used = present & s.measures.mask();
-    let names = ["range_m", "az_rad", "el_rad"];
-    for (v, name) in m.values().iter().zip(names) {
+    for (v, name) in m.values().iter().zip(COMPONENT_KEYS) {
         if let Some(v) = v.filter(|v| !v.is_finite()) {
             return Err(reject(NotFinite, format!("{name} = {v}")));
         }

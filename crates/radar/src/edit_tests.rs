@@ -14,16 +14,21 @@ fn m(
     az: Option<f64>,
     el: Option<f64>,
 ) -> RadarMeasurement {
+    let origin = Origin {
+        source_name: "test".into(),
+        line: 0,
+    };
+    let mut m = RadarMeasurement::new(t(t_s), station, origin);
+    m.range_m = r;
+    m.az_rad = az;
+    m.el_rad = el;
+    m
+}
+
+fn doppler(t_s: f64, station: &str, rr_mps: f64) -> RadarMeasurement {
     RadarMeasurement {
-        epoch: t(t_s),
-        station: station.into(),
-        range_m: r,
-        az_rad: az,
-        el_rad: el,
-        origin: Origin {
-            source_name: "test".into(),
-            line: 0,
-        },
+        range_rate_mps: Some(rr_mps),
+        ..m(t_s, station, None, None, None)
     }
 }
 
@@ -34,6 +39,8 @@ fn every_reason_by_hand() {
     a.min_el_deg = 2.0;
     let mut b = Station::new("B", 50.0, 70.0, 0.0);
     b.measures = Measures::parse("range").unwrap();
+    let mut d = Station::new("D", 48.0, 66.0, 0.0);
+    d.measures = Measures::parse("range+doppler").unwrap();
     let window = FlightWindow {
         start: t(0.0),
         end: t(600.0),
@@ -87,9 +94,16 @@ fn every_reason_by_hand() {
             m(600.0, "A", Some(0.0), Some(0.0), Some(-0.0)),
             Some("below_elevation_mask"),
         ),
+        (doppler(30.0, "D", -7500.0), None),
+        (
+            doppler(31.0, "D", 12_500.0),
+            Some("range_rate_out_of_range"),
+        ),
+        (doppler(32.0, "D", f64::NAN), Some("not_finite")),
+        (doppler(33.0, "A", 100.0), Some("no_value")),
     ];
     let input: Vec<_> = cases.iter().map(|c| c.0.clone()).collect();
-    let out = edit_stage1(&input, &[a, b], &window);
+    let out = edit_stage1(&input, &[a, b, d], &window);
     assert_eq!(out.len(), input.len(), "one disposition per measurement");
     for (i, (d, (_, want))) in out.iter().zip(&cases).enumerate() {
         let got = match d {

@@ -1,10 +1,11 @@
 //! Slant range, azimuth and elevation of a vector in the station frame SKIP
-//! (paper eq. 7), with their gradients.
+//! (paper eq. 7), with their gradients, and the range-rate of a moving
+//! vehicle.
 //!
 //! For q = (x, y, z) in SKIP (X north, Y up, Z east): D = |q|,
 //! A = atan2(z, x) from north towards east in [0, 2π), γ = asin(y / D).
 
-use nalgebra::{Matrix3, Vector3};
+use nalgebra::{Matrix3, RowVector3, Vector3};
 use std::f64::consts::{PI, TAU};
 
 /// Range, azimuth and elevation of one line of sight.
@@ -16,6 +17,25 @@ pub struct RangeAzEl {
     pub az_rad: f64,
     /// Elevation γ, rad, above the tangent plane, in [−π/2, π/2].
     pub el_rad: f64,
+}
+
+/// The range-rate of a vehicle at `los_m` from a station fixed in the
+/// same Earth-fixed axes, moving at `v_mps` in them: d|los|/dt, m/s
+/// (positive receding), with its partials with respect to `los_m` and
+/// `v_mps`; `None` at zero range.
+pub fn range_rate(
+    los_m: &Vector3<f64>,
+    v_mps: &Vector3<f64>,
+) -> Option<(f64, RowVector3<f64>, RowVector3<f64>)> {
+    let range_m = los_m.norm();
+    if !(range_m > 0.0 && range_m.is_finite()) {
+        return None;
+    }
+    let u = los_m / range_m;
+    let rate_mps = u.dot(v_mps);
+    // d(u·v)/d(los) = (v − (u·v) u)ᵀ / |los|; d/dv = uᵀ.
+    let d_los = (v_mps - u * rate_mps).transpose() / range_m;
+    Some((rate_mps, d_los, u.transpose()))
 }
 
 /// Range, azimuth and elevation of `q_skip_m`, or `None` when the range is
@@ -97,6 +117,24 @@ mod tests {
         assert!(nnw.az_rad > TAU - 1e-8 && nnw.az_rad < TAU);
         assert!(range_az_el(&Vector3::new(0.0, 3.0, 0.0)).is_none());
         assert!(range_az_el(&Vector3::zeros()).is_none());
+    }
+
+    #[test]
+    fn range_rate_by_hand() {
+        // Receding along the line of sight, crossing it, approaching at 60°.
+        let los = Vector3::new(3.0e5, 4.0e5, 0.0);
+        let u = los / 5.0e5;
+        let (radial, d_los, d_v) = range_rate(&los, &(u * 7000.0)).unwrap();
+        assert!((radial - 7000.0).abs() < 1e-9);
+        assert!(d_los.norm() < 1e-15 && (d_v - u.transpose()).norm() < 1e-15);
+        let across = Vector3::new(-4.0, 3.0, 0.0) * 1000.0;
+        let (rate, d_los, _) = range_rate(&los, &across).unwrap();
+        assert!(rate.abs() < 1e-9);
+        // Crossing at 5 km/s at 500 km: the rate grows as v²/ρ per metre along.
+        assert!((d_los * u).norm() < 1e-12 && (d_los.norm() - 5000.0 / 5.0e5).abs() < 1e-12);
+        let (closing, _, _) = range_rate(&los, &(-u * 7000.0 * 0.5 + across)).unwrap();
+        assert!((closing + 3500.0).abs() < 1e-9);
+        assert!(range_rate(&Vector3::zeros(), &u).is_none());
     }
 
     #[test]

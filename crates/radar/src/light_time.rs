@@ -56,6 +56,24 @@ impl TwoWay {
     }
 }
 
+impl TwoWay {
+    /// The two-way range-rate, the rate of [`TwoWay::range_m`] over the
+    /// reception time, for a station at `station_ecef_m`, m/s
+    /// ([`two_way_rate`] of the vehicle's range-rate at reflection).
+    pub fn range_rate_mps(&self, station_ecef_m: &Vector3<f64>) -> Option<f64> {
+        let los = self.vehicle.r_ecef_m - station_ecef_m;
+        let (rate_mps, _, _) = crate::geometry::range_rate(&los, &self.vehicle.v_ecef_mps)?;
+        Some(two_way_rate(rate_mps))
+    }
+}
+
+/// The two-way range-rate of a vehicle whose range-rate at reflection is
+/// `rate_mps`: ρ̇ / (1 + ρ̇/c), to first order in 1/c (the light-time
+/// equations differentiated over the reception time; `crate::model`).
+pub fn two_way_rate(rate_mps: f64) -> f64 {
+    rate_mps / (1.0 + rate_mps / SPEED_OF_LIGHT_MPS)
+}
+
 /// Rotation about the Earth's axis by `angle_rad` (active).
 pub fn rot_z(angle_rad: f64) -> Matrix3<f64> {
     let (s, c) = angle_rad.sin_cos();

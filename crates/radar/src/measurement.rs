@@ -14,6 +14,13 @@ pub const RANGE: usize = 0;
 pub const AZIMUTH: usize = 1;
 /// Observation component of the elevation (rad).
 pub const ELEVATION: usize = 2;
+/// Observation component of the range-rate (m/s): the Doppler of a
+/// tracking radar, positive when the vehicle recedes.
+pub const RANGE_RATE: usize = 3;
+/// Components a radar measurement may have.
+pub const COMPONENTS: usize = 4;
+/// Each component's name in files and streams, in component order.
+pub const COMPONENT_KEYS: [&str; COMPONENTS] = ["range_m", "az_rad", "el_rad", "range_rate_mps"];
 
 /// Where a measurement came from, for dispositions and messages.
 #[derive(Debug, Clone, PartialEq, Eq, Serialize, Deserialize)]
@@ -25,10 +32,13 @@ pub struct Origin {
     pub line: usize,
 }
 
-/// One radar measurement vector: any of range, azimuth, elevation
-/// (serde: the epoch as hifitime writes it, `"2020-06-25T06:00:18 GPST"`;
-/// an absent component is `null`).
+/// One radar measurement vector: any of range, azimuth, elevation and
+/// range-rate (serde: the epoch as hifitime writes it,
+/// `"2020-06-25T06:00:18 GPST"`; an absent component is `null`, an absent
+/// range-rate left out). Made with [`RadarMeasurement::new`] and the
+/// `with_*` methods: a new component is not a breaking change.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[non_exhaustive]
 pub struct RadarMeasurement {
     /// Time tag (reception), GPST.
     pub epoch: Epoch,
@@ -40,14 +50,76 @@ pub struct RadarMeasurement {
     pub az_rad: Option<f64>,
     /// Elevation, rad.
     pub el_rad: Option<f64>,
+    /// Range-rate, m/s ([`RANGE_RATE`]).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub range_rate_mps: Option<f64>,
     /// Where it was read.
     pub origin: Origin,
 }
 
 impl RadarMeasurement {
-    /// The values in component order (range, azimuth, elevation).
-    pub fn values(&self) -> [Option<f64>; 3] {
-        [self.range_m, self.az_rad, self.el_rad]
+    /// A measurement of `station` at `epoch` with no component yet.
+    pub fn new(epoch: Epoch, station: impl Into<String>, origin: Origin) -> Self {
+        Self {
+            epoch,
+            station: station.into(),
+            range_m: None,
+            az_rad: None,
+            el_rad: None,
+            range_rate_mps: None,
+            origin,
+        }
+    }
+
+    /// With the slant range, m.
+    pub fn with_range_m(self, range_m: f64) -> Self {
+        Self {
+            range_m: Some(range_m),
+            ..self
+        }
+    }
+
+    /// With the azimuth, rad.
+    pub fn with_az_rad(self, az_rad: f64) -> Self {
+        Self {
+            az_rad: Some(az_rad),
+            ..self
+        }
+    }
+
+    /// With the elevation, rad.
+    pub fn with_el_rad(self, el_rad: f64) -> Self {
+        Self {
+            el_rad: Some(el_rad),
+            ..self
+        }
+    }
+
+    /// With the range-rate, m/s.
+    pub fn with_range_rate_mps(self, range_rate_mps: f64) -> Self {
+        Self {
+            range_rate_mps: Some(range_rate_mps),
+            ..self
+        }
+    }
+
+    /// The values in component order (range, azimuth, elevation,
+    /// range-rate).
+    pub fn values(&self) -> [Option<f64>; COMPONENTS] {
+        [self.range_m, self.az_rad, self.el_rad, self.range_rate_mps]
+    }
+
+    /// Sets component `k` ([`COMPONENT_KEYS`] order); another `k` is
+    /// ignored.
+    pub fn set(&mut self, k: usize, value: Option<f64>) {
+        let slot = match k {
+            RANGE => &mut self.range_m,
+            AZIMUTH => &mut self.az_rad,
+            ELEVATION => &mut self.el_rad,
+            RANGE_RATE => &mut self.range_rate_mps,
+            _ => return,
+        };
+        *slot = value;
     }
 
     /// Bit k set when component k is present.
@@ -58,7 +130,8 @@ impl RadarMeasurement {
     }
 
     /// The filter's observation: components 0 range, 1 azimuth, 2
-    /// elevation; only those in `mask` (e.g. what the station measures).
+    /// elevation, 3 range-rate; only those in `mask` (e.g. what the station
+    /// measures).
     pub fn to_observation(&self, mask: u8) -> Observation {
         let mut value = SVector::<f64, MAX_OBS_DIM>::zeros();
         let mut present = 0;

@@ -28,6 +28,9 @@ pub const DEFAULT_SIGMA_RANGE_M: f64 = 20.0;
 pub const DEFAULT_SIGMA_AZ_RAD: f64 = 3.0e-4;
 /// Default elevation 1σ, rad (≈ 1 arc-minute); an Ascent choice, as above.
 pub const DEFAULT_SIGMA_EL_RAD: f64 = 3.0e-4;
+/// Default range-rate 1σ, m/s: an Ascent choice of the order of a pulse
+/// or CW Doppler tracking radar's (the paper's radars measure no Doppler).
+pub const DEFAULT_SIGMA_RANGE_RATE_MPS: f64 = 0.1;
 /// Default elevation mask, degrees above the ellipsoid's tangent plane.
 pub const DEFAULT_MIN_EL_DEG: f64 = 0.0;
 /// Default measurement rate, Hz (one measurement vector a second).
@@ -36,7 +39,8 @@ pub const DEFAULT_RATE_HZ: f64 = 1.0;
 /// elevation, BRIEF stage 1: [−5°, 90°]); masks may not go below it.
 pub const MIN_DOCUMENTED_EL_DEG: f64 = -5.0;
 
-/// Which of the three radar observables a station measures (paper eq. 7).
+/// Which radar observables a station measures: the paper's three (eq. 7)
+/// and a Doppler range-rate.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields)]
 pub struct Measures {
@@ -46,6 +50,9 @@ pub struct Measures {
     pub azimuth: bool,
     /// Elevation γ.
     pub elevation: bool,
+    /// Range-rate Ḋ (Doppler).
+    #[serde(default, skip_serializing_if = "std::ops::Not::not")]
+    pub range_rate: bool,
 }
 
 impl Default for Measures {
@@ -55,31 +62,42 @@ impl Default for Measures {
 }
 
 impl Measures {
-    /// Range, azimuth and elevation.
+    /// Range, azimuth and elevation (the paper's three; no Doppler).
     pub const ALL: Self = Self {
         range: true,
         azimuth: true,
         elevation: true,
+        range_rate: false,
     };
 
-    /// Bit mask in observation component order (bit 0 range, 1 azimuth, 2 elevation).
+    /// Nothing.
+    pub const NONE: Self = Self {
+        range: false,
+        azimuth: false,
+        elevation: false,
+        range_rate: false,
+    };
+
+    /// Bit mask in observation component order (bit 0 range, 1 azimuth,
+    /// 2 elevation, 3 range-rate).
     pub fn mask(&self) -> u8 {
-        self.range as u8 | (self.azimuth as u8) << 1 | (self.elevation as u8) << 2
+        self.range as u8
+            | (self.azimuth as u8) << 1
+            | (self.elevation as u8) << 2
+            | (self.range_rate as u8) << 3
     }
 
-    /// Parses `range+az+el`, `az+el`, `range`, … (any order, `+` separated;
-    /// `azimuth`/`elevation` spelled out also accepted).
+    /// Parses `range+az+el`, `az+el`, `range+range_rate`, … (any order,
+    /// `+` separated; `azimuth`/`elevation` spelled out, `rr` and `doppler`
+    /// for the range-rate also accepted).
     pub fn parse(text: &str) -> Option<Self> {
-        let mut m = Self {
-            range: false,
-            azimuth: false,
-            elevation: false,
-        };
+        let mut m = Self::NONE;
         for part in text.split('+').map(str::trim) {
             match part.to_ascii_lowercase().as_str() {
                 "range" | "r" => m.range = true,
                 "az" | "azimuth" => m.azimuth = true,
                 "el" | "elevation" => m.elevation = true,
+                "range_rate" | "rr" | "doppler" => m.range_rate = true,
                 _ => return None,
             }
         }
@@ -92,6 +110,7 @@ impl Measures {
             (self.range, "range"),
             (self.azimuth, "az"),
             (self.elevation, "el"),
+            (self.range_rate, "range_rate"),
         ];
         let names: Vec<&str> = parts.iter().filter(|p| p.0).map(|p| p.1).collect();
         names.join("+")
@@ -106,6 +125,12 @@ fn default_sigma_az_rad() -> f64 {
 }
 fn default_sigma_el_rad() -> f64 {
     DEFAULT_SIGMA_EL_RAD
+}
+fn default_sigma_range_rate_mps() -> f64 {
+    DEFAULT_SIGMA_RANGE_RATE_MPS
+}
+fn is_default_sigma_range_rate(sigma_mps: &f64) -> bool {
+    *sigma_mps == DEFAULT_SIGMA_RANGE_RATE_MPS
 }
 fn default_min_el_deg() -> f64 {
     DEFAULT_MIN_EL_DEG
@@ -138,6 +163,13 @@ pub struct Station {
     /// Elevation noise 1σ, rad.
     #[serde(default = "default_sigma_el_rad")]
     pub sigma_el_rad: f64,
+    /// Range-rate noise 1σ, m/s (used when the station measures it; left
+    /// out of a file at its default).
+    #[serde(
+        default = "default_sigma_range_rate_mps",
+        skip_serializing_if = "is_default_sigma_range_rate"
+    )]
+    pub sigma_range_rate_mps: f64,
     /// Elevation mask, degrees: lower measurements are rejected at stage 1.
     #[serde(default = "default_min_el_deg")]
     pub min_el_deg: f64,
@@ -197,7 +229,7 @@ pub enum StationProblem {
         allowed: &'static str,
     },
     /// The station measures nothing.
-    #[error("the station measures none of range, azimuth, elevation")]
+    #[error("the station measures none of range, azimuth, elevation, range-rate")]
     MeasuresNothing,
     /// Two stations with one name.
     #[error("station name {0:?} appears twice")]
@@ -280,6 +312,7 @@ impl Station {
             sigma_range_m: DEFAULT_SIGMA_RANGE_M,
             sigma_az_rad: DEFAULT_SIGMA_AZ_RAD,
             sigma_el_rad: DEFAULT_SIGMA_EL_RAD,
+            sigma_range_rate_mps: DEFAULT_SIGMA_RANGE_RATE_MPS,
             min_el_deg: DEFAULT_MIN_EL_DEG,
             max_range_m: None,
             rate_hz: DEFAULT_RATE_HZ,
@@ -336,6 +369,12 @@ impl Station {
             self.sigma_el_rad > 0.0,
             "(0, ∞)",
         )?;
+        check(
+            "sigma_range_rate_mps",
+            self.sigma_range_rate_mps,
+            self.sigma_range_rate_mps > 0.0,
+            "(0, ∞)",
+        )?;
         let mask = self.min_el_deg;
         check(
             "min_el_deg",
@@ -379,12 +418,16 @@ impl Station {
         LocalFrame::station(&self.geodetic(), &WGS84)
     }
 
-    /// 1σ of observation component k (0 range m, 1 azimuth rad, 2 elevation rad).
+    /// 1σ of observation component k (0 range m, 1 azimuth rad, 2
+    /// elevation rad, 3 range-rate m/s).
     pub fn sigma(&self, k: usize) -> f64 {
-        [self.sigma_range_m, self.sigma_az_rad, self.sigma_el_rad]
-            .get(k)
-            .copied()
-            .unwrap_or(f64::NAN)
+        let sigmas = [
+            self.sigma_range_m,
+            self.sigma_az_rad,
+            self.sigma_el_rad,
+            self.sigma_range_rate_mps,
+        ];
+        sigmas.get(k).copied().unwrap_or(f64::NAN)
     }
 }
 

@@ -12,8 +12,9 @@ use crate::text::{cells, excerpt};
 /// Columns every stations CSV has.
 const REQUIRED: [&str; 4] = ["name", "lat_deg", "lon_deg", "alt_m"];
 /// Optional columns: the contract's four, then Ascent's additions (the
-/// calibrated biases last, written only when a station has one).
-const OPTIONAL: [&str; 11] = [
+/// calibrated biases, written only when a station has one, and the
+/// range-rate σ, written only when a station measures range-rate).
+const OPTIONAL: [&str; 12] = [
     "sigma_range_m",
     "sigma_az_rad",
     "sigma_el_rad",
@@ -25,9 +26,14 @@ const OPTIONAL: [&str; 11] = [
     "az_bias_rad",
     "el_bias_rad",
     "time_bias_s",
+    "sigma_range_rate_mps",
 ];
-/// How many of [`OPTIONAL`] are the biases added by calibration.
-const CALIBRATION_COLUMNS: usize = 3;
+/// How many of [`OPTIONAL`] every file written has.
+const BASE_COLUMNS: usize = 8;
+/// The biases added by calibration, in [`OPTIONAL`].
+const CALIBRATION_COLUMNS: std::ops::Range<usize> = BASE_COLUMNS..BASE_COLUMNS + 3;
+/// The range-rate σ, in [`OPTIONAL`].
+const RANGE_RATE_COLUMN: usize = BASE_COLUMNS + 3;
 
 /// Whether a CSV header line is a stations header.
 pub(crate) fn is_stations_header(line: &str) -> bool {
@@ -136,24 +142,28 @@ fn apply_cell(s: &mut Station, column: &str, cell: &str) -> Result<(), StationEr
         "az_bias_rad" => s.az_bias_rad = Some(v),
         "el_bias_rad" => s.el_bias_rad = Some(v),
         "time_bias_s" => s.time_bias_s = Some(v),
+        "sigma_range_rate_mps" => s.sigma_range_rate_mps = v,
         _ => return Err(bad()),
     }
     Ok(())
 }
 
 /// Writes stations as the CSV [`read_stations_csv`] reads: every column,
-/// the calibrated angle and time biases only when a station has one (so
-/// files without them stay as they were).
+/// the calibrated angle and time biases only when a station has one and
+/// the range-rate σ only when a station measures range-rate (so files
+/// without them stay as they were).
 pub fn write_stations_csv(stations: &[Station]) -> String {
     let calibrated = stations
         .iter()
         .any(|s| s.az_bias_rad.is_some() || s.el_bias_rad.is_some() || s.time_bias_s.is_some());
-    let columns = match calibrated {
-        true => &OPTIONAL[..],
-        false => OPTIONAL
-            .get(..OPTIONAL.len() - CALIBRATION_COLUMNS)
-            .unwrap_or_default(),
-    };
+    let doppler = stations.iter().any(|s| s.measures.range_rate);
+    let mut columns: Vec<&str> = OPTIONAL.iter().take(BASE_COLUMNS).copied().collect();
+    if calibrated {
+        columns.extend(OPTIONAL.get(CALIBRATION_COLUMNS).unwrap_or_default());
+    }
+    if doppler {
+        columns.extend(OPTIONAL.get(RANGE_RATE_COLUMN));
+    }
     let mut out = String::from("name,lat_deg,lon_deg,alt_m,");
     out.push_str(&columns.join(","));
     out.push('\n');
@@ -179,6 +189,9 @@ pub fn write_stations_csv(stations: &[Station]) -> String {
             biases
                 .iter()
                 .for_each(|b| out.push_str(&format!(",{}", opt(*b))));
+        }
+        if doppler {
+            out.push_str(&format!(",{}", s.sigma_range_rate_mps));
         }
         out.push('\n');
     }

@@ -39,6 +39,29 @@ fn minimal_csv_and_ascent_columns() {
     assert_eq!(s[1].rate_hz, DEFAULT_RATE_HZ);
 }
 
+#[test]
+fn a_doppler_station_reads_and_writes_its_range_rate_and_sigma() {
+    let text = "name,lat_deg,lon_deg,alt_m,measures,sigma_range_rate_mps\n\
+                A,1,2,3,range+doppler,0.05\nB,0,0,0,az+el,\n";
+    let s = read_stations_csv(text, "x").unwrap();
+    assert_eq!(s[0].measures.mask(), 0b1001);
+    assert_eq!(s[0].sigma(3), 0.05);
+    assert_eq!(s[1].sigma_range_rate_mps, DEFAULT_SIGMA_RANGE_RATE_MPS);
+    let written = write_stations_csv(&s);
+    assert!(written
+        .lines()
+        .next()
+        .unwrap()
+        .ends_with(",sigma_range_rate_mps"));
+    assert_eq!(read_stations_csv(&written, "w.csv").unwrap(), s);
+    let toml = stations_to_toml(&s).unwrap();
+    assert_eq!(stations_from_toml(&toml, "w.toml").unwrap(), s);
+    // A station without it writes the file it always did.
+    let plain = write_stations_csv(&s[1..]);
+    assert!(!plain.contains("range_rate"), "{plain}");
+    assert!(!stations_to_toml(&s[1..]).unwrap().contains("range_rate"));
+}
+
 fn csv_error(text: &str) -> StationError {
     read_stations_csv(text, "st.csv").unwrap_err()
 }

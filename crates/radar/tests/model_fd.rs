@@ -2,6 +2,8 @@
 //! model (5-point central stencil), over many geometries: low and high
 //! elevations, near the zenith, across the azimuth 0/2π wrap, both
 //! light-time models, with and without refraction, 6- and 9-state layouts.
+//! The range-rate row leaves out the light time's dependence on the state
+//! (`ascent_radar::model`), so it is held to [`RANGE_RATE_REL_TOL`].
 
 #![allow(clippy::unwrap_used)]
 
@@ -17,6 +19,12 @@ use nalgebra::SVector;
 
 /// Relative tolerance of the comparison (the 1e-6).
 const REL_TOL: f64 = 1e-6;
+/// The range-rate row's: the light time's own partials, left out, are
+/// ≈ a/c against |v⊥|/ρ, ~1e-5 of the position partials.
+const RANGE_RATE_REL_TOL: f64 = 1e-4;
+/// Range-rate row steps: 1 m, 0.01 m/s, 0.01 m/s² (it is linear in the
+/// velocity and near linear in the rest).
+const RANGE_RATE_STEPS: [f64; 3] = [1.0, 0.01, 0.01];
 
 fn deviation<const N: usize>() -> SVector<f64, N> {
     let mut x = SVector::<f64, N>::zeros();
@@ -43,12 +51,19 @@ fn value<const N: usize>(
     match row {
         0 => p.range_m,
         1 => az_ref + wrap_pi(p.az_rad - az_ref),
-        _ => p.el_rad,
+        2 => p.el_rad,
+        _ => {
+            model
+                .predict(&common::nominal(), layout, t_s, x)
+                .unwrap()
+                .range_rate_mps
+        }
     }
 }
 
 /// Worst relative error over the rows and column blocks (position,
-/// velocity, acceleration) of one geometry; panics past the tolerance.
+/// velocity, acceleration) of one geometry, as a share of its row's
+/// tolerance; panics past the tolerance.
 fn check<const N: usize>(station: &Station, options: ModelOptions, t_s: f64) -> f64 {
     let layout = if N == 9 {
         StateLayout::PVA
@@ -69,6 +84,7 @@ fn check<const N: usize>(station: &Station, options: ModelOptions, t_s: f64) -> 
         p.value.range_m * 1e-5,
         (horizontal_m * 1e-2).min(100.0),
         (horizontal_m * 1e-2).min(100.0),
+        f64::NAN, // the range-rate's steps are its own
     ];
     let mut worst: f64 = 0.0;
     for (row, &scale_m) in row_scale_m.iter().enumerate() {
@@ -76,6 +92,7 @@ fn check<const N: usize>(station: &Station, options: ModelOptions, t_s: f64) -> 
         let mut fd = [0.0; N];
         for (j, fdj) in fd.iter_mut().enumerate() {
             let step = match j {
+                _ if row == 3 => RANGE_RATE_STEPS[(j / 3).min(2)],
                 0..=2 => scale_m,
                 _ if tau == 0.0 => 1.0,
                 3..=5 => scale_m / tau,
@@ -93,9 +110,14 @@ fn check<const N: usize>(station: &Station, options: ModelOptions, t_s: f64) -> 
             for j in block {
                 let err = (p.h[(row, j)] - fd[j]).abs();
                 let rel = err / fd_max.max(1e-300);
-                worst = worst.max(rel);
+                let tol = if row == 3 {
+                    RANGE_RATE_REL_TOL
+                } else {
+                    REL_TOL
+                };
+                worst = worst.max(rel / tol);
                 assert!(
-                    rel < REL_TOL,
+                    rel < tol,
                     "{} t={t_s} row {row} col {j}: H {:e} FD {:e} rel {rel:e} ({options:?})",
                     station.name,
                     p.h[(row, j)],
@@ -157,7 +179,7 @@ fn h_matches_finite_differences_everywhere() {
             }
         }
     }
-    println!("{n} geometry/option/layout cases, worst relative H error {worst:.2e}");
+    println!("{n} geometry/option/layout cases, worst H error {worst:.2e} of its tolerance");
 }
 
 #[test]

@@ -196,6 +196,47 @@ fn metadata_overrides_units_time_systems_paths_and_tags() {
 }
 
 #[test]
+fn instantaneous_doppler_is_the_range_rate_on_a_two_way_path() {
+    // DOPPLER_INSTANTANEOUS in km/s, its correction added; on a one-way
+    // path it is skipped as a one-way range is.
+    let text = "CCSDS_TDM_VERS = 2.0
+CREATION_DATE = 2024-080T12:00:00
+ORIGINATOR = ASCENT-TEST
+META_START
+TIME_SYSTEM = UTC
+PARTICIPANT_1 = Tyuratam
+PARTICIPANT_2 = VEHICLE
+PATH = 1,2,1
+CORRECTION_DOPPLER = 0.0005
+CORRECTIONS_APPLIED = NO
+META_STOP
+DATA_START
+RANGE = 2024-03-20T12:00:00 300.0
+DOPPLER_INSTANTANEOUS = 2024-03-20T12:00:00 -2.5
+DOPPLER_INSTANTANEOUS = 2024-03-20T12:00:01 -2.4
+DATA_STOP
+META_START
+TIME_SYSTEM = UTC
+PARTICIPANT_1 = VEHICLE
+PARTICIPANT_2 = Dzhusaly
+PATH = 1,2
+META_STOP
+DATA_START
+DOPPLER_INSTANTANEOUS = 2024-03-20T12:00:00 1.0
+DATA_STOP
+";
+    let r = read_tdm(text, "d.tdm").unwrap().radar_measurements("d.tdm");
+    assert_eq!(r.measurements.len(), 2);
+    let (m0, m1) = (&r.measurements[0], &r.measurements[1]);
+    assert_eq!(m0.range_m, Some(300e3));
+    assert!((m0.range_rate_mps.unwrap() - (-2499.5)).abs() < 1e-9);
+    assert!((m1.range_rate_mps.unwrap() - (-2399.5)).abs() < 1e-9);
+    assert_eq!(m1.range_m, None);
+    assert_eq!(r.skipped.len(), 1);
+    assert_eq!(count(&r.skipped, SkipReason::NotTwoWayRange), 1);
+}
+
+#[test]
 fn kvn_comment_forms() {
     let text = TWO_SEGMENTS
         .replacen(

@@ -40,6 +40,7 @@ pub fn default_stations() -> Vec<Station> {
                 range,
                 azimuth: angles,
                 elevation: angles,
+                range_rate: false,
             };
             s.sigma_range_m = SIGMA_RANGE_M;
             s.sigma_az_rad = SIGMA_ANGLE_RAD;

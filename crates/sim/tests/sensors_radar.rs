@@ -177,6 +177,44 @@ fn sensors_radar_noise_is_zero_mean_with_the_station_sigma() {
     }
 }
 
+/// The true two-way Doppler: the derivative of the independent two-way
+/// range with respect to the reception time (a 5-point stencil, h = 0.05 s).
+fn independent_range_rate(st: &Station, t_s: f64) -> Option<f64> {
+    const H_S: f64 = 1e-3;
+    let r = |k: f64| independent(st, t_s + k * H_S).map(|e| e[0]);
+    Some((8.0 * (r(1.0)? - r(-1.0)?) - (r(2.0)? - r(-2.0)?)) / (12.0 * H_S))
+}
+
+#[test]
+fn sensors_radar_range_rate_is_the_two_way_doppler_with_the_station_sigma() {
+    // A Doppler station at the pad: its range-rate, less the true two-way
+    // Doppler, is its noise. (Taken as the vehicle's range-rate at
+    // reflection, without the two-way factor 1/(1 + ρ̇/c), it was off by
+    // 0.48σ on average and 9 % too wide.)
+    let mut bkn = station("BKN", 45.96, 63.31, 0.0);
+    bkn.measures = Measures::parse("range+range_rate").unwrap();
+    bkn.sigma_range_rate_mps = 0.1;
+    let cfg = RadarSimConfig {
+        gross_probability: 0.0,
+        ..RadarSimConfig::default()
+    };
+    let mut z = Vec::new();
+    for seed in 200..207 {
+        let mut rng = ChaCha8Rng::seed_from_u64(seed);
+        let ms = simulate_radar(&flight().truth, std::slice::from_ref(&bkn), &cfg, &mut rng);
+        for m in &ms {
+            let r = radar(m);
+            assert!(r.az_rad.is_none() && r.el_rad.is_none());
+            let t = flight().truth.t_s(m.epoch);
+            let Some(truth) = independent_range_rate(&bkn, t) else {
+                continue; // within 0.1 s of the table's ends
+            };
+            z.push((r.range_rate_mps.unwrap() - truth) / bkn.sigma_range_rate_mps);
+        }
+    }
+    assert_noise("range-rate", &stats(&z), 1.0);
+}
+
 #[test]
 fn sensors_radar_sees_only_what_the_geometry_allows() {
     let truth = &flight().truth;

@@ -4,6 +4,7 @@
 
 use crate::input::{GnssMeasurement, Measurement, Payload};
 use crate::pvt_csv::{upper_triangle, PVT_COVARIANCE};
+use ascent_radar::measurement::COMPONENT_KEYS;
 use hifitime::Epoch;
 use serde_json::{json, Value};
 
@@ -57,13 +58,9 @@ pub fn stream_record(m: &Measurement, liftoff: Epoch) -> Value {
     match &m.payload {
         Payload::Radar(r) => {
             let mut v = json!({ "kind": "radar", "t_s": t_s, "station": r.station });
-            for (key, value) in [
-                ("range_m", r.range_m),
-                ("az_rad", r.az_rad),
-                ("el_rad", r.el_rad),
-            ] {
+            for (key, value) in COMPONENT_KEYS.iter().zip(r.values()) {
                 if let Some(x) = value {
-                    v[key] = json!(x);
+                    v[*key] = json!(x);
                 }
             }
             v

@@ -22,7 +22,7 @@ mod engine;
 use crate::TrackError;
 use ascent_core::nominal::Nominal;
 use ascent_gnss::SatId;
-use ascent_radar::measurement::{Origin, RadarMeasurement};
+use ascent_radar::measurement::{Origin, RadarMeasurement, COMPONENT_KEYS};
 use hifitime::{Duration, Epoch};
 use nalgebra::Vector3;
 use serde_json::{json, Map, Value};
@@ -80,7 +80,13 @@ fn required(obj: &Map<String, Value>, key: &'static str) -> Result<f64, LineErro
 }
 
 fn check_keys(obj: &Map<String, Value>, allowed: &[&str]) -> Result<(), LineError> {
-    match obj.keys().find(|k| !allowed.contains(&k.as_str())) {
+    check_keys_of(obj, &[allowed])
+}
+
+/// As [`check_keys`], with the allowed keys in several lists.
+fn check_keys_of(obj: &Map<String, Value>, allowed: &[&[&str]]) -> Result<(), LineError> {
+    let known = |k: &str| allowed.iter().any(|list| list.contains(&k));
+    match obj.keys().find(|k| !known(k)) {
         Some(k) => Err(LineError::UnknownKey(k.clone())),
         None => Ok(()),
     }
@@ -164,26 +170,20 @@ fn measurement_of(
     };
     let payload = match kind {
         "radar" => {
-            check_keys(
-                obj,
-                &["kind", "t_s", "station", "range_m", "az_rad", "el_rad"],
-            )?;
+            check_keys_of(obj, &[&["kind", "t_s", "station"], &COMPONENT_KEYS])?;
             let station = obj
                 .get("station")
                 .and_then(Value::as_str)
-                .ok_or(LineError::Missing("station"))?
-                .to_string();
-            Payload::Radar(RadarMeasurement {
-                epoch,
-                station,
-                range_m: number(obj, "range_m")?,
-                az_rad: number(obj, "az_rad")?,
-                el_rad: number(obj, "el_rad")?,
-                origin: Origin {
-                    source_name: Arc::from("stream"),
-                    line: line_no,
-                },
-            })
+                .ok_or(LineError::Missing("station"))?;
+            let origin = Origin {
+                source_name: Arc::from("stream"),
+                line: line_no,
+            };
+            let mut r = RadarMeasurement::new(epoch, station, origin);
+            for (k, key) in COMPONENT_KEYS.iter().enumerate() {
+                r.set(k, number(obj, key)?);
+            }
+            Payload::Radar(r)
         }
         "pseudorange" => {
             check_keys(obj, &["kind", "t_s", "sat", "pr_m"])?;

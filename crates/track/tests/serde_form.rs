@@ -71,17 +71,13 @@ fn hand_written_radar_and_gnss_measurements_read_back() {
         "fault": false
     }))
     .unwrap();
-    let inner = RadarMeasurement {
-        epoch: epoch(),
-        station: "Baikonur".into(),
-        range_m: Some(6177.25),
-        az_rad: Some(2.75),
-        el_rad: None,
-        origin: Origin {
-            source_name: "radar.csv".into(),
-            line: 3,
-        },
+    let origin = Origin {
+        source_name: "radar.csv".into(),
+        line: 3,
     };
+    let inner = RadarMeasurement::new(epoch(), "Baikonur", origin)
+        .with_range_m(6177.25)
+        .with_az_rad(2.75);
     let mut expected = Measurement::radar(inner);
     expected.fault = Some(false);
     assert_eq!(radar, expected);

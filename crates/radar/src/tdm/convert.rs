@@ -3,14 +3,18 @@
 //! Used: RANGE (RANGE_UNITS km, or s = round-trip light time, converted to
 //! the two-way range c·t/2) on a two-way PATH (first participant = last =
 //! the station), ANGLE_1/ANGLE_2 when ANGLE_TYPE = AZEL (degrees, azimuth
-//! from north towards east) at the path's receiving participant. Data lines
+//! from north towards east) at the path's receiving participant,
+//! DOPPLER_INSTANTANEOUS (km/s, the range-rate) on a two-way PATH. Data lines
 //! at one epoch in one segment form one measurement. Corrections are added
 //! when CORRECTIONS_APPLIED is not YES. TIMETAG_REF = TRANSMIT moves the
 //! time tag to reception by the round-trip light time 2·range/c. Everything
 //! else is skipped with a [`SkipReason`], never silently.
 
 use super::{DataLine, Segment, Tdm};
-use crate::measurement::{Origin, RadarMeasurement, AZIMUTH, ELEVATION, RANGE};
+use crate::measurement::{Origin, RadarMeasurement, AZIMUTH, ELEVATION, RANGE, RANGE_RATE};
+
+/// m/s in one km/s (the TDM's Doppler unit).
+const MPS_PER_KMPS: f64 = 1000.0;
 use ascent_core::earth::SPEED_OF_LIGHT_MPS;
 use hifitime::{Duration, Epoch};
 use std::sync::Arc;
@@ -22,7 +26,8 @@ pub enum SkipReason {
     UnsupportedDataType,
     /// RANGE in units Ascent cannot convert (RU needs the ranging code).
     UnsupportedRangeUnits,
-    /// RANGE on a path that is not two-way (first participant ≠ last).
+    /// RANGE or DOPPLER_INSTANTANEOUS on a path that is not two-way (first
+    /// participant ≠ last).
     NotTwoWayRange,
     /// ANGLE_1/ANGLE_2 with an ANGLE_TYPE other than AZEL, or none.
     UnsupportedAngleType,
@@ -74,7 +79,7 @@ struct Rules<'a> {
     azel: bool,
     add_corrections: bool,
     transmit_tag: bool,
-    correction: [f64; 3],
+    correction: [f64; 4],
 }
 
 impl<'a> Rules<'a> {
@@ -100,17 +105,20 @@ impl<'a> Rules<'a> {
                 num("CORRECTION_RANGE"),
                 num("CORRECTION_ANGLE_1"),
                 num("CORRECTION_ANGLE_2"),
+                num("CORRECTION_DOPPLER"),
             ],
         }
     }
 
-    /// (component, value in m or rad) of a data line, or why it is skipped.
+    /// (component, value in m, rad or m/s) of a data line, or why it is
+    /// skipped.
     fn map(&self, d: &DataLine) -> Result<(usize, f64), SkipReason> {
-        let [range, angle_1, angle_2] = self.correction;
+        let [range, angle_1, angle_2, doppler] = self.correction;
         let (k, correction) = match d.keyword.as_str() {
             "RANGE" => (RANGE, range),
             "ANGLE_1" => (AZIMUTH, angle_1),
             "ANGLE_2" => (ELEVATION, angle_2),
+            "DOPPLER_INSTANTANEOUS" => (RANGE_RATE, doppler),
             _ => return Err(SkipReason::UnsupportedDataType),
         };
         if self.station.is_none() {
@@ -130,6 +138,12 @@ impl<'a> Rules<'a> {
                 return Err(SkipReason::NotTwoWayRange);
             }
             return Ok((k, corrected * scale));
+        }
+        if k == RANGE_RATE {
+            if !self.two_way {
+                return Err(SkipReason::NotTwoWayRange);
+            }
+            return Ok((k, corrected * MPS_PER_KMPS));
         }
         if !self.azel {
             return Err(SkipReason::UnsupportedAngleType);
@@ -185,43 +199,25 @@ impl Segment {
             let i = match slot {
                 Some(&(_, i)) => i,
                 None => {
-                    out.measurements.push(RadarMeasurement {
-                        epoch: d.epoch,
-                        station: rules.station.unwrap_or_default().to_string(),
-                        range_m: None,
-                        az_rad: None,
-                        el_rad: None,
-                        origin: Origin {
-                            source_name: source.clone(),
-                            line: d.line,
-                        },
-                    });
+                    let origin = Origin {
+                        source_name: source.clone(),
+                        line: d.line,
+                    };
+                    let station = rules.station.unwrap_or_default();
+                    out.measurements
+                        .push(RadarMeasurement::new(d.epoch, station, origin));
                     open.push((d.epoch, out.measurements.len() - 1));
                     out.measurements.len() - 1
                 }
             };
-            // Always some: `i` was found or pushed just now, `k` comes from `map`.
-            if let Some(v) = out
-                .measurements
-                .get_mut(i)
-                .and_then(|m| component_mut(m, k))
-            {
-                *v = Some(value);
+            // Always some: `i` was found or pushed just now.
+            if let Some(m) = out.measurements.get_mut(i) {
+                m.set(k, Some(value));
             }
         }
         if rules.transmit_tag {
             move_to_reception(out, first);
         }
-    }
-}
-
-/// Component `k` ([`RANGE`], [`AZIMUTH`] or [`ELEVATION`]) of a measurement, to set.
-fn component_mut(m: &mut RadarMeasurement, k: usize) -> Option<&mut Option<f64>> {
-    match k {
-        RANGE => Some(&mut m.range_m),
-        AZIMUTH => Some(&mut m.az_rad),
-        ELEVATION => Some(&mut m.el_rad),
-        _ => None,
     }
 }
 

@@ -12,7 +12,7 @@ use ascent_core::earth::WGS84;
 use ascent_core::nominal::Nominal;
 use ascent_radar::geometry::{range_az_el, wrap_two_pi, RangeAzEl};
 use ascent_radar::light_time::{solve_two_way, VehicleState};
-use ascent_radar::measurement::{Origin, RadarMeasurement};
+use ascent_radar::measurement::{Origin, RadarMeasurement, AZIMUTH};
 use ascent_radar::station::Station;
 use ascent_track::{Measurement, Payload};
 use hifitime::Duration;
@@ -210,6 +210,12 @@ impl RadarSimConfig {
 /// tag `t_s` (reception), or `None` where the light time needs the truth
 /// outside its table.
 pub fn exact_range_az_el(truth: &Nominal, station: &Station, t_s: f64) -> Option<RangeAzEl> {
+    exact_observables(truth, station, t_s).map(|(geo, _)| geo)
+}
+
+/// As [`exact_range_az_el`], with the truth's two-way range-rate, m/s
+/// (`ascent_radar::light_time::TwoWay::range_rate_mps`).
+pub fn exact_observables(truth: &Nominal, station: &Station, t_s: f64) -> Option<(RangeAzEl, f64)> {
     let s_ecef = station.ecef_m();
     let vehicle = |tau: f64| {
         truth.state_at_s(t_s - tau).ok().map(|n| VehicleState {
@@ -220,10 +226,12 @@ pub fn exact_range_az_el(truth: &Nominal, station: &Station, t_s: f64) -> Option
     let sol = solve_two_way(&s_ecef, WGS84.omega_radps, vehicle)?;
     let q = station.frame().local_from_ecef() * sol.los_m;
     let geo = range_az_el(&q)?;
-    Some(RangeAzEl {
+    let rate_mps = sol.range_rate_mps(&s_ecef)?;
+    let exact = RangeAzEl {
         range_m: sol.range_m(),
         ..geo
-    })
+    };
+    Some((exact, rate_mps))
 }
 
 /// Whether the station sees the truth: above its mask, inside its range.
@@ -259,12 +267,16 @@ pub fn simulate_radar(
                 .dropouts
                 .iter()
                 .any(|d| d.station == st.name && (d.from_s..=d.to_s).contains(&t_s));
-            let Some(exact) = exact_range_az_el(truth, st, t_s) else {
+            let Some((exact, rate_mps)) = exact_observables(truth, st, t_s) else {
                 continue;
             };
             if in_dropout || !visible(st, &exact) {
                 continue;
             }
+            let exact = Exact {
+                geo: exact,
+                range_rate_mps: rate_mps,
+            };
             out.push(measure(truth, st, cfg, t_s, tag_error_s, &exact, rng));
         }
     }
@@ -295,6 +307,12 @@ fn tag_errors(cfg: &RadarSimConfig, st: &Station, times: &[f64]) -> Vec<f64> {
     errors
 }
 
+/// The true observables of one sample.
+struct Exact {
+    geo: RangeAzEl,
+    range_rate_mps: f64,
+}
+
 /// One measurement vector: noise on each measured component, perhaps a
 /// gross error on one of them, perhaps a wrong time tag.
 fn measure(
@@ -303,21 +321,23 @@ fn measure(
     cfg: &RadarSimConfig,
     t_s: f64,
     tag_error_s: f64,
-    exact: &RangeAzEl,
+    exact: &Exact,
     rng: &mut ChaCha8Rng,
 ) -> Measurement {
     let [range_bias_m, az_bias_rad, el_bias_rad, time_bias_s] = cfg.true_biases(st);
     let m = st.measures;
-    let sigmas = [st.sigma_range_m, st.sigma_az_rad, st.sigma_el_rad];
+    let sigmas = [0, 1, 2, 3].map(|k| st.sigma(k));
+    let (geo, rate_mps) = (&exact.geo, exact.range_rate_mps);
     let mut values = [
         m.range
-            .then(|| exact.range_m + range_bias_m + gaussian(rng, sigmas[0])),
+            .then(|| geo.range_m + range_bias_m + gaussian(rng, sigmas[0])),
         m.azimuth
-            .then(|| exact.az_rad + az_bias_rad + gaussian(rng, sigmas[1])),
+            .then(|| geo.az_rad + az_bias_rad + gaussian(rng, sigmas[1])),
         m.elevation
-            .then(|| exact.el_rad + el_bias_rad + gaussian(rng, sigmas[2])),
+            .then(|| geo.el_rad + el_bias_rad + gaussian(rng, sigmas[2])),
+        m.range_rate.then(|| rate_mps + gaussian(rng, sigmas[3])),
     ];
-    let measured: Vec<usize> = (0..3).filter(|&k| values[k].is_some()).collect();
+    let measured: Vec<usize> = (0..values.len()).filter(|&k| values[k].is_some()).collect();
     let gross = if measured.is_empty() {
         None
     } else {
@@ -330,19 +350,18 @@ fn measure(
         }
     }
     let epoch = truth.liftoff() + Duration::from_seconds(t_s + tag_error_s + time_bias_s);
+    let origin = Origin {
+        source_name: Arc::from(SIM_ORIGIN),
+        line: 0,
+    };
+    let mut r = RadarMeasurement::new(epoch, st.name.clone(), origin);
+    values[AZIMUTH] = values[AZIMUTH].map(wrap_two_pi);
+    for (k, v) in values.into_iter().enumerate() {
+        r.set(k, v);
+    }
     Measurement {
         epoch,
-        payload: Payload::Radar(RadarMeasurement {
-            epoch,
-            station: st.name.clone(),
-            range_m: values[0],
-            az_rad: values[1].map(wrap_two_pi),
-            el_rad: values[2],
-            origin: Origin {
-                source_name: Arc::from(SIM_ORIGIN),
-                line: 0,
-            },
-        }),
+        payload: Payload::Radar(r),
         origin: SIM_ORIGIN.to_string(),
         fault: Some(gross.is_some() || tag_error_s != 0.0),
     }

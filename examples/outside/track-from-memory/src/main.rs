@@ -67,17 +67,16 @@ fn observe(station: &Station, truth: &Nominal, seed: u64) -> Vec<Measurement> {
         if p.value.el_rad < 3f64.to_radians() {
             continue;
         }
-        out.push(Measurement::radar(RadarMeasurement {
-            epoch: truth.liftoff() + Duration::from_seconds(t_s),
-            station: station.name.clone(),
-            range_m: Some(p.value.range_m + station.sigma_range_m * gauss()),
-            az_rad: Some(p.value.az_rad + station.sigma_az_rad * gauss()),
-            el_rad: Some(p.value.el_rad + station.sigma_el_rad * gauss()),
-            origin: Origin {
-                source_name: source.clone(),
-                line: k as usize,
-            },
-        }));
+        let epoch = truth.liftoff() + Duration::from_seconds(t_s);
+        let origin = Origin {
+            source_name: source.clone(),
+            line: k as usize,
+        };
+        let m = RadarMeasurement::new(epoch, station.name.clone(), origin)
+            .with_range_m(p.value.range_m + station.sigma_range_m * gauss())
+            .with_az_rad(p.value.az_rad + station.sigma_az_rad * gauss())
+            .with_el_rad(p.value.el_rad + station.sigma_el_rad * gauss());
+        out.push(Measurement::radar(m));
     }
     out
 }
