@@ -34,12 +34,13 @@ fn graph() -> BTreeMap<String, Vec<String>> {
 }
 
 /// Layers from the bottom; a crate may depend only on crates of lower layers.
-const LAYERS: [&[&str]; 6] = [
+const LAYERS: [&[&str]; 7] = [
     &["core", "io"],
     &["fusion", "orbit"],
     &["radar", "gnss"],
     &["track"],
     &["sim", "report"],
+    &["study"],
     &["cli"],
 ];
 

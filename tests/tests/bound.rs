@@ -4,8 +4,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ascent_sim::launch::Prepared;
-use ascent_sim::montecarlo::{self, envelope, stats, Accumulators};
 use ascent_sim::scenario::Scenario;
+use ascent_study::montecarlo::{self, envelope, stats, Accumulators};
 use ascent_track::{Mode, TrackConfig};
 use std::sync::OnceLock;
 
@@ -83,7 +83,7 @@ fn in_steady_flight_the_bound_is_the_filters_sigma() {
 /// filter's model, but of its size).
 #[test]
 fn stats_carry_the_bound_beside_the_error() {
-    let s = stats(accumulators());
+    let s = stats(accumulators()).to_json();
     for mode in ["radar", "loose"] {
         let env = &s[mode]["envelopes"];
         let n = env["t_s"].as_array().unwrap().len();
@@ -120,7 +120,7 @@ fn the_bound_is_computed_only_when_asked_for() {
     assert!(out.cutoff.position_bound_m.is_none());
     let mut acc = Accumulators::new("s", &[Mode::Radar]);
     acc.modes[0].add_run(&out);
-    let s = stats(&acc);
+    let s = stats(&acc).to_json();
     assert!(s["radar"]["cutoff"]["position_bound_m"].is_null());
     assert!(s["radar"]["envelopes"]["x"]["bound_rms_m"]
         .as_array()

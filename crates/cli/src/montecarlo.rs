@@ -8,7 +8,7 @@ use ascent_report::{
     ModeEnvelope, ModeStats,
 };
 use ascent_sim::launch::Prepared;
-use ascent_sim::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
+use ascent_study::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
 use ascent_track::Mode;
 use std::path::{Path, PathBuf};
 use std::sync::atomic::{AtomicBool, Ordering};
@@ -217,24 +217,20 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, partial: bool) -> Result
 fn print_summary(acc: &Accumulators) {
     let s = stats(acc);
     for m in &acc.modes {
-        // A JSON pointer into this mode's statistics, as text.
-        let num = |pointer: &str| {
-            (s.get(m.mode.as_str()))
-                .and_then(|r| r.pointer(pointer))
-                .and_then(serde_json::Value::as_f64)
-                .map_or("-".to_string(), |x| format!("{x:.3}"))
-        };
-        say!(
-            "{}: {} runs, σ(H_max) {} km, cutoff RMS {} m / {} m/s, NEES {} (95 % band {} – {})",
-            m.mode,
-            m.runs,
-            num("/table6/std/hmax_km"),
-            num("/cutoff/position_rms_m"),
-            num("/cutoff/velocity_rms_mps"),
-            num("/nees/mean"),
-            num("/nees/lower95"),
-            num("/nees/upper95"),
-        );
+        let num = |x: Option<f64>| x.map_or("-".to_string(), |x| format!("{x:.3}"));
+        if let Some(st) = s.mode(m.mode) {
+            say!(
+                "{}: {} runs, σ(H_max) {} km, cutoff RMS {} m / {} m/s, NEES {} (95 % band {} – {})",
+                m.mode,
+                m.runs,
+                num(st.table6.std.hmax_km),
+                num(st.cutoff.position_rms_m),
+                num(st.cutoff.velocity_rms_mps),
+                num(st.nees.mean),
+                num(st.nees.lower95),
+                num(st.nees.upper95),
+            );
+        }
         if !m.failed_seeds.is_empty() {
             eprintln!(
                 "warning: {} seed(s) failed in mode {} and are left out: {:?}",
@@ -260,30 +256,21 @@ fn write_json<T: serde::Serialize>(path: &Path, value: &T) -> Result<(), String>
     std::fs::write(path, text + "\n").map_err(|e| format!("{}: {e}", path.display()))
 }
 
-/// One mode's figures of `stats.json` for the page.
-fn mode_stats(mode: &str, v: &serde_json::Value) -> ModeStats {
-    let f = |path: &[&str]| path.iter().fold(v, |v, k| &v[*k]).as_f64();
-    let u = |path: &[&str]| path.iter().fold(v, |v, k| &v[*k]).as_u64().unwrap_or(0);
-    let keys = ["hmin_km", "hmax_km", "period_min", "incl_deg"];
+/// One mode's figures for the page.
+fn mode_stats(mode: &str, m: &montecarlo::ModeStats) -> ModeStats {
     ModeStats {
         mode: mode.to_string(),
-        runs: u(&["runs"]),
-        table6_mean: keys.map(|k| f(&["table6", "mean", k])),
-        table6_std: keys.map(|k| f(&["table6", "std", k])),
-        cutoff_position_rms_m: f(&["cutoff", "position_rms_m"]),
-        cutoff_velocity_rms_mps: f(&["cutoff", "velocity_rms_mps"]),
-        nees: ["mean", "lower95", "upper95"].map(|k| f(&["nees", k])),
-        gross: [u(&["gross", "injected"]), u(&["gross", "rejected"])],
-        good_rejected_fraction: f(&["good_rejected_fraction"]),
-        channel_nis: v["channel_nis"]
-            .as_object()
-            .map(|groups| {
-                let band = |g: &serde_json::Value| {
-                    ["nis_per_dof", "lower95", "upper95"].map(|k| g[k].as_f64())
-                };
-                groups.iter().map(|(k, g)| (k.clone(), band(g))).collect()
-            })
-            .unwrap_or_default(),
+        runs: m.runs,
+        table6_mean: m.table6.mean.as_array(),
+        table6_std: m.table6.std.as_array(),
+        cutoff_position_rms_m: m.cutoff.position_rms_m,
+        cutoff_velocity_rms_mps: m.cutoff.velocity_rms_mps,
+        nees: [m.nees.mean, m.nees.lower95, m.nees.upper95],
+        gross: [m.gross.injected, m.gross.rejected],
+        good_rejected_fraction: m.good_rejected_fraction,
+        channel_nis: (m.channel_nis.iter())
+            .map(|(k, g)| (k.clone(), [g.nis_per_dof, g.lower95, g.upper95].map(Some)))
+            .collect(),
     }
 }
 
@@ -325,7 +312,7 @@ fn modes_svg(out: &Path, acc: &Accumulators) -> Result<(String, String), String>
 /// `report.html`.
 fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), String> {
     let stats = stats(acc);
-    write_json(&out.join("stats.json"), &stats)?;
+    write_json(&out.join("stats.json"), &stats.to_json())?;
     if !figures {
         return Ok(());
     }
@@ -368,10 +355,9 @@ fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), St
     let modes: Vec<ModeStats> = acc
         .modes
         .iter()
-        .map(|m| {
+        .filter_map(|m| {
             let mode = m.mode.to_string();
-            let v = stats.get(&mode).unwrap_or(&serde_json::Value::Null);
-            mode_stats(&mode, v)
+            stats.mode(m.mode).map(|s| mode_stats(&mode, s))
         })
         .collect();
     let title = format!("{}: {} launches", acc.scenario, acc.seed_count());

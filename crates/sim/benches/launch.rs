@@ -1,5 +1,5 @@
-//! The default launch per mode, tracking alone and end to end, and Monte
-//! Carlo throughput (issue 9). One function per mode so that a profiler
+//! The default launch per mode, tracking alone and end to end (issue 9;
+//! Monte Carlo throughput is `ascent-study`'s `montecarlo` bench). One function per mode so that a profiler
 //! can run one of them by name:
 //!
 //! `cargo bench -p ascent-sim --bench launch`
@@ -8,7 +8,6 @@
 #![allow(clippy::expect_used)] // a benchmark of the default scenario: failing loudly is right
 
 use ascent_sim::launch::{Launch, Prepared};
-use ascent_sim::montecarlo;
 use ascent_sim::scenario::Scenario;
 use ascent_track::Mode;
 use std::sync::OnceLock;
@@ -75,15 +74,4 @@ fn launch_loose() -> usize {
 #[divan::bench(sample_count = 5, sample_size = 1)]
 fn launch_tight() -> usize {
     simulate_and_track(Mode::Tight)
-}
-
-/// Launches per Monte Carlo run (seeds 1..=8, every mode, rayon's pool):
-/// divan's throughput column gives launches per second.
-const MC_LAUNCHES: u64 = 8;
-
-/// `ascent montecarlo --runs 8` without the files: 8 launches, 3 modes.
-#[divan::bench(sample_count = 3, sample_size = 1, counter = divan::counter::ItemsCount::new(MC_LAUNCHES))]
-fn montecarlo_8_launches() -> u64 {
-    let acc = montecarlo::run(prepared(), 1..1 + MC_LAUNCHES, &Mode::ALL, &|| {});
-    acc.seed_count()
 }

@@ -2,8 +2,8 @@
 //!
 //! Simulation for Ascent: a 3-degree-of-freedom ascent model that gives the
 //! default nominal trajectory and, with dispersed parameters, the truth;
-//! the radar and GNSS receiver measurements of that truth; and the studies
-//! built on them.
+//! the radar and GNSS receiver measurements of that truth. The studies
+//! built on them (Monte Carlo, sweeps) are `ascent-study`'s.
 //!
 //! - [`scenario`]: everything one launch depends on, as TOML
 //!   (`ascent scenario default`); [`scenario::Scenario::default`] is the
@@ -12,10 +12,6 @@
 //! - [`launch`]: [`launch::Prepared`] targets a scenario's nominal once;
 //!   [`launch::Prepared::simulate`] draws a launch from a seed and
 //!   [`launch::Prepared::track`] runs the pipeline of `ascent-track` on it.
-//! - [`montecarlo`]: many launches in parallel, reduced to mergeable
-//!   accumulators and the contract's `stats.json`.
-//! - [`sweep`]: fusion studies, one scenario key varied over a list of
-//!   values with a Monte Carlo at each.
 //! - [`export`]: a launch written as the files `ascent simulate` writes
 //!   (nominal CSV, stations, radar CSV and TDM, RINEX, receiver solutions).
 //! - [`ascent`], [`vehicle`], [`targeting`], [`dispersion`], [`atmosphere`],
@@ -41,10 +37,9 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!
-//! Examples: `cargo run --release -p ascent-sim --example table6` (a small
-//! Monte Carlo, radar against tight, beside the paper's table 6) and
-//! `--example process_tdm` (a radar TDM processed against a nominal
-//! table); `docs/guide.md` walks through the rest.
+//! Example: `cargo run --release -p ascent-sim --example process_tdm` (a
+//! radar TDM processed against a nominal table); `docs/guide.md` walks
+//! through the rest.
 #![forbid(unsafe_code)]
 
 pub mod ascent;
@@ -52,16 +47,12 @@ pub mod ascent;
 pub use ascent_core::atmosphere;
 pub mod contingency;
 pub mod dispersion;
-pub mod exact_sum;
 pub mod export;
 pub mod gnss_data;
 pub mod launch;
-pub mod montecarlo;
-mod montecarlo_stats;
 pub mod scenario;
 pub mod sensors;
 pub mod stations;
-pub mod sweep;
 pub mod targeting;
 pub mod variation;
 pub mod vehicle;

@@ -4,7 +4,6 @@
 mod ascent;
 mod export;
 mod flight_to_flight;
-mod montecarlo;
 mod sensors_common;
 mod sensors_gnss;
 mod sensors_radar;

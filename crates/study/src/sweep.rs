@@ -16,7 +16,7 @@
 //!
 //! ```
 //! use ascent_sim::scenario::Scenario;
-//! use ascent_sim::sweep::{plan, SweepParam};
+//! use ascent_study::sweep::{plan, SweepParam};
 //!
 //! let param: SweepParam = "gnss.pseudorange_sigma_m=0.5,2,10".parse()?;
 //! let points = plan(&Scenario::default(), &[param])?;
@@ -28,16 +28,16 @@
 //! let bad: SweepParam = "gnss.pseudorange_sigma=1,2".parse()?;
 //! let e = plan(&Scenario::default(), &[bad]).unwrap_err().to_string();
 //! assert!(e.contains("pseudorange_sigma_m"), "{e}");
-//! # Ok::<(), ascent_sim::sweep::SweepError>(())
+//! # Ok::<(), ascent_study::sweep::SweepError>(())
 //! ```
 
 // Input path (issue #10): `--param` arguments and shard files reach it; no
 // indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
-use crate::launch::{LaunchError, Prepared};
 use crate::montecarlo::{self, Accumulators, MergeError};
-use crate::scenario::Scenario;
+use ascent_sim::launch::{LaunchError, Prepared};
+use ascent_sim::scenario::Scenario;
 use ascent_track::Mode;
 use serde::{Deserialize, Serialize};
 use serde_json::{json, Value};
@@ -499,12 +499,14 @@ impl SweepAccumulators {
         let mut c = Curve::default();
         for acc in &self.points {
             let s = montecarlo::stats(acc);
-            let m = s.get("modes").and_then(|m| m.get(mode.as_str()));
-            let at = |pointer: &str| m.and_then(|m| m.pointer(pointer)).and_then(Value::as_f64);
-            c.position_rms_m.push(at("/cutoff/position_rms_m"));
-            c.velocity_rms_mps.push(at("/cutoff/velocity_rms_mps"));
-            c.sigma_hmax_km.push(at("/table6/std/hmax_km"));
-            c.position_bound_m.push(at("/cutoff/position_bound_m"));
+            let m = s.mode(mode);
+            c.position_rms_m
+                .push(m.and_then(|m| m.cutoff.position_rms_m));
+            c.velocity_rms_mps
+                .push(m.and_then(|m| m.cutoff.velocity_rms_mps));
+            c.sigma_hmax_km.push(m.and_then(|m| m.table6.std.hmax_km));
+            c.position_bound_m
+                .push(m.and_then(|m| m.cutoff.position_bound_m));
         }
         c
     }
@@ -515,14 +517,13 @@ impl SweepAccumulators {
     /// parameters varied together, if any).
     pub fn to_json(&self) -> Value {
         let mut modes = serde_json::Map::new();
-        let stats: Vec<Value> = self.points.iter().map(montecarlo::stats).collect();
+        let stats: Vec<_> = self.points.iter().map(montecarlo::stats).collect();
         for mode in self.modes() {
             let per_value: Vec<Value> = stats
                 .iter()
                 .map(|s| {
-                    (s.get("modes").and_then(|m| m.get(mode.as_str())))
-                        .cloned()
-                        .unwrap_or(Value::Null)
+                    let m = s.mode(mode).map(serde_json::to_value);
+                    m.and_then(Result::ok).unwrap_or(Value::Null)
                 })
                 .collect();
             modes.insert(mode.as_str().to_string(), Value::Array(per_value));

@@ -8,8 +8,8 @@
 //! ```
 
 use ascent_sim::launch::Prepared;
-use ascent_sim::montecarlo::{self, Moments};
 use ascent_sim::scenario::Scenario;
+use ascent_study::montecarlo::{self, Moments};
 use ascent_track::Mode;
 
 /// Table 6 of the paper (Soyuz/Progress 1988–1998, radar only): mean and

@@ -8,7 +8,7 @@
 //! parallel update of the moments) to the statistics of one run to
 //! rounding.
 
-use crate::launch::Prepared;
+use ascent_sim::launch::Prepared;
 use ascent_track::{Mode, TrackOutput};
 use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
@@ -16,7 +16,10 @@ use std::collections::BTreeMap;
 use std::ops::Range;
 
 use crate::exact_sum::{dd_add, dd_div, dd_mul, ExactSum};
-pub use crate::montecarlo_stats::{envelope, stats, Envelope};
+pub use crate::montecarlo_stats::{
+    envelope, stats, AxisEnvelope, ChannelNisStats, CutoffStats, Envelope, Envelopes, GrossStats,
+    LostSeed, ModeStats, NeesStats, OrbitFigures, Stats, Table6,
+};
 
 /// Format tag of `accumulators.json` (2: exact sums).
 pub const FORMAT: &str = "ascent-montecarlo-accumulators/2";

@@ -2,8 +2,8 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use ascent_sim::launch::Prepared;
-use ascent_sim::montecarlo::{merge, run, shard_seeds, stats, Accumulators};
 use ascent_sim::scenario::Scenario;
+use ascent_study::montecarlo::{merge, run, shard_seeds, stats, Accumulators};
 use ascent_track::Mode;
 use serde_json::Value;
 use std::sync::OnceLock;
@@ -58,7 +58,7 @@ fn check_merge(runs: u64, count: u64, modes: &[Mode]) -> Value {
     let whole = run(prepared(), 100..100 + runs, modes, &|| {});
     let merged = shards(100, runs, count, modes);
     assert_eq!(merged.seeds, vec![[100, 100 + runs]]);
-    let (w, m) = (stats(&whole), stats(&merged));
+    let (w, m) = (stats(&whole).to_json(), stats(&merged).to_json());
     assert_eq!(w["radar"]["runs"], runs);
     assert!(w["radar"]["table6"]["std"]["hmax_km"].is_number(), "{w}");
     // Exact sums: the merged statistics are the single run's to the bit
@@ -123,7 +123,7 @@ fn result_does_not_depend_on_the_thread_count() {
 /// file), continued: the same accumulators to the bit as one run.
 #[test]
 fn a_run_resumed_from_its_checkpoint_equals_one_run_to_the_bit() {
-    use ascent_sim::montecarlo::{resume, Control};
+    use ascent_study::montecarlo::{resume, Control};
     let p = prepared();
     let modes = [Mode::Radar];
     let whole = run(p, 1..7, &modes, &|| {});
@@ -200,7 +200,7 @@ fn a_meaningless_run_is_lost_not_averaged() {
         "{:?}",
         m.lost_seeds
     );
-    let s = stats(&acc);
+    let s = stats(&acc).to_json();
     assert_eq!(s["radar"]["lost"], 2);
     assert_eq!(s["radar"]["lost_seeds"][1]["seed"], 5);
     assert!(s["radar"]["cutoff"]["position_rms_m"].is_null());

@@ -1,0 +1,4 @@
+//! The ascent-study integration tests as one binary: each file below is a
+//! module, so the suite links once (CI time and disk), not once per file.
+
+mod montecarlo;
