@@ -197,7 +197,7 @@ pub struct Envelopes {
 
 /// One axis over the report times: RMS error, mean filter σ, and the
 /// posterior Cramér–Rao bound as the mean of its √ (the σ's peer) and as
-/// √ of its mean (the RMS error's: E[e²] ≥ E[bound]), `None` where no run
+/// √ of its mean (the RMS error's: E\[e²\] ≥ E\[bound\]), `None` where no run
 /// computed it.
 #[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct AxisEnvelope {
