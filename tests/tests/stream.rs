@@ -125,9 +125,10 @@ fn receiver_fixes_keep_their_covariance_through_the_stream() {
     let partial = r#"{"kind":"pvt","t_s":21.0,"x_m":1.0e6,"y_m":4.0e6,"z_m":4.5e6,"vx_mps":100.0,"vy_mps":200.0,"vz_mps":300.0,"cov_xx_m2":1.0}"#;
     let e = parse_line(partial, 7, liftoff).unwrap_err();
     assert!(
-        matches!(&e, ascent_track::stream::LineError::Covariance(c) if c.contains("1 of the 12")),
+        matches!(&e, ascent_track::stream::LineError::Covariance(c) if c.given == 1),
         "{e}"
     );
+    assert!(e.to_string().contains("1 of the 12"), "{e}");
 }
 
 /// Every way a line can fail is a typed `LineError` naming the key or value

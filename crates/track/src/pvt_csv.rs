@@ -177,14 +177,24 @@ impl Row<'_> {
         for (slot, name) in values.iter_mut().zip(PVT_COVARIANCE) {
             *slot = self.get(name)?;
         }
-        covariance_of(values)
+        covariance_of(values).map_err(|e| e.to_string())
     }
+}
+
+/// Some of the twelve covariance fields given, not all.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, thiserror::Error)]
+#[error("{given} of the 12 covariance fields: give all or none")]
+pub struct PartialCovariance {
+    /// How many were given.
+    pub given: usize,
 }
 
 /// The covariance of the twelve [`PVT_COVARIANCE`] values, in that order:
 /// none when none is given, an error when only some are (the CSV columns
 /// and the stream's keys alike).
-pub fn covariance_of(values: [Option<f64>; 12]) -> Result<Option<Box<FixCovariance>>, String> {
+pub fn covariance_of(
+    values: [Option<f64>; 12],
+) -> Result<Option<Box<FixCovariance>>, PartialCovariance> {
     let given = values.iter().flatten().count();
     match given {
         0 => Ok(None),
@@ -195,7 +205,7 @@ pub fn covariance_of(values: [Option<f64>; 12]) -> Result<Option<Box<FixCovarian
                 vel_m2ps2: symmetric(v.get(6..).unwrap_or(&[])),
             })))
         }
-        n => Err(format!("{n} of the 12 covariance fields: give all or none")),
+        given => Err(PartialCovariance { given }),
     }
 }
 

@@ -59,9 +59,9 @@ pub enum LineError {
     /// A `kind` other than radar, pseudorange, pseudorange_rate, pvt.
     #[error("unknown kind {0:?}")]
     UnknownKind(String),
-    /// A receiver fix's covariance given in part, or not one.
-    #[error("{0}")]
-    Covariance(String),
+    /// A receiver fix's covariance given in part.
+    #[error(transparent)]
+    Covariance(#[from] crate::pvt_csv::PartialCovariance),
 }
 
 fn number(obj: &Map<String, Value>, key: &'static str) -> Result<Option<f64>, LineError> {

@@ -223,12 +223,12 @@ impl Builder {
                     )
                 }
                 "START_TIME" | "STOP_TIME" => {
-                    parse_tdm_epoch(v, time_system).map_err(|reason| {
+                    parse_tdm_epoch(v, time_system).map_err(|e| {
                         self.err(
                             *line,
                             ReadErrorKind::BadEpoch {
                                 text: excerpt(v, 40),
-                                reason,
+                                reason: e.to_string(),
                             },
                         )
                     })?;
@@ -289,12 +289,12 @@ impl Builder {
         let Some(segment) = self.segments.last() else {
             return Err(self.structure(line, "data before any metadata"));
         };
-        let epoch = parse_tdm_epoch(epoch, segment.metadata.time_system).map_err(|reason| {
+        let epoch = parse_tdm_epoch(epoch, segment.metadata.time_system).map_err(|e| {
             self.err(
                 line,
                 ReadErrorKind::BadEpoch {
                     text: excerpt(epoch, 40),
-                    reason,
+                    reason: e.to_string(),
                 },
             )
         })?;

@@ -80,12 +80,41 @@ fn digits<T: std::str::FromStr>(text: &str, len: usize) -> Option<T> {
     }
 }
 
-/// Parses a TDM epoch in `system`; `Err` says why.
-pub fn parse_tdm_epoch(text: &str, system: TimeSystem) -> Result<Epoch, String> {
+/// Why a TDM epoch cannot be read.
+#[derive(Debug, Clone, PartialEq, Eq, thiserror::Error)]
+pub enum TdmEpochError {
+    /// Neither the calendar nor the day-of-year form.
+    #[error("expected YYYY-MM-DDThh:mm:ss[.fff] or YYYY-DDDThh:mm:ss[.fff], got {0:?}")]
+    Form(String),
+    /// A day of year past the year's end (or 0).
+    #[error("day of year {doy} does not exist in {year}")]
+    DayOfYear {
+        /// The day given.
+        doy: u16,
+        /// Its year.
+        year: i32,
+    },
+    /// More than nanosecond digits that are not zeros.
+    #[error("fraction of a second {0:?}: at most 9 digits (ns)")]
+    Fraction(String),
+    /// An hour, minute or second out of range.
+    #[error("time of day {0:?} out of range")]
+    TimeOfDay(String),
+    /// A date the calendar has not (hifitime's reason).
+    #[error("{text:?}: {reason}")]
+    Calendar {
+        /// The epoch as given.
+        text: String,
+        /// Why.
+        reason: String,
+    },
+}
+
+/// Parses a TDM epoch in `system`.
+pub fn parse_tdm_epoch(text: &str, system: TimeSystem) -> Result<Epoch, TdmEpochError> {
     let t = text.trim();
     let t = t.strip_suffix('Z').unwrap_or(t);
-    let bad =
-        || format!("expected YYYY-MM-DDThh:mm:ss[.fff] or YYYY-DDDThh:mm:ss[.fff], got {t:?}");
+    let bad = || TdmEpochError::Form(t.to_string());
     let (date, time) = t.split_once('T').ok_or_else(bad)?;
     let (year_text, rest) = date.split_once('-').ok_or_else(bad)?;
     let year: i32 = digits(year_text, 4).ok_or_else(bad)?;
@@ -93,8 +122,7 @@ pub fn parse_tdm_epoch(text: &str, system: TimeSystem) -> Result<Epoch, String> 
         Some((m, d)) => (digits(m, 2).ok_or_else(bad)?, digits(d, 2).ok_or_else(bad)?),
         None => {
             let doy: u16 = digits(rest, 3).ok_or_else(bad)?;
-            month_day(year, doy)
-                .ok_or_else(|| format!("day of year {doy} does not exist in {year}"))?
+            month_day(year, doy).ok_or(TdmEpochError::DayOfYear { doy, year })?
         }
     };
     let mut hms = time.splitn(3, ':');
@@ -109,14 +137,12 @@ pub fn parse_tdm_epoch(text: &str, system: TimeSystem) -> Result<Epoch, String> 
             .get(9..)
             .is_some_and(|tail| !tail.bytes().all(|b| b == b'0'))
     {
-        return Err(format!(
-            "fraction of a second {frac:?}: at most 9 digits (ns)"
-        ));
+        return Err(TdmEpochError::Fraction(frac.to_string()));
     }
     let frac9 = format!("{:0<9}", frac.get(..9).unwrap_or(frac));
     let nanos: u32 = frac9.parse().map_err(|_| bad())?;
     if hour > 23 || minute > 59 || second > 60 {
-        return Err(format!("time of day {time:?} out of range"));
+        return Err(TdmEpochError::TimeOfDay(time.to_string()));
     }
     Epoch::maybe_from_gregorian(
         year,
@@ -128,7 +154,10 @@ pub fn parse_tdm_epoch(text: &str, system: TimeSystem) -> Result<Epoch, String> 
         nanos,
         system.scale(),
     )
-    .map_err(|e| format!("{t:?}: {e}"))
+    .map_err(|e| TdmEpochError::Calendar {
+        text: t.to_string(),
+        reason: e.to_string(),
+    })
 }
 
 /// Formats an epoch as the TDM calendar form in `system`, to the nanosecond.

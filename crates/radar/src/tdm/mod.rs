@@ -20,7 +20,7 @@ mod writer;
 mod xml;
 
 pub use convert::{RadarData, SkipReason, Skipped};
-pub use epoch::{format_tdm_epoch, parse_tdm_epoch, TimeSystem};
+pub use epoch::{format_tdm_epoch, parse_tdm_epoch, TdmEpochError, TimeSystem};
 pub use kvn::{read_tdm_kvn, TdmKvnSegments};
 pub use writer::{radar_tdm, write_tdm_kvn, TdmWriteOptions};
 pub use xml::{read_tdm_xml, MAX_XML_DEPTH, MAX_XML_NODES};
