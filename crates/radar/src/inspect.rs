@@ -14,7 +14,7 @@
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
 use crate::csv::{is_radar_header, read_radar_csv};
-use crate::measurement::{RadarMeasurement, ReadError};
+use crate::measurement::{RadarMeasurement, ReadError, RANGE_RATE};
 use crate::station::{read_stations_csv, StationError};
 use crate::station_csv::is_stations_header;
 use crate::tdm::read_tdm;
@@ -172,12 +172,16 @@ pub fn inspect(
                 .filter(|m| m.values().get(k).is_some_and(Option::is_some))
                 .count()
         };
-        let counts = vec![
+        let mut counts = vec![
             count("measurements", f.measurements.len()),
             count("with range", per(0)),
             count("with azimuth", per(1)),
             count("with elevation", per(2)),
         ];
+        // Ascent's optional column: counted only when there.
+        if per(RANGE_RATE) > 0 {
+            counts.push(count("with range-rate", per(RANGE_RATE)));
+        }
         return Ok(Some(d(FileKind::RadarCsv, names, span, counts)));
     }
     if is_stations_header(first) {

@@ -94,3 +94,30 @@ fn radar_measurements_round_trip_through_a_written_tdm() {
         }
     }
 }
+
+#[test]
+fn a_range_rate_goes_through_a_written_tdm_as_instantaneous_doppler() {
+    use ascent_radar::measurement::{Origin, RadarMeasurement};
+    let t0 = parse_epoch("2024-03-20T12:00:00 UTC").unwrap();
+    let origin = Origin {
+        source_name: "m".into(),
+        line: 1,
+    };
+    let m = RadarMeasurement::new(t0, "Tyuratam", origin)
+        .with_range_m(412_345.5)
+        .with_range_rate_mps(-2_345.678);
+    let options = TdmWriteOptions {
+        originator: "ASCENT".into(),
+        vehicle: "SOYUZ-TEST".into(),
+        time_system: TimeSystem::Utc,
+        creation_date: t0,
+    };
+    let text = write_tdm_kvn(&radar_tdm(std::slice::from_ref(&m), &options));
+    assert!(text.contains("DOPPLER_INSTANTANEOUS = "), "{text}");
+    let back = read_tdm(&text, "w.tdm")
+        .unwrap()
+        .radar_measurements("w.tdm");
+    assert!(back.skipped.is_empty(), "{:?}", back.skipped);
+    let rr = back.measurements[0].range_rate_mps.unwrap();
+    assert!((rr - (-2_345.678)).abs() < 1e-9, "{rr}");
+}

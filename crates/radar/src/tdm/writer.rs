@@ -1,6 +1,7 @@
 //! TDM KVN writer: any [`Tdm`] ([`write_tdm_kvn`]), and the radar TDM the
 //! simulator writes ([`radar_tdm`]: one segment per station, PATH = 1,2,1,
-//! RANGE in km, ANGLE_TYPE = AZEL in degrees, time tags at reception).
+//! RANGE in km, ANGLE_TYPE = AZEL in degrees, DOPPLER_INSTANTANEOUS (the
+//! range-rate) in km/s, time tags at reception).
 
 use super::epoch::{format_tdm_epoch, TimeSystem};
 use super::{DataLine, Header, Metadata, Segment, Tdm, TdmFormat};
@@ -93,6 +94,9 @@ fn data_lines(m: &RadarMeasurement) -> Vec<DataLine> {
     }
     if let Some(e) = m.el_rad {
         out.push(line("ANGLE_2", e.to_degrees()));
+    }
+    if let Some(rr) = m.range_rate_mps {
+        out.push(line("DOPPLER_INSTANTANEOUS", rr / 1000.0));
     }
     out
 }
