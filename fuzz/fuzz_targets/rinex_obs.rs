@@ -7,6 +7,7 @@
 
 use ascent_fuzz::{broadcast, SOURCE};
 use ascent_gnss::obs::parse_obs;
+use ascent_gnss::System;
 use ascent_gnss::spp::solve_position;
 use ascent_gnss::text::decode_bytes;
 use ascent_gnss::tools::inspect_text;
@@ -21,7 +22,8 @@ fn run(text: &str) {
             let _ = solve_position(broadcast(), ep, &Default::default(), start);
         }
     }
-    let _ = load_obs(text, SOURCE, Some(broadcast()));
+    let systems = [System::Gps, System::Glonass, System::Galileo];
+    let _ = load_obs(text, SOURCE, Some(broadcast()), &systems);
     if let Ok(summary) = inspect_text(SOURCE, text) {
         let _ = summary.to_string();
     }

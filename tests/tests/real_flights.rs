@@ -40,7 +40,10 @@ fn crs9(mode: Mode) -> TrackOutput {
         ..FileInputs::default()
     };
     let (config, receiver) = (TrackConfig::default(), ReceiverModel::default());
-    let options = ProcessOptions { smooth: true };
+    let options = ProcessOptions {
+        smooth: true,
+        ..Default::default()
+    };
     let mut out = process_files_with(&inputs, &[mode], &config, &receiver, options).unwrap();
     out.outputs.remove(0)
 }

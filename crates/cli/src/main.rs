@@ -323,7 +323,10 @@ fn process_from(a: ProcessArgs, force: bool) -> Result<(), String> {
         truth: a.truth,
         swaps: a.swaps,
     };
-    let options = ascent_track::process::ProcessOptions { smooth: a.smooth };
+    let options = ascent_track::process::ProcessOptions {
+        smooth: a.smooth,
+        ..Default::default()
+    };
     process_command(a.scenario, inputs, options, (a.epoch, a.mode), a.out, force)
 }
 

@@ -72,12 +72,19 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         .map(|&mode| RowFiles::create(dir.path(), mode))
         .collect::<Result<Vec<_>, _>>()
         .map_err(|e| e.to_string())?;
+    // The receiver tracks the scenario's systems, in recorded data as in
+    // simulation.
+    let options = ProcessOptions {
+        galileo: (scenario.gnss.system_list())
+            .contains(&ascent_track::ascent_gnss::System::Galileo),
+        ..args.options
+    };
     let processed = process_files_to(
         &args.inputs,
         &modes,
         &scenario.filter,
         &scenario.receiver_model,
-        args.options,
+        options,
         Some(&mut sinks),
     )
     .map_err(|e| e.to_string())?;

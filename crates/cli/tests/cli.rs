@@ -1237,3 +1237,62 @@ fn process_swaps_to_the_contingency_table() {
     assert!(out.contains("\"type\":\"summary\""), "{out}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+#[test]
+fn process_tracks_the_recorded_galileo_of_a_receiver_whose_scenario_lists_it() {
+    // Before, `process` took GPS and GLONASS only, whatever gnss.systems said.
+    let (dir, scenario) = folder_with_scenario("galileo");
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    assert!(text.contains("systems = \"GR\""));
+    std::fs::write(
+        &scenario,
+        text.replace("systems = \"GR\"", "systems = \"GRE\""),
+    )
+    .unwrap();
+    let sc = scenario.to_str().unwrap();
+    let sim = dir.join("sim");
+    let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let file = |f: &str| sim.join(f).to_str().unwrap().to_string();
+    let tight = |out: &std::path::Path, scenario: Option<&str>| {
+        let (nominal, stations, obs) = (
+            file("nominal.csv"),
+            file("stations.csv"),
+            file("gnss_obs.rnx"),
+        );
+        let radar = file("radar.csv");
+        let mut args = vec![
+            "process",
+            "--nominal",
+            &nominal,
+            "--stations",
+            &stations,
+            "--radar",
+            &radar,
+            "--nav",
+            "testdata/gnss/ESBC00DNK_R_20201770000_01D_MN.rnx.gz",
+            "--gnss-obs",
+            &obs,
+            "--mode",
+            "tight",
+            "--out",
+            out.to_str().unwrap(),
+        ];
+        args.extend(scenario.iter().flat_map(|s| ["--scenario", *s]));
+        let (code, _, err) = ascent(&args);
+        assert_eq!(code, 0, "{err}");
+        let records = std::fs::read_to_string(out.join("measurements_tight.csv")).unwrap();
+        let galileo_used = (records.lines())
+            .filter(|l| l.contains(",pr:E") && l.contains(",used,"))
+            .count();
+        (galileo_used, err)
+    };
+    let (with_e, _) = tight(&dir.join("gre"), Some(sc));
+    assert!(with_e > 1000, "{with_e} Galileo pseudoranges used");
+    let (without, note) = tight(&dir.join("gr"), None);
+    assert_eq!(without, 0);
+    assert!(
+        note.contains("does not track") && note.contains("tracks GR"),
+        "{note}"
+    );
+}

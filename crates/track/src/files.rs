@@ -147,23 +147,26 @@ fn by_station_in_time(measurements: Vec<RadarMeasurement>) -> Vec<Measurement> {
 }
 
 /// Reads a RINEX 3 observation file: C1C as pseudoranges and −λ·D1C as
-/// pseudorange-rates, for GPS and GLONASS. `source` gives the GLONASS
-/// frequency channels when the file's header lacks them.
+/// pseudorange-rates, for the receiver's `systems` (the others' records
+/// are counted in a note). `source` gives the GLONASS frequency channels
+/// when the file's header lacks them.
 pub fn load_obs(
     text: &str,
     name: &str,
     satellites: Option<&dyn SatelliteSource>,
+    systems: &[System],
 ) -> Result<Loaded, FileError> {
     let obs = ascent_gnss::obs::parse_obs(name, text)?;
     let mut out = Loaded::default();
-    let tracked = |s: &&SatObs| matches!(s.sat.system, System::Gps | System::Glonass);
+    let tracked = |s: &&SatObs| systems.contains(&s.sat.system);
     let untracked = (obs.epochs.iter())
         .flat_map(|e| &e.sats)
         .filter(|s| !tracked(s))
         .count();
     if untracked > 0 {
+        let letters: String = systems.iter().map(|s| s.letter()).collect();
         out.notes.push(format!(
-            "{name}: {untracked} satellite records of other systems (Galileo) not used: the tight channels track GPS and GLONASS"
+            "{name}: {untracked} satellite records of systems the receiver does not track not used (it tracks {letters}; the scenario's gnss.systems lists them)"
         ));
     }
     for (k, e) in obs.epochs.iter().enumerate() {

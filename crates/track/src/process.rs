@@ -9,8 +9,8 @@ use crate::run::track_modes;
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
 use crate::swap::NominalSwap;
 use ascent_core::nominal::Nominal;
-use ascent_gnss::Broadcast;
 use ascent_gnss::Sp3Source;
+use ascent_gnss::{Broadcast, System};
 use ascent_radar::station::{read_stations_csv, Station};
 use hifitime::Epoch;
 use std::path::{Path, PathBuf};
@@ -201,6 +201,20 @@ pub struct ProcessOptions {
     /// Smooth each mode's whole run (RTS) after filtering it
     /// ([`TrackOutput::smoothed`]).
     pub smooth: bool,
+    /// The receiver tracks Galileo too (GPS and GLONASS always): its
+    /// observations are used in tight mode, with a GPS–Galileo time offset.
+    pub galileo: bool,
+}
+
+impl ProcessOptions {
+    /// The systems the receiver tracks.
+    pub fn systems(&self) -> Vec<System> {
+        let mut systems = vec![System::Gps, System::Glonass];
+        if self.galileo {
+            systems.push(System::Galileo);
+        }
+        systems
+    }
 }
 
 /// Reads every input and tracks it in each mode.
@@ -304,14 +318,17 @@ pub fn process_files_to<S: crate::RowSink + Send>(
                 Some(sp3) => Arc::new(precise_orbits(sp3, &b)?),
                 None => Arc::new(b),
             };
-            Some(receiver.setup(source, klobuchar))
+            let mut setup = receiver.setup(source, klobuchar);
+            setup.systems = options.systems();
+            Some(setup)
         }
         None if inputs.sp3.is_some() => return Err(ProcessError::Sp3WithoutNav),
         None => None,
     };
     if let Some(path) = &inputs.gnss_obs {
         let source = gnss.as_ref().map(|g: &GnssSetup| g.source.as_ref());
-        take(load_obs(&read_rinex(path)?, &name(path), source)?);
+        let systems = options.systems();
+        take(load_obs(&read_rinex(path)?, &name(path), source, &systems)?);
     }
     if let Some(path) = &inputs.pvt {
         sources.push(pvt_source(path, inputs.epoch)?);

@@ -2,6 +2,7 @@
 //! documented contents (testdata/gnss/README.md, testdata/ccsds/README.md).
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use ascent_gnss::System;
 use ascent_track::files::{load_obs, load_pvt, load_radar};
 use ascent_track::{GnssMeasurement, Payload};
 
@@ -17,7 +18,8 @@ fn testdata(path: &str) -> String {
 fn obs_file_gives_every_c1c_and_d1c() {
     // The README: C1C and D1C on all 663 GPS lines and on 539 GLONASS lines.
     let text = testdata("gnss/ESBC00DNK_R_20201770000_01D_30S_MO.first30min.rnx");
-    let loaded = load_obs(&text, "esbc.rnx", None).unwrap();
+    let gr = [System::Gps, System::Glonass];
+    let loaded = load_obs(&text, "esbc.rnx", None, &gr).unwrap();
     let count =
         |f: fn(&Payload) -> bool| loaded.measurements.iter().filter(|m| f(&m.payload)).count();
     let pr = count(|p| matches!(p, Payload::Gnss(GnssMeasurement::Pseudorange { .. })));
@@ -28,15 +30,31 @@ fn obs_file_gives_every_c1c_and_d1c() {
     assert_eq!((pr, glonass_pr), (663 + 539, 539));
     // Every D1C (as many as C1C) is either a rate or a note saying why not;
     // one more note says the 505 Galileo records were not used.
-    let (galileo, per_record): (Vec<_>, Vec<_>) =
-        loaded.notes.iter().partition(|n| n.contains("Galileo"));
+    let (galileo, per_record): (Vec<_>, Vec<_>) = loaded
+        .notes
+        .iter()
+        .partition(|n| n.contains("does not track"));
     assert_eq!(galileo.len(), 1);
     assert!(
-        galileo[0].contains("505 satellite records"),
+        galileo[0].contains("505 satellite records") && galileo[0].contains("tracks GR"),
         "{}",
         galileo[0]
     );
     assert_eq!(prr + per_record.len(), 663 + 539);
+    // A receiver that tracks Galileo too takes them: 505 pseudoranges and
+    // as many rates (E1's wavelength is GPS L1's), and no such note.
+    let gre = [System::Gps, System::Glonass, System::Galileo];
+    let with_e = load_obs(&text, "esbc.rnx", None, &gre).unwrap();
+    let of_e = |f: fn(&GnssMeasurement) -> bool| {
+        (with_e.measurements.iter())
+            .filter(|m| matches!(&m.payload, Payload::Gnss(g) if g.sat().is_some_and(|s| s.system == System::Galileo) && f(g)))
+            .count()
+    };
+    let e_pr = of_e(|g| matches!(g, GnssMeasurement::Pseudorange { .. }));
+    let e_prr = of_e(|g| matches!(g, GnssMeasurement::PseudorangeRate { .. }));
+    assert_eq!(e_pr, 505);
+    assert!(e_prr > 0 && e_prr <= e_pr, "{e_prr}");
+    assert!(!with_e.notes.iter().any(|n| n.contains("does not track")));
     // A static receiver: pseudorange-rates are satellite range rates, < 1 km/s.
     for m in &loaded.measurements {
         if let Payload::Gnss(GnssMeasurement::PseudorangeRate { prr_mps, .. }) = m.payload {
