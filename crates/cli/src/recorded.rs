@@ -96,6 +96,11 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
     for note in &processed.notes {
         eprintln!("note: {note}");
     }
+    for o in &processed.outputs {
+        if let Some(why) = &o.smoothing_skipped {
+            eprintln!("warning: {}: {why}", o.mode);
+        }
+    }
     // Without a scenario file the filter tuning is the default scenario's,
     // but the flight is the user's: name it by its nominal.
     let name = match &args.scenario {

@@ -287,6 +287,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
         recoveries: vec![],
         channel_nis: vec![],
         smoothed: None,
+        smoothing_skipped: None,
         swaps: Vec::new(),
         bank: None,
         timing: Timing {

@@ -72,6 +72,10 @@ pub struct TrackOutput {
     /// ([`crate::Setup::with_smoothing`]).
     #[serde(default, skip_serializing_if = "Option::is_none")]
     pub smoothed: Option<crate::smoothing::Smoothing>,
+    /// Why the run asked for smoothing was not smoothed (its history
+    /// outgrew `ascent_fusion::history::MAX_HISTORY_BYTES`).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub smoothing_skipped: Option<String>,
     /// Contingency tables taken over in flight (or refused), in order.
     #[serde(default)]
     pub swaps: Vec<crate::swap::SwapRecord>,

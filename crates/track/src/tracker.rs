@@ -530,15 +530,26 @@ impl<'a, const N: usize> Tracker<'a, N> {
             (cutoff.position_bound_m, cutoff.velocity_bound_mps) =
                 bound.cutoff_sigma(self.setup.nominal, &self.tuning, end_s);
         }
-        let smoothed = match self.filter.take_history() {
-            Some(history) => Some(crate::smoothing::smooth(
-                history,
-                &self.deviations,
-                &self.tables,
-                self.setup.truth,
-            )?),
-            None => None,
-        };
+        let (mut smoothed, mut smoothing_skipped) = (None, None);
+        match self.filter.take_history() {
+            Some(history) if history.overflowed() => {
+                smoothing_skipped = Some(format!(
+                    "not smoothed: the run has more than {} filter epochs, the most a history \
+                     of {} MiB holds; smooth a shorter span",
+                    history.max_steps(),
+                    ascent_fusion::history::MAX_HISTORY_BYTES >> 20
+                ));
+            }
+            Some(history) => {
+                smoothed = Some(crate::smoothing::smooth(
+                    history,
+                    &self.deviations,
+                    &self.tables,
+                    self.setup.truth,
+                )?)
+            }
+            None => {}
+        }
         self.busy_s += started.elapsed().as_secs_f64();
         let recoveries = self
             .filter
@@ -575,6 +586,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             },
             recoveries,
             smoothed,
+            smoothing_skipped,
             swaps: self.swaps,
             bank: None,
             timing: Timing {

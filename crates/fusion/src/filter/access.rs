@@ -127,7 +127,7 @@ impl<const N: usize> Filter<N> {
     ) -> Result<(), FusionError> {
         self.restart(epoch, x, p)?;
         if let Some(h) = &mut self.history {
-            h.steps.clear();
+            h.clear();
             h.push_predicted(epoch, &SMatrix::identity(), &self.x, &self.p);
         }
         Ok(())
