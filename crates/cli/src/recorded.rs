@@ -100,6 +100,14 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         if let Some(why) = &o.smoothing_skipped {
             eprintln!("warning: {}: {why}", o.mode);
         }
+        if o.recoveries_dropped > 0 {
+            eprintln!(
+                "note: {}: {} lock-out recoveries past the first {} are counted, not listed",
+                o.mode,
+                o.recoveries_dropped,
+                ascent_track::ascent_fusion::guard::MAX_RECOVERY_EVENTS
+            );
+        }
     }
     // Without a scenario file the filter tuning is the default scenario's,
     // but the flight is the user's: name it by its nominal.

@@ -115,6 +115,12 @@ impl RecoveryRule {
     }
 }
 
+/// Most guard firings a filter keeps in [`crate::Filter::recoveries`]
+/// (4 MB of them): past it they are counted, not kept, so a run that
+/// locks out again and again does not grow without bound. Each channel's
+/// statistics and each measurement's record count every one.
+pub const MAX_RECOVERY_EVENTS: usize = 100_000;
+
 /// The guard's running state inside a filter.
 #[derive(Debug, Clone)]
 pub(crate) struct GuardState {
@@ -123,8 +129,11 @@ pub(crate) struct GuardState {
     rejections_in_window: u32,
     /// Per channel: current run of gate rejections since the last recovery.
     runs: Vec<u32>,
-    /// Every firing, in order (allocates only when the guard fires).
+    /// Every firing, in order (allocates only when the guard fires), up
+    /// to [`MAX_RECOVERY_EVENTS`].
     pub(crate) events: Vec<Recovery>,
+    /// Firings past [`MAX_RECOVERY_EVENTS`], counted only.
+    pub(crate) events_dropped: u64,
 }
 
 impl GuardState {
@@ -134,6 +143,7 @@ impl GuardState {
             rejections_in_window: 0,
             runs: Vec::new(),
             events: Vec::new(),
+            events_dropped: 0,
         }
     }
 
@@ -185,11 +195,36 @@ impl GuardState {
         self.window_start = epoch;
         self.rejections_in_window = 0;
         self.runs.iter_mut().for_each(|r| *r = 0);
-        self.events.push(Recovery {
-            epoch,
-            rule,
-            channel: ChannelId(channel),
-        });
+        if self.events.len() < MAX_RECOVERY_EVENTS {
+            self.events.push(Recovery {
+                epoch,
+                rule,
+                channel: ChannelId(channel),
+            });
+        } else {
+            self.events_dropped += 1;
+        }
         Some(rule)
+    }
+}
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn firings_past_the_limit_are_counted_not_kept() {
+        let t0 = Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
+        let mut g = GuardState::new(t0);
+        g.add_channel();
+        let cfg = LockoutGuard::default();
+        let extra = 5;
+        for k in 0..MAX_RECOVERY_EVENTS + extra {
+            let t = t0 + hifitime::Duration::from_seconds(k as f64);
+            assert!(g.rejected(&cfg, 0, t, true).is_some());
+        }
+        assert_eq!(g.events.len(), MAX_RECOVERY_EVENTS);
+        assert_eq!(g.events_dropped, extra as u64);
     }
 }

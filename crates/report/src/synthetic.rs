@@ -288,6 +288,7 @@ pub fn output(mode: Mode, truth: bool) -> TrackOutput {
         channel_nis: vec![],
         smoothed: None,
         smoothing_skipped: None,
+        recoveries_dropped: 0,
         swaps: Vec::new(),
         bank: None,
         timing: Timing {

@@ -62,8 +62,12 @@ pub struct TrackOutput {
     pub orbit: Option<OrbitSummary>,
     /// NEES and NIS.
     pub consistency: Consistency,
-    /// Lock-out guard recoveries, in order.
+    /// Lock-out guard recoveries, in order (the first
+    /// `ascent_fusion::guard::MAX_RECOVERY_EVENTS`).
     pub recoveries: Vec<GuardRecovery>,
+    /// Recoveries past those, counted only.
+    #[serde(default, skip_serializing_if = "is_zero")]
+    pub recoveries_dropped: u64,
     /// NIS of the used measurements per channel group (a radar station,
     /// or one GNSS observable over every satellite), in name order.
     #[serde(default)]
@@ -146,6 +150,10 @@ pub struct GuardRecovery {
 /// Radar alone ends near 0.1–0.2 km (docs/fusion.md); a thousand times
 /// that is no estimate of a launch vehicle's position.
 pub const LOST_SIGMA_M: f64 = 1e5;
+
+fn is_zero(n: &u64) -> bool {
+    *n == 0
+}
 
 impl TrackOutput {
     /// Why the run's result is meaningless, in words; empty when it is a

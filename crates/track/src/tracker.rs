@@ -585,6 +585,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
                 bound_skipped: self.bound.as_ref().map(Bound::skipped),
             },
             recoveries,
+            recoveries_dropped: self.filter.recoveries_dropped(),
             smoothed,
             smoothing_skipped,
             swaps: self.swaps,

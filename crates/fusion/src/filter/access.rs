@@ -66,9 +66,16 @@ impl<const N: usize> Filter<N> {
         self.slots.get(id.0).map(|s| &s.stats)
     }
 
-    /// Every firing of the lock-out guard so far.
+    /// Every firing of the lock-out guard so far, up to
+    /// [`crate::guard::MAX_RECOVERY_EVENTS`].
     pub fn recoveries(&self) -> &[Recovery] {
         &self.guard_state.events
+    }
+
+    /// Firings of the lock-out guard past
+    /// [`crate::guard::MAX_RECOVERY_EVENTS`], counted but not kept.
+    pub fn recoveries_dropped(&self) -> u64 {
+        self.guard_state.events_dropped
     }
 
     /// A discrete process step at the current epoch, x ← Φx and
