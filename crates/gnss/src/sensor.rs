@@ -120,3 +120,44 @@ impl Sensor for GnssSensor<'_> {
         }
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use nalgebra::Vector3;
+
+    #[test]
+    fn every_satellite_and_kind_has_its_own_key() {
+        let mut seen = std::collections::HashSet::new();
+        for system in [System::Gps, System::Glonass, System::Galileo] {
+            for prn in [1u8, 5, 36, 99] {
+                let sat = SatId { system, prn };
+                assert_eq!(sat_of(sat_code(sat)), Some(sat));
+                let pr = GnssMeasurement::Pseudorange { sat, pr_m: 2.2e7 };
+                let prr = GnssMeasurement::PseudorangeRate { sat, prr_mps: 1.0 };
+                let receiver = GnssSensor::new(None, (2.5, 0.1));
+                assert!(seen.insert(receiver.key(&pr).unwrap()));
+                assert!(seen.insert(receiver.key(&prr).unwrap()));
+            }
+        }
+        assert_eq!(sat_of(0), None);
+    }
+
+    #[test]
+    fn fixes_need_no_orbits_but_raw_observables_do() {
+        let receiver = GnssSensor::new(None, (2.5, 0.1));
+        let fix = GnssMeasurement::fix(Vector3::new(6.5e6, 0.0, 0.0), Vector3::zeros());
+        let key = receiver.key(&fix).unwrap();
+        assert!(receiver.channel::<12>(key).is_ok());
+        assert_eq!(receiver.channel_name(&fix), "pvt");
+        let pr = GnssMeasurement::Pseudorange {
+            sat: SatId::gps(5),
+            pr_m: 2.2e7,
+        };
+        let key = receiver.key(&pr).unwrap();
+        let refused = receiver.channel::<15>(key).err().unwrap();
+        assert_eq!(refused.code, "no_channel");
+        assert!(refused.detail.contains("navigation data"), "{refused}");
+    }
+}

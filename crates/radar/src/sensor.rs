@@ -96,3 +96,65 @@ impl Sensor for RadarSensor<'_> {
         format!("radar:{}", m.station)
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use crate::measurement::Origin;
+    use crate::station::Measures;
+    use hifitime::Duration;
+
+    fn stations() -> Vec<Station> {
+        let mut ranging = Station::new("B", 46.0, 63.0, 100.0);
+        ranging.measures = Measures::parse("range").unwrap();
+        // A name listed twice keeps its first entry.
+        vec![
+            Station::new("A", 45.0, 63.0, 100.0),
+            ranging,
+            Station::new("A", 0.0, 0.0, 0.0),
+        ]
+    }
+
+    fn m(station: &str, epoch: Epoch) -> RadarMeasurement {
+        let origin = Origin {
+            source_name: "t".into(),
+            line: 1,
+        };
+        RadarMeasurement::new(epoch, station, origin)
+            .with_range_m(5.0e5)
+            .with_az_rad(1.0)
+            .with_el_rad(0.3)
+    }
+
+    #[test]
+    fn keys_checks_and_observations_by_station() {
+        let t = Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
+        let list = stations();
+        let radar = RadarSensor::new(&list, ModelOptions::default());
+        assert_eq!(Sensor::initial_keys(&radar).len(), 3);
+        let a = radar.key(&m("A", t)).unwrap();
+        assert_eq!((a.kind, a.id), (KIND, 0));
+        assert_eq!(radar.key(&m("B", t)).unwrap().id, 1);
+        assert_eq!(radar.key(&m("C", t)).unwrap_err().code, "unknown_station");
+        // The measurement's own epoch must be the pipeline's.
+        let later = t + Duration::from_seconds(2.0);
+        assert_eq!(
+            radar.check(a, &m("A", t), later).unwrap_err().code,
+            "epoch_mismatch"
+        );
+        assert!(radar.check(a, &m("A", t), t).is_ok());
+        // B measures range only: its observation has that component alone,
+        // and angles alone are nothing it measures.
+        let b = radar.key(&m("B", t)).unwrap();
+        assert_eq!(radar.observation(b, &m("B", t), t).present, 0b001);
+        assert_eq!(radar.observation(a, &m("A", t), t).present, 0b111);
+        let mut angles = m("B", t);
+        angles.range_m = None;
+        assert_eq!(radar.check(b, &angles, t).unwrap_err().code, "no_value");
+        assert_eq!(radar.channel_name(&m("B", t)), "radar:B");
+        assert!(radar.channel::<9>(b).is_ok());
+        let stray = ChannelKey { kind: KIND, id: 7 };
+        assert!(radar.channel::<9>(stray).is_err());
+    }
+}
