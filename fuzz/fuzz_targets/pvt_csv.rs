@@ -8,7 +8,7 @@ use ascent_fuzz::{epoch, text, SOURCE};
 use ascent_radar::edit::FlightWindow;
 use ascent_track::export::pvt_csv;
 use ascent_track::files::load_pvt;
-use ascent_track::stage1::check_values;
+use ascent_track::stage1::check_window;
 use hifitime::Duration;
 use libfuzzer_sys::fuzz_target;
 
@@ -27,7 +27,8 @@ fuzz_target!(|data: &[u8]| {
             end: t0 + Duration::from_seconds(600.0),
         };
         for m in &loaded.measurements {
-            let _ = check_values(m, &[], &window);
+            let _ = check_window(m.epoch, &window);
+            let _ = m.payload.gnss().map(|g| g.check());
         }
         let _ = load_pvt(&pvt_csv(&loaded.measurements, t0), "again", None);
     }
