@@ -41,6 +41,36 @@ impl Geodetic {
     /// (J. Geodesy 76, 451–454, 2002), exact outside a few km of the Earth's
     /// centre, which is all that flight and satellite positions need.
     pub fn from_ecef(r_ecef_m: &Vector3<f64>, ell: &Ellipsoid) -> Self {
+        let v = Vermeille::of(r_ecef_m, ell);
+        Self {
+            lat_rad: 2.0 * r_ecef_m.z.atan2(v.d + v.dz),
+            lon_rad: r_ecef_m.y.atan2(r_ecef_m.x),
+            alt_m: v.alt_m(),
+        }
+    }
+
+    /// The height alone of [`Geodetic::from_ecef`], to the bit, without its
+    /// two arctangents: for the integrators that test the height at every
+    /// step (an impact-point flight, the simulated ascent's air).
+    pub fn altitude_m(r_ecef_m: &Vector3<f64>, ell: &Ellipsoid) -> f64 {
+        Vermeille::of(r_ecef_m, ell).alt_m()
+    }
+}
+
+/// The quantities of Vermeille's solution that latitude and height share.
+struct Vermeille {
+    /// k of the paper (dimensionless).
+    k: f64,
+    /// The first eccentricity squared.
+    e2: f64,
+    /// Distance of the point from the rotation axis, scaled, m.
+    d: f64,
+    /// √(d² + z²), m.
+    dz: f64,
+}
+
+impl Vermeille {
+    fn of(r_ecef_m: &Vector3<f64>, ell: &Ellipsoid) -> Self {
         let (x, y, z) = (r_ecef_m.x, r_ecef_m.y, r_ecef_m.z);
         let a2 = ell.a_m * ell.a_m;
         let e2 = ell.e2();
@@ -56,12 +86,16 @@ impl Geodetic {
         let w = e2 * (u + v - q) / (2.0 * v);
         let k = (u + v + w * w).sqrt() - w;
         let d = k * rho / (k + e2);
-        let dz = d.hypot(z);
         Self {
-            lat_rad: 2.0 * z.atan2(d + dz),
-            lon_rad: y.atan2(x),
-            alt_m: (k + e2 - 1.0) / k * dz,
+            k,
+            e2,
+            d,
+            dz: d.hypot(z),
         }
+    }
+
+    fn alt_m(&self) -> f64 {
+        (self.k + self.e2 - 1.0) / self.k * self.dz
     }
 }
 
@@ -121,8 +155,15 @@ mod tests {
                 for alt_m in [-1000.0, 0.0, 200e3, 20_200e3, 40_000e3] {
                     let g = Geodetic::from_degrees(lat_deg, lon_deg, alt_m);
                     let r = g.to_ecef(&WGS84);
-                    let back = Geodetic::from_ecef(&r, &WGS84).to_ecef(&WGS84);
-                    assert!((back - r).norm() < 1e-3, "{lat_deg} {lon_deg} {alt_m}");
+                    let back = Geodetic::from_ecef(&r, &WGS84);
+                    assert!(
+                        (back.to_ecef(&WGS84) - r).norm() < 1e-3,
+                        "{lat_deg} {lon_deg} {alt_m}"
+                    );
+                    // The height alone is the same number.
+                    let alone = Geodetic::altitude_m(&r, &WGS84);
+                    assert_eq!(alone.to_bits(), back.alt_m.to_bits());
+                    assert!((alone - alt_m).abs() < 1e-3, "{lat_deg} {lon_deg} {alt_m}");
                 }
             }
         }

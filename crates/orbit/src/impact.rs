@@ -9,7 +9,7 @@
 //! ECEF at the state's epoch (classical RK4, [`crate::propagate::rk4_step`]);
 //! the surface is crossed where the geodetic height changes sign (the
 //! ellipsoid is symmetric about the rotation axis, so the height needs no
-//! rotation), found by bisection inside the step; the longitude then
+//! rotation), found by regula falsi inside the step; the longitude then
 //! takes off the Earth's rotation over the flight.
 
 use crate::propagate::rk4_step;
@@ -30,8 +30,15 @@ const AIR_STEP_S: f64 = 0.5;
 /// Height below which drag is integrated with [`AIR_STEP_S`], m: above
 /// it the US 1976 density is below 2·10⁻⁸ kg/m³.
 const AIR_TOP_M: f64 = 120e3;
-/// Bisections of the crossing step: 5 s / 2⁴⁰ is far below a metre.
-const BISECTIONS: usize = 40;
+/// The crossing is found when the height is within this of the surface, m
+/// (a microsecond of fall at a few km/s is a few mm).
+const CROSSING_TOLERANCE_M: f64 = 1e-6;
+/// ... or when its bracket is this short, s.
+const CROSSING_BRACKET_S: f64 = 1e-12;
+/// Most regula-falsi steps of the crossing; each one shrinks the bracket,
+/// Illinois' halving keeps it superlinear, and 200 steps of plain
+/// bisection would bracket 5 s to below 1e-12 s anyway.
+const CROSSING_STEPS: usize = 200;
 /// Longest ballistic flight searched, in Keplerian periods: an orbit whose
 /// perigee dips below the surface meets it within one revolution.
 const MAX_FLIGHT_PERIODS: f64 = 1.1;
@@ -40,7 +47,7 @@ const MAX_FLIGHT_PERIODS: f64 = 1.1;
 /// by a few km, docs/orbit.md): no flight is propagated.
 const PERIGEE_MARGIN_M: f64 = 20e3;
 /// Finite-difference steps of the IIP's Jacobian: position, m; velocity,
-/// m/s. Small beside any launch σ, large beside the bisection's precision.
+/// m/s. Small beside any launch σ, large beside the crossing's precision (a few µm).
 const DX_M: f64 = 1.0;
 const DV_MPS: f64 = 1e-3;
 
@@ -63,7 +70,7 @@ impl Ballistic {
             let r = x.fixed_rows::<3>(0).into_owned();
             let v = x.fixed_rows::<3>(3).into_owned();
             let v_air = v - ell.omega_ecef_radps().cross(&r);
-            let rho = air(Geodetic::from_ecef(&r, ell).alt_m).density_kgpm3;
+            let rho = air(Geodetic::altitude_m(&r, ell)).density_kgpm3;
             let a = acceleration_j2(&r, ell) - v_air * (0.5 * rho * v_air.norm() / b);
             Vector6::new(v.x, v.y, v.z, a.x, a.y, a.z)
         };
@@ -139,8 +146,7 @@ pub fn impact_point_with(
     ell: &Ellipsoid,
     ballistic: &Ballistic,
 ) -> Option<ImpactPoint> {
-    let height =
-        |x: &Vector6<f64>| Geodetic::from_ecef(&x.fixed_rows::<3>(0).into_owned(), ell).alt_m;
+    let height = |x: &Vector6<f64>| Geodetic::altitude_m(&x.fixed_rows::<3>(0).into_owned(), ell);
     let v_inertial = v_ecef_mps + ell.omega_ecef_radps().cross(r_ecef_m);
     let mut x = Vector6::new(
         r_ecef_m.x,
@@ -161,23 +167,57 @@ pub fn impact_point_with(
     while t_s < max_flight_s {
         let step_s = ballistic.step_s(height(&x));
         let next = ballistic.step(&x, step_s, ell);
-        if height(&next) <= 0.0 {
-            let (mut lo, mut hi) = (0.0, step_s);
-            for _ in 0..BISECTIONS {
-                let mid = 0.5 * (lo + hi);
-                if height(&ballistic.step(&x, mid, ell)) > 0.0 {
-                    lo = mid;
-                } else {
-                    hi = mid;
-                }
-            }
-            let h = 0.5 * (lo + hi);
+        let below_m = height(&next);
+        if below_m <= 0.0 {
+            let above_m = height(&x);
+            let h = crossing_s(
+                |h| height(&ballistic.step(&x, h, ell)),
+                above_m,
+                step_s,
+                below_m,
+            );
             return Some(at_surface(&ballistic.step(&x, h, ell), t_s + h, ell));
         }
         x = next;
         t_s += step_s;
     }
     None
+}
+
+/// The time h in (0, `hi_s`] at which `height(h)` crosses zero, from
+/// `height(0) = above_m > 0` and `height(hi_s) = below_m ≤ 0`: the Illinois
+/// variant of regula falsi (M. Dowell, P. Jarratt, BIT 11 (1971) 168–174),
+/// which halves the stale end's value so that the bracket closes from both
+/// sides. A smooth height meets [`CROSSING_TOLERANCE_M`] in a handful of
+/// steps where bisection took forty.
+fn crossing_s(height: impl Fn(f64) -> f64, above_m: f64, hi_s: f64, below_m: f64) -> f64 {
+    let (mut a, mut fa) = (0.0, above_m);
+    let (mut b, mut fb) = (hi_s, below_m);
+    let mut stale = 0i8; // which end kept its place last: −1 a, +1 b
+    for _ in 0..CROSSING_STEPS {
+        if fb.abs() <= CROSSING_TOLERANCE_M || b - a <= CROSSING_BRACKET_S {
+            return b;
+        }
+        let c = (a * fb - b * fa) / (fb - fa);
+        // A secant point on the bracket's end (rounding) is no progress:
+        // bisect instead.
+        let c = if c > a && c < b { c } else { 0.5 * (a + b) };
+        let fc = height(c);
+        if fc > 0.0 {
+            (a, fa) = (c, fc);
+            if stale == 1 {
+                fb *= 0.5;
+            }
+            stale = 1;
+        } else {
+            (b, fb) = (c, fc);
+            if stale == -1 {
+                fa *= 0.5;
+            }
+            stale = -1;
+        }
+    }
+    b
 }
 
 /// The impact point and its north-east covariance from the ECEF state's
@@ -259,5 +299,33 @@ fn at_surface(x: &Vector6<f64>, t_s: f64, ell: &Ellipsoid) -> ImpactPoint {
         geodetic,
         flight_s: t_s,
         r_ecef_m: geodetic.to_ecef(ell),
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::crossing_s;
+    use std::cell::Cell;
+
+    /// Against closed-form roots: a fall under constant gravity from 100 m
+    /// at 30 m/s down (root t = (−30 + √(900 + 1962)) / 9.81) and a curved
+    /// one whose secant is far from its root; in few evaluations.
+    #[test]
+    fn the_crossing_meets_closed_form_roots_in_few_steps() {
+        let g = 9.81;
+        let calls = Cell::new(0);
+        let fall = |t: f64| {
+            calls.set(calls.get() + 1);
+            100.0 - 30.0 * t - 0.5 * g * t * t
+        };
+        let root = (-30.0 + (900.0f64 + 2.0 * g * 100.0).sqrt()) / g;
+        let t = crossing_s(fall, 100.0, 5.0, fall(5.0));
+        assert!((t - root).abs() < 1e-9, "{t} against {root}");
+        assert!(calls.get() <= 10, "{} evaluations", calls.get());
+        let curved = |t: f64| 1.0 - t.powi(8);
+        let t = crossing_s(curved, 1.0, 2.0, curved(2.0));
+        assert!((t - 1.0).abs() < 1e-9, "{t}");
+        // A root on the step's end is found there.
+        assert_eq!(crossing_s(|t| 5.0 - t, 5.0, 5.0, 0.0), 5.0);
     }
 }

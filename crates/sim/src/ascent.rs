@@ -177,7 +177,7 @@ impl Model<'_> {
     fn altitude_m(&self, t_s: f64, r_i: &Vector3<f64>) -> f64 {
         let rot =
             nalgebra::Rotation3::from_axis_angle(&Vector3::z_axis(), -self.ell.omega_radps * t_s);
-        Geodetic::from_ecef(&(rot * r_i), &self.ell).alt_m
+        Geodetic::altitude_m(&(rot * r_i), &self.ell)
     }
 
     /// Derivative of (r, v, m) in the inertial frame.

@@ -330,10 +330,27 @@ pub fn simulate_and_track(
 ) -> Result<(Prepared, Launch, Vec<TrackOutput>), LaunchError> {
     let prepared = Prepared::new(scenario)?;
     let launch = prepared.simulate(seed)?;
-    // The modes are independent: tracked side by side, in mode order.
-    let outputs = modes
-        .par_iter()
-        .map(|&m| prepared.track(&launch, m, true))
-        .collect::<Result<Vec<_>, _>>()?;
+    let outputs = track_side_by_side(modes, |m| prepared.track(&launch, m, true))?;
     Ok((prepared, launch, outputs))
+}
+
+/// `track` of each mode, side by side, returned in the order of `modes`.
+/// The modes are independent; the costliest (most states: tight, then
+/// loose) is started first, so that on two cores the others share the
+/// second one instead of the costliest starting last.
+fn track_side_by_side<T, E: Send>(
+    modes: &[Mode],
+    track: impl Fn(Mode) -> Result<T, E> + Sync,
+) -> Result<Vec<T>, E>
+where
+    T: Send,
+{
+    let mut order: Vec<usize> = (0..modes.len()).collect();
+    order.sort_by_key(|&i| std::cmp::Reverse(modes[i]));
+    let mut done: Vec<(usize, T)> = order
+        .par_iter()
+        .map(|&i| track(modes[i]).map(|out| (i, out)))
+        .collect::<Result<_, _>>()?;
+    done.sort_by_key(|(i, _)| *i);
+    Ok(done.into_iter().map(|(_, out)| out).collect())
 }

@@ -73,7 +73,7 @@ fn weighted(f: &Vector3<f64>) -> f64 {
 /// Residuals at cutoff: height error (m), flight path angle (deg), inclination error (deg).
 fn residuals(flight: &Flight, target: &TargetOrbit) -> Vector3<f64> {
     let (r, v) = flight.cutoff_inertial;
-    let h_m = Geodetic::from_ecef(&r, &WGS84).alt_m; // longitude is irrelevant for height
+    let h_m = Geodetic::altitude_m(&r, &WGS84);
     let gamma_deg = (r.dot(&v) / (r.norm() * v.norm())).asin().to_degrees();
     let incl_deg = (r.cross(&v).z / r.cross(&v).norm()).acos().to_degrees();
     Vector3::new(

@@ -24,7 +24,7 @@ pub fn specific_force_ssk(nominal: &Nominal, t_s: f64) -> Option<Vector3<f64>> {
 /// height, its Earth-relative speed.
 pub fn dynamic_pressure_pa(nominal: &Nominal, t_s: f64) -> Option<f64> {
     let s = nominal.state_at_s(t_s).ok()?;
-    let alt_m = Geodetic::from_ecef(&s.r_ecef_m, &WGS84).alt_m;
+    let alt_m = Geodetic::altitude_m(&s.r_ecef_m, &WGS84);
     Some(0.5 * air(alt_m).density_kgpm3 * s.v_ecef_mps.norm_squared())
 }
 

@@ -292,7 +292,7 @@ impl Tuning {
             return 0.0;
         }
         crate::report::ecef_estimate(filter, nominal, t_s).map_or(0.0, |(r, v, _)| {
-            let alt_m = Geodetic::from_ecef(&r, &WGS84).alt_m;
+            let alt_m = Geodetic::altitude_m(&r, &WGS84);
             0.5 * air(alt_m).density_kgpm3 * v.norm_squared() / b
         })
     }
