@@ -129,18 +129,42 @@ pub fn write_report_set_streamed(
     create_dir(&figures)?;
     let mut written = Written::default();
     let mut svgs = Svgs::default();
-    // Rasterising and encoding the PNGs is most of the report's time:
-    // one mode per core.
-    let pngs: Vec<Figures> = set
-        .outputs
-        .par_iter()
-        .map(|out| Figures::of(set, out, FigureFormat::Png))
-        .collect();
-    for (out, pngs) in set.outputs.iter().zip(pngs) {
-        let rows = streamed.iter().find(|s| s.mode == out.mode);
-        write_tables(dir, out, set.truth, rows, &mut written)?;
+    // Each mode's tables and each figure in each format are independent:
+    // made side by side (the PNGs' rasterising and the per-measurement
+    // tables are most of the report's time), then listed in the order of
+    // the serial report (each mode's tables, its figures; then the modes').
+    let title = modes::modes_title(&set.scenario, set.truth);
+    let compared = |format| {
+        (!set.outputs.is_empty()).then(|| modes_figure(&title, &set.outputs, set.truth, format))
+    };
+    let (per_mode, (modes_svg, modes_png)) = rayon::join(
+        || {
+            set.outputs
+                .par_iter()
+                .map(|out| {
+                    let rows = streamed.iter().find(|s| s.mode == out.mode);
+                    let of = |format| Figures::of(set, out, format);
+                    let (tables, (pngs, vectors)) = rayon::join(
+                        || {
+                            let mut written = Written::default();
+                            write_tables(dir, out, set.truth, rows, &mut written).map(|()| written)
+                        },
+                        || rayon::join(|| of(FigureFormat::Png), || of(FigureFormat::Svg)),
+                    );
+                    (tables, pngs, vectors)
+                })
+                .collect::<Vec<_>>()
+        },
+        || {
+            rayon::join(
+                || compared(FigureFormat::Svg),
+                || compared(FigureFormat::Png),
+            )
+        },
+    );
+    for (out, (tables, pngs, vectors)) in set.outputs.iter().zip(per_mode) {
+        written.files.extend(tables?.files);
         let mode = out.mode.as_str();
-        let vectors = Figures::of(set, out, FigureFormat::Svg);
         let mut figure = |name: &str, svg, png| -> Result<String, ReportError> {
             write_figure(&figures, &format!("{name}_{mode}"), svg, png, &mut written)
         };
@@ -155,10 +179,7 @@ pub fn write_report_set_streamed(
                 .push((mode.to_string(), figure("impact", svg, png)?));
         }
     }
-    if !set.outputs.is_empty() {
-        let title = modes::modes_title(&set.scenario, set.truth);
-        let of = |format| modes_figure(&title, &set.outputs, set.truth, format);
-        let (svg, png) = (of(FigureFormat::Svg), of(FigureFormat::Png));
+    if let (Some(svg), Some(png)) = (modes_svg, modes_png) {
         svgs.modes = Some(write_figure(&figures, "modes", svg, png, &mut written)?);
     }
     let path = dir.join("summary.json");
