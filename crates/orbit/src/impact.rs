@@ -81,9 +81,17 @@ impl Ballistic {
         x + (k1 + k2 * 2.0 + k3 * 2.0 + k4) * (h_s / 6.0)
     }
 
-    /// The step to take from height `alt_m`.
-    fn step_s(&self, alt_m: f64) -> f64 {
-        if self.ballistic_kgpm2.is_some() && alt_m < AIR_TOP_M {
+    /// The step to take from `x`, whose geodetic height `height` gives.
+    fn step_s(
+        &self,
+        x: &Vector6<f64>,
+        ell: &Ellipsoid,
+        height: impl Fn(&Vector6<f64>) -> f64,
+    ) -> f64 {
+        let in_air = self.ballistic_kgpm2.is_some()
+            && !above_by_radius(x, ell, AIR_TOP_M)
+            && height(x) < AIR_TOP_M;
+        if in_air {
             AIR_STEP_S
         } else {
             STEP_S
@@ -165,10 +173,13 @@ pub fn impact_point_with(
     let max_flight_s = MAX_FLIGHT_PERIODS * period_s(r_ecef_m, &v_inertial, ell)?;
     let mut t_s = 0.0;
     while t_s < max_flight_s {
-        let step_s = ballistic.step_s(height(&x));
+        let step_s = ballistic.step_s(&x, ell, height);
         let next = ballistic.step(&x, step_s, ell);
-        let below_m = height(&next);
-        if below_m <= 0.0 {
+        // Far from the surface the radius alone says the step stays above.
+        let below_m = (!above_by_radius(&next, ell, 0.0))
+            .then(|| height(&next))
+            .filter(|h_m| *h_m <= 0.0);
+        if let Some(below_m) = below_m {
             let above_m = height(&x);
             let h = crossing_s(
                 |h| height(&ballistic.step(&x, h, ell)),
@@ -182,6 +193,17 @@ pub fn impact_point_with(
         t_s += step_s;
     }
     None
+}
+
+/// Whether the point of `x` is surely higher than `h_m` above the
+/// ellipsoid by its radius alone: the geodetic height of a point outside
+/// is at least |r| − a (no point of the ellipsoid is farther than a from
+/// the centre), so the flight's steps far from the surface need no
+/// Vermeille (its cube root and six roots were most of a flight's cost).
+fn above_by_radius(x: &Vector6<f64>, ell: &Ellipsoid, h_m: f64) -> bool {
+    let r2 = x[0] * x[0] + x[1] * x[1] + x[2] * x[2];
+    let bound_m = ell.a_m + h_m;
+    r2 > bound_m * bound_m
 }
 
 /// The time h in (0, `hi_s`] at which `height(h)` crosses zero, from
