@@ -248,3 +248,77 @@ fn sagnac_and_light_time_closed_forms() {
         );
     }
 }
+
+/// Each correction's own partials, against central differences of its
+/// own delay, on real satellites at three heights of the climb.
+#[test]
+fn each_delay_modifier_has_its_own_partials() {
+    use ascent_gnss::model::{Ionosphere, Path, PathDelay, Troposphere};
+    let (b, t) = setup();
+    let klobuchar = b.klobuchar().expect("the file's header has Klobuchar");
+    let modifiers: [(&str, &dyn PathDelay); 2] = [
+        ("ionosphere", &Ionosphere { klobuchar }),
+        ("troposphere", &Troposphere),
+    ];
+    let sats = visible(&b, t, &vehicle(1_000.0));
+    for alt_m in [500.0, 8_000.0, 300e3] {
+        let antenna = Geodetic::from_degrees(55.5, 8.5, alt_m);
+        for (name, modifier) in modifiers {
+            for &sat in &sats {
+                let at = |alt_m: f64, elevation_rad: f64| {
+                    let antenna = Geodetic { alt_m, ..antenna };
+                    let path = Path {
+                        sat,
+                        source: &b,
+                        antenna: &antenna,
+                        elevation_rad,
+                        azimuth_rad: 1.0,
+                        t,
+                    };
+                    modifier.delay(&path, true)
+                };
+                let el = 0.4;
+                let d = at(alt_m, el);
+                let (dh, de) = (1.0, 1e-4);
+                let fd_h = (at(alt_m + dh, el).m - at(alt_m - dh, el).m) / (2.0 * dh);
+                let fd_e = (at(alt_m, el + de).m - at(alt_m, el - de).m) / (2.0 * de);
+                let scale = d.m.abs().max(1e-3);
+                assert!(
+                    (d.d_height - fd_h).abs() < 1e-6 * scale,
+                    "{name} {sat} {alt_m}: ∂h"
+                );
+                assert!(
+                    (d.d_elevation - fd_e).abs() < 1e-4 * scale,
+                    "{name} {sat} {alt_m}: ∂E"
+                );
+                assert!(d.m >= 0.0, "{name}: a delay");
+            }
+        }
+    }
+}
+
+/// The model applies what the modifiers give and nothing else: with both
+/// corrections the pseudorange is the vacuum one plus the two delays, and
+/// the prediction reports each.
+#[test]
+fn the_range_model_sums_its_modifiers() {
+    let (b, t) = setup();
+    let rx = vehicle(2_000.0);
+    let both = Corrections {
+        klobuchar: b.klobuchar(),
+        troposphere: true,
+    };
+    for sat in visible(&b, t, &rx) {
+        let vacuum = predict(&b, sat, t, &rx, &Corrections::default()).unwrap();
+        let p = predict(&b, sat, t, &rx, &both).unwrap();
+        let kinds: Vec<_> = both.delays().iter().map(|(k, _)| k).collect();
+        assert_eq!(kinds.len(), 2);
+        assert!(
+            (p.pr_m - vacuum.pr_m - p.iono_m - p.tropo_m).abs() < 1e-6,
+            "{sat}"
+        );
+        assert!(p.iono_m > 0.0 && p.tropo_m > 0.0, "{sat}");
+        assert_eq!((vacuum.iono_m, vacuum.tropo_m), (0.0, 0.0));
+    }
+    assert!(Corrections::default().delays().is_empty());
+}

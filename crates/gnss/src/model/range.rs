@@ -12,11 +12,11 @@
 //! where f(τ) = R₃(ωτ) r_s(t_r − τ) and k is the light-time factor of the
 //! implicit differentiation (the exact ∂g/∂r_r is −k û).
 
-use super::{iono, tropo};
+use super::delay::{Corrections, DelayKind, Path};
+use super::iono;
 use crate::ephemeris::SatelliteSource;
 use crate::error::EphemerisError;
 use crate::glonass::glonass_l1_hz;
-use crate::nav::Klobuchar;
 use crate::sat::{SatId, System};
 use crate::state::SatState;
 use ascent_core::earth::{SPEED_OF_LIGHT_MPS as C, WGS84};
@@ -56,15 +56,6 @@ impl Receiver {
             _ => None,
         }
     }
-}
-
-/// Which propagation corrections the model applies.
-#[derive(Debug, Clone, Copy, PartialEq, Default)]
-pub struct Corrections {
-    /// Klobuchar coefficients; `None` = no ionosphere.
-    pub klobuchar: Option<Klobuchar>,
-    /// Apply the troposphere.
-    pub troposphere: bool,
 }
 
 /// A predicted measurement pair with its partial derivatives.
@@ -246,22 +237,31 @@ fn predict_with(
         .dot(&east)
         .atan2(u.dot(&north))
         .rem_euclid(std::f64::consts::TAU);
-    let (iono_m, diono) = iono_delay(
-        corr,
+    let path = Path {
         sat,
-        src,
-        &geo,
-        (elevation_rad, azimuth_rad),
+        source: src,
+        antenna: &geo,
+        elevation_rad,
+        azimuth_rad,
         t,
-        partials,
-    );
-    let (tropo_m, dtropo) = if corr.troposphere {
-        tropo::slant_delay_m(geo.alt_m, elevation_rad)
-    } else {
-        (0.0, [0.0; 2])
     };
+    let delays = corr.delays();
+    // Summed in the list's order: each correction is its own type.
+    let mut pr_m = g + b - C * (s.clock_s - s.group_delay_s);
+    let (mut iono_m, mut tropo_m) = (0.0, 0.0);
+    let (mut d_height, mut d_elevation) = (0.0, 0.0);
+    for (kind, delay) in delays.iter() {
+        let d = delay.delay(&path, partials);
+        pr_m += d.m;
+        match kind {
+            DelayKind::Ionosphere => iono_m += d.m,
+            DelayKind::Troposphere => tropo_m += d.m,
+        }
+        d_height += d.d_height;
+        d_elevation += d.d_elevation;
+    }
     let offset = rx.offset_m(sat.system);
-    let pr_m = g + b - C * (s.clock_s - s.group_delay_s) + iono_m + tropo_m + offset.unwrap_or(0.0);
+    let pr_m = pr_m + offset.unwrap_or(0.0);
     let prr_mps = k * u.dot(&(v_s - rx.vel_mps)) + rx.clock_drift_mps - C * s.clock_rate;
     let transmit = t_r - Duration::from_seconds(tau);
     if !partials {
@@ -286,10 +286,10 @@ fn predict_with(
             sat: s,
         });
     }
-    let datmo_dr = if corr.klobuchar.is_some() || corr.troposphere {
-        up * (diono[0] + dtropo[0]) + d_elevation_d_r(&u, &up, g, &geo) * (diono[1] + dtropo[1])
-    } else {
+    let datmo_dr = if delays.is_empty() {
         Vector3::zeros()
+    } else {
+        up * d_height + d_elevation_d_r(&u, &up, g, &geo) * d_elevation
     };
     let cr = 1.0 + s.clock_rate;
     let dpr_dpos = dg_dr * cr + datmo_dr;
@@ -361,41 +361,4 @@ fn d_elevation_d_r(u: &Vector3<f64>, up: &Vector3<f64>, g: f64, geo: &Geodetic) 
     let radius = WGS84.prime_vertical_radius_m(geo.lat_rad) + geo.alt_m;
     let d_sin = -(up - u * sin_e) / g + (u - up * sin_e) / radius;
     d_sin / cos_e
-}
-
-/// Ionospheric delay (m) and its derivatives with altitude (m/m) and
-/// elevation (m/rad; by a central difference of the Klobuchar formula).
-fn iono_delay(
-    corr: &Corrections,
-    sat: SatId,
-    src: &dyn SatelliteSource,
-    geo: &Geodetic,
-    (el, az): (f64, f64),
-    t: Epoch,
-    derivatives: bool,
-) -> (f64, [f64; 2]) {
-    let Some(k) = corr.klobuchar else {
-        return (0.0, [0.0; 2]);
-    };
-    let sow = t.to_gpst_seconds().rem_euclid(86_400.0);
-    let delay = |e: f64| iono::klobuchar_delay_s(&k, geo.lat_rad, geo.lon_rad, e, az, sow) * C;
-    let l1 = delay(el);
-    let h = 1e-6;
-    let dl1_de = if derivatives {
-        (delay(el + h) - delay(el - h)) / (2.0 * h)
-    } else {
-        f64::NAN
-    };
-    let scale = match sat.system {
-        System::Glonass => {
-            let f = src.glonass_channel(sat).map_or(1602.0e6, glonass_l1_hz);
-            (iono::GPS_L1_HZ / f).powi(2)
-        }
-        _ => 1.0,
-    };
-    let (frac, dfrac) = iono::fraction_above(geo.alt_m);
-    (
-        l1 * scale * frac,
-        [l1 * scale * dfrac, dl1_de * scale * frac],
-    )
 }
