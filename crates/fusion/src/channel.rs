@@ -11,6 +11,7 @@ use crate::state::StateLayout;
 use ascent_core::nominal::Nominal;
 use hifitime::Epoch;
 use nalgebra::{SMatrix, SVector};
+use serde::{Deserialize, Serialize};
 use thiserror::Error;
 
 /// Largest measurement vector a channel may deliver (the receiver's
@@ -19,21 +20,27 @@ pub const MAX_OBS_DIM: usize = 6;
 
 /// A measurement vector as received: up to [`MAX_OBS_DIM`] components, each
 /// present or not (a radar that measured range but not angles).
-#[derive(Debug, Clone, Copy, PartialEq)]
+///
+/// serde: the epoch as hifitime writes it, vectors as arrays, the
+/// covariance as its rows, a NaN as `null` (read back as NaN).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct Observation {
     /// Time tag (for radar: reception), in any scale; the filter uses GPST.
     pub epoch: Epoch,
     /// Component values, in the channel's own order and units.
+    #[serde(with = "crate::serde_form::vector")]
     pub value: SVector<f64, MAX_OBS_DIM>,
     /// Bit k set when component k is present.
     pub present: u8,
     /// Per-component 1σ given with the measurement (e.g. a receiver
     /// solution's own accuracy), overriding the channel's configured σ.
+    #[serde(with = "crate::serde_form::option_vector", default)]
     pub sigma: Option<SVector<f64, MAX_OBS_DIM>>,
     /// Full covariance given with the measurement, in the components'
     /// order (e.g. a receiver fix's own least-squares covariance, whose
     /// axes are correlated); takes precedence over `sigma` for channels
     /// that use it.
+    #[serde(with = "crate::serde_form::option_matrix", default)]
     pub covariance: Option<SMatrix<f64, MAX_OBS_DIM, MAX_OBS_DIM>>,
 }
 
@@ -123,8 +130,10 @@ impl<'a> Context<'a> {
     }
 }
 
-/// Why a channel could not form its prediction.
-#[derive(Debug, Error, Clone, PartialEq)]
+/// Why a channel could not form its prediction (serde: serialized only,
+/// as `{"degenerate": "…"}`; its static details cannot be read back).
+#[derive(Debug, Error, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum ChannelError {
     /// The epoch (or the light-time-corrected epoch) is outside the nominal.
     #[error("outside the nominal trajectory: {0}")]

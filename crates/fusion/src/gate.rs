@@ -141,8 +141,12 @@ impl CompiledGate {
     }
 }
 
-/// Why a measurement was not used.
-#[derive(Debug, Clone, PartialEq)]
+/// Why a measurement was not used (serde: serialized only, externally
+/// tagged by the variant in snake case, e.g. `{"component_gate": {"row":
+/// 0, "ratio": 4.2, "k": 3.0}}`, `"covariance_not_spd"`; [`Self::code`]
+/// is the records' stable code).
+#[derive(Debug, Clone, PartialEq, Serialize)]
+#[serde(rename_all = "snake_case")]
 pub enum RejectReason {
     /// Row `row` of the innovation exceeded the paper's gate: |ν|/σ = `ratio` ≥ `k`.
     ComponentGate {
@@ -237,7 +241,11 @@ pub struct ChannelId(pub usize);
 
 /// What became of one measurement: used, or rejected and why, with the
 /// innovation and its σ so the caller can show and log it.
-#[derive(Debug, Clone, PartialEq)]
+///
+/// serde (serialized only, for logs): `outcome` as `{"Ok": null}` or
+/// `{"Err": reason}`, vectors as arrays of all [`MAX_OBS_DIM`] rows (the
+/// first `dim` meaningful), a NaN as `null`.
+#[derive(Debug, Clone, PartialEq, Serialize)]
 pub struct Disposition {
     /// The channel it came through.
     pub channel: ChannelId,
@@ -251,8 +259,10 @@ pub struct Disposition {
     /// Observation component of each row.
     pub component: [u8; MAX_OBS_DIM],
     /// Innovation ν = z − h(x̂⁻) per row.
+    #[serde(serialize_with = "crate::serde_form::vector::serialize")]
     pub innovation: SVector<f64, MAX_OBS_DIM>,
     /// √V_qq per row, V = H P⁻ Hᵀ + R.
+    #[serde(serialize_with = "crate::serde_form::vector::serialize")]
     pub sigma: SVector<f64, MAX_OBS_DIM>,
     /// Normalized innovation squared νᵀ V⁻¹ ν (NaN if not computed).
     pub nis: f64,

@@ -75,6 +75,7 @@ mod kinematics;
 pub mod noise;
 pub mod process;
 pub mod sensor;
+mod serde_form;
 mod small_chol;
 pub mod smoother;
 pub mod state;

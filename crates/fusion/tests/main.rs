@@ -13,5 +13,6 @@ mod optimality;
 mod process_models;
 mod process_step;
 mod rejection;
+mod serde_form;
 mod smoother;
 mod spd_property;
