@@ -114,9 +114,19 @@ pub(crate) fn ecef_estimate<const N: usize>(
     nominal: &Nominal,
     t_s: f64,
 ) -> Result<EcefEstimate, OutsideNominal> {
+    let (x, p) = pos_vel(filter);
+    ecef_of(nominal, t_s, &x, &p)
+}
+
+/// The ECEF estimate of the SSK deviation `x` with covariance `p`.
+fn ecef_of(
+    nominal: &Nominal,
+    t_s: f64,
+    x: &Vector6<f64>,
+    p: &Matrix6<f64>,
+) -> Result<EcefEstimate, OutsideNominal> {
     let n = nominal.state_at_s(t_s)?;
     let m = nominal.ssk().ecef_from_local();
-    let (x, p) = pos_vel(filter);
     let j = block_diag(&m);
     let r = n.r_ecef_m + m * x.fixed_rows::<3>(0);
     let v = n.v_ecef_mps + m * x.fixed_rows::<3>(3);
@@ -135,26 +145,66 @@ pub fn trajectory_row<const N: usize>(
     nominal: &Nominal,
     t_s: f64,
 ) -> TrajectoryRow {
-    let (r, v, p) = ecef_estimate(filter, nominal, t_s).unwrap_or((
-        Vector3::repeat(f64::NAN),
-        Vector3::repeat(f64::NAN),
-        Matrix6::zeros(),
-    ));
-    TrajectoryRow {
-        t_s,
-        x_m: r.x,
-        y_m: r.y,
-        z_m: r.z,
-        vx_mps: v.x,
-        vy_mps: v.y,
-        vz_mps: v.z,
-        sigma_pos_m: trace_sigma(&p, 0),
-        sigma_vel_mps: trace_sigma(&p, 3),
-        p_manoeuvre: filter
-            .model_probabilities()
-            .map_or(0.0, |mu| mu[1..].iter().sum()),
-        covariance_ecef: std::array::from_fn(|i| std::array::from_fn(|j| p[(i, j)])),
-        clock: clock_estimate(filter),
+    RowSnapshot::of(filter, nominal, t_s).row()
+}
+
+/// What a trajectory row is made of, taken from the filter after an
+/// update: the row itself (a nominal lookup and the rotation of the
+/// covariance) is made from it later, and only for the update that
+/// ends its epoch, the one a trajectory keeps (tight mode has some 30
+/// measurements an epoch).
+#[derive(Debug, Clone)]
+pub(crate) struct RowSnapshot<'a> {
+    t_s: f64,
+    nominal: &'a Nominal,
+    x: Vector6<f64>,
+    p: Matrix6<f64>,
+    p_manoeuvre: f64,
+    clock: Option<ClockEstimate>,
+}
+
+impl<'a> RowSnapshot<'a> {
+    /// The filter's estimate now, at `t_s` on `nominal`.
+    pub(crate) fn of<const N: usize>(filter: &Filter<N>, nominal: &'a Nominal, t_s: f64) -> Self {
+        let (x, p) = pos_vel(filter);
+        Self {
+            t_s,
+            nominal,
+            x,
+            p,
+            p_manoeuvre: filter
+                .model_probabilities()
+                .map_or(0.0, |mu| mu[1..].iter().sum()),
+            clock: clock_estimate(filter),
+        }
+    }
+
+    /// Its time, s from lift-off.
+    pub(crate) fn t_s(&self) -> f64 {
+        self.t_s
+    }
+
+    /// The row.
+    pub(crate) fn row(&self) -> TrajectoryRow {
+        let (r, v, p) = ecef_of(self.nominal, self.t_s, &self.x, &self.p).unwrap_or((
+            Vector3::repeat(f64::NAN),
+            Vector3::repeat(f64::NAN),
+            Matrix6::zeros(),
+        ));
+        TrajectoryRow {
+            t_s: self.t_s,
+            x_m: r.x,
+            y_m: r.y,
+            z_m: r.z,
+            vx_mps: v.x,
+            vy_mps: v.y,
+            vz_mps: v.z,
+            sigma_pos_m: trace_sigma(&p, 0),
+            sigma_vel_mps: trace_sigma(&p, 3),
+            p_manoeuvre: self.p_manoeuvre,
+            covariance_ecef: std::array::from_fn(|i| std::array::from_fn(|j| p[(i, j)])),
+            clock: self.clock,
+        }
     }
 }
 

@@ -11,7 +11,7 @@ use crate::output::{ChannelNis, Consistency, GuardRecovery, Timing, TrackOutput}
 use crate::records::{
     DeviationRow, DispositionKind, MeasurementCounts, MeasurementRecord, TrajectoryRow,
 };
-use crate::report::{cutoff_and_orbit, deviation_row, trajectory_row};
+use crate::report::{cutoff_and_orbit, deviation_row, RowSnapshot};
 use crate::setup::Setup;
 use crate::sink::RowSink;
 use crate::stage1::{check_order, check_window, Refusal};
@@ -21,6 +21,7 @@ use crate::TrackError;
 use ascent_fusion::{ChannelKey, Context, Disposition, Filter, StateLayout};
 use ascent_radar::edit::FlightWindow;
 use hifitime::{Duration, Epoch};
+use std::cell::OnceCell;
 use std::collections::HashMap;
 use std::time::Instant;
 
@@ -51,7 +52,7 @@ pub struct Tracker<'a, const N: usize> {
     rows: Rows<'a>,
     /// The estimate after the latest measurement epoch, until a later
     /// epoch's replaces it.
-    latest: Option<TrajectoryRow>,
+    latest: Option<Latest<'a>>,
     counts: MeasurementCounts,
     nees: (f64, usize),
     scored: ScoredReports,
@@ -248,9 +249,17 @@ impl<'a, const N: usize> Tracker<'a, N> {
     }
 
     fn after_update(&mut self, t_s: f64) {
-        let row = trajectory_row(&self.filter, self.setup.nominal, t_s);
-        if let Some(done) = self.latest.replace(row).filter(|last| last.t_s != t_s) {
-            self.rows.trajectory(done);
+        let snapshot = RowSnapshot::of(&self.filter, self.setup.nominal, t_s);
+        let latest = Latest {
+            snapshot,
+            row: OnceCell::new(),
+        };
+        if let Some(done) = self
+            .latest
+            .replace(latest)
+            .filter(|last| last.snapshot.t_s() != t_s)
+        {
+            self.rows.trajectory(done.into_row());
         }
     }
 
@@ -455,7 +464,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
 
     /// The ECEF estimate after the latest measurement epoch, if any.
     pub fn latest_state(&self) -> Option<&TrajectoryRow> {
-        self.latest.as_ref()
+        self.latest.as_ref().map(Latest::row)
     }
 
     /// Sends this run's rows (measurement records, trajectory) to `sink` as
@@ -501,7 +510,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
     pub fn finish(mut self) -> Result<TrackOutput, TrackError> {
         let started = Instant::now();
         if let Some(last) = self.latest.take() {
-            self.rows.trajectory(last);
+            self.rows.trajectory(last.into_row());
         }
         let (records, trajectory) = self.rows.take()?;
         // A swap may move the end: on to the end of the table in force.
@@ -716,5 +725,25 @@ fn refused_swap(swap: &NominalSwap<'_>, reason: String) -> SwapRecord {
         table_offset_pos_m: f64::NAN,
         table_offset_vel_mps: f64::NAN,
         table_offset_acc_mps2: f64::NAN,
+    }
+}
+
+/// The estimate after the latest update: made into its trajectory row
+/// once, when its epoch is done or when asked for.
+struct Latest<'a> {
+    snapshot: RowSnapshot<'a>,
+    row: OnceCell<TrajectoryRow>,
+}
+
+impl Latest<'_> {
+    fn row(&self) -> &TrajectoryRow {
+        self.row.get_or_init(|| self.snapshot.row())
+    }
+
+    fn into_row(self) -> TrajectoryRow {
+        match self.row.into_inner() {
+            Some(row) => row,
+            None => self.snapshot.row(),
+        }
     }
 }
