@@ -91,43 +91,124 @@ pub fn parse_obs(file: &str, text: &str) -> Result<ObsData, GnssError> {
         let epochs = crate::obs2::parse_body(&mut lines, &mut header)?;
         return finish(&lines, header, epochs);
     }
-    let scale = header.time_scale.unwrap_or(TimeScale::GPST);
-    let slots = Slots::new(&header);
+    let mut reader = EpochReader::new(file, &header);
     let mut epochs = Vec::new();
     while let Some((n, line)) = lines.next_line() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        if !line.starts_with('>') {
-            return Err(lines.error(
-                n,
-                ErrorKind::Range(format!(
-                    "expected an epoch line ('>'), found {:?}",
-                    col(line, 0, 20)
-                )),
-            ));
-        }
-        let (epoch, flag, count, clock_offset_s) =
-            epoch_line(line, scale).map_err(|k| lines.error(n, k))?;
-        let mut sats = Vec::with_capacity(count);
-        for _ in 0..count {
-            let (m, data) = lines.require("an epoch's records")?;
-            if flag <= 1 {
-                if let Some(o) = sat_line(data, &slots).map_err(|k| lines.error(m, k))? {
-                    sats.push(o);
-                }
-            }
-        }
-        if flag <= 1 {
-            epochs.push(ObsEpoch {
-                epoch,
-                flag,
-                clock_offset_s,
-                sats,
-            });
+        if let Some(epoch) = reader.line(n, line)? {
+            epochs.push(epoch);
         }
     }
+    reader.finish(lines.line())?;
     finish(&lines, header, epochs)
+}
+
+/// The header of an observation file from its text up to and including
+/// `END OF HEADER` (the lines a streaming reader gathers first).
+pub fn parse_obs_header(file: &str, header_text: &str) -> Result<ObsHeader, GnssError> {
+    crate::obs_header::parse_header(&mut Lines::new(file, header_text))
+}
+
+/// The body of a RINEX 3 observation file read one line at a time, one
+/// epoch out when its last record has come in: what [`parse_obs`] does
+/// with the whole text, in the memory of one epoch. Lines are numbered as
+/// in the file; errors are the whole-file reader's, at the same lines.
+#[derive(Debug)]
+pub struct EpochReader {
+    file: String,
+    scale: TimeScale,
+    slots: Slots,
+    open: Option<OpenEpoch>,
+    last_line: usize,
+}
+
+/// An epoch whose satellite records are still coming.
+#[derive(Debug)]
+struct OpenEpoch {
+    epoch: Epoch,
+    flag: u8,
+    clock_offset_s: Option<f64>,
+    left: usize,
+    sats: Vec<SatObs>,
+}
+
+impl OpenEpoch {
+    /// The epoch, once every record is in, if its flag is kept (0 or 1;
+    /// event records are read past).
+    fn done(self) -> Option<ObsEpoch> {
+        (self.flag <= 1).then_some(ObsEpoch {
+            epoch: self.epoch,
+            flag: self.flag,
+            clock_offset_s: self.clock_offset_s,
+            sats: self.sats,
+        })
+    }
+}
+
+impl EpochReader {
+    /// A reader of the body after `header`, of the file named `file`.
+    pub fn new(file: &str, header: &ObsHeader) -> Self {
+        Self {
+            file: file.to_string(),
+            scale: header.time_scale.unwrap_or(TimeScale::GPST),
+            slots: Slots::new(header),
+            open: None,
+            last_line: 0,
+        }
+    }
+
+    /// Takes line `n`; returns the epoch it completes.
+    pub fn line(&mut self, n: usize, line: &str) -> Result<Option<ObsEpoch>, GnssError> {
+        self.last_line = n;
+        let error = |kind| GnssError::at(&self.file, n, kind);
+        if let Some(mut open) = self.open.take() {
+            if open.flag <= 1 {
+                if let Some(o) = sat_line(line, &self.slots).map_err(error)? {
+                    open.sats.push(o);
+                }
+            }
+            open.left -= 1;
+            return Ok(self.close_or_keep(open));
+        }
+        if line.trim().is_empty() {
+            return Ok(None);
+        }
+        if !line.starts_with('>') {
+            return Err(error(ErrorKind::Range(format!(
+                "expected an epoch line ('>'), found {:?}",
+                col(line, 0, 20)
+            ))));
+        }
+        let (epoch, flag, count, clock_offset_s) = epoch_line(line, self.scale).map_err(error)?;
+        let open = OpenEpoch {
+            epoch,
+            flag,
+            clock_offset_s,
+            left: count,
+            sats: Vec::with_capacity(if flag <= 1 { count } else { 0 }),
+        };
+        Ok(self.close_or_keep(open))
+    }
+
+    fn close_or_keep(&mut self, open: OpenEpoch) -> Option<ObsEpoch> {
+        if open.left == 0 {
+            return open.done();
+        }
+        self.open = Some(open);
+        None
+    }
+
+    /// After the last line, `last_line`: an error if the file ends inside
+    /// an epoch's records.
+    pub fn finish(&self, last_line: usize) -> Result<(), GnssError> {
+        match self.open {
+            Some(_) => Err(GnssError::at(
+                &self.file,
+                last_line.max(self.last_line),
+                ErrorKind::Truncated("file ends inside an epoch's records".into()),
+            )),
+            None => Ok(()),
+        }
+    }
 }
 
 fn finish(
@@ -143,6 +224,7 @@ fn finish(
 
 /// Where C1C, D1C and S1C sit in the record of each system (Galileo:
 /// E1 C, the pilot channel, as RINEX 3 names it).
+#[derive(Debug)]
 pub(crate) struct Slots {
     gps: [Option<usize>; 3],
     glonass: [Option<usize>; 3],

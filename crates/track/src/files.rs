@@ -8,7 +8,7 @@
 
 use crate::input::{GnssMeasurement, Measurement, Payload};
 use ascent_gnss::model::wavelength_m;
-use ascent_gnss::obs::SatObs;
+use ascent_gnss::obs::ObsEpoch;
 use ascent_gnss::{SatelliteSource, System};
 use ascent_radar::measurement::RadarMeasurement;
 use hifitime::Epoch;
@@ -157,58 +157,92 @@ pub fn load_obs(
     systems: &[System],
 ) -> Result<Loaded, FileError> {
     let obs = ascent_gnss::obs::parse_obs(name, text)?;
+    let convert = ObsEpochs {
+        name,
+        header: &obs.header,
+        satellites,
+        systems,
+    };
     let mut out = Loaded::default();
-    let tracked = |s: &&SatObs| systems.contains(&s.sat.system);
-    let untracked = (obs.epochs.iter())
-        .flat_map(|e| &e.sats)
-        .filter(|s| !tracked(s))
-        .count();
-    if untracked > 0 {
-        let letters: String = systems.iter().map(|s| s.letter()).collect();
-        out.notes.push(format!(
-            "{name}: {untracked} satellite records of systems the receiver does not track not used (it tracks {letters}; the scenario's gnss.systems lists them)"
-        ));
-    }
+    let mut notes = Vec::new();
+    let mut untracked = 0;
     for (k, e) in obs.epochs.iter().enumerate() {
-        let origin = format!("{name}:epoch {}", k + 1);
-        for s in e.sats.iter().filter(tracked) {
+        untracked += convert.epoch(k, e, &mut out.measurements, &mut notes);
+    }
+    out.notes.extend(convert.untracked_note(untracked));
+    out.notes.extend(notes);
+    Ok(out)
+}
+
+/// How the observation epochs of one file become measurements.
+pub(crate) struct ObsEpochs<'a> {
+    /// The file's name, for origins and notes.
+    pub(crate) name: &'a str,
+    /// Its header (GLONASS frequency channels).
+    pub(crate) header: &'a ascent_gnss::obs::ObsHeader,
+    /// The orbits, for channels the header lacks.
+    pub(crate) satellites: Option<&'a dyn SatelliteSource>,
+    /// The systems the receiver tracks.
+    pub(crate) systems: &'a [System],
+}
+
+impl ObsEpochs<'_> {
+    /// Appends the measurements of epoch `k` (0-based) to `out` and a note
+    /// for each Doppler without a frequency; returns how many satellite
+    /// records of untracked systems it holds.
+    pub(crate) fn epoch(
+        &self,
+        k: usize,
+        e: &ObsEpoch,
+        out: &mut Vec<Measurement>,
+        notes: &mut Vec<String>,
+    ) -> usize {
+        let origin = format!("{}:epoch {}", self.name, k + 1);
+        let mut untracked = 0;
+        for s in &e.sats {
+            if !self.systems.contains(&s.sat.system) {
+                untracked += 1;
+                continue;
+            }
+            let measurement = |gnss| Measurement {
+                epoch: e.epoch,
+                payload: Payload::Gnss(gnss),
+                origin: origin.clone(),
+                fault: None,
+            };
             if let Some(pr_m) = s.c1c_m {
-                let payload = Payload::Gnss(GnssMeasurement::Pseudorange { sat: s.sat, pr_m });
-                out.measurements.push(Measurement {
-                    epoch: e.epoch,
-                    payload,
-                    origin: origin.clone(),
-                    fault: None,
-                });
+                out.push(measurement(GnssMeasurement::Pseudorange {
+                    sat: s.sat,
+                    pr_m,
+                }));
             }
             let Some(d_hz) = s.d1c_hz else { continue };
-            let channel = obs
-                .header
-                .glonass_channels
-                .get(&s.sat)
-                .copied()
-                .or_else(|| satellites.and_then(|src| src.glonass_channel(s.sat)));
+            let channel = (self.header.glonass_channels.get(&s.sat).copied())
+                .or_else(|| self.satellites.and_then(|src| src.glonass_channel(s.sat)));
             match wavelength_m(s.sat, channel) {
-                Some(lambda_m) => {
-                    let payload = Payload::Gnss(GnssMeasurement::PseudorangeRate {
-                        sat: s.sat,
-                        prr_mps: -lambda_m * d_hz,
-                    });
-                    out.measurements.push(Measurement {
-                        epoch: e.epoch,
-                        payload,
-                        origin: origin.clone(),
-                        fault: None,
-                    });
-                }
-                None => out.notes.push(format!(
+                Some(lambda_m) => out.push(measurement(GnssMeasurement::PseudorangeRate {
+                    sat: s.sat,
+                    prr_mps: -lambda_m * d_hz,
+                })),
+                None => notes.push(format!(
                     "{origin}: {} D1C skipped: no GLONASS frequency channel",
                     s.sat
                 )),
             }
         }
+        untracked
     }
-    Ok(out)
+
+    /// The note on `count` records of systems the receiver does not track.
+    pub(crate) fn untracked_note(&self, count: usize) -> Option<String> {
+        let letters: String = self.systems.iter().map(|s| s.letter()).collect();
+        (count > 0).then(|| {
+            format!(
+                "{}: {count} satellite records of systems the receiver does not track not used (it tracks {letters}; the scenario's gnss.systems lists them)",
+                self.name
+            )
+        })
+    }
 }
 
 pub use crate::pvt_csv::load_pvt;

@@ -2,8 +2,8 @@
 
 use crate::bank::{track_bank, BankConfig};
 use crate::config::{Mode, TrackConfig};
-use crate::feed::{pvt_source, radar_sources, Feed};
-use crate::files::{load_obs, load_radar, FileError, Loaded};
+use crate::feed::{obs_source, pvt_source, radar_sources, Feed};
+use crate::files::{load_obs, load_radar, FileError};
 use crate::output::TrackOutput;
 use crate::run::track_modes;
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
@@ -305,10 +305,6 @@ pub fn process_files_to<S: crate::RowSink + Send>(
     let mut notes = Vec::new();
     let load = |path: &Path| Ok(load_radar(&read(path)?, &name(path), inputs.epoch)?);
     let mut sources = radar_sources(&inputs.radar, inputs.epoch, load, &mut notes)?;
-    let mut take = |loaded: Loaded| {
-        notes.extend(loaded.notes);
-        sources.push(loaded.measurements.into());
-    };
     let gnss = match &inputs.nav {
         Some(path) => {
             let nav = ascent_gnss::nav::parse_nav(&name(path), &read_rinex(path)?)?;
@@ -326,9 +322,19 @@ pub fn process_files_to<S: crate::RowSink + Send>(
         None => None,
     };
     if let Some(path) = &inputs.gnss_obs {
-        let source = gnss.as_ref().map(|g: &GnssSetup| g.source.as_ref());
+        let source = gnss.as_ref().map(|g: &GnssSetup| g.source.clone());
         let systems = options.systems();
-        take(load_obs(&read_rinex(path)?, &name(path), source, &systems)?);
+        let whole = |path: &Path| {
+            let source = source.as_deref();
+            Ok(load_obs(&read_rinex(path)?, &name(path), source, &systems)?)
+        };
+        sources.push(obs_source(
+            path,
+            source.clone(),
+            &systems,
+            whole,
+            &mut notes,
+        )?);
     }
     if let Some(path) = &inputs.pvt {
         sources.push(pvt_source(path, inputs.epoch)?);

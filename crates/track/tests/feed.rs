@@ -186,3 +186,66 @@ fn a_tdm_in_kvn_streams_as_it_reads_whole() {
         std::fs::remove_file(p).ok();
     }
 }
+
+/// The real receiver's RINEX 3 file, streamed: the whole-file reader's
+/// measurements, origins and notes (GR, and GRE which takes Galileo),
+/// plain and gzipped; Hatanaka and RINEX 2 are left to that reader; a
+/// file cut inside an epoch gives that reader's error, before anything.
+#[test]
+fn an_observation_file_streams_as_it_reads_whole() {
+    use ascent_gnss::System;
+    use ascent_track::feed::ObsStream;
+    use ascent_track::files::load_obs;
+    use std::io::Write;
+    let dir = format!("{}/../../testdata/gnss", env!("CARGO_MANIFEST_DIR"));
+    let real = format!("{dir}/ESBC00DNK_R_20201770000_01D_30S_MO.first30min.rnx");
+    let text = std::fs::read_to_string(&real).unwrap();
+    let gz = {
+        let path =
+            std::env::temp_dir().join(format!("ascent-feed-{}-obs.rnx.gz", std::process::id()));
+        let mut e = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        e.write_all(text.as_bytes()).unwrap();
+        std::fs::write(&path, e.finish().unwrap()).unwrap();
+        path
+    };
+    let streamed = |path: &Path, systems: &[System]| {
+        let (stream, notes) = ObsStream::open(path, "esbc.rnx", None, systems).unwrap()?;
+        let feed = Feed::new(vec![Source::Obs(Box::new(stream))]).unwrap();
+        Some((feed.collect::<Result<Vec<_>, _>>().unwrap(), notes))
+    };
+    for systems in [
+        &[System::Gps, System::Glonass][..],
+        &[System::Gps, System::Glonass, System::Galileo],
+    ] {
+        let whole = load_obs(&text, "esbc.rnx", None, systems).unwrap();
+        for path in [Path::new(&real), gz.as_path()] {
+            let (measurements, notes) = streamed(path, systems).expect("RINEX 3 streams");
+            assert!(measurements.len() > 1000);
+            assert_eq!(measurements, whole.measurements, "{}", path.display());
+            assert_eq!(notes, whole.notes);
+        }
+    }
+    let gr = [System::Gps, System::Glonass];
+    for other in ["P43300USA_R_20190012056_17M_15S_MO.crx", "14601736.18o"] {
+        let path = format!("{dir}/{other}");
+        assert!(
+            streamed(Path::new(&path), &gr).is_none(),
+            "{other}: read whole"
+        );
+    }
+    // Cut inside the last epoch: the whole-file reader's error, at open.
+    let cut: String = text
+        .lines()
+        .take(text.lines().count() - 3)
+        .map(|l| format!("{l}\n"))
+        .collect();
+    let path = file("cut.rnx", &cut);
+    let whole = load_obs(&cut, "esbc.rnx", None, &gr)
+        .unwrap_err()
+        .to_string();
+    let stream = ObsStream::open(&path, "esbc.rnx", None, &gr)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(stream, whole);
+    assert!(whole.contains("file ends inside an epoch"), "{whole}");
+}

@@ -4,17 +4,20 @@
 //! A source is either measurements in memory (a TDM in XML, a RINEX file,
 //! a simulation) or a file read as it is tracked: a radar CSV
 //! ([`RadarCsvStream`], with one reader per station when its tags go
-//! back), a TDM in KVN ([`TdmKvnStream`], a reader per station) or
-//! receiver solutions ([`PvtCsvStream`]).
+//! back), a TDM in KVN ([`TdmKvnStream`], a reader per station),
+//! receiver solutions ([`PvtCsvStream`]) or a RINEX 3 observation file
+//! ([`ObsStream`]).
 //! Each item is merged at the earlier of its tag and its successor's
 //! ([`crate::run::merge_by_time`], which is this feed collected).
 
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
+mod obs;
 mod radar_csv;
 mod tdm;
 
+pub use obs::ObsStream;
 pub use radar_csv::{RadarCsvStream, StationRows, MAX_STATION_READERS};
 pub use tdm::{TdmKvnStream, TdmStationRows};
 
@@ -43,6 +46,8 @@ pub enum Source {
     TdmKvn(Box<TdmKvnStream>),
     /// One station's measurements of a TDM (inside a [`TdmKvnStream`]).
     TdmStation(Box<TdmStationRows>),
+    /// A RINEX 3 observation file read as the feed goes.
+    Obs(Box<ObsStream>),
 }
 
 impl Source {
@@ -54,6 +59,7 @@ impl Source {
             Self::RadarStation(rows) => rows.pull(),
             Self::TdmKvn(stream) => stream.pull(),
             Self::TdmStation(rows) => rows.pull(),
+            Self::Obs(stream) => stream.pull(),
         }
     }
 }
@@ -217,6 +223,30 @@ pub fn radar_sources(
         }
     }
     Ok(sources)
+}
+
+/// A receiver's observation file as a source: read as it is tracked where
+/// it can be ([`ObsStream::open`]), else whole by `load` (which gives its
+/// notes too).
+pub fn obs_source(
+    path: &Path,
+    satellites: Option<std::sync::Arc<dyn ascent_gnss::SatelliteSource>>,
+    systems: &[ascent_gnss::System],
+    load: impl FnOnce(&Path) -> Result<crate::files::Loaded, ProcessError>,
+    notes: &mut Vec<String>,
+) -> Result<Source, ProcessError> {
+    let name = path.display().to_string();
+    match ObsStream::open(path, &name, satellites, systems).map_err(|e| typed(path, e))? {
+        Some((stream, found)) => {
+            notes.extend(found);
+            Ok(Source::Obs(Box::new(stream)))
+        }
+        None => {
+            let loaded = load(path)?;
+            notes.extend(loaded.notes);
+            Ok(loaded.measurements.into())
+        }
+    }
 }
 
 /// Receiver solutions as a source read as it is tracked.
