@@ -76,6 +76,11 @@ fn stream_equals_batch_and_every_line_has_a_record() {
     assert!(first["impact"]["sigma_major_m"].as_f64().unwrap() > 0.0);
     let summary = out.iter().find(|v| v["type"] == "summary").unwrap();
     assert!(summary["latency_p99_ms"].as_f64().unwrap() < 50.0);
+    // A line's own cost is part of its latency (which adds the window's
+    // hold): both quantiles positive, processing within latency.
+    let ms = |k: &str| summary[k].as_f64().unwrap();
+    assert!(ms("processing_p50_ms") > 0.0 && ms("processing_p99_ms") >= ms("processing_p50_ms"));
+    assert!(ms("processing_p99_ms") <= ms("latency_p99_ms") * 1.01);
     // Every measurement line is received, the late one too (before, the
     // summary left out late and not-used lines).
     assert_eq!(summary["measurements"]["received"], of("disposition") + 1);

@@ -257,6 +257,9 @@ pub struct StreamSession<'a> {
     reports_sent: usize,
     next_report_s: f64,
     latencies: LatencyHistogram,
+    /// From a line's release out of the reordering window to its
+    /// disposition: what the line itself costs.
+    processing: LatencyHistogram,
     /// The contingency tables a `swap_nominal` line may name.
     tables: &'a [(String, Nominal)],
     swaps_sent: usize,
@@ -287,6 +290,7 @@ impl<'a> StreamSession<'a> {
             reports_sent: 0,
             next_report_s: 0.0,
             latencies: LatencyHistogram::default(),
+            processing: LatencyHistogram::default(),
             tables: &[],
             swaps_sent: 0,
             switches_sent: 0,
@@ -378,9 +382,11 @@ impl<'a> StreamSession<'a> {
     fn handle(&mut self, due: Vec<Pending>) -> Vec<Value> {
         let mut out = Vec::new();
         for p in due {
+            let released = Instant::now();
             match self.tracker.push(&p.measurement) {
                 Some(record) => {
                     self.latencies.add(p.arrived.elapsed().as_secs_f64());
+                    self.processing.add(released.elapsed().as_secs_f64());
                     out.push(disposition(&record, &p.measurement));
                 }
                 None => {
@@ -474,6 +480,8 @@ impl<'a> StreamSession<'a> {
             "type": "summary", "mode": output.mode.as_str(), "measurements": counts,
             "latency_p50_ms": self.latencies.quantile_s(0.5) * 1e3,
             "latency_p99_ms": self.latencies.quantile_s(0.99) * 1e3,
+            "processing_p50_ms": self.processing.quantile_s(0.5) * 1e3,
+            "processing_p99_ms": self.processing.quantile_s(0.99) * 1e3,
         }));
         Ok(out)
     }
