@@ -189,8 +189,9 @@ fn a_tdm_in_kvn_streams_as_it_reads_whole() {
 
 /// The real receiver's RINEX 3 file, streamed: the whole-file reader's
 /// measurements, origins and notes (GR, and GRE which takes Galileo),
-/// plain and gzipped; Hatanaka and RINEX 2 are left to that reader; a
-/// file cut inside an epoch gives that reader's error, before anything.
+/// plain, gzipped and Hatanaka-compressed; RINEX 2 is left to that
+/// reader; a file cut inside an epoch gives that reader's error, before
+/// anything is tracked.
 #[test]
 fn an_observation_file_streams_as_it_reads_whole() {
     use ascent_gnss::System;
@@ -226,13 +227,41 @@ fn an_observation_file_streams_as_it_reads_whole() {
         }
     }
     let gr = [System::Gps, System::Glonass];
-    for other in ["P43300USA_R_20190012056_17M_15S_MO.crx", "14601736.18o"] {
-        let path = format!("{dir}/{other}");
-        assert!(
-            streamed(Path::new(&path), &gr).is_none(),
-            "{other}: read whole"
-        );
-    }
+    // Hatanaka-compressed RINEX 3 streams through the decoder: the same
+    // measurements as the file decompressed whole, origins included.
+    let path = format!("{dir}/P43300USA_R_20190012056_17M_15S_MO.crx");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let whole = load_obs(&text, "esbc.rnx", None, &gr).unwrap();
+    let (measurements, notes) = streamed(Path::new(&path), &gr).expect("CRINEX 3 streams");
+    assert!(measurements.len() > 1000, "{}", measurements.len());
+    assert_eq!(measurements, whole.measurements);
+    assert_eq!(notes, whole.notes);
+    // The sample's header has its time system off its columns ("GP"): an
+    // error at its line, the same streamed as whole.
+    let path = format!("{dir}/hatanaka_sample.crx");
+    let text = std::fs::read_to_string(&path).unwrap();
+    let whole = load_obs(&text, "esbc.rnx", None, &gr)
+        .unwrap_err()
+        .to_string();
+    let stream = ObsStream::open(Path::new(&path), "esbc.rnx", None, &gr).unwrap_err();
+    assert_eq!(stream.to_string(), whole);
+    let path = format!("{dir}/14601736.18o");
+    assert!(
+        streamed(Path::new(&path), &gr).is_none(),
+        "RINEX 2: read whole"
+    );
+    // A compressed file cut inside an epoch: the decoder's error, as whole.
+    let crx =
+        std::fs::read_to_string(format!("{dir}/P43300USA_R_20190012056_17M_15S_MO.crx")).unwrap();
+    let cut: String = crx.lines().take(200).map(|l| format!("{l}\n")).collect();
+    let path = file("cut.crx", &cut);
+    let whole = load_obs(&cut, "esbc.rnx", None, &gr)
+        .unwrap_err()
+        .to_string();
+    let stream = ObsStream::open(&path, "esbc.rnx", None, &gr)
+        .unwrap_err()
+        .to_string();
+    assert_eq!(stream, whole);
     // Cut inside the last epoch: the whole-file reader's error, at open.
     let cut: String = text
         .lines()

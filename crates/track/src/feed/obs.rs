@@ -1,10 +1,12 @@
-//! A RINEX 3 observation file read as it is tracked: one epoch's lines and
-//! measurements in memory at a time, the same measurements, origins and
-//! notes as [`crate::files::load_obs`] over the whole text.
+//! A RINEX 3 observation file read as it is tracked, plain, gzip or
+//! Hatanaka-compressed: one epoch's lines and measurements in memory at a
+//! time, the same measurements, origins, notes and errors as
+//! [`crate::files::load_obs`] over the whole text.
 
 use super::text_error;
 use crate::files::{FileError, ObsEpochs};
 use crate::input::Measurement;
+use ascent_gnss::crinex::{is_compact, Decoder};
 use ascent_gnss::obs::{parse_obs_header, EpochReader, ObsHeader};
 use ascent_gnss::{SatelliteSource, System};
 use ascent_io::lines::Utf8Lines;
@@ -19,9 +21,9 @@ const END_OF_HEADER: &str = "END OF HEADER";
 /// reader (a real header has tens; this one's error is that reader's).
 const MAX_HEADER_LINES: usize = 10_000;
 
-/// A RINEX 3 observation file (plain, gzip or `.Z`) as a source.
+/// A RINEX 3 observation file as a source.
 pub struct ObsStream {
-    lines: Utf8Lines,
+    lines: RinexLines,
     name: String,
     header: ObsHeader,
     reader: EpochReader,
@@ -50,10 +52,10 @@ enum Scan {
 impl ObsStream {
     /// The observation file at `path` (named `name`) as a stream, with the
     /// notes the whole-file reader gives; `None` for a file it leaves to
-    /// that reader: Compact RINEX, RINEX 2, a header it cannot find, or
-    /// bytes that are not UTF-8 (that reader takes them as `?`). The whole
-    /// file is read once here, so that an error in it is found before
-    /// anything is tracked.
+    /// that reader: RINEX 2, a header it cannot find, no epochs, or bytes
+    /// that are not UTF-8 (that reader takes them as `?`). The whole file
+    /// is read once here, so that an error in it is found before anything
+    /// is tracked.
     pub fn open(
         path: &Path,
         name: &str,
@@ -78,24 +80,27 @@ impl ObsStream {
         satellites: Option<Arc<dyn SatelliteSource>>,
         systems: &[System],
     ) -> Result<Option<Self>, FileError> {
-        let Ok(mut lines) = Utf8Lines::open(path) else {
+        let Some(mut lines) = RinexLines::open(path, name) else {
             return Ok(None);
         };
         let mut text = String::new();
         loop {
-            let Some(Ok((n, line))) = lines.next_line() else {
+            let Some((n, line)) = lines.next().ok().flatten() else {
                 return Ok(None);
             };
-            if (n == 1 && ascent_gnss::crinex::is_compact(line)) || n > MAX_HEADER_LINES {
+            if n > MAX_HEADER_LINES {
                 return Ok(None);
             }
-            text.push_str(&ascii(line));
+            text.push_str(&line);
             text.push('\n');
             if line.get(60..).is_some_and(|l| l.trim() == END_OF_HEADER) {
                 break;
             }
         }
-        let header = parse_obs_header(name, &text)?;
+        let header = match parse_obs_header(name, &text) {
+            Ok(header) => header,
+            Err(e) => return Err(lines.first_error(e.into())),
+        };
         if header.version < 3.0 {
             return Ok(None);
         }
@@ -132,13 +137,8 @@ impl ObsStream {
             return Ok(Scan::NotStreamed);
         }
         let convert = self.convert();
-        Ok(Scan::Notes(
-            convert
-                .untracked_note(untracked)
-                .into_iter()
-                .chain(notes)
-                .collect(),
-        ))
+        let untracked = convert.untracked_note(untracked);
+        Ok(Scan::Notes(untracked.into_iter().chain(notes).collect()))
     }
 
     /// The next epoch's measurements into `out` (its notes into `notes`);
@@ -148,9 +148,12 @@ impl ObsStream {
         out: &mut Vec<Measurement>,
         notes: &mut Vec<String>,
     ) -> Result<Option<usize>, FileError> {
-        while let Some(line) = self.lines.next_line() {
-            let (n, text) = line.map_err(|e| text_error(&self.name, e))?;
-            if let Some(epoch) = self.reader.line(n, &ascii(text))? {
+        while let Some((n, text)) = self.lines.next()? {
+            let epoch = match self.reader.line(n, &text) {
+                Ok(epoch) => epoch,
+                Err(e) => return Err(self.lines.first_error(e.into())),
+            };
+            if let Some(epoch) = epoch {
                 let k = self.epochs;
                 self.epochs += 1;
                 return Ok(Some(self.convert().epoch(k, &epoch, out, notes)));
@@ -181,6 +184,102 @@ impl ObsStream {
                 return Ok(None);
             }
             self.ready.extend(batch);
+        }
+    }
+}
+
+/// A file's RINEX lines, numbered as the whole-file reader numbers them:
+/// as read, or as the Hatanaka decoder rebuilds them (numbered in the
+/// rebuilt text: that reader decompresses first).
+struct RinexLines {
+    name: String,
+    lines: Utf8Lines,
+    /// The decoder of a Compact RINEX file, with the rebuilt lines not yet
+    /// handed out, where they start, and the last input line read.
+    compact: Option<Compact>,
+    /// Number of the last line handed out.
+    line: usize,
+}
+
+struct Compact {
+    decoder: Decoder,
+    rebuilt: String,
+    at: usize,
+    read: usize,
+}
+
+impl RinexLines {
+    /// `None` if the file cannot be opened or its first line read as text
+    /// (the whole-file reader reports or takes it).
+    fn open(path: &Path, name: &str) -> Option<Self> {
+        let mut first = Utf8Lines::open(path).ok()?;
+        let compact = match first.next_line()? {
+            Ok((_, line)) => is_compact(line),
+            Err(_) => return None,
+        };
+        Some(Self {
+            name: name.to_string(),
+            lines: Utf8Lines::open(path).ok()?,
+            compact: compact.then(|| Compact {
+                decoder: Decoder::new(name),
+                rebuilt: String::new(),
+                at: 0,
+                read: 0,
+            }),
+            line: 0,
+        })
+    }
+
+    /// The next line, a byte outside ASCII as `?`; `None` at the end (a
+    /// compressed file that ends inside a record is the decoder's error).
+    fn next(&mut self) -> Result<Option<(usize, Cow<'_, str>)>, FileError> {
+        let Some(c) = &mut self.compact else {
+            return match self.lines.next_line() {
+                None => Ok(None),
+                Some(Err(e)) => Err(text_error(&self.name, e)),
+                Some(Ok((n, text))) => {
+                    self.line = n;
+                    Ok(Some((n, ascii(text))))
+                }
+            };
+        };
+        while c.at >= c.rebuilt.len() {
+            c.rebuilt.clear();
+            c.at = 0;
+            match self.lines.next_line() {
+                None => {
+                    c.decoder.finish(c.read)?;
+                    return Ok(None);
+                }
+                Some(Err(e)) => return Err(text_error(&self.name, e)),
+                Some(Ok((n, text))) => {
+                    c.read = n;
+                    c.decoder.line(n, &ascii(text), &mut c.rebuilt)?;
+                }
+            }
+        }
+        let rest = c.rebuilt.get(c.at..).unwrap_or("");
+        let end = rest.find('\n').unwrap_or(rest.len());
+        let line = rest.get(..end).unwrap_or("");
+        c.at += end + 1;
+        self.line += 1;
+        Ok(Some((self.line, Cow::Borrowed(line))))
+    }
+
+    /// The error the whole-file reader gives when a line is wrong (`e`,
+    /// not a decoding error): in a compressed file a decoding error later
+    /// comes first there, as it decompresses the whole file before reading
+    /// it.
+    fn first_error(&mut self, e: FileError) -> FileError {
+        if self.compact.is_none() {
+            return e;
+        }
+        loop {
+            match self.next() {
+                Ok(Some(_)) => {}
+                Ok(None) => return e,
+                Err(later) => return later,
+            }
         }
     }
 }
