@@ -250,31 +250,19 @@ fn an_observation_file_streams_as_it_reads_whole() {
         streamed(Path::new(&path), &gr).is_none(),
         "RINEX 2: read whole"
     );
-    // A compressed file cut inside an epoch: the decoder's error, as whole.
-    let crx =
-        std::fs::read_to_string(format!("{dir}/P43300USA_R_20190012056_17M_15S_MO.crx")).unwrap();
-    let cut: String = crx.lines().take(200).map(|l| format!("{l}\n")).collect();
-    let path = file("cut.crx", &cut);
-    let whole = load_obs(&cut, "esbc.rnx", None, &gr)
-        .unwrap_err()
-        .to_string();
-    let stream = ObsStream::open(&path, "esbc.rnx", None, &gr)
-        .unwrap_err()
-        .to_string();
-    assert_eq!(stream, whole);
-    // Cut inside the last epoch: the whole-file reader's error, at open.
-    let cut: String = text
-        .lines()
-        .take(text.lines().count() - 3)
-        .map(|l| format!("{l}\n"))
-        .collect();
-    let path = file("cut.rnx", &cut);
-    let whole = load_obs(&cut, "esbc.rnx", None, &gr)
-        .unwrap_err()
-        .to_string();
-    let stream = ObsStream::open(&path, "esbc.rnx", None, &gr)
-        .unwrap_err()
-        .to_string();
-    assert_eq!(stream, whole);
+    // Cut inside an epoch, compressed or not: the whole-file reader's
+    // error (the decoder's for the compressed one), at open.
+    let cut_error = |text: &str, keep: usize, name: &str| {
+        let cut: String = text.lines().take(keep).map(|l| format!("{l}\n")).collect();
+        let whole = load_obs(&cut, "obs", None, &gr).unwrap_err().to_string();
+        let stream = ObsStream::open(&file(name, &cut), "obs", None, &gr).unwrap_err();
+        assert_eq!(stream.to_string(), whole, "{name}");
+        whole
+    };
+    let crx = format!("{dir}/P43300USA_R_20190012056_17M_15S_MO.crx");
+    let crx = std::fs::read_to_string(crx).unwrap();
+    cut_error(&crx, 200, "cut.crx");
+    let esbc = std::fs::read_to_string(&real).unwrap();
+    let whole = cut_error(&esbc, esbc.lines().count() - 3, "cut.rnx");
     assert!(whole.contains("file ends inside an epoch"), "{whole}");
 }
