@@ -86,11 +86,7 @@ pub fn parse_obs(file: &str, text: &str) -> Result<ObsData, GnssError> {
         return parse_obs(file, &crate::crinex::decompress(file, text)?);
     }
     let mut lines = Lines::new(file, text);
-    let mut header = crate::obs_header::parse_header(&mut lines)?;
-    if header.version < 3.0 {
-        let epochs = crate::obs2::parse_body(&mut lines, &mut header)?;
-        return finish(&lines, header, epochs);
-    }
+    let header = crate::obs_header::parse_header(&mut lines)?;
     let mut reader = EpochReader::new(file, &header);
     let mut epochs = Vec::new();
     while let Some((n, line)) = lines.next_line() {
@@ -99,7 +95,7 @@ pub fn parse_obs(file: &str, text: &str) -> Result<ObsData, GnssError> {
         }
     }
     reader.finish(lines.line())?;
-    finish(&lines, header, epochs)
+    finish(&lines, reader.into_header(header), epochs)
 }
 
 /// The header of an observation file from its text up to and including
@@ -108,12 +104,60 @@ pub fn parse_obs_header(file: &str, header_text: &str) -> Result<ObsHeader, Gnss
     crate::obs_header::parse_header(&mut Lines::new(file, header_text))
 }
 
-/// The body of a RINEX 3 observation file read one line at a time, one
-/// epoch out when its last record has come in: what [`parse_obs`] does
-/// with the whole text, in the memory of one epoch. Lines are numbered as
-/// in the file; errors are the whole-file reader's, at the same lines.
+/// The body of an observation file read one line at a time, one epoch
+/// out when its last record has come in: what [`parse_obs`] does with the
+/// whole text (it uses this), in the memory of one epoch. Lines are
+/// numbered as in the file; errors are at their lines.
 #[derive(Debug)]
-pub struct EpochReader {
+pub struct EpochReader(Body);
+
+#[derive(Debug)]
+enum Body {
+    Rinex3(Rinex3Body),
+    Rinex2(crate::obs2::Rinex2Body),
+}
+
+impl EpochReader {
+    /// A reader of the body after `header` (RINEX 2 or 3), of the file
+    /// named `file`.
+    pub fn new(file: &str, header: &ObsHeader) -> Self {
+        Self(if header.version < 3.0 {
+            Body::Rinex2(crate::obs2::Rinex2Body::new(file, header))
+        } else {
+            Body::Rinex3(Rinex3Body::new(file, header))
+        })
+    }
+
+    /// Takes line `n`; returns the epoch it completes.
+    pub fn line(&mut self, n: usize, line: &str) -> Result<Option<ObsEpoch>, GnssError> {
+        match &mut self.0 {
+            Body::Rinex3(b) => b.line(n, line),
+            Body::Rinex2(b) => b.line(n, line),
+        }
+    }
+
+    /// After the last line, `last_line` (0: the last line it was given):
+    /// an error if the file ends inside an epoch's records.
+    pub fn finish(&self, last_line: usize) -> Result<(), GnssError> {
+        match &self.0 {
+            Body::Rinex3(b) => b.finish(last_line),
+            Body::Rinex2(b) => b.finish(last_line),
+        }
+    }
+
+    /// The header as the body left it: a RINEX 2 event may set new
+    /// observation types; `header` for RINEX 3.
+    fn into_header(self, header: ObsHeader) -> ObsHeader {
+        match self.0 {
+            Body::Rinex3(_) => header,
+            Body::Rinex2(b) => b.header().clone(),
+        }
+    }
+}
+
+/// The state of [`EpochReader`] for RINEX 3.
+#[derive(Debug)]
+struct Rinex3Body {
     file: String,
     scale: TimeScale,
     slots: Slots,
@@ -144,9 +188,8 @@ impl OpenEpoch {
     }
 }
 
-impl EpochReader {
-    /// A reader of the body after `header`, of the file named `file`.
-    pub fn new(file: &str, header: &ObsHeader) -> Self {
+impl Rinex3Body {
+    fn new(file: &str, header: &ObsHeader) -> Self {
         Self {
             file: file.to_string(),
             scale: header.time_scale.unwrap_or(TimeScale::GPST),
@@ -156,8 +199,7 @@ impl EpochReader {
         }
     }
 
-    /// Takes line `n`; returns the epoch it completes.
-    pub fn line(&mut self, n: usize, line: &str) -> Result<Option<ObsEpoch>, GnssError> {
+    fn line(&mut self, n: usize, line: &str) -> Result<Option<ObsEpoch>, GnssError> {
         self.last_line = n;
         let error = |kind| GnssError::at(&self.file, n, kind);
         if let Some(mut open) = self.open.take() {
@@ -197,9 +239,7 @@ impl EpochReader {
         None
     }
 
-    /// After the last line, `last_line`: an error if the file ends inside
-    /// an epoch's records.
-    pub fn finish(&self, last_line: usize) -> Result<(), GnssError> {
+    fn finish(&self, last_line: usize) -> Result<(), GnssError> {
         match self.open {
             Some(_) => Err(GnssError::at(
                 &self.file,

@@ -14,7 +14,7 @@
 use crate::error::{ErrorKind, GnssError};
 use crate::obs::{ObsEpoch, ObsHeader, SatObs, Slots};
 use crate::sat::{SatId, System};
-use crate::text::{calendar, col, columns, int, label, real, Lines};
+use crate::text::{calendar, col, columns, int, label, real};
 use hifitime::TimeScale;
 
 /// Observation types per header line (`# / TYPES OF OBSERV`).
@@ -92,65 +92,200 @@ pub(crate) fn types_line(
     Ok(())
 }
 
-/// Reads the epochs after the header of a RINEX 2 file.
-pub(crate) fn parse_body(
-    lines: &mut Lines<'_>,
-    header: &mut ObsHeader,
-) -> Result<Vec<ObsEpoch>, GnssError> {
-    let mut declared = header.rinex2_types.len();
-    let scale = header.time_scale.unwrap_or(TimeScale::GPST);
-    let mut slots = Slots::new(header);
-    let mut epochs = Vec::new();
-    while let Some((n, line)) = lines.next_line() {
-        if line.trim().is_empty() {
-            continue;
-        }
-        let head = epoch_line(line).map_err(|k| lines.error(n, k))?;
-        let ids = satellite_list(lines, n, line, &head)?;
-        if (2..=5).contains(&head.flag) {
-            // Special records: header lines; new types take effect.
-            for _ in 0..head.count {
-                let (m, record) = lines.require("an event's records")?;
-                if label(record) == "# / TYPES OF OBSERV" {
-                    types_line(record, header, &mut declared).map_err(|k| lines.error(m, k))?;
-                    slots = Slots::new(header);
-                }
-            }
-            continue;
-        }
-        let record_lines = header.rinex2_types.len().div_ceil(OBS_PER_LINE).max(1);
-        let mut sats = Vec::with_capacity(ids.len());
-        for sat in ids {
-            let mut record = Vec::with_capacity(record_lines);
-            for _ in 0..record_lines {
-                record.push(lines.require("an epoch's records")?);
-            }
-            if head.flag <= 1 {
-                if let Some(o) =
-                    sat_record(sat, &record, &slots).map_err(|(m, k)| lines.error(m, k))?
-                {
-                    sats.push(o);
-                }
-            }
-        }
-        if head.flag <= 1 {
-            let year = int(head.date[0], "year")
-                .map(full_year)
-                .map_err(|k| lines.error(n, k))?
-                .to_string();
-            let [_, month, day, hour, minute, second] = head.date;
-            let epoch = calendar([&year, month, day, hour, minute, second], scale)
-                .map(ascent_core::time::to_gpst)
-                .map_err(|k| lines.error(n, k))?;
-            epochs.push(ObsEpoch {
-                epoch,
-                flag: head.flag,
-                clock_offset_s: head.clock_offset_s,
-                sats,
-            });
+/// The body of a RINEX 2 file read one line at a time (the state of
+/// [`crate::obs::EpochReader`] for RINEX 2): an epoch line, the
+/// continuation lines of its satellite list, then each satellite's record
+/// lines; an event's records are header lines, and new observation types
+/// take effect from the next epoch.
+#[derive(Debug)]
+pub(crate) struct Rinex2Body {
+    file: String,
+    header: ObsHeader,
+    declared: usize,
+    scale: TimeScale,
+    slots: Slots,
+    state: State,
+    last_line: usize,
+}
+
+/// What the next line is.
+#[derive(Debug)]
+enum State {
+    Epoch,
+    SatList(Box<Open>),
+    Event { left: usize },
+    Records(Box<Open>),
+}
+
+/// An epoch whose lines are still coming.
+#[derive(Debug)]
+struct Open {
+    /// Its epoch line's number, and the line (the date is read at its end).
+    n: usize,
+    line: String,
+    flag: u8,
+    count: usize,
+    clock_offset_s: Option<f64>,
+    ids: Vec<SatId>,
+    /// The record lines of the satellite being read, how many it has.
+    record: Vec<(usize, String)>,
+    record_lines: usize,
+    /// Satellites whose records are read, and those kept.
+    done: usize,
+    sats: Vec<SatObs>,
+}
+
+impl Rinex2Body {
+    pub(crate) fn new(file: &str, header: &ObsHeader) -> Self {
+        Self {
+            file: file.to_string(),
+            declared: header.rinex2_types.len(),
+            scale: header.time_scale.unwrap_or(TimeScale::GPST),
+            slots: Slots::new(header),
+            header: header.clone(),
+            state: State::Epoch,
+            last_line: 0,
         }
     }
-    Ok(epochs)
+
+    /// The header with the observation types the events set last.
+    pub(crate) fn header(&self) -> &ObsHeader {
+        &self.header
+    }
+
+    /// Takes line `n`; returns the epoch it completes.
+    pub(crate) fn line(&mut self, n: usize, line: &str) -> Result<Option<ObsEpoch>, GnssError> {
+        self.last_line = n;
+        let at = |k| GnssError::at(&self.file, n, k);
+        match std::mem::replace(&mut self.state, State::Epoch) {
+            State::Epoch => self.epoch_line(n, line),
+            State::SatList(mut open) => {
+                push_ids(&mut open, line).map_err(at)?;
+                self.after_ids(open)
+            }
+            State::Event { left } => {
+                if label(line) == "# / TYPES OF OBSERV" {
+                    types_line(line, &mut self.header, &mut self.declared).map_err(at)?;
+                    self.slots = Slots::new(&self.header);
+                }
+                if left > 1 {
+                    self.state = State::Event { left: left - 1 };
+                }
+                Ok(None)
+            }
+            State::Records(mut open) => {
+                open.record.push((n, line.to_string()));
+                if open.record.len() < open.record_lines {
+                    self.state = State::Records(open);
+                    return Ok(None);
+                }
+                let sat = open.ids.get(open.done).copied();
+                if let (Some(sat), true) = (sat, open.flag <= 1) {
+                    let record: Vec<(usize, &str)> =
+                        open.record.iter().map(|(m, l)| (*m, l.as_str())).collect();
+                    let o = sat_record(sat, &record, &self.slots)
+                        .map_err(|(m, k)| GnssError::at(&self.file, m, k))?;
+                    open.sats.extend(o);
+                }
+                open.done += 1;
+                open.record.clear();
+                self.after_records(open)
+            }
+        }
+    }
+
+    fn epoch_line(&mut self, n: usize, line: &str) -> Result<Option<ObsEpoch>, GnssError> {
+        if line.trim().is_empty() {
+            return Ok(None);
+        }
+        let head = epoch_line(line).map_err(|k| GnssError::at(&self.file, n, k))?;
+        if (2..=5).contains(&head.flag) {
+            if head.count > 0 {
+                self.state = State::Event { left: head.count };
+            }
+            return Ok(None);
+        }
+        let mut open = Box::new(Open {
+            n,
+            line: line.to_string(),
+            flag: head.flag,
+            count: head.count,
+            clock_offset_s: head.clock_offset_s,
+            ids: Vec::with_capacity(head.count),
+            record: Vec::new(),
+            record_lines: self.header.rinex2_types.len().div_ceil(OBS_PER_LINE).max(1),
+            done: 0,
+            sats: Vec::new(),
+        });
+        push_ids(&mut open, line).map_err(|k| GnssError::at(&self.file, n, k))?;
+        self.after_ids(open)
+    }
+
+    fn after_ids(&mut self, open: Box<Open>) -> Result<Option<ObsEpoch>, GnssError> {
+        if open.ids.len() < open.count {
+            self.state = State::SatList(open);
+            return Ok(None);
+        }
+        self.after_records(open)
+    }
+
+    /// After a satellite's records (or the list): the next satellite's, or
+    /// the epoch, done.
+    fn after_records(&mut self, open: Box<Open>) -> Result<Option<ObsEpoch>, GnssError> {
+        if open.done < open.ids.len() {
+            self.state = State::Records(open);
+            return Ok(None);
+        }
+        if open.flag > 1 {
+            return Ok(None);
+        }
+        let at = |k| GnssError::at(&self.file, open.n, k);
+        let head = epoch_line(&open.line).map_err(at)?;
+        let year = int(head.date[0], "year")
+            .map(full_year)
+            .map_err(at)?
+            .to_string();
+        let [_, month, day, hour, minute, second] = head.date;
+        let epoch = calendar([&year, month, day, hour, minute, second], self.scale)
+            .map(ascent_core::time::to_gpst)
+            .map_err(at)?;
+        Ok(Some(ObsEpoch {
+            epoch,
+            flag: open.flag,
+            clock_offset_s: open.clock_offset_s,
+            sats: open.sats,
+        }))
+    }
+
+    /// After the last line, `last_line`: an error if the file ends inside
+    /// an epoch or an event.
+    pub(crate) fn finish(&self, last_line: usize) -> Result<(), GnssError> {
+        let inside = match self.state {
+            State::Epoch => return Ok(()),
+            State::SatList(_) => "an epoch's satellite list",
+            State::Event { .. } => "an event's records",
+            State::Records(_) => "an epoch's records",
+        };
+        Err(GnssError::at(
+            &self.file,
+            last_line.max(self.last_line),
+            ErrorKind::Truncated(format!("file ends inside {inside}")),
+        ))
+    }
+}
+
+/// Parses the satellites of one line of an epoch's list (12 a line; the
+/// first line is the epoch line itself).
+fn push_ids(open: &mut Open, line: &str) -> Result<(), ErrorKind> {
+    let first = open.ids.len();
+    let last = open.count.min(first + SATS_PER_LINE);
+    for k in first..last {
+        let slot = k % SATS_PER_LINE;
+        let id = col(line, 32 + 3 * slot, 35 + 3 * slot);
+        open.ids
+            .push(SatId::parse(id).ok_or_else(|| ErrorKind::Satellite(id.into()))?);
+    }
+    Ok(())
 }
 
 struct EpochHead<'a> {
@@ -179,32 +314,6 @@ fn epoch_line(line: &str) -> Result<EpochHead<'_>, ErrorKind> {
         count: count as usize,
         clock_offset_s,
     })
-}
-
-/// The satellites of an epoch (12 per line, continued on the next lines);
-/// events (flags 2–5) have none. Two-digit years are made four-digit.
-fn satellite_list(
-    lines: &mut Lines<'_>,
-    n: usize,
-    first: &str,
-    head: &EpochHead<'_>,
-) -> Result<Vec<SatId>, GnssError> {
-    if (2..=5).contains(&head.flag) {
-        return Ok(Vec::new());
-    }
-    let mut ids = Vec::with_capacity(head.count);
-    let (mut line, mut at) = (first, n);
-    for k in 0..head.count {
-        if k > 0 && k % SATS_PER_LINE == 0 {
-            (at, line) = lines.require("an epoch's satellite list")?;
-        }
-        let slot = k % SATS_PER_LINE;
-        let id = col(line, 32 + 3 * slot, 35 + 3 * slot);
-        let sat =
-            SatId::parse(id).ok_or_else(|| lines.error(at, ErrorKind::Satellite(id.into())))?;
-        ids.push(sat);
-    }
-    Ok(ids)
 }
 
 /// Four-digit year of a RINEX 2 two-digit one.

@@ -189,9 +189,9 @@ fn a_tdm_in_kvn_streams_as_it_reads_whole() {
 
 /// The real receiver's RINEX 3 file, streamed: the whole-file reader's
 /// measurements, origins and notes (GR, and GRE which takes Galileo),
-/// plain, gzipped and Hatanaka-compressed; RINEX 2 is left to that
-/// reader; a file cut inside an epoch gives that reader's error, before
-/// anything is tracked.
+/// plain, gzipped and Hatanaka-compressed; RINEX 2 files of three
+/// archives the same; a file cut inside an epoch gives that reader's
+/// error, before anything is tracked.
 #[test]
 fn an_observation_file_streams_as_it_reads_whole() {
     use ascent_gnss::System;
@@ -245,11 +245,21 @@ fn an_observation_file_streams_as_it_reads_whole() {
         .to_string();
     let stream = ObsStream::open(Path::new(&path), "esbc.rnx", None, &gr).unwrap_err();
     assert_eq!(stream.to_string(), whole);
-    let path = format!("{dir}/14601736.18o");
-    assert!(
-        streamed(Path::new(&path), &gr).is_none(),
-        "RINEX 2: read whole"
-    );
+    // RINEX 2 streams too: plain, and `.Z` (decompressed whole, then read
+    // a line at a time).
+    for v2 in ["14601736.18o", "york0440.first100.15o", "ac660270.18o.Z"] {
+        let path = format!("{dir}/{v2}");
+        let text = ascent_gnss::text::read_path(Path::new(&path)).unwrap();
+        let whole = load_obs(&text, "v2.o", None, &gr).unwrap();
+        let (stream, notes) = ObsStream::open(Path::new(&path), "v2.o", None, &gr)
+            .unwrap()
+            .expect("RINEX 2 streams");
+        let feed = Feed::new(vec![Source::Obs(Box::new(stream))]).unwrap();
+        let measurements: Vec<_> = feed.collect::<Result<_, _>>().unwrap();
+        assert!(measurements.len() > 10, "{v2}: {}", measurements.len());
+        assert_eq!(measurements, whole.measurements, "{v2}");
+        assert_eq!(notes, whole.notes, "{v2}");
+    }
     // Cut inside an epoch, compressed or not: the whole-file reader's
     // error (the decoder's for the compressed one), at open.
     let cut_error = |text: &str, keep: usize, name: &str| {

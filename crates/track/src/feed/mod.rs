@@ -5,7 +5,7 @@
 //! a simulation) or a file read as it is tracked: a radar CSV
 //! ([`RadarCsvStream`], with one reader per station when its tags go
 //! back), a TDM in KVN ([`TdmKvnStream`], a reader per station),
-//! receiver solutions ([`PvtCsvStream`]) or a RINEX 3 observation file
+//! receiver solutions ([`PvtCsvStream`]) or a RINEX observation file
 //! ([`ObsStream`]).
 //! Each item is merged at the earlier of its tag and its successor's
 //! ([`crate::run::merge_by_time`], which is this feed collected).
@@ -46,7 +46,7 @@ pub enum Source {
     TdmKvn(Box<TdmKvnStream>),
     /// One station's measurements of a TDM (inside a [`TdmKvnStream`]).
     TdmStation(Box<TdmStationRows>),
-    /// A RINEX 3 observation file read as the feed goes.
+    /// A RINEX observation file read as the feed goes.
     Obs(Box<ObsStream>),
 }
 

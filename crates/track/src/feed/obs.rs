@@ -1,4 +1,4 @@
-//! A RINEX 3 observation file read as it is tracked, plain, gzip or
+//! A RINEX 2 or 3 observation file read as it is tracked, plain, gzip or
 //! Hatanaka-compressed: one epoch's lines and measurements in memory at a
 //! time, the same measurements, origins, notes and errors as
 //! [`crate::files::load_obs`] over the whole text.
@@ -21,7 +21,7 @@ const END_OF_HEADER: &str = "END OF HEADER";
 /// reader (a real header has tens; this one's error is that reader's).
 const MAX_HEADER_LINES: usize = 10_000;
 
-/// A RINEX 3 observation file as a source.
+/// A RINEX 2 or 3 observation file as a source.
 pub struct ObsStream {
     lines: RinexLines,
     name: String,
@@ -52,8 +52,8 @@ enum Scan {
 impl ObsStream {
     /// The observation file at `path` (named `name`) as a stream, with the
     /// notes the whole-file reader gives; `None` for a file it leaves to
-    /// that reader: RINEX 2, a header it cannot find, no epochs, or bytes
-    /// that are not UTF-8 (that reader takes them as `?`). The whole file
+    /// that reader: a header it cannot find, no epochs, or bytes that are
+    /// not UTF-8 (that reader takes them as `?`). The whole file
     /// is read once here, so that an error in it is found before anything
     /// is tracked.
     pub fn open(
@@ -101,9 +101,6 @@ impl ObsStream {
             Ok(header) => header,
             Err(e) => return Err(lines.first_error(e.into())),
         };
-        if header.version < 3.0 {
-            return Ok(None);
-        }
         Ok(Some(Self {
             reader: EpochReader::new(name, &header),
             lines,
