@@ -191,18 +191,19 @@ impl ObsStream {
 struct RinexLines {
     name: String,
     lines: Utf8Lines,
-    /// The decoder of a Compact RINEX file, with the rebuilt lines not yet
-    /// handed out, where they start, and the last input line read.
+    /// The decoder of a Compact RINEX file and its state.
     compact: Option<Compact>,
-    /// Number of the last line handed out.
-    line: usize,
 }
 
+/// A Compact RINEX decoder with the rebuilt lines not yet handed out,
+/// where they start, the last input line read and the number of the last
+/// rebuilt line handed out.
 struct Compact {
     decoder: Decoder,
     rebuilt: String,
     at: usize,
     read: usize,
+    line: usize,
 }
 
 impl RinexLines {
@@ -222,8 +223,8 @@ impl RinexLines {
                 rebuilt: String::new(),
                 at: 0,
                 read: 0,
+                line: 0,
             }),
-            line: 0,
         })
     }
 
@@ -234,10 +235,7 @@ impl RinexLines {
             return match self.lines.next_line() {
                 None => Ok(None),
                 Some(Err(e)) => Err(text_error(&self.name, e)),
-                Some(Ok((n, text))) => {
-                    self.line = n;
-                    Ok(Some((n, ascii(text))))
-                }
+                Some(Ok((n, text))) => Ok(Some((n, ascii(text)))),
             };
         };
         while c.at >= c.rebuilt.len() {
@@ -259,8 +257,8 @@ impl RinexLines {
         let end = rest.find('\n').unwrap_or(rest.len());
         let line = rest.get(..end).unwrap_or("");
         c.at += end + 1;
-        self.line += 1;
-        Ok(Some((self.line, Cow::Borrowed(line))))
+        c.line += 1;
+        Ok(Some((c.line, Cow::Borrowed(line))))
     }
 
     /// The error the whole-file reader gives when a line is wrong (`e`,
