@@ -80,6 +80,14 @@ awk '/^\*/ {n++} n > 2 {exit} {print} END {print "EOF"}' "$sp3" |
 gzip -9c "$c/sp3/sp3_2_epochs.sp3" >"$c/sp3/sp3_2_epochs.sp3.gz"
 head_lines "$max" "$sp3" >"$c/sp3/sp3_head.sp3"
 
+# The readers alone (the *_parse targets) start from their whole
+# target's corpus: its seeds and what the fuzzer has found.
+copy_corpus() { # copy_corpus FROM TO
+  mkdir -p "$c/$2"
+  cp "$c/$1"/* "$c/$2/"
+}
+for t in sp3 rinex_nav rinex_obs; do copy_corpus "$t" "${t}_parse"; done
+
 [ "${SKIP_CLI:-}" = 1 ] && exit 0
 
 # Scenario and stream: the default scenario and the start of the stream of
@@ -111,3 +119,4 @@ cat >"$c/stream_line/contract.ndjson" <<'NDJSON'
 {not json
 {"kind":"teleport","t_s":5}
 NDJSON
+copy_corpus stream_line stream_line_parse

@@ -6,10 +6,9 @@
 //! ephemeris` CSV over the first two hours.
 #![no_main]
 
-use ascent_fuzz::SOURCE;
+use ascent_fuzz::{each_text, SOURCE};
 use ascent_gnss::model::{predict, Corrections, Receiver};
 use ascent_gnss::nav::{parse_nav, NavData};
-use ascent_gnss::text::decode_bytes;
 use ascent_gnss::tools::{inspect_text, write_ephemeris_csv, EphemerisRequest};
 use ascent_gnss::{Broadcast, SatelliteSource};
 use hifitime::Duration;
@@ -58,13 +57,4 @@ fn run(text: &str) {
     }
 }
 
-fuzz_target!(|data: &[u8]| {
-    if let Ok(text) = decode_bytes(SOURCE, data) {
-        run(&text);
-    }
-    if let Ok(text) = std::str::from_utf8(data) {
-        if !text.is_ascii() {
-            run(text);
-        }
-    }
-});
+fuzz_target!(|data: &[u8]| each_text(data, run));

@@ -5,11 +5,10 @@
 //! broadcast file of `testdata/gnss`.
 #![no_main]
 
-use ascent_fuzz::{broadcast, SOURCE};
+use ascent_fuzz::{broadcast, each_text, SOURCE};
 use ascent_gnss::obs::parse_obs;
 use ascent_gnss::System;
 use ascent_gnss::spp::solve_position;
-use ascent_gnss::text::decode_bytes;
 use ascent_gnss::tools::inspect_text;
 use ascent_track::files::load_obs;
 use libfuzzer_sys::fuzz_target;
@@ -29,13 +28,4 @@ fn run(text: &str) {
     }
 }
 
-fuzz_target!(|data: &[u8]| {
-    if let Ok(text) = decode_bytes(SOURCE, data) {
-        run(&text);
-    }
-    if let Ok(text) = std::str::from_utf8(data) {
-        if !text.is_ascii() {
-            run(text);
-        }
-    }
-});
+fuzz_target!(|data: &[u8]| each_text(data, run));

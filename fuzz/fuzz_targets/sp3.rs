@@ -4,9 +4,8 @@
 //! extras) interpolated at each epoch, between epochs and past the ends.
 #![no_main]
 
-use ascent_fuzz::{broadcast, SOURCE};
+use ascent_fuzz::{broadcast, each_text, SOURCE};
 use ascent_gnss::sp3::{parse_sp3, Sp3};
-use ascent_gnss::text::decode_bytes;
 use ascent_gnss::tools::inspect_text;
 use ascent_gnss::{SatelliteSource, Sp3Source};
 use hifitime::Duration;
@@ -45,13 +44,4 @@ fn run(text: &str) {
     }
 }
 
-fuzz_target!(|data: &[u8]| {
-    if let Ok(text) = decode_bytes(SOURCE, data) {
-        run(&text);
-    }
-    if let Ok(text) = std::str::from_utf8(data) {
-        if !text.is_ascii() {
-            run(text);
-        }
-    }
-});
+fuzz_target!(|data: &[u8]| each_text(data, run));

@@ -50,3 +50,18 @@ pub fn broadcast() -> &'static Broadcast {
         Broadcast::new(&nav)
     })
 }
+
+/// Runs `f` on the text the GNSS readers would see in `data`: decompressed
+/// and decoded by `decode_bytes` (gzip, `.Z`, bytes not UTF-8 taken as
+/// `?`), and, when `data` is valid UTF-8 that is not ASCII, on the bytes as
+/// they are (so multi-byte characters reach the reader too).
+pub fn each_text(data: &[u8], mut f: impl FnMut(&str)) {
+    if let Ok(text) = ascent_gnss::text::decode_bytes(SOURCE, data) {
+        f(&text);
+    }
+    if let Ok(text) = std::str::from_utf8(data) {
+        if !text.is_ascii() {
+            f(text);
+        }
+    }
+}
