@@ -12,3 +12,4 @@ mod model_fd;
 mod radar_csv;
 mod tdm_files;
 mod tdm_writer;
+mod tdm_xml_stream;

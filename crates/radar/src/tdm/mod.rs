@@ -18,12 +18,14 @@ mod keywords;
 mod kvn;
 mod writer;
 mod xml;
+mod xml_stream;
 
 pub use convert::{RadarData, SkipReason, Skipped};
 pub use epoch::{format_tdm_epoch, parse_tdm_epoch, TdmEpochError, TimeSystem};
 pub use kvn::{read_tdm_kvn, TdmKvnSegments};
 pub use writer::{radar_tdm, write_tdm_kvn, TdmWriteOptions};
 pub use xml::{read_tdm_xml, MAX_XML_DEPTH, MAX_XML_NODES};
+pub use xml_stream::{TdmXmlSegments, MAX_XML_PIECE_BYTES};
 
 use crate::measurement::ReadError;
 use hifitime::Epoch;

@@ -19,22 +19,47 @@ pub const MAX_XML_NODES: u32 = 50_000_000;
 
 /// Reads a TDM in XML; `source` names the file in errors.
 pub fn read_tdm_xml(text: &str, source: &str) -> Result<Tdm, ReadError> {
-    check_depth(text, source)?;
+    let mut builder = Builder::new(source, TdmFormat::Xml);
+    parse_into(&mut builder, text, Part::Whole)?;
+    builder.finish()
+}
+
+/// Which part of a TDM a text given to [`parse_into`] is.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub(super) enum Part {
+    /// The whole message, or its start (up to the end of the first
+    /// segment, with the root and body closed after it).
+    Whole,
+    /// A later piece, wrapped in the root's and the body's own start tags
+    /// on its first row, that row being line `1 + line_offset` of the file.
+    Continuation { line_offset: usize },
+}
+
+/// Parses `text` (a whole TDM, or a piece of one as [`Part`] says) and
+/// gives its events to `builder`.
+pub(super) fn parse_into(builder: &mut Builder, text: &str, part: Part) -> Result<(), ReadError> {
+    let line_offset = match part {
+        Part::Whole => 0,
+        Part::Continuation { line_offset } => line_offset,
+    };
+    let source = builder.source().to_string();
+    check_depth(text, &source)?;
     let options = ParsingOptions {
         nodes_limit: MAX_XML_NODES,
         ..ParsingOptions::default()
     };
     let doc = Document::parse_with_options(text, options).map_err(|e| {
         ReadError::new(
-            source,
-            e.pos().row as usize,
+            &source,
+            e.pos().row as usize + line_offset,
             ReadErrorKind::Xml(e.to_string()),
         )
     })?;
     let mut r = XmlReader {
         doc: &doc,
-        source,
-        builder: Builder::new(source, TdmFormat::Xml),
+        source: &source,
+        builder,
+        line_offset,
     };
     let root = doc.root_element();
     if root.tag_name().name() != "tdm" {
@@ -43,8 +68,10 @@ pub fn read_tdm_xml(text: &str, source: &str) -> Result<Tdm, ReadError> {
             ReadErrorKind::Structure("root element is not <tdm>".into()),
         ));
     }
-    let version = root.attribute("version").unwrap_or("").to_string();
-    r.builder.push(r.line(root), Event::Version(version))?;
+    if part == Part::Whole {
+        let version = root.attribute("version").unwrap_or("").to_string();
+        r.builder.push(r.line(root), Event::Version(version))?;
+    }
     for child in elements(root) {
         match child.tag_name().name() {
             "header" => r.header(child)?,
@@ -52,7 +79,7 @@ pub fn read_tdm_xml(text: &str, source: &str) -> Result<Tdm, ReadError> {
             other => return Err(r.unknown(child, other)),
         }
     }
-    r.builder.finish()
+    Ok(())
 }
 
 /// Refuses nesting deeper than [`MAX_XML_DEPTH`], naming the line where it
@@ -111,15 +138,17 @@ fn elements<'a, 'i>(node: Node<'a, 'i>) -> impl Iterator<Item = Node<'a, 'i>> {
     node.children().filter(|c| c.is_element())
 }
 
-struct XmlReader<'d, 'i, 's> {
+struct XmlReader<'d, 'i, 's, 'b> {
     doc: &'d Document<'i>,
     source: &'s str,
-    builder: Builder,
+    builder: &'b mut Builder,
+    /// File lines before the text's first row.
+    line_offset: usize,
 }
 
-impl XmlReader<'_, '_, '_> {
+impl XmlReader<'_, '_, '_, '_> {
     fn line(&self, node: Node) -> usize {
-        self.doc.text_pos_at(node.range().start).row as usize
+        self.doc.text_pos_at(node.range().start).row as usize + self.line_offset
     }
 
     fn err(&self, node: Node, kind: ReadErrorKind) -> ReadError {
