@@ -2,7 +2,7 @@
 //! measurements, in the very order, of the file read whole.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use ascent_track::feed::{Feed, RadarCsvStream, Source, TdmKvnStream, MAX_STATION_READERS};
+use ascent_track::feed::{Feed, RadarCsvStream, Source, TdmStream, MAX_STATION_READERS};
 use ascent_track::files::load_radar;
 use ascent_track::{merge_by_time, Measurement};
 use std::path::{Path, PathBuf};
@@ -156,21 +156,21 @@ fn a_tdm_in_kvn_streams_as_it_reads_whole() {
     );
     let path = file("kvn.tdm", &text);
     let whole = load_radar(&text, "k.tdm", None).unwrap();
-    let mut stream = TdmKvnStream::open(&path, "k.tdm")
+    let mut stream = TdmStream::open(&path, "k.tdm")
         .unwrap()
         .expect("a KVN TDM streams");
     assert_eq!(stream.take_notes(), whole.notes);
     assert_eq!(whole.notes.len(), 9, "every RECEIVE_FREQ_2 line noted");
-    let feed = Feed::new(vec![Source::TdmKvn(Box::new(stream))]).unwrap();
+    let feed = Feed::new(vec![Source::Tdm(Box::new(stream))]).unwrap();
     let streamed: Vec<Measurement> = feed.collect::<Result<_, _>>().unwrap();
     assert_eq!(keys(&streamed), keys(&whole.measurements));
     assert_eq!(streamed, whole.measurements);
     assert_eq!(streamed.len(), 9);
     // XML, a radar CSV and a broken TDM.
     let xml = file("x.xml", "<?xml version=\"1.0\"?>\n<tdm/>\n");
-    assert!(TdmKvnStream::open(&xml, "x.xml").unwrap().is_none());
+    assert!(TdmStream::open(&xml, "x.xml").unwrap().is_none());
     let csv = file("c.csv", &format!("{HEAD}1,A,1\n"));
-    assert!(TdmKvnStream::open(&csv, "c.csv").unwrap().is_none());
+    assert!(TdmStream::open(&csv, "c.csv").unwrap().is_none());
     let open = file(
         "open.tdm",
         &text.replace(
@@ -178,11 +178,78 @@ fn a_tdm_in_kvn_streams_as_it_reads_whole() {
             "META_START\nTIME_SYSTEM = UTC\nPARTICIPANT_1 = C",
         ),
     );
-    let err = TdmKvnStream::open(&open, "o.tdm").unwrap_err();
+    let err = TdmStream::open(&open, "o.tdm").unwrap_err();
     let whole_err =
         load_radar(&std::fs::read_to_string(&open).unwrap(), "o.tdm", None).unwrap_err();
     assert_eq!(err.to_string(), whole_err.to_string());
     for p in [path, xml, csv, open] {
+        std::fs::remove_file(p).ok();
+    }
+}
+
+/// The XML form of a TDM in KVN as [`segment`] writes it.
+fn kvn_to_xml(kvn: &str) -> String {
+    let mut xml = String::from("<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n");
+    let mut in_header = true;
+    for line in kvn.lines() {
+        let (key, value) = line.split_once(" = ").unwrap_or((line, ""));
+        let piece = match key {
+            "CCSDS_TDM_VERS" => {
+                format!("<tdm id=\"CCSDS_TDM_VERS\" version=\"{value}\">\n<header>")
+            }
+            "META_START" if in_header => {
+                in_header = false;
+                "</header>\n<body>\n<segment>\n<metadata>".into()
+            }
+            "META_START" => "<segment>\n<metadata>".into(),
+            "META_STOP" => "</metadata>".into(),
+            "DATA_START" => "<data>".into(),
+            "DATA_STOP" => "</data>\n</segment>".into(),
+            _ => match value.split_once(' ') {
+                Some((epoch, v))
+                    if !in_header && key != "TIME_SYSTEM" && v.parse::<f64>().is_ok() =>
+                {
+                    format!("<observation><EPOCH>{epoch}</EPOCH>\n<{key}>{v}</{key}></observation>")
+                }
+                _ => format!("<{key}>{value}</{key}>"),
+            },
+        };
+        xml += &piece;
+        xml.push('\n');
+    }
+    xml + "</body>\n</tdm>\n"
+}
+
+/// The same passes in XML stream as they read whole: measurements, file
+/// lines and notes; a broken one is left to the whole-file reader.
+#[test]
+fn a_tdm_in_xml_streams_as_it_reads_whole() {
+    let kvn = format!(
+        "CCSDS_TDM_VERS = 2.0\nCREATION_DATE = 2024-03-20T13:00:00\nORIGINATOR = TEST\n{}{}{}{}",
+        segment("A", &[1, 2, 3], false),
+        segment("B", &[2, 4], false),
+        segment("C", &[0, 5], true),
+        segment("A", &[6, 7], false),
+    );
+    let text = kvn_to_xml(&kvn);
+    let path = file("tdm.xml", &text);
+    let whole = load_radar(&text, "t.xml", None).unwrap();
+    assert_eq!(whole.measurements.len(), 9, "{text}");
+    let mut stream = TdmStream::open(&path, "t.xml")
+        .unwrap()
+        .expect("a TDM in XML streams");
+    assert_eq!(stream.take_notes(), whole.notes);
+    let feed = Feed::new(vec![Source::Tdm(Box::new(stream))]).unwrap();
+    let streamed: Vec<Measurement> = feed.collect::<Result<_, _>>().unwrap();
+    assert_eq!(keys(&streamed), keys(&whole.measurements));
+    assert_eq!(streamed, whole.measurements);
+    // A bad value: not streamed, so the whole-file reader gives its error.
+    let bad = file(
+        "bad.xml",
+        &text.replacen("<RANGE>106.5</RANGE>", "<RANGE>1O6.5</RANGE>", 1),
+    );
+    assert!(TdmStream::open(&bad, "b.xml").unwrap().is_none());
+    for p in [path, bad] {
         std::fs::remove_file(p).ok();
     }
 }

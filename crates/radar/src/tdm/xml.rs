@@ -56,9 +56,9 @@ pub(super) fn parse_into(builder: &mut Builder, text: &str, part: Part) -> Resul
         )
     })?;
     let mut r = XmlReader {
-        doc: &doc,
         source: &source,
         builder,
+        newlines: line_ends(text),
         line_offset,
     };
     let root = doc.root_element();
@@ -138,17 +138,30 @@ fn elements<'a, 'i>(node: Node<'a, 'i>) -> impl Iterator<Item = Node<'a, 'i>> {
     node.children().filter(|c| c.is_element())
 }
 
-struct XmlReader<'d, 'i, 's, 'b> {
-    doc: &'d Document<'i>,
+struct XmlReader<'s, 'b> {
     source: &'s str,
     builder: &'b mut Builder,
+    /// Byte offsets of the text's line ends.
+    newlines: Vec<usize>,
     /// File lines before the text's first row.
     line_offset: usize,
 }
 
-impl XmlReader<'_, '_, '_, '_> {
+/// The byte offsets of the line ends of `text`.
+fn line_ends(text: &str) -> Vec<usize> {
+    text.bytes()
+        .enumerate()
+        .filter_map(|(i, b)| (b == b'\n').then_some(i))
+        .collect()
+}
+
+impl XmlReader<'_, '_> {
+    /// The 1-based file line of `node`: a binary search of the line ends
+    /// (`Document::text_pos_at` counts from the start of the text at every
+    /// call, which made a 14-MB file take 99 s).
     fn line(&self, node: Node) -> usize {
-        self.doc.text_pos_at(node.range().start).row as usize + self.line_offset
+        let start = node.range().start;
+        self.newlines.partition_point(|&i| i < start) + 1 + self.line_offset
     }
 
     fn err(&self, node: Node, kind: ReadErrorKind) -> ReadError {

@@ -1,10 +1,10 @@
 //! Measurements of several sources merged into one stream by time tag, one
 //! at a time: a batch's inputs can be tracked without holding them.
 //!
-//! A source is either measurements in memory (a TDM in XML, a RINEX file,
-//! a simulation) or a file read as it is tracked: a radar CSV
+//! A source is either measurements in memory (a file the whole-file readers
+//! must read, a simulation) or a file read as it is tracked: a radar CSV
 //! ([`RadarCsvStream`], with one reader per station when its tags go
-//! back), a TDM in KVN ([`TdmKvnStream`], a reader per station),
+//! back), a TDM in KVN or XML ([`TdmStream`], a reader per station),
 //! receiver solutions ([`PvtCsvStream`]) or a RINEX observation file
 //! ([`ObsStream`]).
 //! Each item is merged at the earlier of its tag and its successor's
@@ -19,7 +19,9 @@ mod tdm;
 
 pub use obs::ObsStream;
 pub use radar_csv::{RadarCsvStream, StationRows, MAX_STATION_READERS};
-pub use tdm::{TdmKvnStream, TdmStationRows};
+#[allow(deprecated)]
+pub use tdm::TdmKvnStream;
+pub use tdm::{TdmStationRows, TdmStream};
 
 use crate::files::FileError;
 use crate::input::Measurement;
@@ -42,9 +44,9 @@ pub enum Source {
     /// The rows of one station of a radar CSV whose tags go back (inside
     /// a [`RadarCsvStream`]).
     RadarStation(Box<StationRows>),
-    /// A TDM in KVN read as the feed goes.
-    TdmKvn(Box<TdmKvnStream>),
-    /// One station's measurements of a TDM (inside a [`TdmKvnStream`]).
+    /// A TDM (KVN or XML) read as the feed goes.
+    Tdm(Box<TdmStream>),
+    /// One station's measurements of a TDM (inside a [`TdmStream`]).
     TdmStation(Box<TdmStationRows>),
     /// A RINEX observation file read as the feed goes.
     Obs(Box<ObsStream>),
@@ -57,7 +59,7 @@ impl Source {
             Self::RadarCsv(stream) => stream.pull(),
             Self::PvtCsv(stream) => stream.pull(),
             Self::RadarStation(rows) => rows.pull(),
-            Self::TdmKvn(stream) => stream.pull(),
+            Self::Tdm(stream) => stream.pull(),
             Self::TdmStation(rows) => rows.pull(),
             Self::Obs(stream) => stream.pull(),
         }
@@ -194,7 +196,7 @@ fn text_error(file: &str, source: TextError) -> FileError {
 }
 
 /// The radar files of a run as sources: each a stream where it can be
-/// ([`RadarCsvStream::open`], [`TdmKvnStream::open`]), else read whole by
+/// ([`RadarCsvStream::open`], [`TdmStream::open`]), else read whole by
 /// `load` (which gives its notes too).
 pub fn radar_sources(
     paths: &[PathBuf],
@@ -210,10 +212,10 @@ pub fn radar_sources(
             sources.push(Source::RadarCsv(Box::new(stream)));
             continue;
         }
-        match TdmKvnStream::open(path, &name).map_err(|e| typed(path, e))? {
+        match TdmStream::open(path, &name).map_err(|e| typed(path, e))? {
             Some(mut stream) => {
                 notes.extend(stream.take_notes());
-                sources.push(Source::TdmKvn(Box::new(stream)));
+                sources.push(Source::Tdm(Box::new(stream)));
             }
             None => {
                 let loaded = load(path)?;

@@ -1,4 +1,4 @@
-//! A TDM in KVN read as it is tracked, a reader per station.
+//! A TDM (KVN or XML) read as it is tracked, a reader per station.
 
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
@@ -8,27 +8,43 @@ use crate::files::{skip_note, FileError};
 use crate::input::Measurement;
 use ascent_io::lines::Utf8Lines;
 use ascent_io::text::TextError;
-use ascent_radar::tdm::TdmKvnSegments;
+use ascent_radar::measurement::ReadError;
+use ascent_radar::tdm::{Segment, TdmKvnSegments, TdmXmlSegments};
 use std::collections::VecDeque;
 use std::path::Path;
 
-/// A TDM in KVN read as it is tracked, in the order
-/// [`crate::files::load_radar`] gives (each station's measurements in the
-/// file's order, merged by time): one reader per station (up to
-/// [`MAX_STATION_READERS`]), each holding one segment at a time and
-/// stopping after its station's last segment. A TDM in XML is read whole.
+/// A TDM read as it is tracked, in the order [`crate::files::load_radar`]
+/// gives (each station's measurements in the file's order, merged by
+/// time): one reader per station (up to [`MAX_STATION_READERS`]), each
+/// holding one segment at a time and stopping after its station's last
+/// segment. A TDM in XML is cut into segments as it is read
+/// ([`TdmXmlSegments`]); one that does not read that way (a line longer
+/// than the line limit, an error) is left to the whole-file reader, which
+/// gives its result or its error.
 #[derive(Debug)]
-pub struct TdmKvnStream {
+pub struct TdmStream {
     feed: Feed,
     notes: Vec<String>,
 }
 
-impl TdmKvnStream {
+/// The former name of [`TdmStream`], from when only KVN streamed.
+#[deprecated(note = "a TDM in XML streams too: use TdmStream")]
+pub type TdmKvnStream = TdmStream;
+
+/// The form of a TDM.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Form {
+    Kvn,
+    Xml,
+}
+
+impl TdmStream {
     /// The TDM at `path` (named `name` in errors, origins and notes) as a
-    /// stream; `None` when it is not a TDM in KVN or has more than
-    /// [`MAX_STATION_READERS`] stations. The whole file is read once here:
-    /// an error in it is found before anything is tracked, and the data
-    /// lines not used are noted ([`TdmKvnStream::take_notes`]).
+    /// stream; `None` when it is not a TDM, has more than
+    /// [`MAX_STATION_READERS`] stations, or is XML that does not read a
+    /// segment at a time. The whole file is read once here: an error in it
+    /// is found before anything is tracked, and the data lines not used
+    /// are noted ([`TdmStream::take_notes`]).
     pub fn open(path: &Path, name: &str) -> Result<Option<Self>, FileError> {
         let Some(scan) = scan_tdm(path, name)? else {
             return Ok(None);
@@ -37,14 +53,20 @@ impl TdmKvnStream {
             return Ok(None);
         }
         let sources = (scan.stations.into_iter())
-            .map(|(station, ranges)| {
+            .map(|(station, spans)| {
+                let segments = match scan.form {
+                    Form::Kvn => Segments::Kvn(Box::new(TdmKvnSegments::new(name))),
+                    Form::Xml => Segments::Xml(Box::new(
+                        TdmXmlSegments::new(name).only(spans.iter().map(|s| s.index)),
+                    )),
+                };
                 Ok(Source::TdmStation(Box::new(TdmStationRows {
                     lines: open_lines(path, name)?,
-                    segments: TdmKvnSegments::new(name),
+                    segments,
                     name: name.to_string(),
                     station,
                     header_end: scan.header_end,
-                    ranges: ranges.into(),
+                    spans: spans.into(),
                     ready: VecDeque::new(),
                 })))
             })
@@ -66,93 +88,161 @@ impl TdmKvnStream {
     }
 }
 
-/// What reading a TDM in KVN once tells of it.
+/// Where one segment of a station is.
+#[derive(Debug, Clone, Copy)]
+struct Span {
+    /// The segment's number in the file (0-based).
+    index: usize,
+    /// Its first line (KVN: `META_START`) and its last (`DATA_STOP`, or
+    /// the line of `</segment>`).
+    first_line: usize,
+    last_line: usize,
+}
+
+/// What reading a TDM once tells of it.
 struct TdmScan {
-    /// The first `META_START`: the lines before it are the header.
+    form: Form,
+    /// The first `META_START`: the lines before it are the header (KVN).
     header_end: usize,
     /// Stations in the order their measurements first appear, each with
-    /// the line ranges (`META_START` to `DATA_STOP`) of its segments.
-    stations: Vec<(String, Vec<(usize, usize)>)>,
+    /// its segments.
+    stations: Vec<(String, Vec<Span>)>,
     /// The notes of the data lines not used.
     notes: Vec<String>,
 }
 
-/// Reads a TDM in KVN once (`None` when the file is not one).
+impl TdmScan {
+    /// Notes `segment`'s unused lines and files it under its station.
+    fn add(&mut self, name: &str, segment: &Segment, span: Span) {
+        let data = segment.radar_measurements(name);
+        (self.notes).extend(data.skipped.iter().map(|s| skip_note(name, s)));
+        // Every measurement of a segment is of its one station.
+        if let Some(m) = data.measurements.into_iter().next() {
+            match self.stations.iter_mut().find(|(s, _)| *s == m.station) {
+                Some((_, spans)) => spans.push(span),
+                None => self.stations.push((m.station, vec![span])),
+            }
+        }
+    }
+}
+
+/// Reads a TDM once (`None` when the file is not one, or is XML that the
+/// whole-file reader must read).
 fn scan_tdm(path: &Path, name: &str) -> Result<Option<TdmScan>, FileError> {
+    let mut lines = open_lines(path, name)?;
+    while let Some(line) = lines.next_line() {
+        let t = match line {
+            Err(TextError::LineTooLong { .. }) => return Ok(None),
+            other => other.map_err(|e| text_error(name, e))?.1.trim(),
+        };
+        if t.starts_with("CCSDS_TDM_VERS") {
+            return scan_kvn(path, name).map(Some);
+        }
+        if t.starts_with('<') {
+            return Ok(scan_xml(path, name));
+        }
+        if !t.is_empty() {
+            return Ok(None);
+        }
+    }
+    Ok(None)
+}
+
+fn scan_kvn(path: &Path, name: &str) -> Result<TdmScan, FileError> {
     let mut lines = open_lines(path, name)?;
     let mut segments = TdmKvnSegments::new(name);
     let mut scan = TdmScan {
+        form: Form::Kvn,
         header_end: usize::MAX,
         stations: Vec::new(),
         notes: Vec::new(),
     };
-    let (mut first_line, mut meta_start) = (true, 0);
+    let (mut meta_start, mut index) = (0, 0);
     while let Some(line) = lines.next_line() {
-        let (n, text) = match line {
-            Err(TextError::LineTooLong { .. }) if first_line => return Ok(None),
-            other => other.map_err(|e| text_error(name, e))?,
-        };
-        let t = text.trim();
-        if first_line && !t.is_empty() {
-            first_line = false;
-            if !t.starts_with("CCSDS_TDM_VERS") {
-                return Ok(None);
-            }
-        }
-        if t == "META_START" {
+        let (n, text) = line.map_err(|e| text_error(name, e))?;
+        if text.trim() == "META_START" {
             meta_start = n;
             scan.header_end = scan.header_end.min(n);
         }
-        let Some(segment) = segments.line(n, text)? else {
-            continue;
-        };
-        let data = segment.radar_measurements(name);
-        (scan.notes).extend(data.skipped.iter().map(|s| skip_note(name, s)));
-        // Every measurement of a segment is of its one station.
-        if let Some(m) = data.measurements.into_iter().next() {
-            let range = (meta_start, n);
-            match scan.stations.iter_mut().find(|(s, _)| *s == m.station) {
-                Some((_, ranges)) => ranges.push(range),
-                None => scan.stations.push((m.station, vec![range])),
-            }
+        if let Some(segment) = segments.line(n, text)? {
+            let span = Span {
+                index,
+                first_line: meta_start,
+                last_line: n,
+            };
+            scan.add(name, &segment, span);
+            index += 1;
         }
     }
     segments.finish()?;
-    Ok(Some(scan))
+    Ok(scan)
 }
 
-/// One station's measurements of a TDM in KVN, in the file's order: the
-/// header and the station's own segments are parsed, the other lines
-/// skipped, one segment held at a time.
+/// Reads a TDM in XML once, a segment at a time; `None` at anything the
+/// whole-file reader should judge (an error, a line too long).
+fn scan_xml(path: &Path, name: &str) -> Option<TdmScan> {
+    let mut lines = open_lines(path, name).ok()?;
+    let mut segments = TdmXmlSegments::new(name);
+    let mut scan = TdmScan {
+        form: Form::Xml,
+        header_end: 0,
+        stations: Vec::new(),
+        notes: Vec::new(),
+    };
+    let mut first_line = 1;
+    while let Some(line) = lines.next_line() {
+        let (n, text) = line.ok()?;
+        for (index, segment) in segments.line(n, text).ok()? {
+            let span = Span {
+                index,
+                first_line,
+                last_line: n,
+            };
+            scan.add(name, &segment, span);
+            first_line = n;
+        }
+    }
+    segments.finish().ok()?;
+    Some(scan)
+}
+
+/// A TDM's segment reader, of either form.
+#[derive(Debug)]
+enum Segments {
+    Kvn(Box<TdmKvnSegments>),
+    Xml(Box<TdmXmlSegments>),
+}
+
+/// One station's measurements of a TDM, in the file's order: the header
+/// and the station's own segments are parsed (XML: the first too, which
+/// holds the header), the others skipped (KVN) or scanned only (XML), one
+/// segment held at a time.
 #[derive(Debug)]
 pub struct TdmStationRows {
     lines: Utf8Lines,
-    segments: TdmKvnSegments,
+    segments: Segments,
     name: String,
     station: String,
     header_end: usize,
-    /// The line ranges of the station's segments still to read.
-    ranges: VecDeque<(usize, usize)>,
+    /// The station's segments still to read.
+    spans: VecDeque<Span>,
     ready: VecDeque<Measurement>,
 }
 
 impl TdmStationRows {
     pub(super) fn pull(&mut self) -> Result<Option<Measurement>, FileError> {
         while self.ready.is_empty() {
-            let Some(&(start, end)) = self.ranges.front() else {
+            let Some(span) = self.spans.front().copied() else {
                 break;
             };
             let Some(line) = self.lines.next_line() else {
                 break;
             };
             let (n, text) = line.map_err(|e| text_error(&self.name, e))?;
-            if n >= self.header_end && n < start {
-                continue;
+            while self.spans.front().is_some_and(|s| s.last_line <= n) {
+                self.spans.pop_front();
             }
-            if n == end {
-                self.ranges.pop_front();
-            }
-            if let Some(segment) = self.segments.line(n, text)? {
+            for segment in segments_of(&mut self.segments, self.header_end, n, text, span)? {
                 let data = segment.radar_measurements(&self.name);
                 let mine = data.measurements.into_iter();
                 let mine = mine.filter(|m| m.station == self.station);
@@ -160,5 +250,21 @@ impl TdmStationRows {
             }
         }
         Ok(self.ready.pop_front())
+    }
+}
+
+/// The segments line `n` closes; KVN lines between the header (ending at
+/// `header_end`) and the station's `next` segment are skipped unparsed.
+fn segments_of(
+    segments: &mut Segments,
+    header_end: usize,
+    n: usize,
+    text: &str,
+    next: Span,
+) -> Result<Vec<Segment>, ReadError> {
+    match segments {
+        Segments::Kvn(_) if n >= header_end && n < next.first_line => Ok(Vec::new()),
+        Segments::Kvn(kvn) => Ok(kvn.line(n, text)?.into_iter().collect()),
+        Segments::Xml(xml) => Ok(xml.line(n, text)?.into_iter().map(|(_, s)| s).collect()),
     }
 }
