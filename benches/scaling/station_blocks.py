@@ -3,10 +3,11 @@
 `ascent process` in radar mode on the default flight's radar rows written
 as station blocks, on the same blocks with each row interpolated 400x in
 time (about 0.5 M rows), and on the simulator's KVN TDM (a segment per
-station) with each epoch interpolated 100x (about 0.3 M lines); wall time
-and peak RSS (GNU time).
+station) with each epoch interpolated 100x (about 0.3 M lines), and the
+same two TDMs in XML; wall time and peak RSS (GNU time).
 
     python3 benches/scaling/station_blocks.py [--ascent target/release/ascent] [--compare OLD_BINARY]
+        [--cases blocks,long_blocks,tdm,long_tdm,xml,long_xml]
 
 With --compare, the same runs with another binary, and its measurement,
 deviation and trajectory tables compared byte for byte.
@@ -24,6 +25,7 @@ p = argparse.ArgumentParser()
 p.add_argument("--ascent", default="target/release/ascent")
 p.add_argument("--compare", default=None)
 p.add_argument("--interpolate", type=int, default=400)
+p.add_argument("--cases", default="blocks,long_blocks,tdm,long_tdm,xml,long_xml")
 args = p.parse_args()
 
 
@@ -85,6 +87,42 @@ def dense_tdm(src, dst, k):
     return len(out)
 
 
+def kvn_to_xml(src, dst):
+    """The TDM in KVN `src` (as Ascent writes it) in XML, each observation
+    an element of its own (CCSDS 505.0-B NDM/XML)."""
+    out = ['<?xml version="1.0" encoding="UTF-8"?>']
+    in_header, in_data = True, False
+    for line in open(src):
+        t = line.strip()
+        if not t:
+            continue
+        key, _, value = (x.strip() for x in t.partition("="))
+        if key == "CCSDS_TDM_VERS":
+            out += [f'<tdm id="CCSDS_TDM_VERS" version="{value}">', "<header>"]
+        elif key == "META_START":
+            out += (["</header>", "<body>"] if in_header else []) + ["<segment>", "<metadata>"]
+            in_header = False
+        elif key == "META_STOP":
+            out.append("</metadata>")
+        elif key == "DATA_START":
+            out.append("<data>")
+            in_data = True
+        elif key == "DATA_STOP":
+            out += ["</data>", "</segment>"]
+            in_data = False
+        elif t.startswith("COMMENT"):
+            out.append(f"<COMMENT>{t[7:].strip()}</COMMENT>")
+        elif in_data:
+            stamp, v = value.split()
+            out += ["<observation>", f"<EPOCH>{stamp}</EPOCH>", f"<{key}>{v}</{key}>", "</observation>"]
+        else:
+            out.append(f"<{key}>{value}</{key}>")
+    out += ["</body>", "</tdm>", ""]
+    with open(dst, "w") as f:
+        f.write("\n".join(out))
+    return len(out)
+
+
 def run(binary, sim, radar, out):
     cmd = ["/usr/bin/time", "-f", "%e %M", binary, "process", "--nominal",
            os.path.join(sim, "nominal.csv"), "--stations", os.path.join(sim, "stations.csv"),
@@ -101,14 +139,21 @@ with tempfile.TemporaryDirectory() as tmp:
     sim = os.path.join(tmp, "sim")
     subprocess.run([args.ascent, "simulate", "--scenario", scenario, "--out", sim],
                    capture_output=True, check=True)
-    cases = (("blocks", 1), ("long_blocks", args.interpolate), ("tdm", 1), ("long_tdm", 100))
+    cases = (("blocks", 1), ("long_blocks", args.interpolate), ("tdm", 1), ("long_tdm", 100),
+             ("xml", 1), ("long_xml", 100))
+    wanted = args.cases.split(",")
     for name, k in cases:
-        if name.endswith("tdm"):
+        if name not in wanted:
+            continue
+        if name.endswith("tdm") or name.endswith("xml"):
             radar = os.path.join(tmp, name + ".tdm")
             n = dense_tdm(os.path.join(sim, "radar.tdm"), radar, k) if k > 1 else None
             if n is None:
                 radar = os.path.join(sim, "radar.tdm")
                 n = sum(1 for _ in open(radar))
+            if name.endswith("xml"):
+                kvn, radar = radar, os.path.join(tmp, name + ".xml")
+                n = kvn_to_xml(kvn, radar)
         else:
             radar = os.path.join(tmp, name + ".csv")
             n = blocks(os.path.join(sim, "radar.csv"), radar, k)

@@ -82,7 +82,27 @@ impl TdmXmlSegments {
                 closed.push(segment);
             }
         }
+        if !self.wanted(self.cut) {
+            self.drop_lexed();
+        }
         Ok(closed)
+    }
+
+    /// Whether piece `index` is parsed.
+    fn wanted(&self, index: usize) -> bool {
+        index == 0 || self.only.as_ref().is_none_or(|s| s.contains(&index))
+    }
+
+    /// Drops the lexed text of a piece that will not be parsed, so that a
+    /// reader of one station holds none of the others' segments.
+    fn drop_lexed(&mut self) {
+        let keep_from = self.open.map_or(self.pos, |(start, _, _)| start);
+        self.piece.drain(..keep_from);
+        self.pos -= keep_from;
+        if let Some((start, _, searched)) = &mut self.open {
+            *start -= keep_from;
+            *searched -= keep_from;
+        }
     }
 
     /// Ends the message: parses what follows the last segment and checks
@@ -132,7 +152,7 @@ impl TdmXmlSegments {
         let rest = self.piece.split_off(end);
         let piece = std::mem::replace(&mut self.piece, rest);
         let index = self.cut;
-        let wanted = index == 0 || self.only.as_ref().is_none_or(|s| s.contains(&index));
+        let wanted = self.wanted(index);
         let closes = self.nesting.closes();
         let segment = if wanted {
             self.parse(&piece, &closes)?;
