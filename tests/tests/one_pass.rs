@@ -115,3 +115,101 @@ fn a_covariance_that_is_not_spd_is_a_problem_without_the_records() {
         "{problems:?}"
     );
 }
+
+/// A sink that forks for a bank's tables: each fork collects; the chosen
+/// one's rows become the sink's.
+#[derive(Default)]
+struct Forking {
+    rows: Collect,
+    forks: usize,
+}
+
+impl RowSink for Forking {
+    fn measurement(&mut self, record: &MeasurementRecord) -> std::io::Result<()> {
+        self.rows.measurement(record)
+    }
+
+    fn trajectory(&mut self, row: &TrajectoryRow) -> std::io::Result<()> {
+        self.rows.trajectory(row)
+    }
+
+    fn fork(&mut self) -> std::io::Result<Option<Self>> {
+        self.forks += 1;
+        Ok(Some(Self::default()))
+    }
+
+    fn adopt(&mut self, chosen: Self) -> std::io::Result<()> {
+        self.rows = chosen.rows;
+        Ok(())
+    }
+
+    fn discard(self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// A bank run's rows through forks of the sink (what `ascent process`
+/// writes as it runs, each table to its own files) are those of the table
+/// chosen, as the run that keeps every table's rows gives them; a sink
+/// that does not fork gets them at the end.
+#[test]
+fn a_bank_run_gives_the_chosen_tables_rows_through_forks() {
+    use ascent_sim::contingency::Contingency;
+    use ascent_sim::variation::Burner;
+    use ascent_track::process::{process_files_to, process_files_with, FileInputs};
+    use ascent_track::{ReceiverModel, TrackConfig};
+    let scenario = Scenario {
+        contingency: Some(Contingency {
+            at_s: 400.0,
+            stage: Burner::Upper,
+            thrust_rel: -0.2,
+        }),
+        ..Scenario::default()
+    };
+    let prepared = Prepared::new(&scenario).unwrap();
+    let launch = prepared.simulate(1).unwrap();
+    let dir = std::env::temp_dir().join(format!("ascent-bank-forks-{}", std::process::id()));
+    ascent_sim::export::write_simulation(&prepared, &launch, &dir).unwrap();
+    let inputs = FileInputs {
+        nominal: dir.join("nominal.csv"),
+        stations: dir.join("stations.csv"),
+        radar: vec![dir.join("radar.csv")],
+        bank: vec![dir.join(ascent_sim::export::CONTINGENCY_FILE)],
+        ..FileInputs::default()
+    };
+    let (config, receiver) = (TrackConfig::default(), ReceiverModel::default());
+    let modes = [Mode::Radar];
+    let options = Default::default();
+    let kept = process_files_with(&inputs, &modes, &config, &receiver, options).unwrap();
+    let kept = &kept.outputs[0];
+    let bank = kept.bank.as_ref().unwrap();
+    assert_eq!(bank.in_use, 1, "the contingency table is chosen");
+    let mut forking = [Forking::default()];
+    let sunk = process_files_to(
+        &inputs,
+        &modes,
+        &config,
+        &receiver,
+        options,
+        Some(&mut forking),
+    );
+    let sunk = &sunk.unwrap().outputs[0];
+    assert!(sunk.measurements.is_empty() && sunk.trajectory.is_empty());
+    let [forking] = forking;
+    assert_eq!(forking.forks, 2);
+    assert_eq!(forking.rows.0, kept.measurements);
+    assert_eq!(forking.rows.1, kept.trajectory);
+    assert!(kept.measurements.len() > 1000);
+    let mut plain = [Collect::default()];
+    process_files_to(
+        &inputs,
+        &modes,
+        &config,
+        &receiver,
+        options,
+        Some(&mut plain),
+    )
+    .unwrap();
+    assert_eq!(plain[0].0, kept.measurements);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -69,7 +69,7 @@ fn densify(src: &Path, dst: &Path, k: usize, gap_s: f64) -> usize {
 /// GNU time's maximum RSS where `/usr/bin/time` exists, else Linux
 /// `VmHWM` read until the process ends (it only grows; the last
 /// milliseconds can be missed).
-fn process_peak_kb(sim: &Path, radar: &Path, out: &Path) -> u64 {
+fn process_peak_kb(sim: &Path, radar: &Path, out: &Path, extra: &[&Path]) -> u64 {
     let s = |name: &str| sim.join(name).to_str().unwrap().to_string();
     let time = Path::new("/usr/bin/time");
     let mut command = if time.exists() {
@@ -84,6 +84,11 @@ fn process_peak_kb(sim: &Path, radar: &Path, out: &Path) -> u64 {
         .args(["--stations", &s("stations.csv"), "--mode", "radar"])
         .arg("--radar")
         .arg(radar)
+        .args(
+            extra
+                .iter()
+                .flat_map(|table| [Path::new("--nominal"), table]),
+        )
         .arg("--out")
         .arg(out)
         .stdout(Stdio::null())
@@ -131,8 +136,8 @@ fn process_memory_does_not_grow_with_the_radar_file() {
     // 2 s between a station's rows: 40 steps of 50 ms, ≈ 48 000 rows.
     let rows = densify(&sim.join("radar.csv"), &dense, 40, 2.5);
     assert!(rows > 40_000, "{rows} rows");
-    let small_kb = process_peak_kb(&sim, &sim.join("radar.csv"), &dir.join("small"));
-    let dense_kb = process_peak_kb(&sim, &dense, &dir.join("dense"));
+    let small_kb = process_peak_kb(&sim, &sim.join("radar.csv"), &dir.join("small"), &[]);
+    let dense_kb = process_peak_kb(&sim, &dense, &dir.join("dense"), &[]);
     // Before, every row and record was held: ≈ 670 bytes a row, 40× the
     // rows gave ≈ 45 MB against 13 MB.
     assert!(
@@ -141,5 +146,45 @@ fn process_memory_does_not_grow_with_the_radar_file() {
     );
     let measured = std::fs::read_to_string(dir.join("dense/measurements_radar.csv")).unwrap();
     assert_eq!(measured.lines().count(), rows + 1, "a record per row");
+    std::fs::remove_dir_all(&dir).ok();
+}
+
+/// The same with a bank of two tables (`--nominal` twice): each table's
+/// rows are written to its own files as it runs and the chosen table's
+/// kept (before, the run held the measurements and both tables' rows).
+#[test]
+fn a_bank_run_memory_does_not_grow_with_the_radar_file() {
+    let (dir, scenario) = folder_with_scenario("streaming_bank");
+    let contingency = "\n[contingency]\nat_s = 400.0\nstage = \"upper\"\nthrust_rel = -0.2\n";
+    let toml = std::fs::read_to_string(&scenario).unwrap() + contingency;
+    std::fs::write(&scenario, toml).unwrap();
+    let sim = dir.join("sim");
+    let sc = scenario.to_str().unwrap();
+    let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    let dense = dir.join("dense.csv");
+    let rows = densify(&sim.join("radar.csv"), &dense, 40, 2.5);
+    let table = sim.join("nominal_contingency.csv");
+    let small_kb = process_peak_kb(&sim, &sim.join("radar.csv"), &dir.join("small"), &[&table]);
+    let dense_kb = process_peak_kb(&sim, &dense, &dir.join("dense"), &[&table]);
+    // Before: 22 MB for the flight's own file, 70 MB for 40 times its rows.
+    assert!(
+        dense_kb < 2 * small_kb,
+        "{rows} rows: peak {dense_kb} kB against {small_kb} kB for the flight's own file"
+    );
+    let out = dir.join("dense");
+    let measured = std::fs::read_to_string(out.join("measurements_radar.csv")).unwrap();
+    assert_eq!(measured.lines().count(), rows + 1, "a record per row");
+    let summary = std::fs::read_to_string(out.join("summary.json")).unwrap();
+    assert!(
+        summary.contains("nominal_contingency.csv"),
+        "the bank's record"
+    );
+    let left: Vec<_> = std::fs::read_dir(&out)
+        .unwrap()
+        .filter_map(|e| e.ok()?.file_name().into_string().ok())
+        .filter(|name| name.starts_with('.'))
+        .collect();
+    assert!(left.is_empty(), "the tables' folders are gone: {left:?}");
     std::fs::remove_dir_all(&dir).ok();
 }

@@ -55,6 +55,10 @@ pub struct RowFiles {
     line: String,
     oem: Vec<TrajectoryRow>,
     thinning: OemThinning,
+    /// Forks made for a bank's tables, for their folders' names.
+    forks: usize,
+    /// The rows of the fork adopted, now this sink's.
+    adopted: Option<StreamedRows>,
 }
 
 impl std::fmt::Debug for RowFiles {
@@ -95,6 +99,8 @@ impl RowFiles {
             line: String::with_capacity(512),
             oem: Vec::new(),
             thinning: OemThinning::default(),
+            forks: 0,
+            adopted: None,
         })
     }
 
@@ -104,12 +110,17 @@ impl RowFiles {
         if let Some(clock) = self.clock {
             files.push(clock.close()?);
         }
-        Ok(StreamedRows {
+        Ok(self.adopted.unwrap_or(StreamedRows {
             mode: self.mode,
             files,
             oem: self.oem,
-        })
+        }))
     }
+}
+
+/// A report error as the I/O error a [`RowSink`] gives.
+fn io_error(e: ReportError) -> std::io::Error {
+    std::io::Error::other(e.to_string())
 }
 
 impl Table {
@@ -151,5 +162,38 @@ impl RowSink for RowFiles {
             self.oem.push(*row);
         }
         Ok(())
+    }
+
+    /// The same tables in a folder of their own inside this sink's
+    /// (`.table-<mode>-<n>`), so that a bank's tables are written as they run.
+    fn fork(&mut self) -> std::io::Result<Option<Self>> {
+        let dir = (self.dir).join(format!(".table-{}-{}", self.mode.as_str(), self.forks));
+        self.forks += 1;
+        std::fs::create_dir(&dir)
+            .map_err(|e| std::io::Error::new(e.kind(), format!("{}: {e}", dir.display())))?;
+        Self::create(&dir, self.mode).map(Some).map_err(io_error)
+    }
+
+    /// Moves the chosen fork's tables over this sink's own (which the bank
+    /// left with their header only).
+    fn adopt(&mut self, chosen: Self) -> std::io::Result<()> {
+        let from = chosen.dir.clone();
+        let rows = chosen.close().map_err(io_error)?;
+        let mut files = Vec::with_capacity(rows.files.len());
+        for file in rows.files {
+            let to = self.dir.join(file.file_name().unwrap_or_default());
+            std::fs::rename(&file, &to)?;
+            files.push(to);
+        }
+        std::fs::remove_dir(&from)?;
+        self.adopted = Some(StreamedRows { files, ..rows });
+        Ok(())
+    }
+
+    /// Removes a fork's folder and its tables.
+    fn discard(self) -> std::io::Result<()> {
+        let dir = self.dir.clone();
+        self.close().map_err(io_error)?;
+        std::fs::remove_dir_all(dir)
     }
 }

@@ -295,6 +295,14 @@ impl<'a> TrackerBank<'a> {
         records.into_iter().nth(self.bank.in_use()).flatten()
     }
 
+    /// Sends each table's rows to its own sink (`sinks` in the bank's
+    /// order) instead of keeping them.
+    pub fn set_sinks(&mut self, sinks: Vec<&'a mut (dyn crate::RowSink + Send)>) {
+        for (tracker, sink) in self.trackers.iter_mut().zip(sinks) {
+            tracker.set_sink(sink);
+        }
+    }
+
     /// The tracker of the table in use.
     pub fn in_use(&self) -> Option<&AnyTracker<'a>> {
         self.trackers.get(self.bank.in_use())

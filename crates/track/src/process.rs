@@ -1,6 +1,6 @@
 //! `ascent process`: recorded measurements from files through the pipeline.
 
-use crate::bank::{track_bank, BankConfig};
+use crate::bank::{BankConfig, TrackerBank};
 use crate::config::{Mode, TrackConfig};
 use crate::feed::{obs_source, pvt_source, radar_sources, Feed};
 use crate::files::{load_obs, load_radar, FileError};
@@ -256,7 +256,9 @@ impl crate::RowSink for NoSink {
 /// of kept in its output. The inputs are then read as they are tracked
 /// where they can be (radar CSV in time order, [`crate::feed`]), all modes
 /// in one pass, and memory does not grow with their length. A bank of
-/// tables still holds its measurements.
+/// tables is tracked in the same one pass; each table's rows go to a fork
+/// of the sink where it forks ([`crate::RowSink::fork`]), else they are
+/// held until the bank has chosen.
 pub fn process_files_to<S: crate::RowSink + Send>(
     inputs: &FileInputs,
     modes: &[Mode],
@@ -379,7 +381,6 @@ pub fn process_files_to<S: crate::RowSink + Send>(
     if modes.contains(&Mode::Tight) && gnss.is_none() {
         return Err(ProcessError::TightWithoutGnss);
     }
-    let mut sinks = sinks;
     if bank.len() == 1 {
         let sinks = sinks.map(|s| {
             s.iter_mut()
@@ -390,17 +391,95 @@ pub fn process_files_to<S: crate::RowSink + Send>(
         let outputs = track_modes(modes, setup, feed, sinks)?;
         return Ok(Processed { outputs, notes });
     }
-    let measurements = feed.collect::<Result<Vec<_>, _>>()?;
-    let mut outputs = Vec::new();
-    for (k, &mode) in modes.iter().enumerate() {
-        let run = track_bank(mode, setup, &bank, &measurements, BankConfig::default())?;
+    track_banks(modes, setup, &bank, feed, sinks).map(|outputs| Processed { outputs, notes })
+}
+
+/// Tracks a bank of `tables` in each of `modes` in one pass over `feed`.
+/// Each table's rows go to a fork of its mode's sink where the sink forks
+/// ([`crate::RowSink::fork`]), and the chosen table's become the sink's;
+/// otherwise they are kept and sent at the end.
+fn track_banks<S: crate::RowSink + Send>(
+    modes: &[Mode],
+    setup: Setup<'_>,
+    tables: &[(&str, &Nominal)],
+    feed: Feed,
+    mut sinks: Option<&mut [S]>,
+) -> Result<Vec<TrackOutput>, ProcessError> {
+    let rows = |e: std::io::Error| ProcessError::from(crate::TrackError::Rows(e));
+    let mut forks: Vec<Option<Vec<S>>> = Vec::with_capacity(modes.len());
+    for k in 0..modes.len() {
+        let sink = sinks.as_deref_mut().and_then(|s| s.get_mut(k));
+        forks.push(match sink {
+            Some(sink) => fork_each(sink, tables.len()).map_err(rows)?,
+            None => None,
+        });
+    }
+    let mut banks = modes
+        .iter()
+        .map(|&mode| TrackerBank::new(mode, setup, tables, BankConfig::default()))
+        .collect::<Result<Vec<_>, _>>()?;
+    for (bank, forks) in banks.iter_mut().zip(&mut forks) {
+        if let Some(forks) = forks {
+            bank.set_sinks(
+                forks
+                    .iter_mut()
+                    .map(|s| s as &mut (dyn crate::RowSink + Send))
+                    .collect(),
+            );
+        }
+    }
+    for m in feed {
+        let m = m?;
+        for bank in &mut banks {
+            bank.push(&m);
+        }
+    }
+    // Every bank ends (and lets go of its forks) before the rows move.
+    let runs = banks
+        .into_iter()
+        .map(TrackerBank::finish)
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut outputs = Vec::with_capacity(modes.len());
+    for (k, (run, forks)) in runs.into_iter().zip(forks).enumerate() {
+        let chosen = run.record.in_use;
         let mut out = run.into_chosen().ok_or(crate::TrackError::EmptyBank)?;
         if let Some(sink) = sinks.as_deref_mut().and_then(|s| s.get_mut(k)) {
-            send_rows(&mut out, sink).map_err(crate::TrackError::Rows)?;
+            match forks {
+                Some(forks) => adopt_chosen(sink, forks, chosen).map_err(rows)?,
+                None => send_rows(&mut out, sink).map_err(rows)?,
+            }
         }
         outputs.push(out);
     }
-    Ok(Processed { outputs, notes })
+    Ok(outputs)
+}
+
+/// A fork of `sink` for each of `n` tables; `None` if it does not fork.
+fn fork_each<S: crate::RowSink>(sink: &mut S, n: usize) -> std::io::Result<Option<Vec<S>>> {
+    let mut forks = Vec::with_capacity(n);
+    for _ in 0..n {
+        match sink.fork()? {
+            Some(fork) => forks.push(fork),
+            None => return forks.into_iter().try_for_each(S::discard).map(|()| None),
+        }
+    }
+    Ok(Some(forks))
+}
+
+/// Gives `sink` the rows of fork `chosen`, discarding the others.
+fn adopt_chosen<S: crate::RowSink>(
+    sink: &mut S,
+    forks: Vec<S>,
+    chosen: usize,
+) -> std::io::Result<()> {
+    for (i, fork) in forks.into_iter().enumerate() {
+        if i == chosen {
+            sink.adopt(fork)?;
+        } else {
+            fork.discard()?;
+        }
+    }
+    Ok(())
 }
 
 /// Moves a run's kept rows into `sink` (a bank chooses its run at the end,
