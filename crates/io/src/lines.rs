@@ -31,6 +31,10 @@ pub const MAX_LINE_BYTES: usize = 1 << 20;
 /// Read buffer, bytes.
 const BUFFER_BYTES: usize = 1 << 16;
 
+/// Read buffer of a reader at a position of a [`SharedFile`], bytes:
+/// smaller, as one file may have hundreds (a reader per station).
+const REGION_BUFFER_BYTES: usize = 1 << 14;
+
 /// The UTF-8 byte-order mark some editors put first.
 const BOM: &[u8] = b"\xEF\xBB\xBF";
 
@@ -43,7 +47,51 @@ pub struct Utf8Lines {
     /// Decompressed bytes read so far, and the most the compressed size
     /// allows ([`MAX_GZIP_RATIO`]); `None` for a plain file.
     inflated: Option<(u64, u64)>,
+    /// Bytes of the text before the next line: for a plain file, its
+    /// position in the file.
+    consumed: u64,
+    /// Whether the file is plain (not decompressed).
+    plain: bool,
     done: bool,
+}
+
+/// A plain file several [`Utf8Lines`] read at once, each from its own
+/// position ([`Utf8Lines::at`]), through one descriptor: positioned reads,
+/// so that a file read by a reader per station needs no descriptor per
+/// station.
+#[derive(Debug, Clone)]
+pub struct SharedFile(std::sync::Arc<std::fs::File>);
+
+impl SharedFile {
+    /// Opens `path`.
+    pub fn open(path: &Path) -> Result<Self, TextError> {
+        let file = std::fs::File::open(path).map_err(|e| TextError::Io(e.to_string()))?;
+        Ok(Self(std::sync::Arc::new(file)))
+    }
+}
+
+/// A [`SharedFile`] read from a position on.
+struct Region {
+    file: SharedFile,
+    position: u64,
+}
+
+impl Read for Region {
+    fn read(&mut self, buf: &mut [u8]) -> std::io::Result<usize> {
+        let n = read_at(&self.file.0, buf, self.position)?;
+        self.position += n as u64;
+        Ok(n)
+    }
+}
+
+#[cfg(unix)]
+fn read_at(file: &std::fs::File, buf: &mut [u8], at: u64) -> std::io::Result<usize> {
+    std::os::unix::fs::FileExt::read_at(file, buf, at)
+}
+
+#[cfg(windows)]
+fn read_at(file: &std::fs::File, buf: &mut [u8], at: u64) -> std::io::Result<usize> {
+    std::os::windows::fs::FileExt::seek_read(file, buf, at)
 }
 
 impl std::fmt::Debug for Utf8Lines {
@@ -74,6 +122,7 @@ impl Utf8Lines {
         let io = |e: std::io::Error| TextError::Io(e.to_string());
         let mut file = BufReader::with_capacity(BUFFER_BYTES, source);
         let magic = file.fill_buf().map_err(io)?;
+        let plain = !(magic.starts_with(&[0x1f, 0x8b]) || magic.starts_with(&crate::lzw::MAGIC));
         let (reader, inflated): (Box<dyn BufRead + Send>, _) = if magic.starts_with(&[0x1f, 0x8b]) {
             let decoder = flate2::bufread::MultiGzDecoder::new(file);
             let cap = size_bytes.saturating_mul(MAX_GZIP_RATIO);
@@ -101,8 +150,35 @@ impl Utf8Lines {
             line: 0,
             buffer: Vec::with_capacity(256),
             inflated,
+            consumed: 0,
+            plain,
             done: false,
         })
+    }
+
+    /// The lines of the plain file `file` from byte `offset` on (a line's
+    /// start, [`Utf8Lines::next_offset`]), the first of them numbered
+    /// `line`; nothing is decompressed.
+    pub fn at(file: &SharedFile, offset: u64, line: usize) -> Self {
+        let region = Region {
+            file: file.clone(),
+            position: offset,
+        };
+        Self {
+            reader: Box::new(BufReader::with_capacity(REGION_BUFFER_BYTES, region)),
+            line: line.saturating_sub(1),
+            buffer: Vec::with_capacity(256),
+            inflated: None,
+            consumed: offset,
+            plain: true,
+            done: false,
+        }
+    }
+
+    /// Where the next line starts, bytes into the file; `None` for a
+    /// compressed file (the position is then in the decompressed text).
+    pub fn next_offset(&self) -> Option<u64> {
+        self.plain.then_some(self.consumed)
     }
 
     /// The next line (its 1-based number and text, without the line end),
@@ -155,6 +231,7 @@ impl Utf8Lines {
             return Ok(false);
         }
         self.line += 1;
+        self.consumed += n as u64;
         self.count_inflated(n as u64)?;
         let ended = self.buffer.last() == Some(&b'\n');
         if ended {
@@ -221,6 +298,38 @@ mod tests {
         gz.write_all(text.as_bytes()).unwrap();
         let gz_path = file("gz", &gz.finish().unwrap());
         assert_eq!(all(&gz_path).unwrap(), expected);
+        std::fs::remove_file(path).ok();
+        std::fs::remove_file(gz_path).ok();
+    }
+
+    /// Readers at the positions one reader gave read on from there, with
+    /// the same numbers; a compressed file has no positions.
+    #[test]
+    fn readers_at_positions_of_a_shared_file_read_on_from_there() {
+        let text = "\u{feff}a\r\nb\n\nБайконур\nlast";
+        let path = file("shared", text.as_bytes());
+        let mut lines = Utf8Lines::open(&path).unwrap();
+        let mut starts = Vec::new();
+        while let Some(offset) = lines.next_offset() {
+            let Some(line) = lines.next_line() else { break };
+            starts.push((offset, line.unwrap().0));
+        }
+        assert_eq!(starts.len(), 5);
+        let shared = SharedFile::open(&path).unwrap();
+        let expected = all(&path).unwrap();
+        for (k, &(offset, n)) in starts.iter().enumerate() {
+            let mut at = Utf8Lines::at(&shared, offset, n);
+            let mut rest = Vec::new();
+            while let Some(line) = at.next_line() {
+                let (n, text) = line.unwrap();
+                rest.push((n, text.to_string()));
+            }
+            assert_eq!(rest, expected[k..], "from line {n}");
+        }
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+        gz.write_all(text.as_bytes()).unwrap();
+        let gz_path = file("shared_gz", &gz.finish().unwrap());
+        assert_eq!(Utf8Lines::open(&gz_path).unwrap().next_offset(), None);
         std::fs::remove_file(path).ok();
         std::fs::remove_file(gz_path).ok();
     }

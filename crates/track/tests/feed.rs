@@ -8,8 +8,12 @@ use ascent_track::{merge_by_time, Measurement};
 use std::path::{Path, PathBuf};
 
 fn file(name: &str, text: &str) -> PathBuf {
+    bytes_file(name, text.as_bytes())
+}
+
+fn bytes_file(name: &str, bytes: &[u8]) -> PathBuf {
     let path = std::env::temp_dir().join(format!("ascent-feed-{}-{name}", std::process::id()));
-    std::fs::write(&path, text).unwrap();
+    std::fs::write(&path, bytes).unwrap();
     path
 }
 
@@ -64,16 +68,34 @@ fn a_file_of_one_station_after_another_streams_as_it_reads_whole() {
     let stream = streamed(&path, "b.csv").expect("three stations stream");
     assert_eq!(keys(&stream), keys(&whole));
     assert_eq!(stream.len(), 9);
-    // More stations than readers: read whole.
-    let many: String = (0..=MAX_STATION_READERS)
+    // Many stations: a plain file's readers share one descriptor, so 200
+    // stream (before, more than MAX_STATION_READERS were read whole); a
+    // compressed file's each need their own, so it is read whole.
+    let many: String = (0..200)
+        .map(|i| format!("{}.5,S{i},1\n{},S{i},1\n3,S{i},2\n", i % 7, i % 5))
+        .collect();
+    let many_text = format!("{HEAD}{many}");
+    let many = file("many.csv", &many_text);
+    let whole = load_radar(&many_text, "m.csv", None).unwrap().measurements;
+    let stream = streamed(&many, "m.csv").expect("200 stations stream");
+    assert_eq!(keys(&stream), keys(&whole));
+    assert_eq!(stream, whole);
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    std::io::Write::write_all(&mut gz, many_text.as_bytes()).unwrap();
+    let gz = bytes_file("many.csv.gz", &gz.finish().unwrap());
+    let few: String = (0..MAX_STATION_READERS)
         .map(|i| format!("2,S{i},1\n1,S{i},1\n"))
         .collect();
-    let many = file("many.csv", &format!("{HEAD}{many}"));
-    assert!(RadarCsvStream::open(&many, "m.csv", None)
+    let mut few_gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    std::io::Write::write_all(&mut few_gz, format!("{HEAD}{few}").as_bytes()).unwrap();
+    let few_gz = bytes_file("few.csv.gz", &few_gz.finish().unwrap());
+    assert!(RadarCsvStream::open(&gz, "m.csv.gz", None)
         .unwrap()
         .is_none());
-    std::fs::remove_file(path).ok();
-    std::fs::remove_file(many).ok();
+    assert!(streamed(&few_gz, "f.csv.gz").is_some());
+    for p in [path, many, gz, few_gz] {
+        std::fs::remove_file(p).ok();
+    }
 }
 
 #[test]

@@ -7,7 +7,7 @@
 use super::{open_lines, text_error, Feed, Source};
 use crate::files::FileError;
 use crate::input::Measurement;
-use ascent_io::lines::Utf8Lines;
+use ascent_io::lines::{SharedFile, Utf8Lines};
 use ascent_io::text::TextError;
 use ascent_radar::csv::RadarCsvRows;
 use hifitime::Epoch;
@@ -18,17 +18,20 @@ use std::path::Path;
 /// window's own bound ([`crate::stage1::MAX_REORDER_ITEMS`]).
 const MAX_TAG_GROUP: usize = crate::stage1::MAX_REORDER_ITEMS;
 
-/// Most readers of one radar CSV whose tags go back: one per station, each
-/// reading the file up to its station's last row.
+/// Most readers of one compressed radar CSV or TDM whose stations come one
+/// after another: one per station, each decompressing the file up to its
+/// station's last row through a descriptor of its own. A plain file has no
+/// such limit: its readers share one descriptor ([`SharedFile`]).
 pub const MAX_STATION_READERS: usize = 16;
 
 /// A radar CSV read as it is tracked, in the order
 /// [`crate::files::load_radar`] gives: each station's rows in the file's
 /// order, merged by time, stations at one tag in the order they first
 /// appear. A file in time order is read once; a file whose tags go back
-/// (one station after another) by one reader per station, each skipping
-/// to its station's first row and stopping after its last; a file of more
-/// than [`MAX_STATION_READERS`] stations out of order is read whole.
+/// (one station after another) by one reader per station, each starting
+/// at its station's first row and stopping after its last; a compressed
+/// file of more than [`MAX_STATION_READERS`] stations out of order is read
+/// whole.
 #[derive(Debug)]
 pub struct RadarCsvStream(Reading);
 
@@ -56,15 +59,25 @@ struct Scan {
     ordered: bool,
     /// The reader's state after the header.
     header: RadarCsvRows,
-    /// Stations in the order they first appear, with their first and last
-    /// row's line.
-    stations: Vec<(String, usize, usize)>,
+    /// Stations in the order they first appear.
+    stations: Vec<StationSpan>,
+}
+
+/// Where one station's rows are.
+struct StationSpan {
+    station: String,
+    /// The line of its first row, and that line's byte offset (a plain
+    /// file only).
+    first_line: usize,
+    first_offset: Option<u64>,
+    last_line: usize,
 }
 
 impl RadarCsvStream {
     /// The radar file at `path` (named `name` in errors and origins) as a
-    /// stream; `None` when it is not a radar CSV (a TDM), or when its tags
-    /// go back and it has more than [`MAX_STATION_READERS`] stations. The
+    /// stream; `None` when it is not a radar CSV (a TDM), or when it is
+    /// compressed, its tags go back and it has more than
+    /// [`MAX_STATION_READERS`] stations. The
     /// whole file is read once here: an error in it is found before
     /// anything is tracked.
     pub fn open(path: &Path, name: &str, epoch: Option<Epoch>) -> Result<Option<Self>, FileError> {
@@ -81,18 +94,27 @@ impl RadarCsvStream {
                 ready: VecDeque::new(),
             })))));
         }
-        if scan.stations.len() > MAX_STATION_READERS {
+        let plain = scan.stations.iter().all(|s| s.first_offset.is_some());
+        if !plain && scan.stations.len() > MAX_STATION_READERS {
             return Ok(None);
         }
+        let shared = match plain {
+            true => Some(SharedFile::open(path).map_err(|e| text_error(name, e))?),
+            false => None,
+        };
         let sources = (scan.stations.into_iter())
-            .map(|(station, first_line, last_line)| {
+            .map(|span| {
+                let lines = match (&shared, span.first_offset) {
+                    (Some(file), Some(offset)) => Utf8Lines::at(file, offset, span.first_line),
+                    _ => open_lines(path, name)?,
+                };
                 Ok(Source::RadarStation(Box::new(StationRows {
-                    lines: open_lines(path, name)?,
+                    lines,
                     rows: scan.header.clone(),
                     name: name.to_string(),
-                    station,
-                    first_line,
-                    last_line,
+                    station: span.station,
+                    first_line: span.first_line,
+                    last_line: span.last_line,
                 })))
             })
             .collect::<Result<_, FileError>>()?;
@@ -115,9 +137,11 @@ fn scan(path: &Path, name: &str, epoch: Option<Epoch>) -> Result<Option<Scan>, F
     let mut last: Option<Epoch> = None;
     let mut ordered = true;
     let mut first_line = true;
-    let mut stations: Vec<(String, usize, usize)> = Vec::new();
+    let mut stations: Vec<StationSpan> = Vec::new();
     let mut index: HashMap<String, usize> = HashMap::new();
-    while let Some(line) = lines.next_line() {
+    loop {
+        let offset = lines.next_offset();
+        let Some(line) = lines.next_line() else { break };
         let (n, text) = match line {
             // A TDM in XML may be one long line: read whole.
             Err(TextError::LineTooLong { .. }) if first_line => return Ok(None),
@@ -134,10 +158,15 @@ fn scan(path: &Path, name: &str, epoch: Option<Epoch>) -> Result<Option<Scan>, F
             ordered &= last.is_none_or(|l| m.epoch >= l);
             last = Some(m.epoch);
             match index.get(&m.station).and_then(|&i| stations.get_mut(i)) {
-                Some(station) => station.2 = n,
+                Some(span) => span.last_line = n,
                 None => {
                     index.insert(m.station.clone(), stations.len());
-                    stations.push((m.station, n, n));
+                    stations.push(StationSpan {
+                        station: m.station,
+                        first_line: n,
+                        first_offset: offset,
+                        last_line: n,
+                    });
                 }
             }
         }
@@ -183,8 +212,9 @@ impl Ordered {
     }
 }
 
-/// One station's rows of a radar CSV, in the file's order: the lines
-/// before its first row are skipped unparsed, reading ends after its last.
+/// One station's rows of a radar CSV, in the file's order: reading starts
+/// at its first row (a plain file) or skips the lines before it unparsed,
+/// and ends after its last.
 #[derive(Debug)]
 pub struct StationRows {
     lines: Utf8Lines,

@@ -6,7 +6,7 @@
 use super::{open_lines, text_error, Feed, Source, MAX_STATION_READERS};
 use crate::files::{skip_note, FileError};
 use crate::input::Measurement;
-use ascent_io::lines::Utf8Lines;
+use ascent_io::lines::{SharedFile, Utf8Lines};
 use ascent_io::text::TextError;
 use ascent_radar::measurement::ReadError;
 use ascent_radar::tdm::{Segment, TdmKvnSegments, TdmXmlSegments};
@@ -15,7 +15,8 @@ use std::path::Path;
 
 /// A TDM read as it is tracked, in the order [`crate::files::load_radar`]
 /// gives (each station's measurements in the file's order, merged by
-/// time): one reader per station (up to [`MAX_STATION_READERS`]), each
+/// time): one reader per station (up to [`MAX_STATION_READERS`] for a
+/// compressed file; a plain file's readers share one descriptor), each
 /// holding one segment at a time and stopping after its station's last
 /// segment. A TDM in XML is cut into segments as it is read
 /// ([`TdmXmlSegments`]); one that does not read that way (a line longer
@@ -40,7 +41,7 @@ enum Form {
 
 impl TdmStream {
     /// The TDM at `path` (named `name` in errors, origins and notes) as a
-    /// stream; `None` when it is not a TDM, has more than
+    /// stream; `None` when it is not a TDM, is compressed and has more than
     /// [`MAX_STATION_READERS`] stations, or is XML that does not read a
     /// segment at a time. The whole file is read once here: an error in it
     /// is found before anything is tracked, and the data lines not used
@@ -49,9 +50,16 @@ impl TdmStream {
         let Some(scan) = scan_tdm(path, name)? else {
             return Ok(None);
         };
-        if scan.stations.len() > MAX_STATION_READERS {
+        // A plain file's readers share one descriptor; a compressed one's
+        // each decompress it through their own.
+        let plain = open_lines(path, name)?.next_offset().is_some();
+        if !plain && scan.stations.len() > MAX_STATION_READERS {
             return Ok(None);
         }
+        let shared = match plain {
+            true => Some(SharedFile::open(path).map_err(|e| text_error(name, e))?),
+            false => None,
+        };
         let sources = (scan.stations.into_iter())
             .map(|(station, spans)| {
                 let segments = match scan.form {
@@ -60,8 +68,12 @@ impl TdmStream {
                         TdmXmlSegments::new(name).only(spans.iter().map(|s| s.index)),
                     )),
                 };
+                let lines = match &shared {
+                    Some(file) => Utf8Lines::at(file, 0, 1),
+                    None => open_lines(path, name)?,
+                };
                 Ok(Source::TdmStation(Box::new(TdmStationRows {
-                    lines: open_lines(path, name)?,
+                    lines,
                     segments,
                     name: name.to_string(),
                     station,
