@@ -48,8 +48,9 @@ fn exercise(tdm: &Tdm) {
 const ODD_BELOW: usize = 64;
 
 /// The segments of `text` fed a line at a time (the odd ones below
-/// [`ODD_BELOW`] and the first when `odd_only`), with their numbers.
-fn line_fed(text: &str, odd_only: bool) -> Result<Vec<(usize, Segment)>, ReadError> {
+/// [`ODD_BELOW`] and the first when `odd_only`), with their numbers, and
+/// whether every one was cut out before the end.
+fn line_fed(text: &str, odd_only: bool) -> Result<(Vec<(usize, Segment)>, bool), ReadError> {
     let mut reader = TdmXmlSegments::new(SOURCE);
     if odd_only {
         reader = reader.only((1..ODD_BELOW).step_by(2));
@@ -58,23 +59,27 @@ fn line_fed(text: &str, odd_only: bool) -> Result<Vec<(usize, Segment)>, ReadErr
     for (i, line) in text.lines().enumerate() {
         segments.extend(reader.line(i + 1, line)?);
     }
-    if !odd_only {
-        reader.finish()?;
+    if odd_only {
+        return Ok((segments, true));
     }
-    Ok(segments)
+    let rest = reader.finish()?;
+    let cut = rest.is_empty();
+    segments.extend(rest);
+    Ok((segments, cut))
 }
 
 fuzz_target!(|data: &[u8]| {
     let _ = ascent_radar::inspect::inspect(data, SOURCE, None);
     let text = text(data);
     let whole = read_tdm_xml(&text, SOURCE);
-    if let Ok(fed) = line_fed(&text, false) {
+    if let Ok((fed, cut)) = line_fed(&text, false) {
         let Ok(tdm) = &whole else {
             panic!("line-fed takes what the whole read refuses: {whole:?}");
         };
         let numbered: Vec<_> = tdm.segments.iter().cloned().enumerate().collect();
         assert_eq!(numbered, fed);
-        if let Ok(odd) = line_fed(&text, true) {
+        // The feed streams a file only when every segment was cut out.
+        if let (true, Ok((odd, _))) = (cut, line_fed(&text, true)) {
             let wanted = |(i, _): &(usize, Segment)| *i == 0 || (i % 2 == 1 && *i < ODD_BELOW);
             let expected: Vec<_> = numbered.into_iter().filter(wanted).collect();
             assert_eq!(expected, odd);

@@ -27,7 +27,8 @@ fn streamed(text: &str, only: Option<&[usize]>) -> Result<Vec<(usize, Segment)>,
         segments.extend(reader.line(i + 1, line)?);
     }
     if only.is_none() {
-        reader.finish()?;
+        let rest = reader.finish()?;
+        assert!(rest.is_empty(), "every segment cut out: {rest:?}");
     }
     Ok(segments)
 }
@@ -114,6 +115,8 @@ fn a_tdm_in_xml_streamed_refuses_what_the_whole_read_refuses() {
         text.replace("</body>", "</body><after/>"),
         text.replace("</tdm>", "</tdm><second/>"),
         format!("{}{}", "<a>".repeat(70), text),
+        // A `>` and a `/>` inside attribute values, as a tag's end would be.
+        text.replace("<tdm ", "<tdm a=\"1/>2\" b='>' "),
         std::fs::read_to_string(concat!(
             env!("CARGO_MANIFEST_DIR"),
             "/../../testdata/ccsds/TDM-data-number-format-error.xml"

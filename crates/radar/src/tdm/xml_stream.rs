@@ -32,9 +32,8 @@ pub struct TdmXmlSegments {
     piece_line: usize,
     /// Bytes of `piece` lexed.
     pos: usize,
-    /// A construct whose end is still to be read: where it starts, its
-    /// closer, and how far the closer was looked for.
-    open: Option<(usize, &'static str, usize)>,
+    /// A construct whose end is still to be read.
+    open: Option<Open>,
     nesting: Nesting,
     /// Children of `<body>` cut so far.
     cut: usize,
@@ -96,28 +95,33 @@ impl TdmXmlSegments {
     /// Drops the lexed text of a piece that will not be parsed, so that a
     /// reader of one station holds none of the others' segments.
     fn drop_lexed(&mut self) {
-        let keep_from = self.open.map_or(self.pos, |(start, _, _)| start);
+        let keep_from = self.open.as_ref().map_or(self.pos, |open| open.start);
         self.piece.drain(..keep_from);
         self.pos -= keep_from;
-        if let Some((start, _, searched)) = &mut self.open {
-            *start -= keep_from;
-            *searched -= keep_from;
+        if let Some(open) = &mut self.open {
+            open.start -= keep_from;
+            open.searched -= keep_from;
         }
     }
 
-    /// Ends the message: parses what follows the last segment and checks
-    /// that every block is closed and there was a segment.
-    pub fn finish(mut self) -> Result<(), ReadError> {
+    /// Ends the message: parses what follows the last segment cut and
+    /// checks that every block is closed and there was a segment. Gives
+    /// the segments found there (none in a file the scan cut right: a
+    /// caller that reads some segments only, [`TdmXmlSegments::only`],
+    /// would not have them).
+    pub fn finish(mut self) -> Result<Vec<(usize, Segment)>, ReadError> {
         let piece = std::mem::take(&mut self.piece);
         self.parse(&piece, "")?;
-        self.builder.finish().map(|_| ())
+        let first = self.cut;
+        let tdm = self.builder.finish()?;
+        Ok((first..).zip(tdm.segments).collect())
     }
 
     /// Lexes on to the end of the next child of `<body>` (the byte after
     /// its end tag), or to the end of the text read.
     fn next_cut(&mut self, line: usize) -> Result<Option<usize>, ReadError> {
         loop {
-            let (start, closer, from) = match self.open.take() {
+            let mut open = match self.open.take() {
                 Some(open) => open,
                 None => {
                     let Some(off) = self.piece.get(self.pos..).and_then(|t| t.find('<')) else {
@@ -126,20 +130,17 @@ impl TdmXmlSegments {
                     };
                     let start = self.pos + off;
                     let rest = self.piece.get(start..).unwrap_or_default();
-                    (start, closer_of(rest), start + 1)
+                    Open::new(start, closer_of(rest))
                 }
             };
-            let found = self.piece.get(from..).and_then(|t| t.find(closer));
-            let Some(at) = found else {
-                let searched = self.piece.len().saturating_sub(closer.len() - 1);
-                self.open = Some((start, closer, searched.max(from)));
+            let Some(end) = open.find_end(self.piece.as_bytes()) else {
+                self.open = Some(open);
                 self.pos = self.piece.len();
                 return Ok(None);
             };
-            let end = from + at + closer.len();
             self.pos = end;
-            let tag = self.piece.get(start..end).unwrap_or_default();
-            let element = closer == ">" && !tag.starts_with("<!");
+            let tag = self.piece.get(open.start..end).unwrap_or_default();
+            let element = open.closer == ">" && !tag.starts_with("<!");
             if element && self.nesting.tag(tag, line, self.builder.source())? {
                 return Ok(Some(end));
             }
@@ -238,6 +239,60 @@ impl Nesting {
     fn closes(&self) -> String {
         self.names.iter().rev().map(|n| format!("</{n}>")).collect()
     }
+}
+
+/// A construct (tag, comment, CDATA, processing instruction) being lexed,
+/// perhaps over several lines.
+#[derive(Debug, Clone, Copy)]
+struct Open {
+    /// Where its `<` is.
+    start: usize,
+    closer: &'static str,
+    /// Where the search for the closer resumes.
+    searched: usize,
+    /// The quote of an attribute value the search is inside (a tag's `>`
+    /// may be in one).
+    quote: Option<u8>,
+}
+
+impl Open {
+    fn new(start: usize, closer: &'static str) -> Self {
+        Self {
+            start,
+            closer,
+            searched: start + 1,
+            quote: None,
+        }
+    }
+
+    /// The end (the byte after the closer) in `text`, searched from where
+    /// the last search stopped; `None`: not in `text` yet.
+    fn find_end(&mut self, text: &[u8]) -> Option<usize> {
+        let rest = text.get(self.searched..)?;
+        if self.closer != ">" {
+            let Some(at) = find(rest, self.closer.as_bytes()) else {
+                let keep = self.closer.len() - 1;
+                self.searched = text.len().saturating_sub(keep).max(self.searched);
+                return None;
+            };
+            return Some(self.searched + at + self.closer.len());
+        }
+        for (i, &b) in rest.iter().enumerate() {
+            match (self.quote, b) {
+                (Some(q), _) if b == q => self.quote = None,
+                (Some(_), _) => {}
+                (None, b'"' | b'\'') => self.quote = Some(b),
+                (None, b'>') => return Some(self.searched + i + 1),
+                (None, _) => {}
+            }
+        }
+        self.searched = text.len();
+        None
+    }
+}
+
+fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
+    haystack.windows(needle.len()).position(|w| w == needle)
 }
 
 /// What ends the construct that `rest` starts with (`<` first).

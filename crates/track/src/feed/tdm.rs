@@ -214,8 +214,9 @@ fn scan_xml(path: &Path, name: &str) -> Option<TdmScan> {
             first_line = n;
         }
     }
-    segments.finish().ok()?;
-    Some(scan)
+    // A segment the scan did not cut out (found only in what follows the
+    // last cut) would be missed by the readers of some segments only.
+    segments.finish().ok()?.is_empty().then_some(scan)
 }
 
 /// A TDM's segment reader, of either form.
