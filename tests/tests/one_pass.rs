@@ -213,3 +213,51 @@ fn a_bank_run_gives_the_chosen_tables_rows_through_forks() {
     assert_eq!(plain[0].0, kept.measurements);
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A bank puts measurements back in tag order as one table does: a bank
+/// of the nominal twice (which never switches) gives the single table's
+/// run, with rows a little out of order (before, the bank had no
+/// reordering window and refused them as `time_reversed`).
+#[test]
+fn a_bank_reorders_as_one_table_does() {
+    use ascent_track::bank::{track_bank, BankConfig};
+    let prepared = Prepared::new(&Scenario::default()).unwrap();
+    let setup = prepared.setup(None, true);
+    let mut measurements = prepared.simulate(3).unwrap().measurements;
+    measurements.retain(|m| matches!(m.payload, ascent_track::Payload::Radar(_)));
+    // A few rows tagged 0.3 s late, so that the next rows come before
+    // them in tag order, within the window.
+    let mut swapped = 0;
+    for i in (100..measurements.len() - 1).step_by(37) {
+        let late = measurements[i].epoch + hifitime::Duration::from_seconds(0.3);
+        if measurements[i + 1].epoch < late {
+            measurements[i].epoch = late;
+            if let ascent_track::Payload::Radar(r) = &mut measurements[i].payload {
+                r.epoch = late;
+            }
+            swapped += 1;
+        }
+    }
+    assert!(swapped > 3, "{swapped}");
+    let alone = untimed(track(Mode::Radar, setup, &measurements).unwrap());
+    assert_eq!(alone.counts.received, measurements.len());
+    let reversed = |o: &TrackOutput| {
+        (o.measurements.iter())
+            .filter(|r| r.reason == "time_reversed")
+            .count()
+    };
+    assert_eq!(reversed(&alone), 0);
+    let nominal = &prepared.nominal;
+    let tables = [("a", nominal), ("b", nominal)];
+    let bank = track_bank(
+        Mode::Radar,
+        setup,
+        &tables,
+        &measurements,
+        BankConfig::default(),
+    );
+    let mut chosen = untimed(bank.unwrap().into_chosen().unwrap());
+    assert!(chosen.bank.take().unwrap().switches.is_empty());
+    assert_eq!(reversed(&chosen), 0);
+    assert_eq!(chosen, alone);
+}

@@ -332,9 +332,11 @@ impl<'a> TrackerBank<'a> {
     }
 }
 
-/// Tracks `measurements` (time-ordered) in `mode` against each of
-/// `tables` (name and table, the nominal first), with the bank choosing
-/// among them; `setup` gives the rest (its own nominal is not used).
+/// Tracks `measurements` in `mode` against each of `tables` (name and
+/// table, the nominal first), with the bank choosing among them; `setup`
+/// gives the rest (its own nominal is not used). As [`crate::track`] does,
+/// measurements out of tag order by up to [`crate::run::REORDER_WINDOW_S`]
+/// are put back in order first.
 pub fn track_bank(
     mode: Mode,
     setup: Setup<'_>,
@@ -342,11 +344,11 @@ pub fn track_bank(
     measurements: &[Measurement],
     config: BankConfig,
 ) -> Result<BankOutput, TrackError> {
-    let mut bank = TrackerBank::new(mode, setup, tables, config)?;
+    let mut lane = crate::run::Lane::new(TrackerBank::new(mode, setup, tables, config)?);
     for m in measurements {
-        bank.push(m);
+        lane.push(m);
     }
-    bank.finish()
+    lane.drain().finish()
 }
 
 /// Position agreement of two tables before a branch, m.

@@ -5,7 +5,7 @@ use crate::config::{Mode, TrackConfig};
 use crate::feed::{obs_source, pvt_source, radar_sources, Feed};
 use crate::files::{load_obs, load_radar, FileError};
 use crate::output::TrackOutput;
-use crate::run::track_modes;
+use crate::run::{track_modes, Lane};
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
 use crate::swap::NominalSwap;
 use ascent_core::nominal::Nominal;
@@ -428,16 +428,18 @@ fn track_banks<S: crate::RowSink + Send>(
             );
         }
     }
+    // Each bank behind the reordering window a single table has.
+    let mut lanes: Vec<Lane<_, std::rc::Rc<_>>> = banks.into_iter().map(Lane::new).collect();
     for m in feed {
-        let m = m?;
-        for bank in &mut banks {
-            bank.push(&m);
+        let m = std::rc::Rc::new(m?);
+        for lane in &mut lanes {
+            lane.push(std::rc::Rc::clone(&m));
         }
     }
     // Every bank ends (and lets go of its forks) before the rows move.
-    let runs = banks
+    let runs = lanes
         .into_iter()
-        .map(TrackerBank::finish)
+        .map(|lane| lane.drain().finish())
         .collect::<Result<Vec<_>, _>>()?;
     let mut outputs = Vec::with_capacity(modes.len());
     for (k, (run, forks)) in runs.into_iter().zip(forks).enumerate() {

@@ -91,7 +91,7 @@ pub fn track_modes<'a, E: From<TrackError>>(
             return Err(TrackError::Rows(std::io::Error::other(e)).into());
         }
         for (lane, sink) in lanes.iter_mut().zip(sinks) {
-            lane.tracker.set_sink(sink);
+            lane.target.set_sink(sink);
         }
     }
     for m in feed {
@@ -101,7 +101,7 @@ pub fn track_modes<'a, E: From<TrackError>>(
         }
         // A sink that failed (a full disk) ends the run now, not after the
         // rest of the input: `finish` returns its error.
-        if lanes.iter().any(|l| l.tracker.rows_failed()) {
+        if lanes.iter().any(|l| l.target.rows_failed()) {
             break;
         }
     }
@@ -111,44 +111,80 @@ pub fn track_modes<'a, E: From<TrackError>>(
         .collect::<Result<_, _>>()?)
 }
 
-/// One mode's tracker behind its reordering window: measurements out of
-/// tag order by up to [`REORDER_WINDOW_S`] are put back in order; one
-/// outside the flight window goes straight to stage 1.
-struct Lane<'a, T> {
-    tracker: AnyTracker<'a>,
+/// What a [`Lane`] feeds: one tracker, or a bank of them.
+pub(crate) trait LaneTarget {
+    /// Whether `epoch` is inside the flight window (else straight to
+    /// stage 1, past the reordering window).
+    fn in_window(&self, epoch: hifitime::Epoch) -> bool;
+    /// Takes one measurement.
+    fn take(&mut self, m: &Measurement);
+}
+
+impl LaneTarget for AnyTracker<'_> {
+    fn in_window(&self, epoch: hifitime::Epoch) -> bool {
+        AnyTracker::in_window(self, epoch)
+    }
+
+    fn take(&mut self, m: &Measurement) {
+        self.push_counted(m);
+    }
+}
+
+impl LaneTarget for crate::bank::TrackerBank<'_> {
+    fn in_window(&self, epoch: hifitime::Epoch) -> bool {
+        self.in_use().is_some_and(|t| t.in_window(epoch))
+    }
+
+    fn take(&mut self, m: &Measurement) {
+        self.push(m);
+    }
+}
+
+/// One mode's tracker (or bank) behind its reordering window:
+/// measurements out of tag order by up to [`REORDER_WINDOW_S`] are put
+/// back in order; one outside the flight window goes straight to stage 1.
+pub(crate) struct Lane<K, T> {
+    pub(crate) target: K,
     order: Reorder<T>,
     due: Vec<T>,
 }
 
-impl<'a, T: Borrow<Measurement>> Lane<'a, T> {
-    fn new(tracker: AnyTracker<'a>) -> Self {
+impl<K: LaneTarget, T: Borrow<Measurement>> Lane<K, T> {
+    pub(crate) fn new(target: K) -> Self {
         Self {
-            tracker,
+            target,
             order: Reorder::new(REORDER_WINDOW_S),
             due: Vec::new(),
         }
     }
 
-    fn push(&mut self, m: T) {
+    pub(crate) fn push(&mut self, m: T) {
         let epoch = m.borrow().epoch;
-        if !self.tracker.in_window(epoch) {
-            self.tracker.push_counted(m.borrow());
+        if !self.target.in_window(epoch) {
+            self.target.take(m.borrow());
             return;
         }
         if let Some(late) = self.order.push(epoch, m, &mut self.due) {
             self.due.push(late);
         }
         for m in self.due.drain(..) {
-            self.tracker.push_counted(m.borrow());
+            self.target.take(m.borrow());
         }
     }
 
-    fn finish(mut self) -> Result<TrackOutput, TrackError> {
+    /// Releases what the window still holds; the target, fed everything.
+    pub(crate) fn drain(mut self) -> K {
         self.order.finish(&mut self.due);
         for m in self.due.drain(..) {
-            self.tracker.push_counted(m.borrow());
+            self.target.take(m.borrow());
         }
-        self.tracker.finish()
+        self.target
+    }
+}
+
+impl<T: Borrow<Measurement>> Lane<AnyTracker<'_>, T> {
+    fn finish(self) -> Result<TrackOutput, TrackError> {
+        self.drain().finish()
     }
 }
 
