@@ -7,7 +7,7 @@
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
 use crate::common::{ascent, folder_with_scenario};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 use std::process::{Command, Stdio};
 
 /// Densifies a radar CSV: between each station's consecutive rows (at most
@@ -125,17 +125,27 @@ fn process_peak_kb(sim: &Path, radar: &Path, out: &Path, extra: &[&Path]) -> u64
     }
 }
 
-#[test]
-fn process_memory_does_not_grow_with_the_radar_file() {
-    let (dir, scenario) = folder_with_scenario("streaming");
+/// A launch of the default scenario (with `extra` TOML) simulated in a
+/// folder of its own, and its radar rows densified: 2 s between a
+/// station's rows, 40 steps of 50 ms, ≈ 48 000 rows. The folder, the
+/// simulation, the dense file and its row count.
+fn dense_launch(tag: &str, extra: &str) -> (PathBuf, PathBuf, PathBuf, usize) {
+    let (dir, scenario) = folder_with_scenario(tag);
+    let toml = std::fs::read_to_string(&scenario).unwrap() + extra;
+    std::fs::write(&scenario, toml).unwrap();
     let sim = dir.join("sim");
     let sc = scenario.to_str().unwrap();
     let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
     assert_eq!(code, 0, "{err}");
     let dense = dir.join("dense.csv");
-    // 2 s between a station's rows: 40 steps of 50 ms, ≈ 48 000 rows.
     let rows = densify(&sim.join("radar.csv"), &dense, 40, 2.5);
     assert!(rows > 40_000, "{rows} rows");
+    (dir, sim, dense, rows)
+}
+
+#[test]
+fn process_memory_does_not_grow_with_the_radar_file() {
+    let (dir, sim, dense, rows) = dense_launch("streaming", "");
     let small_kb = process_peak_kb(&sim, &sim.join("radar.csv"), &dir.join("small"), &[]);
     let dense_kb = process_peak_kb(&sim, &dense, &dir.join("dense"), &[]);
     // Before, every row and record was held: ≈ 670 bytes a row, 40× the
@@ -154,16 +164,8 @@ fn process_memory_does_not_grow_with_the_radar_file() {
 /// kept (before, the run held the measurements and both tables' rows).
 #[test]
 fn a_bank_run_memory_does_not_grow_with_the_radar_file() {
-    let (dir, scenario) = folder_with_scenario("streaming_bank");
     let contingency = "\n[contingency]\nat_s = 400.0\nstage = \"upper\"\nthrust_rel = -0.2\n";
-    let toml = std::fs::read_to_string(&scenario).unwrap() + contingency;
-    std::fs::write(&scenario, toml).unwrap();
-    let sim = dir.join("sim");
-    let sc = scenario.to_str().unwrap();
-    let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
-    assert_eq!(code, 0, "{err}");
-    let dense = dir.join("dense.csv");
-    let rows = densify(&sim.join("radar.csv"), &dense, 40, 2.5);
+    let (dir, sim, dense, rows) = dense_launch("streaming_bank", contingency);
     let table = sim.join("nominal_contingency.csv");
     let small_kb = process_peak_kb(&sim, &sim.join("radar.csv"), &dir.join("small"), &[&table]);
     let dense_kb = process_peak_kb(&sim, &dense, &dir.join("dense"), &[&table]);

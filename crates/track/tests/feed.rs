@@ -165,17 +165,23 @@ fn segment(station: &str, epochs: &[u32], transmit: bool) -> String {
     s + "DATA_STOP\n"
 }
 
-#[test]
-fn a_tdm_in_kvn_streams_as_it_reads_whole() {
-    // A's passes around B's; C's tags are at transmission (moved to
-    // reception); each station's measurements merge by time.
-    let text = format!(
+/// A TDM in KVN of three stations: A's passes around B's; C's tags are at
+/// transmission (moved to reception).
+fn four_passes() -> String {
+    format!(
         "CCSDS_TDM_VERS = 2.0\nCREATION_DATE = 2024-03-20T13:00:00\nORIGINATOR = TEST\n{}{}{}{}",
         segment("A", &[1, 2, 3], false),
         segment("B", &[2, 4], false),
         segment("C", &[0, 5], true),
         segment("A", &[6, 7], false),
-    );
+    )
+}
+
+#[test]
+fn a_tdm_in_kvn_streams_as_it_reads_whole() {
+    // A's passes around B's; C's tags are at transmission (moved to
+    // reception); each station's measurements merge by time.
+    let text = four_passes();
     let path = file("kvn.tdm", &text);
     let whole = load_radar(&text, "k.tdm", None).unwrap();
     let mut stream = TdmStream::open(&path, "k.tdm")
@@ -246,13 +252,7 @@ fn kvn_to_xml(kvn: &str) -> String {
 /// lines and notes; a broken one is left to the whole-file reader.
 #[test]
 fn a_tdm_in_xml_streams_as_it_reads_whole() {
-    let kvn = format!(
-        "CCSDS_TDM_VERS = 2.0\nCREATION_DATE = 2024-03-20T13:00:00\nORIGINATOR = TEST\n{}{}{}{}",
-        segment("A", &[1, 2, 3], false),
-        segment("B", &[2, 4], false),
-        segment("C", &[0, 5], true),
-        segment("A", &[6, 7], false),
-    );
+    let kvn = four_passes();
     let text = kvn_to_xml(&kvn);
     let path = file("tdm.xml", &text);
     let whole = load_radar(&text, "t.xml", None).unwrap();
