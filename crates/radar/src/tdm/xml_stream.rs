@@ -58,7 +58,9 @@ impl TdmXmlSegments {
     }
 
     /// Parses only the segments numbered `segments` (0-based, in file
-    /// order) and the first; the others are scanned, not parsed.
+    /// order) and the first; the others are scanned, not parsed, and their
+    /// text is not kept. Such a reader checks only what it parses:
+    /// [`TdmXmlSegments::finish`] is for a reader of every segment.
     pub fn only(mut self, segments: impl IntoIterator<Item = usize>) -> Self {
         self.only = Some(segments.into_iter().collect());
         self
@@ -110,6 +112,9 @@ impl TdmXmlSegments {
     /// caller that reads some segments only, [`TdmXmlSegments::only`],
     /// would not have them).
     pub fn finish(mut self) -> Result<Vec<(usize, Segment)>, ReadError> {
+        if self.only.is_some() {
+            return Ok(Vec::new());
+        }
         let piece = std::mem::take(&mut self.piece);
         self.parse(&piece, "")?;
         let first = self.cut;
