@@ -1,5 +1,5 @@
-//! CCSDS TDM in XML (`read_tdm_xml`, and `read_tdm`, which picks the
-//! form itself, and `ascent inspect`); what reads is converted to radar
+//! CCSDS TDM in XML (`read_tdm_xml`; `read_tdm`, which picks the form by
+//! its first character, reads the KVN written back, and `ascent inspect`); what reads is converted to radar
 //! measurements, edited, written back as KVN (both the TDM itself and a TDM
 //! built from the measurements) and read again. The same text fed a line
 //! at a time (`TdmXmlSegments`, what a streamed run reads) may refuse what
@@ -86,9 +86,6 @@ fuzz_target!(|data: &[u8]| {
         }
     }
     if let Ok(tdm) = whole {
-        exercise(&tdm);
-    }
-    if let Ok(tdm) = read_tdm(&text, SOURCE) {
         exercise(&tdm);
     }
 });
