@@ -115,6 +115,9 @@ fn a_tdm_in_xml_streamed_refuses_what_the_whole_read_refuses() {
         text.replace("</body>", "</body><after/>"),
         text.replace("</tdm>", "</tdm><second/>"),
         format!("{}{}", "<a>".repeat(70), text),
+        // A CR of the text's own before a line end, and a lone CR: XML
+        // makes each a line end of its own.
+        text.replacen("This is a data comment", "a\r\r\nb\rc", 1),
         // A `>` and a `/>` inside attribute values, as a tag's end would be.
         text.replace("<tdm ", "<tdm a=\"1/>2\" b='>' "),
         std::fs::read_to_string(concat!(

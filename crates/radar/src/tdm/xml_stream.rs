@@ -76,7 +76,11 @@ impl TdmXmlSegments {
             return Err(ReadError::new(self.builder.source(), line, kind));
         }
         self.piece.push_str(raw);
-        self.piece.push('\n');
+        // A line whose text ends in a CR lost "\r\n" (its own CR, then the
+        // line end): both go back, so that XML's end-of-line normalization
+        // sees the file's own text (a lone "\n" would merge with the CR).
+        self.piece
+            .push_str(if raw.ends_with('\r') { "\r\n" } else { "\n" });
         let mut closed = Vec::new();
         while let Some(end) = self.next_cut(line)? {
             if let Some(segment) = self.cut_at(end, line)? {

@@ -143,7 +143,7 @@ fn scan(path: &Path, name: &str, epoch: Option<Epoch>) -> Result<Option<Scan>, F
         let offset = lines.next_offset();
         let Some(line) = lines.next_line() else { break };
         let (n, text) = match line {
-            // A TDM in XML may be one long line: read whole.
+            // A TDM in XML may be one long line: not a radar CSV.
             Err(TextError::LineTooLong { .. }) if first_line => return Ok(None),
             other => other.map_err(|e| text_error(name, e))?,
         };
