@@ -130,7 +130,8 @@ fn count_newlines(bytes: Option<&[u8]>) -> usize {
     bytes.map_or(0, |b| b.iter().filter(|&&c| c == b'\n').count())
 }
 
-fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
+/// Where `needle` first occurs in `haystack`.
+pub(super) fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
     haystack.windows(needle.len()).position(|w| w == needle)
 }
 

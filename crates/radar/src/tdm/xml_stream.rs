@@ -12,7 +12,7 @@
 //! gives, one that does not is read by it.
 
 use super::build::Builder;
-use super::xml::{parse_into, Part, MAX_XML_DEPTH};
+use super::xml::{find, parse_into, Part, MAX_XML_DEPTH};
 use super::{Segment, TdmFormat};
 use crate::measurement::{ReadError, ReadErrorKind};
 use std::collections::BTreeSet;
@@ -298,10 +298,6 @@ impl Open {
         self.searched = text.len();
         None
     }
-}
-
-fn find(haystack: &[u8], needle: &[u8]) -> Option<usize> {
-    haystack.windows(needle.len()).position(|w| w == needle)
 }
 
 /// What ends the construct that `rest` starts with (`<` first).
