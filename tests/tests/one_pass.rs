@@ -261,3 +261,59 @@ fn a_bank_reorders_as_one_table_does() {
     assert_eq!(reversed(&chosen), 0);
     assert_eq!(chosen, alone);
 }
+
+/// A sink that forks, every fork failing at its 10th record.
+struct FullForks(Full);
+
+impl RowSink for FullForks {
+    fn measurement(&mut self, record: &MeasurementRecord) -> std::io::Result<()> {
+        Full::measurement(&mut self.0, record)
+    }
+
+    fn trajectory(&mut self, _: &TrajectoryRow) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    fn fork(&mut self) -> std::io::Result<Option<Self>> {
+        Ok(Some(FullForks(Full(0))))
+    }
+
+    fn adopt(&mut self, _: Self) -> std::io::Result<()> {
+        Ok(())
+    }
+
+    fn discard(self) -> std::io::Result<()> {
+        Ok(())
+    }
+}
+
+/// A bank run whose sink fails (a full disk) ends at once with the sink's
+/// error, as one table's run does, instead of reading the rest of its
+/// input first.
+#[test]
+fn a_bank_run_whose_sink_fails_stops_reading() {
+    use ascent_track::run::track_bank_modes;
+    let prepared = Prepared::new(&Scenario::default()).unwrap();
+    let setup = prepared.setup(None, true);
+    let launch = prepared.simulate(2).unwrap();
+    let nominal = &prepared.nominal;
+    let tables = [("a", nominal), ("b", nominal)];
+    let read = std::cell::Cell::new(0_usize);
+    let feed = || {
+        read.set(0);
+        launch.measurements.iter().map(|m| {
+            read.set(read.get() + 1);
+            Ok::<_, TrackError>(m.clone())
+        })
+    };
+    let mut full = Full(0);
+    let sinks = vec![&mut full as &mut (dyn RowSink + Send)];
+    track_modes(&[Mode::Radar], setup, feed(), Some(sinks)).unwrap_err();
+    let one_table = read.get();
+    assert!(one_table < launch.measurements.len() / 10, "{one_table}");
+    let mut sinks = [FullForks(Full(0))];
+    let err = track_bank_modes(&[Mode::Radar], setup, &tables, feed(), Some(&mut sinks));
+    let err = err.unwrap_err();
+    assert!(err.to_string().contains("no space left"), "{err}");
+    assert_eq!(read.get(), one_table, "of {}", launch.measurements.len());
+}

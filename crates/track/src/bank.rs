@@ -303,6 +303,12 @@ impl<'a> TrackerBank<'a> {
         }
     }
 
+    /// Whether any table's sink has failed ([`Self::finish`] returns its
+    /// error).
+    pub fn rows_failed(&self) -> bool {
+        self.trackers.iter().any(AnyTracker::rows_failed)
+    }
+
     /// The tracker of the table in use.
     pub fn in_use(&self) -> Option<&AnyTracker<'a>> {
         self.trackers.get(self.bank.in_use())

@@ -1,11 +1,10 @@
 //! `ascent process`: recorded measurements from files through the pipeline.
 
-use crate::bank::{BankConfig, TrackerBank};
 use crate::config::{Mode, TrackConfig};
 use crate::feed::{obs_source, pvt_source, radar_sources, Feed};
 use crate::files::{load_obs, load_radar, FileError};
 use crate::output::TrackOutput;
-use crate::run::{track_modes, Lane};
+use crate::run::{track_bank_modes, track_modes};
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
 use crate::swap::NominalSwap;
 use ascent_core::nominal::Nominal;
@@ -391,107 +390,7 @@ pub fn process_files_to<S: crate::RowSink + Send>(
         let outputs = track_modes(modes, setup, feed, sinks)?;
         return Ok(Processed { outputs, notes });
     }
-    track_banks(modes, setup, &bank, feed, sinks).map(|outputs| Processed { outputs, notes })
-}
-
-/// Tracks a bank of `tables` in each of `modes` in one pass over `feed`.
-/// Each table's rows go to a fork of its mode's sink where the sink forks
-/// ([`crate::RowSink::fork`]), and the chosen table's become the sink's;
-/// otherwise they are kept and sent at the end.
-fn track_banks<S: crate::RowSink + Send>(
-    modes: &[Mode],
-    setup: Setup<'_>,
-    tables: &[(&str, &Nominal)],
-    feed: Feed,
-    mut sinks: Option<&mut [S]>,
-) -> Result<Vec<TrackOutput>, ProcessError> {
-    let rows = |e: std::io::Error| ProcessError::from(crate::TrackError::Rows(e));
-    let mut forks: Vec<Option<Vec<S>>> = Vec::with_capacity(modes.len());
-    for k in 0..modes.len() {
-        let sink = sinks.as_deref_mut().and_then(|s| s.get_mut(k));
-        forks.push(match sink {
-            Some(sink) => fork_each(sink, tables.len()).map_err(rows)?,
-            None => None,
-        });
-    }
-    let mut banks = modes
-        .iter()
-        .map(|&mode| TrackerBank::new(mode, setup, tables, BankConfig::default()))
-        .collect::<Result<Vec<_>, _>>()?;
-    for (bank, forks) in banks.iter_mut().zip(&mut forks) {
-        if let Some(forks) = forks {
-            bank.set_sinks(
-                forks
-                    .iter_mut()
-                    .map(|s| s as &mut (dyn crate::RowSink + Send))
-                    .collect(),
-            );
-        }
-    }
-    // Each bank behind the reordering window a single table has.
-    let mut lanes: Vec<Lane<_, std::rc::Rc<_>>> = banks.into_iter().map(Lane::new).collect();
-    for m in feed {
-        let m = std::rc::Rc::new(m?);
-        for lane in &mut lanes {
-            lane.push(std::rc::Rc::clone(&m));
-        }
-    }
-    // Every bank ends (and lets go of its forks) before the rows move.
-    let runs = lanes
-        .into_iter()
-        .map(|lane| lane.drain().finish())
-        .collect::<Result<Vec<_>, _>>()?;
-    let mut outputs = Vec::with_capacity(modes.len());
-    for (k, (run, forks)) in runs.into_iter().zip(forks).enumerate() {
-        let chosen = run.record.in_use;
-        let mut out = run.into_chosen().ok_or(crate::TrackError::EmptyBank)?;
-        if let Some(sink) = sinks.as_deref_mut().and_then(|s| s.get_mut(k)) {
-            match forks {
-                Some(forks) => adopt_chosen(sink, forks, chosen).map_err(rows)?,
-                None => send_rows(&mut out, sink).map_err(rows)?,
-            }
-        }
-        outputs.push(out);
-    }
-    Ok(outputs)
-}
-
-/// A fork of `sink` for each of `n` tables; `None` if it does not fork.
-fn fork_each<S: crate::RowSink>(sink: &mut S, n: usize) -> std::io::Result<Option<Vec<S>>> {
-    let mut forks = Vec::with_capacity(n);
-    for _ in 0..n {
-        match sink.fork()? {
-            Some(fork) => forks.push(fork),
-            None => return forks.into_iter().try_for_each(S::discard).map(|()| None),
-        }
-    }
-    Ok(Some(forks))
-}
-
-/// Gives `sink` the rows of fork `chosen`, discarding the others.
-fn adopt_chosen<S: crate::RowSink>(
-    sink: &mut S,
-    forks: Vec<S>,
-    chosen: usize,
-) -> std::io::Result<()> {
-    for (i, fork) in forks.into_iter().enumerate() {
-        if i == chosen {
-            sink.adopt(fork)?;
-        } else {
-            fork.discard()?;
-        }
-    }
-    Ok(())
-}
-
-/// Moves a run's kept rows into `sink` (a bank chooses its run at the end,
-/// so its rows are kept until then).
-fn send_rows(out: &mut TrackOutput, sink: &mut impl crate::RowSink) -> std::io::Result<()> {
-    for record in std::mem::take(&mut out.measurements) {
-        sink.measurement(&record)?;
-    }
-    for row in std::mem::take(&mut out.trajectory) {
-        sink.trajectory(&row)?;
-    }
-    Ok(())
+    let feed = feed.map(|m| m.map_err(ProcessError::from));
+    let outputs = track_bank_modes(modes, setup, &bank, feed, sinks)?;
+    Ok(Processed { outputs, notes })
 }

@@ -111,6 +111,107 @@ pub fn track_modes<'a, E: From<TrackError>>(
         .collect::<Result<_, _>>()?)
 }
 
+/// Tracks a bank of `tables` (name and table, the nominal first; see
+/// [`crate::bank`]) in each of `modes` in one pass over `feed`, as
+/// [`track_modes`] tracks one table: the chosen table's output per mode.
+/// Each table's rows go to a fork of its mode's sink where the sink forks
+/// ([`RowSink::fork`]), and the chosen table's become the sink's;
+/// otherwise they are kept and sent at the end. The feed's first error,
+/// or a sink's, ends the run.
+pub fn track_bank_modes<'a, S: RowSink + Send, E: From<TrackError>>(
+    modes: &[Mode],
+    setup: Setup<'a>,
+    tables: &[(&str, &'a ascent_core::nominal::Nominal)],
+    feed: impl Iterator<Item = Result<Measurement, E>>,
+    mut sinks: Option<&mut [S]>,
+) -> Result<Vec<TrackOutput>, E> {
+    let rows = |e: std::io::Error| E::from(TrackError::Rows(e));
+    let mut forks: Vec<Option<Vec<S>>> = Vec::with_capacity(modes.len());
+    for k in 0..modes.len() {
+        forks.push(match sinks.as_deref_mut().and_then(|s| s.get_mut(k)) {
+            Some(sink) => fork_each(sink, tables.len()).map_err(rows)?,
+            None => None,
+        });
+    }
+    let config = crate::bank::BankConfig::default();
+    let mut lanes = Vec::with_capacity(modes.len());
+    for (&mode, forks) in modes.iter().zip(&mut forks) {
+        let mut bank = crate::bank::TrackerBank::new(mode, setup, tables, config)?;
+        if let Some(forks) = forks {
+            bank.set_sinks(
+                forks
+                    .iter_mut()
+                    .map(|s| s as &mut (dyn RowSink + Send))
+                    .collect(),
+            );
+        }
+        lanes.push(Lane::new(bank));
+    }
+    for m in feed {
+        let m = Rc::new(m?);
+        for lane in &mut lanes {
+            lane.push(Rc::clone(&m));
+        }
+        if lanes.iter().any(|l| l.target.rows_failed()) {
+            break; // as in `track_modes`
+        }
+    }
+    // Every bank ends (and lets go of its forks) before the rows move.
+    let runs = lanes
+        .into_iter()
+        .map(|lane| lane.drain().finish())
+        .collect::<Result<Vec<_>, _>>()?;
+    let mut outputs = Vec::with_capacity(modes.len());
+    for (k, (run, forks)) in runs.into_iter().zip(forks).enumerate() {
+        let chosen = run.record.in_use;
+        let mut out = run.into_chosen().ok_or(TrackError::EmptyBank)?;
+        if let Some(sink) = sinks.as_deref_mut().and_then(|s| s.get_mut(k)) {
+            match forks {
+                Some(forks) => adopt_chosen(sink, forks, chosen).map_err(rows)?,
+                None => send_rows(&mut out, sink).map_err(rows)?,
+            }
+        }
+        outputs.push(out);
+    }
+    Ok(outputs)
+}
+
+/// A fork of `sink` for each of `n` tables; `None` if it does not fork.
+fn fork_each<S: RowSink>(sink: &mut S, n: usize) -> std::io::Result<Option<Vec<S>>> {
+    let mut forks = Vec::with_capacity(n);
+    for _ in 0..n {
+        match sink.fork()? {
+            Some(fork) => forks.push(fork),
+            None => return forks.into_iter().try_for_each(S::discard).map(|()| None),
+        }
+    }
+    Ok(Some(forks))
+}
+
+/// Gives `sink` the rows of fork `chosen`, discarding the others.
+fn adopt_chosen<S: RowSink>(sink: &mut S, forks: Vec<S>, chosen: usize) -> std::io::Result<()> {
+    for (i, fork) in forks.into_iter().enumerate() {
+        if i == chosen {
+            sink.adopt(fork)?;
+        } else {
+            fork.discard()?;
+        }
+    }
+    Ok(())
+}
+
+/// Moves a run's kept rows into `sink` (a bank chooses its run at the end,
+/// so its rows are kept until then).
+fn send_rows(out: &mut TrackOutput, sink: &mut impl RowSink) -> std::io::Result<()> {
+    for record in std::mem::take(&mut out.measurements) {
+        sink.measurement(&record)?;
+    }
+    for row in std::mem::take(&mut out.trajectory) {
+        sink.trajectory(&row)?;
+    }
+    Ok(())
+}
+
 /// What a [`Lane`] feeds: one tracker, or a bank of them.
 pub(crate) trait LaneTarget {
     /// Whether `epoch` is inside the flight window (else straight to
