@@ -7,9 +7,12 @@ station) with each epoch interpolated 100x (about 0.3 M lines), and the
 same two TDMs in XML; wall time and peak RSS (GNU time).
 
     python3 benches/scaling/station_blocks.py [--ascent target/release/ascent] [--compare OLD_BINARY]
-        [--cases blocks,long_blocks,tdm,long_tdm,xml,long_xml]
+        [--cases blocks,long_blocks,tdm,long_tdm,xml,long_xml] [--gzip] [--copies N]
 
-With --compare, the same runs with another binary, and its measurement,
+With --gzip, each file is gzipped first. With --copies N (radar CSV
+cases), each station's block is written N times, copy c under the name
+`STATION-c` (a station of its own at the same place), for files of more
+stations than the flight has. With --compare, the same runs with another binary, and its measurement,
 deviation and trajectory tables compared byte for byte.
 """
 import argparse
@@ -17,6 +20,7 @@ import collections
 import datetime
 import re
 import filecmp
+import gzip
 import os
 import subprocess
 import tempfile
@@ -26,12 +30,19 @@ p.add_argument("--ascent", default="target/release/ascent")
 p.add_argument("--compare", default=None)
 p.add_argument("--interpolate", type=int, default=400)
 p.add_argument("--cases", default="blocks,long_blocks,tdm,long_tdm,xml,long_xml")
+p.add_argument("--gzip", action="store_true")
+p.add_argument("--copies", type=int, default=1)
 args = p.parse_args()
+
+
+def copied(name, c):
+    return name if c == 0 else f"{name}-{c}"
 
 
 def blocks(src, dst, k):
     """The rows of `src` grouped by station (first appearance), each pair
-    of a station's consecutive rows interpolated k times (k = 1: as is)."""
+    of a station's consecutive rows interpolated k times (k = 1: as is),
+    each block written `args.copies` times."""
     head, rows = [], collections.OrderedDict()
     for line in open(src):
         if not line[:1].isdigit():
@@ -40,17 +51,19 @@ def blocks(src, dst, k):
         cells = line.rstrip("\n").split(",")
         rows.setdefault(cells[1], []).append(cells)
     out = []
-    for station, cells in rows.items():
-        if k == 1:
-            out += [",".join(c) + "\n" for c in cells]
-            continue
-        for a, b in zip(cells, cells[1:]):
-            ta, tb = float(a[0]), float(b[0])
-            for i in range(k):
-                f = i / k
-                vals = ["" if x == "" or y == "" else repr(float(x) + (float(y) - float(x)) * f)
-                        for x, y in zip(a[2:], b[2:])]
-                out.append("%.4f,%s,%s\n" % (ta + (tb - ta) * f, station, ",".join(vals)))
+    for copy in range(args.copies):
+        for station, cells in rows.items():
+            name = copied(station, copy)
+            if k == 1:
+                out += [",".join([c[0], name] + c[2:]) + "\n" for c in cells]
+                continue
+            for a, b in zip(cells, cells[1:]):
+                ta, tb = float(a[0]), float(b[0])
+                for i in range(k):
+                    f = i / k
+                    vals = ["" if x == "" or y == "" else repr(float(x) + (float(y) - float(x)) * f)
+                            for x, y in zip(a[2:], b[2:])]
+                    out.append("%.4f,%s,%s\n" % (ta + (tb - ta) * f, name, ",".join(vals)))
     with open(dst, "w") as f:
         f.write("".join(head) + "".join(out))
     return len(out)
@@ -123,9 +136,18 @@ def kvn_to_xml(src, dst):
     return len(out)
 
 
+def copy_stations(src, dst):
+    """The stations CSV `src` with each station `args.copies` times."""
+    head, *rows = open(src).read().splitlines()
+    out = [head] + [",".join([copied(r.split(",")[0], c)] + r.split(",")[1:])
+                    for c in range(args.copies) for r in rows]
+    with open(dst, "w") as f:
+        f.write("\n".join(out) + "\n")
+
+
 def run(binary, sim, radar, out):
     cmd = ["/usr/bin/time", "-f", "%e %M", binary, "process", "--nominal",
-           os.path.join(sim, "nominal.csv"), "--stations", os.path.join(sim, "stations.csv"),
+           os.path.join(sim, "nominal.csv"), "--stations", os.path.join(sim, "stations_copies.csv"),
            "--radar", radar, "--mode", "radar", "--out", out]
     r = subprocess.run(cmd, capture_output=True, text=True, check=True)
     wall, kb = r.stderr.strip().splitlines()[-1].split()
@@ -139,6 +161,7 @@ with tempfile.TemporaryDirectory() as tmp:
     sim = os.path.join(tmp, "sim")
     subprocess.run([args.ascent, "simulate", "--scenario", scenario, "--out", sim],
                    capture_output=True, check=True)
+    copy_stations(os.path.join(sim, "stations.csv"), os.path.join(sim, "stations_copies.csv"))
     cases = (("blocks", 1), ("long_blocks", args.interpolate), ("tdm", 1), ("long_tdm", 100),
              ("xml", 1), ("long_xml", 100))
     wanted = args.cases.split(",")
@@ -157,6 +180,11 @@ with tempfile.TemporaryDirectory() as tmp:
         else:
             radar = os.path.join(tmp, name + ".csv")
             n = blocks(os.path.join(sim, "radar.csv"), radar, k)
+        if args.gzip:
+            with open(radar, "rb") as f, gzip.open(radar + ".gz", "wb", compresslevel=6) as g:
+                g.write(f.read())
+            radar += ".gz"
+            name += "_gz"
         for label, binary in (("this", args.ascent), ("compare", args.compare)):
             if binary is None:
                 continue

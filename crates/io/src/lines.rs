@@ -48,7 +48,8 @@ pub struct Utf8Lines {
     /// allows ([`MAX_GZIP_RATIO`]); `None` for a plain file.
     inflated: Option<(u64, u64)>,
     /// Bytes of the text before the next line: for a plain file, its
-    /// position in the file.
+    /// position in the file; for a compressed one, in its decompressed
+    /// text.
     consumed: u64,
     /// Whether the file is plain (not decompressed).
     plain: bool,
@@ -63,12 +64,73 @@ pub struct Utf8Lines {
 pub struct SharedFile(std::sync::Arc<std::fs::File>);
 
 impl SharedFile {
-    /// Opens `path`.
+    /// Opens `path` as it is (a compressed file's bytes, not its text: see
+    /// [`SharedFile::text_of`]).
     pub fn open(path: &Path) -> Result<Self, TextError> {
         let file = std::fs::File::open(path).map_err(|e| TextError::Io(e.to_string()))?;
         Ok(Self(std::sync::Arc::new(file)))
     }
+
+    /// The text of `path` for positioned reads: a plain file itself; a
+    /// compressed one (gzip, `.Z`) decompressed once, within the limits
+    /// [`Utf8Lines`] reads it with, into a temporary file in
+    /// [`std::env::temp_dir`] (`TMPDIR`) that no name points to: it takes
+    /// disk rather than memory (unless that folder is a tmpfs), and goes
+    /// when the last reader does, even if the run is killed. The offsets
+    /// of [`Utf8Lines::next_offset`] are positions in it.
+    pub fn text_of(path: &Path) -> Result<Self, TextError> {
+        let mut lines = Utf8Lines::open(path)?;
+        if lines.plain {
+            return Self::open(path);
+        }
+        let io = |e: std::io::Error| TextError::Io(e.to_string());
+        let mut spill = unnamed_file()?;
+        loop {
+            let chunk = match lines.reader.fill_buf() {
+                Ok(chunk) => chunk,
+                Err(e) => return Err(lines.read_error(e)),
+            };
+            let n = chunk.len();
+            if n == 0 {
+                break;
+            }
+            std::io::Write::write_all(&mut spill, chunk).map_err(io)?;
+            lines.reader.consume(n);
+            lines.count_inflated(n as u64)?;
+        }
+        Ok(Self(std::sync::Arc::new(spill)))
+    }
 }
+
+/// A new file, read-write, in the temporary folder, its name removed at
+/// once (Unix; on Windows it is deleted when closed).
+fn unnamed_file() -> Result<std::fs::File, TextError> {
+    static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
+    let dir = std::env::temp_dir();
+    loop {
+        let k = NEXT.fetch_add(1, std::sync::atomic::Ordering::Relaxed);
+        let path = dir.join(format!(".ascent-text-{}-{k}", std::process::id()));
+        let mut options = std::fs::OpenOptions::new();
+        // `create_new`: never a file or link already there.
+        options.read(true).write(true).create_new(true);
+        #[cfg(windows)]
+        std::os::windows::fs::OpenOptionsExt::custom_flags(&mut options, FILE_FLAG_DELETE_ON_CLOSE);
+        match options.open(&path) {
+            Ok(file) => {
+                #[cfg(unix)]
+                std::fs::remove_file(&path)
+                    .map_err(|e| TextError::Io(format!("{}: {e}", path.display())))?;
+                return Ok(file);
+            }
+            Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
+            Err(e) => return Err(TextError::Io(format!("{}: {e}", path.display()))),
+        }
+    }
+}
+
+/// Windows' `FILE_FLAG_DELETE_ON_CLOSE` (winbase.h).
+#[cfg(windows)]
+const FILE_FLAG_DELETE_ON_CLOSE: u32 = 0x0400_0000;
 
 /// A [`SharedFile`] read from a position on.
 struct Region {
@@ -175,10 +237,11 @@ impl Utf8Lines {
         }
     }
 
-    /// Where the next line starts, bytes into the file; `None` for a
-    /// compressed file (the position is then in the decompressed text).
-    pub fn next_offset(&self) -> Option<u64> {
-        self.plain.then_some(self.consumed)
+    /// Where the next line starts, bytes into the text: into the file for
+    /// a plain one, into the decompressed text (as [`SharedFile::text_of`]
+    /// holds it) for a compressed one.
+    pub fn next_offset(&self) -> u64 {
+        self.consumed
     }
 
     /// The next line (its 1-based number and text, without the line end),
@@ -223,10 +286,7 @@ impl Utf8Lines {
         let n = (&mut self.reader)
             .take(limit)
             .read_until(b'\n', &mut self.buffer)
-            .map_err(|e| match self.inflated {
-                Some(_) => TextError::Gzip(e.to_string()),
-                None => TextError::Io(e.to_string()),
-            })?;
+            .map_err(|e| self.read_error(e))?;
         if n == 0 {
             return Ok(false);
         }
@@ -247,6 +307,14 @@ impl Utf8Lines {
             });
         }
         Ok(true)
+    }
+
+    /// A failed read: of the decompressor, or of the file.
+    fn read_error(&self, e: std::io::Error) -> TextError {
+        match self.inflated {
+            Some(_) => TextError::Gzip(e.to_string()),
+            None => TextError::Io(e.to_string()),
+        }
     }
 
     /// The gzip ratio limit, judged as the file decompresses.
@@ -303,35 +371,72 @@ mod tests {
     }
 
     /// Readers at the positions one reader gave read on from there, with
-    /// the same numbers; a compressed file has no positions.
+    /// the same numbers: in a plain file, and in the text of a gzip or
+    /// `.Z` file (decompressed once into a file no name points to).
     #[test]
     fn readers_at_positions_of_a_shared_file_read_on_from_there() {
         let text = "\u{feff}a\r\nb\n\nБайконур\nlast";
         let path = file("shared", text.as_bytes());
-        let mut lines = Utf8Lines::open(&path).unwrap();
-        let mut starts = Vec::new();
-        while let Some(offset) = lines.next_offset() {
-            let Some(line) = lines.next_line() else { break };
-            starts.push((offset, line.unwrap().0));
-        }
-        assert_eq!(starts.len(), 5);
-        let shared = SharedFile::open(&path).unwrap();
-        let expected = all(&path).unwrap();
-        for (k, &(offset, n)) in starts.iter().enumerate() {
-            let mut at = Utf8Lines::at(&shared, offset, n);
-            let mut rest = Vec::new();
-            while let Some(line) = at.next_line() {
-                let (n, text) = line.unwrap();
-                rest.push((n, text.to_string()));
-            }
-            assert_eq!(rest, expected[k..], "from line {n}");
-        }
         let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
         gz.write_all(text.as_bytes()).unwrap();
         let gz_path = file("shared_gz", &gz.finish().unwrap());
-        assert_eq!(Utf8Lines::open(&gz_path).unwrap().next_offset(), None);
+        // A real `.Z` file (testdata/gnss/README.md).
+        let z_path = Path::new(env!("CARGO_MANIFEST_DIR"))
+            .join("../../testdata/gnss/york0440.first100.15o.b10.Z");
+        for p in [&path, &gz_path, &z_path] {
+            let expected = all(p).unwrap();
+            let mut lines = Utf8Lines::open(p).unwrap();
+            let mut starts = Vec::new();
+            loop {
+                let offset = lines.next_offset();
+                let Some(line) = lines.next_line() else { break };
+                starts.push((offset, line.unwrap().0));
+            }
+            assert_eq!(starts.len(), expected.len());
+            let shared = SharedFile::text_of(p).unwrap();
+            for (k, &(offset, n)) in starts.iter().enumerate() {
+                let mut at = Utf8Lines::at(&shared, offset, n);
+                let mut rest = Vec::new();
+                while let Some(line) = at.next_line() {
+                    let (n, text) = line.unwrap();
+                    rest.push((n, text.to_string()));
+                }
+                assert_eq!(rest, expected[k..], "{}: from line {n}", p.display());
+            }
+        }
+        // The decompressed text is in no file of the temporary folder.
+        let spills = || {
+            let prefix = format!(".ascent-text-{}-", std::process::id());
+            std::fs::read_dir(std::env::temp_dir())
+                .unwrap()
+                .filter(|e| {
+                    e.as_ref()
+                        .unwrap()
+                        .file_name()
+                        .to_string_lossy()
+                        .starts_with(&prefix)
+                })
+                .count()
+        };
+        let _held = SharedFile::text_of(&gz_path).unwrap();
+        assert_eq!(spills(), 0);
+        for p in [path, gz_path] {
+            std::fs::remove_file(p).ok();
+        }
+    }
+
+    /// A gzip bomb is refused while it is decompressed into the text
+    /// file, as when it is read line by line.
+    #[test]
+    fn the_text_of_a_gzip_bomb_is_refused() {
+        // Past the ratio's free 16 MiB.
+        let zeros = vec![0u8; 24 << 20];
+        let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
+        gz.write_all(&zeros).unwrap();
+        let path = file("bomb_gz", &gz.finish().unwrap());
+        let err = SharedFile::text_of(&path).unwrap_err();
+        assert!(matches!(err, TextError::Gzip(_)), "{err}");
         std::fs::remove_file(path).ok();
-        std::fs::remove_file(gz_path).ok();
     }
 
     #[test]

@@ -2,7 +2,7 @@
 //! measurements, in the very order, of the file read whole.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
-use ascent_track::feed::{Feed, RadarCsvStream, Source, TdmStream, MAX_STATION_READERS};
+use ascent_track::feed::{Feed, RadarCsvStream, Source, TdmStream};
 use ascent_track::files::load_radar;
 use ascent_track::{merge_by_time, Measurement};
 use std::path::{Path, PathBuf};
@@ -31,6 +31,21 @@ fn streamed(path: &Path, name: &str) -> Option<Vec<Measurement>> {
 }
 
 const HEAD: &str = "# epoch: 2024-03-20T12:00:00 UTC\ntime_s,station,range_m\n";
+
+/// `text` gzipped, in a file.
+fn gzip_file(name: &str, text: &str) -> PathBuf {
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    std::io::Write::write_all(&mut gz, text.as_bytes()).unwrap();
+    bytes_file(name, &gz.finish().unwrap())
+}
+
+/// A TDM's notes and measurements through [`TdmStream`], if it streams.
+fn tdm_streamed(path: &Path, name: &str) -> Option<(Vec<String>, Vec<Measurement>)> {
+    let mut stream = TdmStream::open(path, name).unwrap()?;
+    let notes = stream.take_notes();
+    let feed = Feed::new(vec![Source::Tdm(Box::new(stream))]).unwrap();
+    Some((notes, feed.collect::<Result<_, _>>().unwrap()))
+}
 
 #[test]
 fn a_file_in_time_order_streams_as_it_reads_whole() {
@@ -68,9 +83,10 @@ fn a_file_of_one_station_after_another_streams_as_it_reads_whole() {
     let stream = streamed(&path, "b.csv").expect("three stations stream");
     assert_eq!(keys(&stream), keys(&whole));
     assert_eq!(stream.len(), 9);
-    // Many stations: a plain file's readers share one descriptor, so 200
-    // stream (before, more than MAX_STATION_READERS were read whole); a
-    // compressed file's each need their own, so it is read whole.
+    // Many stations: their readers share one descriptor, so 200 stream
+    // (before, more than 16 were read whole); a compressed file is
+    // decompressed once into a temporary file for them (before, read
+    // whole past 16).
     let many: String = (0..200)
         .map(|i| format!("{}.5,S{i},1\n{},S{i},1\n3,S{i},2\n", i % 7, i % 5))
         .collect();
@@ -80,20 +96,10 @@ fn a_file_of_one_station_after_another_streams_as_it_reads_whole() {
     let stream = streamed(&many, "m.csv").expect("200 stations stream");
     assert_eq!(keys(&stream), keys(&whole));
     assert_eq!(stream, whole);
-    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-    std::io::Write::write_all(&mut gz, many_text.as_bytes()).unwrap();
-    let gz = bytes_file("many.csv.gz", &gz.finish().unwrap());
-    let few: String = (0..MAX_STATION_READERS)
-        .map(|i| format!("2,S{i},1\n1,S{i},1\n"))
-        .collect();
-    let mut few_gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
-    std::io::Write::write_all(&mut few_gz, format!("{HEAD}{few}").as_bytes()).unwrap();
-    let few_gz = bytes_file("few.csv.gz", &few_gz.finish().unwrap());
-    assert!(RadarCsvStream::open(&gz, "m.csv.gz", None)
-        .unwrap()
-        .is_none());
-    assert!(streamed(&few_gz, "f.csv.gz").is_some());
-    for p in [path, many, gz, few_gz] {
+    let gz = gzip_file("many.csv.gz", &many_text);
+    let stream = streamed(&gz, "m.csv").expect("200 stations of a gzip file stream");
+    assert_eq!(stream, whole);
+    for p in [path, many, gz] {
         std::fs::remove_file(p).ok();
     }
 }
@@ -184,16 +190,16 @@ fn a_tdm_in_kvn_streams_as_it_reads_whole() {
     let text = four_passes();
     let path = file("kvn.tdm", &text);
     let whole = load_radar(&text, "k.tdm", None).unwrap();
-    let mut stream = TdmStream::open(&path, "k.tdm")
-        .unwrap()
-        .expect("a KVN TDM streams");
-    assert_eq!(stream.take_notes(), whole.notes);
+    let (notes, streamed) = tdm_streamed(&path, "k.tdm").expect("a KVN TDM streams");
+    assert_eq!(notes, whole.notes);
     assert_eq!(whole.notes.len(), 9, "every RECEIVE_FREQ_2 line noted");
-    let feed = Feed::new(vec![Source::Tdm(Box::new(stream))]).unwrap();
-    let streamed: Vec<Measurement> = feed.collect::<Result<_, _>>().unwrap();
     assert_eq!(keys(&streamed), keys(&whole.measurements));
     assert_eq!(streamed, whole.measurements);
     assert_eq!(streamed.len(), 9);
+    // Gzipped: decompressed once for the stations' readers.
+    let gz = gzip_file("kvn.tdm.gz", &text);
+    let (gz_notes, gz_streamed) = tdm_streamed(&gz, "k.tdm").expect("a gzipped TDM streams");
+    assert_eq!((gz_notes, gz_streamed), (notes, streamed));
     // XML, a radar CSV and a broken TDM.
     let xml = file("x.xml", "<?xml version=\"1.0\"?>\n<tdm/>\n");
     assert!(TdmStream::open(&xml, "x.xml").unwrap().is_none());
@@ -210,7 +216,7 @@ fn a_tdm_in_kvn_streams_as_it_reads_whole() {
     let whole_err =
         load_radar(&std::fs::read_to_string(&open).unwrap(), "o.tdm", None).unwrap_err();
     assert_eq!(err.to_string(), whole_err.to_string());
-    for p in [path, xml, csv, open] {
+    for p in [path, gz, xml, csv, open] {
         std::fs::remove_file(p).ok();
     }
 }
@@ -257,21 +263,20 @@ fn a_tdm_in_xml_streams_as_it_reads_whole() {
     let path = file("tdm.xml", &text);
     let whole = load_radar(&text, "t.xml", None).unwrap();
     assert_eq!(whole.measurements.len(), 9, "{text}");
-    let mut stream = TdmStream::open(&path, "t.xml")
-        .unwrap()
-        .expect("a TDM in XML streams");
-    assert_eq!(stream.take_notes(), whole.notes);
-    let feed = Feed::new(vec![Source::Tdm(Box::new(stream))]).unwrap();
-    let streamed: Vec<Measurement> = feed.collect::<Result<_, _>>().unwrap();
+    let (notes, streamed) = tdm_streamed(&path, "t.xml").expect("a TDM in XML streams");
+    assert_eq!(notes, whole.notes);
     assert_eq!(keys(&streamed), keys(&whole.measurements));
     assert_eq!(streamed, whole.measurements);
+    let gz = gzip_file("tdm.xml.gz", &text);
+    let gz_streamed = tdm_streamed(&gz, "t.xml").expect("a gzipped TDM in XML streams");
+    assert_eq!(gz_streamed, (notes, streamed));
     // A bad value: not streamed, so the whole-file reader gives its error.
     let bad = file(
         "bad.xml",
         &text.replacen("<RANGE>106.5</RANGE>", "<RANGE>1O6.5</RANGE>", 1),
     );
     assert!(TdmStream::open(&bad, "b.xml").unwrap().is_none());
-    for p in [path, bad] {
+    for p in [path, gz, bad] {
         std::fs::remove_file(p).ok();
     }
 }

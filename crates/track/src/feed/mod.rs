@@ -18,7 +18,7 @@ mod radar_csv;
 mod tdm;
 
 pub use obs::ObsStream;
-pub use radar_csv::{RadarCsvStream, StationRows, MAX_STATION_READERS};
+pub use radar_csv::{RadarCsvStream, StationRows};
 #[allow(deprecated)]
 pub use tdm::TdmKvnStream;
 pub use tdm::{TdmStationRows, TdmStream};

@@ -18,20 +18,14 @@ use std::path::Path;
 /// window's own bound ([`crate::stage1::MAX_REORDER_ITEMS`]).
 const MAX_TAG_GROUP: usize = crate::stage1::MAX_REORDER_ITEMS;
 
-/// Most readers of one compressed radar CSV or TDM whose stations come one
-/// after another: one per station, each decompressing the file up to its
-/// station's last row through a descriptor of its own. A plain file has no
-/// such limit: its readers share one descriptor ([`SharedFile`]).
-pub const MAX_STATION_READERS: usize = 16;
-
 /// A radar CSV read as it is tracked, in the order
 /// [`crate::files::load_radar`] gives: each station's rows in the file's
 /// order, merged by time, stations at one tag in the order they first
 /// appear. A file in time order is read once; a file whose tags go back
 /// (one station after another) by one reader per station, each starting
-/// at its station's first row and stopping after its last; a compressed
-/// file of more than [`MAX_STATION_READERS`] stations out of order is read
-/// whole.
+/// at its station's first row and stopping after its last, all of them
+/// through one descriptor ([`SharedFile::text_of`]: a compressed file is
+/// decompressed once, into a temporary file).
 #[derive(Debug)]
 pub struct RadarCsvStream(Reading);
 
@@ -66,20 +60,17 @@ struct Scan {
 /// Where one station's rows are.
 struct StationSpan {
     station: String,
-    /// The line of its first row, and that line's byte offset (a plain
-    /// file only).
+    /// The line of its first row, and that line's byte offset in the
+    /// text.
     first_line: usize,
-    first_offset: Option<u64>,
+    first_offset: u64,
     last_line: usize,
 }
 
 impl RadarCsvStream {
     /// The radar file at `path` (named `name` in errors and origins) as a
-    /// stream; `None` when it is not a radar CSV (a TDM), or when it is
-    /// compressed, its tags go back and it has more than
-    /// [`MAX_STATION_READERS`] stations. The
-    /// whole file is read once here: an error in it is found before
-    /// anything is tracked.
+    /// stream; `None` when it is not a radar CSV (a TDM). The whole file is
+    /// read once here: an error in it is found before anything is tracked.
     pub fn open(path: &Path, name: &str, epoch: Option<Epoch>) -> Result<Option<Self>, FileError> {
         let Some(scan) = scan(path, name, epoch)? else {
             return Ok(None);
@@ -94,30 +85,18 @@ impl RadarCsvStream {
                 ready: VecDeque::new(),
             })))));
         }
-        let plain = scan.stations.iter().all(|s| s.first_offset.is_some());
-        if !plain && scan.stations.len() > MAX_STATION_READERS {
-            return Ok(None);
-        }
-        let shared = match plain {
-            true => Some(SharedFile::open(path).map_err(|e| text_error(name, e))?),
-            false => None,
-        };
+        let file = SharedFile::text_of(path).map_err(|e| text_error(name, e))?;
         let sources = (scan.stations.into_iter())
             .map(|span| {
-                let lines = match (&shared, span.first_offset) {
-                    (Some(file), Some(offset)) => Utf8Lines::at(file, offset, span.first_line),
-                    _ => open_lines(path, name)?,
-                };
-                Ok(Source::RadarStation(Box::new(StationRows {
-                    lines,
+                Source::RadarStation(Box::new(StationRows {
+                    lines: Utf8Lines::at(&file, span.first_offset, span.first_line),
                     rows: scan.header.clone(),
                     name: name.to_string(),
                     station: span.station,
-                    first_line: span.first_line,
                     last_line: span.last_line,
-                })))
+                }))
             })
-            .collect::<Result<_, FileError>>()?;
+            .collect();
         Ok(Some(Self(Reading::ByStation(Feed::new(sources)?))))
     }
 
@@ -213,8 +192,7 @@ impl Ordered {
 }
 
 /// One station's rows of a radar CSV, in the file's order: reading starts
-/// at its first row (a plain file) or skips the lines before it unparsed,
-/// and ends after its last.
+/// at its first row and ends after its last.
 #[derive(Debug)]
 pub struct StationRows {
     lines: Utf8Lines,
@@ -222,7 +200,6 @@ pub struct StationRows {
     rows: RadarCsvRows,
     name: String,
     station: String,
-    first_line: usize,
     last_line: usize,
 }
 
@@ -230,9 +207,6 @@ impl StationRows {
     pub(super) fn pull(&mut self) -> Result<Option<Measurement>, FileError> {
         while let Some(line) = self.lines.next_line() {
             let (n, text) = line.map_err(|e| text_error(&self.name, e))?;
-            if n < self.first_line {
-                continue;
-            }
             if n > self.last_line {
                 break;
             }

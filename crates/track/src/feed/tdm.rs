@@ -3,7 +3,7 @@
 // Input path (issue #10): no indexing or string slicing that can panic.
 #![deny(clippy::indexing_slicing, clippy::string_slice)]
 
-use super::{open_lines, text_error, Feed, Source, MAX_STATION_READERS};
+use super::{open_lines, text_error, Feed, Source};
 use crate::files::{skip_note, FileError};
 use crate::input::Measurement;
 use ascent_io::lines::{SharedFile, Utf8Lines};
@@ -15,8 +15,9 @@ use std::path::Path;
 
 /// A TDM read as it is tracked, in the order [`crate::files::load_radar`]
 /// gives (each station's measurements in the file's order, merged by
-/// time): one reader per station (up to [`MAX_STATION_READERS`] for a
-/// compressed file; a plain file's readers share one descriptor), each
+/// time): one reader per station, all through one descriptor
+/// ([`SharedFile::text_of`]: a compressed file is decompressed once, into
+/// a temporary file), each
 /// holding one segment at a time and stopping after its station's last
 /// segment. A TDM in XML is cut into segments as it is read
 /// ([`TdmXmlSegments`]); one that does not read that way (a line longer
@@ -41,8 +42,7 @@ enum Form {
 
 impl TdmStream {
     /// The TDM at `path` (named `name` in errors, origins and notes) as a
-    /// stream; `None` when it is not a TDM, is compressed and has more than
-    /// [`MAX_STATION_READERS`] stations, or is XML that does not read a
+    /// stream; `None` when it is not a TDM or is XML that does not read a
     /// segment at a time. The whole file is read once here: an error in it
     /// is found before anything is tracked, and the data lines not used
     /// are noted ([`TdmStream::take_notes`]).
@@ -50,16 +50,7 @@ impl TdmStream {
         let Some(scan) = scan_tdm(path, name)? else {
             return Ok(None);
         };
-        // A plain file's readers share one descriptor; a compressed one's
-        // each decompress it through their own.
-        let plain = open_lines(path, name)?.next_offset().is_some();
-        if !plain && scan.stations.len() > MAX_STATION_READERS {
-            return Ok(None);
-        }
-        let shared = match plain {
-            true => Some(SharedFile::open(path).map_err(|e| text_error(name, e))?),
-            false => None,
-        };
+        let file = SharedFile::text_of(path).map_err(|e| text_error(name, e))?;
         let sources = (scan.stations.into_iter())
             .map(|(station, spans)| {
                 let segments = match scan.form {
@@ -68,21 +59,17 @@ impl TdmStream {
                         TdmXmlSegments::new(name).only(spans.iter().map(|s| s.index)),
                     )),
                 };
-                let lines = match &shared {
-                    Some(file) => Utf8Lines::at(file, 0, 1),
-                    None => open_lines(path, name)?,
-                };
-                Ok(Source::TdmStation(Box::new(TdmStationRows {
-                    lines,
+                Source::TdmStation(Box::new(TdmStationRows {
+                    lines: Utf8Lines::at(&file, 0, 1),
                     segments,
                     name: name.to_string(),
                     station,
                     header_end: scan.header_end,
                     spans: spans.into(),
                     ready: VecDeque::new(),
-                })))
+                }))
             })
-            .collect::<Result<_, FileError>>()?;
+            .collect();
         Ok(Some(Self {
             feed: Feed::new(sources)?,
             notes: scan.notes,
