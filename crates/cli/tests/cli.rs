@@ -952,6 +952,43 @@ fn stream_reports_as_often_as_every_asks() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A reader of the records that goes away (a `| head`) ends the session
+/// with exit 1 and a message saying how many records it took (before:
+/// exit 0 in silence, the later records lost unnoticed).
+#[test]
+fn stream_whose_reader_goes_away_exits_1_and_says_so() {
+    use std::io::{BufRead, Write};
+    let (dir, sim) = simulated("stream-epipe");
+    let text = std::fs::read_to_string(sim.join("stream.ndjson")).unwrap();
+    let mut child = stream_on_stdin(&sim.join("scenario.toml"), &[]);
+    let mut stdin = child.stdin.take().unwrap();
+    let stdout = child.stdout.take().unwrap();
+    // Every line, for records to be written after the reader has left;
+    // the server may stop reading its input once it knows.
+    let writer = std::thread::spawn(move || {
+        for l in text.lines() {
+            if writeln!(stdin, "{l}").is_err() {
+                break;
+            }
+        }
+    });
+    // The first record read, then the reader closes its end.
+    let mut first = String::new();
+    std::io::BufReader::new(stdout)
+        .read_line(&mut first)
+        .unwrap();
+    assert!(first.starts_with('{'), "{first}");
+    writer.join().unwrap();
+    let out = child.wait_with_output().unwrap();
+    let err = String::from_utf8_lossy(&out.stderr);
+    assert_eq!(out.status.code(), Some(1), "{err}");
+    assert!(
+        err.contains("standard output was closed by its reader after"),
+        "{err}"
+    );
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn stream_refuses_a_meaningless_report_interval() {
     for every in ["0", "-1", "NaN", "inf"] {
