@@ -83,7 +83,10 @@ impl SharedFile {
         if lines.plain {
             return Self::open(path);
         }
-        let io = |e: std::io::Error| TextError::Io(e.to_string());
+        let io = |e: std::io::Error| {
+            let dir = std::env::temp_dir();
+            TextError::Io(format!("decompressing into {}: {e}", dir.display()))
+        };
         let mut spill = unnamed_file()?;
         loop {
             let chunk = match lines.reader.fill_buf() {
