@@ -978,8 +978,10 @@ fn stream_whose_reader_goes_away_exits_1_and_says_so() {
         .read_line(&mut first)
         .unwrap();
     assert!(first.starts_with('{'), "{first}");
-    writer.join().unwrap();
+    // The child first: a writer blocked on a child that reads no more
+    // ends when the child does.
     let out = child.wait_with_output().unwrap();
+    writer.join().unwrap();
     let err = String::from_utf8_lossy(&out.stderr);
     assert_eq!(out.status.code(), Some(1), "{err}");
     assert!(

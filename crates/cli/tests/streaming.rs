@@ -190,3 +190,54 @@ fn a_bank_run_memory_does_not_grow_with_the_radar_file() {
     assert!(left.is_empty(), "the tables' folders are gone: {left:?}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A gzipped radar file of stations one after another: its text goes to a
+/// temporary file for the stations' readers; with no temporary folder to
+/// write to, it is read whole instead, and the tables are the same.
+#[test]
+fn a_compressed_station_file_needs_no_temporary_folder() {
+    let (dir, scenario) = folder_with_scenario("streaming_tmpdir");
+    let sim = dir.join("sim");
+    let sc = scenario.to_str().unwrap();
+    let (code, _, err) = ascent(&["simulate", "--scenario", sc, "--out", sim.to_str().unwrap()]);
+    assert_eq!(code, 0, "{err}");
+    // The rows by station (the file's order within each), then gzipped.
+    let text = std::fs::read_to_string(sim.join("radar.csv")).unwrap();
+    let (head, rows): (Vec<&str>, Vec<&str>) = text
+        .lines()
+        .partition(|l| !l.starts_with(|c: char| c.is_ascii_digit()));
+    let mut rows = rows;
+    rows.sort_by_key(|l| l.split(',').nth(1).unwrap_or("").to_string());
+    let blocks = head.iter().chain(&rows).map(|l| format!("{l}\n"));
+    let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::fast());
+    std::io::Write::write_all(&mut gz, blocks.collect::<String>().as_bytes()).unwrap();
+    let radar = dir.join("blocks.csv.gz");
+    std::fs::write(&radar, gz.finish().unwrap()).unwrap();
+    let run = |out: &str, tmpdir: &Path| {
+        let s = |name: &str| sim.join(name);
+        let status = Command::new(env!("CARGO_BIN_EXE_ascent"))
+            .args(["process", "--mode", "radar", "--nominal"])
+            .arg(s("nominal.csv"))
+            .arg("--stations")
+            .arg(s("stations.csv"))
+            .arg("--radar")
+            .arg(&radar)
+            .arg("--out")
+            .arg(dir.join(out))
+            .env("TMPDIR", tmpdir)
+            .stdout(Stdio::null())
+            .status()
+            .unwrap();
+        assert!(status.success(), "TMPDIR={}", tmpdir.display());
+        let table = |name: &str| std::fs::read_to_string(dir.join(out).join(name)).unwrap();
+        (
+            table("measurements_radar.csv"),
+            table("deviations_radar.csv"),
+        )
+    };
+    let streamed = run("streamed", &dir);
+    let whole = run("whole", &dir.join("no such folder"));
+    assert!(streamed.0.lines().count() > 1000);
+    assert_eq!(streamed, whole);
+    std::fs::remove_dir_all(&dir).ok();
+}

@@ -56,10 +56,10 @@ pub struct Utf8Lines {
     done: bool,
 }
 
-/// A plain file several [`Utf8Lines`] read at once, each from its own
-/// position ([`Utf8Lines::at`]), through one descriptor: positioned reads,
-/// so that a file read by a reader per station needs no descriptor per
-/// station.
+/// A plain file (or a compressed file's text, [`SharedFile::text_of`])
+/// that several [`Utf8Lines`] read at once, each from its own position
+/// ([`Utf8Lines::at`]), through one descriptor: positioned reads, so that
+/// a file read by a reader per station needs no descriptor per station.
 #[derive(Debug, Clone)]
 pub struct SharedFile(std::sync::Arc<std::fs::File>);
 
@@ -72,42 +72,49 @@ impl SharedFile {
     }
 
     /// The text of `path` for positioned reads: a plain file itself; a
-    /// compressed one (gzip, `.Z`) decompressed once, within the limits
+    /// compressed one (gzip, `.Z`) decompressed, within the limits
     /// [`Utf8Lines`] reads it with, into a temporary file in
-    /// [`std::env::temp_dir`] (`TMPDIR`) that no name points to: it takes
-    /// disk rather than memory (unless that folder is a tmpfs), and goes
-    /// when the last reader does, even if the run is killed. The offsets
-    /// of [`Utf8Lines::next_offset`] are positions in it.
-    pub fn text_of(path: &Path) -> Result<Self, TextError> {
+    /// [`std::env::temp_dir`] (`TMPDIR` on Unix) that no name points to
+    /// (Unix; on Windows it is deleted when closed): it takes disk rather
+    /// than memory (unless that folder is a tmpfs), readable by its owner
+    /// only, and goes when the last reader does, even if the run is killed.
+    /// The offsets of [`Utf8Lines::next_offset`] are positions in it.
+    ///
+    /// `Ok(None)`: the file is compressed and its text could not be
+    /// written there (no such folder, not writable, full), so the caller
+    /// reads it another way; an error is the input's own.
+    pub fn text_of(path: &Path) -> Result<Option<Self>, TextError> {
         let mut lines = Utf8Lines::open(path)?;
         if lines.plain {
-            return Self::open(path);
+            return Self::open(path).map(Some);
         }
-        let io = |e: std::io::Error| {
-            let dir = std::env::temp_dir();
-            TextError::Io(format!("decompressing into {}: {e}", dir.display()))
+        let Some(mut spill) = unnamed_file() else {
+            return Ok(None);
         };
-        let mut spill = unnamed_file()?;
         loop {
             let chunk = match lines.reader.fill_buf() {
                 Ok(chunk) => chunk,
+                Err(e) if e.kind() == std::io::ErrorKind::Interrupted => continue,
                 Err(e) => return Err(lines.read_error(e)),
             };
             let n = chunk.len();
             if n == 0 {
                 break;
             }
-            std::io::Write::write_all(&mut spill, chunk).map_err(io)?;
+            if std::io::Write::write_all(&mut spill, chunk).is_err() {
+                return Ok(None);
+            }
             lines.reader.consume(n);
             lines.count_inflated(n as u64)?;
         }
-        Ok(Self(std::sync::Arc::new(spill)))
+        Ok(Some(Self(std::sync::Arc::new(spill))))
     }
 }
 
-/// A new file, read-write, in the temporary folder, its name removed at
-/// once (Unix; on Windows it is deleted when closed).
-fn unnamed_file() -> Result<std::fs::File, TextError> {
+/// A new file, read-write, its owner's only, in the temporary folder,
+/// its name removed at once (Unix; on Windows it is deleted when closed);
+/// `None` if none can be made there.
+fn unnamed_file() -> Option<std::fs::File> {
     static NEXT: std::sync::atomic::AtomicU64 = std::sync::atomic::AtomicU64::new(0);
     let dir = std::env::temp_dir();
     loop {
@@ -116,17 +123,19 @@ fn unnamed_file() -> Result<std::fs::File, TextError> {
         let mut options = std::fs::OpenOptions::new();
         // `create_new`: never a file or link already there.
         options.read(true).write(true).create_new(true);
+        #[cfg(unix)]
+        std::os::unix::fs::OpenOptionsExt::mode(&mut options, 0o600);
         #[cfg(windows)]
         std::os::windows::fs::OpenOptionsExt::custom_flags(&mut options, FILE_FLAG_DELETE_ON_CLOSE);
         match options.open(&path) {
             Ok(file) => {
+                // Best effort: a name left behind is the lesser harm.
                 #[cfg(unix)]
-                std::fs::remove_file(&path)
-                    .map_err(|e| TextError::Io(format!("{}: {e}", path.display())))?;
-                return Ok(file);
+                let _ = std::fs::remove_file(&path);
+                return Some(file);
             }
             Err(e) if e.kind() == std::io::ErrorKind::AlreadyExists => continue,
-            Err(e) => return Err(TextError::Io(format!("{}: {e}", path.display()))),
+            Err(_) => return None,
         }
     }
 }
@@ -221,7 +230,7 @@ impl Utf8Lines {
         })
     }
 
-    /// The lines of the plain file `file` from byte `offset` on (a line's
+    /// The lines of `file` (plain, or a compressed file's text) from byte `offset` on (a line's
     /// start, [`Utf8Lines::next_offset`]), the first of them numbered
     /// `line`; nothing is decompressed.
     pub fn at(file: &SharedFile, offset: u64, line: usize) -> Self {
@@ -375,7 +384,7 @@ mod tests {
 
     /// Readers at the positions one reader gave read on from there, with
     /// the same numbers: in a plain file, and in the text of a gzip or
-    /// `.Z` file (decompressed once into a file no name points to).
+    /// `.Z` file (its text written to a file no name points to).
     #[test]
     fn readers_at_positions_of_a_shared_file_read_on_from_there() {
         let text = "\u{feff}a\r\nb\n\nБайконур\nlast";
@@ -396,7 +405,7 @@ mod tests {
                 starts.push((offset, line.unwrap().0));
             }
             assert_eq!(starts.len(), expected.len());
-            let shared = SharedFile::text_of(p).unwrap();
+            let shared = SharedFile::text_of(p).unwrap().unwrap();
             for (k, &(offset, n)) in starts.iter().enumerate() {
                 let mut at = Utf8Lines::at(&shared, offset, n);
                 let mut rest = Vec::new();
@@ -407,39 +416,28 @@ mod tests {
                 assert_eq!(rest, expected[k..], "{}: from line {n}", p.display());
             }
         }
-        // The decompressed text is in no file of the temporary folder.
-        let spills = || {
+        // The decompressed text is in no file of the temporary folder
+        // (Unix: removed as it is made), while it is held.
+        #[cfg(unix)]
+        {
+            let _held = SharedFile::text_of(&gz_path).unwrap().unwrap();
             let prefix = format!(".ascent-text-{}-", std::process::id());
-            std::fs::read_dir(std::env::temp_dir())
-                .unwrap()
-                .filter(|e| {
-                    e.as_ref()
-                        .unwrap()
-                        .file_name()
-                        .to_string_lossy()
-                        .starts_with(&prefix)
-                })
-                .count()
-        };
-        let _held = SharedFile::text_of(&gz_path).unwrap();
-        assert_eq!(spills(), 0);
-        for p in [path, gz_path] {
-            std::fs::remove_file(p).ok();
+            let names = std::fs::read_dir(std::env::temp_dir()).unwrap();
+            let names = names.filter_map(|e| e.ok()?.file_name().into_string().ok());
+            assert_eq!(names.filter(|n| n.starts_with(&prefix)).count(), 0);
         }
-    }
-
-    /// A gzip bomb is refused while it is decompressed into the text
-    /// file, as when it is read line by line.
-    #[test]
-    fn the_text_of_a_gzip_bomb_is_refused() {
-        // Past the ratio's free 16 MiB.
+        // A gzip bomb is refused while it is decompressed, as when it is
+        // read line by line (past the ratio's free 16 MiB). In this test,
+        // not a test of its own: the name check above runs alone.
         let zeros = vec![0u8; 24 << 20];
         let mut gz = flate2::write::GzEncoder::new(Vec::new(), flate2::Compression::best());
         gz.write_all(&zeros).unwrap();
-        let path = file("bomb_gz", &gz.finish().unwrap());
-        let err = SharedFile::text_of(&path).unwrap_err();
+        let bomb = file("bomb_gz", &gz.finish().unwrap());
+        let err = SharedFile::text_of(&bomb).unwrap_err();
         assert!(matches!(err, TextError::Gzip(_)), "{err}");
-        std::fs::remove_file(path).ok();
+        for p in [path, gz_path, bomb] {
+            std::fs::remove_file(p).ok();
+        }
     }
 
     #[test]

@@ -126,6 +126,10 @@ pub fn track_bank_modes<'a, S: RowSink + Send, E: From<TrackError>>(
     mut sinks: Option<&mut [S]>,
 ) -> Result<Vec<TrackOutput>, E> {
     let rows = |e: std::io::Error| E::from(TrackError::Rows(e));
+    if let Some(sinks) = sinks.as_deref().filter(|s| s.len() != modes.len()) {
+        let e = format!("{} sinks for {} modes", sinks.len(), modes.len());
+        return Err(rows(std::io::Error::other(e)));
+    }
     let mut forks: Vec<Option<Vec<S>>> = Vec::with_capacity(modes.len());
     for k in 0..modes.len() {
         forks.push(match sinks.as_deref_mut().and_then(|s| s.get_mut(k)) {

@@ -85,7 +85,7 @@ fn a_file_of_one_station_after_another_streams_as_it_reads_whole() {
     assert_eq!(stream.len(), 9);
     // Many stations: their readers share one descriptor, so 200 stream
     // (before, more than 16 were read whole); a compressed file is
-    // decompressed once into a temporary file for them (before, read
+    // text is written once to a temporary file for them (before, read
     // whole past 16).
     let many: String = (0..200)
         .map(|i| format!("{}.5,S{i},1\n{},S{i},1\n3,S{i},2\n", i % 7, i % 5))
@@ -196,7 +196,7 @@ fn a_tdm_in_kvn_streams_as_it_reads_whole() {
     assert_eq!(keys(&streamed), keys(&whole.measurements));
     assert_eq!(streamed, whole.measurements);
     assert_eq!(streamed.len(), 9);
-    // Gzipped: decompressed once for the stations' readers.
+    // Gzipped: its text in a temporary file for the stations' readers.
     let gz = gzip_file("kvn.tdm.gz", &text);
     let (gz_notes, gz_streamed) = tdm_streamed(&gz, "k.tdm").expect("a gzipped TDM streams");
     assert_eq!((gz_notes, gz_streamed), (notes, streamed));

@@ -24,8 +24,8 @@ const MAX_TAG_GROUP: usize = crate::stage1::MAX_REORDER_ITEMS;
 /// appear. A file in time order is read once; a file whose tags go back
 /// (one station after another) by one reader per station, each starting
 /// at its station's first row and stopping after its last, all of them
-/// through one descriptor ([`SharedFile::text_of`]: a compressed file is
-/// decompressed once, into a temporary file).
+/// through one descriptor ([`SharedFile::text_of`]: a compressed file's
+/// text is written once to a temporary file for all of them).
 #[derive(Debug)]
 pub struct RadarCsvStream(Reading);
 
@@ -69,8 +69,10 @@ struct StationSpan {
 
 impl RadarCsvStream {
     /// The radar file at `path` (named `name` in errors and origins) as a
-    /// stream; `None` when it is not a radar CSV (a TDM). The whole file is
-    /// read once here: an error in it is found before anything is tracked.
+    /// stream; `None` when it is not a radar CSV (a TDM), or when it is
+    /// compressed, its tags go back and its text cannot be written to a
+    /// temporary file ([`SharedFile::text_of`]). The whole file is read
+    /// once here: an error in it is found before anything is tracked.
     pub fn open(path: &Path, name: &str, epoch: Option<Epoch>) -> Result<Option<Self>, FileError> {
         let Some(scan) = scan(path, name, epoch)? else {
             return Ok(None);
@@ -85,7 +87,10 @@ impl RadarCsvStream {
                 ready: VecDeque::new(),
             })))));
         }
-        let file = SharedFile::text_of(path).map_err(|e| text_error(name, e))?;
+        // A compressed file whose text finds no room on disk is read whole.
+        let Some(file) = SharedFile::text_of(path).map_err(|e| text_error(name, e))? else {
+            return Ok(None);
+        };
         let sources = (scan.stations.into_iter())
             .map(|span| {
                 Source::RadarStation(Box::new(StationRows {

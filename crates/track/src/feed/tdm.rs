@@ -16,8 +16,8 @@ use std::path::Path;
 /// A TDM read as it is tracked, in the order [`crate::files::load_radar`]
 /// gives (each station's measurements in the file's order, merged by
 /// time): one reader per station, all through one descriptor
-/// ([`SharedFile::text_of`]: a compressed file is decompressed once, into
-/// a temporary file), each
+/// ([`SharedFile::text_of`]: a compressed file's text is written once to a
+/// temporary file for all of them), each
 /// holding one segment at a time and stopping after its station's last
 /// segment. A TDM in XML is cut into segments as it is read
 /// ([`TdmXmlSegments`]); one that does not read that way (a line longer
@@ -42,15 +42,19 @@ enum Form {
 
 impl TdmStream {
     /// The TDM at `path` (named `name` in errors, origins and notes) as a
-    /// stream; `None` when it is not a TDM or is XML that does not read a
-    /// segment at a time. The whole file is read once here: an error in it
+    /// stream; `None` when it is not a TDM, is XML that does not read a
+    /// segment at a time, or is compressed and its text cannot be written
+    /// to a temporary file ([`SharedFile::text_of`]). The whole file is read once here: an error in it
     /// is found before anything is tracked, and the data lines not used
     /// are noted ([`TdmStream::take_notes`]).
     pub fn open(path: &Path, name: &str) -> Result<Option<Self>, FileError> {
         let Some(scan) = scan_tdm(path, name)? else {
             return Ok(None);
         };
-        let file = SharedFile::text_of(path).map_err(|e| text_error(name, e))?;
+        // A compressed file whose text finds no room on disk is read whole.
+        let Some(file) = SharedFile::text_of(path).map_err(|e| text_error(name, e))? else {
+            return Ok(None);
+        };
         let sources = (scan.stations.into_iter())
             .map(|(station, spans)| {
                 let segments = match scan.form {
