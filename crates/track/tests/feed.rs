@@ -84,7 +84,7 @@ fn a_file_of_one_station_after_another_streams_as_it_reads_whole() {
     assert_eq!(keys(&stream), keys(&whole));
     assert_eq!(stream.len(), 9);
     // Many stations: their readers share one descriptor, so 200 stream
-    // (before, more than 16 were read whole); a compressed file is
+    // (before, more than 16 were read whole); a compressed file's
     // text is written once to a temporary file for them (before, read
     // whole past 16).
     let many: String = (0..200)
