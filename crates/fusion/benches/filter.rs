@@ -155,10 +155,29 @@ fn update_scalar(bencher: Bencher) {
     bencher.bench_local(|| black_box(f.process(b, black_box(&obs), &ctx)));
 }
 
-/// The SPD check run after every update (12 × 12).
-#[divan::bench]
-fn spd_check_12(bencher: Bencher) {
-    let (f, _, _) = filter();
-    let p = *f.covariance();
+/// A dense covariance with correlations, variances spanning 1e6.
+fn dense<const K: usize>() -> SMatrix<f64, K, K> {
+    let l = SMatrix::<f64, K, K>::from_fn(|i, j| match i.cmp(&j) {
+        std::cmp::Ordering::Less => 0.0,
+        std::cmp::Ordering::Equal => 10f64.powi(i as i32 % 4),
+        std::cmp::Ordering::Greater => 0.3 * ((i * 7 + j * 3) % 5) as f64 - 0.6,
+    });
+    l * l.transpose()
+}
+
+/// The SPD check run after every update of every member (12 × 12: radar
+/// and loose; 16 × 16: tight with its GNSS biases), against nalgebra's
+/// Cholesky, which it replaced (session 19).
+#[divan::bench(consts = [12, 16])]
+fn spd_check<const K: usize>(bencher: Bencher) {
+    let p = dense::<K>();
+    assert!(ascent_fusion::is_spd(&p));
     bencher.bench_local(|| ascent_fusion::is_spd(black_box(&p)));
+}
+
+/// nalgebra's Cholesky on the same matrices (the peer in the same run).
+#[divan::bench(consts = [12, 16])]
+fn spd_check_nalgebra<const K: usize>(bencher: Bencher) {
+    let p = dense::<K>();
+    bencher.bench_local(|| nalgebra::Cholesky::new(black_box(p)).is_some());
 }

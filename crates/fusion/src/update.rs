@@ -139,11 +139,52 @@ fn sub_outer<const N: usize, const M: usize>(
 
 /// Whether the symmetric matrix `p` (its lower triangle is read) is finite
 /// and positive definite: its Cholesky factor exists and has a finite
-/// diagonal. A NaN fails a pivot's square root; an infinity off the
-/// diagonal drives a later pivot to −∞, and one on it gives an infinite
-/// factor diagonal.
+/// diagonal. A NaN fails a pivot; an infinity off the diagonal drives a
+/// later pivot to −∞, and one on it gives an infinite factor diagonal.
+///
+/// This check runs after every update of every member of a bank, so it
+/// first tries a square-root-free LDLᵀ ([`clearly_spd`]), 1.3–1.5× faster
+/// than nalgebra's `Cholesky` (`cargo bench -p ascent-fusion --bench filter
+/// -- spd`); only a matrix that is not clearly positive definite — a pivot
+/// not finite, or below [`CLEAR_PIVOT`] of its diagonal entry — goes to
+/// nalgebra's factorization, whose verdict then stands. Near singular the
+/// sign of a pivot is rounding's, and two factorizations may disagree:
+/// the one the filter's smoother and bound use decides.
 pub fn is_spd<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
-    Cholesky::new(*p).is_some_and(|c| c.l_dirty().diagonal().iter().all(|d| d.is_finite()))
+    clearly_spd(p)
+        || Cholesky::new(*p).is_some_and(|c| c.l_dirty().diagonal().iter().all(|d| d.is_finite()))
+}
+
+/// A pivot of LDLᵀ at least this fraction of its diagonal entry is clearly
+/// positive: far above the factorization's rounding (≈ Nε, Higham,
+/// *Accuracy and Stability of Numerical Algorithms*, 2nd ed., thm. 10.3),
+/// so Cholesky succeeds too. A filter's covariance sits far above it (a
+/// state known 10⁴ times better given the others than alone has 10⁻⁸).
+pub const CLEAR_PIVOT: f64 = 1e-8;
+
+/// Whether every pivot of the LDLᵀ factorization of `p` (lower triangle) is
+/// finite and at least [`CLEAR_PIVOT`] of its diagonal entry. Right-looking
+/// on a copy, column-major: the critical path is one division per pivot,
+/// where a Cholesky factorization chains a square root and a division.
+fn clearly_spd<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
+    let mut a = *p;
+    for j in 0..N {
+        let d = a[(j, j)];
+        if !(d >= CLEAR_PIVOT * p[(j, j)] && d > 0.0 && d < f64::INFINITY) {
+            return false;
+        }
+        let inv = 1.0 / d;
+        // Column j updates the trailing lower triangle, column by column.
+        let pivot: [f64; N] = std::array::from_fn(|i| a[(i, j)]);
+        for k in j + 1..N {
+            let f = pivot[k] * inv;
+            let column = &mut a.as_mut_slice()[k * N..(k + 1) * N];
+            for i in k..N {
+                column[i] -= f * pivot[i];
+            }
+        }
+    }
+    true
 }
 
 /// Whether every value is finite: NaN and ±∞ propagate through a sum
@@ -163,8 +204,8 @@ pub(crate) fn all_finite(values: &[f64]) -> bool {
 
 #[cfg(test)]
 mod tests {
-    use super::is_spd;
-    use nalgebra::{Matrix3, SMatrix};
+    use super::{clearly_spd, is_spd};
+    use nalgebra::{Matrix3, SMatrix, SVector};
 
     #[test]
     fn spd_check_agrees_with_nalgebra() {
@@ -187,5 +228,96 @@ mod tests {
         assert!(
             super::all_finite(&[1.0; 7]) && !super::all_finite(&[1.0, 2.0, 3.0, 4.0, f64::NAN])
         );
+    }
+
+    /// nalgebra's Cholesky, the check this one replaced.
+    fn reference<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
+        nalgebra::Cholesky::new(*p)
+            .is_some_and(|c| c.l_dirty().diagonal().iter().all(|d| d.is_finite()))
+    }
+
+    /// Q diag(λ) Qᵀ with a random orthogonal Q (a product of N Householder
+    /// reflections about normal vectors).
+    fn with_eigenvalues<const N: usize>(
+        rng: &mut impl rand::Rng,
+        lambda: &[f64; N],
+    ) -> SMatrix<f64, N, N> {
+        let mut q = SMatrix::<f64, N, N>::identity();
+        for _ in 0..N {
+            let v = SVector::<f64, N>::from_fn(|_, _| rng.sample(rand_distr::StandardNormal));
+            q -= (q * v) * (v.transpose() * (2.0 / v.norm_squared()));
+        }
+        let d = SMatrix::<f64, N, N>::from_diagonal(&SVector::from_column_slice(lambda));
+        let m = q * d * q.transpose();
+        (m + m.transpose()) * 0.5
+    }
+
+    /// On covariances of every shape a filter meets (variances spanning
+    /// 1e12, one eigenvalue negative, zero or tiny) the verdict is
+    /// nalgebra's, singular to rounding included; the fast path decides
+    /// every clearly definite one.
+    fn agrees_on_random<const N: usize>(seed: u64) {
+        use rand::{Rng, SeedableRng};
+        let mut rng = rand_chacha::ChaCha8Rng::seed_from_u64(seed);
+        let mut fast = 0;
+        for case in 0..4000 {
+            // A quarter of them conditioned to 1e4 (clear), the rest to 1e12.
+            let span = if case % 4 == 0 { 2.0 } else { 6.0 };
+            let mut lambda = [0.0; N];
+            for l in &mut lambda {
+                *l = 10f64.powf(rng.random_range(-span..span));
+            }
+            let top = lambda.iter().copied().fold(0.0, f64::max);
+            lambda[0] = match case % 4 {
+                0 => lambda[0],
+                1 => -top * 10f64.powf(rng.random_range(-18.0..0.0)),
+                2 => 0.0,
+                _ => top * 10f64.powf(rng.random_range(-18.0..-8.0)),
+            };
+            let m = with_eigenvalues(&mut rng, &lambda);
+            let verdict = is_spd(&m);
+            assert_eq!(
+                verdict,
+                reference(&m),
+                "case {case}: λ {:e}, λ_max {top:e}",
+                lambda[0]
+            );
+            if clearly_spd(&m) {
+                assert!(verdict);
+                fast += 1;
+            }
+        }
+        // Every case conditioned to 1e4 is clear.
+        assert!(fast >= 1000, "{fast}");
+    }
+
+    #[test]
+    fn spd_check_agrees_with_nalgebra_on_random_covariances() {
+        agrees_on_random::<3>(1);
+        agrees_on_random::<12>(2);
+        agrees_on_random::<16>(3);
+    }
+
+    /// A NaN or an infinity anywhere in the lower triangle fails the check.
+    #[test]
+    fn spd_check_refuses_every_non_finite_entry() {
+        let m = SMatrix::<f64, 16, 16>::from_fn(|i, j| {
+            if i == j {
+                2.0
+            } else {
+                0.5 / (1.0 + (i + j) as f64)
+            }
+        });
+        assert!(is_spd(&m) && reference(&m));
+        for bad in [f64::NAN, f64::INFINITY, f64::NEG_INFINITY] {
+            for i in 0..16 {
+                for j in 0..=i {
+                    let mut b = m;
+                    b[(i, j)] = bad;
+                    b[(j, i)] = bad;
+                    assert!(!is_spd(&b), "{bad} at ({i}, {j})");
+                }
+            }
+        }
     }
 }

@@ -75,9 +75,9 @@ impl<const N: usize> Bank<N> {
             let x0: SVector<f64, N> = (0..k).map(|i| self.x[i] * weight(i)).sum();
             let mut p0 = SMatrix::<f64, N, N>::zeros();
             for i in 0..k {
-                let d = self.x[i] - x0;
-                p0 += (self.p[i] + d * d.transpose()) * weight(i);
+                add_spread(&mut p0, &self.p[i], &(self.x[i] - x0), weight(i));
             }
+            mirror_lower(&mut p0);
             let model = self.config.variants[j].apply(base);
             discretize(&model, layout, dt_s, dynamics, &mut phi, &mut q);
             let (xj, pj) = propagate(&phi, &q, &x0, &p0)?;
@@ -100,10 +100,11 @@ impl<const N: usize> Bank<N> {
         let x: SVector<f64, N> = (0..k).map(|j| self.x[j] * self.mu[j]).sum();
         let mut p = SMatrix::<f64, N, N>::zeros();
         for j in 0..k {
-            let d = self.x[j] - x;
-            p += (self.p[j] + d * d.transpose()) * self.mu[j];
+            add_spread(&mut p, &self.p[j], &(self.x[j] - x), self.mu[j]);
         }
-        (x, (p + p.transpose()) * 0.5)
+        // Exactly symmetric already: (P + Pᵀ)/2 would give the same bits.
+        mirror_lower(&mut p);
+        (x, p)
     }
 
     /// Multiplies each member's probability by its likelihood
@@ -122,5 +123,34 @@ impl<const N: usize> Bank<N> {
         }
         let total = self.mu.sum();
         self.mu /= total;
+    }
+}
+
+/// The lower triangle of `acc` += (P + d dᵀ)·w, entry for entry the
+/// numbers of the full expression: the members' P are exactly symmetric
+/// (every write symmetrizes or scales them), and d_a·d_b = d_b·d_a, so the
+/// upper triangle would repeat the lower one bit for bit.
+fn add_spread<const N: usize>(
+    acc: &mut SMatrix<f64, N, N>,
+    p: &SMatrix<f64, N, N>,
+    d: &SVector<f64, N>,
+    w: f64,
+) {
+    let d = d.as_slice();
+    let columns = acc.as_mut_slice().chunks_exact_mut(N);
+    for (b, (out, col)) in columns.zip(p.as_slice().chunks_exact(N)).enumerate() {
+        let db = d[b];
+        for ((o, pa), da) in out[b..].iter_mut().zip(&col[b..]).zip(&d[b..]) {
+            *o += (pa + da * db) * w;
+        }
+    }
+}
+
+/// Copies the lower triangle of `m` onto its upper one.
+fn mirror_lower<const N: usize>(m: &mut SMatrix<f64, N, N>) {
+    for b in 0..N {
+        for a in b + 1..N {
+            m[(b, a)] = m[(a, b)];
+        }
     }
 }
