@@ -168,7 +168,7 @@ fn dense<const K: usize>() -> SMatrix<f64, K, K> {
 /// The SPD check run after every update of every member (12 × 12: radar
 /// and loose; 16 × 16: tight with its GNSS biases), against nalgebra's
 /// Cholesky, which it replaced (session 19).
-#[divan::bench(consts = [12, 16])]
+#[divan::bench(consts = [12, 15, 16])]
 fn spd_check<const K: usize>(bencher: Bencher) {
     let p = dense::<K>();
     assert!(ascent_fusion::is_spd(&p));
@@ -176,7 +176,7 @@ fn spd_check<const K: usize>(bencher: Bencher) {
 }
 
 /// nalgebra's Cholesky on the same matrices (the peer in the same run).
-#[divan::bench(consts = [12, 16])]
+#[divan::bench(consts = [12, 15, 16])]
 fn spd_check_nalgebra<const K: usize>(bencher: Bencher) {
     let p = dense::<K>();
     bencher.bench_local(|| nalgebra::Cholesky::new(black_box(p)).is_some());

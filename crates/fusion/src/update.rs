@@ -143,7 +143,7 @@ fn sub_outer<const N: usize, const M: usize>(
 /// later pivot to −∞, and one on it gives an infinite factor diagonal.
 ///
 /// This check runs after every update of every member of a bank, so it
-/// first tries a square-root-free LDLᵀ ([`clearly_spd`]), 1.3–1.5× faster
+/// first tries a square-root-free LDLᵀ ([`clearly_spd`]), 1.2–1.3× faster
 /// than nalgebra's `Cholesky` (`cargo bench -p ascent-fusion --bench filter
 /// -- spd`); only a matrix that is not clearly positive definite — a pivot
 /// not finite, or below [`CLEAR_PIVOT`] of its diagonal entry — goes to
