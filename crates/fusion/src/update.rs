@@ -143,10 +143,10 @@ fn sub_outer<const N: usize, const M: usize>(
 /// later pivot to −∞, and one on it gives an infinite factor diagonal.
 ///
 /// This check runs after every update of every member of a bank, so it
-/// first tries a square-root-free LDLᵀ ([`clearly_spd`]), 1.2–1.3× faster
+/// first tries a square-root-free LDLᵀ, 1.2–1.3× faster
 /// than nalgebra's `Cholesky` (`cargo bench -p ascent-fusion --bench filter
 /// -- spd`); only a matrix that is not clearly positive definite — a pivot
-/// not finite, or below [`CLEAR_PIVOT`] of its diagonal entry — goes to
+/// not finite, or below 10⁻⁸ of its diagonal entry — goes to
 /// nalgebra's factorization, whose verdict then stands. Near singular the
 /// sign of a pivot is rounding's, and two factorizations may disagree:
 /// the one the filter's smoother and bound use decides.
@@ -160,7 +160,7 @@ pub fn is_spd<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
 /// *Accuracy and Stability of Numerical Algorithms*, 2nd ed., thm. 10.3),
 /// so Cholesky succeeds too. A filter's covariance sits far above it (a
 /// state known 10⁴ times better given the others than alone has 10⁻⁸).
-pub const CLEAR_PIVOT: f64 = 1e-8;
+const CLEAR_PIVOT: f64 = 1e-8;
 
 /// Whether every pivot of the LDLᵀ factorization of `p` (lower triangle) is
 /// finite and at least [`CLEAR_PIVOT`] of its diagonal entry. Right-looking
