@@ -158,8 +158,10 @@ pub fn is_spd<const N: usize>(p: &SMatrix<f64, N, N>) -> bool {
 /// A pivot of LDLᵀ at least this fraction of its diagonal entry is clearly
 /// positive: far above the factorization's rounding (≈ Nε, Higham,
 /// *Accuracy and Stability of Numerical Algorithms*, 2nd ed., thm. 10.3),
-/// so Cholesky succeeds too. A filter's covariance sits far above it (a
-/// state known 10⁴ times better given the others than alone has 10⁻⁸).
+/// where Cholesky succeeds too (no proof: the tests hold it on 12,000
+/// random matrices, conditioned up to 10¹²). A filter's covariance sits
+/// far above it: a pivot of 10⁻⁸ is a state known 10⁴ times better given
+/// the others than alone.
 const CLEAR_PIVOT: f64 = 1e-8;
 
 /// Whether every pivot of the LDLᵀ factorization of `p` (lower triangle) is
