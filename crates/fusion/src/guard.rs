@@ -14,12 +14,16 @@
 //!    gate (every channel disagrees with the filter); or
 //! 2. **agreement**: at least `quorum` distinct channels are each in a run
 //!    of at least `consecutive` gate rejections (independent sensors that
-//!    agree with each other and not with the filter); or
+//!    agree with each other and not with the filter), unless the channels
+//!    not in runs refute them: the correction their last rejections ask
+//!    for together would have moved the others' last used measurements by
+//!    more than `refute_sigma`, together; or
 //! 3. **unrefuted**: one channel is in a run of `consecutive` rejections
 //!    that agree among themselves (successive innovations within 3σ of
-//!    each other), and other channels were used within `stall_s` but none
-//!    of them could have seen the correction they ask for: that shift of the state would move
-//!    none of their last measurements by more than `refute_sigma` σ. A
+//!    each other), and other channels were used within `stall_s` but they
+//!    could not have seen the correction it asks for: that shift of the
+//!    state would move their last measurements by no more than
+//!    `refute_sigma`, in σ of each and together (Σ (H δx / σ)²). A
 //!    precise receiver rejected by a filter that radar alone cannot check
 //!    is believed; a channel whose bias the others would have seen is not.
 //!
@@ -167,14 +171,30 @@ impl GuardState {
         }
     }
 
+    /// The channels in a run of `consecutive` gate rejections once one more
+    /// of `channel` is counted: the agreement rule's quorum.
+    pub(crate) fn in_runs<'a>(
+        &'a self,
+        cfg: &'a LockoutGuard,
+        channel: usize,
+    ) -> impl Iterator<Item = usize> + Clone + 'a {
+        self.runs
+            .iter()
+            .enumerate()
+            .filter(move |(j, r)| **r + u32::from(*j == channel) >= cfg.consecutive)
+            .map(|(j, _)| j)
+    }
+
     /// Records a gate rejection and says whether the guard fires
-    /// (`unrefuted`: the third rule's condition holds for this channel).
+    /// (`unrefuted`: the third rule's condition holds for this channel;
+    /// `agreement_refuted`: the channels not in runs refute the quorum).
     pub(crate) fn rejected(
         &mut self,
         cfg: &LockoutGuard,
         channel: usize,
         epoch: Epoch,
         unrefuted: bool,
+        agreement_refuted: bool,
     ) -> Option<RecoveryRule> {
         self.rejections_in_window += 1;
         if let Some(r) = self.runs.get_mut(channel) {
@@ -185,7 +205,7 @@ impl GuardState {
         let agreeing = self.runs.iter().filter(|&&r| r >= cfg.consecutive).count();
         let rule = if stalled {
             RecoveryRule::Stall
-        } else if cfg.quorum > 0 && agreeing >= cfg.quorum {
+        } else if cfg.quorum > 0 && agreeing >= cfg.quorum && !agreement_refuted {
             RecoveryRule::Agreement
         } else if unrefuted {
             RecoveryRule::Unrefuted
@@ -222,7 +242,7 @@ mod tests {
         let extra = 5;
         for k in 0..MAX_RECOVERY_EVENTS + extra {
             let t = t0 + hifitime::Duration::from_seconds(k as f64);
-            assert!(g.rejected(&cfg, 0, t, true).is_some());
+            assert!(g.rejected(&cfg, 0, t, true, false).is_some());
         }
         assert_eq!(g.events.len(), MAX_RECOVERY_EVENTS);
         assert_eq!(g.events_dropped, extra as u64);

@@ -265,3 +265,149 @@ fn a_filter_drifting_away_from_a_precise_channel_is_caught_too() {
         f.state()[3]
     );
 }
+
+/// Scalar "satellite" channels z = uᵀ δr + η along the unit vectors `los`
+/// (σ 1 m; `bias` added to channel i, and over the first 10 s `jitter`
+/// with a sign that alternates each second), at 1 Hz for `seconds` on a
+/// truth at zero deviation; returns the filter and each channel's uses in
+/// the last 20 s.
+fn satellites(
+    mut f: Filter<N>,
+    los: &[[f64; 3]],
+    bias: &[f64],
+    jitter: &[f64],
+    seconds: f64,
+) -> (Filter<N>, Vec<u64>) {
+    let nominal = toy_nominal();
+    let layout = StateLayout::PVA;
+    let ctx = Context {
+        nominal: Some(&nominal),
+        layout: &layout,
+    };
+    let channel = |u: &[f64; 3]| {
+        let norm = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
+        let mut h = SMatrix::<f64, 6, N>::zeros();
+        for k in 0..3 {
+            h[(0, k)] = u[k] / norm;
+        }
+        LinearChannel::<N> {
+            name: format!("sat{:?}", u),
+            dim: 1,
+            h,
+            sigma: [1.0; 6],
+        }
+    };
+    let ids: Vec<_> = los
+        .iter()
+        .map(|u| {
+            f.add_channel(Box::new(channel(u)), GateConfig::default())
+                .unwrap()
+        })
+        .collect();
+    let mut rng = ChaCha8Rng::seed_from_u64(17);
+    let truth = SVector::<f64, N>::zeros();
+    let mut late = vec![0u64; los.len()];
+    for k in 1..=seconds as usize {
+        let t = k as f64;
+        for (c, u) in los.iter().enumerate() {
+            let mut obs = channel(u).observe(at(liftoff(), t + 1e-3 * c as f64), &truth, &mut rng);
+            let jump = if k > 10 {
+                0.0
+            } else if k % 2 == 0 {
+                jitter[c]
+            } else {
+                -jitter[c]
+            };
+            obs.value[0] += bias[c] + jump;
+            if f.process(ids[c], &obs, &ctx).is_used() && t > seconds - 20.0 {
+                late[c] += 1;
+            }
+        }
+    }
+    (f, late)
+}
+
+/// Twelve lines of sight over the upper half-space.
+const SKY: [[f64; 3]; 12] = [
+    [0.0, 1.0, 0.0],
+    [0.9, 0.44, 0.0],
+    [-0.9, 0.44, 0.0],
+    [0.0, 0.44, 0.9],
+    [0.0, 0.44, -0.9],
+    [0.6, 0.6, 0.53],
+    [-0.6, 0.6, 0.53],
+    [0.6, 0.6, -0.53],
+    [-0.6, 0.6, -0.53],
+    [0.3, 0.9, 0.3],
+    [-0.3, 0.2, 0.93],
+    [0.93, 0.2, -0.3],
+];
+
+#[test]
+fn two_satellites_with_biased_orbits_among_many_do_not_trip_the_guard() {
+    // A broadcast orbit 4 m off on two satellites (4σ), ten good ones: each
+    // rejection of the two asks for a shift the ten would see together,
+    // though none of them alone by 3σ. Before the others refuted jointly,
+    // the two runs made the agreement rule widen P again and again.
+    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-6 });
+    let p0 = SMatrix::<f64, N, N>::identity() * 4.0;
+    let mut f = Filter::new(StateLayout::PVA, model, liftoff(), SVector::zeros(), p0).unwrap();
+    f.set_guard(Some(LockoutGuard::default()));
+    let mut bias = [0.0; 12];
+    bias[3] = 4.0;
+    bias[7] = -4.0;
+    let (f, late) = satellites(f, &SKY, &bias, &[0.0; 12], 120.0);
+    assert!(f.recoveries().is_empty(), "{:?}", f.recoveries());
+    for (c, uses) in late.iter().enumerate() {
+        if bias[c] == 0.0 {
+            assert!(*uses >= 19, "channel {c}: {late:?}");
+        }
+    }
+    for axis in 0..3 {
+        assert!(
+            f.state()[axis].abs() < 1.5,
+            "axis {axis}: {}",
+            f.state()[axis]
+        );
+    }
+}
+
+#[test]
+fn a_filter_drifted_along_one_axis_recovers_though_satellites_across_it_are_used() {
+    // 30 m off in x, believing 1 m: the satellites across x (y–z plane)
+    // keep being used, the four oblique ones reject. For the first 10 s
+    // their innovations jump by ±10 m from one second to the next, so
+    // their runs do not agree among themselves and the unrefuted rule
+    // cannot act. The correction they ask for together is, to within a
+    // metre, the drift itself, which the used ones cannot see: the
+    // agreement rule must still fire.
+    let mut x0 = SVector::<f64, N>::zeros();
+    x0[0] = 30.0;
+    let mut f = overconfident(x0);
+    f.set_guard(Some(LockoutGuard::default()));
+    let los = [
+        [0.0, 1.0, 0.0],
+        [0.0, 0.0, 1.0],
+        [0.0, 0.6, 0.8],
+        [0.0, -0.6, 0.8],
+        [0.8, 0.6, 0.0],
+        [0.8, 0.0, 0.6],
+        [0.8, -0.6, 0.0],
+        [0.8, 0.0, -0.6],
+    ];
+    let jitter = [0.0, 0.0, 0.0, 0.0, 10.0, 10.0, 10.0, 10.0];
+    let (f, late) = satellites(f, &los, &[0.0; 8], &jitter, 60.0);
+    let events = f.recoveries();
+    assert!(!events.is_empty(), "never recovered");
+    assert_eq!(events[0].rule, RecoveryRule::Agreement);
+    assert!(
+        (events[0].epoch - liftoff()).to_seconds() < 10.0,
+        "{events:?}"
+    );
+    assert!(late.iter().all(|&u| u >= 19), "{late:?}");
+    assert!(
+        f.state()[0].abs() < 3.0 * f.sigma()[0] + 0.5,
+        "{}",
+        f.state()[0]
+    );
+}

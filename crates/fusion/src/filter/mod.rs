@@ -33,7 +33,7 @@ struct Slot<const N: usize> {
     /// The last used measurement, for the guard's unrefuted rule.
     look: Option<Look<N>>,
     /// The current run of rejections that agree among themselves.
-    run: AgreeingRun,
+    run: AgreeingRun<N>,
 }
 
 /// The estimator of the deviation state, N = `layout.dim()`.
@@ -399,10 +399,15 @@ impl<const N: usize> Filter<N> {
         let Some(cfg) = self.guard else {
             return false;
         };
-        let (dim, component) = (self.scratch.dim, self.scratch.component);
-        self.slots[i].run.rejected(dim, component, *nu, *sigma);
+        self.slots[i].run.rejected(&self.scratch, *nu, *sigma);
         let unrefuted = self.unrefuted::<M>(&cfg, i, epoch);
-        let Some(rule) = self.guard_state.rejected(&cfg, i, epoch, unrefuted) else {
+        let quorum = self.guard_state.in_runs(&cfg, i).count() >= cfg.quorum;
+        let refuted =
+            quorum && self.agreement_refuted(&cfg, epoch, self.guard_state.in_runs(&cfg, i));
+        let Some(rule) = self
+            .guard_state
+            .rejected(&cfg, i, epoch, unrefuted, refuted)
+        else {
             return false;
         };
         self.slots.iter_mut().for_each(|s| s.run.end());

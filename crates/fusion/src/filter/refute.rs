@@ -7,13 +7,19 @@
 //! one measurement to the next. What tells them apart is the other
 //! channels: the correction the rejected data ask for (the state shift
 //! δx = P Hᵀ (H P Hᵀ)⁻¹ ν that would explain them exactly) would have moved
-//! another channel's last used measurement by H' δx. Beyond `refute_sigma`
-//! of that measurement's σ, the other channel would have seen it, so the
+//! each other channel's last used measurement by H' δx. When those moves,
+//! in σ of each measurement and taken together (Σ (H' δx / σ)²), exceed
+//! `refute_sigma`², the other channels would have seen it, so the
 //! rejected channel is at fault; within it (radar of 60 m against fixes of
 //! 2 m), nobody can refute the rejected channel and the filter gives way.
+//! Together, not one by one: a GLONASS satellite whose broadcast orbit is
+//! 4 m off (real ephemerides, 2020-06-25 10:00 UTC) asks for a shift that
+//! moves each of twenty other satellites by less than 3σ, but all of them
+//! by far more than the noise; one by one, none refuted it and the rule
+//! widened P fourteen times in a flight.
 
 use super::Filter;
-use crate::channel::MAX_OBS_DIM;
+use crate::channel::{Linearization, MAX_OBS_DIM};
 use crate::guard::LockoutGuard;
 use crate::small_chol::SmallCholesky;
 use hifitime::Epoch;
@@ -30,23 +36,40 @@ pub(super) struct Look<const N: usize> {
 }
 
 /// A channel's current run of gate rejections that agree among themselves.
-#[derive(Debug, Clone, Copy, Default)]
-pub(super) struct AgreeingRun {
+#[derive(Debug, Clone, Copy)]
+pub(super) struct AgreeingRun<const N: usize> {
     /// Rejections in the run.
     pub(super) len: u32,
-    last: Option<Rejected>,
+    /// The channel's last rejection since it was last used.
+    last: Option<Rejected<N>>,
+}
+
+impl<const N: usize> Default for AgreeingRun<N> {
+    fn default() -> Self {
+        Self { len: 0, last: None }
+    }
 }
 
 #[derive(Debug, Clone, Copy)]
-struct Rejected {
+struct Rejected<const N: usize> {
+    dim: usize,
     component: [u8; MAX_OBS_DIM],
     nu: SVector<f64, MAX_OBS_DIM>,
     sigma: SVector<f64, MAX_OBS_DIM>,
+    /// Partials and noise variance per row: the correction it asks for.
+    h: SMatrix<f64, MAX_OBS_DIM, N>,
+    r: SVector<f64, MAX_OBS_DIM>,
 }
 
 /// The unrefuted rule inflates P until the tripping measurement lies within
 /// this many σ on every component (inside a 3σ gate, with a margin).
 const ADMIT_SIGMA: f64 = 2.0;
+
+/// The correction rejected measurements ask for together explains each
+/// to this fraction of its noise variance (a tenth of its σ): nearly
+/// exactly, as the one-channel shift does, yet still defined when the
+/// rows outnumber what they can determine (many channels in runs).
+const EXPLAIN_VARIANCE: f64 = 0.01;
 
 /// Two successive innovations agree when each component's difference is
 /// within this many σ of a difference of two independent draws (√2 σ), or
@@ -56,15 +79,16 @@ const AGREEMENT_SIGMA: f64 = 3.0;
 /// Relative change of successive innovations that still agree.
 const AGREEMENT_REL: f64 = 0.5;
 
-impl AgreeingRun {
-    /// Adds a gate rejection (innovation ν, σ = √V per row).
+impl<const N: usize> AgreeingRun<N> {
+    /// Adds a gate rejection of the measurement `lin` (innovation ν, σ =
+    /// √V per row).
     pub(super) fn rejected(
         &mut self,
-        dim: usize,
-        component: [u8; MAX_OBS_DIM],
+        lin: &Linearization<N>,
         nu: SVector<f64, MAX_OBS_DIM>,
         sigma: SVector<f64, MAX_OBS_DIM>,
     ) {
+        let (dim, component) = (lin.dim.min(MAX_OBS_DIM), lin.component);
         let agrees = self.last.is_some_and(|l| {
             l.component == component
                 && (0..dim).all(|r| {
@@ -76,9 +100,12 @@ impl AgreeingRun {
         });
         self.len = if agrees { self.len + 1 } else { 1 };
         self.last = Some(Rejected {
+            dim,
             component,
             nu,
             sigma,
+            h: lin.h,
+            r: lin.r.diagonal(),
         });
     }
 
@@ -99,11 +126,13 @@ impl<const N: usize> Look<N> {
         }
     }
 
-    /// Whether this measurement would have seen the shift `dx` (a row
-    /// moved beyond `k` σ).
-    fn sees(&self, dx: &SVector<f64, N>, k: f64) -> bool {
+    /// How far the shift `dx` would have moved this measurement: Σ over
+    /// its rows of (H dx / σ)².
+    fn moved2(&self, dx: &SVector<f64, N>) -> f64 {
         let moved = self.h * dx;
-        (0..self.dim).any(|r| moved[r].abs() > k * self.sigma[r])
+        (0..self.dim)
+            .map(|r| (moved[r] / self.sigma[r]).powi(2))
+            .sum()
     }
 }
 
@@ -123,16 +152,88 @@ impl<const N: usize> Filter<N> {
         let Some(dx) = self.requested_shift::<M>() else {
             return false;
         };
-        let mut recent = self
+        let recent = self
             .slots
             .iter()
             .enumerate()
             .filter(|(j, _)| *j != i)
             .filter_map(|(_, s)| s.look)
-            .filter(|l| (epoch - l.epoch).to_seconds() <= cfg.stall_s)
-            .peekable();
+            .filter(|l| (epoch - l.epoch).to_seconds() <= cfg.stall_s);
+        let (mut used, mut moved2) = (0, 0.0);
+        for look in recent {
+            used += 1;
+            moved2 += look.moved2(&dx);
+        }
         // With no other channel in use the stall rule is the one to judge.
-        recent.peek().is_some() && recent.all(|l| !l.sees(&dx, cfg.refute_sigma))
+        // The others refute together: twenty satellites that would each
+        // have moved by 1σ have seen a shift no one of them sees alone.
+        used > 0 && moved2 <= cfg.refute_sigma.powi(2)
+    }
+
+    /// Whether the channels in runs of rejections (`in_runs`, the quorum of
+    /// the agreement rule) are refuted by the others: the correction their
+    /// last rejected measurements ask for together — the update they would
+    /// make if they were used, taken one row after the other — would have
+    /// moved the last used measurements of the channels not in runs (within
+    /// `stall_s`) by more, in Σ (H δx / σ)², than the runs disagree with
+    /// the filter (Σ (ν / σ)² of their last rejections), and by more than
+    /// `refute_sigma`². Of the two explanations, the channels in runs at
+    /// fault or the filter, the one that leaves the smaller disagreement
+    /// wins. Two GLONASS satellites whose broadcast orbits are 3–4 m off
+    /// (disagreement 20–70) are not evidence against a filter that eighteen
+    /// other satellites keep within a metre (their move 75–120); two
+    /// stations against one whose ranges are 1 km long are (150–230
+    /// against 45–75); a filter drifted along one direction is caught (the
+    /// channels still used are the ones across it, and the correction
+    /// moves them little).
+    pub(super) fn agreement_refuted(
+        &self,
+        cfg: &LockoutGuard,
+        epoch: Epoch,
+        in_runs: impl Iterator<Item = usize> + Clone,
+    ) -> bool {
+        if cfg.refute_sigma <= 0.0 {
+            return false;
+        }
+        let mut p = self.p;
+        let mut dx = SVector::<f64, N>::zeros();
+        for last in in_runs.clone().filter_map(|j| self.slots[j].run.last) {
+            for r in 0..last.dim {
+                let h = last.h.row(r);
+                let ph = p * h.transpose();
+                let v = (h * ph)[(0, 0)] + EXPLAIN_VARIANCE * last.r[r];
+                if !(v > 0.0 && v.is_finite()) {
+                    continue;
+                }
+                let k = ph / v;
+                dx += k * (last.nu[r] - (h * dx)[(0, 0)]);
+                p -= k * ph.transpose();
+            }
+        }
+        let (mut used, mut moved2) = (0, 0.0);
+        for (_, look) in self
+            .slots
+            .iter()
+            .enumerate()
+            .filter(|(j, _)| !in_runs.clone().any(|r| r == *j))
+            .filter_map(|(j, s)| s.look.map(|l| (j, l)))
+            .filter(|(_, l)| (epoch - l.epoch).to_seconds() <= cfg.stall_s)
+        {
+            used += 1;
+            moved2 += look.moved2(&dx);
+        }
+        // Which is the smaller disagreement: the runs' with the filter (if
+        // their channels are at fault), or the others' with the correction
+        // (if the filter is)?
+        let disagreement: f64 = in_runs
+            .filter_map(|j| self.slots[j].run.last)
+            .map(|l| {
+                (0..l.dim)
+                    .map(|r| (l.nu[r] / l.sigma[r]).powi(2))
+                    .sum::<f64>()
+            })
+            .sum();
+        used > 0 && moved2 > disagreement.max(cfg.refute_sigma.powi(2))
     }
 
     /// The factor on P that brings every component of the measurement in
