@@ -9,6 +9,7 @@ mod contingency;
 mod cutoff_watch;
 mod default_scenario;
 mod doppler;
+mod ephemeris_hours;
 mod event_window;
 mod faults;
 mod filter_options;
