@@ -32,19 +32,13 @@ import tempfile
 
 import numpy as np
 
+sys.path.insert(0, os.path.join(os.path.dirname(os.path.abspath(__file__)), "..", "realascent"))
+# The CSV header's `# key: value` lines; the launch frame's axes at lift-off
+# (SSK x downrange, y geodetic up, z across, in ECEF: docs/frames.md).
+from receiver_bias import header_keys, nssk_axes as ssk_axes  # noqa: E402
+
 A_WGS, F_WGS = 6378137.0, 1.0 / 298.257223563  # WGS-84
 LAGS_S = [10, 30, 60, 120, 240, 400]
-
-
-def header_keys(path):
-    keys = {}
-    for line in open(path):
-        if not line.startswith("#"):
-            break
-        if ":" in line:
-            k, v = line[1:].split(":", 1)
-            keys[k.strip()] = v.strip()
-    return keys
 
 
 def table(path):
@@ -61,16 +55,6 @@ def site_ecef(lat_deg, lon_deg, alt_m):
     return np.array([(n + alt_m) * math.cos(la) * math.cos(lo),
                      (n + alt_m) * math.cos(la) * math.sin(lo),
                      (n * (1 - e2) + alt_m) * math.sin(la)])
-
-
-def ssk_axes(lat_deg, lon_deg, az_deg):
-    """Rows: SSK x (downrange), y (geodetic up), z (across) in ECEF (docs/frames.md)."""
-    la, lo, az = map(math.radians, (lat_deg, lon_deg, az_deg))
-    east = np.array([-math.sin(lo), math.cos(lo), 0.0])
-    north = np.array([-math.sin(la) * math.cos(lo), -math.sin(la) * math.sin(lo), math.cos(la)])
-    up = np.array([math.cos(la) * math.cos(lo), math.cos(la) * math.sin(lo), math.sin(la)])
-    x = math.cos(az) * north + math.sin(az) * east
-    return np.array([x, up, np.cross(x, up)])
 
 
 def truth_at(truth, t):

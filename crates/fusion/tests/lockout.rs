@@ -134,14 +134,20 @@ fn agreement_rule_fires_first_when_several_channels_disagree_with_the_filter() {
     assert!(f.state()[0].abs() < 5.0);
 }
 
+/// A healthy filter at the truth, σ `sigma` on every state, with the
+/// default guard.
+fn healthy(sigma: f64) -> Filter<N> {
+    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-6 });
+    let p0 = SMatrix::<f64, N, N>::identity() * sigma * sigma;
+    let mut f = Filter::new(StateLayout::PVA, model, liftoff(), SVector::zeros(), p0).unwrap();
+    f.set_guard(Some(LockoutGuard::default()));
+    f
+}
+
 #[test]
 fn one_faulty_channel_does_not_trip_the_guard() {
     // A healthy filter, one good channel and one with a 300 m bias in x.
-    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-6 });
-    let p0 = SMatrix::<f64, N, N>::identity() * 25.0;
-    let mut f = Filter::new(StateLayout::PVA, model, liftoff(), SVector::zeros(), p0).unwrap();
-    f.set_guard(Some(LockoutGuard::default()));
-    let (f, late) = run(f, 2, &[0.0, 300.0], 1.0, 300.0);
+    let (f, late) = run(healthy(5.0), 2, &[0.0, 300.0], 1.0, 300.0);
     assert!(f.recoveries().is_empty());
     assert_eq!(late[1], 0);
     assert!(late[0] >= 19);
@@ -349,14 +355,10 @@ fn two_satellites_with_biased_orbits_among_many_do_not_trip_the_guard() {
     // rejection of the two asks for a shift the ten would see together,
     // though none of them alone by 3σ. Before the others refuted jointly,
     // the two runs made the agreement rule widen P again and again.
-    let model = ProcessModel::new(Kinematics::RandomWalkAcceleration { q_m2ps5: 1e-6 });
-    let p0 = SMatrix::<f64, N, N>::identity() * 4.0;
-    let mut f = Filter::new(StateLayout::PVA, model, liftoff(), SVector::zeros(), p0).unwrap();
-    f.set_guard(Some(LockoutGuard::default()));
     let mut bias = [0.0; 12];
     bias[3] = 4.0;
     bias[7] = -4.0;
-    let (f, late) = satellites(f, &SKY, &bias, &[0.0; 12], 120.0);
+    let (f, late) = satellites(healthy(2.0), &SKY, &bias, &[0.0; 12], 120.0);
     assert!(f.recoveries().is_empty(), "{:?}", f.recoveries());
     for (c, uses) in late.iter().enumerate() {
         if bias[c] == 0.0 {
