@@ -16,8 +16,9 @@
 //!    of at least `consecutive` gate rejections (independent sensors that
 //!    agree with each other and not with the filter), unless the channels
 //!    not in runs refute them: the correction their last rejections ask
-//!    for together would have moved the others' last used measurements by
-//!    more than `refute_sigma`, together; or
+//!    for together would have moved the others' last used measurements
+//!    (Σ (H δx / σ)²) by more than the runs disagree with the filter
+//!    (Σ (ν / σ)²) and more than `refute_sigma`²; or
 //! 3. **unrefuted**: one channel is in a run of `consecutive` rejections
 //!    that agree among themselves (successive innovations within 3σ of
 //!    each other), and other channels were used within `stall_s` but they
@@ -57,9 +58,10 @@ pub struct LockoutGuard {
     pub quorum: usize,
     /// Factor applied to P when the guard fires (> 1).
     pub inflation: f64,
-    /// Unrefuted rule: how many σ of another channel's last used
-    /// measurement the correction must move it by to refute the rejected
-    /// channel (0: the rule is off).
+    /// Unrefuted and agreement rules: how far, in σ of the other channels'
+    /// last used measurements taken together (√Σ (H δx / σ)²), the
+    /// correction must move them to refute the rejected channels (0: the
+    /// unrefuted rule is off and the agreement rule is never refuted).
     #[serde(default = "default_refute_sigma")]
     pub refute_sigma: f64,
 }

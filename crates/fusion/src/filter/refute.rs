@@ -211,13 +211,13 @@ impl<const N: usize> Filter<N> {
             }
         }
         let (mut used, mut moved2) = (0, 0.0);
-        for (_, look) in self
+        for look in self
             .slots
             .iter()
             .enumerate()
             .filter(|(j, _)| !in_runs.clone().any(|r| r == *j))
-            .filter_map(|(j, s)| s.look.map(|l| (j, l)))
-            .filter(|(_, l)| (epoch - l.epoch).to_seconds() <= cfg.stall_s)
+            .filter_map(|(_, s)| s.look)
+            .filter(|l| (epoch - l.epoch).to_seconds() <= cfg.stall_s)
         {
             used += 1;
             moved2 += look.moved2(&dx);
