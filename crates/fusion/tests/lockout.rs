@@ -4,6 +4,7 @@
 
 use crate::common;
 
+use ascent_core::nominal::Nominal;
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{
     Context, Filter, GateConfig, Kinematics, LockoutGuard, ProcessModel, RecoveryRule,
@@ -14,6 +15,28 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 const N: usize = 9;
+
+/// The toy nominal and the PVA layout the channels are linearized on.
+struct Scene {
+    nominal: Nominal,
+    layout: StateLayout,
+}
+
+impl Scene {
+    fn new() -> Self {
+        Self {
+            nominal: toy_nominal(),
+            layout: StateLayout::PVA,
+        }
+    }
+
+    fn ctx(&self) -> Context<'_> {
+        Context {
+            nominal: Some(&self.nominal),
+            layout: &self.layout,
+        }
+    }
+}
 
 /// A filter at `x0` (the truth is at zero) that believes itself to 1 m
 /// and 0.01 m/s.
@@ -42,12 +65,8 @@ fn run(
     rate_hz: f64,
     seconds: f64,
 ) -> (Filter<N>, Vec<u64>) {
-    let nominal = toy_nominal();
-    let layout = StateLayout::PVA;
-    let ctx = Context {
-        nominal: Some(&nominal),
-        layout: &layout,
-    };
+    let scene = Scene::new();
+    let ctx = scene.ctx();
     let mut rng = ChaCha8Rng::seed_from_u64(11);
     let sensors: Vec<_> = (0..channels)
         .map(|_| LinearChannel::<N>::position(5.0))
@@ -189,12 +208,8 @@ fn precise_against_coarse(
 ) -> (Filter<N>, u64) {
     let mut f = overconfident(x0);
     f.set_guard(Some(guard));
-    let nominal = toy_nominal();
-    let layout = StateLayout::PVA;
-    let ctx = Context {
-        nominal: Some(&nominal),
-        layout: &layout,
-    };
+    let scene = Scene::new();
+    let ctx = scene.ctx();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
     let sigmas = [precise_m, 300.0];
     let ids: Vec<_> = sigmas
@@ -284,12 +299,8 @@ fn satellites(
     jitter: &[f64],
     seconds: f64,
 ) -> (Filter<N>, Vec<u64>) {
-    let nominal = toy_nominal();
-    let layout = StateLayout::PVA;
-    let ctx = Context {
-        nominal: Some(&nominal),
-        layout: &layout,
-    };
+    let scene = Scene::new();
+    let ctx = scene.ctx();
     let channel = |u: &[f64; 3]| {
         let norm = (u[0] * u[0] + u[1] * u[1] + u[2] * u[2]).sqrt();
         let mut h = SMatrix::<f64, 6, N>::zeros();
