@@ -77,7 +77,7 @@ impl<const N: usize> Bank<N> {
             for i in 0..k {
                 add_spread(&mut p0, &self.p[i], &(self.x[i] - x0), weight(i));
             }
-            mirror_lower(&mut p0);
+            p0.fill_upper_triangle_with_lower_triangle();
             let model = self.config.variants[j].apply(base);
             discretize(&model, layout, dt_s, dynamics, &mut phi, &mut q);
             let (xj, pj) = propagate(&phi, &q, &x0, &p0)?;
@@ -103,7 +103,7 @@ impl<const N: usize> Bank<N> {
             add_spread(&mut p, &self.p[j], &(self.x[j] - x), self.mu[j]);
         }
         // Exactly symmetric already: (P + Pᵀ)/2 would give the same bits.
-        mirror_lower(&mut p);
+        p.fill_upper_triangle_with_lower_triangle();
         (x, p)
     }
 
@@ -142,15 +142,6 @@ fn add_spread<const N: usize>(
         let db = d[b];
         for ((o, pa), da) in out[b..].iter_mut().zip(&col[b..]).zip(&d[b..]) {
             *o += (pa + da * db) * w;
-        }
-    }
-}
-
-/// Copies the lower triangle of `m` onto its upper one.
-fn mirror_lower<const N: usize>(m: &mut SMatrix<f64, N, N>) {
-    for b in 0..N {
-        for a in b + 1..N {
-            m[(b, a)] = m[(a, b)];
         }
     }
 }
