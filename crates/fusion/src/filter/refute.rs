@@ -129,10 +129,7 @@ impl<const N: usize> Look<N> {
     /// How far the shift `dx` would have moved this measurement: Σ over
     /// its rows of (H dx / σ)².
     fn moved2(&self, dx: &SVector<f64, N>) -> f64 {
-        let moved = self.h * dx;
-        (0..self.dim)
-            .map(|r| (moved[r] / self.sigma[r]).powi(2))
-            .sum()
+        normalized2(&(self.h * dx), &self.sigma, self.dim)
     }
 }
 
@@ -227,11 +224,7 @@ impl<const N: usize> Filter<N> {
         // (if the filter is)?
         let disagreement: f64 = in_runs
             .filter_map(|j| self.slots[j].run.last)
-            .map(|l| {
-                (0..l.dim)
-                    .map(|r| (l.nu[r] / l.sigma[r]).powi(2))
-                    .sum::<f64>()
-            })
+            .map(|l| normalized2(&l.nu, &l.sigma, l.dim))
             .sum();
         used > 0 && moved2 > disagreement.max(cfg.refute_sigma.powi(2))
     }
@@ -276,4 +269,13 @@ impl<const N: usize> Filter<N> {
         let chol = SmallCholesky::new(&((hph + hph.transpose()) * 0.5))?;
         Some(chol.right_solve(&pht) * nu)
     }
+}
+
+/// Σ over the first `dim` rows of (v / σ)².
+fn normalized2(
+    v: &SVector<f64, MAX_OBS_DIM>,
+    sigma: &SVector<f64, MAX_OBS_DIM>,
+    dim: usize,
+) -> f64 {
+    (0..dim).map(|r| (v[r] / sigma[r]).powi(2)).sum()
 }
