@@ -5,7 +5,7 @@ use crate::ascent::{Ascent, AscentError, Event, Flight, SteeringOffsets};
 use crate::dispersion::DispersionFamily;
 use crate::gnss_data::{GnssTruth, GnssTruthError};
 use crate::scenario::Scenario;
-use crate::sensors::gnss::{simulate_gnss, Constellation};
+use crate::sensors::gnss::{observe_gnss, Constellation, Observed};
 use crate::sensors::radar::simulate_radar;
 use crate::targeting::{target, TargetingError};
 use ascent_core::frames::LaunchSite;
@@ -94,6 +94,55 @@ pub struct Launch {
     pub events: Vec<Event>,
     /// Every measurement, radar and GNSS, in time order.
     pub measurements: Vec<Measurement>,
+}
+
+/// A launch drawn up to the receiver's own solutions
+/// ([`Prepared::observe`]): they draw no random numbers, so a mode that
+/// does not fuse them can be tracked while they are computed.
+pub struct ObservedLaunch {
+    /// The launch with its radar measurements only.
+    launch: Launch,
+    /// The receiver's observations, when GNSS was simulated.
+    gnss: Option<Observed>,
+    /// The end of the sensors' span.
+    end: hifitime::Epoch,
+}
+
+impl ObservedLaunch {
+    /// The launch without the receiver's solutions: everything a mode that
+    /// does not fuse them ([`Mode::fuses_receiver_fixes`]) is given, in the
+    /// same order as in the completed launch.
+    pub fn without_fixes(&self) -> Launch {
+        let gnss = self.gnss.as_ref().map(Observed::without_fixes);
+        let radar = self.launch.measurements.clone();
+        Launch {
+            seed: self.launch.seed,
+            ascent: self.launch.ascent.clone(),
+            truth: self.launch.truth.clone(),
+            events: self.launch.events.clone(),
+            measurements: merged(radar, gnss.unwrap_or_default(), self.end),
+        }
+    }
+
+    /// The whole launch, with the receiver's solutions: what
+    /// [`Prepared::simulate_sensors`] returns.
+    pub fn complete(mut self, prepared: &Prepared) -> Launch {
+        let cfg = &prepared.scenario.gnss;
+        let truth = &self.launch.truth;
+        let gnss = self.gnss.map(|g| g.with_fixes(truth, &prepared.sky(), cfg));
+        let radar = std::mem::take(&mut self.launch.measurements);
+        Launch {
+            measurements: merged(radar, gnss.unwrap_or_default(), self.end),
+            ..self.launch
+        }
+    }
+}
+
+/// `radar` and `gnss` merged by time tag, up to `end`.
+fn merged(radar: Vec<Measurement>, gnss: Vec<Measurement>, end: hifitime::Epoch) -> Vec<Measurement> {
+    let mut measurements = merge_by_time(vec![radar, gnss]);
+    measurements.retain(|m| m.epoch <= end);
+    measurements
 }
 
 /// The scenario's nominal ascent with its steering solved for the target
@@ -241,6 +290,12 @@ impl Prepared {
     /// radar-only study needs none). The truth and the radar measurements
     /// are the same either way: GNSS draws come last from the seed's stream.
     pub fn simulate_sensors(&self, seed: u64, with_gnss: bool) -> Result<Launch, LaunchError> {
+        Ok(self.observe(seed, with_gnss)?.complete(self))
+    }
+
+    /// [`Prepared::simulate_sensors`] up to the receiver's own solutions,
+    /// which [`ObservedLaunch::complete`] adds.
+    pub fn observe(&self, seed: u64, with_gnss: bool) -> Result<ObservedLaunch, LaunchError> {
         let mut rng = ChaCha8Rng::seed_from_u64(seed);
         let (ascent, flight) = self.fly_truth(&mut rng)?;
         let truth = flight.to_nominal(ascent.launch_site())?;
@@ -261,27 +316,32 @@ impl Prepared {
         // follows: the truth flies on only so that it can be compared at
         // that table's end.
         let end_s = self.flown_nominal().span_s().1;
-        let sky = Constellation {
+        let gnss = with_gnss.then(|| {
+            let cfg = &self.scenario.gnss;
+            observe_gnss(&truth, &self.sky(), cfg, &staging_s, end_s, &mut rng)
+        });
+        let end = self.nominal.liftoff() + hifitime::Duration::from_seconds(end_s);
+        Ok(ObservedLaunch {
+            launch: Launch {
+                seed,
+                ascent,
+                truth,
+                events: flight.events,
+                measurements: radar,
+            },
+            gnss,
+            end,
+        })
+    }
+
+    /// The true satellites, the broadcast file and the receiver's
+    /// (tabulated) ephemeris of this scenario.
+    fn sky(&self) -> Constellation<'_> {
+        Constellation {
             truth: self.truth_sats.as_ref(),
             broadcast: &self.gnss.broadcast,
             receiver: self.broadcast_sats.as_ref(),
-        };
-        let gnss = if with_gnss {
-            let cfg = &self.scenario.gnss;
-            simulate_gnss(&truth, &sky, cfg, &staging_s, end_s, &mut rng)
-        } else {
-            Vec::new()
-        };
-        let end = self.nominal.liftoff() + hifitime::Duration::from_seconds(end_s);
-        let mut measurements = merge_by_time(vec![radar, gnss]);
-        measurements.retain(|m| m.epoch <= end);
-        Ok(Launch {
-            seed,
-            ascent,
-            truth,
-            events: flight.events,
-            measurements,
-        })
+        }
     }
 
     /// The table the flights follow: the contingency's when the scenario
@@ -329,8 +389,30 @@ pub fn simulate_and_track(
     modes: &[Mode],
 ) -> Result<(Prepared, Launch, Vec<TrackOutput>), LaunchError> {
     let prepared = Prepared::new(scenario)?;
-    let launch = prepared.simulate(seed)?;
-    let outputs = track_side_by_side(modes, |m| prepared.track(&launch, m, true))?;
+    let observed = prepared.observe(seed, true)?;
+    // The modes that do not fuse the receiver's solutions start on the
+    // launch without them, while the solutions are computed: the costliest
+    // mode (tight) need not wait for them.
+    let (early, late): (Vec<Mode>, Vec<Mode>) =
+        modes.iter().partition(|m| !m.fuses_receiver_fixes());
+    let partial = observed.without_fixes();
+    let (early_out, late_out) = rayon::join(
+        || track_side_by_side(&early, |m| prepared.track(&partial, m, true)),
+        || {
+            let launch = observed.complete(&prepared);
+            let out = track_side_by_side(&late, |m| prepared.track(&launch, m, true));
+            out.map(|out| (launch, out))
+        },
+    );
+    let (launch, late_out) = late_out?;
+    let (mut early_out, mut late_out) = (early_out?.into_iter(), late_out.into_iter());
+    let outputs = modes
+        .iter()
+        .filter_map(|m| match m.fuses_receiver_fixes() {
+            true => late_out.next(),
+            false => early_out.next(),
+        })
+        .collect();
     Ok((prepared, launch, outputs))
 }
 

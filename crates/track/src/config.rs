@@ -30,6 +30,12 @@ impl Mode {
             Mode::Tight => "tight",
         }
     }
+
+    /// Whether the mode fuses the receiver's own solutions (`pvt`
+    /// measurements); the others pass them by without a record.
+    pub fn fuses_receiver_fixes(&self) -> bool {
+        matches!(self, Mode::Loose)
+    }
 }
 
 impl fmt::Display for Mode {

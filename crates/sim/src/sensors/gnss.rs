@@ -269,6 +269,8 @@ impl<'a> Constellation<'a> {
 /// `lock_loss_s` after each of `events_s`. Time-ordered by tag. Never fails
 /// (unusable settings are clamped or ignored; see
 /// [`GnssSimConfig::validate`]).
+///
+/// The same as [`observe_gnss`] followed by [`Observed::with_fixes`].
 pub fn simulate_gnss(
     truth: &Nominal,
     sky: &Constellation,
@@ -277,17 +279,52 @@ pub fn simulate_gnss(
     until_s: f64,
     rng: &mut ChaCha8Rng,
 ) -> Vec<Measurement> {
+    observe_gnss(truth, sky, cfg, events_s, until_s, rng).with_fixes(truth, sky, cfg)
+}
+
+/// The receiver's observations of a flight before its own solutions:
+/// every pseudorange and pseudorange-rate [`simulate_gnss`] gives, and the
+/// observation records its solutions will be computed from. The solutions
+/// draw no random numbers, so they can be computed later (or on another
+/// thread) with the same result.
+pub struct Observed {
+    /// Pseudoranges and rates in the order simulated (epoch by epoch).
+    measurements: Vec<Measurement>,
+    /// The epochs with a receiver solution due, in time order.
+    fix_epochs: Vec<FixEpoch>,
+}
+
+/// One epoch's observations kept for the receiver's solution.
+struct FixEpoch {
+    obs: ObsEpoch,
+    /// Satellites given a gross error at this epoch.
+    gross_sats: Vec<SatId>,
+    /// Where in [`Observed::measurements`] the solution goes: after this
+    /// epoch's observations.
+    at: usize,
+}
+
+/// The pseudoranges and rates of [`simulate_gnss`], and what its receiver
+/// solutions need (see [`Observed`]).
+pub fn observe_gnss(
+    truth: &Nominal,
+    sky: &Constellation,
+    cfg: &GnssSimConfig,
+    events_s: &[f64],
+    until_s: f64,
+    rng: &mut ChaCha8Rng,
+) -> Observed {
     let (start_s, end_s) = truth.span_s();
     let end_s = end_s.min(until_s);
-    let broadcast = sky.broadcast;
     let systems = cfg.system_list();
-    let sats: Vec<SatId> = broadcast
-        .sats()
+    let sats: Vec<SatId> = (sky.broadcast.sats())
         .filter(|s| systems.contains(&s.system))
         .collect();
     let mut clock = ReceiverClock::new(&cfg.clock, start_s);
-    let mut last_fix: Option<super::pvt::ReceiverSolution> = None;
-    let mut out = Vec::new();
+    let mut observed = Observed {
+        measurements: Vec::new(),
+        fix_epochs: Vec::new(),
+    };
     for t_s in super::sample_times_s(start_s, end_s, cfg.rate_hz) {
         clock.advance_to(t_s, rng);
         let locked = !events_s
@@ -313,36 +350,77 @@ pub fn simulate_gnss(
             cfg,
             sats: &sats,
         };
-        let (obs, gross_sats) = seen.observe(epoch, &rx, rng, &mut out);
+        let (obs, gross_sats) = seen.observe(epoch, &rx, rng, &mut observed.measurements);
         if cfg.is_pvt_epoch(t_s) {
-            let prior = last_fix.as_ref().map(|f| f.prior_at(epoch));
-            let spp = cfg.spp(broadcast);
-            let fix = receiver_solution(sky.receiver, &obs, &spp, prior.as_ref());
+            observed.fix_epochs.push(FixEpoch {
+                obs,
+                gross_sats,
+                at: observed.measurements.len(),
+            });
+        }
+    }
+    observed
+}
+
+impl Observed {
+    /// The pseudoranges and rates alone, time-ordered by tag.
+    pub fn without_fixes(&self) -> Vec<Measurement> {
+        let mut out = self.measurements.clone();
+        sort_by_epoch(&mut out);
+        out
+    }
+
+    /// Every measurement with the receiver's solutions (from `sky.receiver`,
+    /// each from the previous one moved on), time-ordered by tag: what
+    /// [`simulate_gnss`] returns.
+    pub fn with_fixes(self, truth: &Nominal, sky: &Constellation, cfg: &GnssSimConfig) -> Vec<Measurement> {
+        let spp = cfg.spp(sky.broadcast);
+        let mut last_fix: Option<super::pvt::ReceiverSolution> = None;
+        let mut fixes = Vec::new();
+        for e in &self.fix_epochs {
+            let prior = last_fix.as_ref().map(|f| f.prior_at(e.obs.epoch));
+            let fix = receiver_solution(sky.receiver, &e.obs, &spp, prior.as_ref());
             // A fix for an instant before the truth starts (the clock bias
             // moves it back) describes no part of the flight: dropped.
             if let Some(fix) = fix.filter(|f| truth.state_at(f.epoch).is_ok()) {
-                let fault = fix.used.iter().any(|s| gross_sats.contains(s));
-                out.push(Measurement {
-                    epoch: fix.epoch,
-                    payload: Payload::Gnss(GnssMeasurement::Pvt {
-                        r_ecef_m: fix.r_ecef_m,
-                        v_ecef_mps: fix.v_ecef_mps,
-                        sigma_pos_m: Some(fix.sigma_pos_m),
-                        sigma_vel_mps: Some(fix.sigma_vel_mps),
-                        covariance: Some(Box::new(FixCovariance {
-                            pos_m2: fix.pos_cov_m2,
-                            vel_m2ps2: fix.vel_cov_m2ps2,
-                        })),
-                    }),
-                    origin: SIM_ORIGIN.to_string(),
-                    fault: Some(fault),
-                });
+                let fault = fix.used.iter().any(|s| e.gross_sats.contains(s));
+                fixes.push((e.at, fix_measurement(&fix, fault)));
                 last_fix = Some(fix);
             }
         }
+        let mut out = Vec::with_capacity(self.measurements.len() + fixes.len());
+        let mut fixes = fixes.into_iter().peekable();
+        for (i, m) in self.measurements.into_iter().enumerate() {
+            while let Some((_, fix)) = fixes.next_if(|(at, _)| *at == i) {
+                out.push(fix);
+            }
+            out.push(m);
+        }
+        out.extend(fixes.map(|(_, fix)| fix));
+        // Stable: a solution keeps its place after its epoch's observations.
+        sort_by_epoch(&mut out);
+        out
     }
-    sort_by_epoch(&mut out);
-    out
+}
+
+/// The receiver's solution as a measurement; `fault` when it used a
+/// satellite given a gross error.
+fn fix_measurement(fix: &super::pvt::ReceiverSolution, fault: bool) -> Measurement {
+    Measurement {
+        epoch: fix.epoch,
+        payload: Payload::Gnss(GnssMeasurement::Pvt {
+            r_ecef_m: fix.r_ecef_m,
+            v_ecef_mps: fix.v_ecef_mps,
+            sigma_pos_m: Some(fix.sigma_pos_m),
+            sigma_vel_mps: Some(fix.sigma_vel_mps),
+            covariance: Some(Box::new(FixCovariance {
+                pos_m2: fix.pos_cov_m2,
+                vel_m2ps2: fix.vel_cov_m2ps2,
+            })),
+        }),
+        origin: SIM_ORIGIN.to_string(),
+        fault: Some(fault),
+    }
 }
 
 /// What the receiver sees at one epoch.

@@ -21,7 +21,7 @@ pub mod pvt;
 pub mod radar;
 pub mod visibility;
 
-pub use gnss::{simulate_gnss, Constellation, GnssSimConfig};
+pub use gnss::{observe_gnss, simulate_gnss, Constellation, GnssSimConfig, Observed};
 pub use radar::{simulate_radar, Dropout, RadarSimConfig, TimeTagFault};
 
 use ascent_track::Measurement;
