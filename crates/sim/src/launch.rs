@@ -139,7 +139,11 @@ impl ObservedLaunch {
 }
 
 /// `radar` and `gnss` merged by time tag, up to `end`.
-fn merged(radar: Vec<Measurement>, gnss: Vec<Measurement>, end: hifitime::Epoch) -> Vec<Measurement> {
+fn merged(
+    radar: Vec<Measurement>,
+    gnss: Vec<Measurement>,
+    end: hifitime::Epoch,
+) -> Vec<Measurement> {
     let mut measurements = merge_by_time(vec![radar, gnss]);
     measurements.retain(|m| m.epoch <= end);
     measurements

@@ -373,7 +373,12 @@ impl Observed {
     /// Every measurement with the receiver's solutions (from `sky.receiver`,
     /// each from the previous one moved on), time-ordered by tag: what
     /// [`simulate_gnss`] returns.
-    pub fn with_fixes(self, truth: &Nominal, sky: &Constellation, cfg: &GnssSimConfig) -> Vec<Measurement> {
+    pub fn with_fixes(
+        self,
+        truth: &Nominal,
+        sky: &Constellation,
+        cfg: &GnssSimConfig,
+    ) -> Vec<Measurement> {
         let spp = cfg.spp(sky.broadcast);
         let mut last_fix: Option<super::pvt::ReceiverSolution> = None;
         let mut fixes = Vec::new();

@@ -29,7 +29,7 @@ use crate::process::ProcessError;
 use crate::pvt_csv::PvtCsvRows;
 use ascent_io::lines::Utf8Lines;
 use ascent_io::text::TextError;
-use hifitime::Epoch;
+use hifitime::{Duration, Epoch};
 use std::path::{Path, PathBuf};
 
 /// One source of a [`Feed`].
@@ -86,14 +86,32 @@ pub struct Feed {
 #[derive(Debug)]
 struct Head {
     source: Source,
-    now: Option<Measurement>,
-    next: Option<Measurement>,
+    now: Option<Tagged>,
+    next: Option<Tagged>,
+}
+
+/// A measurement with its tag as a TAI duration: comparing those is
+/// comparing the epochs, without converting a time scale at each
+/// comparison (as `Epoch`'s ordering does).
+#[derive(Debug)]
+struct Tagged {
+    tai: Duration,
+    item: Measurement,
+}
+
+impl Tagged {
+    fn of(item: Option<Measurement>) -> Option<Self> {
+        item.map(|item| Self {
+            tai: item.epoch.to_tai_duration(),
+            item,
+        })
+    }
 }
 
 impl Head {
-    fn key(&self) -> Option<Epoch> {
-        let now = self.now.as_ref()?.epoch;
-        Some(self.next.as_ref().map_or(now, |n| n.epoch.min(now)))
+    fn key(&self) -> Option<Duration> {
+        let now = self.now.as_ref()?.tai;
+        Some(self.next.as_ref().map_or(now, |n| n.tai.min(now)))
     }
 }
 
@@ -103,8 +121,8 @@ impl Feed {
         let heads = sources
             .into_iter()
             .map(|mut source| {
-                let now = source.pull()?;
-                let next = source.pull()?;
+                let now = Tagged::of(source.pull()?);
+                let next = Tagged::of(source.pull()?);
                 Ok(Head { source, now, next })
             })
             .collect::<Result<_, FileError>>()?;
@@ -129,10 +147,10 @@ impl Iterator for Feed {
             .filter_map(|h| h.key().map(|k| (k, h)))
             .min_by(|a, b| a.0.cmp(&b.0))
             .map(|(_, h)| h)?;
-        let item = head.now.take();
+        let item = head.now.take().map(|t| t.item);
         head.now = head.next.take();
         match head.source.pull() {
-            Ok(next) => head.next = next,
+            Ok(next) => head.next = Tagged::of(next),
             Err(e) => {
                 self.failed = true;
                 return Some(Err(e));
