@@ -1,8 +1,8 @@
 //! `ascent demo` and `ascent scenario default`.
 
 use crate::say::say;
-use ascent_report::{summary_table, write_report_set, ReportSet};
-use ascent_sim::launch::simulate_and_track;
+use ascent_report::{summary_table, write_report_set_from, ModeReport, ReportSet};
+use ascent_sim::launch::simulate_and_track_each;
 use ascent_sim::scenario::Scenario;
 use ascent_track::Mode;
 use std::path::Path;
@@ -12,15 +12,18 @@ use std::path::Path;
 pub fn run(out: &Path, seed: u64, force: bool) -> Result<(), String> {
     let dir = crate::outdir::begin(out, force, &[])?;
     let scenario = Scenario::default();
-    let (_, _, outputs) =
-        simulate_and_track(&scenario, seed, &Mode::ALL).map_err(|e| e.to_string())?;
+    // Each mode's tables and figures are made as soon as it is tracked.
+    let part = |out: &_| ModeReport::make(dir.path(), &scenario.name, true, out, None);
+    let (_, _, done) =
+        simulate_and_track_each(&scenario, seed, &Mode::ALL, part).map_err(|e| e.to_string())?;
+    let (outputs, parts) = done.into_iter().unzip();
     let set = ReportSet {
         scenario: scenario.name.clone(),
         seed: Some(seed),
         outputs,
         truth: true,
     };
-    let written = write_report_set(dir.path(), &set).map_err(|e| e.to_string())?;
+    let written = write_report_set_from(dir.path(), &set, parts).map_err(|e| e.to_string())?;
     crate::outdir::commit(dir)?;
     say!("{}", summary_table(&set));
     say!(

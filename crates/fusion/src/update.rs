@@ -85,24 +85,35 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
         x: &mut SVector<f64, N>,
         p: &mut SMatrix<f64, N, N>,
     ) -> Result<(), RejectReason> {
+        // A working copy: P itself is only written once the update passed.
+        let mut updated = *p;
+        let dx = self.update_in_place(&mut updated)?;
+        *x += dx;
+        *p = updated;
+        Ok(())
+    }
+
+    /// Turns `p` into the updated covariance, in Joseph form, and returns
+    /// the state's correction K ν. When the result is not symmetric positive
+    /// definite (or not finite) the reason is returned and `p` holds it.
+    pub(crate) fn update_in_place(
+        &self,
+        p: &mut SMatrix<f64, N, N>,
+    ) -> Result<SVector<f64, N>, RejectReason> {
         // Kᵀ = V⁻¹ (P Hᵀ)ᵀ by two triangular solves.
         let k = self.chol.right_solve(&self.pht);
         // Joseph form with A = I − KH applied through its rank-M structure:
-        // B = A P = P − K (H P); A P Aᵀ + K R Kᵀ = B − (B Hᵀ − K R) Kᵀ.
-        // One working copy of P, updated in place (B, then the Joseph form,
-        // then symmetrized): P itself is only written once it passed.
-        let mut joseph = *p;
-        sub_outer(&mut joseph, &k, &self.pht);
-        let c = joseph * self.h.transpose() - k * self.r;
-        sub_outer(&mut joseph, &c, &k);
-        symmetrize(&mut joseph);
+        // B = A P = P − K (H P); A P Aᵀ + K R Kᵀ = B − (B Hᵀ − K R) Kᵀ,
+        // updated in place (B, then the Joseph form, then symmetrized).
+        sub_outer(p, &k, &self.pht);
+        let c = *p * self.h.transpose() - k * self.r;
+        sub_outer(p, &c, &k);
+        symmetrize(p);
         let dx = k * self.nu;
-        if !is_spd(&joseph) || !all_finite(dx.as_slice()) {
+        if !is_spd(p) || !all_finite(dx.as_slice()) {
             return Err(RejectReason::CovarianceNotSpd);
         }
-        *x += dx;
-        *p = joseph;
-        Ok(())
+        Ok(dx)
     }
 }
 

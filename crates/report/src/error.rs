@@ -49,6 +49,15 @@ pub enum ReportError {
         /// The mode's name.
         mode: String,
     },
+    /// The parts made ahead ([`crate::ModeReport`]) are not of the set's
+    /// modes, in its order.
+    #[error("report parts of modes {parts} for a set of modes {set}")]
+    PartsMismatch {
+        /// The parts' modes, in order.
+        parts: String,
+        /// The set's modes, in order.
+        set: String,
+    },
     /// Envelope series of unequal lengths or with no point.
     #[error("{path}: envelope series: {message}")]
     BadSeries {

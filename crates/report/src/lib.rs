@@ -32,6 +32,7 @@ mod html;
 mod impact;
 mod modes;
 mod montecarlo;
+mod part;
 mod rows;
 mod smoothed;
 mod summary;
@@ -60,6 +61,7 @@ pub use crate::figure::{deviation_figure, FigureFormat, FIGURE_SIZE};
 pub use crate::impact::impact_figure;
 pub use crate::modes::{modes_envelope_figure, modes_figure, ModeEnvelope};
 pub use crate::montecarlo::{montecarlo_page, ModeStats, PAPER_TABLE6_MEAN, PAPER_TABLE6_STD};
+pub use crate::part::ModeReport;
 pub use crate::rows::{RowFiles, StreamedRows};
 pub use crate::smoothed::smoothed_figure;
 pub use crate::summary::summary_json;
@@ -117,6 +119,55 @@ pub fn write_report_set_streamed(
     set: &ReportSet,
     streamed: &[StreamedRows],
 ) -> Result<Written, ReportError> {
+    check_modes(set)?;
+    // Each mode's tables and each figure in each format are independent:
+    // made side by side (the PNGs' rasterising and the per-measurement
+    // tables are most of the report's time), then listed in the order of
+    // the serial report (each mode's tables, its figures; then the modes').
+    let (parts, modes) = rayon::join(
+        || {
+            set.outputs
+                .par_iter()
+                .map(|out| {
+                    let rows = streamed.iter().find(|s| s.mode == out.mode);
+                    ModeReport::make(dir, &set.scenario, set.truth, out, rows)
+                })
+                .collect::<Vec<_>>()
+        },
+        || modes_figures(set),
+    );
+    finish(dir, set, parts, modes)
+}
+
+/// As [`write_report_set`], with each mode's part made ahead by
+/// [`ModeReport::make`] (one per output of `set`, in its order; e.g. each
+/// as soon as its mode's run ended): what is left is the figure of every
+/// mode, `summary.json` and the page.
+pub fn write_report_set_from(
+    dir: &Path,
+    set: &ReportSet,
+    parts: Vec<ModeReport>,
+) -> Result<Written, ReportError> {
+    check_modes(set)?;
+    let names = |modes: &mut dyn Iterator<Item = ascent_track::Mode>| {
+        modes.map(|m| m.as_str()).collect::<Vec<_>>().join(", ")
+    };
+    let (of_parts, of_set) = (
+        names(&mut parts.iter().map(|p| p.mode)),
+        names(&mut set.outputs.iter().map(|o| o.mode)),
+    );
+    if of_parts != of_set {
+        return Err(ReportError::PartsMismatch {
+            parts: of_parts,
+            set: of_set,
+        });
+    }
+    let modes = modes_figures(set);
+    finish(dir, set, parts, modes)
+}
+
+/// No mode twice: two outputs of one mode would write the same files.
+fn check_modes(set: &ReportSet) -> Result<(), ReportError> {
     let mut seen = BTreeSet::new();
     for out in &set.outputs {
         if !seen.insert(out.mode) {
@@ -125,46 +176,42 @@ pub fn write_report_set_streamed(
             });
         }
     }
-    let figures = dir.join("figures");
-    create_dir(&figures)?;
-    let mut written = Written::default();
-    let mut svgs = Svgs::default();
-    // Each mode's tables and each figure in each format are independent:
-    // made side by side (the PNGs' rasterising and the per-measurement
-    // tables are most of the report's time), then listed in the order of
-    // the serial report (each mode's tables, its figures; then the modes').
+    Ok(())
+}
+
+/// The figure of every mode as (SVG, PNG), when the set has a mode.
+type ModesFigures = (
+    Option<Result<Vec<u8>, ReportError>>,
+    Option<Result<Vec<u8>, ReportError>>,
+);
+
+fn modes_figures(set: &ReportSet) -> ModesFigures {
     let title = modes::modes_title(&set.scenario, set.truth);
     let compared = |format| {
         (!set.outputs.is_empty()).then(|| modes_figure(&title, &set.outputs, set.truth, format))
     };
-    let (per_mode, (modes_svg, modes_png)) = rayon::join(
-        || {
-            set.outputs
-                .par_iter()
-                .map(|out| {
-                    let rows = streamed.iter().find(|s| s.mode == out.mode);
-                    let of = |format| Figures::of(set, out, format);
-                    let (tables, (pngs, vectors)) = rayon::join(
-                        || {
-                            let mut written = Written::default();
-                            write_tables(dir, out, set.truth, rows, &mut written).map(|()| written)
-                        },
-                        || rayon::join(|| of(FigureFormat::Png), || of(FigureFormat::Svg)),
-                    );
-                    (tables, pngs, vectors)
-                })
-                .collect::<Vec<_>>()
-        },
-        || {
-            rayon::join(
-                || compared(FigureFormat::Svg),
-                || compared(FigureFormat::Png),
-            )
-        },
-    );
-    for (out, (tables, pngs, vectors)) in set.outputs.iter().zip(per_mode) {
-        written.files.extend(tables?.files);
-        let mode = out.mode.as_str();
+    rayon::join(
+        || compared(FigureFormat::Svg),
+        || compared(FigureFormat::Png),
+    )
+}
+
+/// Writes the parts' figures, the modes' figure, `summary.json` and the
+/// page; lists every file in the order of the serial report.
+fn finish(
+    dir: &Path,
+    set: &ReportSet,
+    parts: Vec<ModeReport>,
+    (modes_svg, modes_png): ModesFigures,
+) -> Result<Written, ReportError> {
+    let figures = dir.join("figures");
+    create_dir(&figures)?;
+    let mut written = Written::default();
+    let mut svgs = Svgs::default();
+    for part in parts {
+        written.files.extend(part.tables?.files);
+        let mode = part.mode.as_str();
+        let (pngs, vectors) = (part.pngs, part.vectors);
         let mut figure = |name: &str, svg, png| -> Result<String, ReportError> {
             write_figure(&figures, &format!("{name}_{mode}"), svg, png, &mut written)
         };
@@ -197,41 +244,6 @@ pub fn write_report_set_streamed(
     Ok(written)
 }
 
-/// The estimate at the orbit epoch with its covariance, as a CCSDS OPM.
-/// The figures of one mode in one format; the smoothed and impact-point
-/// ones only when the run has them.
-struct Figures {
-    deviation: Result<Vec<u8>, ReportError>,
-    smoothed: Option<Result<Vec<u8>, ReportError>>,
-    impact: Option<Result<Vec<u8>, ReportError>>,
-}
-
-impl Figures {
-    fn of(set: &ReportSet, out: &TrackOutput, format: FigureFormat) -> Self {
-        let title = figure::deviation_title(&set.scenario, out.mode);
-        let smoothed = out.smoothed.as_ref().map(|smoothing| {
-            let title = smoothed::smoothed_title(&set.scenario, out.mode, set.truth);
-            let (rows, truth) = (&smoothing.deviations, set.truth);
-            smoothed_figure(&title, &out.deviations, rows, truth, format)
-        });
-        let swaps_s: Vec<f64> = out
-            .swaps
-            .iter()
-            .filter(|w| w.applied)
-            .map(|w| w.t_s)
-            .collect();
-        let impact = (!out.impacts.is_empty()).then(|| {
-            let title = impact::impact_title(&set.scenario, out.mode);
-            impact_figure(&title, &out.impacts, format)
-        });
-        Self {
-            deviation: deviation_figure(&title, &out.deviations, set.truth, &swaps_s, format),
-            smoothed,
-            impact,
-        }
-    }
-}
-
 /// The SVG text of each mode's figures, for the page: `(mode, svg)`.
 #[derive(Default)]
 pub(crate) struct Svgs {
@@ -258,87 +270,6 @@ fn write_figure(
     write_file(&path, &png.map_err(|e| e.at(&path))?)?;
     written.files.push(path);
     Ok(String::from_utf8_lossy(&svg).into_owned())
-}
-
-/// Writes a mode's tables and CCSDS products.
-fn write_tables(
-    dir: &Path,
-    out: &TrackOutput,
-    truth: bool,
-    streamed: Option<&StreamedRows>,
-    written: &mut Written,
-) -> Result<(), ReportError> {
-    let mode = out.mode.as_str();
-    let text = deviations_csv(&out.deviations, truth);
-    write_table(dir, format!("deviations_{mode}.csv"), &text, written)?;
-    if let Some(smoothing) = &out.smoothed {
-        let text = deviations_csv(&smoothing.deviations, truth);
-        write_table(
-            dir,
-            format!("deviations_smoothed_{mode}.csv"),
-            &text,
-            written,
-        )?;
-    }
-    if let Some(text) = impact_csv(&out.impacts) {
-        write_table(dir, format!("impact_{mode}.csv"), &text, written)?;
-    }
-    if let Some(bank) = &out.bank {
-        write_table(dir, format!("bank_{mode}.csv"), &bank_csv(bank), written)?;
-    }
-    let trajectory = match streamed {
-        Some(rows) => {
-            written.files.extend(rows.files.iter().cloned());
-            &rows.oem
-        }
-        None => {
-            write_row_tables(dir, out, written)?;
-            &out.trajectory
-        }
-    };
-    if let Some(state) = &out.cutoff.state {
-        write_table(
-            dir,
-            format!("cutoff_{mode}.opm"),
-            &cutoff_opm(state),
-            written,
-        )?;
-        let liftoff = hifitime::Epoch::from_tai_seconds(state.epoch_tai_s - out.cutoff.t_s);
-        if let Some(text) = trajectory_oem(trajectory, liftoff) {
-            write_table(dir, format!("trajectory_{mode}.oem"), &text, written)?;
-        }
-    }
-    Ok(())
-}
-
-/// Writes a mode's per-measurement tables from the rows its run kept.
-fn write_row_tables(
-    dir: &Path,
-    out: &TrackOutput,
-    written: &mut Written,
-) -> Result<(), ReportError> {
-    let mode = out.mode.as_str();
-    let text = trajectory_csv(&out.trajectory);
-    write_table(dir, format!("trajectory_{mode}.csv"), &text, written)?;
-    if let Some(text) = clock_csv(&out.trajectory) {
-        write_table(dir, format!("clock_{mode}.csv"), &text, written)?;
-    }
-    let name = format!("measurements_{mode}.csv");
-    let text = measurements_csv(&out.measurements).map_err(|e| e.at(&dir.join(&name)))?;
-    write_table(dir, name, &text, written)
-}
-
-/// Writes `text` as `dir/name` and lists the file in `written`.
-fn write_table(
-    dir: &Path,
-    name: String,
-    text: &str,
-    written: &mut Written,
-) -> Result<(), ReportError> {
-    let path = dir.join(name);
-    write_file(&path, text.as_bytes())?;
-    written.files.push(path);
-    Ok(())
 }
 
 /// Spacing of the OEM's lines, s: the trajectory rows follow every
@@ -370,38 +301,6 @@ impl OemThinning {
         }
         keep
     }
-}
-
-/// The estimated trajectory as a CCSDS OEM with its covariance, a line
-/// per second (`liftoff` turns seconds from lift-off into epochs; it is
-/// also the creation date, so the file does not change from run to run).
-fn trajectory_oem(
-    rows: &[ascent_track::records::TrajectoryRow],
-    liftoff: hifitime::Epoch,
-) -> Option<String> {
-    let mut thinning = OemThinning::default();
-    let lines: Vec<ascent_orbit::oem::OemLine> = rows
-        .iter()
-        .filter(|r| thinning.keep(r.t_s))
-        .map(|r| ascent_orbit::oem::OemLine {
-            epoch: liftoff + hifitime::Duration::from_seconds(r.t_s),
-            r_m: [r.x_m, r.y_m, r.z_m].into(),
-            v_mps: [r.vx_mps, r.vy_mps, r.vz_mps].into(),
-            covariance: r.covariance_ecef,
-        })
-        .collect();
-    ascent_orbit::oem::write_oem("LAUNCHER", liftoff, &lines)
-}
-
-fn cutoff_opm(s: &ascent_track::records::CutoffState) -> String {
-    let epoch = hifitime::Epoch::from_tai_seconds(s.epoch_tai_s);
-    ascent_orbit::opm::write_opm_with_covariance(
-        "LAUNCHER",
-        epoch,
-        &s.r_ecef_m.into(),
-        &s.v_ecef_mps.into(),
-        Some(&s.covariance),
-    )
 }
 
 /// Creates a directory and its parents.

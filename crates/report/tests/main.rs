@@ -2,4 +2,5 @@
 //! module, so the suite links once (CI time and disk), not once per file.
 
 mod envelope;
+mod parts;
 mod report_set;

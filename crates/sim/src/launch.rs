@@ -4,17 +4,16 @@
 use crate::ascent::{Ascent, AscentError, Event, Flight, SteeringOffsets};
 use crate::dispersion::DispersionFamily;
 use crate::gnss_data::{GnssTruth, GnssTruthError};
+use crate::observed::ObservedLaunch;
 use crate::scenario::Scenario;
-use crate::sensors::gnss::{observe_gnss, Constellation, Observed};
+use crate::sensors::gnss::{observe_gnss, Constellation};
 use crate::sensors::radar::simulate_radar;
 use crate::targeting::{target, TargetingError};
 use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_core::nominal::{Nominal, NominalBuildError};
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, SatelliteTable, Sp3Source};
-use ascent_track::{
-    merge_by_time, track, GnssSetup, Measurement, Mode, Setup, TrackError, TrackOutput,
-};
+use ascent_track::{track, GnssSetup, Measurement, Mode, Setup, TrackError, TrackOutput};
 use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 use rayon::prelude::*;
@@ -94,59 +93,6 @@ pub struct Launch {
     pub events: Vec<Event>,
     /// Every measurement, radar and GNSS, in time order.
     pub measurements: Vec<Measurement>,
-}
-
-/// A launch drawn up to the receiver's own solutions
-/// ([`Prepared::observe`]): they draw no random numbers, so a mode that
-/// does not fuse them can be tracked while they are computed.
-pub struct ObservedLaunch {
-    /// The launch with its radar measurements only.
-    launch: Launch,
-    /// The receiver's observations, when GNSS was simulated.
-    gnss: Option<Observed>,
-    /// The end of the sensors' span.
-    end: hifitime::Epoch,
-}
-
-impl ObservedLaunch {
-    /// The launch without the receiver's solutions: everything a mode that
-    /// does not fuse them ([`Mode::fuses_receiver_fixes`]) is given, in the
-    /// same order as in the completed launch.
-    pub fn without_fixes(&self) -> Launch {
-        let gnss = self.gnss.as_ref().map(Observed::without_fixes);
-        let radar = self.launch.measurements.clone();
-        Launch {
-            seed: self.launch.seed,
-            ascent: self.launch.ascent.clone(),
-            truth: self.launch.truth.clone(),
-            events: self.launch.events.clone(),
-            measurements: merged(radar, gnss.unwrap_or_default(), self.end),
-        }
-    }
-
-    /// The whole launch, with the receiver's solutions: what
-    /// [`Prepared::simulate_sensors`] returns.
-    pub fn complete(mut self, prepared: &Prepared) -> Launch {
-        let cfg = &prepared.scenario.gnss;
-        let truth = &self.launch.truth;
-        let gnss = self.gnss.map(|g| g.with_fixes(truth, &prepared.sky(), cfg));
-        let radar = std::mem::take(&mut self.launch.measurements);
-        Launch {
-            measurements: merged(radar, gnss.unwrap_or_default(), self.end),
-            ..self.launch
-        }
-    }
-}
-
-/// `radar` and `gnss` merged by time tag, up to `end`.
-fn merged(
-    radar: Vec<Measurement>,
-    gnss: Vec<Measurement>,
-    end: hifitime::Epoch,
-) -> Vec<Measurement> {
-    let mut measurements = merge_by_time(vec![radar, gnss]);
-    measurements.retain(|m| m.epoch <= end);
-    measurements
 }
 
 /// The scenario's nominal ascent with its steering solved for the target
@@ -340,7 +286,7 @@ impl Prepared {
 
     /// The true satellites, the broadcast file and the receiver's
     /// (tabulated) ephemeris of this scenario.
-    fn sky(&self) -> Constellation<'_> {
+    pub(crate) fn sky(&self) -> Constellation<'_> {
         Constellation {
             truth: self.truth_sats.as_ref(),
             broadcast: &self.gnss.broadcast,
@@ -392,8 +338,35 @@ pub fn simulate_and_track(
     seed: u64,
     modes: &[Mode],
 ) -> Result<(Prepared, Launch, Vec<TrackOutput>), LaunchError> {
+    let (prepared, launch, done) = simulate_and_track_each(scenario, seed, modes, |_| ())?;
+    Ok((
+        prepared,
+        launch,
+        done.into_iter().map(|(out, ())| out).collect(),
+    ))
+}
+
+/// What [`simulate_and_track_each`] returns: the prepared scenario, the
+/// launch, and each mode's output with what `each` made of it.
+pub type TrackedEach<R> = (Prepared, Launch, Vec<(TrackOutput, R)>);
+
+/// As [`simulate_and_track`], calling `each` on each mode's output as soon
+/// as its run ends (on the thread that ran it, while the other modes may
+/// still run): e.g. to write that mode's part of a report. Returns each
+/// output with what `each` made of it, in the order of `modes`.
+pub fn simulate_and_track_each<R: Send>(
+    scenario: &Scenario,
+    seed: u64,
+    modes: &[Mode],
+    each: impl Fn(&TrackOutput) -> R + Sync,
+) -> Result<TrackedEach<R>, LaunchError> {
     let prepared = Prepared::new(scenario)?;
     let observed = prepared.observe(seed, true)?;
+    let track = |launch: &Launch, mode| {
+        let out = prepared.track(launch, mode, true)?;
+        let made = each(&out);
+        Ok::<_, LaunchError>((out, made))
+    };
     // The modes that do not fuse the receiver's solutions start on the
     // launch without them, while the solutions are computed: the costliest
     // mode (tight) need not wait for them.
@@ -401,10 +374,10 @@ pub fn simulate_and_track(
         modes.iter().partition(|m| !m.fuses_receiver_fixes());
     let partial = observed.without_fixes();
     let (early_out, late_out) = rayon::join(
-        || track_side_by_side(&early, |m| prepared.track(&partial, m, true)),
+        || track_side_by_side(&early, |m| track(&partial, m)),
         || {
             let launch = observed.complete(&prepared);
-            let out = track_side_by_side(&late, |m| prepared.track(&launch, m, true));
+            let out = track_side_by_side(&late, |m| track(&launch, m));
             out.map(|out| (launch, out))
         },
     );

@@ -50,6 +50,7 @@ pub mod dispersion;
 pub mod export;
 pub mod gnss_data;
 pub mod launch;
+pub mod observed;
 pub mod scenario;
 pub mod sensors;
 pub mod stations;

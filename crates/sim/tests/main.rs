@@ -4,6 +4,7 @@
 mod ascent;
 mod export;
 mod flight_to_flight;
+mod observed;
 mod sensors_common;
 mod sensors_gnss;
 mod sensors_radar;

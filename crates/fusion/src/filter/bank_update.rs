@@ -162,12 +162,17 @@ impl<const N: usize> Filter<N> {
         let Some(bank) = &mut self.bank else {
             return Err(RejectReason::UnknownChannel);
         };
-        let (mut x, mut p) = (bank.x, bank.p);
-        for (j, prep) in members.iter().enumerate().take(bank.k()) {
+        // Every member's covariance updated in one working copy, the bank
+        // written only once all passed.
+        let (k, mut p) = (bank.k(), bank.p);
+        let mut dx = [SVector::<f64, N>::zeros(); MAX_MODELS];
+        for (j, prep) in members.iter().enumerate().take(k) {
             let prep = prep.as_ref().ok_or(RejectReason::UnknownChannel)?;
-            prep.apply(&mut x[j], &mut p[j])?;
+            dx[j] = prep.update_in_place(&mut p[j])?;
         }
-        bank.x = x;
+        for (x, dx) in bank.x.iter_mut().zip(&dx).take(k) {
+            *x += dx;
+        }
         bank.p = p;
         bank.reweigh(log_likelihood);
         (self.x, self.p) = bank.combined();
