@@ -17,6 +17,13 @@ pub trait SatelliteSource: Send + Sync {
     /// State of `sat` at the GPST instant `t`.
     fn sat_state(&self, sat: SatId, t: Epoch) -> Result<SatState, EphemerisError>;
 
+    /// Whether [`SatelliteSource::sat_state`] of `sat` at `t` succeeds: the
+    /// same answer, where a source can give it without computing the state
+    /// (a receiver asks it of every satellite at every epoch).
+    fn has_state(&self, sat: SatId, t: Epoch) -> bool {
+        self.sat_state(sat, t).is_ok()
+    }
+
     /// GLONASS frequency channel of `sat`, when known.
     fn glonass_channel(&self, sat: SatId) -> Option<i8>;
 

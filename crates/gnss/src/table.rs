@@ -148,6 +148,11 @@ impl<S: SatelliteSource + ?Sized> SatelliteSource for SatelliteTable<S> {
         })
     }
 
+    fn has_state(&self, sat: SatId, t: Epoch) -> bool {
+        // A bracket always interpolates; without one the source answers.
+        self.bracket(sat, t).is_some() || self.source.has_state(sat, t)
+    }
+
     fn glonass_channel(&self, sat: SatId) -> Option<i8> {
         self.source.glonass_channel(sat)
     }
@@ -183,6 +188,7 @@ mod tests {
         for &sat in sats {
             for k in 0..700 {
                 let at = table.start + Duration::from_seconds(0.77 * k as f64 + 0.013);
+                assert_eq!(table.has_state(sat, at), table.sat_state(sat, at).is_ok());
                 let (Ok(p), Ok(q)) = (table.sat_state(sat, at), table.source.sat_state(sat, at))
                 else {
                     assert!(
@@ -248,12 +254,18 @@ mod tests {
         );
         for at in ["2020-06-25T06:09:59.5 GPST", "2020-06-25T06:30:00 GPST"] {
             assert_eq!(table.sat_state(g05, t(at)), b.sat_state(g05, t(at)));
+            assert_eq!(table.has_state(g05, t(at)), b.sat_state(g05, t(at)).is_ok());
         }
+        // Years away: the source has no record, and the table says so.
+        let far = t("2030-01-01T00:00:00 GPST");
+        assert!(table.sat_state(g05, far).is_err() && !table.has_state(g05, far));
         // A satellite not tabulated, and one the file lacks.
         let r01 = SatId::glonass(1);
         let at = t("2020-06-25T06:10:30 GPST");
         assert_eq!(table.sat_state(r01, at), b.sat_state(r01, at));
         assert!(table.sat_state(SatId::gps(99), at).is_err());
+        assert_eq!(table.has_state(r01, at), b.sat_state(r01, at).is_ok());
+        assert!(!table.has_state(SatId::gps(99), at));
     }
 
     #[test]

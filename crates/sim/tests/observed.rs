@@ -32,8 +32,7 @@ fn the_launch_without_fixes_is_the_complete_one_less_its_fixes_in_its_order() {
 fn each_mode_is_tracked_as_on_the_complete_launch_and_returned_in_order() {
     let scenario = Scenario::default();
     let modes = [Mode::Tight, Mode::Radar, Mode::Loose];
-    let (p, launch, done) =
-        simulate_and_track_each(&scenario, 5, &modes, |out| out.mode).unwrap();
+    let (p, launch, done) = simulate_and_track_each(&scenario, 5, &modes, |out| out.mode).unwrap();
     assert_eq!(done.len(), modes.len());
     for ((out, made), mode) in done.iter().zip(modes) {
         assert_eq!((out.mode, *made), (mode, mode));

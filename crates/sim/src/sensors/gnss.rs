@@ -457,7 +457,7 @@ impl Sky<'_> {
         };
         let mut gross_sats = Vec::new();
         for &sat in self.sats {
-            if self.sky.receiver.sat_state(sat, epoch).is_err() {
+            if !self.sky.receiver.has_state(sat, epoch) {
                 continue;
             }
             let Ok(p) = predict_observables(self.sky.truth, sat, epoch, rx, &corr) else {
