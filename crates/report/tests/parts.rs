@@ -2,23 +2,9 @@
 //! it while the other modes still run) against the one made at once.
 #![allow(clippy::unwrap_used, clippy::expect_used)]
 
+use crate::TempDir;
 use ascent_report::{synthetic, write_report_set, write_report_set_from, ModeReport, ReportError};
 use std::path::{Path, PathBuf};
-
-/// A fresh directory under the system temp dir, removed on drop.
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("ascent-parts-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        Self(p)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
 
 /// Every file under `dir`, relative, sorted.
 fn files(dir: &Path) -> Vec<PathBuf> {
@@ -41,7 +27,7 @@ fn files(dir: &Path) -> Vec<PathBuf> {
 #[test]
 fn parts_made_ahead_give_the_same_files_in_the_same_order() {
     let set = synthetic::report_set(true);
-    let (whole, parted) = (TempDir::new("whole"), TempDir::new("parted"));
+    let (whole, parted) = (TempDir::new("parts-whole"), TempDir::new("parts-parted"));
     let at_once = write_report_set(&whole.0, &set).unwrap();
     // Made last mode first, as the modes may end in any order.
     let mut parts: Vec<_> = set
@@ -72,7 +58,7 @@ fn parts_made_ahead_give_the_same_files_in_the_same_order() {
 #[test]
 fn parts_not_of_the_sets_modes_in_its_order_are_refused() {
     let set = synthetic::report_set(true);
-    let dir = TempDir::new("mismatch");
+    let dir = TempDir::new("parts-mismatch");
     let mut parts: Vec<_> = (set.outputs.iter())
         .map(|out| ModeReport::make(&dir.0, &set.scenario, set.truth, out, None))
         .collect();

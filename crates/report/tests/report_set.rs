@@ -5,23 +5,9 @@
 use ascent_report::{synthetic, write_report_set, ReportError, ReportSet};
 use ascent_track::records::DispositionKind;
 use ascent_track::Mode;
-use std::path::{Path, PathBuf};
+use std::path::Path;
 
-/// A fresh directory under the system temp dir, removed on drop.
-struct TempDir(PathBuf);
-impl TempDir {
-    fn new(name: &str) -> Self {
-        let p = std::env::temp_dir().join(format!("ascent-report-{}-{name}", std::process::id()));
-        let _ = std::fs::remove_dir_all(&p);
-        std::fs::create_dir_all(&p).unwrap();
-        Self(p)
-    }
-}
-impl Drop for TempDir {
-    fn drop(&mut self) {
-        let _ = std::fs::remove_dir_all(&self.0);
-    }
-}
+use crate::TempDir;
 
 /// A small CSV reader: quoted fields with doubled quotes, no line breaks
 /// inside fields (the report never writes them).
