@@ -14,7 +14,7 @@ use std::path::Path;
 
 /// One mode's part of a report set, made once its run ended: its tables
 /// written, its figures drawn (written with the rest of the set by
-/// [`write_report_set_from`]).
+/// [`crate::write_report_set_from`]).
 pub struct ModeReport {
     pub(crate) mode: ascent_track::Mode,
     pub(crate) tables: Result<Written, ReportError>,
@@ -25,7 +25,7 @@ pub struct ModeReport {
 impl ModeReport {
     /// Writes `out`'s tables into `dir` (created if missing) and draws its
     /// figures, for the set of `scenario` (`truth`: whether a truth exists,
-    /// as [`ReportSet::truth`]); `streamed`, when its row tables were
+    /// as [`crate::ReportSet::truth`]); `streamed`, when its row tables were
     /// written as it ran. The tables and each figure's formats side by side.
     pub fn make(
         dir: &Path,
