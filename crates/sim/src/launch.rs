@@ -385,9 +385,12 @@ pub fn simulate_and_track_each<R: Send>(
     let (mut early_out, mut late_out) = (early_out?.into_iter(), late_out.into_iter());
     let outputs = modes
         .iter()
-        .filter_map(|m| match m.fuses_receiver_fixes() {
-            true => late_out.next(),
-            false => early_out.next(),
+        .filter_map(|m| {
+            if m.fuses_receiver_fixes() {
+                late_out.next()
+            } else {
+                early_out.next()
+            }
         })
         .collect();
     Ok((prepared, launch, outputs))

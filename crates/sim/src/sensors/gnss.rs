@@ -24,7 +24,6 @@
 //! GPS offset the receiver and the filter solve for.
 
 use super::clock::{ClockConfig, ReceiverClock};
-use super::pvt::receiver_solution;
 use super::radar::{DEFAULT_GROSS_MAX_SIGMA, DEFAULT_GROSS_MIN_SIGMA};
 use super::visibility::{satellite_visible, DEFAULT_BLOCKAGE_HEIGHT_M};
 use super::{check_positive, gaussian, sort_by_epoch, GrossErrors, SensorConfigError, SIM_ORIGIN};
@@ -33,7 +32,7 @@ use ascent_gnss::model::{predict_observables, wavelength_m, Corrections, Receive
 use ascent_gnss::obs::{ObsEpoch, SatObs};
 use ascent_gnss::spp::SppConfig;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, System};
-use ascent_track::{FixCovariance, GnssMeasurement, Measurement, Payload};
+use ascent_track::{GnssMeasurement, Measurement, Payload};
 use hifitime::{Duration, Epoch};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
@@ -218,7 +217,7 @@ impl GnssSimConfig {
     /// every satellite. Its fix covariance is then that of the noise alone:
     /// like a real receiver's, it cannot contain the broadcast orbit and
     /// clock errors it does not know (the filter's GNSS bias carries them).
-    fn spp(&self, broadcast: &Broadcast) -> SppConfig {
+    pub(super) fn spp(&self, broadcast: &Broadcast) -> SppConfig {
         SppConfig {
             elevation_mask_rad: self.elevation_mask_deg.to_radians(),
             corrections: self.corrections(broadcast),
@@ -289,19 +288,19 @@ pub fn simulate_gnss(
 /// thread) with the same result.
 pub struct Observed {
     /// Pseudoranges and rates in the order simulated (epoch by epoch).
-    measurements: Vec<Measurement>,
+    pub(super) measurements: Vec<Measurement>,
     /// The epochs with a receiver solution due, in time order.
-    fix_epochs: Vec<FixEpoch>,
+    pub(super) fix_epochs: Vec<FixEpoch>,
 }
 
 /// One epoch's observations kept for the receiver's solution.
-struct FixEpoch {
-    obs: ObsEpoch,
+pub(super) struct FixEpoch {
+    pub(super) obs: ObsEpoch,
     /// Satellites given a gross error at this epoch.
-    gross_sats: Vec<SatId>,
+    pub(super) gross_sats: Vec<SatId>,
     /// Where in [`Observed::measurements`] the solution goes: after this
     /// epoch's observations.
-    at: usize,
+    pub(super) at: usize,
 }
 
 /// The pseudoranges and rates of [`simulate_gnss`], and what its receiver
@@ -368,63 +367,6 @@ impl Observed {
         let mut out = self.measurements.clone();
         sort_by_epoch(&mut out);
         out
-    }
-
-    /// Every measurement with the receiver's solutions (from `sky.receiver`,
-    /// each from the previous one moved on), time-ordered by tag: what
-    /// [`simulate_gnss`] returns.
-    pub fn with_fixes(
-        self,
-        truth: &Nominal,
-        sky: &Constellation,
-        cfg: &GnssSimConfig,
-    ) -> Vec<Measurement> {
-        let spp = cfg.spp(sky.broadcast);
-        let mut last_fix: Option<super::pvt::ReceiverSolution> = None;
-        let mut fixes = Vec::new();
-        for e in &self.fix_epochs {
-            let prior = last_fix.as_ref().map(|f| f.prior_at(e.obs.epoch));
-            let fix = receiver_solution(sky.receiver, &e.obs, &spp, prior.as_ref());
-            // A fix for an instant before the truth starts (the clock bias
-            // moves it back) describes no part of the flight: dropped.
-            if let Some(fix) = fix.filter(|f| truth.state_at(f.epoch).is_ok()) {
-                let fault = fix.used.iter().any(|s| e.gross_sats.contains(s));
-                fixes.push((e.at, fix_measurement(&fix, fault)));
-                last_fix = Some(fix);
-            }
-        }
-        let mut out = Vec::with_capacity(self.measurements.len() + fixes.len());
-        let mut fixes = fixes.into_iter().peekable();
-        for (i, m) in self.measurements.into_iter().enumerate() {
-            while let Some((_, fix)) = fixes.next_if(|(at, _)| *at == i) {
-                out.push(fix);
-            }
-            out.push(m);
-        }
-        out.extend(fixes.map(|(_, fix)| fix));
-        // Stable: a solution keeps its place after its epoch's observations.
-        sort_by_epoch(&mut out);
-        out
-    }
-}
-
-/// The receiver's solution as a measurement; `fault` when it used a
-/// satellite given a gross error.
-fn fix_measurement(fix: &super::pvt::ReceiverSolution, fault: bool) -> Measurement {
-    Measurement {
-        epoch: fix.epoch,
-        payload: Payload::Gnss(GnssMeasurement::Pvt {
-            r_ecef_m: fix.r_ecef_m,
-            v_ecef_mps: fix.v_ecef_mps,
-            sigma_pos_m: Some(fix.sigma_pos_m),
-            sigma_vel_mps: Some(fix.sigma_vel_mps),
-            covariance: Some(Box::new(FixCovariance {
-                pos_m2: fix.pos_cov_m2,
-                vel_m2ps2: fix.vel_cov_m2ps2,
-            })),
-        }),
-        origin: SIM_ORIGIN.to_string(),
-        fault: Some(fault),
     }
 }
 

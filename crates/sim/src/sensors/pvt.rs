@@ -1,12 +1,17 @@
 //! The receiver's own position-velocity solution: single-point positioning
 //! from its (simulated) pseudoranges and Dopplers with the broadcast
-//! ephemeris, as a real receiver computes it.
+//! ephemeris, as a real receiver computes it, and the simulated
+//! receiver's solutions over a flight ([`Observed::with_fixes`]).
 
+use super::gnss::{Constellation, GnssSimConfig, Observed};
+use super::{sort_by_epoch, SIM_ORIGIN};
 use ascent_core::earth::SPEED_OF_LIGHT_MPS as C;
+use ascent_core::nominal::Nominal;
 use ascent_gnss::model::Receiver;
 use ascent_gnss::obs::ObsEpoch;
 use ascent_gnss::spp::{solve_position, solve_position_near, solve_velocity, SppConfig};
 use ascent_gnss::{SatId, SatelliteSource};
+use ascent_track::{FixCovariance, GnssMeasurement, Measurement, Payload};
 use hifitime::{Duration, Epoch};
 use nalgebra::{Matrix3, Vector3};
 
@@ -86,4 +91,63 @@ pub fn receiver_solution(
         galileo_offset_m: pos.galileo_offset_m,
         used: pos.used,
     })
+}
+
+impl Observed {
+    /// Every measurement with the receiver's solutions (from `sky.receiver`,
+    /// each from the previous one moved on), time-ordered by tag: what
+    /// [`super::simulate_gnss`] returns.
+    pub fn with_fixes(
+        self,
+        truth: &Nominal,
+        sky: &Constellation,
+        cfg: &GnssSimConfig,
+    ) -> Vec<Measurement> {
+        let spp = cfg.spp(sky.broadcast);
+        let mut last_fix: Option<ReceiverSolution> = None;
+        let mut fixes = Vec::new();
+        for e in &self.fix_epochs {
+            let prior = last_fix.as_ref().map(|f| f.prior_at(e.obs.epoch));
+            let fix = receiver_solution(sky.receiver, &e.obs, &spp, prior.as_ref());
+            // A fix for an instant before the truth starts (the clock bias
+            // moves it back) describes no part of the flight: dropped.
+            if let Some(fix) = fix.filter(|f| truth.state_at(f.epoch).is_ok()) {
+                let fault = fix.used.iter().any(|s| e.gross_sats.contains(s));
+                fixes.push((e.at, fix_measurement(&fix, fault)));
+                last_fix = Some(fix);
+            }
+        }
+        let mut out = Vec::with_capacity(self.measurements.len() + fixes.len());
+        let mut fixes = fixes.into_iter().peekable();
+        for (i, m) in self.measurements.into_iter().enumerate() {
+            while let Some((_, fix)) = fixes.next_if(|(at, _)| *at == i) {
+                out.push(fix);
+            }
+            out.push(m);
+        }
+        out.extend(fixes.map(|(_, fix)| fix));
+        // Stable: a solution keeps its place after its epoch's observations.
+        sort_by_epoch(&mut out);
+        out
+    }
+}
+
+/// The receiver's solution as a measurement; `fault` when it used a
+/// satellite given a gross error.
+fn fix_measurement(fix: &ReceiverSolution, fault: bool) -> Measurement {
+    Measurement {
+        epoch: fix.epoch,
+        payload: Payload::Gnss(GnssMeasurement::Pvt {
+            r_ecef_m: fix.r_ecef_m,
+            v_ecef_mps: fix.v_ecef_mps,
+            sigma_pos_m: Some(fix.sigma_pos_m),
+            sigma_vel_mps: Some(fix.sigma_vel_mps),
+            covariance: Some(Box::new(FixCovariance {
+                pos_m2: fix.pos_cov_m2,
+                vel_m2ps2: fix.vel_cov_m2ps2,
+            })),
+        }),
+        origin: SIM_ORIGIN.to_string(),
+        fault: Some(fault),
+    }
 }
