@@ -95,7 +95,8 @@ impl<const N: usize, const M: usize> Prepared<N, M> {
 
     /// Turns `p` into the updated covariance, in Joseph form, and returns
     /// the state's correction K ν. When the result is not symmetric positive
-    /// definite (or not finite) the reason is returned and `p` holds it.
+    /// definite (or not finite) the reason is returned, `p` then holding
+    /// that rejected result.
     pub(crate) fn update_in_place(
         &self,
         p: &mut SMatrix<f64, N, N>,

@@ -149,17 +149,15 @@ pub fn write_report_set_from(
     parts: Vec<ModeReport>,
 ) -> Result<Written, ReportError> {
     check_modes(set)?;
-    let names = |modes: &mut dyn Iterator<Item = ascent_track::Mode>| {
-        modes.map(|m| m.as_str()).collect::<Vec<_>>().join(", ")
-    };
-    let (of_parts, of_set) = (
-        names(&mut parts.iter().map(|p| p.mode)),
-        names(&mut set.outputs.iter().map(|o| o.mode)),
-    );
-    if of_parts != of_set {
+    let of_parts = || parts.iter().map(|p| p.mode);
+    let of_set = || set.outputs.iter().map(|o| o.mode);
+    if !of_parts().eq(of_set()) {
+        let names = |modes: &mut dyn Iterator<Item = ascent_track::Mode>| {
+            modes.map(|m| m.as_str()).collect::<Vec<_>>().join(", ")
+        };
         return Err(ReportError::PartsMismatch {
-            parts: of_parts,
-            set: of_set,
+            parts: names(&mut of_parts()),
+            set: names(&mut of_set()),
         });
     }
     let modes = modes_figures(set);

@@ -38,7 +38,7 @@ impl ObservedLaunch {
     pub fn complete(mut self, prepared: &Prepared) -> Launch {
         let cfg = &prepared.scenario.gnss;
         let truth = &self.launch.truth;
-        let gnss = (self.gnss).map(|g| g.with_fixes(truth, &prepared.sky(), cfg));
+        let gnss = self.gnss.map(|g| g.with_fixes(truth, &prepared.sky(), cfg));
         let radar = std::mem::take(&mut self.launch.measurements);
         Launch {
             measurements: merged(radar, gnss.unwrap_or_default(), self.end),
