@@ -93,8 +93,10 @@ fn rejections(out: &TrackOutput) -> ([(usize, usize, usize); 2], usize) {
 }
 
 /// Radar only on CRS-9: consistent (the goal NEES ≤ 9 on the six
-/// NSSK axes; the full 6 × 6 NEES here is 6.1), good radar data kept
-/// (goal ≤ 1.5 %: 0.9 %), no lock-out, every gross error rejected.
+/// NSSK axes; the full 6 × 6 NEES here is 5.0), no report beyond 3σ (goal
+/// ≤ 5 %; 7 % while a staging's step was taken at its window's end), good
+/// radar data kept (goal ≤ 1.5 %: 0.7 %), no lock-out, every gross error
+/// rejected.
 #[test]
 fn radar_tracks_a_real_flight_it_was_not_tuned_on() {
     let out = crs9(Mode::Radar);
@@ -104,7 +106,7 @@ fn radar_tracks_a_real_flight_it_was_not_tuned_on() {
     let ([(good, rejected, run), _], gross_used) = rejections(&out);
     eprintln!("CRS-9 radar: NEES {nees:.2}, beyond 3σ {beyond:.3}, {rejected} of {good} good rejected, longest run {run}");
     assert!(nees < 9.0, "NEES {nees}");
-    assert!(beyond <= 0.07, "{beyond}");
+    assert!(beyond <= 0.05, "{beyond}");
     assert!((rejected as f64) < 0.015 * good as f64);
     assert!(run < 10 && gross_used == 0);
     // After the flight, the smoother (--smooth) on the same run.
@@ -120,10 +122,10 @@ fn radar_tracks_a_real_flight_it_was_not_tuned_on() {
 }
 
 /// Radar and receiver fixes on CRS-9: no lock-out of the receiver (the
-/// fixed model rejected 81 % of the fixes), every gross error rejected.
-/// Short of the goal: NEES 11.2 (goal 9), 16 % of reports beyond 3σ (goal
-/// 5 %), 2.3 % of fixes rejected (goal 2 %), mostly the receiver's
-/// cross-plane bias (docs/fusion.md).
+/// fixed model rejected 81 % of the fixes), fixes kept (goal ≤ 2 %: 1.1 %),
+/// every gross error rejected. Short of the goal: NEES 10.0 (goal 9), 14 %
+/// of reports beyond 3σ (goal 5 %), the receiver's cross-plane bias draw
+/// (docs/fusion.md).
 #[test]
 fn loose_does_not_lock_out_the_receiver_on_a_real_flight() {
     let out = crs9(Mode::Loose);
@@ -134,7 +136,7 @@ fn loose_does_not_lock_out_the_receiver_on_a_real_flight() {
     );
     assert!(nees < 14.0, "NEES {nees}");
     assert!(
-        (rejected as f64) < 0.03 * fixes as f64,
+        (rejected as f64) < 0.02 * fixes as f64,
         "{rejected} of {fixes}"
     );
     assert!(run < 10 && gross_used == 0);

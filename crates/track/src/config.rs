@@ -143,7 +143,8 @@ pub const DEFAULT_AERO_SIGMA_REL_PER_KPA: f64 = 3e-4;
 /// Default half-width of the inflation window around each discontinuity,
 /// s: a receiver may measure between the nominal and the real event (σ up
 /// to 3.8 s), so the uncertainty stays open over the whole spread of event
-/// times, and the event's step is taken at the window's end.
+/// times around the event's step (taken at the nominal's instant; a final
+/// cutoff's at the window's end, where its watch times the real engine).
 pub const DEFAULT_EVENT_WINDOW_S: f64 = 12.0;
 /// Default least ballistic coefficient of a coasting upper stage with its
 /// payload, kg/m²: a light, draggy one (the default vehicle's third stage
@@ -156,8 +157,8 @@ pub const DEFAULT_EVENT_TIME_SIGMA_S: f64 = 3.8;
 /// Default σ by which the window's jerk density lets the acceleration
 /// uncertainty grow on every axis, m/s²: about the steady σ of the next
 /// stage's deviation (2.5 % of |f| ≈ 0.75 m/s² at upper-stage ignition),
-/// which begins at the real event, not at the window's end. Without it
-/// the loose NEES is 26 (100 launches).
+/// which begins at the real event, not at the nominal's. Without it the
+/// loose NEES was 26 (100 launches, the step then at the window's end).
 pub const DEFAULT_EVENT_ACCELERATION_SIGMA_MPS2: f64 = 1.0;
 /// Default RMS over the three axes of the GNSS position bias, m. The slow
 /// part (30-s means, constant over a flight) of the simulated receiver's

@@ -16,8 +16,10 @@
 //!   the deviation acceleration along the nominal's jump J is 0 or ±J, a
 //!   velocity kick J·δt at an unknown instant. Over the ±w window it is
 //!   white velocity noise along J of total variance J·Jᵀ·σ_t², with a jerk
-//!   density on every axis on top; at the window's end the acceleration
-//!   deviation of the next stage starts afresh.
+//!   density on every axis on top. At the nominal's instant the
+//!   acceleration deviation of the next stage starts afresh, so that the
+//!   window's data teach the filter the next stage (a final cutoff's step
+//!   waits for the window's end, where its watch times the real engine).
 //! - Model (c)'s gravity-gradient and Earth-rotation terms.
 
 use crate::config::{Mode, MotionModel, TrackConfig};
@@ -369,12 +371,19 @@ impl Tuning {
         self.watch_cutoff(filter, nominal);
         self.arm_event(filter, nominal);
         while let Some(e) = self.events.get(self.next_event).copied() {
-            // The event has surely happened by the end of its window: the
-            // step is taken there, after the window kept the uncertainty open
-            // over the spread of real event times. A cutoff known to be off
-            // its window is taken at its exact time.
+            // The step is taken at the nominal's instant: from there the
+            // model follows the next stage, and the window keeps the
+            // uncertainty open over the spread of real event times around
+            // it (taken at the window's end instead, the step threw away
+            // what the window's data had taught the filter of the next
+            // stage: on two real Falcon 9 flights with the same SES, a
+            // 4 m/s velocity error 13 s after it).
+            // The final cutoff keeps the step at its window's end (its
+            // watch times the real engine against it), or at its exact
+            // time once known to be off the window.
             let exact = self.exact(self.next_event);
-            let settled_s = e.t_s + if exact { 0.0 } else { e.window_s };
+            let watched = self.cutoff.is_some() && self.next_event + 1 == self.events.len();
+            let settled_s = e.t_s + if watched && !exact { e.window_s } else { 0.0 };
             if settled_s > t_s {
                 break;
             }
@@ -392,7 +401,7 @@ impl Tuning {
                 if exact {
                     self.nominal_cutoff(filter);
                 } else {
-                    self.jump(filter, nominal, &e);
+                    self.jump(filter, nominal, &e, settled_s);
                 }
             }
         }
@@ -500,11 +509,17 @@ impl Tuning {
         }
     }
 
-    /// The event's discrete step at its window's end: the acceleration
+    /// The event's discrete step at `settled_s` (see [`Self::apply`]): the acceleration
     /// deviation of the next stage starts afresh (x_a ← 0, its covariance
     /// the next stage's). Across a mass step the engines' deviation goes
     /// on, scaled as f is.
-    fn jump<const N: usize>(&mut self, filter: &mut Filter<N>, nominal: &Nominal, e: &Event) {
+    fn jump<const N: usize>(
+        &mut self,
+        filter: &mut Filter<N>,
+        nominal: &Nominal,
+        e: &Event,
+        settled_s: f64,
+    ) {
         if !e.staging {
             let side = |t: f64| specific_force_ssk(nominal, t).unwrap_or_else(Vector3::zeros);
             self.follow_force(filter, &side(e.t_s - EVENT_SIDE_S), &side(e.t_s));
@@ -515,7 +530,6 @@ impl Tuning {
         let mut q = SMatrix::<f64, N, N>::zeros();
         if let Some(a) = filter.layout().acc() {
             set_block(&mut phi, a, 0.0);
-            let settled_s = e.t_s + e.window_s;
             add_block(&mut q, a, &self.acceleration_cov(nominal, settled_s));
         }
         // A jump that would not keep P positive definite is not taken.

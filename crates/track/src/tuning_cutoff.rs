@@ -31,7 +31,8 @@ impl Tuning {
         };
         let t = nominal.t_s(filter.epoch());
         let w = self.config.event_window_s.max(0.0);
-        // The last stage burns from the window's end after the previous event.
+        // The last stage's deviation is settled from the previous event's
+        // window's end.
         let last_stage_from_s = self
             .events
             .len()
