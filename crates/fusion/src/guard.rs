@@ -16,15 +16,17 @@
 //!    of at least `consecutive` gate rejections (independent sensors that
 //!    agree with each other and not with the filter), unless the channels
 //!    not in runs refute them: the correction their last rejections ask
-//!    for together would have moved the others' last used measurements
-//!    (Σ (H δx / σ)²) by more than the runs disagree with the filter
-//!    (Σ (ν / σ)²) and more than `refute_sigma`²; or
+//!    for together would have made the others' last used measurements fit
+//!    worse (Σ ((ε − H δx)² − ε²) / σ², ε the residual each update left)
+//!    by more than the runs disagree with the filter (Σ (ν / σ)²) and more
+//!    than `refute_sigma`²; or
 //! 3. **unrefuted**: one channel is in a run of `consecutive` rejections
 //!    that agree among themselves (successive innovations within 3σ of
 //!    each other), and other channels were used within `stall_s` but they
 //!    could not have seen the correction it asks for: that shift of the
-//!    state would move their last measurements by no more than
-//!    `refute_sigma`, in σ of each and together (Σ (H δx / σ)²). A
+//!    state would make their last measurements fit worse by no more than
+//!    `refute_sigma`², in σ of each and together (Σ ((ε − H δx)² − ε²) /
+//!    σ²; a shift towards what they measured counts against none). A
 //!    precise receiver rejected by a filter that radar alone cannot check
 //!    is believed; a channel whose bias the others would have seen is not.
 //!

@@ -206,12 +206,22 @@ fn precise_against_coarse(
     precise_m: f64,
     seconds: f64,
 ) -> (Filter<N>, u64) {
+    precise_against(guard, x0, &[precise_m, 300.0], seconds)
+}
+
+/// As [`precise_against_coarse`], the precise channel's σ first in
+/// `sigmas`, one coarser channel per further entry.
+fn precise_against(
+    guard: LockoutGuard,
+    x0: SVector<f64, N>,
+    sigmas: &[f64],
+    seconds: f64,
+) -> (Filter<N>, u64) {
     let mut f = overconfident(x0);
     f.set_guard(Some(guard));
     let scene = Scene::new();
     let ctx = scene.ctx();
     let mut rng = ChaCha8Rng::seed_from_u64(5);
-    let sigmas = [precise_m, 300.0];
     let ids: Vec<_> = sigmas
         .iter()
         .map(|&s| {
@@ -226,7 +236,7 @@ fn precise_against_coarse(
     let mut late = 0;
     for k in 1..=seconds as usize {
         let t = k as f64;
-        for c in [0, 1] {
+        for c in 0..sigmas.len() {
             let sensor = LinearChannel::<N>::position(sigmas[c]);
             let obs = sensor.observe(at(liftoff(), t + 1e-3 * c as f64), &truth, &mut rng);
             if f.process(ids[c], &obs, &ctx).is_used() && c == 0 && t > seconds - 10.0 {
@@ -284,6 +294,35 @@ fn a_filter_drifting_away_from_a_precise_channel_is_caught_too() {
         f.state()[3].abs() < 3.0 * f.sigma()[3] + 0.05,
         "{}",
         f.state()[3]
+    );
+}
+
+#[test]
+fn coarse_channels_the_shift_would_fit_better_do_not_refute_it() {
+    // 100 m off in x: four channels of 60 m still pass their gates (1.7σ)
+    // and are used, barely moving a filter that believes itself to 1 m. The
+    // shift the precise channel asks for would move each of them by 1.7σ,
+    // 11.6 in Σ (H δx / σ)² together, past the refutation's 9 — but
+    // towards what they measured: it is evidence for the shift, not against.
+    let mut x0 = SVector::<f64, N>::zeros();
+    x0[0] = 100.0;
+    let (f, late) = precise_against(
+        LockoutGuard::default(),
+        x0,
+        &[1.0, 60.0, 60.0, 60.0, 60.0],
+        60.0,
+    );
+    let events = f.recoveries();
+    assert!(!events.is_empty() && events.iter().all(|e| e.rule == RecoveryRule::Unrefuted));
+    assert!(
+        (events[0].epoch - liftoff()).to_seconds() < 15.0,
+        "{events:?}"
+    );
+    assert!(late >= 8, "{late} of the last 10 used");
+    assert!(
+        f.state()[0].abs() < 3.0 * f.sigma()[0] + 0.5,
+        "{}",
+        f.state()[0]
     );
 }
 

@@ -496,9 +496,20 @@ impl Tuning {
         let c = &self.config;
         let sigma_t_s = (rel * e.t_s).max(c.event_time_sigma_s);
         let mut widen = (sigma_t_s / c.event_time_sigma_s).min(MAX_WINDOW_WIDENING);
-        // Events are crossed in order: a window may not outlast the next
-        // event's (MECO and the ignition 10 s later shift together).
         let w = c.event_window_s.max(0.0);
+        // An event that follows within this one's window is the same
+        // sequence (MECO and the ignition a short coast later, on the
+        // flight computer's timer): it shifts with it, so it takes the
+        // same widening (CRS-14's MECO and SES came 21 s after CRS-9's).
+        if let Some(next) = self.events.get_mut(i + 1) {
+            if !next.armed && next.t_s - e.t_s <= w * widen {
+                next.sigma_t_s = next.sigma_t_s.max(c.event_time_sigma_s * widen);
+                next.window_s = next.window_s.max(w * widen);
+                next.armed = true;
+            }
+        }
+        // Events are crossed in order: a window may not outlast the next
+        // event's.
         if let Some(next) = self.events.get(i + 1).filter(|_| w > 0.0) {
             widen = widen.min((next.t_s + next.window_s - e.t_s) / w).max(1.0);
         }

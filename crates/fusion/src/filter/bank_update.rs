@@ -73,11 +73,12 @@ impl<const N: usize> Filter<N> {
             disposition.outcome = Err(reason);
             return disposition;
         }
+        let x_before = self.x;
         if let Err(reason) = self.bank_apply(&mixed.members, &log_likelihood) {
             return self.fail_with(i, disposition, reason);
         }
         self.slots[i].stats.record_used(mixed.nis, dim);
-        self.used_by_guard(i, epoch, mixed.sigma);
+        self.used_by_guard(i, epoch, mixed.sigma, &mixed.nu, &x_before);
         if let Some(h) = &mut self.history {
             h.set_filtered(&self.x, &self.p);
         }

@@ -341,6 +341,7 @@ impl<const N: usize> Filter<N> {
         let gate = self.slots[i].gate;
         let mut verdict = gate.test(dim, &prep.normalized, prep.nis);
         let nu = self.scratch.innovation;
+        let x_before = self.x;
         if verdict.is_err() && self.guard_fires::<M>(i, epoch, &nu, &prep.sigma) {
             disposition.recovered = true;
             prep = match prepare::<N, M>(&self.p, &self.scratch) {
@@ -361,7 +362,7 @@ impl<const N: usize> Filter<N> {
             Ok(()) => match prep.apply(&mut self.x, &mut self.p) {
                 Ok(()) => {
                     stats.record_used(prep.nis, dim);
-                    self.used_by_guard(i, epoch, prep.sigma);
+                    self.used_by_guard(i, epoch, prep.sigma, &nu, &x_before);
                     if let Some(h) = &mut self.history {
                         h.set_filtered(&self.x, &self.p);
                     }
@@ -380,10 +381,23 @@ impl<const N: usize> Filter<N> {
     }
 
     /// Tells the guard that channel `i` was used (its look, with √V per
-    /// row `sigma`, is what it can refute with from now on).
-    fn used_by_guard(&mut self, i: usize, epoch: Epoch, sigma: SVector<f64, MAX_OBS_DIM>) {
+    /// row `sigma` and what is left of its innovation `nu` once the
+    /// estimate moved from `x_before`, is what it can refute with from now
+    /// on).
+    fn used_by_guard(
+        &mut self,
+        i: usize,
+        epoch: Epoch,
+        sigma: SVector<f64, MAX_OBS_DIM>,
+        nu: &SVector<f64, MAX_OBS_DIM>,
+        x_before: &SVector<f64, N>,
+    ) {
+        let mut residual = nu - self.scratch.h * (self.x - x_before);
+        for r in self.scratch.dim.min(MAX_OBS_DIM)..MAX_OBS_DIM {
+            residual[r] = 0.0;
+        }
         self.guard_state.used(i, epoch);
-        self.slots[i].look = Some(Look::new(self, epoch, sigma));
+        self.slots[i].look = Some(Look::new(self, epoch, sigma, residual));
         self.slots[i].run.end();
     }
 

@@ -7,11 +7,13 @@
 //! one measurement to the next. What tells them apart is the other
 //! channels: the correction the rejected data ask for (the state shift
 //! δx = P Hᵀ (H P Hᵀ)⁻¹ ν that would explain them exactly) would have moved
-//! each other channel's last used measurement by H' δx. When those moves,
-//! in σ of each measurement and taken together (Σ (H' δx / σ)²), exceed
-//! `refute_sigma`², the other channels would have seen it, so the
+//! each other channel's last used measurement by H' δx, from the residual ε
+//! its update left. When that makes them fit worse, in σ of each
+//! measurement and taken together (Σ ((ε − H' δx)² − ε²) / σ²), by more
+//! than `refute_sigma`², the other channels would have seen it, so the
 //! rejected channel is at fault; within it (radar of 60 m against fixes of
-//! 2 m), nobody can refute the rejected channel and the filter gives way.
+//! 2 m), or when the shift brings them closer to what they measured, nobody
+//! refutes the rejected channel and the filter gives way.
 //! Together, not one by one: a GLONASS satellite whose broadcast orbit is
 //! 4 m off (real ephemerides, 2020-06-25 10:00 UTC) asks for a shift that
 //! moves each of twenty other satellites by less than 3σ, but all of them
@@ -25,14 +27,16 @@ use crate::small_chol::SmallCholesky;
 use hifitime::Epoch;
 use nalgebra::{SMatrix, SVector};
 
-/// A channel's last used measurement: the partials and σ with which it
-/// would see a shift of the state.
+/// A channel's last used measurement: the partials, σ and residual with
+/// which it would see a shift of the state.
 #[derive(Debug, Clone, Copy)]
 pub(super) struct Look<const N: usize> {
     epoch: Epoch,
     dim: usize,
     h: SMatrix<f64, MAX_OBS_DIM, N>,
     sigma: SVector<f64, MAX_OBS_DIM>,
+    /// What the update left of its innovation: ν − H (x⁺ − x⁻).
+    residual: SVector<f64, MAX_OBS_DIM>,
 }
 
 /// A channel's current run of gate rejections that agree among themselves.
@@ -116,20 +120,34 @@ impl<const N: usize> AgreeingRun<N> {
 }
 
 impl<const N: usize> Look<N> {
-    /// The look of the measurement in `scratch` of `filter`, with σ.
-    pub(super) fn new(filter: &Filter<N>, epoch: Epoch, sigma: SVector<f64, MAX_OBS_DIM>) -> Self {
+    /// The look of the measurement in `scratch` of `filter`, with σ and
+    /// the update's residual.
+    pub(super) fn new(
+        filter: &Filter<N>,
+        epoch: Epoch,
+        sigma: SVector<f64, MAX_OBS_DIM>,
+        residual: SVector<f64, MAX_OBS_DIM>,
+    ) -> Self {
         Self {
             epoch,
             dim: filter.scratch.dim,
             h: filter.scratch.h,
             sigma,
+            residual,
         }
     }
 
-    /// How far the shift `dx` would have moved this measurement: Σ over
-    /// its rows of (H dx / σ)².
+    /// How much worse the shift `dx` would make this measurement fit: Σ
+    /// over its rows of ((ε − H dx)² − ε²) / σ², ε its residual. A shift
+    /// towards what it measured is no evidence against the shift: a drifted
+    /// filter whose wide radar gate still took a station's ranges, 400 m
+    /// off, would otherwise be kept from the receiver that sees the truth
+    /// (the flight-to-flight pairs with MECO 21 s apart, 12 fixes in a row
+    /// rejected). Negative when the shift brings it closer.
     fn moved2(&self, dx: &SVector<f64, N>) -> f64 {
-        normalized2(&(self.h * dx), &self.sigma, self.dim)
+        let shifted = self.residual - self.h * dx;
+        normalized2(&shifted, &self.sigma, self.dim)
+            - normalized2(&self.residual, &self.sigma, self.dim)
     }
 }
 
@@ -171,10 +189,10 @@ impl<const N: usize> Filter<N> {
     /// the agreement rule) are refuted by the others: the correction their
     /// last rejected measurements ask for together — the update they would
     /// make if they were used, taken one row after the other — would have
-    /// moved the last used measurements of the channels not in runs (within
-    /// `stall_s`) by more, in Σ (H δx / σ)², than the runs disagree with
-    /// the filter (Σ (ν / σ)² of their last rejections), and by more than
-    /// `refute_sigma`². Of the two explanations, the channels in runs at
+    /// made the last used measurements of the channels not in runs (within
+    /// `stall_s`) fit worse, in Σ ((ε − H δx)² − ε²) / σ², than the runs
+    /// disagree with the filter (Σ (ν / σ)² of their last rejections), and
+    /// by more than `refute_sigma`². Of the two explanations, the channels in runs at
     /// fault or the filter, the one that leaves the smaller disagreement
     /// wins. Two GLONASS satellites whose broadcast orbits are 3–4 m off
     /// (disagreement 20–70) are not evidence against a filter that eighteen
