@@ -93,7 +93,7 @@ fn rejections(out: &TrackOutput) -> ([(usize, usize, usize); 2], usize) {
 }
 
 /// Radar only on CRS-9: consistent (the goal NEES ≤ 9 on the six
-/// NSSK axes; the full 6 × 6 NEES here is 5.0), no report beyond 3σ (goal
+/// NSSK axes; the full 6 × 6 NEES here is 4.6), no report beyond 3σ (goal
 /// ≤ 5 %; 7 % while a staging's step was taken at its window's end), good
 /// radar data kept (goal ≤ 1.5 %: 0.7 %), no lock-out, every gross error
 /// rejected.
@@ -121,11 +121,12 @@ fn radar_tracks_a_real_flight_it_was_not_tuned_on() {
     assert!(re < 0.8 * fe && nees < 9.0, "{re} vs {fe}, NEES {nees}");
 }
 
-/// Radar and receiver fixes on CRS-9: no lock-out of the receiver (the
-/// fixed model rejected 81 % of the fixes), fixes kept (goal ≤ 2 %: 1.1 %),
-/// every gross error rejected. Short of the goal: NEES 10.0 (goal 9), 14 %
-/// of reports beyond 3σ (goal 5 %), the receiver's cross-plane bias draw
-/// (docs/fusion.md).
+/// Radar and receiver fixes on CRS-9: consistent (goal NEES ≤ 9: 7.8, the
+/// receiver's bias shaped as its fixes' covariance, isotropic here), no
+/// lock-out of the receiver (the fixed model rejected 81 % of the fixes),
+/// fixes kept (goal ≤ 2 %: 0.9 %), every gross error rejected. Short of
+/// the goal: 12 % of reports beyond 3σ (goal 5 %), the receiver's
+/// cross-plane bias draw (docs/fusion.md).
 #[test]
 fn loose_does_not_lock_out_the_receiver_on_a_real_flight() {
     let out = crs9(Mode::Loose);
@@ -134,7 +135,7 @@ fn loose_does_not_lock_out_the_receiver_on_a_real_flight() {
     eprintln!(
         "CRS-9 loose: NEES {nees:.2}, {rejected} of {fixes} fixes rejected, longest run {run}"
     );
-    assert!(nees < 14.0, "NEES {nees}");
+    assert!(nees < 9.0, "NEES {nees}");
     assert!(
         (rejected as f64) < 0.02 * fixes as f64,
         "{rejected} of {fixes}"

@@ -173,6 +173,35 @@ impl StateLayout {
             .map(|(at, _)| at)
     }
 
+    /// The layout with the block `name` driven by `model` instead (same
+    /// number of states); `None` if there is no such block or the sizes
+    /// differ.
+    pub fn with_block_model(mut self, name: &str, model: BlockModel) -> Option<Self> {
+        let b = self.blocks.iter_mut().flatten().find(|b| b.name == name)?;
+        if b.model.states() != model.states() {
+            return None;
+        }
+        b.model = model;
+        Some(self)
+    }
+
+    /// The steady variance of every state that is a stationary process
+    /// (a Gauss–Markov block's): (index, σ²).
+    pub fn steady_variances(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
+        self.blocks().flat_map(|(at, b)| {
+            let steady = match b.model {
+                BlockModel::GaussMarkov3 {
+                    process,
+                    axis_ratio,
+                } => Some(axis_ratio.map(|r| (process.sigma * r).powi(2))),
+                _ => None,
+            };
+            steady
+                .into_iter()
+                .flat_map(move |v| (0..3).map(move |k| (at + k, v[k])))
+        })
+    }
+
     /// Checks the blocks: distinct names, all appended, valid parameters.
     pub fn check(&self) -> Result<(), FusionError> {
         if self.overflow {

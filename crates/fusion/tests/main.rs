@@ -13,6 +13,7 @@ mod optimality;
 mod process_models;
 mod process_step;
 mod rejection;
+mod restart_block;
 mod serde_form;
 mod smoother;
 mod spd_property;

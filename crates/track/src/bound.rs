@@ -95,6 +95,13 @@ impl<const N: usize> Bound<N> {
         self.skipped
     }
 
+    /// The tracker's GNSS bias took the shape `ratio`: the bound's takes it too.
+    pub(crate) fn shape_bias(&mut self, ratio: [f64; 3]) {
+        if crate::bias_shape::shape(&mut self.filter, &self.config, ratio) {
+            self.layout = *self.filter.layout();
+        }
+    }
+
     /// Adds measurement `m` (channel `key`, at `t_s` of `setup.nominal`),
     /// linearized at the truth. One the model cannot form at the truth is
     /// left out (the tracker's filter, at nearly the same state, records

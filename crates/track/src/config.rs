@@ -58,6 +58,21 @@ impl FromStr for Mode {
     }
 }
 
+/// Where the loose mode's GNSS bias gets its per-axis shape.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+#[serde(rename_all = "snake_case")]
+pub enum BiasAxes {
+    /// From the receiver's first fix: the SSK diagonal of its reported
+    /// covariance (isotropic when it gives one σ, or none), RMS 1. The slow
+    /// errors (orbits, clocks, ionosphere) reach the fix through the same
+    /// geometry as its noise; a receiver that reports one σ per axis gets an
+    /// isotropic bias.
+    #[default]
+    Receiver,
+    /// `gnss_bias_axis_ratio` as given.
+    Configured,
+}
+
 /// How the deviation's kinematics are modelled (docs/fusion.md, "Process
 /// models"): the paper's (a) and (b); each is (c) as well when
 /// `gravity_gradient` adds the gravity gradient and Earth-rotation terms.
@@ -292,6 +307,10 @@ pub struct TrackConfig {
     pub gnss_bias_axis_ratio: [f64; 3],
     /// Correlation time of the GNSS position bias, s.
     pub gnss_bias_tau_s: f64,
+    /// Loose mode: the bias's per-axis shape from the receiver's first fix
+    /// (`"receiver"`, the default) or `gnss_bias_axis_ratio`
+    /// (`"configured"`, which tight mode always uses: it has no fixes).
+    pub gnss_bias_axes: BiasAxes,
     /// The stage-2 test.
     pub gate: GateChoice,
     /// The kinematics of the deviation: `"thrust_following"` (the
@@ -362,6 +381,7 @@ impl Default for TrackConfig {
             gnss_bias_sigma_m: DEFAULT_GNSS_BIAS_SIGMA_M,
             gnss_bias_axis_ratio: DEFAULT_GNSS_BIAS_AXIS_RATIO,
             gnss_bias_tau_s: 3600.0,
+            gnss_bias_axes: BiasAxes::Receiver,
             gate: GateChoice::Component { k: 3.0 },
             motion_model: MotionModel::default(),
             white_acceleration_horizon_s: DEFAULT_WHITE_ACCELERATION_HORIZON_S,

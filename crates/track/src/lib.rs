@@ -51,6 +51,7 @@
 pub mod acquisition;
 pub mod any;
 pub mod bank;
+mod bias_shape;
 mod bound;
 pub mod calibrate;
 pub mod channels;
@@ -97,7 +98,7 @@ pub use hifitime;
 #[doc(no_inline)]
 pub use nalgebra;
 
-pub use config::{GateChoice, Mode, MotionModel, TrackConfig};
+pub use config::{BiasAxes, GateChoice, Mode, MotionModel, TrackConfig};
 pub use input::{FixCovariance, GnssMeasurement, Measurement, Payload};
 pub use output::{ChannelNis, Consistency, GuardRecovery, Timing, TrackOutput};
 pub use run::{merge_by_time, track, track_modes};

@@ -2,9 +2,10 @@
 //! time order; dispositions, reports and the final state out.
 
 use crate::acquisition::Acquisition;
+use crate::bias_shape;
 use crate::bound::Bound;
 use crate::channels::{Channels, Sensors};
-use crate::config::Mode;
+use crate::config::{BiasAxes, Mode};
 use crate::impact::{impact_row, ImpactRow};
 use crate::input::{Measurement, Payload};
 use crate::output::{ChannelNis, Consistency, GuardRecovery, Timing, TrackOutput};
@@ -67,6 +68,8 @@ pub struct Tracker<'a, const N: usize> {
     last_log_likelihood: f64,
     /// The posterior Cramér–Rao bound along the truth, when asked for.
     bound: Option<Bound<N>>,
+    /// Whether the GNSS bias has taken the first fix's shape (or never will).
+    bias_shaped: bool,
 }
 
 impl<'a, const N: usize> Tracker<'a, N> {
@@ -101,6 +104,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             tables: TablesInForce::new(setup.nominal),
             last_log_likelihood: f64::NAN,
             bound,
+            bias_shaped: mode != Mode::Loose || setup.config.gnss_bias_axes != BiasAxes::Receiver,
         };
         for swap in setup.swaps {
             tracker.schedule_swap(*swap)?;
@@ -208,6 +212,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             Ok(id) => id,
             Err(e) => return Outcome::refused(e.code, e.detail),
         };
+        self.shape_bias(&m.payload);
         let obs = self.sensors.observation(key, &m.payload, m.epoch);
         let t_s = self.setup.nominal.t_s(m.epoch);
         self.tuning.apply(&mut self.filter, self.setup.nominal, t_s);
@@ -245,6 +250,22 @@ impl<'a, const N: usize> Tracker<'a, N> {
             detail,
             channel: Some(id),
             disposition: Some(d),
+        }
+    }
+
+    /// At the first fix, before it is used: the GNSS bias takes the shape
+    /// of its covariance ([`BiasAxes::Receiver`]).
+    fn shape_bias(&mut self, payload: &Payload) {
+        if self.bias_shaped {
+            return;
+        }
+        if let Some(ratio) = bias_shape::fix_axis_ratio(payload, self.setup.nominal.ssk()) {
+            bias_shape::shape(&mut self.filter, self.setup.config, ratio);
+            self.layout = *self.filter.layout();
+            if let Some(bound) = &mut self.bound {
+                bound.shape_bias(ratio);
+            }
+            self.bias_shaped = true;
         }
     }
 

@@ -6,7 +6,7 @@ use crate::error::FusionError;
 use crate::gate::ChannelId;
 use crate::guard::Recovery;
 use crate::process::ProcessModel;
-use crate::state::{StateLayout, POS, VEL};
+use crate::state::{BlockModel, StateLayout, POS, VEL};
 use crate::stats::ChannelStats;
 use ascent_core::nominal::Nominal;
 use hifitime::Epoch;
@@ -48,6 +48,52 @@ impl<const N: usize> Filter<N> {
     pub fn set_model(&mut self, model: ProcessModel) -> Result<(), FusionError> {
         model.check(&self.layout)?;
         self.model = model;
+        Ok(())
+    }
+
+    /// Replaces the model of the stationary block `name` (a Gauss–Markov
+    /// one) and restarts it at the new model's steady covariance: its
+    /// states 0 and uncorrelated with the others. For a sensor's error
+    /// whose shape is known only once the sensor reports (a receiver's
+    /// bias, shaped as its first fix's covariance); right only while no
+    /// measurement has observed the block.
+    pub fn restart_block(&mut self, name: &str, model: BlockModel) -> Result<(), FusionError> {
+        let refused = FusionError::ModelLayout("no stationary block of that name and size");
+        let at = self.layout.block(name).ok_or(refused.clone())?;
+        let layout = self
+            .layout
+            .with_block_model(name, model)
+            .ok_or(refused.clone())?;
+        layout.check()?;
+        self.model.check(&layout)?;
+        let block = at..at + model.states();
+        let steady = || {
+            layout
+                .steady_variances()
+                .filter(|(i, _)| block.contains(i) && *i < N)
+        };
+        if steady().count() != model.states() {
+            return Err(refused);
+        }
+        let restart = |x: &mut SVector<f64, N>, p: &mut SMatrix<f64, N, N>| {
+            for (i, var) in steady() {
+                x[i] = 0.0;
+                p.row_mut(i).fill(0.0);
+                p.column_mut(i).fill(0.0);
+                p[(i, i)] = var;
+            }
+        };
+        let old = self.p;
+        if let Some(bank) = &mut self.bank {
+            for j in 0..bank.k() {
+                restart(&mut bank.x[j], &mut bank.p[j]);
+            }
+        }
+        restart(&mut self.x, &mut self.p);
+        if let Some(h) = &mut self.history {
+            h.inflate_last(&(self.p - old), &self.p);
+        }
+        self.layout = layout;
         Ok(())
     }
 
