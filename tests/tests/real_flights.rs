@@ -30,7 +30,11 @@ fn rows(path: &PathBuf) -> Vec<Vec<String>> {
 }
 
 fn crs9(mode: Mode) -> TrackOutput {
-    let case = "realascent/crs8_crs9";
+    tracked("realascent/crs8_crs9", mode)
+}
+
+/// `ascent process --smooth` of a real pair's folder, with its truth.
+fn tracked(case: &str, mode: Mode) -> TrackOutput {
     let inputs = FileInputs {
         nominal: data(case, "nominal.csv"),
         stations: data(case, "stations.csv"),
@@ -48,9 +52,9 @@ fn crs9(mode: Mode) -> TrackOutput {
     out.outputs.remove(0)
 }
 
-/// (time, station) of every injected gross error.
-fn gross() -> HashSet<(i64, String)> {
-    rows(&data("realascent/crs8_crs9", "gross.csv"))
+/// (time, station) of every injected gross error of a pair.
+fn gross(case: &str) -> HashSet<(i64, String)> {
+    rows(&data(case, "gross.csv"))
         .into_iter()
         .map(|r| {
             (
@@ -64,7 +68,12 @@ fn gross() -> HashSet<(i64, String)> {
 /// Good measurements rejected and the longest run of them on one channel,
 /// per kind (radar, pvt); gross errors used.
 fn rejections(out: &TrackOutput) -> ([(usize, usize, usize); 2], usize) {
-    let gross = gross();
+    pair_rejections("realascent/crs8_crs9", out)
+}
+
+/// As [`rejections`], for the pair in folder `case`.
+fn pair_rejections(case: &str, out: &TrackOutput) -> ([(usize, usize, usize); 2], usize) {
+    let gross = gross(case);
     let mut counts = [(0, 0, 0); 2];
     let mut runs: std::collections::HashMap<String, usize> = Default::default();
     let mut gross_used = 0;
@@ -141,6 +150,47 @@ fn loose_does_not_lock_out_the_receiver_on_a_real_flight() {
         "{rejected} of {fixes}"
     );
     assert!(run < 10 && gross_used == 0);
+}
+
+/// A third real flight (testdata/realascent/README.md, "More real
+/// flights"): CRS-10 against CRS-9 as its nominal, radar and fixes. The two
+/// flights cut off and ignite their second stages at the same instants but
+/// fly them differently. Taken at its window's end, the step of SES threw
+/// away what 12 s of fixes had taught the filter of the second stage: a
+/// 4.4 m/s velocity error 16 s after SES, four fixes rejected in a row and
+/// the guard's firing (now 0.35 m/s, two in a row at most, no firing).
+#[test]
+fn loose_follows_a_real_second_stage_ignition() {
+    let case = "realascent/crs9_crs10";
+    let out = tracked(case, Mode::Loose);
+    let truth: Vec<[f64; 7]> = rows(&data(case, "truth.csv"))
+        .iter()
+        .map(|r| std::array::from_fn(|k| r[k].parse().unwrap()))
+        .collect();
+    let worst_mps = out
+        .trajectory
+        .iter()
+        .filter(|r| (150.0..=200.0).contains(&r.t_s))
+        .filter_map(|r| {
+            let t = truth.iter().find(|t| (t[0] - r.t_s).abs() < 1e-6)?;
+            let dv = [r.vx_mps - t[4], r.vy_mps - t[5], r.vz_mps - t[6]];
+            Some(dv.iter().map(|v| v * v).sum::<f64>().sqrt())
+        })
+        .fold(0.0, f64::max);
+    let nees = out.consistency.nees_mean.unwrap();
+    let ([_, (fixes, rejected, run)], gross_used) = pair_rejections(case, &out);
+    eprintln!(
+        "CRS-10 on CRS-9 loose: worst velocity error 150–200 s {worst_mps:.2} m/s, NEES {nees:.2}, \
+         {rejected} of {fixes} fixes rejected, longest run {run}, {} guard firings",
+        out.recoveries.len()
+    );
+    assert!(worst_mps < 1.0, "{worst_mps} m/s");
+    assert!(nees < 9.0, "NEES {nees}");
+    assert!(
+        (rejected as f64) < 0.02 * fixes as f64,
+        "{rejected} of {fixes}"
+    );
+    assert!(run < 4 && gross_used == 0);
 }
 
 /// Orekit's coasting arc, radar only: at least as accurate as Orekit's
