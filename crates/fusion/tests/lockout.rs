@@ -283,6 +283,13 @@ fn a_filter_drifting_away_from_a_precise_channel_is_caught_too() {
     let mut x0 = SVector::<f64, N>::zeros();
     x0[3] = 5.0;
     let (f, late) = precise_against_coarse(LockoutGuard::default(), x0, 0.3, 60.0);
+    assert_believed_soon(&f, late, 3, 0.05);
+}
+
+/// The unrefuted rule, and only it, fired within 15 s; the precise
+/// channel was used at least 8 times in the last 10 s; state `axis` is
+/// back within 3σ (+ `slack`) of the truth.
+fn assert_believed_soon(f: &Filter<N>, late: u64, axis: usize, slack: f64) {
     let events = f.recoveries();
     assert!(!events.is_empty() && events.iter().all(|e| e.rule == RecoveryRule::Unrefuted));
     assert!(
@@ -290,11 +297,8 @@ fn a_filter_drifting_away_from_a_precise_channel_is_caught_too() {
         "{events:?}"
     );
     assert!(late >= 8, "{late} of the last 10 used");
-    assert!(
-        f.state()[3].abs() < 3.0 * f.sigma()[3] + 0.05,
-        "{}",
-        f.state()[3]
-    );
+    let (x, s) = (f.state()[axis], f.sigma()[axis]);
+    assert!(x.abs() < 3.0 * s + slack, "{x} against σ {s}");
 }
 
 #[test]
@@ -312,18 +316,7 @@ fn coarse_channels_the_shift_would_fit_better_do_not_refute_it() {
         &[1.0, 60.0, 60.0, 60.0, 60.0],
         60.0,
     );
-    let events = f.recoveries();
-    assert!(!events.is_empty() && events.iter().all(|e| e.rule == RecoveryRule::Unrefuted));
-    assert!(
-        (events[0].epoch - liftoff()).to_seconds() < 15.0,
-        "{events:?}"
-    );
-    assert!(late >= 8, "{late} of the last 10 used");
-    assert!(
-        f.state()[0].abs() < 3.0 * f.sigma()[0] + 0.5,
-        "{}",
-        f.state()[0]
-    );
+    assert_believed_soon(&f, late, 0, 0.5);
 }
 
 /// Scalar "satellite" channels z = uᵀ δr + η along the unit vectors `los`
