@@ -67,3 +67,25 @@ fn an_event_window_opens_the_velocity_along_the_jump_by_the_timing_sigma() {
     let across = grown - u * u.transpose() * along;
     assert!(across.norm() < 1e-6 * expected, "{}", across.norm());
 }
+
+/// `staging_time_sigma_s` widens the windows of the stagings the cutoff
+/// watch does not time, in proportion, and leaves the final cutoff's.
+#[test]
+fn a_staging_sigma_widens_the_stagings_windows_not_the_cutoffs() {
+    let p = Prepared::new(&Scenario::default()).unwrap();
+    let nominal = &p.nominal;
+    let events = nominal.discontinuities_s();
+    let (first_s, cutoff_s) = (events[0], *events.last().unwrap());
+    let default = TrackConfig::default();
+    let wide = TrackConfig {
+        staging_time_sigma_s: 2.0 * default.event_time_sigma_s,
+        ..default
+    };
+    let w = default.event_window_s;
+    let (narrow, widened) = (Tuning::new(&default, nominal), Tuning::new(&wide, nominal));
+    let lead = 1.5 * w; // inside twice the window, outside the window
+    assert!(!narrow.in_window(first_s - lead) && widened.in_window(first_s - lead));
+    assert!(!widened.in_window(first_s - 2.0 * w - 1.0));
+    assert!(!narrow.in_window(cutoff_s - lead) && !widened.in_window(cutoff_s - lead));
+    assert!(narrow.in_window(cutoff_s - 0.5 * w) && widened.in_window(cutoff_s - 0.5 * w));
+}

@@ -165,6 +165,7 @@ pub const DEFAULT_EVENT_WINDOW_S: f64 = 12.0;
 /// payload, kg/m²: a light, draggy one (the default vehicle's third stage
 /// with its payload is about 650 kg/m²: 9.4 t over C_D 2.2 × 6.6 m²).
 pub const DEFAULT_COAST_BALLISTIC_KGPM2: f64 = 200.0;
+
 /// Default σ of the staging and cutoff instants, s: the largest spread of
 /// the default scenario's events (1.3 s strap-on separation, 3.1 s core
 /// separation, 3.8 s cutoff; docs/scenario.md).
@@ -283,6 +284,14 @@ pub struct TrackConfig {
     /// acceleration jump J, met δt earlier or later, is a velocity kick
     /// J·δt somewhere in the event's window.
     pub event_time_sigma_s: f64,
+    /// σ of the instant of a staging the cutoff watch does not time (all
+    /// but a final cutoff), s; its window keeps `event_window_s`'s ratio to
+    /// `event_time_sigma_s`. The default is `event_time_sigma_s`'s; real
+    /// flights of one vehicle and mission spread more (Falcon 9's MECO at
+    /// 143, 155 and 164 s: σ 10.5 s), and 10.5 s made 58 of 70 real pairs'
+    /// loose runs meet every goal of issue 16 against 40, but radar
+    /// slower to see a contingency (docs/fusion.md, "Session 21").
+    pub staging_time_sigma_s: f64,
     /// Within `event_window_s` of a discontinuity, a jerk density that lets
     /// the acceleration uncertainty grow by this σ over the window (2w),
     /// m/s², whatever τ.
@@ -371,6 +380,7 @@ impl Default for TrackConfig {
             acceleration_tau_atmosphere_s: DEFAULT_ACCELERATION_TAU_ATMOSPHERE_S,
             atmosphere_q_pa: DEFAULT_ATMOSPHERE_Q_PA,
             event_time_sigma_s: DEFAULT_EVENT_TIME_SIGMA_S,
+            staging_time_sigma_s: DEFAULT_EVENT_TIME_SIGMA_S,
             event_acceleration_sigma_mps2: DEFAULT_EVENT_ACCELERATION_SIGMA_MPS2,
             event_window_s: DEFAULT_EVENT_WINDOW_S,
             initial_sigma_pos_m: 5.0,

@@ -72,6 +72,9 @@ struct Event {
     sigma_t_s: f64,
     /// Half-width of its window, s.
     window_s: f64,
+    /// σ_t and half-width before the estimate widened them.
+    base_sigma_t_s: f64,
+    base_window_s: f64,
     /// Whether σ_t and the window are set from the estimate.
     armed: bool,
     /// Whether the engines change here ([`STAGING_JUMP_REL`]).
@@ -120,14 +123,26 @@ impl Tuning {
                     jump_ssk_mps2: after - before,
                     sigma_t_s: config.event_time_sigma_s,
                     window_s: config.event_window_s.max(0.0),
+                    base_sigma_t_s: config.event_time_sigma_s,
+                    base_window_s: config.event_window_s.max(0.0),
                     armed: false,
                 })
             })
             .collect::<Vec<_>>();
+        let mut events = events;
         let cutoff = events.last().and_then(|e: &Event| {
             let before = specific_force_ssk(nominal, e.t_s - EVENT_SIDE_S)?;
             CutoffWatch::new(nominal, e.t_s, before)
         });
+        let unwatched = events.len() - usize::from(cutoff.is_some());
+        for e in events.iter_mut().take(unwatched) {
+            e.base_sigma_t_s = config.staging_time_sigma_s;
+            e.sigma_t_s = config.staging_time_sigma_s;
+            if config.event_time_sigma_s > 0.0 {
+                e.window_s *= config.staging_time_sigma_s / config.event_time_sigma_s;
+            }
+            e.base_window_s = e.window_s;
+        }
         Self {
             aero_jerk_mps2: aero_total_change(nominal, config.aero_sigma_rel_per_kpa),
             config: *config,
@@ -471,13 +486,10 @@ impl Tuning {
         let (Some(e), Some(acc)) = (self.events.get(i).copied(), filter.layout().acc()) else {
             return;
         };
-        let widest_s = self.config.event_window_s * MAX_WINDOW_WIDENING;
+        let widest_s = e.base_window_s * MAX_WINDOW_WIDENING;
         let t = nominal.t_s(filter.epoch());
-        let off = !self.arms_itself
-            || e.armed
-            || !e.staging
-            || i >= last
-            || self.config.event_time_sigma_s <= 0.0;
+        let off =
+            !self.arms_itself || e.armed || !e.staging || i >= last || e.base_sigma_t_s <= 0.0;
         if off || t < e.t_s - widest_s {
             return;
         }
@@ -493,18 +505,17 @@ impl Tuning {
             .map(|(a, b)| along[a] * p[(acc + a, acc + b)] * along[b])
             .sum();
         let rel = (x_along * x_along + var_along.max(0.0)).sqrt() / f.norm();
-        let c = &self.config;
-        let sigma_t_s = (rel * e.t_s).max(c.event_time_sigma_s);
-        let mut widen = (sigma_t_s / c.event_time_sigma_s).min(MAX_WINDOW_WIDENING);
-        let w = c.event_window_s.max(0.0);
+        let sigma_t_s = (rel * e.t_s).max(e.base_sigma_t_s);
+        let mut widen = (sigma_t_s / e.base_sigma_t_s).min(MAX_WINDOW_WIDENING);
+        let w = e.base_window_s;
         // An event that follows within this one's window is the same
         // sequence (MECO and the ignition a short coast later, on the
         // flight computer's timer): it shifts with it, so it takes the
         // same widening (CRS-14's MECO and SES came 21 s after CRS-9's).
         if let Some(next) = self.events.get_mut(i + 1) {
             if !next.armed && next.t_s - e.t_s <= w * widen {
-                next.sigma_t_s = next.sigma_t_s.max(c.event_time_sigma_s * widen);
-                next.window_s = next.window_s.max(w * widen);
+                next.sigma_t_s = next.sigma_t_s.max(next.base_sigma_t_s * widen);
+                next.window_s = next.window_s.max(next.base_window_s * widen);
                 next.armed = true;
             }
         }
@@ -514,7 +525,7 @@ impl Tuning {
             widen = widen.min((next.t_s + next.window_s - e.t_s) / w).max(1.0);
         }
         if let Some(ev) = self.events.get_mut(i) {
-            ev.sigma_t_s = c.event_time_sigma_s * widen;
+            ev.sigma_t_s = e.base_sigma_t_s * widen;
             ev.window_s = w * widen;
             ev.armed = true;
         }
