@@ -109,7 +109,7 @@ pub struct Tuning {
 impl Tuning {
     /// The schedule for a nominal's discontinuities.
     pub fn new(config: &TrackConfig, nominal: &Nominal) -> Self {
-        let events = nominal
+        let mut events = nominal
             .discontinuities_s()
             .into_iter()
             .filter_map(|t_s| {
@@ -129,7 +129,6 @@ impl Tuning {
                 })
             })
             .collect::<Vec<_>>();
-        let mut events = events;
         let cutoff = events.last().and_then(|e: &Event| {
             let before = specific_force_ssk(nominal, e.t_s - EVENT_SIDE_S)?;
             CutoffWatch::new(nominal, e.t_s, before)
@@ -392,10 +391,10 @@ impl Tuning {
             // it (taken at the window's end instead, the step threw away
             // what the window's data had taught the filter of the next
             // stage: on two real Falcon 9 flights with the same SES, a
-            // 4 m/s velocity error 13 s after it).
-            // The final cutoff keeps the step at its window's end (its
-            // watch times the real engine against it), or at its exact
-            // time once known to be off the window.
+            // 4.4 m/s velocity error 16 s after it). The final cutoff
+            // keeps the step at its window's end (its watch times the real
+            // engine against it), or at its exact time once known to be
+            // off the window.
             let exact = self.exact(self.next_event);
             let watched = self.cutoff.is_some() && self.next_event + 1 == self.events.len();
             let settled_s = e.t_s + if watched && !exact { e.window_s } else { 0.0 };

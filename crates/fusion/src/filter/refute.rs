@@ -140,10 +140,11 @@ impl<const N: usize> Look<N> {
     /// How much worse the shift `dx` would make this measurement fit: Σ
     /// over its rows of ((ε − H dx)² − ε²) / σ², ε its residual. A shift
     /// towards what it measured is no evidence against the shift: a drifted
-    /// filter whose wide radar gate still took a station's ranges, 400 m
-    /// off, would otherwise be kept from the receiver that sees the truth
-    /// (the flight-to-flight pairs with MECO 21 s apart, 12 fixes in a row
-    /// rejected). Negative when the shift brings it closer.
+    /// filter whose wide radar gates still took the stations' ranges,
+    /// hundreds of metres off, was kept from the receiver that saw the
+    /// truth (CRS-14 against CRS-9 as its nominal, MECO 21 s later: 12
+    /// fixes in a row rejected, 8 with this). Negative when the shift
+    /// brings it closer.
     fn moved2(&self, dx: &SVector<f64, N>) -> f64 {
         let shifted = self.residual - self.h * dx;
         normalized2(&shifted, &self.sigma, self.dim)
