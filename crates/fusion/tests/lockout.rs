@@ -306,7 +306,7 @@ fn coarse_channels_the_shift_would_fit_better_do_not_refute_it() {
     // 100 m off in x: four channels of 60 m still pass their gates (1.7σ)
     // and are used, barely moving a filter that believes itself to 1 m. The
     // shift the precise channel asks for would move each of them by 1.7σ,
-    // 11.6 in Σ (H δx / σ)² together, past the refutation's 9 — but
+    // 11.1 in Σ (H δx / σ)² together, past the refutation's 9 — but
     // towards what they measured: it is evidence for the shift, not against.
     let mut x0 = SVector::<f64, N>::zeros();
     x0[0] = 100.0;
