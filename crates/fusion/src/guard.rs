@@ -66,6 +66,16 @@ pub struct LockoutGuard {
     /// unrefuted rule is off and the agreement rule is never refuted).
     #[serde(default = "default_refute_sigma")]
     pub refute_sigma: f64,
+    /// Before the rules above: a run of rejections that one step of the
+    /// acceleration explains is taken as that step (the state shifted, P
+    /// grown by the fit's covariance; `crate::filter` step test).
+    #[serde(default = "default_acceleration_step")]
+    pub acceleration_step: bool,
+}
+
+/// On: a staging off the nominal's time is a step, not a lock-out.
+fn default_acceleration_step() -> bool {
+    true
 }
 
 /// A shift beyond 3σ of a used measurement is one its channel would have
@@ -85,6 +95,7 @@ impl Default for LockoutGuard {
             quorum: 2,
             inflation: 100.0,
             refute_sigma: default_refute_sigma(),
+            acceleration_step: default_acceleration_step(),
         }
     }
 }
@@ -110,6 +121,9 @@ pub enum RecoveryRule {
     Agreement,
     /// One channel's agreeing rejections that no other channel refutes.
     Unrefuted,
+    /// A run of rejections that one step of the acceleration explains:
+    /// the filter took the step.
+    Step,
 }
 
 impl RecoveryRule {
@@ -119,6 +133,7 @@ impl RecoveryRule {
             Self::Stall => "stall",
             Self::Agreement => "agreement",
             Self::Unrefuted => "unrefuted",
+            Self::Step => "step",
         }
     }
 }
@@ -216,6 +231,13 @@ impl GuardState {
         } else {
             return None;
         };
+        self.fired(rule, channel, epoch);
+        Some(rule)
+    }
+
+    /// Records a firing of `rule` tripped by `channel` at `epoch`; the
+    /// windows and runs restart.
+    pub(crate) fn fired(&mut self, rule: RecoveryRule, channel: usize, epoch: Epoch) {
         self.window_start = epoch;
         self.rejections_in_window = 0;
         self.runs.iter_mut().for_each(|r| *r = 0);
@@ -228,7 +250,6 @@ impl GuardState {
         } else {
             self.events_dropped += 1;
         }
-        Some(rule)
     }
 }
 

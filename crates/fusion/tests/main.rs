@@ -17,3 +17,4 @@ mod restart_block;
 mod serde_form;
 mod smoother;
 mod spd_property;
+mod step;

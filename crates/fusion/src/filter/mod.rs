@@ -20,6 +20,7 @@ mod bank;
 mod bank_update;
 mod bound;
 mod refute;
+mod step;
 use bank::Bank;
 use hifitime::Epoch;
 use nalgebra::{SMatrix, SVector};
@@ -340,10 +341,13 @@ impl<const N: usize> Filter<N> {
         };
         let gate = self.slots[i].gate;
         let mut verdict = gate.test(dim, &prep.normalized, prep.nis);
-        let nu = self.scratch.innovation;
-        let x_before = self.x;
+        let mut nu = self.scratch.innovation;
+        let mut x_before = self.x;
         if verdict.is_err() && self.guard_fires::<M>(i, epoch, &nu, &prep.sigma) {
             disposition.recovered = true;
+            // A step moved the estimate and the innovation with it.
+            (nu, x_before) = (self.scratch.innovation, self.x);
+            disposition.innovation = nu;
             prep = match prepare::<N, M>(&self.p, &self.scratch) {
                 Ok(p) => p,
                 Err(reason) => return self.fail_with(i, disposition, reason),
@@ -413,7 +417,20 @@ impl<const N: usize> Filter<N> {
         let Some(cfg) = self.guard else {
             return false;
         };
-        self.slots[i].run.rejected(&self.scratch, *nu, *sigma);
+        self.slots[i]
+            .run
+            .rejected(&self.scratch, epoch, *nu, *sigma);
+        if let Some(step) = cfg
+            .acceleration_step
+            .then(|| self.step_explaining(&cfg, i, epoch))
+            .flatten()
+        {
+            self.take_step(&step);
+            self.guard_state.fired(RecoveryRule::Step, i, epoch);
+            self.slots.iter_mut().for_each(|s| s.run.end());
+            self.slots[i].stats.recoveries += 1;
+            return true;
+        }
         let unrefuted = self.unrefuted::<M>(&cfg, i, epoch);
         let quorum = self.guard_state.in_runs(&cfg, i).count() >= cfg.quorum;
         let refuted =

@@ -44,25 +44,56 @@ pub(super) struct Look<const N: usize> {
 pub(super) struct AgreeingRun<const N: usize> {
     /// Rejections in the run.
     pub(super) len: u32,
-    /// The channel's last rejection since it was last used.
-    last: Option<Rejected<N>>,
+    /// The channel's last [`RUN_KEPT`] rejections since it was last used,
+    /// agreeing or not (a ring, oldest at `next`; `kept` of them valid):
+    /// what the step test fits. A step's innovations grow as τ², faster
+    /// than the agreement allows at first.
+    ring: [Rejected<N>; RUN_KEPT],
+    kept: usize,
+    next: usize,
 }
+
+/// Rejections of a run kept for the acceleration-step test
+/// ([`super::step`]): the step is judged on at most these.
+pub(super) const RUN_KEPT: usize = 4;
 
 impl<const N: usize> Default for AgreeingRun<N> {
     fn default() -> Self {
-        Self { len: 0, last: None }
+        Self {
+            len: 0,
+            ring: [Rejected::default(); RUN_KEPT],
+            kept: 0,
+            next: 0,
+        }
     }
 }
 
+/// One gate rejection of a run.
 #[derive(Debug, Clone, Copy)]
-struct Rejected<const N: usize> {
-    dim: usize,
+pub(super) struct Rejected<const N: usize> {
+    pub(super) epoch: Epoch,
+    pub(super) dim: usize,
     component: [u8; MAX_OBS_DIM],
-    nu: SVector<f64, MAX_OBS_DIM>,
-    sigma: SVector<f64, MAX_OBS_DIM>,
+    pub(super) nu: SVector<f64, MAX_OBS_DIM>,
+    /// √V per row.
+    pub(super) sigma: SVector<f64, MAX_OBS_DIM>,
     /// Partials and noise variance per row: the correction it asks for.
-    h: SMatrix<f64, MAX_OBS_DIM, N>,
+    pub(super) h: SMatrix<f64, MAX_OBS_DIM, N>,
     r: SVector<f64, MAX_OBS_DIM>,
+}
+
+impl<const N: usize> Default for Rejected<N> {
+    fn default() -> Self {
+        Self {
+            epoch: Epoch::from_tai_seconds(0.0),
+            dim: 0,
+            component: [0; MAX_OBS_DIM],
+            nu: SVector::zeros(),
+            sigma: SVector::zeros(),
+            h: SMatrix::zeros(),
+            r: SVector::zeros(),
+        }
+    }
 }
 
 /// The unrefuted rule inflates P until the tripping measurement lies within
@@ -84,16 +115,17 @@ const AGREEMENT_SIGMA: f64 = 3.0;
 const AGREEMENT_REL: f64 = 0.5;
 
 impl<const N: usize> AgreeingRun<N> {
-    /// Adds a gate rejection of the measurement `lin` (innovation ν, σ =
-    /// √V per row).
+    /// Adds a gate rejection at `epoch` of the measurement `lin`
+    /// (innovation ν, σ = √V per row).
     pub(super) fn rejected(
         &mut self,
         lin: &Linearization<N>,
+        epoch: Epoch,
         nu: SVector<f64, MAX_OBS_DIM>,
         sigma: SVector<f64, MAX_OBS_DIM>,
     ) {
         let (dim, component) = (lin.dim.min(MAX_OBS_DIM), lin.component);
-        let agrees = self.last.is_some_and(|l| {
+        let agrees = self.last().is_some_and(|l| {
             l.component == component
                 && (0..dim).all(|r| {
                     let spread = std::f64::consts::SQRT_2 * l.sigma[r].max(sigma[r]);
@@ -103,23 +135,44 @@ impl<const N: usize> AgreeingRun<N> {
                 })
         });
         self.len = if agrees { self.len + 1 } else { 1 };
-        self.last = Some(Rejected {
+        self.ring[self.next] = Rejected {
+            epoch,
             dim,
             component,
             nu,
             sigma,
             h: lin.h,
             r: lin.r.diagonal(),
-        });
+        };
+        self.next = (self.next + 1) % RUN_KEPT;
+        self.kept = (self.kept + 1).min(RUN_KEPT);
     }
 
-    /// The channel was used, or the guard fired: the run ends.
+    /// The channel's last rejection since it was last used.
+    pub(super) fn last(&self) -> Option<&Rejected<N>> {
+        (self.kept > 0).then(|| &self.ring[(self.next + RUN_KEPT - 1) % RUN_KEPT])
+    }
+
+    /// The run's kept rejections, oldest first.
+    pub(super) fn kept(&self) -> impl Iterator<Item = &Rejected<N>> + '_ {
+        let first = self.next + RUN_KEPT - self.kept;
+        (first..first + self.kept).map(move |k| &self.ring[k % RUN_KEPT])
+    }
+
+    /// The channel was used, or the guard fired: the run ends (the ring
+    /// is not cleared: `kept` says what is valid).
     pub(super) fn end(&mut self) {
-        *self = Self::default();
+        self.len = 0;
+        self.kept = 0;
     }
 }
 
 impl<const N: usize> Look<N> {
+    /// When the measurement was used.
+    pub(super) fn epoch(&self) -> Epoch {
+        self.epoch
+    }
+
     /// The look of the measurement in `scratch` of `filter`, with σ and
     /// the update's residual.
     pub(super) fn new(
@@ -145,7 +198,7 @@ impl<const N: usize> Look<N> {
     /// truth (CRS-14 against CRS-9 as its nominal, MECO 21 s later: 12
     /// fixes in a row rejected, 8 with this). Negative when the shift
     /// brings it closer.
-    fn moved2(&self, dx: &SVector<f64, N>) -> f64 {
+    pub(super) fn moved2(&self, dx: &SVector<f64, N>) -> f64 {
         let shifted = self.residual - self.h * dx;
         normalized2(&shifted, &self.sigma, self.dim)
             - normalized2(&self.residual, &self.sigma, self.dim)
@@ -213,7 +266,7 @@ impl<const N: usize> Filter<N> {
         }
         let mut p = self.p;
         let mut dx = SVector::<f64, N>::zeros();
-        for last in in_runs.clone().filter_map(|j| self.slots[j].run.last) {
+        for last in in_runs.clone().filter_map(|j| self.slots[j].run.last()) {
             for r in 0..last.dim {
                 let h = last.h.row(r);
                 let ph = p * h.transpose();
@@ -242,7 +295,7 @@ impl<const N: usize> Filter<N> {
         // their channels are at fault), or the others' with the correction
         // (if the filter is)?
         let disagreement: f64 = in_runs
-            .filter_map(|j| self.slots[j].run.last)
+            .filter_map(|j| self.slots[j].run.last())
             .map(|l| normalized2(&l.nu, &l.sigma, l.dim))
             .sum();
         used > 0 && moved2 > disagreement.max(cfg.refute_sigma.powi(2))

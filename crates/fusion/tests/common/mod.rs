@@ -5,7 +5,7 @@ use ascent_core::frames::LaunchSite;
 use ascent_core::geodetic::Geodetic;
 use ascent_core::hermite::Node;
 use ascent_core::nominal::Nominal;
-use ascent_fusion::state::{StateLayout, POS};
+use ascent_fusion::state::{StateLayout, POS, VEL};
 use ascent_fusion::{
     Channel, ChannelError, Context, Linearization, ModelVariant, MultipleModel, Observation,
 };
@@ -34,6 +34,24 @@ impl<const N: usize> LinearChannel<N> {
             dim: 3,
             h,
             sigma: [sigma; 6],
+        }
+    }
+
+    /// Measures position (σ `sigma_pos` each) and velocity (`sigma_vel`):
+    /// a receiver's fix.
+    pub fn fix(sigma_pos: f64, sigma_vel: f64) -> Self {
+        let mut h = SMatrix::zeros();
+        for k in 0..3 {
+            h[(k, POS + k)] = 1.0;
+            h[(3 + k, VEL + k)] = 1.0;
+        }
+        Self {
+            name: "fix".into(),
+            dim: 6,
+            h,
+            sigma: [
+                sigma_pos, sigma_pos, sigma_pos, sigma_vel, sigma_vel, sigma_vel,
+            ],
         }
     }
 
