@@ -193,6 +193,64 @@ fn loose_follows_a_real_second_stage_ignition() {
     assert!(run < 4 && gross_used == 0);
 }
 
+/// The worst error of the 1-Hz trajectory against the pair's truth over
+/// `span` s: position (m) and velocity (m/s).
+fn worst_errors(case: &str, out: &TrackOutput, span: std::ops::RangeInclusive<f64>) -> (f64, f64) {
+    let truth: Vec<[f64; 7]> = rows(&data(case, "truth.csv"))
+        .iter()
+        .map(|r| std::array::from_fn(|k| r[k].parse().unwrap()))
+        .collect();
+    let norm = |v: [f64; 3]| v.iter().map(|x| x * x).sum::<f64>().sqrt();
+    (out.trajectory.iter())
+        .filter(|r| span.contains(&r.t_s))
+        .filter_map(|r| {
+            let t = truth.iter().find(|t| (t[0] - r.t_s).abs() < 1e-6)?;
+            Some((
+                norm([r.x_m - t[1], r.y_m - t[2], r.z_m - t[3]]),
+                norm([r.vx_mps - t[4], r.vy_mps - t[5], r.vz_mps - t[6]]),
+            ))
+        })
+        .fold((0.0, 0.0), |(p, v), (dp, dv)| (p.max(dp), v.max(dv)))
+}
+
+/// CRS-9 against CRS-14 as its nominal (`testdata/realascent/crs14_crs9`):
+/// the real MECO and SES 21 s before the nominal's, ≈ 30 m/s² the filter
+/// does not expect. The guard widened P after five rejected fixes, and the
+/// trajectory was 800 m and 130 m/s off at 150 s (NEES 241 over the
+/// flight); the step test takes the step at the second rejected fix
+/// (15 m and 33 m/s at worst, at the first).
+#[test]
+fn loose_takes_a_staging_21_s_before_the_nominals() {
+    let case = "realascent/crs14_crs9";
+    let out = tracked(case, Mode::Loose);
+    let (worst_m, worst_mps) = worst_errors(case, &out, 140.0..=200.0);
+    // Once the step is taken (145 s): the velocity back within the fixes'.
+    let (_, after_mps) = worst_errors(case, &out, 146.0..=200.0);
+    let nees = out.consistency.nees_mean.unwrap();
+    let ([_, (fixes, rejected, run)], gross_used) = pair_rejections(case, &out);
+    let steps: Vec<f64> = (out.recoveries.iter())
+        .filter(|r| r.rule == ascent_fusion::RecoveryRule::Step)
+        .map(|r| r.t_s)
+        .collect();
+    eprintln!(
+        "CRS-9 on CRS-14 loose: worst error 140–200 s {worst_m:.1} m, {worst_mps:.2} m/s \
+         ({after_mps:.2} m/s from 146 s), NEES {nees:.2}, \
+         {rejected} of {fixes} fixes rejected, longest run {run}, steps at {steps:?} s"
+    );
+    // The first fix after the real MECO is a second of 30 m/s² late.
+    assert!(
+        worst_m < 50.0 && worst_mps < 50.0,
+        "{worst_m} m, {worst_mps} m/s"
+    );
+    assert!(after_mps < 3.0, "{after_mps} m/s");
+    assert!(nees < 9.0, "NEES {nees}");
+    assert!(
+        steps.iter().any(|t| (143.0..=147.0).contains(t)),
+        "{steps:?}"
+    );
+    assert!(run <= 2 && gross_used == 0, "run {run}");
+}
+
 /// Orekit's coasting arc, radar only: at least as accurate as Orekit's
 /// own EKF over 300–600 s (1.277 m, 0.00718 m/s), and no good row lost
 /// at acquisition though the nominal starts 509 m and 9 m/s off.
