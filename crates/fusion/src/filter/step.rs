@@ -63,7 +63,8 @@ const ONSET_STEPS: usize = 10;
 /// Golden-section iterations: the bracket shrinks to 0.618³⁰ ≈ 5·10⁻⁷ of two
 /// grid steps.
 const GOLDEN_ITERATIONS: usize = 30;
-/// What is left of two grid steps after the search: the onset's spread.
+/// The onset's spread taken into P, as a share of two grid steps: far
+/// wider than the search resolves (5·10⁻⁷), as the step is a model.
 const GOLDEN_SHRINK: f64 = 1e-3;
 /// The fit's covariance (computed with √V, not √R) times this goes into P:
 /// a real staging is a tail-off, not a step.
@@ -310,3 +311,57 @@ fn normalized2<const N: usize>(rej: &Rejected<N>) -> f64 {
 }
 
 const _: () = assert!(RUN_KEPT >= 2, "a step needs two rejections at least");
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn golden_section_finds_a_parabolas_vertex() {
+        let vertex = 0.3172;
+        let found = golden_minimum(|t| (t - vertex).powi(2) + 2.0, 0.0, 1.0);
+        assert!((found - vertex).abs() < 1e-6, "{found}");
+        // At the bracket's edge, the edge.
+        assert!(golden_minimum(|t| t, 0.2, 0.9) - 0.2 < 1e-6);
+    }
+
+    #[test]
+    fn an_exact_step_is_fitted_exactly() {
+        // Two position-and-velocity looks 1 and 2 s after a step at t₀.
+        let t0 = Epoch::from_tai_seconds(100.0);
+        let b = Vector3::new(-17.0, 11.0, 0.5);
+        let look = |tau: f64| {
+            let mut r = Rejected::<9>::default();
+            r.epoch = t0 + hifitime::Duration::from_seconds(tau);
+            r.dim = 6;
+            for k in 0..3 {
+                r.h[(k, POS + k)] = 1.0;
+                r.h[(3 + k, VEL + k)] = 1.0;
+                r.nu[k] = 0.5 * b[k] * tau * tau;
+                r.nu[3 + k] = b[k] * tau;
+                r.sigma[k] = 2.0;
+                r.sigma[3 + k] = 0.05;
+            }
+            r
+        };
+        let run = [look(1.0), look(2.0)];
+        let f = fit(run.iter(), t0, Some(6)).unwrap();
+        // Σ ν²/V is 6·10⁵ here: what is left is its rounding.
+        assert!((f.b - b).norm() < 1e-9, "{:?}", f.b);
+        assert!(f.unexplained < 1e-6, "{}", f.unexplained);
+        // 0.1 s off: 1.7 m/s of velocity unexplained, far beyond 0.05 m/s.
+        let late = fit(
+            run.iter(),
+            t0 + hifitime::Duration::from_seconds(0.1),
+            Some(6),
+        )
+        .unwrap();
+        assert!(late.unexplained > 100.0, "{}", late.unexplained);
+        // A drift does not explain a step's τ² better.
+        assert!(!drift_explains_better(
+            run.iter(),
+            run[0].epoch,
+            f.unexplained
+        ));
+    }
+}
