@@ -306,7 +306,7 @@ pub fn measurements_header() -> String {
 ///
 /// Unused component cells are empty; `gross` is `true`, `false` or empty
 /// (not simulated); `recovery` names the lock-out guard's rule where it
-/// fired (`stall`, `agreement`, `unrefuted`), empty elsewhere; `detail`
+/// fired (`stall`, `agreement`, `unrefuted`, `step`), empty elsewhere; `detail`
 /// gives a rejection's values in words. A record with more than
 /// [`MAX_COMPONENTS`] innovation
 /// components is an error rather than a silently cut row.
