@@ -154,7 +154,7 @@ impl<const N: usize> AgreeingRun<N> {
     }
 
     /// The run's kept rejections, oldest first.
-    pub(super) fn kept(&self) -> impl Iterator<Item = &Rejected<N>> + '_ {
+    pub(super) fn kept(&self) -> impl Iterator<Item = &Rejected<N>> + Clone + '_ {
         let first = self.next + RUN_KEPT - self.kept;
         (first..first + self.kept).map(move |k| &self.ring[k % RUN_KEPT])
     }

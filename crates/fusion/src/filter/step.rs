@@ -85,8 +85,8 @@ struct Fit {
 }
 
 impl<const N: usize> Filter<N> {
-    /// The step of the acceleration that explains channel `i`'s agreeing
-    /// run of rejections (the last one at `epoch`), if one does.
+    /// The step of the acceleration that explains channel `i`'s rejections
+    /// since its last use (the last one at `epoch`), if one does.
     pub(super) fn step_explaining(
         &self,
         cfg: &LockoutGuard,
@@ -108,47 +108,28 @@ impl<const N: usize> Filter<N> {
         if span_s <= 0.0 {
             return None;
         }
-        let total: f64 = run.kept().map(normalized2).sum();
         let acc = self.layout.acc();
-        let spacing_s = span_s / ONSET_STEPS as f64;
-        let at = |s: f64| lo + hifitime::Duration::from_seconds(s);
-        let unexplained =
-            |s: f64| fit(run.kept(), at(s), acc).map_or(f64::INFINITY, |f| f.unexplained);
-        let coarse_s = (0..ONSET_STEPS)
-            .map(|k| spacing_s * (k as f64 + 0.5))
-            .min_by(|a, b| unexplained(*a).total_cmp(&unexplained(*b)))?;
-        // A precise velocity wants the onset to a few ms: b δt₀ is its error.
-        let onset_s = golden_minimum(
-            unexplained,
-            (coarse_s - spacing_s).max(0.0),
-            (coarse_s + spacing_s).min(span_s),
-        );
-        let t0 = at(onset_s);
+        let t0 = best_onset(run.kept(), lo, span_s, acc);
         let fit = fit(run.kept(), t0, acc)?;
-        let explained = total - fit.unexplained;
+        let total: f64 = run.kept().map(normalized2).sum();
         // NaN (a quantile out of range) refuses the step too.
         let noise = chi2_quantile(RESIDUAL_CONFIDENCE, (rows - 4) as f64);
         let within_noise = fit.unexplained <= noise;
         if fit.unexplained > UNEXPLAINED_SHARE * total
             || !within_noise
-            || explained < MIN_EVIDENCE
+            || total - fit.unexplained < MIN_EVIDENCE
             || drift_explains_better(run.kept(), first, fit.unexplained)
+            || self.step_refuted(cfg, i, epoch, &fit.b, t0)
         {
             return None;
         }
         let tau = (epoch - t0).to_seconds();
         let g = response::<N>(tau, acc);
-        let dx = g * fit.b;
-        // Timing: ∂δx/∂t₀ = −(b τ, b, 0) over a uniform spread of the grid step.
-        let mut j = SVector::<f64, N>::zeros();
-        for k in 0..3 {
-            j[POS + k] = -fit.b[k] * tau;
-            j[VEL + k] = -fit.b[k];
-        }
-        let timing_var = (spacing_s * GOLDEN_SHRINK).powi(2) / 12.0;
-        let dp =
-            g * (fit.cov * STEP_COVARIANCE_FACTOR) * g.transpose() + j * j.transpose() * timing_var;
-        (!self.step_refuted(cfg, i, epoch, &fit.b, t0)).then_some(Step { dx, dp })
+        let onset_spread_s = span_s / ONSET_STEPS as f64 * GOLDEN_SHRINK;
+        Some(Step {
+            dx: g * fit.b,
+            dp: step_covariance(&g, &fit, tau, onset_spread_s),
+        })
     }
 
     /// Whether the other channels' last used measurements (within
@@ -198,6 +179,48 @@ impl<const N: usize> Filter<N> {
             h.inflate_last(&step.dp, &self.p);
         }
     }
+}
+
+/// The onset in `span_s` after `lo` that leaves the least unexplained: the
+/// best of a grid, refined by golden section (a precise velocity wants the
+/// onset to a few ms: b δt₀ is its error).
+fn best_onset<'a, const N: usize>(
+    kept: impl Iterator<Item = &'a Rejected<N>> + Clone,
+    lo: Epoch,
+    span_s: f64,
+    acc: Option<usize>,
+) -> Epoch {
+    let at = |s: f64| lo + hifitime::Duration::from_seconds(s);
+    let unexplained =
+        |s: f64| fit(kept.clone(), at(s), acc).map_or(f64::INFINITY, |f| f.unexplained);
+    let spacing_s = span_s / ONSET_STEPS as f64;
+    let coarse_s = (0..ONSET_STEPS)
+        .map(|k| spacing_s * (k as f64 + 0.5))
+        .min_by(|a, b| unexplained(*a).total_cmp(&unexplained(*b)))
+        .unwrap_or(0.5 * span_s);
+    at(golden_minimum(
+        unexplained,
+        (coarse_s - spacing_s).max(0.0),
+        (coarse_s + spacing_s).min(span_s),
+    ))
+}
+
+/// What taking the step `fit` at τ adds to P: the fit's covariance (×
+/// [`STEP_COVARIANCE_FACTOR`]) through `g`, and the onset's uniform spread
+/// of width `onset_spread_s` through ∂δx/∂t₀ = −(b τ, b, 0).
+fn step_covariance<const N: usize>(
+    g: &SMatrix<f64, N, 3>,
+    fit: &Fit,
+    tau: f64,
+    onset_spread_s: f64,
+) -> SMatrix<f64, N, N> {
+    let mut j = SVector::<f64, N>::zeros();
+    for k in 0..3 {
+        j[POS + k] = -fit.b[k] * tau;
+        j[VEL + k] = -fit.b[k];
+    }
+    g * (fit.cov * STEP_COVARIANCE_FACTOR) * g.transpose()
+        + j * j.transpose() * (onset_spread_s * onset_spread_s / 12.0)
 }
 
 /// The least-squares step of the run's rejections `kept` with onset `t0`
