@@ -5,6 +5,7 @@
 use crate::common;
 
 use ascent_core::nominal::Nominal;
+use ascent_fusion::consistency;
 use ascent_fusion::state::{StateLayout, POS, VEL};
 use ascent_fusion::{
     ChannelId, Context, Filter, GateConfig, Kinematics, LockoutGuard, ProcessModel, RecoveryRule,
@@ -20,15 +21,31 @@ const STEP_S: f64 = 20.4;
 /// The step: a stage that cut off early, m/s² (a stage-1 thrust of ~3 g).
 const STEP_MPS2: [f64; 3] = [-25.0, 18.0, 4.0];
 
+/// An unmodelled step: its onset, s, and size, m/s².
+#[derive(Clone, Copy)]
+struct TrueStep {
+    onset_s: f64,
+    b_mps2: [f64; 3],
+}
+
+const THE_STEP: TrueStep = TrueStep {
+    onset_s: STEP_S,
+    b_mps2: STEP_MPS2,
+};
+
 /// The true deviation: zero, then the step's ½ b τ², b τ, b.
 fn truth(t_s: f64) -> SVector<f64, N> {
+    truth_of(&THE_STEP, t_s)
+}
+
+fn truth_of(step: &TrueStep, t_s: f64) -> SVector<f64, N> {
     let mut x = SVector::<f64, N>::zeros();
-    let tau = t_s - STEP_S;
+    let tau = t_s - step.onset_s;
     if tau > 0.0 {
         for k in 0..3 {
-            x[POS + k] = 0.5 * STEP_MPS2[k] * tau * tau;
-            x[VEL + k] = STEP_MPS2[k] * tau;
-            x[6 + k] = STEP_MPS2[k];
+            x[POS + k] = 0.5 * step.b_mps2[k] * tau * tau;
+            x[VEL + k] = step.b_mps2[k] * tau;
+            x[6 + k] = step.b_mps2[k];
         }
     }
     x
@@ -46,6 +63,17 @@ struct Run {
 /// apart, 1 Hz for 60 s; `fix_bias_m` is added to the fix's x from
 /// `STEP_S` on, and the truth steps only when `stepping`.
 fn run(guard: LockoutGuard, stepping: bool, fix_bias_m: f64) -> Run {
+    run_with(guard, stepping.then_some(THE_STEP), fix_bias_m, 7).0
+}
+
+/// As [`run`], the truth stepping by `step` (if any), noise from `seed`;
+/// also the NEES of the estimate at each whole second.
+fn run_with(
+    guard: LockoutGuard,
+    step: Option<TrueStep>,
+    fix_bias_m: f64,
+    seed: u64,
+) -> (Run, Vec<f64>) {
     let nominal: Nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
@@ -72,9 +100,9 @@ fn run(guard: LockoutGuard, stepping: bool, fix_bias_m: f64) -> Run {
             GateConfig::default(),
         )
         .unwrap();
-    let mut rng = ChaCha8Rng::seed_from_u64(7);
-    let x_true = |t: f64| if stepping { truth(t) } else { SVector::zeros() };
-    let (mut fix_rejected, mut worst_after_m) = (Vec::new(), 0.0_f64);
+    let mut rng = ChaCha8Rng::seed_from_u64(seed);
+    let x_true = |t: f64| step.map_or(SVector::zeros(), |s| truth_of(&s, t));
+    let (mut fix_rejected, mut worst_after_m, mut nees) = (Vec::new(), 0.0_f64, Vec::new());
     for k in 1..=60 {
         let t = k as f64;
         let mut obs = coarse.observe(at(liftoff(), t - 0.5), &x_true(t - 0.5), &mut rng);
@@ -90,12 +118,14 @@ fn run(guard: LockoutGuard, stepping: bool, fix_bias_m: f64) -> Run {
             let e = (f.state() - x_true(t)).fixed_rows::<3>(POS).norm();
             worst_after_m = worst_after_m.max(e);
         }
+        nees.push(consistency::nees(&x_true(t), f.state(), f.covariance()).unwrap());
     }
-    Run {
+    let run = Run {
         filter: f,
         fix_rejected,
         worst_after_m,
-    }
+    };
+    (run, nees)
 }
 
 fn steps(f: &Filter<N>) -> Vec<f64> {
@@ -167,4 +197,34 @@ fn a_fix_bias_is_not_a_step() {
     assert!(steps(&r.filter).is_empty());
     assert!(r.filter.stats(ChannelId(0)).unwrap().rejected >= 5);
     assert!((r.filter.recoveries().iter()).all(|e| e.rule == RecoveryRule::Unrefuted));
+}
+
+#[test]
+fn after_a_step_the_filter_is_not_overconfident() {
+    // 200 flights, each with its own step: onset anywhere in a second,
+    // 10–40 m/s² in a random direction. The NEES over the nine states, 3 s
+    // and 20 s after the onset, against the band of a consistent filter:
+    // in it soon after the step (8.63), below it later (6.32: the toy's
+    // random-walk acceleration is noisier than the constant truth).
+    use rand::Rng;
+    let runs = 200;
+    let mut rng = ChaCha8Rng::seed_from_u64(2026);
+    let (mut soon, mut later, mut taken) = (0.0, 0.0, 0);
+    for seed in 0..runs {
+        let dir = Vector3::from_fn(|_, _| rng.random_range(-1.0..1.0)).normalize();
+        let b = dir * rng.random_range(10.0..40.0);
+        let step = TrueStep {
+            onset_s: 20.0 + rng.random_range(0.0..1.0),
+            b_mps2: [b.x, b.y, b.z],
+        };
+        let (r, nees) = run_with(LockoutGuard::default(), Some(step), 0.0, seed);
+        taken += usize::from(!steps(&r.filter).is_empty());
+        soon += nees[23] / runs as f64; // at 24 s
+        later += nees[40] / runs as f64; // at 41 s
+    }
+    let (lo, hi) = consistency::mean_chi2_band(runs as usize, N, 0.95);
+    println!("steps taken {taken}/{runs}; mean NEES at 24 s {soon:.2}, at 41 s {later:.2}, band {lo:.2}–{hi:.2}");
+    assert_eq!(taken, runs as usize);
+    assert!(lo < soon && soon < hi, "{soon} outside {lo}–{hi}");
+    assert!(later < hi, "{later} above {hi}");
 }
