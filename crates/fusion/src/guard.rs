@@ -5,9 +5,15 @@
 //!
 //! # The rule
 //!
-//! Gate rejections (not channel failures) are counted since the last used
-//! measurement. The filter is judged to have drifted, rather than a sensor
-//! to have failed, when either
+//! First, a channel's rejections since its last use that one step of the
+//! acceleration explains (a staging off the nominal's time) are taken as
+//! that step: the estimate moves, P grows by the fit's covariance, and the
+//! rejected measurement is gated again (`acceleration_step`; the step
+//! test in `crate::filter`, rule [`RecoveryRule::Step`]).
+//!
+//! Otherwise gate rejections (not channel failures) are counted since the
+//! last used measurement. The filter is judged to have drifted, rather
+//! than a sensor to have failed, when either
 //!
 //! 1. **stall**: no measurement of any channel has been used for
 //!    `stall_s` seconds while at least `min_rejections` were rejected by the

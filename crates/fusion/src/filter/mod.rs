@@ -406,7 +406,8 @@ impl<const N: usize> Filter<N> {
     }
 
     /// Counts a gate rejection (innovation `nu`, √V per row `sigma`) with
-    /// the guard; if it fires, inflates P.
+    /// the guard; if a step explains the channel's rejections, takes it,
+    /// and if a rule fires, inflates P.
     fn guard_fires<const M: usize>(
         &mut self,
         i: usize,
