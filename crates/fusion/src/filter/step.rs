@@ -12,8 +12,9 @@
 //! The test is the generalized likelihood ratio for a jump of unknown size
 //! at an unknown time (Willsky & Jones, "A generalized likelihood ratio
 //! approach to the detection and estimation of jumps in linear systems",
-//! IEEE TAC 21(1), 1976), over the channel's agreeing run: for each
-//! onset t₀ on a grid between the channel's last use and its first
+//! IEEE TAC 21(1), 1976), over the channel's rejections since its last
+//! use (the last [`RUN_KEPT`], those within the guard's `stall_s`): for
+//! each onset t₀ on a grid between the channel's last use and its first
 //! rejection, the step b that best explains the run's innovations by
 //! weighted least squares (rows weighted by 1/V). The best onset wins if
 //!
@@ -86,7 +87,8 @@ struct Fit {
 
 impl<const N: usize> Filter<N> {
     /// The step of the acceleration that explains channel `i`'s rejections
-    /// since its last use (the last one at `epoch`), if one does.
+    /// since its last use and within `stall_s` (the last one at `epoch`), if
+    /// one does.
     pub(super) fn step_explaining(
         &self,
         cfg: &LockoutGuard,
@@ -94,12 +96,15 @@ impl<const N: usize> Filter<N> {
         epoch: Epoch,
     ) -> Option<Step<N>> {
         let slot = &self.slots[i];
-        let run = &slot.run;
-        let rows: usize = run.kept().map(|r| r.dim).sum();
-        if run.kept().count() < 2 || rows < 4 + MIN_DOF {
+        // A rejection older than the stall window belongs to another story
+        // (a station that set and rose again): one step cannot span both.
+        let recent =
+            || (slot.run.kept()).filter(move |r| (epoch - r.epoch).to_seconds() <= cfg.stall_s);
+        let rows: usize = recent().map(|r| r.dim).sum();
+        if recent().count() < 2 || rows < 4 + MIN_DOF {
             return None;
         }
-        let first = run.kept().next()?.epoch;
+        let first = recent().next()?.epoch;
         let mut lo = first - hifitime::Duration::from_seconds(MAX_LOOKBACK_S);
         if let Some(look) = slot.look.as_ref().map(|l| l.epoch()) {
             lo = lo.max(look);
@@ -109,16 +114,16 @@ impl<const N: usize> Filter<N> {
             return None;
         }
         let acc = self.layout.acc();
-        let t0 = best_onset(run.kept(), lo, span_s, acc);
-        let fit = fit(run.kept(), t0, acc)?;
-        let total: f64 = run.kept().map(normalized2).sum();
+        let t0 = best_onset(recent(), lo, span_s, acc);
+        let fit = fit(recent(), t0, acc)?;
+        let total: f64 = recent().map(normalized2).sum();
         // NaN (a quantile out of range) refuses the step too.
         let noise = chi2_quantile(RESIDUAL_CONFIDENCE, (rows - 4) as f64);
         let within_noise = fit.unexplained <= noise;
         if fit.unexplained > UNEXPLAINED_SHARE * total
             || !within_noise
             || total - fit.unexplained < MIN_EVIDENCE
-            || drift_explains_better(run.kept(), first, fit.unexplained)
+            || drift_explains_better(recent(), first, fit.unexplained)
             || self.step_refuted(cfg, i, epoch, &fit.b, t0)
         {
             return None;
