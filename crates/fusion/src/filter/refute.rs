@@ -82,6 +82,13 @@ pub(super) struct Rejected<const N: usize> {
     r: SVector<f64, MAX_OBS_DIM>,
 }
 
+impl<const N: usize> Rejected<N> {
+    /// Σ (ν/√V)² over its rows: how far it disagrees with the filter.
+    pub(super) fn normalized2(&self) -> f64 {
+        normalized2(&self.nu, &self.sigma, self.dim)
+    }
+}
+
 impl<const N: usize> Default for Rejected<N> {
     fn default() -> Self {
         Self {
@@ -296,7 +303,7 @@ impl<const N: usize> Filter<N> {
         // (if the filter is)?
         let disagreement: f64 = in_runs
             .filter_map(|j| self.slots[j].run.last())
-            .map(|l| normalized2(&l.nu, &l.sigma, l.dim))
+            .map(|l| l.normalized2())
             .sum();
         used > 0 && moved2 > disagreement.max(cfg.refute_sigma.powi(2))
     }

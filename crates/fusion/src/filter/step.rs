@@ -116,7 +116,7 @@ impl<const N: usize> Filter<N> {
         let acc = self.layout.acc();
         let t0 = best_onset(recent(), lo, span_s, acc);
         let fit = fit(recent(), t0, acc)?;
-        let total: f64 = recent().map(normalized2).sum();
+        let total: f64 = recent().map(Rejected::normalized2).sum();
         // NaN (a quantile out of range) refuses the step too.
         let noise = chi2_quantile(RESIDUAL_CONFIDENCE, (rows - 4) as f64);
         let within_noise = fit.unexplained <= noise;
@@ -329,13 +329,6 @@ fn golden_minimum(f: impl Fn(f64) -> f64, mut a: f64, mut b: f64) -> f64 {
         }
     }
     0.5 * (a + b)
-}
-
-/// Σ (ν/√V)² of one rejection.
-fn normalized2<const N: usize>(rej: &Rejected<N>) -> f64 {
-    (0..rej.dim.min(MAX_OBS_DIM))
-        .map(|r| (rej.nu[r] / rej.sigma[r]).powi(2))
-        .sum()
 }
 
 const _: () = assert!(RUN_KEPT >= 2, "a step needs two rejections at least");
