@@ -163,20 +163,7 @@ fn loose_does_not_lock_out_the_receiver_on_a_real_flight() {
 fn loose_follows_a_real_second_stage_ignition() {
     let case = "realascent/crs9_crs10";
     let out = tracked(case, Mode::Loose);
-    let truth: Vec<[f64; 7]> = rows(&data(case, "truth.csv"))
-        .iter()
-        .map(|r| std::array::from_fn(|k| r[k].parse().unwrap()))
-        .collect();
-    let worst_mps = out
-        .trajectory
-        .iter()
-        .filter(|r| (150.0..=200.0).contains(&r.t_s))
-        .filter_map(|r| {
-            let t = truth.iter().find(|t| (t[0] - r.t_s).abs() < 1e-6)?;
-            let dv = [r.vx_mps - t[4], r.vy_mps - t[5], r.vz_mps - t[6]];
-            Some(dv.iter().map(|v| v * v).sum::<f64>().sqrt())
-        })
-        .fold(0.0, f64::max);
+    let (_, worst_mps) = worst_errors(case, &out, 150.0..=200.0);
     let nees = out.consistency.nees_mean.unwrap();
     let ([_, (fixes, rejected, run)], gross_used) = pair_rejections(case, &out);
     eprintln!(
