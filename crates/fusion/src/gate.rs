@@ -184,6 +184,15 @@ pub enum RejectReason {
     CovarianceNotSpd,
     /// The channel id is not registered with this filter.
     UnknownChannel,
+    /// The joint test of the measurement's epoch excluded it
+    /// ([`crate::epoch_test`]): its share of the epoch's χ² exceeded
+    /// `threshold`.
+    EpochTest {
+        /// Its share T_k of the epoch's statistic.
+        statistic: f64,
+        /// χ²_dim at 1 − [`crate::epoch_test::EPOCH_TEST_FALSE_ALARM`].
+        threshold: f64,
+    },
 }
 
 impl RejectReason {
@@ -200,6 +209,7 @@ impl RejectReason {
             Self::InnovationNotSpd => "innovation_not_spd",
             Self::CovarianceNotSpd => "covariance_not_spd",
             Self::UnknownChannel => "unknown_channel",
+            Self::EpochTest { .. } => "epoch_test",
         }
     }
 
@@ -231,6 +241,14 @@ impl std::fmt::Display for RejectReason {
                 write!(f, "the update would leave P not positive definite")
             }
             Self::UnknownChannel => write!(f, "no such channel in this filter"),
+            Self::EpochTest {
+                statistic,
+                threshold,
+            } => write!(
+                f,
+                "excluded by its epoch's joint test: its share of the epoch's χ², \
+                 {statistic:.1}, beyond {threshold:.1}"
+            ),
         }
     }
 }

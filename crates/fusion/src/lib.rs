@@ -13,6 +13,8 @@
 //! * [`sensor`] — the one trait a sensor crate implements to feed a
 //!   pipeline: channel keys, stage-1 checks, observations, channels;
 //! * [`noise`] — measurement noise estimated from the innovations;
+//! * [`epoch_test`] — the joint test of one epoch's measurements when the
+//!   prior dominates them (acquisition, reacquisition);
 //! * [`smoother`] — RTS over a recorded [`history::History`];
 //! * [`consistency`] and [`chi2`] — NEES/NIS and χ² quantiles.
 //!
@@ -65,6 +67,7 @@ pub mod channel;
 pub mod chi2;
 pub mod consistency;
 pub mod dynamics;
+pub mod epoch_test;
 pub mod error;
 pub mod filter;
 pub mod gate;

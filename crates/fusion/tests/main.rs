@@ -5,6 +5,7 @@ mod bound;
 mod chi2_reference;
 mod common;
 mod consistency;
+mod epoch_test;
 mod imm;
 mod lockout;
 mod model_c_series;

@@ -127,6 +127,11 @@ impl<'a> AnyTracker<'a> {
         each!(self, t => t.push_counted(m))
     }
 
+    /// See [`Tracker::screen_epoch`].
+    pub fn screen_epoch<T: std::borrow::Borrow<Measurement>>(&mut self, group: &[T]) {
+        each!(self, t => t.screen_epoch(group))
+    }
+
     /// See [`Tracker::set_sink`].
     pub fn set_sink(&mut self, sink: &'a mut (dyn crate::RowSink + Send)) {
         each!(self, t => t.set_sink(sink))

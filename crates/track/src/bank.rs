@@ -256,6 +256,14 @@ impl<'a> TrackerBank<'a> {
         })
     }
 
+    /// Shows every tracker the measurements of one time tag before they
+    /// are pushed ([`crate::tracker::Tracker::screen_epoch`]).
+    pub fn screen_epoch<T: std::borrow::Borrow<Measurement>>(&mut self, group: &[T]) {
+        for tracker in &mut self.trackers {
+            tracker.screen_epoch(group);
+        }
+    }
+
     /// Gives `m` to every tracker and weighs the tables by it; returns the
     /// record of the tracker in use (after a switch it makes, the new
     /// one's), `None` if this mode does not take its kind.

@@ -361,6 +361,11 @@ pub struct TrackConfig {
     pub lockout_guard: bool,
     /// The guard's rules and inflation.
     pub guard: LockoutGuard,
+    /// Test the measurements of one time tag jointly when the prior
+    /// dominates them (acquisition, reacquisition after a loss of lock),
+    /// excluding the one the others convict ([`ascent_fusion::epoch_test`],
+    /// docs/fusion.md); off, each is gated alone, as in the paper.
+    pub epoch_test: bool,
     /// Where a truth is known (simulation, `--truth`), also compute the
     /// posterior Cramér–Rao bound of this model along it (docs/fusion.md):
     /// a second covariance recursion: twice the filter's work (a Monte
@@ -404,6 +409,7 @@ impl Default for TrackConfig {
             radar_model: ModelOptions::default(),
             lockout_guard: true,
             guard: LockoutGuard::default(),
+            epoch_test: true,
             posterior_bound: false,
         }
     }

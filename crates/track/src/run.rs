@@ -223,6 +223,9 @@ pub(crate) trait LaneTarget {
     fn in_window(&self, epoch: hifitime::Epoch) -> bool;
     /// Takes one measurement.
     fn take(&mut self, m: &Measurement);
+    /// Sees the measurements of one time tag before they are taken
+    /// ([`crate::tracker::Tracker::screen_epoch`]).
+    fn screen<T: Borrow<Measurement>>(&mut self, group: &[T]);
 }
 
 impl LaneTarget for AnyTracker<'_> {
@@ -233,6 +236,10 @@ impl LaneTarget for AnyTracker<'_> {
     fn take(&mut self, m: &Measurement) {
         self.push_counted(m);
     }
+
+    fn screen<T: Borrow<Measurement>>(&mut self, group: &[T]) {
+        self.screen_epoch(group);
+    }
 }
 
 impl LaneTarget for crate::bank::TrackerBank<'_> {
@@ -242,6 +249,10 @@ impl LaneTarget for crate::bank::TrackerBank<'_> {
 
     fn take(&mut self, m: &Measurement) {
         self.push(m);
+    }
+
+    fn screen<T: Borrow<Measurement>>(&mut self, group: &[T]) {
+        self.screen_epoch(group);
     }
 }
 
@@ -272,18 +283,29 @@ impl<K: LaneTarget, T: Borrow<Measurement>> Lane<K, T> {
         if let Some(late) = self.order.push(epoch, m, &mut self.due) {
             self.due.push(late);
         }
-        for m in self.due.drain(..) {
-            self.target.take(m.borrow());
-        }
+        self.feed_due();
     }
 
     /// Releases what the window still holds; the target, fed everything.
     pub(crate) fn drain(mut self) -> K {
         self.order.finish(&mut self.due);
-        for m in self.due.drain(..) {
-            self.target.take(m.borrow());
-        }
+        self.feed_due();
         self.target
+    }
+
+    /// Feeds the released measurements in order, each time tag's shown to
+    /// the target together first.
+    fn feed_due(&mut self) {
+        for group in self
+            .due
+            .chunk_by(|a, b| a.borrow().epoch == b.borrow().epoch)
+        {
+            self.target.screen(group);
+            for m in group {
+                self.target.take(m.borrow());
+            }
+        }
+        self.due.clear();
     }
 }
 

@@ -243,6 +243,12 @@ struct Pending {
     arrived: Instant,
 }
 
+impl std::borrow::Borrow<Measurement> for Pending {
+    fn borrow(&self) -> &Measurement {
+        &self.measurement
+    }
+}
+
 /// The stream session of one mode.
 pub struct StreamSession<'a> {
     tracker: Engine<'a>,
@@ -381,23 +387,33 @@ impl<'a> StreamSession<'a> {
     /// Processes released lines, in the order given.
     fn handle(&mut self, due: Vec<Pending>) -> Vec<Value> {
         let mut out = Vec::new();
-        for p in due {
-            let released = Instant::now();
-            match self.tracker.push(&p.measurement) {
-                Some(record) => {
-                    self.latencies.add(p.arrived.elapsed().as_secs_f64());
-                    self.processing.add(released.elapsed().as_secs_f64());
-                    out.push(disposition(&record, &p.measurement));
-                }
-                None => {
-                    self.refused_here += 1;
-                    out.push(not_used(&p.measurement, self.liftoff));
-                }
+        for group in due.chunk_by(|a, b| a.measurement.epoch == b.measurement.epoch) {
+            self.tracker.screen_epoch(group);
+            for p in group {
+                out.extend(self.handle_one(p));
             }
-            out.extend(swap_records(self.tracker.swaps(), &mut self.swaps_sent));
-            out.extend(self.new_switches());
-            out.extend(self.new_reports());
         }
+        out
+    }
+
+    /// Processes one released line.
+    fn handle_one(&mut self, p: &Pending) -> Vec<Value> {
+        let mut out = Vec::new();
+        let released = Instant::now();
+        match self.tracker.push(&p.measurement) {
+            Some(record) => {
+                self.latencies.add(p.arrived.elapsed().as_secs_f64());
+                self.processing.add(released.elapsed().as_secs_f64());
+                out.push(disposition(&record, &p.measurement));
+            }
+            None => {
+                self.refused_here += 1;
+                out.push(not_used(&p.measurement, self.liftoff));
+            }
+        }
+        out.extend(swap_records(self.tracker.swaps(), &mut self.swaps_sent));
+        out.extend(self.new_switches());
+        out.extend(self.new_reports());
         out
     }
 

@@ -49,6 +49,13 @@ impl<'a> Engine<'a> {
         }
     }
 
+    pub(crate) fn screen_epoch<T: std::borrow::Borrow<Measurement>>(&mut self, group: &[T]) {
+        match self {
+            Self::One(t) => t.screen_epoch(group),
+            Self::Bank(b) => b.screen_epoch(group),
+        }
+    }
+
     pub(crate) fn in_window(&self, epoch: Epoch) -> bool {
         self.reporting().is_some_and(|t| t.in_window(epoch))
     }

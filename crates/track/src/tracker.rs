@@ -1,6 +1,8 @@
 //! The tracking pipeline for one mode: measurements in, one at a time, in
 //! time order; dispositions, reports and the final state out.
 
+mod epoch;
+
 use crate::acquisition::Acquisition;
 use crate::bias_shape;
 use crate::bound::Bound;
@@ -70,6 +72,8 @@ pub struct Tracker<'a, const N: usize> {
     bound: Option<Bound<N>>,
     /// Whether the GNSS bias has taken the first fix's shape (or never will).
     bias_shaped: bool,
+    /// The epoch last screened, reused ([`Tracker::screen_epoch`]).
+    screened: Vec<(ascent_fusion::ChannelId, ascent_fusion::Observation)>,
 }
 
 impl<'a, const N: usize> Tracker<'a, N> {
@@ -105,6 +109,7 @@ impl<'a, const N: usize> Tracker<'a, N> {
             last_log_likelihood: f64::NAN,
             bound,
             bias_shaped: mode != Mode::Loose || setup.config.gnss_bias_axes != BiasAxes::Receiver,
+            screened: Vec::new(),
         };
         for swap in setup.swaps {
             tracker.schedule_swap(*swap)?;

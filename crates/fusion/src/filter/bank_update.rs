@@ -46,8 +46,15 @@ impl<const N: usize> Filter<N> {
             Ok(m) => m,
             Err(reason) => return self.fail_with(i, disposition, reason),
         };
-        let mut verdict = gate.test(dim, &mixed.normalized, mixed.nis);
-        if verdict.is_err() && self.guard_fires::<M>(i, epoch, &mixed.nu, &mixed.sigma) {
+        let excluded = self.excluded.take(i, epoch);
+        let screened_out = excluded.is_some();
+        let mut verdict =
+            excluded.map_or_else(|| gate.test(dim, &mixed.normalized, mixed.nis), Err);
+        // An exclusion is the epoch's verdict, not a sign of lock-out.
+        if !screened_out
+            && verdict.is_err()
+            && self.guard_fires::<M>(i, epoch, &mixed.nu, &mixed.sigma)
+        {
             disposition.recovered = true;
             mixed = match self.bank_prepare::<M>(dim) {
                 Ok(m) => m,

@@ -19,6 +19,7 @@ mod access;
 mod bank;
 mod bank_update;
 mod bound;
+mod epoch;
 mod refute;
 mod step;
 use bank::Bank;
@@ -58,6 +59,8 @@ pub struct Filter<const N: usize> {
     bank: Option<Box<Bank<N>>>,
     /// Measurement noise from the innovations ([`crate::noise`]), if on.
     noise: Option<NoiseAdaptation>,
+    /// What the last epoch's joint test excluded ([`Filter::screen_epoch`]).
+    excluded: epoch::Excluded,
 }
 
 impl<const N: usize> Filter<N> {
@@ -94,6 +97,7 @@ impl<const N: usize> Filter<N> {
             scratch: Linearization::default(),
             bank: None,
             noise: None,
+            excluded: epoch::Excluded::default(),
         })
     }
 
@@ -241,14 +245,7 @@ impl<const N: usize> Filter<N> {
         if i >= self.slots.len() {
             return Disposition::failed(id, obs.epoch, RejectReason::UnknownChannel);
         }
-        let prediction = self.advance(obs.epoch, dynamics);
-        if let Err(e) = prediction {
-            let reason = match e {
-                FusionError::TimeReversed { filter, .. } => RejectReason::TimeReversed {
-                    filter_epoch: filter,
-                },
-                _ => RejectReason::CovarianceNotSpd,
-            };
+        if let Err(reason) = self.advance_for(obs.epoch, dynamics) {
             return self.fail(i, obs.epoch, reason);
         }
         if let Err(reason) = self.linearize(i, obs, ctx) {
@@ -340,10 +337,13 @@ impl<const N: usize> Filter<N> {
             Err(reason) => return self.fail_with(i, disposition, reason),
         };
         let gate = self.slots[i].gate;
-        let mut verdict = gate.test(dim, &prep.normalized, prep.nis);
+        let excluded = self.excluded.take(i, epoch);
+        let screened_out = excluded.is_some();
+        let mut verdict = excluded.map_or_else(|| gate.test(dim, &prep.normalized, prep.nis), Err);
         let mut nu = self.scratch.innovation;
         let mut x_before = self.x;
-        if verdict.is_err() && self.guard_fires::<M>(i, epoch, &nu, &prep.sigma) {
+        // An exclusion is the epoch's verdict, not a sign of lock-out.
+        if !screened_out && verdict.is_err() && self.guard_fires::<M>(i, epoch, &nu, &prep.sigma) {
             disposition.recovered = true;
             // A step moved the estimate and the innovation with it.
             (nu, x_before) = (self.scratch.innovation, self.x);
