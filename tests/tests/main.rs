@@ -15,6 +15,7 @@ mod faults;
 mod filter_options;
 mod galileo;
 mod one_pass;
+mod reacquisition;
 mod real_flights;
 mod serde_gnss;
 mod smoothing;

@@ -24,8 +24,9 @@
 //! prior. A prior wrong by a few σ (an engine cutoff earlier than the
 //! nominal's) makes a precise measurement disagree with it, and with the
 //! imprecise ones beside it, which cannot see the difference; excluding it
-//! would hide from the guard exactly the evidence it needs (on the real
-//! CRS-9 flight the first fix after MECO was excluded so, until widened).
+//! would hide from the guard exactly the evidence it needs. Widened so,
+//! the test is the receiver's own: the epoch's measurements fitted by
+//! least squares, the prior only regularizing what they leave open.
 
 use crate::channel::Linearization;
 use crate::chi2::chi2_quantile;
@@ -47,10 +48,15 @@ pub const MAX_EPOCH_EXCLUSIONS: usize = 2;
 /// model makes (docs/gnss.md). A tracker on its data sits near 0.1–1.
 pub const PRIOR_DOMINANCE: f64 = 100.0;
 
-/// The factor on the prior's covariance in the test (σ × 10): a
+/// The factor on the prior's covariance in the test (σ × 100): a
 /// measurement is convicted by the others of its epoch, the prior kept
-/// only to fix what they leave undetermined.
-pub const PRIOR_WIDENING: f64 = 100.0;
+/// only to fix what they leave undetermined. × 100 (σ × 10) was not
+/// enough: on the real CRS-9 flight, a second after a MECO 21 s before the
+/// nominal's, the fix's velocity was 34 m/s off a prior of σ 0.43 m/s,
+/// 8σ of that prior widened so, and two radars that see no velocity could
+/// not speak for it. Numerically S then spans 10⁸ (a prior of 6 km against
+/// ranges of 1.3 m), far inside what a Cholesky factor in f64 resolves.
+pub const PRIOR_WIDENING: f64 = 1e4;
 
 /// max over rows of (H P Hᵀ)_rr / R_rr: how far the prior dominates the
 /// measurement's own noise (∞ for a row with R_rr = 0 and a prior).
@@ -299,9 +305,9 @@ mod tests {
             scalar([1.0, -1.0], 1.2, 1.0),
         ];
         assert!(joint_test(&p, &good).excluded.is_empty());
-        // Every measurement agrees on a state 200 m from a prior of σ 1 m:
-        // the prior is wrong; no exclusion may "explain" it.
-        let tight = SMatrix::<f64, 2, 2>::identity();
+        // Every measurement agrees on a state 200 m from a prior of σ 1 cm
+        // (1 m widened): the prior is wrong; no exclusion may "explain" it.
+        let tight = SMatrix::<f64, 2, 2>::identity() * 1e-4;
         let shifted = [
             scalar([1.0, 0.0], 200.0, 1.0),
             scalar([0.0, 1.0], 200.0, 1.0),
