@@ -23,7 +23,12 @@ fn tight(epoch_test: bool) -> TrackOutput {
     scenario.filter.epoch_test = epoch_test;
     let p = Prepared::new(&scenario).unwrap();
     let launch = p.simulate_sensors(SEED, true).unwrap();
-    track(Mode::Tight, p.setup(Some(&launch.truth), true), &launch.measurements).unwrap()
+    track(
+        Mode::Tight,
+        p.setup(Some(&launch.truth), true),
+        &launch.measurements,
+    )
+    .unwrap()
 }
 
 fn gross_used(out: &TrackOutput) -> Vec<(f64, String)> {
@@ -57,7 +62,10 @@ fn the_gross_range_at_reacquisition_is_excluded_by_its_epoch() {
         .iter()
         .any(|m| m.t_s == REACQUIRED_S && m.channel == "pr:G03"));
     // Only gross errors are excluded on this flight.
-    assert!(excluded.iter().all(|m| m.gross == Some(true)), "{excluded:?}");
+    assert!(
+        excluded.iter().all(|m| m.gross == Some(true)),
+        "{excluded:?}"
+    );
     assert!(nees_at(&screened, REACQUIRED_S) < 20.0);
     let mean = screened.consistency.nees_mean.unwrap();
     assert!(mean < 7.0, "NEES {mean:.2}");

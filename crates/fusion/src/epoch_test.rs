@@ -37,15 +37,17 @@ use nalgebra::{DMatrix, DVector, SMatrix};
 pub const EPOCH_TEST_FALSE_ALARM: f64 = 1e-3;
 
 /// At most this many measurements are excluded from one epoch: the
-/// simulated receiver's gross errors are independent at 0.2 % a
-/// measurement (docs/gnss.md), so two in one epoch of 40 is 3 in 1,000,
-/// three is 1 in 100,000.
+/// default scenario's receiver makes independent gross pseudoranges at
+/// 0.2 % a measurement (docs/scenario.md), so two in one epoch of 40 is
+/// 3 in 1,000, three 1 in 100,000; more than two wrong at once is a
+/// wrong prior, not bad measurements.
 pub const MAX_EPOCH_EXCLUSIONS: usize = 2;
 
 /// The epoch is tested when a measurement's predicted variance H P Hᵀ is
 /// this many times its noise R (in some row): √(H P Hᵀ) ≥ 10 σ_R, where a
-/// 3σ gate passes a gross error of 30 σ_R, the smallest the receiver
-/// model makes (docs/gnss.md). A tracker on its data sits near 0.1–1.
+/// 3σ gate passes a gross error of 30 σ_R, the smallest the default
+/// scenario's sensors make (docs/scenario.md). A tracker on its data sits
+/// near 0.1–1.
 pub const PRIOR_DOMINANCE: f64 = 100.0;
 
 /// The factor on the prior's covariance in the test (σ × 100): a
@@ -128,9 +130,9 @@ impl Stack {
         Self { spans, s, nu }
     }
 
-    /// T over the measurements in `keep`, and the share T_k of each
-    /// (`None` for one left out); `None` when S is not positive definite.
-    fn test(&self, keep: &[bool]) -> Option<(f64, Vec<Option<f64>>)> {
+    /// The Cholesky factor of S over the measurements in `keep`, their
+    /// stacked ν, and T = νᵀS⁻¹ν; `None` when S is not positive definite.
+    fn statistic(&self, keep: &[bool]) -> Option<Kept> {
         let rows: Vec<usize> = self
             .spans
             .iter()
@@ -142,11 +144,19 @@ impl Stack {
         let nu = self.nu.select_rows(&rows);
         let chol = s.cholesky()?;
         let b = chol.solve(&nu);
-        let s_inv = chol.inverse();
-        let total = nu.dot(&b);
+        Some(Kept {
+            total: nu.dot(&b),
+            chol,
+            b,
+        })
+    }
+
+    /// The share T_k of each measurement in `keep` (`None` for one left
+    /// out, or whose block of S⁻¹ is not positive definite).
+    fn shares(&self, keep: &[bool], kept: &Kept) -> Vec<Option<f64>> {
+        let s_inv = kept.chol.inverse();
         let mut at = 0;
-        let shares = self
-            .spans
+        self.spans
             .iter()
             .zip(keep)
             .map(|(&(a, e), &k)| {
@@ -155,13 +165,21 @@ impl Stack {
                 }
                 let d = e - a;
                 let block = s_inv.view((at, at), (d, d)).clone_owned();
-                let bk = b.rows(at, d).clone_owned();
+                let bk = kept.b.rows(at, d).clone_owned();
                 at += d;
                 block.cholesky().map(|c| bk.dot(&c.solve(&bk)))
             })
-            .collect();
-        Some((total, shares))
+            .collect()
     }
+}
+
+/// The test over the measurements kept.
+struct Kept {
+    /// T = νᵀS⁻¹ν.
+    total: f64,
+    chol: nalgebra::Cholesky<f64, nalgebra::Dyn>,
+    /// S⁻¹ν.
+    b: DVector<f64>,
 }
 
 /// The joint test of `lins`, each linearized at the same prior of
@@ -181,18 +199,19 @@ pub fn joint_test<const N: usize>(
     };
     let mut left = rows;
     loop {
-        let Some((total, shares)) = stack.test(&keep) else {
+        let Some(kept) = stack.statistic(&keep) else {
             verdict.excluded.clear();
             return verdict;
         };
         if verdict.excluded.is_empty() {
-            verdict.statistic = total;
+            verdict.statistic = kept.total;
         }
-        verdict.statistic_after = total;
-        if total <= quantile(left) {
+        verdict.statistic_after = kept.total;
+        if kept.total <= quantile(left) {
             return verdict;
         }
-        let worst = shares
+        let worst = stack
+            .shares(&keep, &kept)
             .iter()
             .enumerate()
             .filter_map(|(k, s)| s.map(|s| (k, s, quantile(lins[k].dim))))
@@ -249,12 +268,13 @@ mod tests {
             scalar([1.0, -0.5], 1.0, 1.0),
         ];
         let stack = Stack::new(&p, &lins);
-        let (all, shares) = stack.test(&[true; 4]).unwrap();
+        let all = stack.statistic(&[true; 4]).unwrap();
+        let shares = stack.shares(&[true; 4], &all);
         for k in 0..4 {
             let mut keep = [true; 4];
             keep[k] = false;
-            let (without, _) = stack.test(&keep).unwrap();
-            let share = shares[k].unwrap();
+            let without = stack.statistic(&keep).unwrap().total;
+            let (all, share) = (all.total, shares[k].unwrap());
             assert!((all - share - without).abs() < 1e-9 * all, "{k}");
         }
     }

@@ -14,7 +14,8 @@ use rand::SeedableRng;
 use rand_chacha::ChaCha8Rng;
 
 const N: usize = 6;
-/// A pseudorange's σ, m (the simulated receiver's, docs/gnss.md).
+/// A pseudorange's σ, m (the filter's on simulated ones: 1 m of noise and the
+/// broadcast error, docs/scenario.md).
 const SIGMA_M: f64 = 1.3;
 /// The prior's position σ after a 20-s loss of lock, m (docs/fusion.md).
 const PRIOR_POS_SIGMA_M: f64 = 60.0;

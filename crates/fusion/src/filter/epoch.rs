@@ -42,9 +42,11 @@ impl Excluded {
 impl<const N: usize> Filter<N> {
     /// Predicts to `obs.epoch` and returns how far the prior dominates
     /// the measurement: max over its rows of (H P Hᵀ)_rr / R_rr, compared
-    /// by callers with [`crate::epoch_test::PRIOR_DOMINANCE`]. Nothing but
-    /// the prediction (which processing the measurement would make too)
-    /// changes.
+    /// by callers with [`crate::epoch_test::PRIOR_DOMINANCE`]. H and R are
+    /// those of the channel's last used measurement when it has one (its
+    /// geometry of a second, or of a loss of lock, ago: no model to
+    /// evaluate), else the measurement's own. Nothing but the prediction
+    /// (which processing the measurement would make too) changes.
     pub fn prior_dominance(
         &mut self,
         id: ChannelId,
@@ -53,6 +55,10 @@ impl<const N: usize> Filter<N> {
         dynamics: Option<&Dynamics>,
     ) -> Result<f64, RejectReason> {
         self.advance_for(obs.epoch, dynamics)?;
+        let slot = self.slots.get(id.0).ok_or(RejectReason::UnknownChannel)?;
+        if let Some(look) = &slot.look {
+            return Ok(look.prior_dominance(&self.p));
+        }
         let lin = self.linearize_prior(id, obs, ctx)?;
         Ok(prior_dominance(&self.p, &lin))
     }

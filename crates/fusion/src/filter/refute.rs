@@ -37,6 +37,8 @@ pub(super) struct Look<const N: usize> {
     sigma: SVector<f64, MAX_OBS_DIM>,
     /// What the update left of its innovation: ν − H (x⁺ − x⁻).
     residual: SVector<f64, MAX_OBS_DIM>,
+    /// R's diagonal.
+    r: SVector<f64, MAX_OBS_DIM>,
 }
 
 /// A channel's current run of gate rejections that agree among themselves.
@@ -194,7 +196,20 @@ impl<const N: usize> Look<N> {
             h: filter.scratch.h,
             sigma,
             residual,
+            r: filter.scratch.r.diagonal(),
         }
+    }
+
+    /// max over rows of (H P Hᵀ)_rr / R_rr with this measurement's H and
+    /// R and the covariance `p` ([`crate::epoch_test::prior_dominance`]
+    /// without evaluating the channel again).
+    pub(super) fn prior_dominance(&self, p: &SMatrix<f64, N, N>) -> f64 {
+        (0..self.dim)
+            .map(|q| {
+                let h = self.h.row(q);
+                (h * p * h.transpose())[(0, 0)] / self.r[q]
+            })
+            .fold(0.0, f64::max)
     }
 
     /// How much worse the shift `dx` would make this measurement fit: Σ
