@@ -28,9 +28,9 @@
 //! the test is the receiver's own: the epoch's measurements fitted by
 //! least squares, the prior only regularizing what they leave open.
 
-use crate::channel::Linearization;
+use crate::channel::{Linearization, MAX_OBS_DIM};
 use crate::chi2::chi2_quantile;
-use nalgebra::{DMatrix, DVector, SMatrix};
+use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
 /// The false-alarm rate of each test (global and per measurement): one
 /// prior-dominated epoch in a thousand has a good measurement excluded.
@@ -63,10 +63,20 @@ pub const PRIOR_WIDENING: f64 = 1e4;
 /// max over rows of (H P Hᵀ)_rr / R_rr: how far the prior dominates the
 /// measurement's own noise (∞ for a row with R_rr = 0 and a prior).
 pub fn prior_dominance<const N: usize>(p: &SMatrix<f64, N, N>, lin: &Linearization<N>) -> f64 {
-    (0..lin.dim)
-        .map(|r| {
-            let h = lin.h.row(r);
-            (h * p * h.transpose())[(0, 0)] / lin.r[(r, r)]
+    rows_dominance(p, &lin.h, &lin.r.diagonal(), lin.dim)
+}
+
+/// [`prior_dominance`] of the first `dim` rows of `h`, R's diagonal `r`.
+pub(crate) fn rows_dominance<const N: usize>(
+    p: &SMatrix<f64, N, N>,
+    h: &SMatrix<f64, MAX_OBS_DIM, N>,
+    r: &SVector<f64, MAX_OBS_DIM>,
+    dim: usize,
+) -> f64 {
+    (0..dim)
+        .map(|q| {
+            let row = h.row(q);
+            (row * p * row.transpose())[(0, 0)] / r[q]
         })
         .fold(0.0, f64::max)
 }

@@ -204,12 +204,7 @@ impl<const N: usize> Look<N> {
     /// R and the covariance `p` ([`crate::epoch_test::prior_dominance`]
     /// without evaluating the channel again).
     pub(super) fn prior_dominance(&self, p: &SMatrix<f64, N, N>) -> f64 {
-        (0..self.dim)
-            .map(|q| {
-                let h = self.h.row(q);
-                (h * p * h.transpose())[(0, 0)] / self.r[q]
-            })
-            .fold(0.0, f64::max)
+        crate::epoch_test::rows_dominance(p, &self.h, &self.r, self.dim)
     }
 
     /// How much worse the shift `dx` would make this measurement fit: Σ
