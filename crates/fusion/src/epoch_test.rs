@@ -32,14 +32,15 @@ use crate::channel::{Linearization, MAX_OBS_DIM};
 use crate::chi2::chi2_quantile;
 use nalgebra::{DMatrix, DVector, SMatrix, SVector};
 
-/// The false-alarm rate of each test (global and per measurement): one
-/// prior-dominated epoch in a thousand has a good measurement excluded.
+/// The false-alarm rate of each test (global and per measurement): at
+/// most one prior-dominated epoch in a thousand has a good measurement
+/// excluded.
 pub const EPOCH_TEST_FALSE_ALARM: f64 = 1e-3;
 
 /// At most this many measurements are excluded from one epoch: the
 /// default scenario's receiver makes independent gross pseudoranges at
 /// 0.2 % a measurement (docs/scenario.md), so two in one epoch of 40 is
-/// 3 in 1,000, three 1 in 100,000; more than two wrong at once is a
+/// 3 in 1,000, three 8 in 100,000; more than two wrong at once is a
 /// wrong prior, not bad measurements.
 pub const MAX_EPOCH_EXCLUSIONS: usize = 2;
 
@@ -56,8 +57,9 @@ pub const PRIOR_DOMINANCE: f64 = 100.0;
 /// enough: on the real CRS-9 flight, a second after a MECO 21 s before the
 /// nominal's, the fix's velocity was 34 m/s off a prior of σ 0.43 m/s,
 /// 8σ of that prior widened so, and two radars that see no velocity could
-/// not speak for it. Numerically S then spans 10⁸ (a prior of 6 km against
-/// ranges of 1.3 m), far inside what a Cholesky factor in f64 resolves.
+/// not speak for it. Numerically S then spans about 10⁷ (a prior of 6 km
+/// against ranges of 1.3 m), far inside what a Cholesky factor in f64
+/// resolves.
 pub const PRIOR_WIDENING: f64 = 1e4;
 
 /// max over rows of (H P Hᵀ)_rr / R_rr: how far the prior dominates the

@@ -1,11 +1,11 @@
 //! The epoch's joint test from the tracker's side: a caller holding the
 //! measurements of one time tag (a lane's reordering window releases them
 //! together) shows them to the tracker before pushing them. When the prior
-//! dominates the first, the filter tests them all jointly
-//! ([`ascent_fusion::epoch_test`]) and those it excludes are rejected as
-//! they are pushed, with reason `epoch_test`. Everything else about the
-//! push is as before; an epoch the prior does not dominate costs one
-//! extra linearization.
+//! dominates the first measurement of some kind, the filter tests them all
+//! jointly ([`ascent_fusion::epoch_test`]) and those it excludes are
+//! rejected as they are pushed, with reason `epoch_test`. Everything else
+//! about the push is as before; an epoch the prior does not dominate costs
+//! a stage-1 peek and a quadratic form per kind (docs/performance.md).
 
 use super::Tracker;
 use crate::config::Mode;
@@ -55,15 +55,17 @@ impl<const N: usize> Tracker<'_, N> {
 
     /// Whether the prior dominates the first measurement of some kind in
     /// `group`: measurements of one kind have noises alike, so one of each
-    /// kind (radar, pseudorange, rate, fix) tells, at one linearization a
-    /// kind.
+    /// kind (radar, pseudorange, rate, fix) tells.
     fn any_dominated<T: Borrow<Measurement>>(&mut self, group: &[T]) -> bool {
         let epoch = group[0].borrow().epoch;
         let mut seen: [&str; MAX_KINDS] = [""; MAX_KINDS];
         let mut n = 0;
         for m in group.iter().map(Borrow::borrow) {
             let kind = m.payload.kind();
-            if n == MAX_KINDS || seen[..n].contains(&kind) {
+            if n == MAX_KINDS {
+                break;
+            }
+            if seen[..n].contains(&kind) {
                 continue;
             }
             seen[n] = kind;
