@@ -68,8 +68,8 @@ impl Channel<N> for Radar {
                     - std::f64::consts::PI;
             }
             out.innovation[k] = nu;
-            for j in 0..3 {
-                out.h[(k, j)] = rows[k][j];
+            for (j, partial) in rows[k].iter().enumerate() {
+                out.h[(k, j)] = *partial;
             }
             out.r[(k, k)] = sigma[k] * sigma[k];
         }
