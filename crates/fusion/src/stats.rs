@@ -7,7 +7,8 @@ use serde::{Deserialize, Serialize};
 pub struct ChannelStats {
     /// Measurements used in the update.
     pub used: u64,
-    /// Measurements rejected by the gate.
+    /// Measurements rejected by the gate, or excluded by their epoch's
+    /// joint test ([`crate::epoch_test`]).
     pub rejected: u64,
     /// Measurements that could not be processed (channel error, time going
     /// backwards, a covariance that is not positive definite…).

@@ -390,15 +390,14 @@ impl<'a> StreamSession<'a> {
         for group in due.chunk_by(|a, b| a.measurement.epoch == b.measurement.epoch) {
             self.tracker.screen_epoch(group);
             for p in group {
-                out.extend(self.handle_one(p));
+                self.handle_one(p, &mut out);
             }
         }
         out
     }
 
-    /// Processes one released line.
-    fn handle_one(&mut self, p: &Pending) -> Vec<Value> {
-        let mut out = Vec::new();
+    /// Processes one released line, its records appended to `out`.
+    fn handle_one(&mut self, p: &Pending, out: &mut Vec<Value>) {
         let released = Instant::now();
         match self.tracker.push(&p.measurement) {
             Some(record) => {
@@ -414,7 +413,6 @@ impl<'a> StreamSession<'a> {
         out.extend(swap_records(self.tracker.swaps(), &mut self.swaps_sent));
         out.extend(self.new_switches());
         out.extend(self.new_reports());
-        out
     }
 
     /// The bank's switches since the last call, as `table_switch` records.
