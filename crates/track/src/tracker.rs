@@ -60,6 +60,8 @@ pub struct Tracker<'a, const N: usize> {
     nees: (f64, usize),
     scored: ScoredReports,
     nis: (f64, usize),
+    /// Time spent tracking: stage 1 and 2 of each push, the epochs'
+    /// screening and the finish (reported as `timing.process_s`).
     busy_s: f64,
     /// Swaps still to come, in time order.
     pending_swaps: Vec<NominalSwap<'a>>,

@@ -31,8 +31,19 @@ impl<const N: usize> Tracker<'_, N> {
     /// out. A caller that pushes without screening gets the paper's
     /// one-at-a-time processing.
     pub fn screen_epoch<T: Borrow<Measurement>>(&mut self, group: &[T]) {
-        if !self.setup.config.epoch_test || group.len() < MIN_SCREENED || !self.any_dominated(group)
-        {
+        if !self.setup.config.epoch_test || group.len() < MIN_SCREENED {
+            return;
+        }
+        // The screening predicts the filter to the epoch: its time is
+        // tracking's, counted in `timing.process_s` like a push's.
+        let started = std::time::Instant::now();
+        self.screen_group(group);
+        self.busy_s += started.elapsed().as_secs_f64();
+    }
+
+    /// The screening itself, once the epoch is worth looking at.
+    fn screen_group<T: Borrow<Measurement>>(&mut self, group: &[T]) {
+        if !self.any_dominated(group) {
             return;
         }
         let epoch = group[0].borrow().epoch;
