@@ -30,6 +30,10 @@ use std::sync::Arc;
 /// Default table step, s (see the module notes for its error).
 pub const DEFAULT_STEP_S: f64 = 10.0;
 
+/// Margin of a flight's table around the flight, s: covers the light time
+/// (< 0.1 s) and receiver clock offsets (µs) many times over.
+pub const FLIGHT_MARGIN_S: f64 = 10.0;
+
 /// One sample of a satellite.
 #[derive(Debug, Clone, Copy, PartialEq)]
 struct Sample {
@@ -85,6 +89,20 @@ impl<S: SatelliteSource + ?Sized> SatelliteTable<S> {
             step_s,
             samples,
         }
+    }
+
+    /// `sats` of `source` at the default step over a flight from `start`
+    /// to `end`, widened by [`FLIGHT_MARGIN_S`] on each side: what a
+    /// simulation or a tracking run of one flight asks of the source, some
+    /// tens of times per satellite and second in tight mode.
+    pub fn over_flight(
+        source: Arc<S>,
+        sats: impl IntoIterator<Item = SatId>,
+        start: Epoch,
+        end: Epoch,
+    ) -> Self {
+        let margin = Duration::from_seconds(FLIGHT_MARGIN_S);
+        Self::new(source, sats, start - margin, end + margin, DEFAULT_STEP_S)
     }
 
     /// The wrapped source.

@@ -30,10 +30,6 @@ const FLIGHT_TO_FLIGHT_EXTRA_COAST_S: f64 = 300.0;
 /// the scenario's, not the draw's.
 pub const FLIGHT_DRAWS: usize = 20;
 
-/// Margin of the satellite tables around the nominal's span, s: covers the
-/// light time (< 0.1 s) and receiver clock offsets (µs) many times over.
-const SKY_TABLE_MARGIN_S: f64 = 10.0;
-
 /// Why a launch could not be simulated or tracked.
 #[derive(Debug, Error)]
 pub enum LaunchError {
@@ -142,19 +138,17 @@ fn plan(scenario: &Scenario) -> Result<(Ascent, Flight, Nominal, Option<Nominal>
     Ok((ascent, flight, nominal, contingency_nominal))
 }
 
-/// `source` tabulated for `sats` over `window` at the default step.
-fn sky_table<S: SatelliteSource>(
+/// `source` tabulated for `sats` over the flight `(start, end)`.
+fn table<S: SatelliteSource>(
     source: Arc<S>,
     sats: &[SatId],
     (start, end): (hifitime::Epoch, hifitime::Epoch),
 ) -> Arc<SatelliteTable<S>> {
-    let step_s = ascent_gnss::table::DEFAULT_STEP_S;
-    Arc::new(SatelliteTable::new(
+    Arc::new(SatelliteTable::over_flight(
         source,
         sats.iter().copied(),
         start,
         end,
-        step_s,
     ))
 }
 
@@ -172,17 +166,14 @@ impl Prepared {
             last_s = last_s.max(table.span_s().1);
         }
         let at = |t_s: f64| nominal.liftoff() + hifitime::Duration::from_seconds(t_s);
-        let (start, end) = (
-            at(first_s - SKY_TABLE_MARGIN_S),
-            at(last_s + SKY_TABLE_MARGIN_S),
-        );
+        let (start, end) = (at(first_s), at(last_s));
         let systems = scenario.gnss.system_list();
         let sats: Vec<_> = (gnss.broadcast.sats())
             .filter(|s| systems.contains(&s.system))
             .collect();
         let (truth_sats, broadcast_sats) = rayon::join(
-            || sky_table(gnss.precise.clone(), &sats, (start, end)),
-            || sky_table(gnss.broadcast.clone(), &sats, (start, end)),
+            || table(gnss.precise.clone(), &sats, (start, end)),
+            || table(gnss.broadcast.clone(), &sats, (start, end)),
         );
         let receiver = GnssSetup {
             systems,

@@ -8,8 +8,7 @@ use crate::run::{track_bank_modes, track_modes};
 use crate::setup::{GnssSetup, ReceiverModel, Setup};
 use crate::swap::NominalSwap;
 use ascent_core::nominal::Nominal;
-use ascent_gnss::Sp3Source;
-use ascent_gnss::{Broadcast, System};
+use ascent_gnss::{Broadcast, SatId, SatelliteSource, SatelliteTable, Sp3Source, System};
 use ascent_radar::station::{read_stations_csv, Station};
 use hifitime::Epoch;
 use std::path::{Path, PathBuf};
@@ -170,6 +169,22 @@ pub(crate) fn read(path: &Path) -> Result<String, ProcessError> {
     })
 }
 
+/// `sats` of `source` tabulated over the nominal's
+/// flight ([`SatelliteTable::over_flight`], within a micrometre of the
+/// source): tight mode asks for each satellite's state several times per
+/// measurement, and each GLONASS broadcast state is an integration of
+/// its own (14 % of `process --mode tight` before).
+fn over_flight<S: SatelliteSource + 'static>(
+    source: S,
+    sats: Vec<SatId>,
+    nominal: &Nominal,
+) -> Arc<dyn SatelliteSource> {
+    let (first_s, last_s) = nominal.span_s();
+    let at = |t_s: f64| nominal.liftoff() + hifitime::Duration::from_seconds(t_s);
+    let table = SatelliteTable::over_flight(Arc::new(source), sats, at(first_s), at(last_s));
+    Arc::new(table)
+}
+
 /// The SP3 file's orbits and clocks, with what only the broadcast file has.
 fn precise_orbits(path: &Path, broadcast: &Broadcast) -> Result<Sp3Source, ProcessError> {
     let sp3 = ascent_gnss::sp3::parse_sp3(&path.display().to_string(), &read_rinex(path)?)?;
@@ -311,9 +326,11 @@ pub fn process_files_to<S: crate::RowSink + Send>(
             let nav = ascent_gnss::nav::parse_nav(&name(path), &read_rinex(path)?)?;
             let b = Broadcast::new(&nav);
             let klobuchar = b.klobuchar();
-            let source: Arc<dyn ascent_gnss::SatelliteSource> = match &inputs.sp3 {
-                Some(sp3) => Arc::new(precise_orbits(sp3, &b)?),
-                None => Arc::new(b),
+            let systems = options.systems();
+            let sats: Vec<SatId> = b.sats().filter(|s| systems.contains(&s.system)).collect();
+            let source = match &inputs.sp3 {
+                Some(sp3) => over_flight(precise_orbits(sp3, &b)?, sats, &nominal),
+                None => over_flight(b, sats, &nominal),
             };
             let mut setup = receiver.setup(source, klobuchar);
             setup.systems = options.systems();
