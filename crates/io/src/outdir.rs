@@ -6,6 +6,7 @@
 //! `.NAME.tmp-PID` beside the target, holding `.NAME.lock`; [`OutputDir::commit`]
 //! writes the manifest last and renames the folder into place.
 
+use rayon::iter::{IntoParallelIterator, ParallelIterator};
 use serde::{Deserialize, Serialize};
 use sha2::{Digest, Sha256};
 use std::collections::BTreeSet;
@@ -382,8 +383,10 @@ fn walk(dir: &Path, prefix: &str, depth: usize, out: &mut Vec<Found>) -> Result<
 fn entries(dir: &Path) -> Result<Vec<ManifestEntry>, OutputError> {
     let mut files = Vec::new();
     walk(dir, "", 0, &mut files)?;
+    // Files are hashed side by side: the manifest is the last step of every
+    // command, after the report set's megabytes are written.
     let mut out = files
-        .into_iter()
+        .into_par_iter()
         .filter(|f| f.rel != MANIFEST)
         .map(|f| {
             let path = dir.join(&f.rel);
