@@ -8,7 +8,7 @@ use crate::gps::GpsEphemeris;
 use crate::nav::{Klobuchar, NavData};
 use crate::sat::SatId;
 use crate::state::SatState;
-use hifitime::Epoch;
+use hifitime::{Duration, Epoch};
 use std::collections::BTreeMap;
 
 /// Anything that gives satellite states at instants (broadcast
@@ -68,6 +68,16 @@ impl Record {
         (self.reference(), rank)
     }
 
+    /// When the record is usable at all, the interval around its reference
+    /// time it is valid in, s (see each system's `validity_s`).
+    pub fn validity_s(&self) -> Option<(f64, f64)> {
+        match self {
+            Self::Gps(e) => e.validity_s(),
+            Self::Glonass(e) => e.validity_s(),
+            Self::Galileo(e) => e.validity_s(),
+        }
+    }
+
     /// Whether the record may be used at `t`.
     pub fn is_valid_at(&self, t: Epoch) -> bool {
         match self {
@@ -87,10 +97,28 @@ impl Record {
     }
 }
 
+/// Whether `offset` from a record's reference time lies in its validity
+/// interval (`None`: the record is not usable).
+pub(crate) fn within(validity_s: Option<(f64, f64)>, offset: Duration) -> bool {
+    validity_s.is_some_and(|(from_s, to_s)| (from_s..=to_s).contains(&offset.to_seconds()))
+}
+
+/// Margin of a satellite's span of validity, s: more than a leap second
+/// between a UTC reference time and the instant asked, and the rounding of
+/// TAI seconds as f64 (≈ 0.5 µs).
+const SPAN_MARGIN_S: f64 = 2.0;
+
 /// Broadcast ephemerides of GPS, GLONASS and Galileo, by satellite.
 #[derive(Debug, Clone, PartialEq, Default)]
 pub struct Broadcast {
     records: BTreeMap<SatId, Vec<Record>>,
+    /// Per satellite, the intervals its usable records are valid in, as
+    /// TAI seconds widened by [`SPAN_MARGIN_S`], merged and in order:
+    /// outside them no record is valid, which [`Broadcast::select`] then
+    /// says without comparing instants record by record (a daily file of
+    /// one station has no record of half the satellites for a given ten
+    /// minutes).
+    spans: BTreeMap<SatId, Vec<(f64, f64)>>,
     channels: BTreeMap<SatId, i8>,
     klobuchar: Option<Klobuchar>,
 }
@@ -121,6 +149,11 @@ impl Broadcast {
         for list in b.records.values_mut() {
             list.sort_by_key(Record::order);
         }
+        b.spans = b
+            .records
+            .iter()
+            .map(|(sat, list)| (*sat, usable_spans_tai_s(list)))
+            .collect();
         b
     }
 
@@ -144,6 +177,13 @@ impl Broadcast {
 
     /// The newest healthy record of `sat` valid at `t`.
     pub fn select(&self, sat: SatId, t: Epoch) -> Option<&Record> {
+        let spans = self.spans.get(&sat)?;
+        let tai_s = t.to_tai_seconds();
+        // The last span starting at or before t must reach t.
+        let after = spans.partition_point(|span| span.0 <= tai_s);
+        if !after.checked_sub(1).is_some_and(|i| spans[i].1 >= tai_s) {
+            return None;
+        }
         self.records(sat).iter().rev().find(|r| r.is_valid_at(t))
     }
 
@@ -158,6 +198,28 @@ impl Broadcast {
         let first = refs.clone().min()?;
         Some((first, refs.max()?))
     }
+}
+
+/// The intervals the usable `records` are valid in, as TAI seconds widened
+/// by [`SPAN_MARGIN_S`], overlapping ones merged, in order.
+fn usable_spans_tai_s(records: &[Record]) -> Vec<(f64, f64)> {
+    let mut spans: Vec<(f64, f64)> = records
+        .iter()
+        .filter_map(|r| {
+            let (from_s, to_s) = r.validity_s()?;
+            let at = r.reference().to_tai_seconds();
+            Some((at + from_s - SPAN_MARGIN_S, at + to_s + SPAN_MARGIN_S))
+        })
+        .collect();
+    spans.sort_by(|a, b| a.0.total_cmp(&b.0));
+    let mut merged: Vec<(f64, f64)> = Vec::with_capacity(spans.len());
+    for span in spans {
+        match merged.last_mut() {
+            Some(last) if span.0 <= last.1 => last.1 = last.1.max(span.1),
+            _ => merged.push(span),
+        }
+    }
+    merged
 }
 
 impl SatelliteSource for Broadcast {

@@ -143,13 +143,17 @@ impl GalileoEphemeris {
     /// healthy and valid, an accuracy predicted, and t at most
     /// [`MAX_AGE_S`] after toe, never before it.
     pub fn is_valid_at(&self, t: Epoch) -> bool {
+        crate::ephemeris::within(self.validity_s(), t - self.orbit.toe)
+    }
+
+    /// When its message's signal is healthy and an accuracy is predicted,
+    /// the interval after toe it is valid in, s.
+    pub fn validity_s(&self) -> Option<(f64, f64)> {
         let mask = match self.message() {
             GalileoMessage::INav => HEALTH_E1B,
             GalileoMessage::FNav => HEALTH_E5A,
         };
-        self.health & mask == 0
-            && self.sisa_m >= 0.0
-            && (0.0..=MAX_AGE_S).contains(&(t - self.orbit.toe).to_seconds())
+        (self.health & mask == 0 && self.sisa_m >= 0.0).then_some((0.0, MAX_AGE_S))
     }
 
     /// Position and velocity (ECEF, GTRF ≈ ITRF at `t`) and clock at `t`,

@@ -93,7 +93,12 @@ impl GlonassEphemeris {
 
     /// Whether the record may be used at `t`: healthy and |t − tb| ≤ 15 min.
     pub fn is_valid_at(&self, t: Epoch) -> bool {
-        self.health == 0.0 && (t - self.tb).to_seconds().abs() <= VALIDITY_S
+        crate::ephemeris::within(self.validity_s(), t - self.tb)
+    }
+
+    /// When healthy, the interval around tb it is valid in, s.
+    pub fn validity_s(&self) -> Option<(f64, f64)> {
+        (self.health == 0.0).then_some((-VALIDITY_S, VALIDITY_S))
     }
 
     /// State at `t` (any instant; accuracy is meant for |t − tb| ≤ 15 min).

@@ -72,8 +72,14 @@ impl GpsEphemeris {
     /// Whether the record may be used at `t`: healthy, and within half the
     /// fit interval of toe.
     pub fn is_valid_at(&self, t: Epoch) -> bool {
-        self.health == 0.0
-            && (t - self.orbit.toe).to_seconds().abs() <= self.fit_interval_h * 1800.0
+        crate::ephemeris::within(self.validity_s(), t - self.orbit.toe)
+    }
+
+    /// When healthy, the interval around toe it is valid in, s: half the
+    /// fit interval either side.
+    pub fn validity_s(&self) -> Option<(f64, f64)> {
+        let half_s = self.fit_interval_h * 1800.0;
+        (self.health == 0.0).then_some((-half_s, half_s))
     }
 
     /// Position and velocity (ECEF WGS-84 at `t`) and clock at GPST `t`.

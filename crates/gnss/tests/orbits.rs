@@ -104,3 +104,45 @@ fn newest_valid_record_and_gaps() {
         assert_eq!(r.is_valid_at(t), d <= 900.0);
     }
 }
+
+/// The record `select` picks is the newest valid one, as a search of every
+/// record finds it (the satellite's span only skips that search where no
+/// record is valid): over the whole day every 13 s, at each record's
+/// validity edges ± 1 ns, in GPST and in UTC, for every satellite of the
+/// real daily file (half of them have no record for hours at a time).
+#[test]
+fn select_is_the_newest_valid_record() {
+    let b = Broadcast::new(&read_nav(&data(NAV)).unwrap());
+    let search = |sat, t| b.records(sat).iter().rev().find(|r| r.is_valid_at(t));
+    let day = ascent_core::time::parse_epoch("2020-06-25T00:00:00 GPST").unwrap();
+    let mut instants: Vec<hifitime::Epoch> = (0..6700)
+        .map(|k| day + Duration::from_seconds(13.0 * k as f64 - 300.0))
+        .collect();
+    for sat in b.sats() {
+        for r in b.records(sat) {
+            let Some((from_s, to_s)) = r.validity_s() else {
+                continue;
+            };
+            for edge in [from_s, to_s] {
+                for ns in [-1.0, 0.0, 1.0] {
+                    instants.push(r.reference() + Duration::from_seconds(edge + ns * 1e-9));
+                }
+            }
+        }
+    }
+    let (mut found, mut none) = (0, 0);
+    for t in instants {
+        for t in [t, t.to_time_scale(hifitime::TimeScale::UTC)] {
+            for sat in b.sats() {
+                let chosen = b.select(sat, t);
+                assert_eq!(chosen, search(sat, t), "{sat} at {t}");
+                if chosen.is_some() {
+                    found += 1;
+                } else {
+                    none += 1;
+                }
+            }
+        }
+    }
+    assert!(found > 100_000 && none > 100_000, "{found} found, {none} none");
+}
