@@ -144,5 +144,8 @@ fn select_is_the_newest_valid_record() {
             }
         }
     }
-    assert!(found > 100_000 && none > 100_000, "{found} found, {none} none");
+    assert!(
+        found > 100_000 && none > 100_000,
+        "{found} found, {none} none"
+    );
 }

@@ -169,20 +169,36 @@ pub(crate) fn read(path: &Path) -> Result<String, ProcessError> {
     })
 }
 
-/// `sats` of `source` tabulated over the nominal's
-/// flight ([`SatelliteTable::over_flight`], within a micrometre of the
-/// source): tight mode asks for each satellite's state several times per
-/// measurement, and each GLONASS broadcast state is an integration of
-/// its own (14 % of `process --mode tight` before).
+/// `sats` of `source` tabulated over the flight `(start, end)`
+/// ([`SatelliteTable::over_flight`], within a micrometre of the source):
+/// tight mode asks for each satellite's state several times per
+/// measurement, and each GLONASS broadcast state is an integration of its
+/// own (14 % of `process --mode tight` before).
 fn over_flight<S: SatelliteSource + 'static>(
     source: S,
     sats: Vec<SatId>,
-    nominal: &Nominal,
+    (start, end): (Epoch, Epoch),
 ) -> Arc<dyn SatelliteSource> {
-    let (first_s, last_s) = nominal.span_s();
-    let at = |t_s: f64| nominal.liftoff() + hifitime::Duration::from_seconds(t_s);
-    let table = SatelliteTable::over_flight(Arc::new(source), sats, at(first_s), at(last_s));
-    Arc::new(table)
+    Arc::new(SatelliteTable::over_flight(
+        Arc::new(source),
+        sats,
+        start,
+        end,
+    ))
+}
+
+/// The first and last instants of the nominal and the `others` (the tables
+/// it swaps to, or the bank's): where tracking can ask for satellites.
+fn flight_span<'a>(nominal: &Nominal, others: impl Iterator<Item = &'a Nominal>) -> (Epoch, Epoch) {
+    let span = |n: &Nominal| {
+        let (first_s, last_s) = n.span_s();
+        let at = |t_s: f64| n.liftoff() + hifitime::Duration::from_seconds(t_s);
+        (at(first_s), at(last_s))
+    };
+    others.fold(span(nominal), |(start, end), n| {
+        let (first, last) = span(n);
+        (start.min(first), end.max(last))
+    })
 }
 
 /// The SP3 file's orbits and clocks, with what only the broadcast file has.
@@ -328,9 +344,12 @@ pub fn process_files_to<S: crate::RowSink + Send>(
             let klobuchar = b.klobuchar();
             let systems = options.systems();
             let sats: Vec<SatId> = b.sats().filter(|s| systems.contains(&s.system)).collect();
+            let others =
+                (tables.iter().map(|(_, _, t)| t)).chain(bank_tables.iter().map(|(_, t)| t));
+            let flight = flight_span(&nominal, others);
             let source = match &inputs.sp3 {
-                Some(sp3) => over_flight(precise_orbits(sp3, &b)?, sats, &nominal),
-                None => over_flight(b, sats, &nominal),
+                Some(sp3) => over_flight(precise_orbits(sp3, &b)?, sats, flight),
+                None => over_flight(b, sats, flight),
             };
             let mut setup = receiver.setup(source, klobuchar);
             setup.systems = options.systems();
