@@ -57,9 +57,75 @@ pub const TRAJECTORY_COLUMNS: [&str; 10] = [
 /// (`nu1..nu6`, `sigma1..sigma6`): enough for a 6-component PVT.
 pub const MAX_COMPONENTS: usize = 6;
 
-/// Appends `x` in shortest round-trip form.
+/// Appends `x` in shortest round-trip form, as core's `Display` writes it
+/// (plain decimal, no exponent), from Ryū's digits: the tables hold some
+/// hundred thousand numbers, and Ryū takes a third of core's time. Where
+/// two shortest forms are equally near (a tie in the last digit) Ryū
+/// rounds to even, core away from zero; both read back to `x` (the tests
+/// below).
 fn num(line: &mut String, x: f64) {
-    let _ = write!(line, "{x}");
+    if !x.is_finite() {
+        let _ = write!(line, "{x}");
+        return;
+    }
+    let mut buffer = ryu::Buffer::new();
+    let shortest = buffer.format_finite(x);
+    // Ryū writes plain decimals from 1e-5 to 1e16, integers with ".0".
+    if !shortest.contains('e') {
+        line.push_str(shortest.strip_suffix(".0").unwrap_or(shortest));
+        return;
+    }
+    let (negative, unsigned) = match shortest.strip_prefix('-') {
+        Some(rest) => (true, rest),
+        None => (false, shortest),
+    };
+    let (mantissa, exponent) = match unsigned.split_once('e') {
+        Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
+        None => (unsigned, 0),
+    };
+    let (whole, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
+    // The significant digits d₁…dₙ and the point p: |x| = 0.d₁…dₙ × 10^p.
+    let mut digits = [0u8; 32];
+    let mut n = 0;
+    let mut point = whole.len() as i32 + exponent;
+    for &d in whole.as_bytes().iter().chain(fraction.as_bytes()) {
+        if n == 0 && d == b'0' {
+            point -= 1;
+        } else if let Some(slot) = digits.get_mut(n) {
+            *slot = d;
+            n += 1;
+        }
+    }
+    while n > 0 && digits[n - 1] == b'0' {
+        n -= 1;
+    }
+    if negative {
+        line.push('-');
+    }
+    plain_decimal(line, digits.get(..n).unwrap_or_default(), point);
+}
+
+/// Writes 0.`digits` × 10^`point` as core's `Display` does: "0" for no
+/// digits, zeros padded before or after, a point only inside the digits.
+fn plain_decimal(line: &mut String, digits: &[u8], point: i32) {
+    // Ryū's ASCII digits: always UTF-8.
+    let push =
+        |line: &mut String, ds: &[u8]| line.push_str(std::str::from_utf8(ds).unwrap_or_default());
+    if digits.is_empty() {
+        line.push('0');
+    } else if point <= 0 {
+        line.push_str("0.");
+        line.extend(std::iter::repeat_n('0', point.unsigned_abs() as usize));
+        push(line, digits);
+    } else if (point as usize) < digits.len() {
+        let (int, frac) = digits.split_at(point as usize);
+        push(line, int);
+        line.push('.');
+        push(line, frac);
+    } else {
+        push(line, digits);
+        line.extend(std::iter::repeat_n('0', point as usize - digits.len()));
+    }
 }
 
 /// Appends `x`, or nothing for `None`.
@@ -366,6 +432,59 @@ pub fn measurement_line(out: &mut String, r: &MeasurementRecord) -> Result<(), R
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `num` writes what `format!("{x}")` writes, but for ties in the last
+    /// digit, and always reads back to `x`: special values, powers of ten
+    /// around the formatters' thresholds, and a million random bit patterns
+    /// (every exponent, subnormals included).
+    #[test]
+    fn numbers_are_written_as_display_writes_them() {
+        let mut xs = vec![
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            0.1,
+            1e-7,
+            123456.789,
+            f64::MIN_POSITIVE,
+            5e-324,
+            f64::MAX,
+            f64::MIN,
+            f64::EPSILON,
+            f64::NAN,
+            f64::INFINITY,
+            f64::NEG_INFINITY,
+        ];
+        xs.extend((-30..=30).flat_map(|k| [10f64.powi(k), 1.5 * 10f64.powi(k)]));
+        let mut state = 0x9E37_79B9_7F4A_7C15_u64;
+        for _ in 0..1_000_000 {
+            // xorshift64*: every exponent and sign alike
+            state ^= state >> 12;
+            state ^= state << 25;
+            state ^= state >> 27;
+            xs.push(f64::from_bits(state.wrapping_mul(0x2545_F491_4F6C_DD1D)));
+        }
+        let (mut line, mut ties) = (String::new(), 0);
+        for x in xs {
+            line.clear();
+            num(&mut line, x);
+            let display = format!("{x}");
+            if line != display {
+                // Only the last digit, by one: the other of two nearest.
+                let (a, b) = (line.as_bytes(), display.as_bytes());
+                let last = a.len().saturating_sub(1);
+                assert!(
+                    a.len() == b.len() && a[..last] == b[..last] && a[last].abs_diff(b[last]) == 1,
+                    "{line} against {display}"
+                );
+                ties += 1;
+            }
+            let back: f64 = line.parse().unwrap();
+            assert!(back.to_bits() == x.to_bits() || x.is_nan(), "{line}");
+        }
+        assert!(ties < 1000, "{ties} ties");
+    }
 
     #[test]
     fn quotes_only_when_needed() {
