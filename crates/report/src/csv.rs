@@ -79,12 +79,20 @@ fn num(line: &mut String, x: f64) {
         Some(rest) => (true, rest),
         None => (false, shortest),
     };
-    let (mantissa, exponent) = match unsigned.split_once('e') {
+    if negative {
+        line.push('-');
+    }
+    from_scientific(line, unsigned);
+}
+
+/// Writes Ryū's `d.ddde±k` (no sign) as a plain decimal.
+fn from_scientific(line: &mut String, text: &str) {
+    let (mantissa, exponent) = match text.split_once('e') {
         Some((m, e)) => (m, e.parse::<i32>().unwrap_or(0)),
-        None => (unsigned, 0),
+        None => (text, 0),
     };
     let (whole, fraction) = mantissa.split_once('.').unwrap_or((mantissa, ""));
-    // The significant digits d₁…dₙ and the point p: |x| = 0.d₁…dₙ × 10^p.
+    // The significant digits d₁…dₙ and the point p: value = 0.d₁…dₙ × 10^p.
     let mut digits = [0u8; 32];
     let mut n = 0;
     let mut point = whole.len() as i32 + exponent;
@@ -98,9 +106,6 @@ fn num(line: &mut String, x: f64) {
     }
     while n > 0 && digits[n - 1] == b'0' {
         n -= 1;
-    }
-    if negative {
-        line.push('-');
     }
     plain_decimal(line, digits.get(..n).unwrap_or_default(), point);
 }
