@@ -93,8 +93,8 @@ impl<S: SatelliteSource + ?Sized> SatelliteTable<S> {
 
     /// `sats` of `source` at the default step over a flight from `start`
     /// to `end`, widened by [`FLIGHT_MARGIN_S`] on each side: what a
-    /// simulation or a tracking run of one flight asks of the source, some
-    /// tens of times per satellite and second in tight mode.
+    /// simulation or a tracking run of one flight asks of the source,
+    /// several times per satellite and second in tight mode (light time).
     pub fn over_flight(
         source: Arc<S>,
         sats: impl IntoIterator<Item = SatId>,
