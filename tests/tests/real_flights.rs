@@ -130,21 +130,24 @@ fn radar_tracks_a_real_flight_it_was_not_tuned_on() {
     assert!(re < 0.8 * fe && nees < 9.0, "{re} vs {fe}, NEES {nees}");
 }
 
-/// Radar and receiver fixes on CRS-9: consistent (goal NEES ≤ 9: 7.8, the
+/// Radar and receiver fixes on CRS-9: consistent (goal NEES ≤ 9: 7.4, the
 /// receiver's bias shaped as its fixes' covariance, isotropic here), no
 /// lock-out of the receiver (the fixed model rejected 81 % of the fixes),
-/// fixes kept (goal ≤ 2 %: 0.9 %), every gross error rejected. Short of
-/// the goal: 12 % of reports beyond 3σ (goal 5 %), the receiver's
-/// cross-plane bias draw (docs/fusion.md).
+/// fixes kept (goal ≤ 2 %: 0.9 %), every gross error rejected, reports
+/// beyond 3σ ≤ 5 % (2 %; 12 % with the bias's τ at 3600 s, the cross-plane
+/// drift of this receiver's bias draw: docs/fusion.md, session 25).
 #[test]
 fn loose_does_not_lock_out_the_receiver_on_a_real_flight() {
     let out = crs9(Mode::Loose);
     let nees = out.consistency.nees_mean.unwrap();
+    let beyond = out.consistency.beyond_3sigma_share.unwrap();
     let ([_, (fixes, rejected, run)], gross_used) = rejections(&out);
     eprintln!(
-        "CRS-9 loose: NEES {nees:.2}, {rejected} of {fixes} fixes rejected, longest run {run}"
+        "CRS-9 loose: NEES {nees:.2}, beyond 3σ {beyond:.3}, {rejected} of {fixes} fixes \
+         rejected, longest run {run}"
     );
     assert!(nees < 9.0, "NEES {nees}");
+    assert!(beyond <= 0.05, "{beyond}");
     assert!(
         (rejected as f64) < 0.02 * fixes as f64,
         "{rejected} of {fixes}"

@@ -184,6 +184,13 @@ pub const DEFAULT_EVENT_ACCELERATION_SIGMA_MPS2: f64 = 1.0;
 /// epoch, which holds the vertical). 1.4 m serves both: 200-launch NEES
 /// in docs/scenario.md.
 pub const DEFAULT_GNSS_BIAS_SIGMA_M: f64 = 1.4;
+/// Default correlation time of the GNSS position bias, s. The two receivers
+/// at hand disagree by 4×: the simulator's broadcast − precise errors of
+/// 2020-06-25 hold for about an hour, the public real-flight pairs'
+/// generator states 900 s (testdata/realascent/README.md). 1800 s, their
+/// geometric mean, allows each within a factor of 2 in drift variance
+/// (2σ²t/τ) and keeps both consistent: docs/fusion.md, session 25.
+pub const DEFAULT_GNSS_BIAS_TAU_S: f64 = 1800.0;
 /// Default per-axis factor of the GNSS bias σ: the same fixes' slow error
 /// is 0.86 / 2.20 / 1.48 m on SSK x / y / z (RMS 1.61).
 pub const DEFAULT_GNSS_BIAS_AXIS_RATIO: [f64; 3] = [0.53, 1.37, 0.92];
@@ -395,7 +402,7 @@ impl Default for TrackConfig {
             initial_sigma_glonass_offset_m: 50.0,
             gnss_bias_sigma_m: DEFAULT_GNSS_BIAS_SIGMA_M,
             gnss_bias_axis_ratio: DEFAULT_GNSS_BIAS_AXIS_RATIO,
-            gnss_bias_tau_s: 3600.0,
+            gnss_bias_tau_s: DEFAULT_GNSS_BIAS_TAU_S,
             gnss_bias_axes: BiasAxes::Receiver,
             gate: GateChoice::Component { k: 3.0 },
             motion_model: MotionModel::default(),
