@@ -170,6 +170,15 @@ impl GaussMarkov {
         let phi = (-dt_s / self.tau_s).exp();
         (phi, self.sigma * self.sigma * (1.0 - phi * phi))
     }
+
+    /// Three axes of this process, axis k with τ `tau_s[k]` and σ
+    /// `sigma · sigma_ratio[k]`.
+    pub fn axes(sigma: f64, sigma_ratio: [f64; 3], tau_s: [f64; 3]) -> [Self; 3] {
+        std::array::from_fn(|k| Self {
+            tau_s: tau_s[k],
+            sigma: sigma * sigma_ratio[k],
+        })
+    }
 }
 
 impl ProcessModel {
@@ -290,14 +299,11 @@ pub(crate) fn discretize_blocks<const N: usize>(
                 set(phi, at, at, 1.0);
                 set(q, at, at, q_per_s * dt_s);
             }
-            BlockModel::GaussMarkov3 {
-                process,
-                axis_ratio,
-            } => {
-                let (p, qv) = process.transition(dt_s);
-                for (k, r) in (at..at + 3).zip(axis_ratio) {
+            BlockModel::GaussMarkov3 { axes } => {
+                for (k, process) in (at..at + 3).zip(axes) {
+                    let (p, qv) = process.transition(dt_s);
                     set(phi, k, k, p);
-                    set(q, k, k, qv * r * r);
+                    set(q, k, k, qv);
                 }
             }
         }

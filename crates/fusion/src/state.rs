@@ -34,14 +34,12 @@ pub enum BlockModel {
         /// Spectral density of the driving noise.
         q_per_s: f64,
     },
-    /// Three states, each a first-order Gauss–Markov process, the steady σ
-    /// of state k being `process.sigma · axis_ratio[k]` (a bias that stays
-    /// nearly constant over a pass and so is not white noise).
+    /// Three states, each a first-order Gauss–Markov process with its own
+    /// correlation time and steady σ (a bias that stays nearly constant
+    /// over a pass and so is not white noise).
     GaussMarkov3 {
-        /// Correlation time and steady σ.
-        process: GaussMarkov,
-        /// Factor on σ per state.
-        axis_ratio: [f64; 3],
+        /// The process of each state.
+        axes: [GaussMarkov; 3],
     },
 }
 
@@ -70,16 +68,10 @@ impl BlockModel {
                 ok("clock drift noise density", c.q_drift_m2ps3)
             }
             Self::RandomWalk { q_per_s } => ok("random-walk noise density", *q_per_s),
-            Self::GaussMarkov3 {
-                process,
-                axis_ratio,
-            } => {
+            Self::GaussMarkov3 { axes } => axes.iter().try_for_each(|process| {
                 ok("Gauss–Markov σ", process.sigma)?;
-                ok("Gauss–Markov 1/τ", 1.0 / process.tau_s)?;
-                axis_ratio
-                    .iter()
-                    .try_for_each(|r| ok("Gauss–Markov axis ratio", *r))
-            }
+                ok("Gauss–Markov 1/τ", 1.0 / process.tau_s)
+            }),
         }
     }
 }
@@ -190,10 +182,7 @@ impl StateLayout {
     pub fn steady_variances(&self) -> impl Iterator<Item = (usize, f64)> + '_ {
         self.blocks().flat_map(|(at, b)| {
             let steady = match b.model {
-                BlockModel::GaussMarkov3 {
-                    process,
-                    axis_ratio,
-                } => Some(axis_ratio.map(|r| (process.sigma * r).powi(2))),
+                BlockModel::GaussMarkov3 { axes } => Some(axes.map(|a| a.sigma * a.sigma)),
                 _ => None,
             };
             steady
@@ -237,11 +226,10 @@ mod tests {
     const BIAS: Block = Block {
         name: "bias",
         model: BlockModel::GaussMarkov3 {
-            process: GaussMarkov {
+            axes: [GaussMarkov {
                 tau_s: 3600.0,
                 sigma: 1.0,
-            },
-            axis_ratio: [1.0; 3],
+            }; 3],
         },
     };
 

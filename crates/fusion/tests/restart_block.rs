@@ -24,11 +24,7 @@ fn correlated() -> Filter<N> {
 
 fn shaped(ratio: [f64; 3]) -> BlockModel {
     BlockModel::GaussMarkov3 {
-        process: GaussMarkov {
-            tau_s: 900.0,
-            sigma: 1.5,
-        },
-        axis_ratio: ratio,
+        axes: GaussMarkov::axes(1.5, ratio, [900.0; 3]),
     }
 }
 

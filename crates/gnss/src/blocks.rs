@@ -45,14 +45,11 @@ pub const fn offset(system: System, q_m2ps: f64) -> Option<Block> {
     }
 }
 
-/// The GNSS position bias, σ per SSK axis `process.sigma · axis_ratio`.
-pub const fn position_bias(process: GaussMarkov, axis_ratio: [f64; 3]) -> Block {
+/// The GNSS position bias, one Gauss–Markov process per SSK axis.
+pub const fn position_bias(axes: [GaussMarkov; 3]) -> Block {
     Block {
         name: POSITION_BIAS,
-        model: BlockModel::GaussMarkov3 {
-            process,
-            axis_ratio,
-        },
+        model: BlockModel::GaussMarkov3 { axes },
     }
 }
 
@@ -83,13 +80,7 @@ mod tests {
 
     #[test]
     fn tight_puts_the_clock_then_the_offsets_then_the_bias() {
-        let bias = position_bias(
-            GaussMarkov {
-                tau_s: 3600.0,
-                sigma: 1.0,
-            },
-            [1.0; 3],
-        );
+        let bias = position_bias(GaussMarkov::axes(1.0, [1.0; 3], [3600.0; 3]));
         let systems = [System::Gps, System::Glonass, System::Galileo];
         let l = tight(StateLayout::PVA, ClockModel::tcxo(), &systems, 1e-4, bias);
         assert_eq!(l.dim(), 16);

@@ -258,13 +258,7 @@ fn refusals() {
 
 /// The tight layout the pipeline uses: clock, GLONASS offset, position bias.
 fn tight_layout() -> StateLayout {
-    let bias = blocks::position_bias(
-        ascent_fusion::GaussMarkov {
-            tau_s: 3600.0,
-            sigma: 2.0,
-        },
-        [1.0; 3],
-    );
+    let bias = blocks::position_bias(ascent_fusion::GaussMarkov::axes(2.0, [1.0; 3], [3600.0; 3]));
     let systems = [System::Gps, System::Glonass];
     blocks::tight(
         StateLayout::PVA,

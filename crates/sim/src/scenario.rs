@@ -273,6 +273,21 @@ mod tests {
         assert_eq!(Scenario::from_toml(&text, "default.toml").unwrap(), s);
     }
 
+    /// Scenarios written before session 25 give the GNSS bias one τ.
+    #[test]
+    fn the_gnss_bias_takes_one_correlation_time_or_three() {
+        let text = Scenario::default().to_toml().unwrap();
+        let (head, rest) = text.split_once("gnss_bias_tau_s = [").unwrap();
+        let (_, tail) = rest.split_once(']').unwrap();
+        let with = |value: &str| format!("{head}gnss_bias_tau_s = {value}{tail}");
+        let s = Scenario::from_toml(&with("3600.0"), "s.toml").unwrap();
+        assert_eq!(s.filter.gnss_bias_tau_s, [3600.0; 3]);
+        let s = Scenario::from_toml(&with("[1.0, 2.0, 3.0]"), "s.toml").unwrap();
+        assert_eq!(s.filter.gnss_bias_tau_s, [1.0, 2.0, 3.0]);
+        let e = Scenario::from_toml(&with("[1.0, 2.0]"), "s.toml").unwrap_err();
+        assert!(e.to_string().contains("three"), "{e}");
+    }
+
     #[test]
     fn unknown_keys_and_bad_values_name_the_line() {
         let text = Scenario::default()

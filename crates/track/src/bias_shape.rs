@@ -8,7 +8,7 @@ use crate::config::TrackConfig;
 use crate::input::{GnssMeasurement, Payload};
 use ascent_core::frames::LocalFrame;
 use ascent_fusion::state::BlockModel;
-use ascent_fusion::{Filter, GaussMarkov};
+use ascent_fusion::Filter;
 use ascent_gnss::blocks::POSITION_BIAS;
 use nalgebra::Vector3;
 
@@ -40,11 +40,7 @@ pub fn shape<const N: usize>(
     ratio: [f64; 3],
 ) -> bool {
     let model = BlockModel::GaussMarkov3 {
-        process: GaussMarkov {
-            tau_s: config.gnss_bias_tau_s,
-            sigma: config.gnss_bias_sigma_m,
-        },
-        axis_ratio: ratio,
+        axes: config.gnss_bias(ratio),
     };
     filter.restart_block(POSITION_BIAS, model).is_ok()
 }

@@ -1,6 +1,6 @@
 //! How the pipeline is set up: the mode, the filter's tuning and the gates.
 
-use ascent_fusion::LockoutGuard;
+use ascent_fusion::{GaussMarkov, LockoutGuard};
 use ascent_radar::model::ModelOptions;
 use serde::{Deserialize, Serialize};
 use std::fmt;
@@ -184,13 +184,14 @@ pub const DEFAULT_EVENT_ACCELERATION_SIGMA_MPS2: f64 = 1.0;
 /// epoch, which holds the vertical). 1.4 m serves both: 200-launch NEES
 /// in docs/scenario.md.
 pub const DEFAULT_GNSS_BIAS_SIGMA_M: f64 = 1.4;
-/// Default correlation time of the GNSS position bias, s. The two receivers
-/// at hand disagree by 4×: the simulator's broadcast − precise errors of
-/// 2020-06-25 hold for about an hour, the public real-flight pairs'
-/// generator states 900 s (testdata/realascent/README.md). 1800 s, their
-/// geometric mean, allows each within a factor of 2 in drift variance
-/// (2σ²t/τ) and keeps both consistent: docs/fusion.md, session 25.
-pub const DEFAULT_GNSS_BIAS_TAU_S: f64 = 1800.0;
+/// Default correlation times of the GNSS position bias per SSK axis (x
+/// downrange, y up, z across), s: what the real broadcast − precise orbit
+/// and clock errors of 2020-06-25 do through a receiver's geometry with an
+/// ionosphere residual of ±50 % of Klobuchar's (`benches/gnss_bias/
+/// derive.py`, docs/fusion.md "Session 19" and "Session 25"): 10–20 min
+/// horizontally, about an hour vertically, where the ionosphere's residual
+/// dominates, and across the plane between the two.
+pub const DEFAULT_GNSS_BIAS_TAU_S: [f64; 3] = [900.0, 3600.0, 1800.0];
 /// Default per-axis factor of the GNSS bias σ: the same fixes' slow error
 /// is 0.86 / 2.20 / 1.48 m on SSK x / y / z (RMS 1.61).
 pub const DEFAULT_GNSS_BIAS_AXIS_RATIO: [f64; 3] = [0.53, 1.37, 0.92];
@@ -321,8 +322,10 @@ pub struct TrackConfig {
     /// Factor on `gnss_bias_sigma_m` per SSK axis (x downrange, y up, z
     /// across): the fix errors that the bias carries are larger vertically.
     pub gnss_bias_axis_ratio: [f64; 3],
-    /// Correlation time of the GNSS position bias, s.
-    pub gnss_bias_tau_s: f64,
+    /// Correlation time of the GNSS position bias per SSK axis, s. A
+    /// scenario may give one number for all three.
+    #[serde(deserialize_with = "one_or_three")]
+    pub gnss_bias_tau_s: [f64; 3],
     /// Loose mode: the bias's per-axis shape from the receiver's first fix
     /// (`"receiver"`, the default) or `gnss_bias_axis_ratio`
     /// (`"configured"`, which tight mode always uses: it has no fixes).
@@ -420,4 +423,29 @@ impl Default for TrackConfig {
             posterior_bound: false,
         }
     }
+}
+
+impl TrackConfig {
+    /// The GNSS position bias's three processes, σ on SSK axis k
+    /// `gnss_bias_sigma_m · ratio[k]` and τ `gnss_bias_tau_s[k]`.
+    pub fn gnss_bias(&self, ratio: [f64; 3]) -> [GaussMarkov; 3] {
+        GaussMarkov::axes(self.gnss_bias_sigma_m, ratio, self.gnss_bias_tau_s)
+    }
+}
+
+/// One number for all three axes, or three.
+fn one_or_three<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
+    #[derive(Deserialize)]
+    #[serde(untagged)]
+    enum OneOrThree {
+        One(f64),
+        Three([f64; 3]),
+    }
+    let value = OneOrThree::deserialize(d).map_err(|_| {
+        serde::de::Error::custom("want one time in seconds or three, [x, y, z] on the SSK axes")
+    })?;
+    Ok(match value {
+        OneOrThree::One(v) => [v; 3],
+        OneOrThree::Three(v) => v,
+    })
 }

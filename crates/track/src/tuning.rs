@@ -32,8 +32,8 @@ use ascent_core::geodetic::Geodetic;
 use ascent_core::gravity::gradient_point_mass;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{
-    ClockModel, Dynamics, Filter, GaussMarkov, Kinematics, ModelVariant, MultipleModel,
-    ProcessModel, StateLayout,
+    ClockModel, Dynamics, Filter, Kinematics, ModelVariant, MultipleModel, ProcessModel,
+    StateLayout,
 };
 use ascent_gnss::{blocks, System};
 use hifitime::Duration;
@@ -748,13 +748,7 @@ fn add_block<const N: usize>(p: &mut SMatrix<f64, N, N>, at: usize, block: &Matr
 /// (12); tight the receiver clock, the GLONASS − GPS offset, a Galileo −
 /// GPS offset when `systems` has Galileo, and the bias (15 or 16).
 pub fn state_layout(mode: Mode, config: &TrackConfig, systems: &[System]) -> StateLayout {
-    let bias = blocks::position_bias(
-        GaussMarkov {
-            tau_s: config.gnss_bias_tau_s,
-            sigma: config.gnss_bias_sigma_m,
-        },
-        config.gnss_bias_axis_ratio,
-    );
+    let bias = blocks::position_bias(config.gnss_bias(config.gnss_bias_axis_ratio));
     let kinematic = match config.motion_model {
         MotionModel::WhiteAcceleration => StateLayout::PV,
         _ => StateLayout::PVA,

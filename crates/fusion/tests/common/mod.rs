@@ -253,11 +253,7 @@ pub fn pva_clock_bias() -> StateLayout {
     pva_clock(1e-4).with(Block {
         name: "bias",
         model: BlockModel::GaussMarkov3 {
-            process: ascent_fusion::GaussMarkov {
-                tau_s: 3600.0,
-                sigma: 2.0,
-            },
-            axis_ratio: [1.0; 3],
+            axes: ascent_fusion::GaussMarkov::axes(2.0, [1.0; 3], [3600.0; 3]),
         },
     })
 }
