@@ -70,7 +70,15 @@ impl BlockModel {
             Self::RandomWalk { q_per_s } => ok("random-walk noise density", *q_per_s),
             Self::GaussMarkov3 { axes } => axes.iter().try_for_each(|process| {
                 ok("Gauss–Markov σ", process.sigma)?;
-                ok("Gauss–Markov 1/τ", 1.0 / process.tau_s)
+                // τ = ∞ is a random constant (Φ = 1, Q = 0); NaN fails too.
+                if process.tau_s > 0.0 {
+                    Ok(())
+                } else {
+                    Err(FusionError::Config {
+                        what: "Gauss–Markov τ, s (> 0; inf for a constant)",
+                        value: process.tau_s,
+                    })
+                }
             }),
         }
     }
@@ -276,5 +284,27 @@ mod tests {
             })
             .check()
             .is_err());
+    }
+
+    /// Each axis of a bias is checked: τ = 0 or NaN is refused with its
+    /// value, τ = ∞ (a random constant) is a valid process.
+    #[test]
+    fn a_bias_axis_needs_a_positive_correlation_time() {
+        let with_tau = |tau_s: f64| {
+            let mut axes = [GaussMarkov {
+                tau_s: 3600.0,
+                sigma: 1.0,
+            }; 3];
+            axes[1].tau_s = tau_s;
+            StateLayout::PV.with(Block {
+                name: "bias",
+                model: BlockModel::GaussMarkov3 { axes },
+            })
+        };
+        assert!(with_tau(f64::INFINITY).check().is_ok());
+        for tau_s in [0.0, -5.0, f64::NAN] {
+            let e = with_tau(tau_s).check().unwrap_err().to_string();
+            assert!(e.contains("τ"), "{e}");
+        }
     }
 }
