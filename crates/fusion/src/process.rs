@@ -171,7 +171,7 @@ impl GaussMarkov {
         (phi, self.sigma * self.sigma * (1.0 - phi * phi))
     }
 
-    /// Three axes of this process, axis k with τ `tau_s[k]` and σ
+    /// Three processes, one per axis: axis k with τ `tau_s[k]` and σ
     /// `sigma · sigma_ratio[k]`.
     pub fn axes(sigma: f64, sigma_ratio: [f64; 3], tau_s: [f64; 3]) -> [Self; 3] {
         std::array::from_fn(|k| Self {
