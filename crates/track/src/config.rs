@@ -188,7 +188,8 @@ pub const DEFAULT_GNSS_BIAS_SIGMA_M: f64 = 1.4;
 /// downrange, y up, z across), s: what the real broadcast − precise orbit
 /// and clock errors of 2020-06-25 do through a receiver's geometry with an
 /// ionosphere residual of ±50 % of Klobuchar's (`benches/gnss_bias/
-/// derive.py`, docs/fusion.md "Session 19" and "Session 25"): 10–20 min
+/// derive.py`; docs/fusion.md, "Session 25" and the session-19 table it
+/// cites): 10–20 min
 /// horizontally, about an hour vertically, where the ionosphere's residual
 /// dominates, and across the plane between the two.
 pub const DEFAULT_GNSS_BIAS_TAU_S: [f64; 3] = [900.0, 3600.0, 1800.0];
