@@ -251,6 +251,55 @@ fn baseline_is_consistent() {
     assert_recovers("baseline", out, 0.0, 10.0);
 }
 
+/// Azimuth error of the gross first measurement, rad (50σ of the default
+/// stations' 1.5 mrad: a gross error of the scenario's 30–100σ kind).
+const GROSS_FIRST_AZ_RAD: f64 = 0.075;
+
+/// The very first radar measurement carries a 50σ azimuth error. One
+/// measurement cannot tell it from a wrong prior: acquisition takes it in
+/// as the mixture of both explanations and says so in its record. Radar
+/// mode. Asserted: the next 30 s lose no more good measurements than the
+/// launch without the fault, and the estimate is inside 3σ from the first
+/// report after the second measurement on (measured: recovery 0 s). Taken
+/// in whole, as before, it cost the next four good rows and a report with
+/// NEES 2004 (default launch, seed 16).
+#[test]
+fn a_gross_error_in_the_very_first_measurement() {
+    let launch = radar_launch();
+    let first = launch
+        .measurements
+        .iter()
+        .position(|m| station_of(m).is_some())
+        .unwrap();
+    let mut inputs = launch.measurements.clone();
+    if let Payload::Radar(r) = &mut inputs[first].payload {
+        *r.az_rad.as_mut().unwrap() += GROSS_FIRST_AZ_RAD;
+    }
+    inputs[first].fault = Some(true);
+    let t0 = t_of(&inputs[first]);
+    let faulted = track_run(Mode::Radar, launch, &inputs);
+    let clean = track_run(Mode::Radar, launch, &launch.measurements);
+    let record = faulted.record(first);
+    assert_eq!(record.disposition, DispositionKind::Used, "{record:?}");
+    assert!(record.detail.starts_with("acquisition:"), "{record:?}");
+    let good_lost = |run: &Run| {
+        let later = |i: usize, m: &Measurement| i != first && (t0..t0 + 30.0).contains(&t_of(m));
+        run.records(&inputs, later)
+            .filter(|r| r.disposition != DispositionKind::Used && r.gross != Some(true))
+            .count()
+    };
+    let (lost, lost_clean) = (good_lost(&faulted), good_lost(&clean));
+    eprintln!(
+        "good measurements rejected over the next 30 s: {lost} (without the fault {lost_clean})"
+    );
+    assert!(lost <= lost_clean, "{lost} > {lost_clean}");
+    let second = inputs[first + 1..]
+        .iter()
+        .find(|m| station_of(m).is_some())
+        .unwrap();
+    assert_recovers("gross first measurement", &faulted.out, t_of(second), 1.0);
+}
+
 /// The station with the most data between 200 and 300 s is lost at 200 s
 /// for the rest of the flight. Radar mode; recovery within 30 s of the loss
 /// asserted (measured: see docs/reliability.md).

@@ -191,3 +191,77 @@ fn widening_keeps_the_history_and_acts_as_a_fresh_prior() {
         );
     }
 }
+
+/// An estimate replaced mid-run (`Filter::replace_estimate`, acquisition's
+/// mixture of two explanations) is that epoch's filtered estimate in the
+/// history; from there on filter and smoother agree with a filter started
+/// afresh from it. A covariance that is not positive definite is refused
+/// and the filter left as it was.
+#[test]
+fn a_replaced_estimate_is_the_epochs_filtered_one() {
+    let nominal = toy_nominal();
+    let layout = StateLayout::PV;
+    let ctx = Context {
+        nominal: Some(&nominal),
+        layout: &layout,
+    };
+    let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.05 });
+    let t0 = liftoff();
+    let mut filter = Filter::<N>::new(
+        layout,
+        model,
+        t0,
+        SVector::zeros(),
+        SMatrix::identity() * 4.0,
+    )
+    .unwrap();
+    filter.record_history(64);
+    let channel = LinearChannel::<N>::position(4.0);
+    let mut rng = ChaCha8Rng::seed_from_u64(9);
+    let truth = SVector::<f64, N>::from_column_slice(&[30.0, 20.0, -10.0, 0.0, 0.0, 0.0]);
+    let data: Vec<_> = (3..=15)
+        .map(|k| channel.observe(at(t0, k as f64), &truth, &mut rng))
+        .collect();
+    let id = filter
+        .add_channel(
+            Box::new(LinearChannel::<N>::position(4.0)),
+            GateConfig { gate: Gate::Open },
+        )
+        .unwrap();
+    filter.predict_to(at(t0, 2.0)).unwrap();
+    let (x, p) = (truth * 0.5, SMatrix::<f64, N, N>::identity() * 300.0);
+    let before = (*filter.state(), *filter.covariance());
+    let mut indefinite = p;
+    indefinite[(0, 0)] = -1.0;
+    assert!(filter.replace_estimate(x, indefinite).is_err());
+    assert_eq!((*filter.state(), *filter.covariance()), before);
+    filter.replace_estimate(x, p).unwrap();
+    assert_eq!((*filter.state(), *filter.covariance()), (x, p));
+    let mut fresh = Filter::<N>::new(layout, model, at(t0, 2.0), x, p).unwrap();
+    fresh.record_history(64);
+    let fresh_id = fresh
+        .add_channel(Box::new(channel), GateConfig { gate: Gate::Open })
+        .unwrap();
+    for obs in &data {
+        assert!(filter.process(id, obs, &ctx).is_used());
+        assert!(fresh.process(fresh_id, obs, &ctx).is_used());
+    }
+    assert_eq!(filter.state(), fresh.state());
+    let history = filter.take_history().unwrap();
+    let at_2 = history.steps.iter().position(|s| s.epoch == at(t0, 2.0));
+    let at_2 = &history.steps[at_2.unwrap()];
+    assert_eq!((at_2.x_filt, at_2.p_filt), (x, p));
+    let whole = Smoother::new(history).smooth().unwrap();
+    let tail = Smoother::new(fresh.take_history().unwrap())
+        .smooth()
+        .unwrap();
+    assert_eq!(
+        whole.len(),
+        tail.len() + 1,
+        "t = 0, then the fresh filter's steps"
+    );
+    for (w, f) in whole[1..].iter().zip(&tail) {
+        assert_eq!(w.epoch, f.epoch);
+        assert!((w.x - f.x).norm() < 1e-9 * f.x.norm().max(1.0));
+    }
+}

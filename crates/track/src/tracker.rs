@@ -231,10 +231,15 @@ impl<'a, const N: usize> Tracker<'a, N> {
             Some(dynamics) => self.filter.process_with(id, &obs, &ctx, &dynamics),
             None => self.filter.process(id, &obs, &ctx),
         };
-        if self.acquisition.widen(&mut self.filter, &d) {
+        let mut hedged = None;
+        if let Some(prior) = self.acquisition.widen(&mut self.filter, &d) {
             // The prior was contradicted: the same measurement again, at
-            // the same epoch, against the widened covariance.
+            // the same epoch, against the widened covariance; once used,
+            // the estimate covers the prior too (a gross measurement).
             d = self.filter.process(id, &obs, &ctx);
+            if d.is_used() && prior.hedge(&mut self.filter) {
+                hedged = Some(prior.worst_sigma);
+            }
         }
         self.acquisition.count(&d);
         // The bound takes every measurement offered but the injected faults.
@@ -243,9 +248,10 @@ impl<'a, const N: usize> Tracker<'a, N> {
         }
         self.last_log_likelihood = d.log_likelihood;
         self.after_update(t_s);
-        let (kind, reason, detail) = match &d.outcome {
-            Ok(()) => (DispositionKind::Used, "", String::new()),
-            Err(r) => (DispositionKind::RejectedStage2, r.code(), r.to_string()),
+        let (kind, reason, detail) = match (&d.outcome, hedged) {
+            (Ok(()), None) => (DispositionKind::Used, "", String::new()),
+            (Ok(()), Some(worst)) => (DispositionKind::Used, "", hedge_detail(worst)),
+            (Err(r), _) => (DispositionKind::RejectedStage2, r.code(), r.to_string()),
         };
         if d.is_used() && d.nis.is_finite() {
             self.nis.0 += d.nis;
@@ -691,11 +697,20 @@ fn send<T>(
 }
 
 /// What became of one measurement, before it is written up as a record.
+/// The record's words for a first measurement that contradicted the prior.
+fn hedge_detail(worst_sigma: f64) -> String {
+    format!(
+        "acquisition: the prior was contradicted at |ν|/σ = {worst_sigma:.2}; \
+         the estimate is the mixture of the prior and the prior corrected by this measurement"
+    )
+}
+
 struct Outcome {
     kind: DispositionKind,
     /// The reason code of a rejection (empty when used).
     reason: &'static str,
-    /// The values concerned, in words (empty when used).
+    /// The values concerned, in words (for a used measurement, empty or
+    /// what acquisition made of it).
     detail: String,
     /// The filter channel, once stage 1 has passed it.
     channel: Option<ascent_fusion::ChannelId>,

@@ -199,6 +199,25 @@ impl<const N: usize> Filter<N> {
         Ok(())
     }
 
+    /// Replaces the estimate at the current epoch by `x` and `p` the caller
+    /// formed from it (at acquisition, the mixture of two explanations of a
+    /// measurement the prior contradicted); channels and statistics stay,
+    /// the guard's windows restart, and a recorded history takes them as
+    /// this epoch's filtered estimate, so the smoother runs across it.
+    /// Refused, with the filter unchanged, when `p` is not positive definite
+    /// or either is not finite.
+    pub fn replace_estimate(
+        &mut self,
+        x: SVector<f64, N>,
+        p: SMatrix<f64, N, N>,
+    ) -> Result<(), FusionError> {
+        self.restart(self.epoch, x, p)?;
+        if let Some(h) = &mut self.history {
+            h.set_filtered(&self.x, &self.p);
+        }
+        Ok(())
+    }
+
     /// The common part of a reset: checks, estimate, bank, guard windows.
     fn restart(
         &mut self,
