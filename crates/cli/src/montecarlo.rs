@@ -116,6 +116,7 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
             args.out.display()
         ));
     }
+    no_result(&acc, &args.out)?;
     say!(
         "{total} launches (seeds {}..{}) in {elapsed:.1} s ({:.2} launches/s); written to {}",
         seeds.start,
@@ -204,6 +205,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, partial: bool) -> Result
     write_outputs(target.path(), &merged, true)?;
     crate::outdir::commit(target)?;
     print_summary(&merged);
+    no_result(&merged, out)?;
     say!(
         "{} shards, {} launches merged into {}",
         dirs.len(),
@@ -211,6 +213,31 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool, partial: bool) -> Result
         out.display()
     );
     Ok(())
+}
+
+/// An error naming each mode in which no launch counted (every one lost
+/// or failed): its statistics are empty, so the run is a failed one
+/// (exit 1), its outputs written for diagnosis.
+fn no_result(acc: &Accumulators, out: &Path) -> Result<(), String> {
+    let empty: Vec<String> = (acc.modes.iter())
+        .filter(|m| m.runs == 0 && acc.seed_count() > 0)
+        .map(|m| {
+            let first = m
+                .lost_seeds
+                .first()
+                .map_or(String::new(), |(seed, why)| format!("; seed {seed}: {why}"));
+            let (lost, failed) = (m.lost_seeds.len(), m.failed_seeds.len());
+            format!("{}: {lost} lost, {failed} failed{first}", m.mode)
+        })
+        .collect();
+    if empty.is_empty() {
+        return Ok(());
+    }
+    Err(format!(
+        "no launch gave a result ({}); the outputs are in {} for diagnosis",
+        empty.join("; "),
+        out.display()
+    ))
 }
 
 /// One line per mode on stdout; failed seeds as a warning on stderr.
@@ -296,8 +323,10 @@ fn modes_svg(out: &Path, acc: &Accumulators) -> Result<(String, String), String>
         modes_envelope_figure(&title, &modes, FigureFormat::Svg).map_err(|e| e.to_string())?;
     let png =
         modes_envelope_figure(&title, &modes, FigureFormat::Png).map_err(|e| e.to_string())?;
+    let dir = out.join("figures");
+    std::fs::create_dir_all(&dir).map_err(|e| format!("{}: {e}", dir.display()))?;
     for (name, bytes) in [("modes.svg", &svg), ("modes.png", &png)] {
-        let path = out.join("figures").join(name);
+        let path = dir.join(name);
         std::fs::write(&path, bytes).map_err(|e| format!("{}: {e}", path.display()))?;
     }
     let caption =
@@ -351,7 +380,9 @@ fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), St
             images.push((svg, format!("{}, NSSK {}", m.mode, axis.to_uppercase())));
         }
     }
-    images.push(modes_svg(out, acc)?);
+    if acc.modes.iter().any(|m| m.runs > 0) {
+        images.push(modes_svg(out, acc)?);
+    }
     let modes: Vec<ModeStats> = acc
         .modes
         .iter()

@@ -63,6 +63,7 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
     write_outputs(dir.path(), &result, shard.count == 1)?;
     crate::outdir::commit(dir)?;
     print_table(&result);
+    no_result(&result, &args.out)?;
     say!(
         "{} values × {} launches (seeds {}..{} at every value) in {elapsed:.1} s; written to {}",
         points.len(),
@@ -101,6 +102,7 @@ pub fn merge(dirs: &[PathBuf], out: &Path, force: bool) -> Result<(), String> {
     write_outputs(target.path(), &merged, true)?;
     crate::outdir::commit(target)?;
     print_table(&merged);
+    no_result(&merged, out)?;
     say!(
         "{} shards, {} launches per value merged into {}",
         dirs.len(),
@@ -195,16 +197,39 @@ fn print_table(acc: &SweepAccumulators) {
     }
     for (i, p) in acc.points.iter().enumerate() {
         for m in &p.modes {
+            let at = labels.get(i).map_or("?", String::as_str);
             if !m.failed_seeds.is_empty() {
                 eprintln!(
-                    "warning: at {}={}, {} seed(s) failed in mode {} and are left out: {:?}",
+                    "warning: at {}={at}, {} seed(s) failed in mode {} and are left out: {:?}",
                     acc.key(),
-                    labels.get(i).map_or("?", String::as_str),
                     m.failed_seeds.len(),
                     m.mode,
                     m.failed_seeds
                 );
             }
+            if let Some((seed, reason)) = m.lost_seeds.first() {
+                eprintln!(
+                    "warning: at {}={at}, {} seed(s) in mode {} are left out, their results \
+                     meaningless (seed {seed}: {reason})",
+                    acc.key(),
+                    m.lost_seeds.len(),
+                    m.mode
+                );
+            }
         }
     }
+}
+
+/// An error when no launch counted at any value in any mode (every one
+/// lost or failed): the study is empty, its outputs written for diagnosis.
+fn no_result(acc: &SweepAccumulators, out: &Path) -> Result<(), String> {
+    let cells = acc.points.iter().flat_map(|p| &p.modes);
+    if cells.clone().any(|m| m.runs > 0) || cells.count() == 0 {
+        return Ok(());
+    }
+    Err(format!(
+        "no launch gave a result at any value (the warnings above say why); the outputs are \
+         in {} for diagnosis",
+        out.display()
+    ))
 }

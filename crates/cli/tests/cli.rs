@@ -654,6 +654,73 @@ fn a_run_that_used_nothing_exits_1_and_says_why() {
     std::fs::remove_dir_all(&dir).ok();
 }
 
+/// A Monte Carlo in which no launch counts (every station's elevation
+/// mask at 89.9°: nothing is used): exit 1 naming the mode and the first
+/// seed's reason, `stats.json` written with the lost seeds; a sweep alike. Before: `error:
+/// …/figures/modes.svg: No such file or directory`, and nothing written.
+#[test]
+fn a_monte_carlo_or_sweep_whose_every_launch_is_lost_exits_1_and_says_why() {
+    let (dir, scenario) = folder_with_scenario("mc-lost");
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    let blind = text.replace("min_el_deg = 3.0", "min_el_deg = 89.9");
+    assert_ne!(
+        blind, text,
+        "the default scenario's stations have a 3° mask"
+    );
+    std::fs::write(&scenario, blind).unwrap();
+    let out = dir.join("mc");
+    let (code, _, err) = ascent(&[
+        "montecarlo",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--runs",
+        "2",
+        "--modes",
+        "radar",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains(
+            "no launch gave a result (radar: 2 lost, 0 failed; seed 1: no measurement was used"
+        ),
+        "{err}"
+    );
+    let stats: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("stats.json")).unwrap()).unwrap();
+    assert_eq!(stats["radar"]["runs"], 0);
+    assert_eq!(stats["radar"]["lost_seeds"].as_array().unwrap().len(), 2);
+    assert!(out.join("report.html").exists());
+    // A sweep at whose every value every launch is lost: the same (before:
+    // exit 0, a table of dashes, not a word of why).
+    let out = dir.join("sweep");
+    let (code, _, err) = ascent(&[
+        "sweep",
+        "--scenario",
+        scenario.to_str().unwrap(),
+        "--param",
+        "gnss.pseudorange_sigma_m=1,2",
+        "--runs",
+        "2",
+        "--modes",
+        "radar",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("no launch gave a result at any value"),
+        "{err}"
+    );
+    assert!(
+        err.contains("at gnss.pseudorange_sigma_m=2, 2 seed(s) in mode radar are left out"),
+        "{err}"
+    );
+    assert!(out.join("sweep.json").exists());
+    std::fs::remove_dir_all(&dir).ok();
+}
+
 #[test]
 fn byte_order_marks_and_station_names_in_any_script_are_read() {
     let (dir, sim) = simulated("bom");
