@@ -29,7 +29,7 @@ const POS_VEL: usize = 6;
 /// Weight of "the prior was right, the measurement gross" in the mixture
 /// after a contradicted prior: one measurement favours neither
 /// explanation.
-const PRIOR_WEIGHT: f64 = 0.5;
+pub const PRIOR_WEIGHT: f64 = 0.5;
 
 /// The acquisition state of one tracking run.
 #[derive(Debug, Clone, Copy, Default)]
