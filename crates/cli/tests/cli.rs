@@ -668,19 +668,18 @@ fn a_monte_carlo_or_sweep_whose_every_launch_is_lost_exits_1_and_says_why() {
         "the default scenario's stations have a 3° mask"
     );
     std::fs::write(&scenario, blind).unwrap();
+    // Two radar launches of the blind scenario, by `command` with `extra`.
+    let study = |command: &str, extra: &[&str], out: &std::path::Path| {
+        let sc = scenario.to_str().unwrap();
+        let mut args = vec![command, "--scenario", sc, "--runs", "2", "--modes", "radar"];
+        args.extend_from_slice(extra);
+        args.extend_from_slice(&["--out", out.to_str().unwrap()]);
+        let (code, _, err) = ascent(&args);
+        assert_eq!(code, 1, "{err}");
+        err
+    };
     let out = dir.join("mc");
-    let (code, _, err) = ascent(&[
-        "montecarlo",
-        "--scenario",
-        scenario.to_str().unwrap(),
-        "--runs",
-        "2",
-        "--modes",
-        "radar",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 1, "{err}");
+    let err = study("montecarlo", &[], &out);
     assert!(
         err.contains(
             "no launch gave a result (radar: 2 lost, 0 failed; seed 1: no measurement was used"
@@ -695,20 +694,7 @@ fn a_monte_carlo_or_sweep_whose_every_launch_is_lost_exits_1_and_says_why() {
     // A sweep at whose every value every launch is lost: the same (before:
     // exit 0, a table of dashes, not a word of why).
     let out = dir.join("sweep");
-    let (code, _, err) = ascent(&[
-        "sweep",
-        "--scenario",
-        scenario.to_str().unwrap(),
-        "--param",
-        "gnss.pseudorange_sigma_m=1,2",
-        "--runs",
-        "2",
-        "--modes",
-        "radar",
-        "--out",
-        out.to_str().unwrap(),
-    ]);
-    assert_eq!(code, 1, "{err}");
+    let err = study("sweep", &["--param", "gnss.pseudorange_sigma_m=1,2"], &out);
     assert!(
         err.contains("no launch gave a result at any value"),
         "{err}"

@@ -125,12 +125,11 @@ fn empty_history_is_an_error() {
     assert!(s.is_err());
 }
 
-/// A prior widened mid-run (`Filter::widen`, as acquisition does) stays in
-/// the history as process noise at its epoch: the smoother runs across it,
-/// and from there on agrees with a filter started afresh from the widened
-/// prior (the data before it say nothing the widened prior does not).
-#[test]
-fn widening_keeps_the_history_and_acts_as_a_fresh_prior() {
+/// The smoothed histories of a filter changed at t = 2 s by `change` and
+/// of one started afresh there from the changed estimate, both then fed
+/// the same position fixes of a still truth at 3–20 s (every step of both
+/// is smoothed; the first holds t = 0, 1 and 2 s before the data).
+fn changed_and_fresh(change: impl FnOnce(&mut Filter<N>)) -> [Vec<ascent_fusion::Smoothed<N>>; 2] {
     let nominal = toy_nominal();
     let layout = StateLayout::PV;
     let ctx = Context {
@@ -156,10 +155,9 @@ fn widening_keeps_the_history_and_acts_as_a_fresh_prior() {
         .unwrap();
     filter.predict_to(at(t0, 1.0)).unwrap();
     filter.predict_to(at(t0, 2.0)).unwrap();
-    let widened = filter.covariance() * 400.0;
-    filter.widen(widened).unwrap();
-    assert_eq!(*filter.covariance(), widened);
-    let mut fresh = Filter::<N>::new(layout, model, at(t0, 2.0), *filter.state(), widened).unwrap();
+    change(&mut filter);
+    let (x, p) = (*filter.state(), *filter.covariance());
+    let mut fresh = Filter::<N>::new(layout, model, at(t0, 2.0), x, p).unwrap();
     fresh.record_history(64);
     let fresh_id = fresh
         .add_channel(Box::new(channel), GateConfig { gate: Gate::Open })
@@ -168,9 +166,11 @@ fn widening_keeps_the_history_and_acts_as_a_fresh_prior() {
         assert!(filter.process(id, obs, &ctx).is_used());
         assert!(fresh.process(fresh_id, obs, &ctx).is_used());
     }
-    let whole = Smoother::new(filter.take_history().unwrap())
-        .smooth()
-        .unwrap();
+    assert_eq!(filter.state(), fresh.state());
+    let history = filter.take_history().unwrap();
+    let at_2 = &history.steps[2];
+    assert_eq!((at_2.epoch, at_2.x_filt, at_2.p_filt), (at(t0, 2.0), x, p));
+    let whole = Smoother::new(history).smooth().unwrap();
     let tail = Smoother::new(fresh.take_history().unwrap())
         .smooth()
         .unwrap();
@@ -180,6 +180,20 @@ fn widening_keeps_the_history_and_acts_as_a_fresh_prior() {
         assert!((w.x - f.x).norm() < 1e-9 * f.x.norm().max(1.0));
         assert!((w.p - f.p).norm() < 1e-9 * f.p.norm());
     }
+    [whole, tail]
+}
+
+/// A prior widened mid-run (`Filter::widen`, as acquisition does) stays in
+/// the history as process noise at its epoch: the smoother runs across it,
+/// and from there on agrees with a filter started afresh from the widened
+/// prior (the data before it say nothing the widened prior does not).
+#[test]
+fn widening_keeps_the_history_and_acts_as_a_fresh_prior() {
+    let [whole, _] = changed_and_fresh(|filter| {
+        let widened = filter.covariance() * 400.0;
+        filter.widen(widened).unwrap();
+        assert_eq!(*filter.covariance(), widened);
+    });
     // Back across the widening the data pass only in the ratio of the
     // priors: x̂ˢ(0) ≈ Φ⁻¹ x̂ˢ(2) / 400 when Q is small beside P.
     for k in 0..3 {
@@ -195,73 +209,19 @@ fn widening_keeps_the_history_and_acts_as_a_fresh_prior() {
 /// An estimate replaced mid-run (`Filter::replace_estimate`, acquisition's
 /// mixture of two explanations) is that epoch's filtered estimate in the
 /// history; from there on filter and smoother agree with a filter started
-/// afresh from it. A covariance that is not positive definite is refused
-/// and the filter left as it was.
+/// afresh from it (`changed_and_fresh` asserts both). A covariance that is
+/// not positive definite is refused and the filter left as it was.
 #[test]
 fn a_replaced_estimate_is_the_epochs_filtered_one() {
-    let nominal = toy_nominal();
-    let layout = StateLayout::PV;
-    let ctx = Context {
-        nominal: Some(&nominal),
-        layout: &layout,
-    };
-    let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.05 });
-    let t0 = liftoff();
-    let mut filter = Filter::<N>::new(
-        layout,
-        model,
-        t0,
-        SVector::zeros(),
-        SMatrix::identity() * 4.0,
-    )
-    .unwrap();
-    filter.record_history(64);
-    let channel = LinearChannel::<N>::position(4.0);
-    let mut rng = ChaCha8Rng::seed_from_u64(9);
-    let truth = SVector::<f64, N>::from_column_slice(&[30.0, 20.0, -10.0, 0.0, 0.0, 0.0]);
-    let data: Vec<_> = (3..=15)
-        .map(|k| channel.observe(at(t0, k as f64), &truth, &mut rng))
-        .collect();
-    let id = filter
-        .add_channel(
-            Box::new(LinearChannel::<N>::position(4.0)),
-            GateConfig { gate: Gate::Open },
-        )
-        .unwrap();
-    filter.predict_to(at(t0, 2.0)).unwrap();
-    let (x, p) = (truth * 0.5, SMatrix::<f64, N, N>::identity() * 300.0);
-    let before = (*filter.state(), *filter.covariance());
-    let mut indefinite = p;
-    indefinite[(0, 0)] = -1.0;
-    assert!(filter.replace_estimate(x, indefinite).is_err());
-    assert_eq!((*filter.state(), *filter.covariance()), before);
-    filter.replace_estimate(x, p).unwrap();
-    assert_eq!((*filter.state(), *filter.covariance()), (x, p));
-    let mut fresh = Filter::<N>::new(layout, model, at(t0, 2.0), x, p).unwrap();
-    fresh.record_history(64);
-    let fresh_id = fresh
-        .add_channel(Box::new(channel), GateConfig { gate: Gate::Open })
-        .unwrap();
-    for obs in &data {
-        assert!(filter.process(id, obs, &ctx).is_used());
-        assert!(fresh.process(fresh_id, obs, &ctx).is_used());
-    }
-    assert_eq!(filter.state(), fresh.state());
-    let history = filter.take_history().unwrap();
-    let at_2 = history.steps.iter().position(|s| s.epoch == at(t0, 2.0));
-    let at_2 = &history.steps[at_2.unwrap()];
-    assert_eq!((at_2.x_filt, at_2.p_filt), (x, p));
-    let whole = Smoother::new(history).smooth().unwrap();
-    let tail = Smoother::new(fresh.take_history().unwrap())
-        .smooth()
-        .unwrap();
-    assert_eq!(
-        whole.len(),
-        tail.len() + 1,
-        "t = 0, then the fresh filter's steps"
-    );
-    for (w, f) in whole[1..].iter().zip(&tail) {
-        assert_eq!(w.epoch, f.epoch);
-        assert!((w.x - f.x).norm() < 1e-9 * f.x.norm().max(1.0));
-    }
+    changed_and_fresh(|filter| {
+        let x = SVector::<f64, N>::from_column_slice(&[20.0, -12.0, 5.0, 0.5, 0.0, 0.0]);
+        let p = SMatrix::<f64, N, N>::identity() * 300.0;
+        let before = (*filter.state(), *filter.covariance());
+        let mut indefinite = p;
+        indefinite[(0, 0)] = -1.0;
+        assert!(filter.replace_estimate(x, indefinite).is_err());
+        assert_eq!((*filter.state(), *filter.covariance()), before);
+        filter.replace_estimate(x, p).unwrap();
+        assert_eq!((*filter.state(), *filter.covariance()), (x, p));
+    });
 }
