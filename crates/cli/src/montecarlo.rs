@@ -7,7 +7,6 @@ use ascent_report::{
     envelope_figure, modes_envelope_figure, montecarlo_page, EnvelopeSeries, FigureFormat,
     ModeEnvelope, ModeStats,
 };
-use ascent_sim::launch::Prepared;
 use ascent_study::montecarlo::{self, envelope, shard_seeds, stats, Accumulators};
 use ascent_track::Mode;
 use std::path::{Path, PathBuf};
@@ -81,7 +80,7 @@ pub fn run(args: MonteCarloArgs) -> Result<(), String> {
     };
     let stopping = stop_on_signal()?;
     let start = Instant::now();
-    let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
+    let prepared = crate::recorded::prepare(&scenario, args.scenario.as_deref())?;
     let total = seeds.end - seeds.start;
     let progress = Progress::new(total.saturating_sub(begun.seed_count()));
     let mut checkpoint_error = None;

@@ -21,11 +21,21 @@ pub fn load_scenario(path: Option<&Path>) -> Result<Scenario, String> {
     }
 }
 
+/// Prepares the launches of `scenario` (read from `path`, if any): its
+/// errors name the file, as a TOML error does.
+pub fn prepare(scenario: &Scenario, path: Option<&Path>) -> Result<Prepared, String> {
+    Prepared::new(scenario).map_err(|e| match path {
+        Some(p) => format!("{}: {e}", p.display()),
+        None => e.to_string(),
+    })
+}
+
 /// Simulates one launch of a scenario and writes its files into `out`.
 pub fn simulate(scenario: &Path, out: &Path, seed: u64, force: bool) -> Result<(), String> {
     let dir = crate::outdir::begin(out, force, &[scenario])?;
-    let scenario = load_scenario(Some(scenario))?;
-    let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
+    let path = scenario;
+    let scenario = load_scenario(Some(path))?;
+    let prepared = prepare(&scenario, Some(path))?;
     let launch = prepared.simulate(seed).map_err(|e| e.to_string())?;
     let written = write_simulation(&prepared, &launch, dir.path()).map_err(|e| e.to_string())?;
     crate::outdir::commit(dir)?;

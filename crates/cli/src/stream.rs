@@ -6,7 +6,6 @@
 //! SIGTERM, after the lines in the reordering window get their
 //! dispositions and the summary is written.
 
-use ascent_sim::launch::Prepared;
 use ascent_track::ascent_core::nominal::Nominal;
 use ascent_track::setup::Setup;
 use ascent_track::stream::{StreamSession, DEFAULT_WINDOW_S};
@@ -82,7 +81,7 @@ pub fn run(args: StreamArgs<'_>) -> Result<(), String> {
     check_interval("--every", args.every_s, false)?;
     check_interval("--reconnect-s", args.reconnect_s, true)?;
     let scenario = crate::recorded::load_scenario(Some(args.scenario))?;
-    let prepared = Prepared::new(&scenario).map_err(|e| e.to_string())?;
+    let prepared = crate::recorded::prepare(&scenario, Some(args.scenario))?;
     let tables = load_tables(args.tables)?;
     // Reports come from the tracker's report rows: an --every below their
     // interval needs rows that often (before, 2 s gave a report every 10 s).

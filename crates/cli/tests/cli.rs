@@ -704,6 +704,19 @@ fn a_monte_carlo_or_sweep_whose_every_launch_is_lost_exits_1_and_says_why() {
         "{err}"
     );
     assert!(out.join("sweep.json").exists());
+    // A gate the filter refuses: refused once, naming the file, before any
+    // launch (before: every launch a failed seed, and no reason given).
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    std::fs::write(&scenario, text.replacen("k = 3.0", "k = 0.0", 1)).unwrap();
+    let err = study("montecarlo", &[], &dir.join("mc-k0"));
+    let file = scenario.display().to_string();
+    assert!(
+        err.starts_with(&format!(
+            "error: {file}: tracking: filter: invalid configuration: gate width k = 0"
+        )),
+        "{err}"
+    );
+    assert!(!dir.join("mc-k0").exists(), "nothing written");
     std::fs::remove_dir_all(&dir).ok();
 }
 
@@ -1134,6 +1147,16 @@ fn sweep_refuses_bad_keys_and_values_before_any_run() {
     let (code, _, err) = run("gnss.lock_loss_s");
     assert_eq!(code, 1);
     assert!(err.contains("KEY=V1,V2"), "{err}");
+    // A value the filter refuses, though its type is right: refused with
+    // the value before any launch (before: each launch a failed seed, no
+    // reason given, exit 0).
+    let (code, stdout, err) = run("filter.gate.k=0,3");
+    assert_eq!(code, 1);
+    assert!(stdout.is_empty(), "{stdout}");
+    assert!(
+        err.contains("filter.gate.k=0") && err.contains("gate width k = 0"),
+        "{err}"
+    );
     assert!(!dir.exists(), "nothing written");
     // No --param at all is a usage error.
     assert_eq!(ascent(&["sweep", "--runs", "1", "--out", out]).0, 2);

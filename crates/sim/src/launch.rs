@@ -179,7 +179,7 @@ impl Prepared {
             systems,
             ..(scenario.receiver_model).setup(broadcast_sats.clone(), gnss.broadcast.klobuchar())
         };
-        Ok(Self {
+        let prepared = Self {
             scenario: scenario.clone(),
             ascent,
             nominal,
@@ -189,7 +189,21 @@ impl Prepared {
             truth_sats,
             broadcast_sats,
             receiver,
-        })
+        };
+        prepared.check_filter()?;
+        Ok(prepared)
+    }
+
+    /// Sets up a tracker in every mode, with no measurement: a filter
+    /// value the scenario's TOML types allow but the filter refuses (a gate
+    /// width of 0, a bank's negative sojourn) is refused here, once, not by
+    /// every launch (a Monte Carlo counted each as a failed seed, with no
+    /// reason given).
+    fn check_filter(&self) -> Result<(), LaunchError> {
+        for mode in Mode::ALL {
+            ascent_track::any::AnyTracker::new(mode, self.setup(None, false))?;
+        }
+        Ok(())
     }
 
     /// The dispersed truth and its flight. In the flight-to-flight family
