@@ -221,10 +221,11 @@ fn no_result(acc: &Accumulators, out: &Path) -> Result<(), String> {
     let empty: Vec<String> = (acc.modes.iter())
         .filter(|m| m.runs == 0 && acc.seed_count() > 0)
         .map(|m| {
-            let first = m
-                .lost_seeds
-                .first()
-                .map_or(String::new(), |(seed, why)| format!("; seed {seed}: {why}"));
+            let first = first_reason(if m.failed_reasons.is_empty() {
+                &m.lost_seeds
+            } else {
+                &m.failed_reasons
+            });
             let (lost, failed) = (m.lost_seeds.len(), m.failed_seeds.len());
             format!("{}: {lost} lost, {failed} failed{first}", m.mode)
         })
@@ -237,6 +238,12 @@ fn no_result(acc: &Accumulators, out: &Path) -> Result<(), String> {
         empty.join("; "),
         out.display()
     ))
+}
+
+/// "; seed S: REASON" for the first seed of `list`, or nothing.
+pub(crate) fn first_reason(list: &[(u64, String)]) -> String {
+    list.first()
+        .map_or(String::new(), |(seed, why)| format!("; seed {seed}: {why}"))
 }
 
 /// One line per mode on stdout; failed seeds as a warning on stderr.
@@ -259,10 +266,11 @@ fn print_summary(acc: &Accumulators) {
         }
         if !m.failed_seeds.is_empty() {
             eprintln!(
-                "warning: {} seed(s) failed in mode {} and are left out: {:?}",
+                "warning: {} seed(s) failed in mode {} and are left out: {:?}{}",
                 m.failed_seeds.len(),
                 m.mode,
-                m.failed_seeds
+                m.failed_seeds,
+                first_reason(&m.failed_reasons)
             );
         }
         for (seed, reason) in &m.lost_seeds {

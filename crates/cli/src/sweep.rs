@@ -200,11 +200,12 @@ fn print_table(acc: &SweepAccumulators) {
             let at = labels.get(i).map_or("?", String::as_str);
             if !m.failed_seeds.is_empty() {
                 eprintln!(
-                    "warning: at {}={at}, {} seed(s) failed in mode {} and are left out: {:?}",
+                    "warning: at {}={at}, {} seed(s) failed in mode {} and are left out: {:?}{}",
                     acc.key(),
                     m.failed_seeds.len(),
                     m.mode,
-                    m.failed_seeds
+                    m.failed_seeds,
+                    crate::montecarlo::first_reason(&m.failed_reasons)
                 );
             }
             if let Some((seed, reason)) = m.lost_seeds.first() {

@@ -200,6 +200,9 @@ pub struct ModeAccumulator {
     pub runs: u64,
     /// Seeds whose simulation or tracking failed (not in any statistic).
     pub failed_seeds: Vec<u64>,
+    /// The same seeds, each with its error.
+    #[serde(default)]
+    pub failed_reasons: Vec<(u64, String)>,
     /// Seeds whose run finished but says nothing about the flight
     /// (`TrackOutput::problems`: nothing used, the vehicle lost), with the
     /// first reason; not in any statistic.
@@ -251,6 +254,7 @@ impl ModeAccumulator {
             mode,
             runs: 0,
             failed_seeds: Vec::new(),
+            failed_reasons: Vec::new(),
             lost_seeds: Vec::new(),
             bins: BTreeMap::new(),
             orbit_error: OrbitMoments::default(),
@@ -340,6 +344,8 @@ impl ModeAccumulator {
         self.runs += other.runs;
         self.failed_seeds.extend_from_slice(&other.failed_seeds);
         self.failed_seeds.sort_unstable();
+        self.failed_reasons.extend_from_slice(&other.failed_reasons);
+        self.failed_reasons.sort_by_key(|(seed, _)| *seed);
         self.lost_seeds.extend_from_slice(&other.lost_seeds);
         self.lost_seeds.sort_by_key(|(seed, _)| *seed);
         for (key, bin) in &other.bins {
@@ -530,14 +536,19 @@ fn one_seed(prepared: &Prepared, seed: u64, modes: &[Mode]) -> Accumulators {
     let mut acc = Accumulators::new(&prepared.scenario.name, modes);
     acc.seeds.push([seed, seed + 1]);
     let with_gnss = modes.iter().any(|m| *m != Mode::Radar);
-    let launch = prepared.simulate_sensors(seed, with_gnss).ok();
+    let launch =
+        (prepared.simulate_sensors(seed, with_gnss)).map_err(|e| format!("simulation: {e}"));
     for m in &mut acc.modes {
         let out = launch
             .as_ref()
-            .and_then(|l| prepared.track(l, m.mode, false).ok());
+            .map_err(Clone::clone)
+            .and_then(|l| (prepared.track(l, m.mode, false)).map_err(|e| format!("tracking: {e}")));
         match out {
-            Some(out) => m.add_seed(seed, &out),
-            None => m.failed_seeds.push(seed),
+            Ok(out) => m.add_seed(seed, &out),
+            Err(reason) => {
+                m.failed_seeds.push(seed);
+                m.failed_reasons.push((seed, reason));
+            }
         }
     }
     acc

@@ -63,6 +63,8 @@ pub struct ModeStats {
     pub failed: usize,
     /// The seeds that failed.
     pub failed_seeds: Vec<u64>,
+    /// The same seeds, each with its error.
+    pub failed_reasons: Vec<LostSeed>,
     /// How many runs finished meaningless (nothing used, the vehicle lost).
     pub lost: usize,
     /// Those runs, with the first reason.
@@ -92,8 +94,18 @@ pub struct ModeStats {
 pub struct LostSeed {
     /// Its seed.
     pub seed: u64,
-    /// The first reason its result says nothing about the flight.
+    /// The first reason its result says nothing about the flight (for a
+    /// failed seed, its error).
     pub reason: String,
+}
+
+fn seed_reasons(list: &[(u64, String)]) -> Vec<LostSeed> {
+    (list.iter())
+        .map(|(seed, reason)| LostSeed {
+            seed: *seed,
+            reason: reason.clone(),
+        })
+        .collect()
 }
 
 /// The orbit error over the runs that reached a closed orbit.
@@ -273,13 +285,9 @@ fn mode_stats(m: &ModeAccumulator) -> ModeStats {
         runs: m.runs,
         failed: m.failed_seeds.len(),
         failed_seeds: m.failed_seeds.clone(),
+        failed_reasons: seed_reasons(&m.failed_reasons),
         lost: m.lost_seeds.len(),
-        lost_seeds: (m.lost_seeds.iter())
-            .map(|(seed, reason)| LostSeed {
-                seed: *seed,
-                reason: reason.clone(),
-            })
-            .collect(),
+        lost_seeds: seed_reasons(&m.lost_seeds),
         table6: Table6 {
             runs: o.hmax_km.n,
             mean: orbit_figures(o, Moments::mean),

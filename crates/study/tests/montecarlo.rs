@@ -205,3 +205,23 @@ fn a_meaningless_run_is_lost_not_averaged() {
     assert_eq!(s["radar"]["lost_seeds"][1]["seed"], 5);
     assert!(s["radar"]["cutoff"]["position_rms_m"].is_null());
 }
+
+/// A seed that failed keeps its error through a merge (in seed order) into
+/// `stats.json`'s `failed_reasons`, beside `failed_seeds`.
+#[test]
+fn a_failed_seed_keeps_its_reason() {
+    let fail = |seed: u64, why: &str| {
+        let mut acc = Accumulators::new("x", &[Mode::Radar]);
+        acc.seeds.push([seed, seed + 1]);
+        acc.modes[0].failed_seeds.push(seed);
+        acc.modes[0].failed_reasons.push((seed, why.to_string()));
+        acc
+    };
+    let m = merge(&fail(8, "tracking: b"), &fail(7, "simulation: a")).unwrap();
+    let s = stats(&m).to_json();
+    assert_eq!(s["radar"]["failed"], 2);
+    assert_eq!(s["radar"]["failed_seeds"], serde_json::json!([7, 8]));
+    assert_eq!(s["radar"]["failed_reasons"][0]["seed"], 7);
+    assert_eq!(s["radar"]["failed_reasons"][0]["reason"], "simulation: a");
+    assert_eq!(s["radar"]["failed_reasons"][1]["reason"], "tracking: b");
+}
