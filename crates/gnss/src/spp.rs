@@ -4,7 +4,7 @@
 //! the worst satellite while it fails.
 
 use crate::ephemeris::SatelliteSource;
-use crate::model::{predict, wavelength_m, Corrections, Prediction, Receiver};
+use crate::model::{predict_at, wavelength_m, Antenna, Corrections, Prediction, Receiver};
 use crate::obs::{ObsEpoch, SatObs};
 use crate::sat::{SatId, System};
 use hifitime::Epoch;
@@ -296,8 +296,11 @@ fn rows_pr(
     near: bool,
 ) -> Vec<Row> {
     let mut rows = Vec::new();
+    let Ok(antenna) = Antenna::new(t, rx) else {
+        return rows;
+    };
     for o in cands {
-        let (Some(pr), Ok(p)) = (o.c1c_m, predict(src, o.sat, t, rx, corr)) else {
+        let (Some(pr), Ok(p)) = (o.c1c_m, predict_at(src, o.sat, &antenna, corr)) else {
             continue;
         };
         if near && p.elevation_rad < cfg.elevation_mask_rad {
@@ -412,6 +415,9 @@ fn rows_prr(
     skip: &[SatId],
 ) -> Vec<Row> {
     let mut rows = Vec::new();
+    let Ok(antenna) = Antenna::new(obs.epoch, rx) else {
+        return rows;
+    };
     for o in obs
         .sats
         .iter()
@@ -421,7 +427,7 @@ fn rows_prr(
         let Some(lambda) = wavelength_m(o.sat, src.glonass_channel(o.sat)) else {
             continue;
         };
-        let Ok(p): Result<Prediction, _> = predict(src, o.sat, obs.epoch, rx, &cfg.corrections)
+        let Ok(p): Result<Prediction, _> = predict_at(src, o.sat, &antenna, &cfg.corrections)
         else {
             continue;
         };

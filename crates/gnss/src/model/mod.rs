@@ -11,4 +11,7 @@ mod range;
 pub mod tropo;
 
 pub use delay::{Corrections, Delay, DelayKind, Ionosphere, Path, PathDelay, Troposphere};
-pub use range::{predict, predict_observables, wavelength_m, Prediction, Receiver};
+pub use range::{
+    predict, predict_at, predict_observables, predict_observables_at, wavelength_m, Antenna,
+    Prediction, Receiver,
+};

@@ -164,6 +164,56 @@ fn north_up_east(g: &Geodetic) -> [Vector3<f64>; 3] {
     ]
 }
 
+/// The receiver's side of every signal path of one epoch, computed once
+/// for all its satellites: the reception instant, the antenna there, its
+/// geodetic position and local axes.
+#[derive(Debug, Clone, Copy)]
+pub struct Antenna {
+    /// The receiver time tag (GPST).
+    t: Epoch,
+    /// The receiver state at the tag.
+    rx: Receiver,
+    /// The true reception instant t − b/c.
+    t_r: Epoch,
+    /// The antenna at t_r, ECEF, m.
+    r_r: Vector3<f64>,
+    geo: Geodetic,
+    /// North, up, east at the antenna.
+    axes: [Vector3<f64>; 3],
+}
+
+impl Antenna {
+    /// The antenna of receiver `rx` at time tag `t` (GPST); refused when
+    /// the receiver state is not finite.
+    pub fn new(t: Epoch, rx: &Receiver) -> Result<Self, EphemerisError> {
+        let finite = rx
+            .pos_m
+            .iter()
+            .chain(rx.vel_mps.iter())
+            .all(|v| v.is_finite())
+            && rx.clock_bias_m.is_finite()
+            && rx.clock_drift_mps.is_finite()
+            && rx.glonass_offset_m.is_finite()
+            && rx.galileo_offset_m.is_finite();
+        if !finite {
+            return Err(EphemerisError::Numerical(
+                "receiver state is not finite".to_string(),
+            ));
+        }
+        let b = rx.clock_bias_m;
+        let r_r = rx.pos_m - rx.vel_mps * (b / C);
+        let geo = Geodetic::from_ecef(&r_r, &WGS84);
+        Ok(Self {
+            t,
+            rx: *rx,
+            t_r: t - Duration::from_seconds(b / C),
+            r_r,
+            geo,
+            axes: north_up_east(&geo),
+        })
+    }
+}
+
 /// Predicts pseudorange and pseudorange-rate of `sat` for a receiver time
 /// tag `t` (GPST) and receiver state `rx`, with partials.
 pub fn predict(
@@ -173,7 +223,18 @@ pub fn predict(
     rx: &Receiver,
     corr: &Corrections,
 ) -> Result<Prediction, EphemerisError> {
-    predict_with(src, sat, t, rx, corr, true)
+    predict_at(src, sat, &Antenna::new(t, rx)?, corr)
+}
+
+/// As [`predict`], from an [`Antenna`] shared by the satellites of an
+/// epoch: the same values to the bit.
+pub fn predict_at(
+    src: &dyn SatelliteSource,
+    sat: SatId,
+    antenna: &Antenna,
+    corr: &Corrections,
+) -> Result<Prediction, EphemerisError> {
+    predict_with(src, sat, antenna, corr, true)
 }
 
 /// As [`predict`], the values to the bit the same, every partial NaN: for
@@ -186,35 +247,37 @@ pub fn predict_observables(
     rx: &Receiver,
     corr: &Corrections,
 ) -> Result<Prediction, EphemerisError> {
-    predict_with(src, sat, t, rx, corr, false)
+    predict_observables_at(src, sat, &Antenna::new(t, rx)?, corr)
+}
+
+/// As [`predict_observables`], from an [`Antenna`] shared by the
+/// satellites of an epoch.
+pub fn predict_observables_at(
+    src: &dyn SatelliteSource,
+    sat: SatId,
+    antenna: &Antenna,
+    corr: &Corrections,
+) -> Result<Prediction, EphemerisError> {
+    predict_with(src, sat, antenna, corr, false)
 }
 
 /// [`predict`]; without `partials` every partial is NaN.
 fn predict_with(
     src: &dyn SatelliteSource,
     sat: SatId,
-    t: Epoch,
-    rx: &Receiver,
+    antenna: &Antenna,
     corr: &Corrections,
     partials: bool,
 ) -> Result<Prediction, EphemerisError> {
-    let finite = rx
-        .pos_m
-        .iter()
-        .chain(rx.vel_mps.iter())
-        .all(|v| v.is_finite())
-        && rx.clock_bias_m.is_finite()
-        && rx.clock_drift_mps.is_finite()
-        && rx.glonass_offset_m.is_finite()
-        && rx.galileo_offset_m.is_finite();
-    if !finite {
-        return Err(EphemerisError::Numerical(format!(
-            "{sat}: receiver state is not finite"
-        )));
-    }
+    let Antenna {
+        t,
+        rx,
+        t_r,
+        r_r,
+        geo,
+        axes: [north, up, east],
+    } = *antenna;
     let b = rx.clock_bias_m;
-    let t_r = t - Duration::from_seconds(b / C);
-    let r_r = rx.pos_m - rx.vel_mps * (b / C);
     let (tau, s, rot) = light_time(src, sat, t_r, &r_r)?;
     let f = rot * s.pos_m;
     let los = f - r_r;
@@ -230,8 +293,6 @@ fn predict_with(
     let dg_dr = -u * k;
     let dg_db = -k * u.dot(&(v_s - rx.vel_mps)) / C;
 
-    let geo = Geodetic::from_ecef(&r_r, &WGS84);
-    let [north, up, east] = north_up_east(&geo);
     let elevation_rad = u.dot(&up).clamp(-1.0, 1.0).asin();
     let azimuth_rad = u
         .dot(&east)

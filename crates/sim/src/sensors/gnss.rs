@@ -28,7 +28,7 @@ use super::radar::{DEFAULT_GROSS_MAX_SIGMA, DEFAULT_GROSS_MIN_SIGMA};
 use super::visibility::{satellite_visible, DEFAULT_BLOCKAGE_HEIGHT_M};
 use super::{check_positive, gaussian, sort_by_epoch, GrossErrors, SensorConfigError, SIM_ORIGIN};
 use ascent_core::nominal::Nominal;
-use ascent_gnss::model::{predict_observables, wavelength_m, Corrections, Receiver};
+use ascent_gnss::model::{predict_observables_at, wavelength_m, Antenna, Corrections, Receiver};
 use ascent_gnss::obs::{ObsEpoch, SatObs};
 use ascent_gnss::spp::SppConfig;
 use ascent_gnss::{Broadcast, SatId, SatelliteSource, System};
@@ -398,11 +398,15 @@ impl Sky<'_> {
             sats: Vec::new(),
         };
         let mut gross_sats = Vec::new();
+        // A true state that is not finite sees no satellite.
+        let Ok(antenna) = Antenna::new(epoch, rx) else {
+            return (obs, gross_sats);
+        };
         for &sat in self.sats {
             if !self.sky.receiver.has_state(sat, epoch) {
                 continue;
             }
-            let Ok(p) = predict_observables(self.sky.truth, sat, epoch, rx, &corr) else {
+            let Ok(p) = predict_observables_at(self.sky.truth, sat, &antenna, &corr) else {
                 continue;
             };
             if !satellite_visible(
