@@ -97,3 +97,40 @@ impl<const N: usize> Contradicted<N> {
         filter.replace_estimate(x, p).is_ok()
     }
 }
+
+#[cfg(test)]
+#[allow(clippy::unwrap_used)]
+mod tests {
+    use super::*;
+    use ascent_fusion::{Kinematics, ProcessModel, StateLayout};
+    use hifitime::Epoch;
+
+    /// Two equal-weight Gaussians, means Δ apart: the mixture's mean is
+    /// halfway and its covariance (P₀ + P₁)/2 + ΔΔᵀ/4 (the closed form of
+    /// moment matching for two components).
+    #[test]
+    fn the_hedge_is_the_two_explanations_moment_matched() {
+        let t0 = Epoch::from_gregorian_utc_at_midnight(2020, 6, 25);
+        let model = ProcessModel::new(Kinematics::WhiteAcceleration { q_m2ps3: 0.01 });
+        let p0 = SMatrix::<f64, 6, 6>::identity() * 25.0;
+        let mut filter =
+            Filter::<6>::new(StateLayout::PV, model, t0, SVector::zeros(), p0).unwrap();
+        let prior = Contradicted {
+            x: SVector::zeros(),
+            p: p0,
+            worst_sigma: 40.0,
+        };
+        // What the measurement against the widened prior left.
+        let x1 = SVector::<f64, 6>::from_column_slice(&[400.0, -120.0, 60.0, 8.0, 0.0, -2.0]);
+        let p1 = SMatrix::<f64, 6, 6>::from_diagonal_element(9.0);
+        filter.replace_estimate(x1, p1).unwrap();
+        assert!(prior.hedge(&mut filter));
+        let expected_p = (p0 + p1) * 0.5 + x1 * x1.transpose() * 0.25;
+        assert!((filter.state() - x1 * 0.5).norm() < 1e-12);
+        assert!((filter.covariance() - expected_p).norm() < 1e-9 * expected_p.norm());
+        // Along Δ the mixture is wide enough for either explanation: the
+        // prior's mean and the measurement's lie within 1σ.
+        let sigma_along = (x1.transpose() * filter.covariance() * x1)[0].sqrt() / x1.norm();
+        assert!(sigma_along >= 0.5 * x1.norm(), "{sigma_along}");
+    }
+}
