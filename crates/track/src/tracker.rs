@@ -696,7 +696,6 @@ fn send<T>(
     }
 }
 
-/// What became of one measurement, before it is written up as a record.
 /// The record's words for a first measurement that contradicted the prior.
 fn hedge_detail(worst_sigma: f64) -> String {
     format!(
@@ -705,6 +704,7 @@ fn hedge_detail(worst_sigma: f64) -> String {
     )
 }
 
+/// What became of one measurement, before it is written up as a record.
 struct Outcome {
     kind: DispositionKind,
     /// The reason code of a rejection (empty when used).

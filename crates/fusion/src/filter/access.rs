@@ -202,8 +202,10 @@ impl<const N: usize> Filter<N> {
     /// Replaces the estimate at the current epoch by `x` and `p` the caller
     /// formed from it (at acquisition, the mixture of two explanations of a
     /// measurement the prior contradicted); channels and statistics stay,
-    /// the guard's windows restart, and a recorded history takes them as
-    /// this epoch's filtered estimate, so the smoother runs across it.
+    /// the guard's windows restart, a bank's members restart at it with
+    /// their lift-off weights (as at [`Filter::widen`]), and a recorded
+    /// history takes them as this epoch's filtered estimate, so the
+    /// smoother runs across it.
     /// Refused, with the filter unchanged, when `p` is not positive definite
     /// or either is not finite.
     pub fn replace_estimate(
