@@ -228,6 +228,45 @@ impl MultipleModel {
     }
 }
 
+/// The moment-matched Gaussian of a mixture of Gaussians N(xⱼ, Pⱼ) with
+/// weights `w` that sum to one: x = Σ wⱼ xⱼ and
+/// P = Σ wⱼ (Pⱼ + (xⱼ − x)(xⱼ − x)ᵀ). Each Pⱼ must be symmetric: only its
+/// lower triangle is read.
+pub fn moment_match<const N: usize>(
+    w: &[f64],
+    x: &[SVector<f64, N>],
+    p: &[SMatrix<f64, N, N>],
+) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
+    let mean: SVector<f64, N> = x.iter().zip(w).map(|(x, w)| x * *w).sum();
+    let mut cov = SMatrix::<f64, N, N>::zeros();
+    for ((x, p), w) in x.iter().zip(p).zip(w) {
+        add_spread(&mut cov, p, &(x - mean), *w);
+    }
+    // Exactly symmetric already: (P + Pᵀ)/2 would give the same bits.
+    cov.fill_upper_triangle_with_lower_triangle();
+    (mean, cov)
+}
+
+/// The lower triangle of `acc` += (P + d dᵀ)·w, entry for entry the
+/// numbers of the full expression: P is exactly symmetric (every write of
+/// a filter's covariance symmetrizes or scales it), and d_a·d_b = d_b·d_a,
+/// so the upper triangle would repeat the lower one bit for bit.
+fn add_spread<const N: usize>(
+    acc: &mut SMatrix<f64, N, N>,
+    p: &SMatrix<f64, N, N>,
+    d: &SVector<f64, N>,
+    w: f64,
+) {
+    let d = d.as_slice();
+    let columns = acc.as_mut_slice().chunks_exact_mut(N);
+    for (b, (out, col)) in columns.zip(p.as_slice().chunks_exact(N)).enumerate() {
+        let db = d[b];
+        for ((o, pa), da) in out[b..].iter_mut().zip(&col[b..]).zip(&d[b..]) {
+            *o += (pa + da * db) * w;
+        }
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;

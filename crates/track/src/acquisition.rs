@@ -19,7 +19,7 @@
 //! default launch (seed 3, a 60σ range at 32 s) and the estimate never
 //! came back.
 
-use ascent_fusion::{Disposition, Filter};
+use ascent_fusion::{moment_match, Disposition, Filter};
 use nalgebra::{SMatrix, SVector};
 
 /// Measurements used before the filter counts as acquired.
@@ -89,11 +89,11 @@ impl<const N: usize> Contradicted<N> {
     /// sum of positive definite matrices is one, so only a non-finite
     /// estimate is refused, and the posterior then stays.
     pub fn hedge(&self, filter: &mut Filter<N>) -> bool {
-        let (x1, p1) = (*filter.state(), *filter.covariance());
-        let (w0, w1) = (PRIOR_WEIGHT, 1.0 - PRIOR_WEIGHT);
-        let x = self.x * w0 + x1 * w1;
-        let (d0, d1) = (self.x - x, x1 - x);
-        let p = (self.p + d0 * d0.transpose()) * w0 + (p1 + d1 * d1.transpose()) * w1;
+        let (x, p) = moment_match(
+            &[PRIOR_WEIGHT, 1.0 - PRIOR_WEIGHT],
+            &[self.x, *filter.state()],
+            &[self.p, *filter.covariance()],
+        );
         filter.replace_estimate(x, p).is_ok()
     }
 }

@@ -6,7 +6,7 @@ use super::{discretize, propagate};
 use crate::channel::Linearization;
 use crate::dynamics::Dynamics;
 use crate::error::FusionError;
-use crate::imm::{MultipleModel, MAX_MODELS};
+use crate::imm::{moment_match, MultipleModel, MAX_MODELS};
 use crate::process::ProcessModel;
 use crate::state::StateLayout;
 use nalgebra::{SMatrix, SVector};
@@ -71,13 +71,8 @@ impl<const N: usize> Bank<N> {
         let (mut phi, mut q) = (SMatrix::zeros(), SMatrix::zeros());
         for j in 0..k {
             // Mixed initial condition of member j.
-            let weight = |i: usize| pi[(i, j)] * self.mu[i] / c[j];
-            let x0: SVector<f64, N> = (0..k).map(|i| self.x[i] * weight(i)).sum();
-            let mut p0 = SMatrix::<f64, N, N>::zeros();
-            for i in 0..k {
-                add_spread(&mut p0, &self.p[i], &(self.x[i] - x0), weight(i));
-            }
-            p0.fill_upper_triangle_with_lower_triangle();
+            let weight: [f64; MAX_MODELS] = std::array::from_fn(|i| pi[(i, j)] * self.mu[i] / c[j]);
+            let (x0, p0) = moment_match(&weight[..k], &self.x[..k], &self.p[..k]);
             let model = self.config.variants[j].apply(base);
             discretize(&model, layout, dt_s, dynamics, &mut phi, &mut q);
             let (xj, pj) = propagate(&phi, &q, &x0, &p0)?;
@@ -97,14 +92,7 @@ impl<const N: usize> Bank<N> {
     /// P = Σ μⱼ (Pⱼ + (xⱼ − x)(xⱼ − x)ᵀ).
     pub(crate) fn combined(&self) -> (SVector<f64, N>, SMatrix<f64, N, N>) {
         let k = self.k();
-        let x: SVector<f64, N> = (0..k).map(|j| self.x[j] * self.mu[j]).sum();
-        let mut p = SMatrix::<f64, N, N>::zeros();
-        for j in 0..k {
-            add_spread(&mut p, &self.p[j], &(self.x[j] - x), self.mu[j]);
-        }
-        // Exactly symmetric already: (P + Pᵀ)/2 would give the same bits.
-        p.fill_upper_triangle_with_lower_triangle();
-        (x, p)
+        moment_match(&self.mu.as_slice()[..k], &self.x[..k], &self.p[..k])
     }
 
     /// Multiplies each member's probability by its likelihood
@@ -123,25 +111,5 @@ impl<const N: usize> Bank<N> {
         }
         let total = self.mu.sum();
         self.mu /= total;
-    }
-}
-
-/// The lower triangle of `acc` += (P + d dᵀ)·w, entry for entry the
-/// numbers of the full expression: the members' P are exactly symmetric
-/// (every write symmetrizes or scales them), and d_a·d_b = d_b·d_a, so the
-/// upper triangle would repeat the lower one bit for bit.
-fn add_spread<const N: usize>(
-    acc: &mut SMatrix<f64, N, N>,
-    p: &SMatrix<f64, N, N>,
-    d: &SVector<f64, N>,
-    w: f64,
-) {
-    let d = d.as_slice();
-    let columns = acc.as_mut_slice().chunks_exact_mut(N);
-    for (b, (out, col)) in columns.zip(p.as_slice().chunks_exact(N)).enumerate() {
-        let db = d[b];
-        for ((o, pa), da) in out[b..].iter_mut().zip(&col[b..]).zip(&d[b..]) {
-            *o += (pa + da * db) * w;
-        }
     }
 }
