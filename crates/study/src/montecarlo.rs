@@ -536,13 +536,14 @@ fn one_seed(prepared: &Prepared, seed: u64, modes: &[Mode]) -> Accumulators {
     let mut acc = Accumulators::new(&prepared.scenario.name, modes);
     acc.seeds.push([seed, seed + 1]);
     let with_gnss = modes.iter().any(|m| *m != Mode::Radar);
-    let launch =
-        (prepared.simulate_sensors(seed, with_gnss)).map_err(|e| format!("simulation: {e}"));
+    let launch = prepared
+        .simulate_sensors(seed, with_gnss)
+        .map_err(|e| format!("simulation: {e}"));
     for m in &mut acc.modes {
-        let out = launch
-            .as_ref()
-            .map_err(Clone::clone)
-            .and_then(|l| (prepared.track(l, m.mode, false)).map_err(|e| format!("tracking: {e}")));
+        let out = launch.as_ref().map_err(Clone::clone).and_then(|l| {
+            let out = prepared.track(l, m.mode, false);
+            out.map_err(|e| format!("tracking: {e}"))
+        });
         match out {
             Ok(out) => m.add_seed(seed, &out),
             Err(reason) => {

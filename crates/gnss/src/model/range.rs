@@ -177,6 +177,7 @@ pub struct Antenna {
     t_r: Epoch,
     /// The antenna at t_r, ECEF, m.
     r_r: Vector3<f64>,
+    /// The antenna, geodetic (WGS 84).
     geo: Geodetic,
     /// North, up, east at the antenna.
     axes: [Vector3<f64>; 3],
