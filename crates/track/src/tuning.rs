@@ -665,9 +665,11 @@ impl Tuning {
             let offset = blocks::offset_name(system).and_then(|n| layout.block(n));
             set(offset, c.initial_sigma_glonass_offset_m);
         }
-        for (k, r) in c.gnss_bias_axis_ratio.iter().enumerate() {
-            let bias = layout.block(blocks::POSITION_BIAS);
-            set(bias.map(|b| b + k), c.gnss_bias_sigma_m * r);
+        // The bias starts at its steady σ per axis, from the same processes
+        // the layout's block runs.
+        let bias = layout.block(blocks::POSITION_BIAS);
+        for (k, axis) in c.gnss_bias(c.gnss_bias_axis_ratio).iter().enumerate() {
+            set(bias.map(|b| b + k), axis.sigma);
         }
         let model = self.model(
             nominal,
