@@ -176,6 +176,13 @@ impl Nominal {
         (self.nodes[0].t_s, self.nodes[last].t_s)
     }
 
+    /// First and last instant of the table.
+    pub fn span_epochs(&self) -> (Epoch, Epoch) {
+        let (first_s, last_s) = self.span_s();
+        let at = |t_s: f64| self.liftoff() + hifitime::Duration::from_seconds(t_s);
+        (at(first_s), at(last_s))
+    }
+
     /// Times that appear twice (discontinuities such as staging), s.
     pub fn discontinuities_s(&self) -> Vec<f64> {
         self.nodes

@@ -161,12 +161,10 @@ impl Prepared {
             rayon::join(|| plan(scenario), || GnssTruth::load(&scenario.gnss_data));
         let (ascent, flight, nominal, contingency_nominal) = planned?;
         let gnss = gnss?;
-        let (first_s, mut last_s) = nominal.span_s();
+        let (start, mut end) = nominal.span_epochs();
         if let Some(table) = &contingency_nominal {
-            last_s = last_s.max(table.span_s().1);
+            end = end.max(table.span_epochs().1);
         }
-        let at = |t_s: f64| nominal.liftoff() + hifitime::Duration::from_seconds(t_s);
-        let (start, end) = (at(first_s), at(last_s));
         let systems = scenario.gnss.system_list();
         let sats: Vec<_> = (gnss.broadcast.sats())
             .filter(|s| systems.contains(&s.system))

@@ -190,13 +190,8 @@ fn over_flight<S: SatelliteSource + 'static>(
 /// The first and last instants of the nominal and the `others` (the tables
 /// it swaps to, or the bank's): where tracking can ask for satellites.
 fn flight_span<'a>(nominal: &Nominal, others: impl Iterator<Item = &'a Nominal>) -> (Epoch, Epoch) {
-    let span = |n: &Nominal| {
-        let (first_s, last_s) = n.span_s();
-        let at = |t_s: f64| n.liftoff() + hifitime::Duration::from_seconds(t_s);
-        (at(first_s), at(last_s))
-    };
-    others.fold(span(nominal), |(start, end), n| {
-        let (first, last) = span(n);
+    others.fold(nominal.span_epochs(), |(start, end), n| {
+        let (first, last) = n.span_epochs();
         (start.min(first), end.max(last))
     })
 }
