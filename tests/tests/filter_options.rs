@@ -189,3 +189,32 @@ fn every_motion_model_tracks_in_every_mode() {
     let err = Scenario::from_toml(&bad, "test").unwrap_err().to_string();
     assert!(err.contains("singer"), "{err}");
 }
+
+/// `[filter.quiet]`: the bank's quiet chain. A default launch flies
+/// within the dispersions the process model was built from, so a quiet
+/// chain at even odds takes the weight and radar's covariance comes
+/// closer to its errors than without one (mean NEES 3.65 → 3.93 on this
+/// seed, where χ²(6) would be 6; 3.83 → 4.01 over 200 launches,
+/// docs/fusion.md, "Session 27"); a prior of 1 is refused before any
+/// launch.
+#[test]
+fn the_quiet_chain_is_read_from_the_scenario_and_checked() {
+    let text = Scenario::default().to_toml().unwrap();
+    let default = "[filter.quiet]\nnominal_sojourn_s = 3000.0\nprior = 0.1";
+    assert!(text.contains(default), "not in the default scenario");
+    let with = |sojourn: &str, prior: &str| {
+        let block = format!("[filter.quiet]\nnominal_sojourn_s = {sojourn}\nprior = {prior}");
+        Scenario::from_toml(&text.replace(default, &block), "test").unwrap()
+    };
+    let (off, even) = (with("0.0", "0.1"), with("3000.0", "0.5"));
+    assert_eq!(even.filter.quiet.prior, 0.5);
+    let nees = |s: &Scenario| radar_run(s).consistency.nees_mean.unwrap();
+    let (bank, chains) = (nees(&off), nees(&even));
+    eprintln!("radar NEES on seed 4: {bank:.2} with the bank's chain, {chains:.2} with a quiet one at even odds beside it");
+    assert!(chains > 1.05 * bank && chains < 6.5, "{bank} {chains}");
+    let err = Prepared::new(&with("3000.0", "1.0"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("quiet chain's prior"), "{err}");
+}

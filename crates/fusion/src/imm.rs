@@ -114,6 +114,31 @@ pub struct MultipleModel {
     /// s, the spread of gross errors in σ of a good measurement.
     #[serde(default = "default_gross_scale")]
     pub gross_scale: f64,
+    /// A second switching chain the flight may follow instead (`None`: the
+    /// members' sojourns are known).
+    #[serde(default)]
+    pub quiet: Option<QuietChain>,
+}
+
+/// The hypothesis that the flight stays with the model as set far longer
+/// than the bank's chain says: the same members and sojourns, but the
+/// first member's mean sojourn `nominal_sojourn_s`.
+///
+/// Which chain a flight follows is a property of the flight (a vehicle
+/// within its model's dispersions, or another one), so it is a static
+/// hypothesis: each chain runs its own mode probabilities over the shared
+/// members, and the two are weighed by how well each predicted the
+/// measurements, Σⱼ μⱼ Λⱼ (the Bayesian estimate over a finite set of
+/// transition matrices; Jilkov & Li, IEEE TSP 52(6), 2004). Where the
+/// members' likelihoods agree, neither weight moves.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub struct QuietChain {
+    /// Mean sojourn of the model as set in this chain, s.
+    pub nominal_sojourn_s: f64,
+    /// Prior probability of this chain.
+    pub prior: f64,
+    /// Neither chain's weight falls below this.
+    pub floor: f64,
 }
 
 /// Default ε: the 1 % gross-error rate of the default scenario's radars.
@@ -137,6 +162,7 @@ impl MultipleModel {
             variants,
             gross_probability: DEFAULT_GROSS_PROBABILITY,
             gross_scale: DEFAULT_GROSS_SCALE,
+            quiet: None,
         }
     }
 
@@ -191,6 +217,30 @@ impl MultipleModel {
                 },
             });
         }
+        if let Some(q) = self.quiet {
+            let checks = [
+                (
+                    "quiet chain's sojourn",
+                    q.nominal_sojourn_s,
+                    q.nominal_sojourn_s > 0.0,
+                ),
+                (
+                    "quiet chain's prior (0, 1)",
+                    q.prior,
+                    q.prior > 0.0 && q.prior < 1.0,
+                ),
+                (
+                    "quiet chain's floor [0, 0.5)",
+                    q.floor,
+                    (0.0..0.5).contains(&q.floor),
+                ),
+            ];
+            for (what, value, ok) in checks {
+                if !(ok && value.is_finite()) {
+                    return Err(FusionError::Config { what, value });
+                }
+            }
+        }
         let total: f64 = self.variants.iter().map(|v| v.initial_probability).sum();
         if total.is_nan() || total <= 0.0 {
             return Err(FusionError::Config {
@@ -214,11 +264,36 @@ impl MultipleModel {
     /// chain that leaves mode i at rate 1/sojourn_i, to each other mode
     /// alike (the exact exponential of its generator; unused slots stay).
     pub fn transition(&self, dt_s: f64) -> SMatrix<f64, MAX_MODELS, MAX_MODELS> {
+        self.transition_of(dt_s, None)
+    }
+
+    /// Π(dt) of the chain `chain` (0: the members' own, 1: the quiet one).
+    pub fn chain_transition(
+        &self,
+        chain: usize,
+        dt_s: f64,
+    ) -> SMatrix<f64, MAX_MODELS, MAX_MODELS> {
+        let first = (chain == 1)
+            .then_some(self.quiet)
+            .flatten()
+            .map(|q| q.nominal_sojourn_s);
+        self.transition_of(dt_s, first)
+    }
+
+    fn transition_of(
+        &self,
+        dt_s: f64,
+        first_sojourn_s: Option<f64>,
+    ) -> SMatrix<f64, MAX_MODELS, MAX_MODELS> {
         let k = self.variants.len();
         let mut generator = SMatrix::<f64, MAX_MODELS, MAX_MODELS>::zeros();
         if k > 1 {
             for (i, v) in self.variants.iter().enumerate() {
-                let rate = 1.0 / v.sojourn_s;
+                let sojourn_s = match (i, first_sojourn_s) {
+                    (0, Some(t)) => t,
+                    _ => v.sojourn_s,
+                };
+                let rate = 1.0 / sojourn_s;
                 for j in 0..k {
                     generator[(i, j)] = if i == j { -rate } else { rate / (k - 1) as f64 };
                 }
@@ -303,6 +378,25 @@ mod tests {
         assert_eq!(pi[(2, 2)], 1.0);
     }
 
+    /// The quiet chain is the same chain with the first member's sojourn
+    /// changed: the two-state closed form with T₀ = 3000 s.
+    #[test]
+    fn the_quiet_chain_holds_the_model_as_set_longer() {
+        let mut mm = two();
+        mm.quiet = Some(QuietChain {
+            nominal_sojourn_s: 3000.0,
+            prior: 0.5,
+            floor: 0.0,
+        });
+        let (a, b, t) = (1.0 / 3000.0, 1.0 / 30.0, 7.5);
+        let pi = mm.chain_transition(1, t);
+        let p01 = a / (a + b) * (1.0 - (-(a + b) * t).exp());
+        let p10 = b / (a + b) * (1.0 - (-(a + b) * t).exp());
+        assert!((pi[(0, 1)] - p01).abs() < 1e-14, "{}", pi[(0, 1)]);
+        assert!((pi[(1, 0)] - p10).abs() < 1e-14);
+        assert_eq!(mm.chain_transition(0, t), mm.transition(t));
+    }
+
     #[test]
     fn a_variant_scales_the_noise_and_cuts_tau() {
         let base = ProcessModel::new(Kinematics::GaussMarkovAcceleration {
@@ -376,5 +470,14 @@ mod tests {
             .for_each(|v| v.initial_probability = 0.0);
         assert!(mm.check().is_err());
         assert!(two().check().is_ok());
+        for (sojourn, prior, floor) in [(0.0, 0.5, 0.0), (3000.0, 1.0, 0.0), (3000.0, 0.5, 0.5)] {
+            let mut mm = two();
+            mm.quiet = Some(QuietChain {
+                nominal_sojourn_s: sojourn,
+                prior,
+                floor,
+            });
+            assert!(mm.check().is_err(), "{sojourn} {prior} {floor}");
+        }
     }
 }

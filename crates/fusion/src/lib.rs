@@ -102,7 +102,7 @@ pub use filter::Filter;
 pub use gate::{ChannelId, Disposition, Gate, GateConfig, RejectReason};
 pub use guard::{LockoutGuard, Recovery, RecoveryRule};
 pub use history::History;
-pub use imm::{moment_match, ModelVariant, MultipleModel};
+pub use imm::{moment_match, ModelVariant, MultipleModel, QuietChain};
 pub use noise::NoiseAdaptation;
 pub use process::{ClockModel, GaussMarkov, Kinematics, ProcessModel};
 pub use sensor::{ChannelKey, Refusal, Sensor};

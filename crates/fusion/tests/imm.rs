@@ -9,7 +9,7 @@ use crate::common;
 
 use ascent_fusion::state::StateLayout;
 use ascent_fusion::{
-    Context, Filter, GateConfig, Kinematics, ModelVariant, MultipleModel, ProcessModel,
+    Context, Filter, GateConfig, Kinematics, ModelVariant, MultipleModel, ProcessModel, QuietChain,
 };
 use common::{at, liftoff, toy_nominal, two_member_bank, LinearChannel};
 use nalgebra::{SMatrix, SVector};
@@ -49,8 +49,11 @@ fn filter(bank: bool) -> Filter<N> {
     f
 }
 
-/// Per second: (t, position NEES, used, manoeuvre probability).
-fn run(mut f: Filter<N>, seed: u64) -> Vec<(f64, f64, bool, f64)> {
+/// Per second: (t, position NEES, used, manoeuvre probability, quiet
+/// chain's probability).
+type Row = (f64, f64, bool, f64, f64);
+
+fn run(mut f: Filter<N>, seed: u64) -> Vec<Row> {
     let nominal = toy_nominal();
     let layout = StateLayout::PVA;
     let ctx = Context {
@@ -74,16 +77,18 @@ fn run(mut f: Filter<N>, seed: u64) -> Vec<(f64, f64, bool, f64)> {
             let p = f.covariance().fixed_view::<3, 3>(0, 0).into_owned();
             let nees = e.dot(&(p.try_inverse().unwrap() * e));
             let mu = f.model_probabilities().map_or(0.0, |m| m[1]);
-            (t, nees, used, mu)
+            (
+                t,
+                nees,
+                used,
+                mu,
+                f.quiet_chain_probability().unwrap_or(0.0),
+            )
         })
         .collect()
 }
 
-fn in_window(
-    rows: &[(f64, f64, bool, f64)],
-    a: f64,
-    b: f64,
-) -> impl Iterator<Item = &(f64, f64, bool, f64)> {
+fn in_window(rows: &[Row], a: f64, b: f64) -> impl Iterator<Item = &Row> {
     rows.iter().filter(move |r| r.0 >= a && r.0 < b)
 }
 
@@ -155,4 +160,41 @@ fn a_bank_of_identical_members_is_the_plain_filter() {
     one.set_models(MultipleModel::new(vec![ModelVariant::base(60.0, 1.0)]))
         .unwrap();
     assert!(one.model_probabilities().is_none());
+}
+
+/// The quiet chain (a flight that stays with the model as set) gains
+/// while the truth follows the nominal and loses at the onset, where its
+/// bank predicted the manoeuvring mode far less often; the bank follows
+/// the manoeuvre as well as without it (the band and bound of
+/// `the_bank_follows_the_manoeuvre_and_stays_consistent`).
+#[test]
+fn the_quiet_chain_gains_while_quiet_and_yields_to_the_manoeuvre() {
+    let (mut nees, mut n, mut rejected) = (0.0, 0, 0);
+    let (mut before, mut after) = (0.0, 0.0);
+    for seed in 1..=20 {
+        let mut f = filter(false);
+        let mut bank = two_member_bank(100.0, 10.0);
+        bank.quiet = Some(QuietChain {
+            nominal_sojourn_s: 3000.0,
+            prior: 0.5,
+            floor: 1e-3,
+        });
+        f.set_models(bank).unwrap();
+        let rows = run(f, seed);
+        rejected += in_window(&rows, 60.0, 140.0).filter(|r| !r.2).count();
+        for r in in_window(&rows, 60.0, 140.0) {
+            nees += r.1;
+            n += 1;
+        }
+        before += rows[58].4 / 20.0;
+        after += in_window(&rows, 60.0, 75.0)
+            .map(|r| r.4)
+            .fold(1.0, f64::min)
+            / 20.0;
+    }
+    let nees = nees / n as f64;
+    eprintln!("quiet chain: NEES {nees:.2}, {rejected} of 1600 rejected, p(quiet) {before:.3} at 59 s, lowest after the onset {after:.3}");
+    assert!((2.0..4.5).contains(&nees), "NEES {nees}");
+    assert!(rejected <= 40, "{rejected} rejected");
+    assert!(before > 0.6 && after < 0.1, "{before} {after}");
 }

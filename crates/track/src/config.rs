@@ -258,6 +258,38 @@ impl Default for DispersedConfig {
     }
 }
 
+/// The bank's quiet chain ([`ascent_fusion::imm::QuietChain`]): the
+/// hypothesis that a stage flies with the process model as set, weighed
+/// against the bank's own chain by the measurements, afresh at every
+/// staging (docs/fusion.md, "Session 27").
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+#[serde(deny_unknown_fields, default)]
+pub struct QuietConfig {
+    /// Mean time with the model as set in the quiet chain, s (0: no quiet
+    /// chain).
+    pub nominal_sojourn_s: f64,
+    /// Prior probability of the quiet chain, at lift-off and after every
+    /// staging.
+    pub prior: f64,
+}
+
+/// The quiet chain's sojourn with the model as set: one departure in five
+/// flights of ten minutes (the bank's own chain: one a minute).
+pub const QUIET_NOMINAL_SOJOURN_S: f64 = 3000.0;
+/// The quiet chain's prior. Measured at 0.1 and 0.5 (docs/fusion.md,
+/// "Session 27"): at 0.5 radar on real flights of another vehicle trusts
+/// the quiet chain too early (mean NEES up to 10 on CRS-10 pairs).
+pub const QUIET_PRIOR: f64 = 0.1;
+
+impl Default for QuietConfig {
+    fn default() -> Self {
+        Self {
+            nominal_sojourn_s: QUIET_NOMINAL_SOJOURN_S,
+            prior: QUIET_PRIOR,
+        }
+    }
+}
+
 /// Filter tuning. Defaults are the ones the default scenario is validated with
 /// (docs/scenario.md says why).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -358,6 +390,8 @@ pub struct TrackConfig {
     pub manoeuvre: ManoeuvreConfig,
     /// The dispersed-flight member of the bank.
     pub dispersed: DispersedConfig,
+    /// The bank's quiet chain.
+    pub quiet: QuietConfig,
     /// Estimate each channel's measurement noise from its innovations and
     /// scale R where its σ was given more than 3.2× too small
     /// ([`ascent_fusion::noise`]).
@@ -416,6 +450,7 @@ impl Default for TrackConfig {
             impact_ballistic_kgpm2: 0.0,
             manoeuvre: ManoeuvreConfig::default(),
             dispersed: DispersedConfig::default(),
+            quiet: QuietConfig::default(),
             adapt_measurement_noise: true,
             radar_model: ModelOptions::default(),
             lockout_guard: true,

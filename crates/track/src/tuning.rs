@@ -33,7 +33,7 @@ use ascent_core::gravity::gradient_point_mass;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{
     ClockModel, Dynamics, Filter, Kinematics, ModelVariant, MultipleModel, ProcessModel,
-    StateLayout,
+    QuietChain, StateLayout,
 };
 use ascent_gnss::{blocks, System};
 use hifitime::Duration;
@@ -50,6 +50,9 @@ const DRAG_FLOOR_MPS2: f64 = 1e-7;
 /// The model is re-set when the coast drag σ has changed by this factor
 /// (ln 2: a doubling).
 const DRAG_UPDATE_LN: f64 = std::f64::consts::LN_2;
+/// Neither of the bank's chains falls below this probability: a flight
+/// that has followed one for minutes may still turn out the other's.
+const QUIET_CHAIN_FLOOR: f64 = 1e-3;
 /// Offset either side of a discontinuity to read the two arcs, s.
 const EVENT_SIDE_S: f64 = 1e-6;
 
@@ -555,6 +558,8 @@ impl Tuning {
         }
         // A jump that would not keep P positive definite is not taken.
         let _ = filter.apply_step(&phi, &q);
+        // A new stage's engines are a new question for the bank's chains.
+        filter.restart_chains();
         self.current = None;
     }
 
@@ -714,7 +719,14 @@ impl Tuning {
                 },
             ];
             members.extend(dispersed);
-            MultipleModel::new(members)
+            let mut bank = MultipleModel::new(members);
+            let quiet = &self.config.quiet;
+            bank.quiet = (quiet.nominal_sojourn_s > 0.0).then_some(QuietChain {
+                nominal_sojourn_s: quiet.nominal_sojourn_s,
+                prior: quiet.prior,
+                floor: QUIET_CHAIN_FLOOR,
+            });
+            bank
         })
     }
 }

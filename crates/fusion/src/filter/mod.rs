@@ -130,6 +130,13 @@ impl<const N: usize> Filter<N> {
         self.bank.as_ref().map(|b| &b.mu.as_slice()[..b.k()])
     }
 
+    /// The probability of the bank's quiet chain
+    /// ([`crate::imm::QuietChain`]; `None` without one).
+    pub fn quiet_chain_probability(&self) -> Option<f64> {
+        let bank = self.bank.as_ref()?;
+        bank.config.quiet.map(|_| bank.chain_weight[1])
+    }
+
     /// Replaces the lock-out guard (`None` disables it).
     pub fn set_guard(&mut self, guard: Option<LockoutGuard>) {
         self.guard = guard;
