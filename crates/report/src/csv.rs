@@ -40,7 +40,7 @@ pub const BOUND_COLUMNS: [&str; 6] = [
 ];
 
 /// Columns of `trajectory_<mode>.csv`, in order.
-pub const TRAJECTORY_COLUMNS: [&str; 10] = [
+pub const TRAJECTORY_COLUMNS: [&str; 11] = [
     "t_s",
     "x_m",
     "y_m",
@@ -51,6 +51,7 @@ pub const TRAJECTORY_COLUMNS: [&str; 10] = [
     "sigma_pos_m",
     "sigma_vel_mps",
     "p_manoeuvre",
+    "p_quiet",
 ];
 
 /// Innovation components a row of `measurements_<mode>.csv` holds
@@ -226,6 +227,7 @@ pub fn trajectory_line(out: &mut String, r: &TrajectoryRow) {
         r.sigma_pos_m,
         r.sigma_vel_mps,
         r.p_manoeuvre,
+        r.p_quiet,
     ];
     for (i, v) in values.iter().enumerate() {
         if i > 0 {

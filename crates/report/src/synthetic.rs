@@ -110,6 +110,7 @@ pub fn trajectory(mode: Mode) -> Vec<TrajectoryRow> {
                 sigma_pos_m: sp * (0.5 + t / CUTOFF_S),
                 sigma_vel_mps: sv * (0.5 + t / CUTOFF_S),
                 p_manoeuvre: 0.0,
+                p_quiet: 0.0,
                 clock: None,
                 covariance_ecef: std::array::from_fn(|i| {
                     std::array::from_fn(|j| match (i == j, i < 3) {

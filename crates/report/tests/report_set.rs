@@ -58,7 +58,8 @@ fn of(s: &str) -> Option<f64> {
 
 const DEV: &str =
     "t_s,dx_m,dy_m,dz_m,sx_m,sy_m,sz_m,dvx_mps,dvy_mps,dvz_mps,svx_mps,svy_mps,svz_mps";
-const TRAJ: &str = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m,sigma_vel_mps,p_manoeuvre";
+const TRAJ: &str =
+    "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps,sigma_pos_m,sigma_vel_mps,p_manoeuvre,p_quiet";
 const MEAS: &str = "t_s,channel,kind,disposition,reason,origin,nu1,nu2,nu3,nu4,nu5,nu6,\
 sigma1,sigma2,sigma3,sigma4,sigma5,sigma6,nis,gross,recovery,detail";
 
@@ -161,6 +162,7 @@ fn csv_files_read_back_to_the_same_numbers() {
                 t.sigma_pos_m,
                 t.sigma_vel_mps,
                 t.p_manoeuvre,
+                t.p_quiet,
             ];
             let got: Vec<f64> = r.iter().map(|c| f(c)).collect();
             assert_eq!(got, want);

@@ -112,6 +112,9 @@ pub struct TrajectoryRow {
     /// Probability of the manoeuvring mode of the multiple-model bank
     /// (0 without a bank).
     pub p_manoeuvre: f64,
+    /// Probability of the bank's quiet chain, the hypothesis that this
+    /// stage flies with the model as set (0 without one).
+    pub p_quiet: f64,
     /// Covariance of (x, y, z, vx, vy, vz), ECEF, m² … m²/s² (for the OEM;
     /// not in the CSV).
     #[serde(skip)]

@@ -160,6 +160,7 @@ pub(crate) struct RowSnapshot<'a> {
     x: Vector6<f64>,
     p: Matrix6<f64>,
     p_manoeuvre: f64,
+    p_quiet: f64,
     clock: Option<ClockEstimate>,
 }
 
@@ -175,6 +176,7 @@ impl<'a> RowSnapshot<'a> {
             p_manoeuvre: filter
                 .model_probabilities()
                 .map_or(0.0, |mu| mu[1..].iter().sum()),
+            p_quiet: filter.quiet_chain_probability().unwrap_or(0.0),
             clock: clock_estimate(filter),
         }
     }
@@ -202,6 +204,7 @@ impl<'a> RowSnapshot<'a> {
             sigma_pos_m: trace_sigma(&p, 0),
             sigma_vel_mps: trace_sigma(&p, 3),
             p_manoeuvre: self.p_manoeuvre,
+            p_quiet: self.p_quiet,
             covariance_ecef: std::array::from_fn(|i| std::array::from_fn(|j| p[(i, j)])),
             clock: self.clock,
         }
