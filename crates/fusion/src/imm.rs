@@ -15,6 +15,11 @@
 //! The filter's estimate is the members' moment-matched mixture, and the
 //! gate tests the mixture's innovation against the mixture's covariance
 //! (the members' V plus the spread of their predictions).
+//!
+//! How often a flight switches is itself unknown: a [`QuietChain`] beside
+//! the bank's own chain is the hypothesis that it rarely leaves the model
+//! as set, and the measurements weigh the two chains as they weigh the
+//! members.
 
 use crate::dynamics::expm;
 use crate::error::FusionError;
