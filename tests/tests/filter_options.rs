@@ -193,10 +193,10 @@ fn every_motion_model_tracks_in_every_mode() {
 /// `[filter.quiet]`: the bank's quiet chain. A default launch flies
 /// within the dispersions the process model was built from, so a quiet
 /// chain at even odds takes the weight and radar's covariance comes
-/// closer to its errors than without one (mean NEES 3.65 → 3.93 on this
-/// seed, where χ²(6) would be 6; 3.83 → 4.01 over 200 launches,
-/// docs/fusion.md, "Session 27"); a prior of 1 is refused before any
-/// launch.
+/// closer to its errors than without one (mean NEES 3.65 → 4.13 on this
+/// seed, where χ²(6) would be 6; at the default prior 3.83 → 4.02 over 200
+/// launches, docs/fusion.md, "Session 27"); a prior of 1 is refused
+/// before any launch.
 #[test]
 fn the_quiet_chain_is_read_from_the_scenario_and_checked() {
     let text = Scenario::default().to_toml().unwrap();

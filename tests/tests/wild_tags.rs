@@ -83,14 +83,17 @@ fn stream_a_line_at_1e16_s_or_150_s_ahead_is_rejected_alone() {
     wild["t_s"] = json!(1e16);
     lines.insert(101, wild);
     let mut ahead = lines[300].clone();
-    ahead["t_s"] = json!(ahead["t_s"].as_f64().unwrap() + 150.0);
+    // Between the station's 0.5-Hz rows: a copy on a real row's time would
+    // make that row a duplicate.
+    ahead["t_s"] = json!(ahead["t_s"].as_f64().unwrap() + 151.0);
     lines.insert(301, ahead);
-    let mut session = StreamSession::new(Mode::Radar, setup, 2.0, 10.0).unwrap();
-    let mut out: Vec<Value> = Vec::new();
-    for (i, l) in lines.iter().enumerate() {
-        out.extend(session.line(&l.to_string(), i + 1));
-    }
-    out.extend(session.finish().unwrap());
+    let clean: Vec<Value> = lines
+        .iter()
+        .enumerate()
+        .filter(|(i, _)| *i != 101 && *i != 301)
+        .map(|(_, l)| l.clone())
+        .collect();
+    let out = stream(&setup, &lines);
     let dispositions: Vec<&Value> = out.iter().filter(|v| v["type"] == "disposition").collect();
     assert_eq!(dispositions.len(), lines.len());
     let reason = |line: usize| {
@@ -106,15 +109,26 @@ fn stream_a_line_at_1e16_s_or_150_s_ahead_is_rejected_alone() {
         .filter(|v| v["reason"].as_str().unwrap_or("").starts_with("late"))
         .count();
     assert_eq!(late, 0);
-    let used = dispositions
-        .iter()
-        .filter(|v| v["disposition"] == "used")
-        .count();
-    assert!(
-        used >= radar.len() - radar.len() / 50,
-        "{used} of {}",
-        radar.len()
-    );
+    // Every other line is used or rejected as without the two.
+    let used = |out: &[Value]| {
+        out.iter()
+            .filter(|v| v["type"] == "disposition" && v["disposition"] == "used")
+            .count()
+    };
+    let clean_out = stream(&setup, &clean);
+    assert_eq!(used(&out), used(&clean_out));
+    assert!(used(&out) > radar.len() * 9 / 10);
+}
+
+/// The records a radar-mode stream session gives for `lines`.
+fn stream(setup: &ascent_track::Setup<'_>, lines: &[Value]) -> Vec<Value> {
+    let mut session = StreamSession::new(Mode::Radar, *setup, 2.0, 10.0).unwrap();
+    let mut out: Vec<Value> = Vec::new();
+    for (i, l) in lines.iter().enumerate() {
+        out.extend(session.line(&l.to_string(), i + 1));
+    }
+    out.extend(session.finish().unwrap());
+    out
 }
 
 /// A radar measurement has one epoch (issue #19): one whose inner radar

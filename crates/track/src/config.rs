@@ -259,26 +259,26 @@ impl Default for DispersedConfig {
 }
 
 /// The bank's quiet chain ([`ascent_fusion::imm::QuietChain`]): the
-/// hypothesis that a stage flies with the process model as set, weighed
-/// against the bank's own chain by the measurements, afresh at every
-/// staging (docs/fusion.md, "Session 27").
+/// hypothesis that the flight stays with the process model as set,
+/// weighed against the bank's own chain by the measurements
+/// (docs/fusion.md, "Session 27").
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 #[serde(deny_unknown_fields, default)]
 pub struct QuietConfig {
     /// Mean time with the model as set in the quiet chain, s (0: no quiet
     /// chain).
     pub nominal_sojourn_s: f64,
-    /// Prior probability of the quiet chain, at lift-off and after every
-    /// staging.
+    /// Prior probability of the quiet chain at lift-off.
     pub prior: f64,
 }
 
 /// The quiet chain's sojourn with the model as set: one departure in five
 /// flights of ten minutes (the bank's own chain: one a minute).
 pub const QUIET_NOMINAL_SOJOURN_S: f64 = 3000.0;
-/// The quiet chain's prior. Measured at 0.1 and 0.5 (docs/fusion.md,
-/// "Session 27"): at 0.5 radar on real flights of another vehicle trusts
-/// the quiet chain too early (mean NEES up to 10 on CRS-10 pairs).
+/// The quiet chain's prior. Measured at 0.1 and 0.5, each with and without
+/// a restart at stagings (docs/fusion.md, "Session 27"): at 0.5 radar on
+/// real flights of another vehicle trusts the quiet chain too early (mean
+/// NEES up to 10 on CRS-10 pairs).
 pub const QUIET_PRIOR: f64 = 0.1;
 
 impl Default for QuietConfig {

@@ -558,8 +558,6 @@ impl Tuning {
         }
         // A jump that would not keep P positive definite is not taken.
         let _ = filter.apply_step(&phi, &q);
-        // A new stage's engines are a new question for the bank's chains.
-        filter.restart_chains();
         self.current = None;
     }
 

@@ -251,14 +251,6 @@ impl<const N: usize> Filter<N> {
         Ok(())
     }
 
-    /// Forgets what the measurements said of the bank's switching chains
-    /// (their weights back to the prior), keeping the mode probabilities.
-    pub fn restart_chains(&mut self) {
-        if let Some(bank) = &mut self.bank {
-            bank.restart_chains();
-        }
-    }
-
     /// Re-expresses the deviation against a new nominal table without
     /// losing the estimate: x_new = x_old + nominal_old(t) − nominal_new(t)
     /// for position, velocity and (if carried) acceleration, in SSK; P is

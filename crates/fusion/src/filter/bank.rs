@@ -50,15 +50,6 @@ impl<const N: usize> Bank<N> {
         }
     }
 
-    /// The chains' weights back to their prior, each chain's mode
-    /// probabilities the bank's (which thus stay).
-    pub(crate) fn restart_chains(&mut self) {
-        if let Some(q) = self.config.quiet {
-            self.chain_weight = [1.0 - q.prior, q.prior];
-            self.chain_mu = [self.mu; CHAINS];
-        }
-    }
-
     /// Number of switching chains.
     fn chains(&self) -> usize {
         1 + usize::from(self.config.quiet.is_some())
@@ -257,10 +248,6 @@ mod tests {
                 m / m.sum() * b.chain_weight[c]
             })
             .sum();
-        assert!((b.mu - mu).abs().max() < 1e-15);
-        // A staging forgets the chains' evidence but not the modes.
-        b.restart_chains();
-        assert_eq!(b.chain_weight, [0.5, 0.5]);
         assert!((b.mu - mu).abs().max() < 1e-15);
     }
 
