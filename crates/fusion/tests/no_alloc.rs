@@ -26,8 +26,8 @@ const STEPS: usize = 2_000;
 
 fn main() {
     predict_and_process_do_not_allocate(false);
-    // A two-member bank and the noise adaptation: both live in buffers
-    // made once, when they are set.
+    // A two-member bank with its quiet chain and the noise adaptation: all
+    // live in buffers made once, when they are set.
     predict_and_process_do_not_allocate(true);
     println!("no_alloc: 2 passed, 0 failed");
 }
@@ -46,7 +46,13 @@ fn predict_and_process_do_not_allocate(bank: bool) {
     let p0 = SMatrix::<f64, N, N>::identity() * 100.0;
     let mut f = Filter::<N>::new(layout, model, liftoff(), SVector::zeros(), p0).unwrap();
     if bank {
-        f.set_models(two_member_bank(10.0, 5.0)).unwrap();
+        let mut models = two_member_bank(10.0, 5.0);
+        models.quiet = Some(ascent_fusion::QuietChain {
+            nominal_sojourn_s: 3000.0,
+            prior: 0.1,
+            floor: 1e-3,
+        });
+        f.set_models(models).unwrap();
         f.set_noise_adaptation(Some(NoiseAdaptation::default()));
     }
     let pos = f

@@ -32,6 +32,9 @@ pub(crate) struct Bank<const N: usize> {
 /// The bank's switching chains: its own and, optionally, the quiet one.
 const CHAINS: usize = 2;
 
+/// A switching matrix over the members.
+type Transition = SMatrix<f64, MAX_MODELS, MAX_MODELS>;
+
 impl<const N: usize> Bank<N> {
     pub(crate) fn new(config: MultipleModel, x: &SVector<f64, N>, p: &SMatrix<f64, N, N>) -> Self {
         let mu = config.initial_probabilities();
@@ -79,7 +82,7 @@ impl<const N: usize> Bank<N> {
         dynamics: Option<&Dynamics>,
     ) -> Result<SMatrix<f64, N, N>, FusionError> {
         let k = self.k();
-        let pi = self.joint_transition(dt_s);
+        let (pi, chain_mu) = self.joint_transition(dt_s);
         let mut c = SVector::<f64, MAX_MODELS>::zeros();
         for j in 0..k {
             c[j] = (0..k).map(|i| pi[(i, j)] * self.mu[i]).sum();
@@ -104,35 +107,37 @@ impl<const N: usize> Bank<N> {
         self.x = x;
         self.p = p;
         self.mu = c / c.sum();
+        self.chain_mu = chain_mu;
         Ok(phi0)
     }
 
     /// The bank's Π(dt) over its chains, such that μ_i Π_ij is the joint
-    /// probability Σ_c w_c μ_c,i Π_c,ij of mode i now and j after `dt_s`;
-    /// each chain's own probabilities move on by its Π.
-    fn joint_transition(&mut self, dt_s: f64) -> SMatrix<f64, MAX_MODELS, MAX_MODELS> {
+    /// probability Σ_c w_c μ_c,i Π_c,ij of mode i now and j after `dt_s`,
+    /// and each chain's own probabilities after it (moved on by its Π).
+    fn joint_transition(&self, dt_s: f64) -> (Transition, [SVector<f64, MAX_MODELS>; CHAINS]) {
+        let mut chain_mu = self.chain_mu;
         if self.chains() == 1 {
-            return self.config.transition(dt_s);
+            return (self.config.transition(dt_s), chain_mu);
         }
         let k = self.k();
-        let mut joint = SMatrix::<f64, MAX_MODELS, MAX_MODELS>::zeros();
-        for c in 0..self.chains() {
+        let mut joint = Transition::zeros();
+        for (c, mu_c) in chain_mu.iter_mut().enumerate() {
             let pi = self.config.chain_transition(c, dt_s);
             let w = self.chain_weight[c];
             for i in 0..k {
                 for j in 0..k {
-                    joint[(i, j)] += w * self.chain_mu[c][i] * pi[(i, j)];
+                    joint[(i, j)] += w * mu_c[i] * pi[(i, j)];
                 }
             }
-            self.chain_mu[c] = pi.transpose() * self.chain_mu[c];
+            *mu_c = pi.transpose() * *mu_c;
         }
-        let mut pi = SMatrix::<f64, MAX_MODELS, MAX_MODELS>::identity();
+        let mut pi = Transition::identity();
         for i in (0..k).filter(|&i| self.mu[i] > 0.0) {
             for j in 0..k {
                 pi[(i, j)] = joint[(i, j)] / self.mu[i];
             }
         }
-        pi
+        (pi, chain_mu)
     }
 
     /// The moment-matched mixture of the members: x = Σ μⱼ xⱼ,
@@ -223,12 +228,12 @@ mod tests {
         let pi: [_; 2] = std::array::from_fn(|c| b.config.chain_transition(c, dt));
         let mu0 = b.config.initial_probabilities();
         let predicted: [_; 2] = std::array::from_fn(|c| pi[c].transpose() * mu0);
-        let joint = b.joint_transition(dt);
+        let (joint, chain_mu) = b.joint_transition(dt);
         // The bank's joint step is the chains' mixture.
         let mixed = joint.transpose() * b.mu;
         let expected = (predicted[0] + predicted[1]) * 0.5;
         assert!((mixed - expected).abs().max() < 1e-15, "{mixed} {expected}");
-        b.mu = mixed;
+        (b.mu, b.chain_mu) = (mixed, chain_mu);
         // The manoeuvring member explains the measurement e² times better.
         let l = [0.0, 2.0, f64::NEG_INFINITY];
         b.reweigh(&l);
@@ -256,12 +261,14 @@ mod tests {
     #[test]
     fn equal_likelihoods_move_no_chain() {
         let mut b = bank(3000.0);
-        b.joint_transition(10.0);
+        let (pi, chain_mu) = b.joint_transition(10.0);
+        (b.mu, b.chain_mu) = (pi.transpose() * b.mu, chain_mu);
         b.reweigh(&[-1.0, -1.0, f64::NEG_INFINITY]);
         assert!((b.chain_weight[1] - 0.5).abs() < 1e-15);
         let mut same = bank(60.0);
         for _ in 0..20 {
-            same.mu = same.joint_transition(1.0).transpose() * same.mu;
+            let (pi, chain_mu) = same.joint_transition(1.0);
+            (same.mu, same.chain_mu) = (pi.transpose() * same.mu, chain_mu);
             same.reweigh(&[0.0, 3.0, f64::NEG_INFINITY]);
         }
         assert!((same.chain_weight[1] - 0.5).abs() < 1e-12);
