@@ -195,8 +195,8 @@ fn every_motion_model_tracks_in_every_mode() {
 /// chain at even odds takes the weight and radar's covariance comes
 /// closer to its errors than without one (mean NEES 3.65 → 4.13 on this
 /// seed, where χ²(6) would be 6; at the default prior 3.83 → 4.02 over 200
-/// launches, docs/fusion.md, "Session 27"); a prior of 1 is refused
-/// before any launch.
+/// launches, docs/fusion.md, "Session 27"); a prior of 1, a negative sojourn or
+/// a negative member scale is refused before any launch.
 #[test]
 fn the_quiet_chain_is_read_from_the_scenario_and_checked() {
     let text = Scenario::default().to_toml().unwrap();
@@ -217,4 +217,14 @@ fn the_quiet_chain_is_read_from_the_scenario_and_checked() {
         .unwrap()
         .to_string();
     assert!(err.contains("quiet chain's prior"), "{err}");
+    // Only 0 turns a part of the bank off; a negative value is refused.
+    let err = Prepared::new(&with("-3000.0", "0.1"))
+        .err()
+        .unwrap()
+        .to_string();
+    assert!(err.contains("quiet chain's sojourn"), "{err}");
+    let mut negative = Scenario::default();
+    negative.filter.manoeuvre.noise_scale = -10.0;
+    let err = Prepared::new(&negative).err().unwrap().to_string();
+    assert!(err.contains("model noise scale = -10"), "{err}");
 }

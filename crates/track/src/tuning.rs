@@ -695,12 +695,14 @@ impl Tuning {
 
     /// The multiple-model bank: the process model, the dispersed flight and
     /// the manoeuvring mode (none when the manoeuvre's noise scale is 0; no
-    /// dispersed member when its scale is 0).
+    /// dispersed member when its scale is 0, no quiet chain when its
+    /// sojourn is 0). Only 0 turns a part off: a negative or NaN value
+    /// builds it, for the bank's check to refuse.
     fn bank(&self) -> Option<MultipleModel> {
         let m = &self.config.manoeuvre;
         let d = &self.config.dispersed;
-        (m.noise_scale > 0.0).then(|| {
-            let dispersed = (d.noise_scale > 0.0).then_some(ModelVariant {
+        (m.noise_scale != 0.0).then(|| {
+            let dispersed = (d.noise_scale != 0.0).then_some(ModelVariant {
                 noise_scale: d.noise_scale,
                 tau_s: Some(d.tau_s),
                 sojourn_s: d.sojourn_s,
@@ -719,7 +721,7 @@ impl Tuning {
             members.extend(dispersed);
             let mut bank = MultipleModel::new(members);
             let quiet = &self.config.quiet;
-            bank.quiet = (quiet.nominal_sojourn_s > 0.0).then_some(QuietChain {
+            bank.quiet = (quiet.nominal_sojourn_s != 0.0).then_some(QuietChain {
                 nominal_sojourn_s: quiet.nominal_sojourn_s,
                 prior: quiet.prior,
                 floor: QUIET_CHAIN_FLOOR,
