@@ -97,7 +97,7 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
         options,
         Some(&mut sinks),
     )
-    .map_err(|e| e.to_string())?;
+    .map_err(|e| name_scenario(e, args.scenario.as_deref()))?;
     let streamed = sinks
         .into_iter()
         .map(RowFiles::close)
@@ -135,6 +135,20 @@ pub fn process(args: ProcessArgs) -> Result<(), String> {
     crate::outdir::commit(dir)?;
     say!("{}", summary_table(&set));
     meaningful(&set, &args.out)
+}
+
+/// A filter value the filter refuses came from the scenario file: the
+/// message names it, as a TOML error does.
+fn name_scenario(e: ascent_track::process::ProcessError, scenario: Option<&Path>) -> String {
+    use ascent_track::ascent_fusion::FusionError;
+    use ascent_track::process::ProcessError;
+    use ascent_track::TrackError;
+    match (&e, scenario) {
+        (ProcessError::Track(TrackError::Fusion(FusionError::Config { .. })), Some(p)) => {
+            format!("{}: {e}", p.display())
+        }
+        _ => e.to_string(),
+    }
 }
 
 /// An error naming every mode whose result is meaningless (the outputs

@@ -41,6 +41,41 @@ fn sim_files(sim: &std::path::Path) -> [String; 3] {
     ["nominal.csv", "stations.csv", "radar.csv"].map(|f| sim.join(f).to_str().unwrap().to_string())
 }
 
+/// A filter value the TOML types allow but the filter refuses is refused
+/// by `ascent process`, naming the scenario file (before: the value alone;
+/// and a negative bank scale silently ran without the bank).
+#[test]
+fn process_names_the_scenario_whose_filter_value_is_refused() {
+    let (dir, sim) = simulated("process-bad-filter");
+    let text = std::fs::read_to_string(dir.join("scenario.toml")).unwrap();
+    let bad = dir.join("bad.toml");
+    std::fs::write(
+        &bad,
+        text.replacen("noise_scale = 10.0", "noise_scale = -1.0", 1),
+    )
+    .unwrap();
+    let files = sim_files(&sim);
+    let (code, _, err) = ascent(&[
+        "process",
+        "--scenario",
+        bad.to_str().unwrap(),
+        "--nominal",
+        &files[0],
+        "--stations",
+        &files[1],
+        "--radar",
+        &files[2],
+        "--out",
+        dir.join("out").to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1);
+    let want = format!("error: {}: ", bad.display());
+    assert!(
+        err.starts_with(&want) && err.contains("model noise scale = -1"),
+        "{err}"
+    );
+}
+
 /// Starts `ascent stream` in radar mode on a free loopback port, under
 /// `cmd` (the binary itself, or a launcher such as prlimit), and returns
 /// the child and the address it says it listens on.
