@@ -58,7 +58,13 @@ pub fn run(args: SweepArgs) -> Result<(), String> {
     let progress = Progress::new(total);
     let result = sweep::run(&params, &points, seeds.clone(), &modes, &|| progress.tick());
     progress.finish();
-    let result = result.map_err(|e| e.to_string())?;
+    // A value refused at launch is the scenario file's with that value.
+    let result = result.map_err(|e| match (&e, &args.scenario) {
+        (sweep::SweepError::Launch { .. }, Some(file)) => {
+            format!("{}: {e}", file.display())
+        }
+        _ => e.to_string(),
+    })?;
     let elapsed = start.elapsed().as_secs_f64();
     write_outputs(dir.path(), &result, shard.count == 1)?;
     crate::outdir::commit(dir)?;

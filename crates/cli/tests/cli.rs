@@ -1193,6 +1193,35 @@ fn sweep_refuses_bad_keys_and_values_before_any_run() {
         "{err}"
     );
     assert!(!dir.exists(), "nothing written");
+    // A scenario file's own bad value: refused at the first value, naming
+    // the file and that value.
+    let (scenario_dir, scenario) = folder_with_scenario("sweep-bad-base");
+    let text = std::fs::read_to_string(&scenario).unwrap();
+    std::fs::write(
+        &scenario,
+        text.replacen("noise_scale = 10.0", "noise_scale = -1.0", 1),
+    )
+    .unwrap();
+    let sc = scenario.to_str().unwrap();
+    let (code, _, err) = ascent(&[
+        "sweep",
+        "--scenario",
+        sc,
+        "--param",
+        "gnss.lock_loss_s=10,20",
+        "--runs",
+        "1",
+        "--out",
+        out,
+    ]);
+    assert_eq!(code, 1);
+    let want = format!("error: {sc}: gnss.lock_loss_s=10: ");
+    assert!(
+        err.starts_with(&want) && err.contains("model noise scale = -1"),
+        "{err}"
+    );
+    assert!(!dir.exists(), "nothing written");
+    std::fs::remove_dir_all(scenario_dir).ok();
     // No --param at all is a usage error.
     assert_eq!(ascent(&["sweep", "--runs", "1", "--out", out]).0, 2);
 }
