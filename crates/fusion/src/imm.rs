@@ -204,11 +204,7 @@ impl MultipleModel {
                     v.initial_probability >= 0.0,
                 ),
             ];
-            for (what, value, ok) in checks {
-                if !(ok && value.is_finite()) {
-                    return Err(FusionError::Config { what, value });
-                }
-            }
+            refuse_any(&checks)?;
         }
         let eps = self.gross_probability;
         let eps_ok = eps > 0.0 && eps < 1.0;
@@ -240,11 +236,7 @@ impl MultipleModel {
                     (0.0..0.5).contains(&q.floor),
                 ),
             ];
-            for (what, value, ok) in checks {
-                if !(ok && value.is_finite()) {
-                    return Err(FusionError::Config { what, value });
-                }
-            }
+            refuse_any(&checks)?;
         }
         let total: f64 = self.variants.iter().map(|v| v.initial_probability).sum();
         if total.is_nan() || total <= 0.0 {
@@ -305,6 +297,18 @@ impl MultipleModel {
             }
         }
         expm(&(generator * dt_s))
+    }
+}
+
+/// The first of `checks` (what, value, in range) whose value is out of
+/// range or not finite, as a configuration error.
+fn refuse_any(checks: &[(&'static str, f64, bool)]) -> Result<(), FusionError> {
+    match checks
+        .iter()
+        .find(|(_, value, ok)| !(*ok && value.is_finite()))
+    {
+        Some(&(what, value, _)) => Err(FusionError::Config { what, value }),
+        None => Ok(()),
     }
 }
 
