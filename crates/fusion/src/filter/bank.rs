@@ -23,7 +23,9 @@ pub(crate) struct Bank<const N: usize> {
     pub(crate) mu: SVector<f64, MAX_MODELS>,
     /// Each member's linearization of the measurement at hand.
     pub(crate) lin: [Linearization<N>; MAX_MODELS],
-    /// Each switching chain's own mode probabilities (`crate::imm::QuietChain`).
+    /// Each switching chain's own mode probabilities
+    /// (`crate::imm::QuietChain`), kept only when there are two; `mu` is
+    /// their mixture, cached because every measurement reads it.
     chain_mu: [SVector<f64, MAX_MODELS>; CHAINS],
     /// The chains' probabilities.
     pub(crate) chain_weight: [f64; CHAINS],
