@@ -89,3 +89,60 @@ fn a_staging_sigma_widens_the_stagings_windows_not_the_cutoffs() {
     assert!(!narrow.in_window(cutoff_s - lead) && !widened.in_window(cutoff_s - lead));
     assert!(narrow.in_window(cutoff_s - 0.5 * w) && widened.in_window(cutoff_s - 0.5 * w));
 }
+
+/// The window's jerk density (`event_acceleration_sigma_mps2`) is the next
+/// stage's deviation beginning at the real event: it opens where the
+/// engines change, and not across a mass step (the fairing), where the
+/// engines' deviation carries over.
+#[test]
+fn a_mass_step_opens_no_new_acceleration_a_staging_does() {
+    let mut scenario = Scenario::default();
+    // Far from any other event's window, in vacuum (one τ on both sides).
+    scenario.vehicle.fairing_jettison_s = 200.0;
+    let p = Prepared::new(&scenario).unwrap();
+    let nominal = &p.nominal;
+    let staging_s = p
+        .events
+        .iter()
+        .find(|e| e.name.contains("strap-on"))
+        .unwrap()
+        .t_s;
+    let fairing_s = p
+        .events
+        .iter()
+        .find(|e| e.name.contains("fairing"))
+        .unwrap()
+        .t_s;
+    let with = TrackConfig::default();
+    let without = TrackConfig {
+        event_acceleration_sigma_mps2: 0.0,
+        ..with
+    };
+    // The acceleration shape each schedule sets for a step ending at t_s,
+    // driven from lift-off on its own filter.
+    let shapes_at = |t_s: f64| {
+        [with, without].map(|config| {
+            let mut tuning = Tuning::new(&config, nominal);
+            let mut filter: Filter<9> = tuning.initial_filter(StateLayout::PVA, nominal).unwrap();
+            let mut now_s = 0.0;
+            while now_s < t_s {
+                now_s = (now_s + 1.0).min(t_s);
+                tuning.apply(&mut filter, nominal, now_s);
+                filter
+                    .predict_to(nominal.liftoff() + Duration::from_seconds(now_s))
+                    .unwrap();
+            }
+            Matrix3::from_fn(|i, j| filter.model().acceleration_shape_ssk[i][j])
+        })
+    };
+    let [open, shut] = shapes_at(fairing_s + 0.5 * with.event_window_s);
+    assert!(
+        (open - shut).norm() <= 1e-12 * shut.norm(),
+        "across the fairing: {open} vs {shut}"
+    );
+    let [open, shut] = shapes_at(staging_s + 0.5 * with.event_window_s);
+    let added = open - shut;
+    let least = added.symmetric_eigenvalues().min();
+    eprintln!("at the strap-ons' separation the window adds {least:.3e}·I and more");
+    assert!(least > 0.0, "{added}");
+}

@@ -237,8 +237,15 @@ impl Tuning {
         if let Some(e) = near.and_then(|i| self.events.get(i)) {
             let two_w = 2.0 * e.window_s;
             // A jerk density that lets the acceleration uncertainty grow by
-            // σ_e² over the window, whatever τ (Q_c = 2·shape/τ).
-            let density = self.config.event_acceleration_sigma_mps2.powi(2) / two_w;
+            // σ_e² over the window, whatever τ (Q_c = 2·shape/τ). Only where
+            // the engines change: across a mass step their deviation
+            // carries over (`follow_force`), and nothing new begins.
+            let sigma_e = if e.staging {
+                self.config.event_acceleration_sigma_mps2
+            } else {
+                0.0
+            };
+            let density = sigma_e.powi(2) / two_w;
             if white {
                 velocity_noise += density * two_w * two_w / 3.0 * Matrix3::identity();
             } else {
