@@ -333,9 +333,9 @@ pub struct TrackConfig {
     /// loose runs meet every goal of issue 16 against 40, but radar
     /// slower to see a contingency (docs/fusion.md, "Session 21").
     pub staging_time_sigma_s: f64,
-    /// Within `event_window_s` of a discontinuity, a jerk density that lets
-    /// the acceleration uncertainty grow by this σ over the window (2w),
-    /// m/s², whatever τ.
+    /// Within `event_window_s` of a discontinuity where the engines change
+    /// (not a mass step alone), a jerk density that lets the acceleration
+    /// uncertainty grow by this σ over the window (2w), m/s², whatever τ.
     pub event_acceleration_sigma_mps2: f64,
     /// Half-width of the window around each nominal discontinuity, s.
     pub event_window_s: f64,

@@ -16,7 +16,8 @@
 //!   the deviation acceleration along the nominal's jump J is 0 or ±J, a
 //!   velocity kick J·δt at an unknown instant. Over the ±w window it is
 //!   white velocity noise along J of total variance J·Jᵀ·σ_t², with a jerk
-//!   density on every axis on top. At the nominal's instant the
+//!   density on every axis on top where the engines change (across a mass
+//!   step their deviation carries over). At the nominal's instant the
 //!   acceleration deviation of the next stage starts afresh, so that the
 //!   window's data teach the filter the next stage (a final cutoff's step
 //!   waits for the window's end, where its watch times the real engine).
