@@ -4,6 +4,7 @@
 mod bound;
 mod chi2_reference;
 mod common;
+mod conservative;
 mod consistency;
 mod epoch_test;
 mod imm;
