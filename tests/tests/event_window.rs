@@ -101,18 +101,8 @@ fn a_mass_step_opens_no_new_acceleration_a_staging_does() {
     scenario.vehicle.fairing_jettison_s = 200.0;
     let p = Prepared::new(&scenario).unwrap();
     let nominal = &p.nominal;
-    let staging_s = p
-        .events
-        .iter()
-        .find(|e| e.name.contains("strap-on"))
-        .unwrap()
-        .t_s;
-    let fairing_s = p
-        .events
-        .iter()
-        .find(|e| e.name.contains("fairing"))
-        .unwrap()
-        .t_s;
+    let event_s = |name: &str| p.events.iter().find(|e| e.name.contains(name)).unwrap().t_s;
+    let (staging_s, fairing_s) = (event_s("strap-on"), event_s("fairing"));
     let with = TrackConfig::default();
     let without = TrackConfig {
         event_acceleration_sigma_mps2: 0.0,

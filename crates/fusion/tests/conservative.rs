@@ -35,21 +35,17 @@ const RUNS: u64 = 40;
 /// The truth's constant acceleration, m/s².
 const ACCELERATION_MPS2: [f64; 3] = [0.3, -0.2, 0.1];
 
-/// One axis of the problem: Φ, Q of white jerk of density q over DT_S.
+/// One axis of the problem: Φ, and Q of white jerk of density q over DT_S
+/// (entry (i, j) is q·t^(a+b+1) / ((a+b+1)·a!·b!), a = 2 − i, b = 2 − j).
 fn axis(q: f64) -> (Matrix3<f64>, Matrix3<f64>) {
     let t = DT_S;
     let phi = Matrix3::new(1.0, t, t * t / 2.0, 0.0, 1.0, t, 0.0, 0.0, 1.0);
-    let qd = q * Matrix3::new(
-        t.powi(5) / 20.0,
-        t.powi(4) / 8.0,
-        t.powi(3) / 6.0,
-        t.powi(4) / 8.0,
-        t.powi(3) / 3.0,
-        t * t / 2.0,
-        t.powi(3) / 6.0,
-        t * t / 2.0,
-        t,
-    );
+    let factorial = [1.0, 1.0, 2.0];
+    let qd = Matrix3::from_fn(|i, j| {
+        let (a, b) = (2 - i, 2 - j);
+        let k = (a + b + 1) as f64;
+        q * t.powf(k) / (k * factorial[a] * factorial[b])
+    });
     (phi, qd)
 }
 
