@@ -6,7 +6,8 @@
 //! that error's variance to P is fixed by the model's structure, not by q.
 //! For a random-walk acceleration (white jerk) observed in position, on a
 //! truth of constant acceleration, the steady ratios are 0.84 / 0.50 / 0.17
-//! (position / velocity / acceleration), whatever q: a 6-axis NEES of
+//! (position / velocity / acceleration) whatever q, to 0.01 over
+//! q = 1e-4 … 1e-2 m²/s⁵ here: a 6-axis NEES of
 //! 3 × (0.84 + 0.50) = 4.0 against its χ² mean of 6. That is the floor a
 //! robust radar filter sits on over flights quieter than its model
 //! (docs/fusion.md, "Session 28").
