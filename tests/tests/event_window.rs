@@ -97,7 +97,8 @@ fn a_staging_sigma_widens_the_stagings_windows_not_the_cutoffs() {
 #[test]
 fn a_mass_step_opens_no_new_acceleration_a_staging_does() {
     let mut scenario = Scenario::default();
-    // Far from any other event's window, in vacuum (one τ on both sides).
+    // Far from the stagings' windows, and above the atmosphere (one τ
+    // throughout the window).
     scenario.vehicle.fairing_jettison_s = 200.0;
     let p = Prepared::new(&scenario).unwrap();
     let nominal = &p.nominal;
