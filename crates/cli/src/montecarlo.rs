@@ -300,6 +300,7 @@ fn mode_stats(mode: &str, m: &montecarlo::ModeStats) -> ModeStats {
         cutoff_position_rms_m: m.cutoff.position_rms_m,
         cutoff_velocity_rms_mps: m.cutoff.velocity_rms_mps,
         nees: [m.nees.mean, m.nees.lower95, m.nees.upper95],
+        nees_axes: m.nees.axis_mean,
         gross: [m.gross.injected, m.gross.rejected],
         good_rejected_fraction: m.good_rejected_fraction,
         channel_nis: (m.channel_nis.iter())

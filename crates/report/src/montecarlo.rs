@@ -29,6 +29,8 @@ pub struct ModeStats {
     pub cutoff_velocity_rms_mps: Option<f64>,
     /// Mean NEES and its 95 % band.
     pub nees: [Option<f64>; 3],
+    /// Mean (error/σ)² per NSSK axis: x, y, z, vx, vy, vz.
+    pub nees_axes: [Option<f64>; 6],
     /// Gross errors injected and rejected.
     pub gross: [u64; 2],
     /// Fraction of good measurements rejected.
@@ -77,12 +79,20 @@ fn table6(page: &mut String, modes: &[ModeStats]) {
     page.push_str("</table>\n");
 }
 
+/// The mean over axes, when every axis has one: 1 when consistent; a
+/// filter whose process noise is well above the flight's sits near 0.84
+/// in position and 0.50 in velocity (docs/fusion.md, "Session 28").
+fn axes_mean(axes: &[Option<f64>]) -> Option<f64> {
+    let sum = axes.iter().copied().sum::<Option<f64>>()?;
+    Some(sum / axes.len() as f64)
+}
+
 fn accuracy(page: &mut String, modes: &[ModeStats]) {
     page.push_str(
         "<table><caption>Accuracy, consistency and editing</caption>\n<tr><th class=l>mode</th>\
          <th>position RMS at cutoff, m</th><th>velocity RMS at cutoff, m/s</th>\
-         <th>mean NEES</th><th>95 % band</th><th>gross injected</th><th>gross rejected</th>\
-         <th>good rejected</th></tr>\n",
+         <th>mean NEES</th><th>95 % band</th><th>(error/σ)², position / velocity axes</th>\
+         <th>gross injected</th><th>gross rejected</th><th>good rejected</th></tr>\n",
     );
     for m in modes {
         let [mean, lo, hi] = m.nees;
@@ -94,13 +104,15 @@ fn accuracy(page: &mut String, modes: &[ModeStats]) {
         let _ = writeln!(
             page,
             "<tr><th class=l>{}</th><td>{}</td><td>{}</td><td>{}{inside}</td><td>{} – {}</td>\
-             <td>{}</td><td>{}</td><td>{} %</td></tr>",
+             <td>{} / {}</td><td>{}</td><td>{}</td><td>{} %</td></tr>",
             esc(&m.mode),
             num(m.cutoff_position_rms_m, 2),
             num(m.cutoff_velocity_rms_mps, 3),
             num(mean, 2),
             num(lo, 2),
             num(hi, 2),
+            num(axes_mean(&m.nees_axes[..3]), 2),
+            num(axes_mean(&m.nees_axes[3..]), 2),
             m.gross[0],
             m.gross[1],
             num(m.good_rejected_fraction.map(|f| 100.0 * f), 2),
@@ -181,6 +193,14 @@ mod tests {
             table6_mean: [Some(-1.0), Some(4.0), Some(0.04), Some(0.0)],
             table6_std: [Some(3.0), Some(28.8), None, Some(0.01)],
             nees: [Some(4.6), Some(5.53), Some(6.49)],
+            nees_axes: [
+                Some(0.8),
+                Some(0.9),
+                Some(1.0),
+                Some(0.5),
+                Some(0.4),
+                Some(0.6),
+            ],
             channel_nis: vec![
                 (
                     "radar:Baikonur".into(),
@@ -193,6 +213,7 @@ mod tests {
         let tight = ModeStats {
             mode: "tight".into(),
             nees: [Some(6.0), Some(5.53), Some(6.49)],
+            nees_axes: [None; 6],
             ..radar.clone()
         };
         let svg = "<?xml version=\"1.0\"?>\n<svg xmlns=\"http://www.w3.org/2000/svg\"></svg>";
@@ -203,6 +224,8 @@ mod tests {
         assert!(page.contains("<td>11.335</td>") && page.contains("<td>-0.661</td>"));
         assert!(page.contains("<td>—</td>"));
         assert_eq!(page.matches("(outside)").count(), 1);
+        assert!(page.contains("<td>0.90 / 0.50</td>"), "radar's axes");
+        assert!(page.contains("<td>— / —</td>"), "tight's, none");
         assert!(page.contains("<td class=l>radar:Baikonur</td><td>0.970</td>"));
         assert_eq!(page.matches("(below)").count(), 2, "pvt, in both modes");
         assert!(

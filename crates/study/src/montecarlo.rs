@@ -224,6 +224,9 @@ pub struct ModeAccumulator {
     pub cutoff_velocity_bound_sq: Sum,
     /// Each run's mean NEES (6 degrees of freedom).
     pub nees: Sum,
+    /// Each run's mean (error/σ)² per NSSK axis: x, y, z, vx, vy, vz.
+    #[serde(default)]
+    pub nees_axes: [Sum; 6],
     /// Measurements received.
     pub received: u64,
     /// Gross errors injected.
@@ -263,6 +266,7 @@ impl ModeAccumulator {
             cutoff_position_bound_sq: Sum::default(),
             cutoff_velocity_bound_sq: Sum::default(),
             nees: Sum::default(),
+            nees_axes: [Sum::default(); 6],
             received: 0,
             gross_injected: 0,
             gross_rejected: 0,
@@ -327,6 +331,13 @@ impl ModeAccumulator {
         if let Some(n) = out.consistency.nees_mean {
             self.nees.push(n);
         }
+        for (sum, z2) in self
+            .nees_axes
+            .iter_mut()
+            .zip(out.consistency.axis_z2_mean.iter().flatten())
+        {
+            sum.push(*z2);
+        }
         let c = &out.counts;
         self.received += c.received as u64;
         self.gross_injected += c.gross_injected as u64;
@@ -365,6 +376,9 @@ impl ModeAccumulator {
         self.cutoff_velocity_bound_sq
             .merge(&other.cutoff_velocity_bound_sq);
         self.nees.merge(&other.nees);
+        for (mine, theirs) in self.nees_axes.iter_mut().zip(&other.nees_axes) {
+            mine.merge(theirs);
+        }
         self.received += other.received;
         self.gross_injected += other.gross_injected;
         self.gross_rejected += other.gross_rejected;

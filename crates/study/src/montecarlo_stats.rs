@@ -165,6 +165,11 @@ pub struct NeesStats {
     pub runs: u64,
     /// Degrees of freedom of one NEES.
     pub dof: usize,
+    /// Mean over the runs of (error/σ)² per NSSK axis (x, y, z, vx, vy,
+    /// vz; 1 each when consistent). Position near 1 with velocity near
+    /// 0.5 is a filter whose process noise is well above the flight's
+    /// (docs/fusion.md, "Session 28").
+    pub axis_mean: [Option<f64>; 6],
 }
 
 /// Gross errors injected and rejected.
@@ -306,6 +311,7 @@ fn mode_stats(m: &ModeAccumulator) -> ModeStats {
             upper95,
             runs: m.nees.n,
             dof: NEES_DOF,
+            axis_mean: m.nees_axes.map(|s| s.mean()),
         },
         gross: GrossStats {
             injected: m.gross_injected,
@@ -422,6 +428,11 @@ mod tests {
             m.cutoff_position_sq.push(p * p);
             m.nees.push(6.0);
         }
+        for (axis, sum) in m.nees_axes.iter_mut().enumerate() {
+            for run in 0..3 {
+                sum.push((axis + run) as f64);
+            }
+        }
         m.runs = 3;
         m.received = 110;
         m.gross_injected = 10;
@@ -438,6 +449,9 @@ mod tests {
         assert_eq!(r.good_rejected_fraction, Some(0.05));
         let (lo, hi) = (r.nees.lower95.unwrap_or(9.0), r.nees.upper95.unwrap_or(0.0));
         assert!(lo < 6.0 && 6.0 < hi);
+        // Axis k's runs were k, k + 1, k + 2.
+        let axes = r.nees.axis_mean.map(|a| a.unwrap_or(-1.0));
+        assert_eq!(axes, [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]);
         // stats.json has each mode at the top and under `modes`.
         let json = s.to_json();
         assert_eq!(json["radar"], json["modes"]["radar"]);
