@@ -96,6 +96,15 @@ fn four_shards_of_ten_merge_to_one_run_of_forty() {
         );
         assert!((0.8..1.1).contains(&nis), "{station}: {nis}");
     }
+    // Each run's (error/σ)² by axis reaches the statistics: six means of
+    // order 1 (radar sits at about 0.84 in position and 0.5 in velocity
+    // on this family, docs/fusion.md "Session 28").
+    let axes = stats["radar"]["nees"]["axis_mean"].as_array().unwrap();
+    println!("(error/σ)² by axis: {axes:?}");
+    assert_eq!(axes.len(), 6);
+    for a in axes {
+        assert!((0.1..3.0).contains(&a.as_f64().unwrap()), "{axes:?}");
+    }
 }
 
 /// The same in every mode: a minute in the test profile, so run with
