@@ -5,6 +5,7 @@ mod aero;
 mod architecture;
 mod bound;
 mod calibration;
+mod coast_gravity;
 mod contingency;
 mod cutoff_watch;
 mod default_scenario;

@@ -9,6 +9,7 @@ mod hostile;
 mod inspect;
 mod light_time;
 mod model_fd;
+mod orekit;
 mod radar_csv;
 mod tdm_files;
 mod tdm_writer;

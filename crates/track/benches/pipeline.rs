@@ -94,7 +94,7 @@ fn core_filter(bencher: divan::Bencher) {
             let obs = sensors.observation(key, &m.payload, m.epoch);
             let t_s = c.nominal.t_s(m.epoch);
             tuning.apply(&mut filter, &c.nominal, t_s);
-            let d = match tuning.dynamics(&c.nominal, t_s) {
+            let d = match tuning.dynamics_of(&filter, &c.nominal, t_s) {
                 Some(dynamics) => filter.process_with(id, &obs, &ctx, &dynamics),
                 None => filter.process(id, &obs, &ctx),
             };

@@ -129,7 +129,11 @@ impl<const N: usize> Bound<N> {
         let obs = sensors.observation(key, &m.payload, m.epoch);
         self.tuning.adopt_event_timing(schedule);
         self.tuning.apply(&mut self.filter, nominal, t_s);
-        let dynamics = self.tuning.dynamics(nominal, t_s);
+        let Some(dr) = true_deviation_ssk_m(nominal, truth, t_s) else {
+            self.skipped += 1;
+            return;
+        };
+        let dynamics = self.tuning.dynamics(nominal, t_s, &dr);
         let Some(x_true) = self.true_state(nominal, truth, t_s, dynamics.as_ref()) else {
             self.skipped += 1;
             return;
@@ -163,7 +167,7 @@ impl<const N: usize> Bound<N> {
     ) -> Option<SVector<f64, N>> {
         let (n, t) = (nominal.state_at_s(t_s).ok()?, truth.state_at_s(t_s).ok()?);
         let ssk = nominal.ssk();
-        let dr = ssk.vector_from_ecef(&(t.r_ecef_m - n.r_ecef_m));
+        let dr = true_deviation_ssk_m(nominal, truth, t_s)?;
         let dv = ssk.vector_from_ecef(&(t.v_ecef_mps - n.v_ecef_mps));
         let explained = dynamics.map_or_else(Vector3::zeros, |d| {
             let w = d.omega_ssk_radps;
@@ -257,4 +261,10 @@ impl<const N: usize> Bound<N> {
         self.ended = carried.is_err();
         carried.map(|_| ())
     }
+}
+
+/// The truth's position deviation from the nominal at `t_s`, SSK, m.
+fn true_deviation_ssk_m(nominal: &Nominal, truth: &Nominal, t_s: f64) -> Option<Vector3<f64>> {
+    let (n, t) = (nominal.state_at_s(t_s).ok()?, truth.state_at_s(t_s).ok()?);
+    Some(nominal.ssk().vector_from_ecef(&(t.r_ecef_m - n.r_ecef_m)))
 }

@@ -120,10 +120,10 @@ pub enum GateChoice {
 }
 
 /// Default floor of the deviation-acceleration σ, m/s²: what remains when
-/// the nominal coasts (|f| ≈ 0), where the gravity model of the
-/// prediction leaves only micro-g errors (the point-mass gradient's
-/// second-order and J2 terms over a few km of deviation: ~1e-5 m/s²,
-/// smooth, and largely absorbed by the acceleration state). On Orekit's
+/// the nominal coasts (|f| ≈ 0), where the prediction's gravity gradient
+/// (point mass and J2, taken halfway along the deviation) leaves about
+/// 1e-9 m/s² over a few km of deviation (at the nominal, the point mass alone
+/// left up to 3.5e-5 m/s² on the arc below). On Orekit's
 /// coasting arc (testdata/peer-ballistic) 0.02 gave 8.8 m / 0.74 m/s RMS,
 /// 1e-5 gave 1.24 m / 0.0086 m/s, 1e-6 1.27 m / 0.0063 m/s (docs/fusion.md);
 /// in powered flight the thrust-scaled part is 1e5 times larger.

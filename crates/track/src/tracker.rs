@@ -227,7 +227,10 @@ impl<'a, const N: usize> Tracker<'a, N> {
             nominal: Some(self.setup.nominal),
             layout: &self.layout,
         };
-        let mut d = match self.tuning.dynamics(self.setup.nominal, t_s) {
+        let mut d = match self
+            .tuning
+            .dynamics_of(&self.filter, self.setup.nominal, t_s)
+        {
             Some(dynamics) => self.filter.process_with(id, &obs, &ctx, &dynamics),
             None => self.filter.process(id, &obs, &ctx),
         };

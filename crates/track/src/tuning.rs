@@ -30,7 +30,7 @@ use crate::TrackError;
 use ascent_core::atmosphere::air;
 use ascent_core::earth::WGS84;
 use ascent_core::geodetic::Geodetic;
-use ascent_core::gravity::gradient_point_mass;
+use ascent_core::gravity::gradient_j2;
 use ascent_core::nominal::Nominal;
 use ascent_fusion::{
     ClockModel, Dynamics, Filter, Kinematics, ModelVariant, MultipleModel, ProcessModel,
@@ -418,7 +418,7 @@ impl Tuning {
                 continue;
             }
             self.set_model(filter, nominal, settled_s - EVENT_SIDE_S);
-            let predicted = match self.dynamics(nominal, settled_s) {
+            let predicted = match self.dynamics_of(filter, nominal, settled_s) {
                 Some(d) => filter.predict_to_with(at, &d),
                 None => filter.predict_to(at),
             };
@@ -624,23 +624,44 @@ impl Tuning {
     ) -> Result<(), ascent_fusion::FusionError> {
         self.apply(filter, nominal, t_s);
         let epoch = nominal.liftoff() + Duration::from_seconds(t_s);
-        match self.dynamics(nominal, t_s) {
+        match self.dynamics_of(filter, nominal, t_s) {
             Some(dynamics) => filter.predict_to_with(epoch, &dynamics),
             None => filter.predict_to(epoch),
         }
     }
 
-    /// Model (c)'s terms at the nominal position at `t_s`, when enabled.
-    pub fn dynamics(&self, nominal: &Nominal, t_s: f64) -> Option<Dynamics> {
+    /// Model (c)'s terms at `t_s` for a vehicle `deviation_ssk_m` off the
+    /// nominal, when enabled. The gradient (point mass and J2) is taken
+    /// halfway along the deviation, where G δr equals the gravity difference
+    /// g(r + δr) − g(r) to second order in δr: at the nominal itself a
+    /// coasting deviation of kilometres would leave 1e-5 m/s² unmodelled.
+    pub fn dynamics(
+        &self,
+        nominal: &Nominal,
+        t_s: f64,
+        deviation_ssk_m: &Vector3<f64>,
+    ) -> Option<Dynamics> {
         if !self.config.gravity_gradient {
             return None;
         }
         let state = nominal.state_at_s(t_s).ok()?;
         let c = nominal.ssk().local_from_ecef();
+        let midpoint_ecef_m = state.r_ecef_m + c.transpose() * deviation_ssk_m * 0.5;
         Some(Dynamics {
-            gravity_gradient_ssk: c * gradient_point_mass(&state.r_ecef_m, &WGS84) * c.transpose(),
+            gravity_gradient_ssk: c * gradient_j2(&midpoint_ecef_m, &WGS84) * c.transpose(),
             omega_ssk_radps: nominal.ssk().vector_from_ecef(&WGS84.omega_ecef_radps()),
         })
+    }
+
+    /// [`Self::dynamics`] for `filter`'s estimated deviation.
+    pub fn dynamics_of<const N: usize>(
+        &self,
+        filter: &Filter<N>,
+        nominal: &Nominal,
+        t_s: f64,
+    ) -> Option<Dynamics> {
+        let deviation_ssk_m = filter.state().fixed_rows::<3>(0).into_owned();
+        self.dynamics(nominal, t_s, &deviation_ssk_m)
     }
 
     /// The filter at lift-off: zero deviation, the configured initial σ.

@@ -56,7 +56,9 @@ impl<const N: usize> Tracker<'_, N> {
                 nominal: Some(self.setup.nominal),
                 layout: &self.layout,
             };
-            let dynamics = self.tuning.dynamics(self.setup.nominal, t_s);
+            let dynamics = self
+                .tuning
+                .dynamics_of(&self.filter, self.setup.nominal, t_s);
             // A filter that cannot predict rejects each measurement itself
             // when it is pushed, with the reason.
             let _ = self.filter.screen_epoch(&items, &ctx, dynamics.as_ref());
@@ -101,7 +103,9 @@ impl<const N: usize> Tracker<'_, N> {
             nominal: Some(self.setup.nominal),
             layout: &self.layout,
         };
-        let dynamics = self.tuning.dynamics(self.setup.nominal, t_s);
+        let dynamics = self
+            .tuning
+            .dynamics_of(&self.filter, self.setup.nominal, t_s);
         self.filter
             .prior_dominance(*id, obs, &ctx, dynamics.as_ref())
             .is_ok_and(|d| d >= PRIOR_DOMINANCE)
