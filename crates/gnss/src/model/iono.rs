@@ -100,4 +100,20 @@ mod tests {
         let f = 1.0 + 16.0 * 0.03f64.powi(3);
         assert!((d - f * 5e-9).abs() < 1e-18, "{d}");
     }
+
+    /// The published daytime case of Ovstedal's Klobuchar programs in the
+    /// NGS GPS Toolbox (https://www.ngs.noaa.gov/gps-toolbox/ovstedal.htm):
+    /// user at 40° N, 260° E, satellite at azimuth 210°, elevation 20°,
+    /// 593 100 s of the GPS week; L1 delay 23.784 m.
+    #[test]
+    fn the_gps_toolbox_daytime_case() {
+        let k = Klobuchar {
+            alpha: [0.382e-7, 0.149e-7, -0.179e-6, 0.0],
+            beta: [0.143e6, 0.0, -0.328e6, 0.113e6],
+        };
+        let (lat, lon, az, el) = (0.698_131_701, 4.537_856_06, 3.665_191_43, 0.349_065_85);
+        let d = klobuchar_delay_s(&k, lat, lon, el, az, 593_100.0);
+        let delay_m = d * ascent_core::earth::SPEED_OF_LIGHT_MPS;
+        assert!((delay_m - 23.784).abs() < 1e-3, "{delay_m} m");
+    }
 }
