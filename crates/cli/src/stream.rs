@@ -9,6 +9,7 @@
 use ascent_track::ascent_core::nominal::Nominal;
 use ascent_track::setup::Setup;
 use ascent_track::stream::{StreamSession, DEFAULT_WINDOW_S};
+use ascent_track::tracker::MIN_REPORT_INTERVAL_S;
 use ascent_track::Mode;
 use serde_json::{json, Value};
 use std::io::{BufRead, BufReader, ErrorKind, Write};
@@ -78,8 +79,8 @@ fn load_tables(tables: &[(String, PathBuf)]) -> Result<Vec<(String, Nominal)>, S
 
 /// Runs a stream session until its input ends or a signal arrives.
 pub fn run(args: StreamArgs<'_>) -> Result<(), String> {
-    check_interval("--every", args.every_s, false)?;
-    check_interval("--reconnect-s", args.reconnect_s, true)?;
+    check_interval("--every", args.every_s, MIN_REPORT_INTERVAL_S)?;
+    check_interval("--reconnect-s", args.reconnect_s, 0.0)?;
     let scenario = crate::recorded::load_scenario(Some(args.scenario))?;
     let prepared = crate::recorded::prepare(&scenario, Some(args.scenario))?;
     let tables = load_tables(args.tables)?;
@@ -175,12 +176,13 @@ fn spawn_input(
 }
 
 /// A positive finite number of seconds (zero allowed when `zero_ok`).
-fn check_interval(flag: &str, s: f64, zero_ok: bool) -> Result<(), String> {
-    if s.is_finite() && (s > 0.0 || (zero_ok && s == 0.0)) {
+/// `s` must be a finite number of seconds, at least `least_s`.
+fn check_interval(flag: &str, s: f64, least_s: f64) -> Result<(), String> {
+    if s.is_finite() && s >= least_s {
         Ok(())
     } else {
         Err(format!(
-            "{flag} {s}: must be a finite number of seconds > 0"
+            "{flag} {s}: must be a finite number of seconds ≥ {least_s}"
         ))
     }
 }

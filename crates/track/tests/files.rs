@@ -292,5 +292,13 @@ fn process_errors_are_typed_and_name_the_file() {
 
     let e = run(&good, &[Mode::Tight]).unwrap_err();
     assert!(matches!(e, ProcessError::TightWithoutGnss), "{e}");
+
+    // A report every nanosecond would be 6e11 rows: refused, not run.
+    let config = TrackConfig {
+        report_interval_s: 1e-9,
+        ..TrackConfig::default()
+    };
+    let e = process_files(&good, &[Mode::Radar], &config, &ReceiverModel::default()).unwrap_err();
+    assert!(e.to_string().contains("report_interval_s"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
