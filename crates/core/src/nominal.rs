@@ -23,7 +23,7 @@ use thiserror::Error;
 /// stays below the table's own (a third derivative times 1 s³/6).
 pub const EDGE_EXTRAPOLATION_S: f64 = 1.0;
 
-pub use crate::nominal_csv::{NominalReadError, NominalReadErrorKind};
+pub use crate::nominal_csv::{check_physical, NominalReadError, NominalReadErrorKind};
 
 /// The nominal state at one instant, in ECEF.
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -257,14 +257,15 @@ impl Reader<'_> {
             v_mps: Vector3::new(v[4], v[5], v[6]),
             a_mps2: (idx.len() == 10).then(|| Vector3::new(v[7], v[8], v[9])),
         };
-        physical(&node).map_err(|kind| self.err(line, kind))?;
+        check_physical(&node).map_err(|kind| self.err(line, kind))?;
         Ok(node)
     }
 }
 
 /// Refuses a row whose position, velocity or acceleration is finite but
-/// no launch could have (one 1e308 made the filter's σ 6.6e13 m).
-fn physical(node: &Node) -> Result<(), NominalReadErrorKind> {
+/// no launch could have (one 1e308 made the filter's σ 6.6e13 m). Other
+/// readers of trajectories (a truth) hold their rows to it too.
+pub fn check_physical(node: &Node) -> Result<(), NominalReadErrorKind> {
     let checks = [
         ("x_m", node.r_m.norm(), MAX_POSITION_M),
         ("vx_mps", node.v_mps.norm(), MAX_SPEED_MPS),

@@ -85,10 +85,20 @@ pub fn parse_sp3(file: &str, text: &str) -> Result<Sp3, GnssError> {
     while let Some((n, line)) = lines.next_line() {
         let tag = col(line, 0, 2);
         match tag {
-            "* " | "*" => sp3.epochs.push(Sp3Epoch {
-                epoch: epoch_line(line, scale).map_err(|k| lines.error(n, k))?,
-                positions: Vec::new(),
-            }),
+            "* " | "*" => {
+                let epoch = epoch_line(line, scale).map_err(|k| lines.error(n, k))?;
+                // The interpolation divides by the spacing of epochs.
+                if sp3.epochs.last().is_some_and(|e| epoch <= e.epoch) {
+                    return Err(lines.error(
+                        n,
+                        ErrorKind::Range(format!("epoch {epoch} not after the previous one")),
+                    ));
+                }
+                sp3.epochs.push(Sp3Epoch {
+                    epoch,
+                    positions: Vec::new(),
+                });
+            }
             _ if tag.starts_with('P') => {
                 let epoch = sp3.epochs.last_mut().ok_or_else(|| {
                     lines.error(

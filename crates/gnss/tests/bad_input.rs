@@ -187,6 +187,25 @@ fn a_real_sp3_product_cut_short_is_read_with_a_warning() {
     assert!(e.to_string().contains("no SP3 epochs"), "{e}");
 }
 
+/// The real GRG product with its second epoch line repeated, or set back
+/// before the first: refused at that line (it had panicked in the
+/// interpolation, which divides by the epochs' spacing).
+#[test]
+fn sp3_epochs_out_of_order_are_refused_at_their_line() {
+    let text = ascent_gnss::text::read_path(&data(SP3)).unwrap();
+    let starts: Vec<usize> = text.match_indices("\n*  ").map(|(i, _)| i + 1).collect();
+    let epoch_line = |k: usize| &text[starts[k]..starts[k] + text[starts[k]..].find('\n').unwrap()];
+    let line_of = |at: usize| text[..at].matches('\n').count() + 1;
+    for replacement in [epoch_line(0), epoch_line(1)] {
+        let mut bad = text.clone();
+        let third = epoch_line(2).to_string();
+        bad.replace_range(starts[2]..starts[2] + third.len(), replacement);
+        let e = parse_sp3("bad.sp3", &bad).unwrap_err().to_string();
+        let expected = format!("bad.sp3:{}:", line_of(starts[2]));
+        assert!(e.starts_with(&expected) && e.contains("not after"), "{e}");
+    }
+}
+
 #[test]
 fn a_gps_record_cut_short_is_an_error_at_its_line() {
     let text = samples()[0].1.clone();

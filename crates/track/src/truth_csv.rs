@@ -10,6 +10,7 @@
 
 use crate::files::FileError;
 use ascent_core::hermite::Node;
+use ascent_core::nominal::check_physical;
 use ascent_core::nominal::Nominal;
 use nalgebra::Vector3;
 
@@ -64,9 +65,20 @@ fn trajectory_nodes(text: &str, source: &str) -> Result<Vec<Node>, FileError> {
             })
         })
         .collect::<Result<_, _>>()?;
+    // The last time, and whether it came twice.
+    let mut last_t_s = (f64::NEG_INFINITY, false);
     lines
         .map(|(line, text)| {
             let fields: Vec<&str> = text.split(',').map(str::trim).collect();
+            if fields.len() != names.len() {
+                let found = fields.len();
+                let expected = names.len();
+                return Err(FileError::line(
+                    source,
+                    line,
+                    format!("expected {expected} fields, found {found}"),
+                ));
+            }
             let mut v = [0.0; 7];
             for (slot, (&col, name)) in v.iter_mut().zip(index.iter().zip(COLUMNS)) {
                 let cell = fields.get(col).copied().unwrap_or("");
@@ -83,12 +95,24 @@ fn trajectory_nodes(text: &str, source: &str) -> Result<Vec<Node>, FileError> {
                     })?;
             }
             let [t_s, x, y, z, vx, vy, vz] = v;
-            Ok(Node {
+            let node = Node {
                 t_s,
                 r_m: Vector3::new(x, y, z),
                 v_mps: Vector3::new(vx, vy, vz),
                 a_mps2: None,
-            })
+            };
+            check_physical(&node).map_err(|e| FileError::line(source, line, e.to_string()))?;
+            // A time may repeat once, at a discontinuity (as in a nominal).
+            let repeats = t_s == last_t_s.0 && last_t_s.1;
+            if t_s < last_t_s.0 || repeats {
+                return Err(FileError::line(
+                    source,
+                    line,
+                    format!("t_s {t_s} does not increase (after {})", last_t_s.0),
+                ));
+            }
+            last_t_s = (t_s, t_s == last_t_s.0);
+            Ok(node)
         })
         .collect()
 }

@@ -302,3 +302,47 @@ fn process_errors_are_typed_and_name_the_file() {
     assert!(e.to_string().contains("report_interval_s"), "{e}");
     std::fs::remove_dir_all(&dir).ok();
 }
+
+/// A truth is read with the nominal's limits and names the line of a bad
+/// row: a position of 1e308 m had hung the run, a time going back had
+/// been reported by row index.
+#[test]
+fn a_truth_refuses_unphysical_rows_and_times_going_back_at_their_line() {
+    use ascent_track::truth_csv::read_truth;
+    let nominal_text = testdata("peer-ballistic/nominal.csv");
+    let nominal = ascent_core::nominal::Nominal::from_csv(&nominal_text, "n.csv", None).unwrap();
+    // Orekit's truth.csv, its header renamed to the trajectory CSV's.
+    let mut lines: Vec<String> = testdata("peer-ballistic/truth.csv")
+        .lines()
+        .map(String::from)
+        .collect();
+    lines[0] = "t_s,x_m,y_m,z_m,vx_mps,vy_mps,vz_mps".into();
+    let read = |lines: &[String]| read_truth(&lines.join("\n"), "t.csv", &nominal);
+    assert!(read(&lines).is_ok());
+    let with_x = |row: &str, x: &str| {
+        let mut f: Vec<&str> = row.split(',').collect();
+        f[1] = x;
+        f.join(",")
+    };
+
+    let mut huge = lines.clone();
+    huge[101] = with_x(&lines[101], "1e308");
+    let e = read(&huge).unwrap_err().to_string();
+    assert!(
+        e.starts_with("t.csv:102:") && e.contains("physical limit"),
+        "{e}"
+    );
+
+    let mut back = lines.clone();
+    back.swap(50, 51);
+    let e = read(&back).unwrap_err().to_string();
+    assert!(
+        e.starts_with("t.csv:52:") && e.contains("does not increase"),
+        "{e}"
+    );
+
+    let mut long = lines;
+    long[10].push_str(",7");
+    let e = read(&long).unwrap_err().to_string();
+    assert!(e.starts_with("t.csv:11:") && e.contains("fields"), "{e}");
+}
