@@ -65,6 +65,7 @@ pub struct MonteCarloArgs {
 /// Runs a Monte Carlo (or one shard of it) and writes `accumulators.json`,
 /// `stats.json` and, unsharded, the envelope figures.
 pub fn run(args: MonteCarloArgs) -> Result<(), String> {
+    check_seeds(args.seed, args.runs)?;
     let scenario = load_scenario(args.scenario.as_deref())?;
     let inputs: Vec<&Path> = args.scenario.as_deref().into_iter().collect();
     let dir = crate::outdir::begin(&args.out, args.force, &inputs)?;
@@ -403,4 +404,15 @@ fn write_outputs(out: &Path, acc: &Accumulators, figures: bool) -> Result<(), St
     let page = montecarlo_page(&title, &modes, &images);
     let path = out.join("report.html");
     std::fs::write(&path, page).map_err(|e| format!("{}: {e}", path.display()))
+}
+
+/// The launches' seeds S..S+N must be u64 values (past 2⁶⁴ the range
+/// wrapped to nothing: "interrupted after 0 launches").
+pub(crate) fn check_seeds(seed: u64, runs: u64) -> Result<(), String> {
+    seed.checked_add(runs).map(|_| ()).ok_or_else(|| {
+        format!(
+            "--seed {seed} --runs {runs}: the seeds would pass {}",
+            u64::MAX
+        )
+    })
 }

@@ -38,6 +38,7 @@ pub struct SweepArgs {
 /// Checks every value, then runs the sweep (or one shard of it) and writes
 /// `sweep_accumulators.json`, `sweep.json` and, unsharded, the figures.
 pub fn run(args: SweepArgs) -> Result<(), String> {
+    crate::montecarlo::check_seeds(args.seed, args.runs)?;
     let base = load_scenario(args.scenario.as_deref())?;
     let inputs: Vec<&Path> = args.scenario.as_deref().into_iter().collect();
     let dir = crate::outdir::begin(&args.out, args.force, &inputs)?;

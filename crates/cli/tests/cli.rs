@@ -752,6 +752,24 @@ fn a_monte_carlo_or_sweep_whose_every_launch_is_lost_exits_1_and_says_why() {
         "{err}"
     );
     assert!(!dir.join("mc-k0").exists(), "nothing written");
+    // A report every nanosecond: refused the same way (it had filled 12 GB).
+    std::fs::write(
+        &scenario,
+        text.replacen("report_interval_s = 10.0", "report_interval_s = 1e-9", 1),
+    )
+    .unwrap();
+    let err = study("montecarlo", &[], &dir.join("mc-tiny"));
+    assert!(err.contains("filter.report_interval_s must be"), "{err}");
+    // Seeds past 2⁶⁴ (before: "interrupted after 0 of 2 launches").
+    let err = study(
+        "montecarlo",
+        &["--seed", "18446744073709551615"],
+        &dir.join("mc-seed"),
+    );
+    assert!(
+        err.contains("--seed 18446744073709551615 --runs 2"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

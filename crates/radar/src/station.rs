@@ -35,6 +35,9 @@ pub const DEFAULT_SIGMA_RANGE_RATE_MPS: f64 = 0.1;
 pub const DEFAULT_MIN_EL_DEG: f64 = 0.0;
 /// Default measurement rate, Hz (one measurement vector a second).
 pub const DEFAULT_RATE_HZ: f64 = 1.0;
+/// Highest measurement rate of a station, Hz: tracking radars output at
+/// most 100 Hz, and a station at 1e9 Hz asked the simulator for terabytes.
+pub const MAX_RATE_HZ: f64 = 100.0;
 /// Lowest elevation a measurement may have (the documented range of
 /// elevation, BRIEF stage 1: [−5°, 90°]); masks may not go below it.
 pub const MIN_DOCUMENTED_EL_DEG: f64 = -5.0;
@@ -385,7 +388,9 @@ impl Station {
         if let Some(r) = self.max_range_m {
             check("max_range_m", r, r > 0.0, "(0, ∞)")?;
         }
-        check("rate_hz", self.rate_hz, self.rate_hz > 0.0, "(0, ∞)")?;
+        let rate_hz = self.rate_hz;
+        let within = rate_hz > 0.0 && rate_hz <= MAX_RATE_HZ;
+        check("rate_hz", rate_hz, within, "(0, 100]")?;
         let biases = [
             ("range_bias_m", self.range_bias_m, MAX_RANGE_BIAS_M),
             ("az_bias_rad", self.az_bias_rad, MAX_ANGLE_BIAS_RAD),

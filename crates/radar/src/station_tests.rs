@@ -137,6 +137,10 @@ fn toml_errors_have_lines() {
     let bad = TOML.replace("rate_hz = 0.2", "rate_hz = \"fast\"");
     let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
     assert_eq!(e.line, 18, "{e}");
+    // A rate no radar outputs (it had asked the simulator for terabytes).
+    let bad = TOML.replace("rate_hz = 0.2", "rate_hz = 1e9");
+    let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
+    assert!(e.line == 11 && e.to_string().contains("rate_hz"), "{e}");
     let bad = TOML.replace("rate_hz", "colour");
     let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
     assert!(e.to_string().contains("colour"), "{e}");

@@ -35,6 +35,15 @@ fn sensors_gnss_config_defaults_and_refusals() {
             rate_hz: 0.0,
             ..GnssSimConfig::default()
         },
+        // Rates no receiver outputs (1e6 Hz had filled gigabytes).
+        GnssSimConfig {
+            rate_hz: 1e6,
+            ..GnssSimConfig::default()
+        },
+        GnssSimConfig {
+            pvt_rate_hz: 1e3,
+            ..GnssSimConfig::default()
+        },
         GnssSimConfig {
             gross_probability: 1.5,
             ..GnssSimConfig::default()

@@ -37,6 +37,10 @@ use hifitime::{Duration, Epoch};
 use rand_chacha::ChaCha8Rng;
 use serde::{Deserialize, Serialize};
 
+/// Highest rate a simulated receiver outputs, Hz (high-rate receivers:
+/// 50–100 Hz; a flight at 1e6 Hz filled gigabytes).
+pub const MAX_RECEIVER_RATE_HZ: f64 = 100.0;
+
 /// Default pseudorange receiver noise 1σ, m (C/A code, a few dB above
 /// threshold; Ascent choice).
 pub const DEFAULT_PR_SIGMA_M: f64 = 1.0;
@@ -161,6 +165,20 @@ impl GnssSimConfig {
             ));
         }
         check_positive("gnss.rate_hz", self.rate_hz)?;
+        let highest = [
+            ("gnss.rate_hz", self.rate_hz),
+            ("gnss.pvt_rate_hz", self.pvt_rate_hz),
+        ];
+        for (field, rate_hz) in highest {
+            if rate_hz > MAX_RECEIVER_RATE_HZ {
+                return Err(SensorConfigError::new(
+                    field,
+                    format!(
+                        "{rate_hz} Hz is above the {MAX_RECEIVER_RATE_HZ} Hz a receiver outputs"
+                    ),
+                ));
+            }
+        }
         check_positive("gnss.pseudorange_sigma_m", self.pseudorange_sigma_m)?;
         check_positive(
             "gnss.pseudorange_rate_sigma_mps",
