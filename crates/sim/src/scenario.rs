@@ -273,6 +273,31 @@ mod tests {
         assert_eq!(Scenario::from_toml(&text, "default.toml").unwrap(), s);
     }
 
+    /// An array of three given four values, and a key the gate does not
+    /// know, are refused with their line (both had been taken silently).
+    #[test]
+    fn extra_array_values_and_unknown_gate_keys_are_refused() {
+        let text = Scenario::default().to_toml().unwrap();
+        let four = text.replacen(
+            "acceleration_sigma_rel = [",
+            "acceleration_sigma_rel = [0.5, ",
+            1,
+        );
+        let e = Scenario::from_toml(&four, "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.contains("invalid length 4") && e.starts_with("s.toml:"),
+            "{e}"
+        );
+        let gate = text.replacen("k = 3.0", "k = 3.0\nkk = 4.0", 1);
+        assert_ne!(gate, text);
+        let e = Scenario::from_toml(&gate, "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(e.contains("kk") && e.starts_with("s.toml:"), "{e}");
+    }
+
     /// Scenarios written before session 25 give the GNSS bias one τ.
     #[test]
     fn the_gnss_bias_takes_one_correlation_time_or_three() {

@@ -105,7 +105,7 @@ pub const DEFAULT_WHITE_ACCELERATION_HORIZON_S: f64 = 60.0;
 
 /// The stage-2 test applied to every channel.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
-#[serde(rename_all = "snake_case", tag = "rule")]
+#[serde(rename_all = "snake_case", tag = "rule", deny_unknown_fields)]
 pub enum GateChoice {
     /// The paper's rule: every component within k σ.
     Component {
@@ -307,6 +307,7 @@ pub struct TrackConfig {
     /// force |f|, along the thrust, normal to it in the trajectory plane,
     /// and across the plane: thrust, Isp and mass errors scale the
     /// acceleration; steering errors turn it (docs/scenario.md).
+    #[serde(deserialize_with = "exactly")]
     pub acceleration_sigma_rel: [f64; 3],
     /// Correlation time of the deviation acceleration in the atmosphere
     /// (dynamic pressure above `atmosphere_q_pa`), s.
@@ -354,6 +355,7 @@ pub struct TrackConfig {
     pub gnss_bias_sigma_m: f64,
     /// Factor on `gnss_bias_sigma_m` per SSK axis (x downrange, y up, z
     /// across): the fix errors that the bias carries are larger vertically.
+    #[serde(deserialize_with = "exactly")]
     pub gnss_bias_axis_ratio: [f64; 3],
     /// Correlation time of the GNSS position bias per SSK axis, s. A
     /// scenario may give one number for all three.
@@ -470,6 +472,17 @@ impl TrackConfig {
 }
 
 /// One number for all three axes, or three.
+/// An array of exactly `N` numbers: serde's own arrays take the first `N`
+/// of a TOML array and leave the rest unread (four values for three had
+/// been taken, the last dropped).
+fn exactly<'de, D: serde::Deserializer<'de>, const N: usize>(d: D) -> Result<[f64; N], D::Error> {
+    let values = Vec::<f64>::deserialize(d)?;
+    let found = values.len();
+    values
+        .try_into()
+        .map_err(|_| serde::de::Error::invalid_length(found, &format!("{N} numbers").as_str()))
+}
+
 fn one_or_three<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     #[derive(Deserialize)]
     #[serde(untagged)]

@@ -126,6 +126,10 @@ pub enum ProcessError {
     /// Tight mode asked for without receiver observations and navigation data.
     #[error("mode tight needs --nav and --gnss-obs")]
     TightWithoutGnss,
+    /// Loose mode asked for without the receiver's fixes (it had run as
+    /// radar alone under loose's name).
+    #[error("mode loose needs --pvt (the receiver's own fixes)")]
+    LooseWithoutPvt,
     /// The tracking run itself.
     #[error(transparent)]
     Track(#[from] crate::TrackError),
@@ -384,11 +388,11 @@ pub fn process_files_to<S: crate::RowSink + Send>(
         None => None,
     };
     let truth = match &inputs.truth {
-        Some(path) => Some(crate::truth_csv::read_truth(
-            &read(path)?,
-            &name(path),
-            &nominal,
-        )?),
+        Some(path) => {
+            let truth = crate::truth_csv::read_truth(&read(path)?, &name(path), &nominal)?;
+            notes.extend(crate::truth_csv::coverage(&truth, &nominal, &name(path))?);
+            Some(truth)
+        }
         None => None,
     };
     let setup = Setup {
@@ -410,6 +414,9 @@ pub fn process_files_to<S: crate::RowSink + Send>(
         .collect();
     if modes.contains(&Mode::Tight) && gnss.is_none() {
         return Err(ProcessError::TightWithoutGnss);
+    }
+    if modes.contains(&Mode::Loose) && inputs.pvt.is_none() {
+        return Err(ProcessError::LooseWithoutPvt);
     }
     if bank.len() == 1 {
         let sinks = sinks.map(|s| {

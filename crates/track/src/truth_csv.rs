@@ -44,6 +44,24 @@ pub fn read_truth(text: &str, source: &str, nominal: &Nominal) -> Result<Nominal
         .map_err(|e| FileError::file(source, e.to_string()))
 }
 
+/// How much of `nominal`'s flight `truth` covers: an error when none of it
+/// (every score would be empty, silently), a note when part of it.
+pub fn coverage(
+    truth: &Nominal,
+    nominal: &Nominal,
+    source: &str,
+) -> Result<Option<String>, FileError> {
+    let ((t0, t1), (n0, n1)) = (truth.span_s(), nominal.span_s());
+    let span = format!("it covers {t0}–{t1} s, the nominal {n0}–{n1} s");
+    if t1 < n0 || t0 > n1 {
+        return Err(FileError::file(source, format!("{span}: nothing to score")));
+    }
+    Ok(
+        (t0 > n0 || t1 < n1)
+            .then(|| format!("{source}: {span}; reports outside it are not scored")),
+    )
+}
+
 /// The rows of a trajectory CSV as ECEF nodes.
 fn trajectory_nodes(text: &str, source: &str) -> Result<Vec<Node>, FileError> {
     let mut lines = text

@@ -292,6 +292,8 @@ fn process_errors_are_typed_and_name_the_file() {
 
     let e = run(&good, &[Mode::Tight]).unwrap_err();
     assert!(matches!(e, ProcessError::TightWithoutGnss), "{e}");
+    let e = run(&good, &[Mode::Loose]).unwrap_err();
+    assert!(matches!(e, ProcessError::LooseWithoutPvt), "{e}");
 
     // A report every nanosecond would be 6e11 rows: refused, not run.
     let config = TrackConfig {
@@ -341,8 +343,26 @@ fn a_truth_refuses_unphysical_rows_and_times_going_back_at_their_line() {
         "{e}"
     );
 
-    let mut long = lines;
+    let mut long = lines.clone();
     long[10].push_str(",7");
     let e = read(&long).unwrap_err().to_string();
     assert!(e.starts_with("t.csv:11:") && e.contains("fields"), "{e}");
+
+    // A truth of other times scores nothing: refused (it had given every
+    // score empty, silently); one of part of the flight is noted.
+    use ascent_track::truth_csv::coverage;
+    let shifted: Vec<String> = std::iter::once(lines[0].clone())
+        .chain(lines[1..].iter().map(|row| {
+            let (t, rest) = row.split_once(',').unwrap();
+            format!("{},{rest}", t.parse::<f64>().unwrap() + 1000.0)
+        }))
+        .collect();
+    let e = coverage(&read(&shifted).unwrap(), &nominal, "t.csv").unwrap_err();
+    assert!(e.to_string().contains("nothing to score"), "{e}");
+    let part = coverage(&read(&lines[..50]).unwrap(), &nominal, "t.csv").unwrap();
+    assert!(part.is_some_and(|n| n.contains("not scored")));
+    assert_eq!(
+        coverage(&read(&lines).unwrap(), &nominal, "t.csv").unwrap(),
+        None
+    );
 }
