@@ -143,6 +143,27 @@ impl Reader<'_> {
         let (key, value) = (key.trim(), value.trim());
         // Anything after two spaces is a remark, as in the contract's example.
         let value = value.split("  ").next().unwrap_or("").trim();
+        let twice = |first: usize| {
+            self.err(
+                line,
+                NominalReadErrorKind::BadHeaderValue {
+                    key: key.to_string(),
+                    reason: format!("given twice (first at line {first})"),
+                },
+            )
+        };
+        let first_line = match key {
+            "frame" => header.frame.as_ref().map(|f| f.1),
+            "epoch" => header.epoch.as_ref().map(|e| e.1),
+            _ => SITE_KEYS
+                .iter()
+                .zip(&header.site)
+                .find(|(k, _)| **k == key)
+                .and_then(|(_, slot)| slot.map(|s| s.1)),
+        };
+        if let Some(first) = first_line {
+            return Err(twice(first));
+        }
         match key {
             "frame" => header.frame = Some((value.to_string(), line)),
             "epoch" => header.epoch = Some((value.to_string(), line)),

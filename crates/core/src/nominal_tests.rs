@@ -151,6 +151,25 @@ fn accelerations_select_quintic_interpolation() {
     assert!((r.x - 243.0).abs() < 1e-9 && (v.x - 405.0).abs() < 1e-9 && (a.x - 540.0).abs() < 1e-9);
 }
 
+/// A header key given twice is refused at the second (the last had won).
+#[test]
+fn a_header_key_given_twice_is_refused_at_its_line() {
+    for key in ["# frame:", "# epoch:"] {
+        let at = SHIPPED.find(key).unwrap();
+        let line_end = at + SHIPPED[at..].find('\n').unwrap() + 1;
+        let mut text = SHIPPED.to_string();
+        text.insert_str(line_end, &SHIPPED[at..line_end]);
+        let e = Nominal::from_csv(&text, "x.csv", None).unwrap_err();
+        let first = SHIPPED[..at].matches('\n').count() + 1;
+        assert_eq!(e.line, first + 1, "{e}");
+        assert!(
+            e.to_string()
+                .contains(&format!("given twice (first at line {first})")),
+            "{e}"
+        );
+    }
+}
+
 #[test]
 fn epoch_override_replaces_the_header() {
     let e = parse_epoch("2024-03-20T12:00:00 UTC").unwrap();

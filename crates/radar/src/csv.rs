@@ -91,6 +91,8 @@ pub struct RadarCsvRows {
     source: Arc<str>,
     epoch_override: Option<Epoch>,
     epoch: Option<Epoch>,
+    /// The line of the file's `# epoch:`, once read.
+    epoch_line: Option<usize>,
     /// The header's columns, once read, with the epoch they count from.
     columns: Option<(Vec<Column>, Epoch)>,
 }
@@ -103,6 +105,7 @@ impl RadarCsvRows {
             source: source.into(),
             epoch_override,
             epoch: epoch_override,
+            epoch_line: None,
             columns: None,
         }
     }
@@ -121,6 +124,11 @@ impl RadarCsvRows {
                     let kind = ReadErrorKind::Structure("`# epoch:` after the header".into());
                     return Err(err(kind));
                 }
+                if let Some(first) = self.epoch_line {
+                    let what = format!("`# epoch:` given twice (first at line {first})");
+                    return Err(err(ReadErrorKind::Structure(what)));
+                }
+                self.epoch_line = Some(line);
                 let parsed = parse_epoch(value).map_err(|e| {
                     err(ReadErrorKind::BadEpoch {
                         text: excerpt(value, 60),

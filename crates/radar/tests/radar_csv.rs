@@ -93,6 +93,18 @@ fn epoch_override_and_errors() {
             .unwrap()
             + 1
     );
+    // A second `# epoch:` is refused at its line (it had silently won).
+    let twice = text.replacen(
+        "# epoch: 1998-01-29T16:33:42 UTC\n",
+        "# epoch: 1998-01-29T16:33:42 UTC\n# epoch: 1998-01-29T17:33:42 UTC\n",
+        1,
+    );
+    let e = read_radar_csv(&twice, "r.csv", None).unwrap_err();
+    assert!(
+        e.to_string().contains("given twice (first at line 1)"),
+        "{e}"
+    );
+    assert_eq!(e.line, 2);
     let bad = text.replace("12500.5", "12500.5.5");
     let e = read_radar_csv(&bad, "r.csv", None).unwrap_err();
     assert_eq!(e.line, 4);
