@@ -33,6 +33,12 @@ pub const PVT_RADIUS_RANGE_M: (f64, f64) = (
 );
 /// Largest receiver-solution speed accepted, m/s (escape speed at LEO).
 pub const PVT_SPEED_MAX_MPS: f64 = 11_500.0;
+/// A fix's position σ per axis must lie in this range, m: from a
+/// millimetre (below any code or carrier fix; 1e-300 had made the update's
+/// covariance indefinite and the whole run meaningless) to 100 km.
+pub const PVT_SIGMA_POS_RANGE_M: (f64, f64) = (1e-3, 1e5);
+/// A fix's velocity σ per axis must lie in this range, m/s.
+pub const PVT_SIGMA_VEL_RANGE_MPS: (f64, f64) = (1e-4, 1e3);
 
 /// What the receiver measured.
 #[derive(Debug, Clone, PartialEq)]
@@ -163,20 +169,33 @@ impl GnssMeasurement {
                     .iter()
                     .chain(v_ecef_mps.iter())
                     .all(|v| v.is_finite());
-                let sigmas_ok = [sigma_pos_m, sigma_vel_mps]
-                    .iter()
-                    .all(|s| s.is_none_or(|s| s.is_finite() && s > 0.0));
-                if !all_finite || !sigmas_ok {
+                if !all_finite {
                     return Err(Refusal::new(
                         "not_finite",
-                        "a position, velocity or σ is not a finite positive number",
+                        "a position or velocity is not a finite number",
                     ));
                 }
-                if covariance.as_ref().is_some_and(|c| !c.is_valid()) {
-                    return Err(Refusal::new(
-                        "bad_covariance",
-                        "the fix covariance is not finite, symmetric and positive definite",
-                    ));
+                let (pos, vel) = (PVT_SIGMA_POS_RANGE_M, PVT_SIGMA_VEL_RANGE_MPS);
+                for (name, sigma, (lo, hi)) in [
+                    ("sigma_pos_m", sigma_pos_m, pos),
+                    ("sigma_vel_mps", sigma_vel_mps, vel),
+                ] {
+                    sigma.map_or(Ok(()), |s| in_range(name, s, lo, hi))?;
+                }
+                if let Some(c) = covariance {
+                    if !c.is_valid() {
+                        return Err(Refusal::new(
+                            "bad_covariance",
+                            "the fix covariance is not finite, symmetric and positive definite",
+                        ));
+                    }
+                    let diagonal = |m: &Matrix3<f64>| m.diagonal().map(f64::sqrt);
+                    for s in diagonal(&c.pos_m2).iter() {
+                        in_range("covariance σ (position)", *s, pos.0, pos.1)?;
+                    }
+                    for s in diagonal(&c.vel_m2ps2).iter() {
+                        in_range("covariance σ (velocity)", *s, vel.0, vel.1)?;
+                    }
                 }
                 let (lo, hi) = PVT_RADIUS_RANGE_M;
                 in_range("radius_m", r_ecef_m.norm(), lo, hi)?;
@@ -301,6 +320,41 @@ mod tests {
             let e = fix(m).check().unwrap_err();
             assert_eq!(e.code, "bad_covariance", "{m}");
         }
+    }
+
+    /// A fix's σ is used or refused at stage 1 by its documented range:
+    /// 1e-300 m had made the update's covariance indefinite and the whole
+    /// run meaningless; a zero or negative one was "not finite"; one of
+    /// 1e308 hid behind a covariance.
+    #[test]
+    fn a_fix_sigma_outside_its_range_is_refused_with_its_reason() {
+        let fix = |sigma_pos_m: Option<f64>, pos_m2: Option<Matrix3<f64>>| GnssMeasurement::Pvt {
+            r_ecef_m: Vector3::new(WGS84.a_m + 10e3, 0.0, 0.0),
+            v_ecef_mps: Vector3::new(0.0, 500.0, 0.0),
+            sigma_pos_m,
+            sigma_vel_mps: Some(0.05),
+            covariance: pos_m2.map(|pos_m2| {
+                Box::new(FixCovariance {
+                    pos_m2,
+                    vel_m2ps2: Matrix3::identity() * 1e-3,
+                })
+            }),
+        };
+        assert!(fix(Some(2.5), None).check().is_ok());
+        for bad in [1e-300, 0.0, -1.0, 1e308] {
+            assert_eq!(
+                fix(Some(bad), None).check().unwrap_err().code,
+                "out_of_range"
+            );
+        }
+        let e = fix(Some(1e308), Some(Matrix3::identity()))
+            .check()
+            .unwrap_err();
+        assert_eq!(e.code, "out_of_range");
+        let e = fix(None, Some(Matrix3::identity() * 1e-12))
+            .check()
+            .unwrap_err();
+        assert!(e.detail.contains("covariance σ"), "{e:?}");
     }
 
     #[test]
