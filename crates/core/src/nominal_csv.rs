@@ -403,7 +403,8 @@ fn build(
             Nominal::from_ssk_nodes(site, nodes).map_err(table_err)
         }
         "ECEF" => {
-            let site = match header.site.iter().all(Option::is_some) {
+            // Some site keys but not all is a site half given: refused.
+            let site = match header.site.iter().any(Option::is_some) {
                 true => site_from_header(rd, header, liftoff)?,
                 false => site_below_first_row(&nodes, liftoff).ok_or_else(|| {
                     rd.err(
@@ -418,16 +419,33 @@ fn build(
     }
 }
 
+/// The ranges of the site keys, in [`SITE_KEYS`]' order: latitude and
+/// longitude on the Earth, a height from the Dead Sea shore to an
+/// air-launch's 20 km, an aiming azimuth of at most a turn either way.
+const SITE_RANGES: [(f64, f64); 4] = [
+    (-90.0, 90.0),
+    (-360.0, 360.0),
+    (-500.0, 2e4),
+    (-360.0, 360.0),
+];
+
 fn site_from_header(
     rd: &Reader,
     header: &Header,
     liftoff: Epoch,
 ) -> Result<LaunchSite, NominalReadError> {
     let mut v = [0.0; 4];
-    for ((slot, key), site) in v.iter_mut().zip(SITE_KEYS).zip(header.site) {
-        *slot = site
-            .ok_or_else(|| rd.err(0, NominalReadErrorKind::MissingKey(key)))?
-            .0;
+    let keys = SITE_KEYS.iter().zip(SITE_RANGES);
+    for ((slot, (key, (lo, hi))), site) in v.iter_mut().zip(keys).zip(header.site) {
+        let (value, line) = site.ok_or_else(|| rd.err(0, NominalReadErrorKind::MissingKey(key)))?;
+        if !(lo..=hi).contains(&value) {
+            let kind = NominalReadErrorKind::BadHeaderValue {
+                key: key.to_string(),
+                reason: format!("{value} is outside [{lo}, {hi}]"),
+            };
+            return Err(rd.err(line, kind));
+        }
+        *slot = value;
     }
     Ok(LaunchSite {
         geodetic: Geodetic::from_degrees(v[0], v[1], v[2]),

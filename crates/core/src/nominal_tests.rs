@@ -170,6 +170,20 @@ fn a_header_key_given_twice_is_refused_at_its_line() {
     }
 }
 
+/// A site off the Earth is refused at its key's line (latitude 95° had
+/// been taken, and the run diverged naming nothing).
+#[test]
+fn a_site_off_the_earth_is_refused_at_its_line() {
+    for (key, bad) in [("site_lat_deg", "95"), ("azimuth_deg", "720")] {
+        let at = SHIPPED.find(&format!("# {key}:")).unwrap();
+        let end = at + SHIPPED[at..].find('\n').unwrap();
+        let text = format!("{}# {key}: {bad}{}", &SHIPPED[..at], &SHIPPED[end..]);
+        let e = Nominal::from_csv(&text, "x.csv", None).unwrap_err();
+        assert_eq!(e.line, SHIPPED[..at].matches('\n').count() + 1, "{e}");
+        assert!(e.to_string().contains("is outside"), "{e}");
+    }
+}
+
 #[test]
 fn epoch_override_replaces_the_header() {
     let e = parse_epoch("2024-03-20T12:00:00 UTC").unwrap();
