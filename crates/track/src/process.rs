@@ -116,6 +116,18 @@ pub enum ProcessError {
         /// Why it has no orbit.
         source: ascent_orbit::OrbitError,
     },
+    /// A reference state from before lift-off or days after it: another
+    /// object's, or another flight's.
+    #[error(
+        "{file}: its epoch is {after_liftoff_s:.0} s from lift-off; a reference state \
+         must come from the flight's first two days"
+    )]
+    ReferenceEpoch {
+        /// The OPM file.
+        file: String,
+        /// Its epoch less the nominal's lift-off, s.
+        after_liftoff_s: f64,
+    },
     /// Precise orbits without the broadcast file their extras come from.
     #[error("--sp3 needs --nav too (GLONASS channels, GPS group delays, Klobuchar)")]
     Sp3WithoutNav,
@@ -209,6 +221,24 @@ fn precise_orbits(path: &Path, broadcast: &Broadcast) -> Result<Sp3Source, Proce
 /// A RINEX file as ASCII text (its standard's character set).
 fn read_rinex(path: &Path) -> Result<String, ProcessError> {
     Ok(ascent_gnss::text::read_path(path)?)
+}
+
+/// Longest time from lift-off to a reference state, s: the paper's reference
+/// comes from tracking the first two revolutions (3 h); two days leave
+/// room for a later determination, not for another object's state
+/// (a 1998 geostationary satellite's had been taken for a 2020 launch).
+const REFERENCE_WITHIN_S: f64 = 2.0 * 86_400.0;
+
+/// Refuses a reference state from before lift-off or long after it.
+fn check_reference_epoch(epoch: Epoch, nominal: &Nominal, file: &str) -> Result<(), ProcessError> {
+    let after_s = (epoch - nominal.liftoff()).to_seconds();
+    if (0.0..=REFERENCE_WITHIN_S).contains(&after_s) {
+        return Ok(());
+    }
+    Err(ProcessError::ReferenceEpoch {
+        file: file.to_string(),
+        after_liftoff_s: after_s,
+    })
 }
 
 /// The modes the inputs allow: radar always, loose with receiver solutions,
@@ -379,6 +409,7 @@ pub fn process_files_to<S: crate::RowSink + Send>(
     let reference_orbit = match &inputs.reference {
         Some(path) => {
             let state = ascent_orbit::opm::read_opm(&read(path)?, &name(path))?;
+            check_reference_epoch(state.epoch, &nominal, &name(path))?;
             let orbit = state.first_orbit(&ascent_core::earth::WGS84);
             Some(orbit.map_err(|source| ProcessError::ReferenceOrbit {
                 file: name(path),

@@ -294,6 +294,17 @@ fn process_errors_are_typed_and_name_the_file() {
     assert!(matches!(e, ProcessError::TightWithoutGnss), "{e}");
     let e = run(&good, &[Mode::Loose]).unwrap_err();
     assert!(matches!(e, ProcessError::LooseWithoutPvt), "{e}");
+    // Another object's state as the reference (a 1998 satellite's for a
+    // 2024 flight had given ΔH_max = −35,648 km and exit 0).
+    let other = FileInputs {
+        reference: Some(std::path::PathBuf::from(format!(
+            "{}/../../testdata/ccsds/OPMExample2.txt",
+            env!("CARGO_MANIFEST_DIR")
+        ))),
+        ..good.clone()
+    };
+    let e = run(&other, &[Mode::Radar]).unwrap_err();
+    assert!(matches!(e, ProcessError::ReferenceEpoch { .. }), "{e}");
 
     // A report every nanosecond would be 6e11 rows: refused, not run.
     let config = TrackConfig {
