@@ -18,11 +18,13 @@ fn an_event_window_opens_the_velocity_along_the_jump_by_the_timing_sigma() {
     let p = Prepared::new(&Scenario::default()).unwrap();
     let nominal = &p.nominal;
     let cutoff_s = *nominal.discontinuities_s().last().unwrap();
-    // Only the timing kick: no other acceleration noise, no gravity terms.
+    // Only the timing kick: no other acceleration noise (the air's at
+    // 200 km included), no gravity terms.
     let config = TrackConfig {
         event_acceleration_sigma_mps2: 0.0,
         acceleration_sigma_mps2: 1e-9,
         acceleration_sigma_rel: [1e-9; 3],
+        aero_sigma_rel_per_kpa: 0.0,
         gravity_gradient: false,
         ..TrackConfig::default()
     };

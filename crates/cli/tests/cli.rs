@@ -686,6 +686,38 @@ fn a_run_that_used_nothing_exits_1_and_says_why() {
         serde_json::from_str(&std::fs::read_to_string(out.join("summary.json")).unwrap()).unwrap();
     let problems = summary["modes"]["radar"]["problems"].as_array().unwrap();
     assert!(!problems.is_empty());
+    // Loose with fixes of another day: radar alone under loose's name,
+    // said so (before: exit 0).
+    let pvt = std::fs::read_to_string(sim.join("pvt.csv")).unwrap();
+    let other_pvt = dir.join("other_pvt.csv");
+    std::fs::write(
+        &other_pvt,
+        pvt.replace("# epoch: 2020-06-25", "# epoch: 2020-06-26"),
+    )
+    .unwrap();
+    assert_ne!(std::fs::read_to_string(&other_pvt).unwrap(), pvt);
+    let [n, st, r] = sim_files(&sim);
+    let out = dir.join("loose");
+    let (code, _, err) = ascent(&[
+        "process",
+        "--nominal",
+        &n,
+        "--stations",
+        &st,
+        "--radar",
+        &r,
+        "--pvt",
+        other_pvt.to_str().unwrap(),
+        "--mode",
+        "loose",
+        "--out",
+        out.to_str().unwrap(),
+    ]);
+    assert_eq!(code, 1, "{err}");
+    assert!(
+        err.contains("no receiver measurement was used in mode loose"),
+        "{err}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 

@@ -176,6 +176,24 @@ impl TrackOutput {
                 self.cutoff.t_s
             ));
         }
+        // A GNSS mode none of whose GNSS data were used is radar alone
+        // under its name (a navigation file of another year had rejected
+        // all 16,800 of a tight run's, and it exited 0).
+        let gnss_groups: &[&str] = match self.mode {
+            Mode::Radar => &[],
+            Mode::Loose => &["pvt"],
+            Mode::Tight => &["pr", "prr"],
+        };
+        let gnss_used: u64 = (self.channel_nis.iter())
+            .filter(|c| gnss_groups.contains(&c.group.as_str()))
+            .map(|c| c.used)
+            .sum();
+        if !gnss_groups.is_empty() && gnss_used == 0 && n.used > 0 {
+            out.push(format!(
+                "no receiver measurement was used in mode {} (only radar)",
+                self.mode.as_str()
+            ));
+        }
         // Counted as they came: the records may have gone to a sink.
         let not_spd = n.covariance_not_spd;
         if not_spd > 0 {
