@@ -321,8 +321,16 @@ fn epoch_line(line: &str, scale: TimeScale) -> Result<(Epoch, u8, usize, Option<
 fn sat_line(line: &str, slots: &Slots) -> Result<Option<SatObs>, ErrorKind> {
     let id = col(line, 0, 3);
     let sat = SatId::parse(id).ok_or_else(|| ErrorKind::Satellite(id.to_string()))?;
+    // A system this reader takes no values of (QZSS, BeiDou, SBAS) is
+    // still a record of the file: kept without values, so that its user
+    // counts it (it had vanished without a note).
     let Some(idx) = slots.of(sat.system) else {
-        return Ok(None);
+        return Ok(Some(SatObs {
+            sat,
+            c1c_m: None,
+            d1c_hz: None,
+            s1c_dbhz: None,
+        }));
     };
     let value = |k: Option<usize>, name| -> Result<Option<f64>, ErrorKind> {
         match k {

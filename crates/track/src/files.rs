@@ -204,6 +204,10 @@ impl ObsEpochs<'_> {
                 untracked += 1;
                 continue;
             }
+            if s.c1c_m.is_none() && s.d1c_hz.is_none() {
+                notes.push(format!("{origin}: {} has no C1C or D1C value", s.sat));
+                continue;
+            }
             let measurement = |gnss| Measurement {
                 epoch: e.epoch,
                 payload: Payload::Gnss(gnss),

@@ -29,20 +29,27 @@ fn obs_file_gives_every_c1c_and_d1c() {
     );
     assert_eq!((pr, glonass_pr), (663 + 539, 539));
     // Every D1C (as many as C1C) is either a rate or a note saying why not;
-    // one more note says the 505 Galileo records were not used.
+    // one more note says the records of other systems were not used: 505
+    // Galileo, 621 BeiDou and 219 SBAS lines (the last two had vanished
+    // without a word, the reader taking no values of them).
     let (galileo, per_record): (Vec<_>, Vec<_>) = loaded
         .notes
         .iter()
         .partition(|n| n.contains("does not track"));
     assert_eq!(galileo.len(), 1);
     assert!(
-        galileo[0].contains("505 satellite records") && galileo[0].contains("tracks GR"),
+        galileo[0].contains("1345 satellite records") && galileo[0].contains("tracks GR"),
         "{}",
         galileo[0]
     );
-    assert_eq!(prr + per_record.len(), 663 + 539);
+    // The other 61 of the file's 600 GLONASS lines have neither value:
+    // each is noted (they had vanished without a word too).
+    let empty = |n: &&&String| n.contains("has no C1C or D1C");
+    assert_eq!(per_record.iter().filter(empty).count(), 600 - 539);
+    assert_eq!(prr + per_record.len() - (600 - 539), 663 + 539);
     // A receiver that tracks Galileo too takes them: 505 pseudoranges and
-    // as many rates (E1's wavelength is GPS L1's), and no such note.
+    // as many rates (E1's wavelength is GPS L1's); the note keeps BeiDou's
+    // and SBAS's.
     let gre = [System::Gps, System::Glonass, System::Galileo];
     let with_e = load_obs(&text, "esbc.rnx", None, &gre).unwrap();
     let of_e = |f: fn(&GnssMeasurement) -> bool| {
@@ -54,7 +61,10 @@ fn obs_file_gives_every_c1c_and_d1c() {
     let e_prr = of_e(|g| matches!(g, GnssMeasurement::PseudorangeRate { .. }));
     assert_eq!(e_pr, 505);
     assert!(e_prr > 0 && e_prr <= e_pr, "{e_prr}");
-    assert!(!with_e.notes.iter().any(|n| n.contains("does not track")));
+    let others = with_e.notes.iter().filter(|n| n.contains("does not track"));
+    assert!(
+        others.clone().count() == 1 && others.clone().all(|n| n.contains("840 satellite records"))
+    );
     // A static receiver: pseudorange-rates are satellite range rates, < 1 km/s.
     for m in &loaded.measurements {
         if let Payload::Gnss(GnssMeasurement::PseudorangeRate { prr_mps, .. }) = m.payload {
