@@ -791,7 +791,10 @@ fn a_monte_carlo_or_sweep_whose_every_launch_is_lost_exits_1_and_says_why() {
     )
     .unwrap();
     let err = study("montecarlo", &[], &dir.join("mc-tiny"));
-    assert!(err.contains("filter.report_interval_s must be"), "{err}");
+    assert!(
+        err.contains("filter.report_interval_s = 0.000000001: must be ≥ 0.001 s"),
+        "{err}"
+    );
     // Seeds past 2⁶⁴ (before: "interrupted after 0 of 2 launches").
     let err = study(
         "montecarlo",

@@ -1,5 +1,6 @@
 //! How the pipeline is set up: the mode, the filter's tuning and the gates.
 
+use crate::TrackError;
 use ascent_fusion::{GaussMarkov, LockoutGuard};
 use ascent_radar::model::ModelOptions;
 use serde::{Deserialize, Serialize};
@@ -472,6 +473,88 @@ impl TrackConfig {
 }
 
 /// One number for all three axes, or three.
+impl TrackConfig {
+    /// Refuses values their types allow but no run can use: a report
+    /// interval below [`crate::tracker::MIN_REPORT_INTERVAL_S`] (1e-9 s
+    /// had filled 24 GB), an initial σ that is not positive (a negative
+    /// one had been squared), a lock-out guard that cannot fire or fires
+    /// on nothing.
+    pub fn check(&self) -> Result<(), TrackError> {
+        let least = crate::tracker::MIN_REPORT_INTERVAL_S;
+        let g = &self.guard;
+        let checks = [
+            (
+                "report_interval_s",
+                self.report_interval_s,
+                self.report_interval_s >= least,
+                "≥ 0.001 s",
+            ),
+            (
+                "initial_sigma_pos_m",
+                self.initial_sigma_pos_m,
+                self.initial_sigma_pos_m > 0.0,
+                "> 0",
+            ),
+            (
+                "initial_sigma_vel_mps",
+                self.initial_sigma_vel_mps,
+                self.initial_sigma_vel_mps > 0.0,
+                "> 0",
+            ),
+            (
+                "initial_sigma_clock_bias_m",
+                self.initial_sigma_clock_bias_m,
+                self.initial_sigma_clock_bias_m > 0.0,
+                "> 0",
+            ),
+            (
+                "initial_sigma_clock_drift_mps",
+                self.initial_sigma_clock_drift_mps,
+                self.initial_sigma_clock_drift_mps > 0.0,
+                "> 0",
+            ),
+            (
+                "initial_sigma_glonass_offset_m",
+                self.initial_sigma_glonass_offset_m,
+                self.initial_sigma_glonass_offset_m > 0.0,
+                "> 0",
+            ),
+            ("guard.stall_s", g.stall_s, g.stall_s > 0.0, "> 0"),
+            (
+                "guard.min_rejections",
+                f64::from(g.min_rejections),
+                g.min_rejections >= 1,
+                "≥ 1",
+            ),
+            (
+                "guard.consecutive",
+                f64::from(g.consecutive),
+                g.consecutive >= 1,
+                "≥ 1",
+            ),
+            ("guard.quorum", g.quorum as f64, g.quorum >= 1, "≥ 1"),
+            ("guard.inflation", g.inflation, g.inflation > 1.0, "> 1"),
+            (
+                "guard.refute_sigma",
+                g.refute_sigma,
+                g.refute_sigma >= 0.0,
+                "≥ 0",
+            ),
+        ];
+        match checks
+            .into_iter()
+            .find(|(_, v, ok, _)| !(*ok && v.is_finite()))
+        {
+            Some((key, value, _, allowed)) => Err(TrackError::Value {
+                key,
+                value,
+                allowed,
+            }),
+            None => Ok(()),
+        }
+    }
+}
+
 /// An array of exactly `N` numbers: serde's own arrays take the first `N`
 /// of a TOML array and leave the rest unread (four values for three had
 /// been taken, the last dropped).

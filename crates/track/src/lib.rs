@@ -129,10 +129,15 @@ pub enum TrackError {
     /// The run's rows could not be written ([`RowSink`]).
     #[error("writing the rows: {0}")]
     Rows(#[source] std::io::Error),
-    /// The report interval is not a duration a run can report at.
-    #[error(
-        "filter.report_interval_s must be a finite number of seconds ≥ {least} (is {0})",
-        least = tracker::MIN_REPORT_INTERVAL_S
-    )]
-    ReportInterval(f64),
+    /// A filter value its type allows but no run can use
+    /// ([`TrackConfig::check`]).
+    #[error("filter.{key} = {value}: must be {allowed}")]
+    Value {
+        /// The scenario key under `[filter]`.
+        key: &'static str,
+        /// The value given.
+        value: f64,
+        /// What it must be.
+        allowed: &'static str,
+    },
 }

@@ -86,10 +86,7 @@ pub const MIN_REPORT_INTERVAL_S: f64 = 1e-3;
 impl<'a, const N: usize> Tracker<'a, N> {
     /// A tracker at lift-off with the deviation known to the initial σ.
     pub fn new(mode: Mode, setup: Setup<'a>, layout: StateLayout) -> Result<Self, TrackError> {
-        let interval_s = setup.config.report_interval_s;
-        if !(interval_s.is_finite() && interval_s >= MIN_REPORT_INTERVAL_S) {
-            return Err(TrackError::ReportInterval(interval_s));
-        }
+        setup.config.check()?;
         let tuning = Tuning::new(setup.config, setup.nominal);
         let filter = tuning.initial_filter::<N>(layout, setup.nominal)?;
         let bound = Bound::new(&setup, layout)?;

@@ -323,6 +323,17 @@ fn process_errors_are_typed_and_name_the_file() {
     };
     let e = process_files(&good, &[Mode::Radar], &config, &ReceiverModel::default()).unwrap_err();
     assert!(e.to_string().contains("report_interval_s"), "{e}");
+    // A negative initial σ had been squared into a positive one.
+    let config = TrackConfig {
+        initial_sigma_pos_m: -5.0,
+        ..TrackConfig::default()
+    };
+    let e = process_files(&good, &[Mode::Radar], &config, &ReceiverModel::default()).unwrap_err();
+    assert!(
+        e.to_string()
+            .contains("filter.initial_sigma_pos_m = -5: must be > 0"),
+        "{e}"
+    );
     std::fs::remove_dir_all(&dir).ok();
 }
 
