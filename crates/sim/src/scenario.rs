@@ -210,12 +210,18 @@ impl Scenario {
         if !(horizon_s.is_finite() && horizon_s > 0.0) {
             return Err(ScenarioValueError::Horizon(horizon_s));
         }
-        for s in &self.stations {
+        for (i, s) in self.stations.iter().enumerate() {
             s.validate()
                 .map_err(|problem| ScenarioValueError::Station {
                     name: s.name.clone(),
                     problem,
                 })?;
+            // Measurements name their station: two of one name would be
+            // one station to every reader (and `process` refuses the
+            // stations file `simulate` would write).
+            if self.stations.iter().take(i).any(|t| t.name == s.name) {
+                return Err(ScenarioValueError::StationTwice(s.name.clone()));
+            }
         }
         self.radar
             .validate(&self.stations)
@@ -243,6 +249,9 @@ pub enum ScenarioValueError {
     /// The white-acceleration model's horizon is not a positive duration.
     #[error("filter.white_acceleration_horizon_s must be > 0 (is {0})")]
     Horizon(f64),
+    /// Two stations of one name.
+    #[error("station {0} appears twice")]
+    StationTwice(String),
     /// A station's values.
     #[error("station {name}: {problem}")]
     Station {
@@ -271,6 +280,17 @@ mod tests {
         let s = Scenario::default();
         let text = s.to_toml().unwrap();
         assert_eq!(Scenario::from_toml(&text, "default.toml").unwrap(), s);
+    }
+
+    /// Two stations of one name are refused (simulate had written a
+    /// stations file that process refuses).
+    #[test]
+    fn two_stations_of_one_name_are_refused() {
+        let mut s = Scenario::default();
+        let first = s.stations.first().unwrap().name.clone();
+        s.stations.get_mut(1).unwrap().name = first.clone();
+        let e = s.validate().unwrap_err();
+        assert_eq!(e, ScenarioValueError::StationTwice(first));
     }
 
     /// An array of three given four values, and a key the gate does not
