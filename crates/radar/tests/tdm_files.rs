@@ -294,3 +294,29 @@ fn structural_errors_have_lines() {
     let e = read_tdm("<tdm><header><ORIGINATOR>x</ORIGINATOR>", "t.xml").unwrap_err();
     assert!(matches!(e.kind, ReadErrorKind::Xml(_)));
 }
+
+/// A version whose keywords this reader does not know, and single
+/// differences, are refused at their line (both had been read as if
+/// version 1 and two-way ranges).
+#[test]
+fn unknown_versions_and_single_differences_are_refused_at_their_line() {
+    let text = ccsds("TDMExample2.txt");
+    let newer = text.replacen("CCSDS_TDM_VERS = 1.0", "CCSDS_TDM_VERS = 9.9", 1);
+    let e = read_tdm(&newer, "t.tdm").unwrap_err();
+    assert!(
+        e.line == 1 && e.to_string().contains("CCSDS_TDM_VERS"),
+        "{e}"
+    );
+    let diff = text.replacen("MODE = SEQUENTIAL", "MODE = SINGLE_DIFF", 1);
+    assert_ne!(diff, text);
+    let e = read_tdm(&diff, "t.tdm").unwrap_err();
+    let line = text
+        .lines()
+        .position(|l| l.contains("MODE = SEQUENTIAL"))
+        .unwrap()
+        + 1;
+    assert!(
+        e.line == line && e.to_string().contains("SINGLE_DIFF"),
+        "{e}"
+    );
+}

@@ -38,6 +38,9 @@ enum State {
     AfterData,
 }
 
+/// The `CCSDS_TDM_VERS` values this reader knows the keywords of.
+const SUPPORTED_VERSIONS: [&str; 2] = ["1.0", "2.0"];
+
 /// Metadata keywords whose values must be numbers.
 const NUMERIC: [&str; 16] = [
     "INTEGRATION_INTERVAL",
@@ -108,6 +111,12 @@ impl Builder {
         self.last_line = line;
         match (self.state, event) {
             (Start, Event::Version(v)) => {
+                // Versions 1 and 2 of CCSDS 503.0 (Blue Books B-1, B-2):
+                // a later one may change what a keyword means.
+                if !SUPPORTED_VERSIONS.contains(&v.trim()) {
+                    let reason = "versions 1.0 and 2.0 of CCSDS 503.0 are read";
+                    return Err(self.bad_value(line, "CCSDS_TDM_VERS", reason));
+                }
                 self.version = v;
                 self.state = Header;
             }
@@ -236,6 +245,12 @@ impl Builder {
                 }
                 "CORRECTIONS_APPLIED" if v != "YES" && v != "NO" => {
                     return Err(self.bad_value(*line, k, "must be YES or NO"));
+                }
+                // A single difference is between two paths, not a range:
+                // it had been read as a two-way range.
+                "MODE" if v != "SEQUENTIAL" => {
+                    let reason = "only SEQUENTIAL is read (SINGLE_DIFF data are differences)";
+                    return Err(self.bad_value(*line, k, reason));
                 }
                 _ => match split_index(k) {
                     Some(("PARTICIPANT", n)) => participants.push((n, v.to_string())),
