@@ -100,10 +100,12 @@ pub enum ScenarioError {
         message: String,
     },
     /// A value out of its physical range.
-    #[error("{source_name}: {problem}")]
+    #[error("{}: {problem}", ascent_core::place::Place(source_name, *line))]
     Invalid {
         /// The file.
         source_name: String,
+        /// 1-based line of the value's key (0 if not found).
+        line: usize,
         /// What is wrong.
         problem: ScenarioValueError,
     },
@@ -177,6 +179,7 @@ impl Scenario {
             .validate()
             .map_err(|problem| ScenarioError::Invalid {
                 source_name: source.to_string(),
+                line: problem.line_in(text),
                 problem,
             })?;
         Ok(scenario)
@@ -271,6 +274,63 @@ pub enum ScenarioValueError {
     Contingency(crate::contingency::ContingencyError),
 }
 
+impl ScenarioValueError {
+    /// The line of `text` that holds the value (0 when not found): the
+    /// key's line within its table, a station's `name` line, a table's
+    /// header.
+    pub fn line_in(&self, text: &str) -> usize {
+        let station = |name: &str, nth: usize| {
+            let quoted = format!("\"{name}\"");
+            let mut found = text.lines().enumerate().filter(|(_, l)| {
+                let l = l.trim_start();
+                l.starts_with("name") && l.contains(&quoted)
+            });
+            found.nth(nth).map_or(0, |(i, _)| i + 1)
+        };
+        match self {
+            Self::Liftoff(_) => key_line(text, "", "liftoff"),
+            Self::Site => key_line(text, "site", ""),
+            Self::Dispersion => key_line(text, "dispersion", ""),
+            Self::Coast(_) => key_line(text, "", "coast_s"),
+            Self::Horizon(_) => key_line(text, "filter", "white_acceleration_horizon_s"),
+            Self::Station { name, .. } => station(name, 0),
+            Self::StationTwice(name) => station(name, 1),
+            Self::Radar(e) | Self::Gnss(e) => match e.field.rsplit_once('.') {
+                Some((table, key)) => key_line(text, table, key),
+                None => key_line(text, "radar", &e.field),
+            },
+            Self::Contingency(_) => key_line(text, "contingency", ""),
+        }
+    }
+}
+
+/// The line of `key` in `[table]` ("" for the top level), or of the
+/// table's header when `key` is "" (0 when not found). Plain TOML as
+/// `ascent scenario default` writes it: one key per line.
+fn key_line(text: &str, table: &str, key: &str) -> usize {
+    let mut current = String::new();
+    for (i, line) in text.lines().enumerate() {
+        let l = line.trim();
+        if let Some(name) = l.strip_prefix('[').and_then(|r| r.strip_suffix(']')) {
+            current = name
+                .trim_matches(|c| c == '[' || c == ']')
+                .trim()
+                .to_string();
+            if key.is_empty() && current == table {
+                return i + 1;
+            }
+            continue;
+        }
+        let is_key = l
+            .split_once('=')
+            .is_some_and(|(k, _)| k.trim() == key && !key.is_empty());
+        if current == table && is_key {
+            return i + 1;
+        }
+    }
+    0
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -280,6 +340,29 @@ mod tests {
         let s = Scenario::default();
         let text = s.to_toml().unwrap();
         assert_eq!(Scenario::from_toml(&text, "default.toml").unwrap(), s);
+    }
+
+    /// A value the types allow but a launch cannot use is refused at its
+    /// key's line (before: the file alone).
+    #[test]
+    fn value_errors_name_their_line() {
+        let text = Scenario::default().to_toml().unwrap();
+        let line_of = |needle: &str| text.lines().position(|l| l.starts_with(needle)).unwrap() + 1;
+        let coast = text.replacen("coast_s = 30.0", "coast_s = -30.0", 1);
+        let e = Scenario::from_toml(&coast, "s.toml")
+            .unwrap_err()
+            .to_string();
+        assert!(
+            e.starts_with(&format!("s.toml:{}: coast_s", line_of("coast_s"))),
+            "{e}"
+        );
+        let rate = text.replacen("rate_hz = 1.0", "rate_hz = 0.0", 1);
+        assert_ne!(rate, text);
+        let e = Scenario::from_toml(&rate, "s.toml")
+            .unwrap_err()
+            .to_string();
+        let at = format!("s.toml:{}: gnss: gnss.rate_hz", line_of("rate_hz = 1.0"));
+        assert!(e.starts_with(&at), "{e}");
     }
 
     /// Two stations of one name are refused (simulate had written a
