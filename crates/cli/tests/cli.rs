@@ -665,15 +665,18 @@ fn output_folders_never_overwrite_a_users_files_and_hold_a_manifest() {
 #[test]
 fn a_run_that_used_nothing_exits_1_and_says_why() {
     let (dir, sim) = simulated("meaningless");
-    // Radar of another launch: its epoch a day later. Before (issue #18,
-    // case 11): 0 of 1,212 used, exit 0 without a word.
-    let radar = std::fs::read_to_string(sim.join("radar.csv")).unwrap();
-    let other = dir.join("other_radar.csv");
-    std::fs::write(
-        &other,
-        radar.replace("# epoch: 2020-06-25", "# epoch: 2020-06-26"),
-    )
-    .unwrap();
+    // A simulated file as of another launch: its epoch a day later.
+    let another_day = |file: &str| {
+        let text = std::fs::read_to_string(sim.join(file)).unwrap();
+        let moved = text.replace("# epoch: 2020-06-25", "# epoch: 2020-06-26");
+        assert_ne!(moved, text, "{file} has the day's epoch");
+        let path = dir.join(format!("other_{file}"));
+        std::fs::write(&path, moved).unwrap();
+        path
+    };
+    // Radar of another launch. Before (issue #18, case 11): 0 of 1,212
+    // used, exit 0 without a word.
+    let other = another_day("radar.csv");
     let out = dir.join("run");
     let [n, st, _] = sim_files(&sim);
     let (code, _, err) = process_radar([&n, &st, other.to_str().unwrap()], &out);
@@ -688,14 +691,7 @@ fn a_run_that_used_nothing_exits_1_and_says_why() {
     assert!(!problems.is_empty());
     // Loose with fixes of another day: radar alone under loose's name,
     // said so (before: exit 0).
-    let pvt = std::fs::read_to_string(sim.join("pvt.csv")).unwrap();
-    let other_pvt = dir.join("other_pvt.csv");
-    std::fs::write(
-        &other_pvt,
-        pvt.replace("# epoch: 2020-06-25", "# epoch: 2020-06-26"),
-    )
-    .unwrap();
-    assert_ne!(std::fs::read_to_string(&other_pvt).unwrap(), pvt);
+    let other_pvt = another_day("pvt.csv");
     let [n, st, r] = sim_files(&sim);
     let out = dir.join("loose");
     let (code, _, err) = ascent(&[
