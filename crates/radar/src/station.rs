@@ -35,6 +35,14 @@ pub const DEFAULT_SIGMA_RANGE_RATE_MPS: f64 = 0.1;
 pub const DEFAULT_MIN_EL_DEG: f64 = 0.0;
 /// Default measurement rate, Hz (one measurement vector a second).
 pub const DEFAULT_RATE_HZ: f64 = 1.0;
+/// Largest range σ a station may declare, m (100 km: a search radar's
+/// coarsest is kilometres).
+pub const MAX_SIGMA_RANGE_M: f64 = 1e5;
+/// Largest angle σ a station may declare, rad (0.1 rad ≈ 6°, beyond any
+/// tracking radar's beam).
+pub const MAX_SIGMA_ANGLE_RAD: f64 = 0.1;
+/// Largest range-rate σ a station may declare, m/s.
+pub const MAX_SIGMA_RANGE_RATE_MPS: f64 = 1e3;
 /// Highest measurement rate of a station, Hz: tracking radars output at
 /// most 100 Hz, and a station at 1e9 Hz asked the simulator for terabytes.
 pub const MAX_RATE_HZ: f64 = 100.0;
@@ -354,30 +362,37 @@ impl Station {
             (-12_000.0..=100_000.0).contains(&alt),
             "[-12000, 100000]",
         )?;
-        check(
-            "sigma_range_m",
-            self.sigma_range_m,
-            self.sigma_range_m > 0.0,
-            "(0, ∞)",
-        )?;
-        check(
-            "sigma_az_rad",
-            self.sigma_az_rad,
-            self.sigma_az_rad > 0.0,
-            "(0, ∞)",
-        )?;
-        check(
-            "sigma_el_rad",
-            self.sigma_el_rad,
-            self.sigma_el_rad > 0.0,
-            "(0, ∞)",
-        )?;
-        check(
-            "sigma_range_rate_mps",
-            self.sigma_range_rate_mps,
-            self.sigma_range_rate_mps > 0.0,
-            "(0, ∞)",
-        )?;
+        // Above these a station measures nothing (σ 1e308 m had had
+        // every measurement rejected as not finite, 30 rad been taken).
+        let sigmas = [
+            (
+                "sigma_range_m",
+                self.sigma_range_m,
+                MAX_SIGMA_RANGE_M,
+                "(0, 1e5]",
+            ),
+            (
+                "sigma_az_rad",
+                self.sigma_az_rad,
+                MAX_SIGMA_ANGLE_RAD,
+                "(0, 0.1]",
+            ),
+            (
+                "sigma_el_rad",
+                self.sigma_el_rad,
+                MAX_SIGMA_ANGLE_RAD,
+                "(0, 0.1]",
+            ),
+            (
+                "sigma_range_rate_mps",
+                self.sigma_range_rate_mps,
+                MAX_SIGMA_RANGE_RATE_MPS,
+                "(0, 1e3]",
+            ),
+        ];
+        for (field, sigma, most, allowed) in sigmas {
+            check(field, sigma, sigma > 0.0 && sigma <= most, allowed)?;
+        }
         let mask = self.min_el_deg;
         check(
             "min_el_deg",

@@ -137,6 +137,13 @@ fn toml_errors_have_lines() {
     let bad = TOML.replace("rate_hz = 0.2", "rate_hz = \"fast\"");
     let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
     assert_eq!(e.line, 18, "{e}");
+    // A σ no radar declares (1e308 m had had every measurement rejected).
+    let bad = TOML.replace("lat_deg = 58.3", "lat_deg = 58.3\nsigma_az_rad = 30.0");
+    let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
+    assert!(
+        e.line == 11 && e.to_string().contains("sigma_az_rad = 30 is outside"),
+        "{e}"
+    );
     // A rate no radar outputs (it had asked the simulator for terabytes).
     let bad = TOML.replace("rate_hz = 0.2", "rate_hz = 1e9");
     let e = stations_from_toml(&bad, "sc.toml").unwrap_err();
