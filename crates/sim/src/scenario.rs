@@ -295,12 +295,19 @@ impl ScenarioValueError {
             Self::Horizon(_) => key_line(text, "filter", "white_acceleration_horizon_s"),
             Self::Station { name, .. } => station(name, 0),
             Self::StationTwice(name) => station(name, 1),
-            Self::Radar(e) | Self::Gnss(e) => match e.field.rsplit_once('.') {
-                Some((table, key)) => key_line(text, table, key),
-                None => key_line(text, "radar", &e.field),
-            },
+            Self::Radar(e) => sensor_line(text, "radar", &e.field),
+            Self::Gnss(e) => sensor_line(text, "gnss", &e.field),
             Self::Contingency(_) => key_line(text, "contingency", ""),
         }
+    }
+}
+
+/// The line of a sensor setting `field` (`gnss.rate_hz`, or a bare key of
+/// `[table]`).
+fn sensor_line(text: &str, table: &str, field: &str) -> usize {
+    match field.rsplit_once('.') {
+        Some((t, key)) => key_line(text, t, key),
+        None => key_line(text, table, field),
     }
 }
 

@@ -129,12 +129,7 @@ impl<const N: usize> Bound<N> {
         let obs = sensors.observation(key, &m.payload, m.epoch);
         self.tuning.adopt_event_timing(schedule);
         self.tuning.apply(&mut self.filter, nominal, t_s);
-        let Some(dr) = true_deviation_ssk_m(nominal, truth, t_s) else {
-            self.skipped += 1;
-            return;
-        };
-        let dynamics = self.tuning.dynamics(nominal, t_s, &dr);
-        let Some(x_true) = self.true_state(nominal, truth, t_s, dynamics.as_ref()) else {
+        let Some((x_true, dynamics)) = self.true_state(nominal, truth, t_s) else {
             self.skipped += 1;
             return;
         };
@@ -155,21 +150,22 @@ impl<const N: usize> Bound<N> {
     }
 
     /// The filter's state with the deviation part (position, velocity,
-    /// acceleration) replaced by the truth's at `t_s`. The acceleration
-    /// state is what the model does not explain: with model (c),
-    /// (G − [ω×]²)δr − 2[ω×]δv is the model's, not the state's.
+    /// acceleration) replaced by the truth's at `t_s`, and model (c)'s
+    /// terms about the true deviation. The acceleration state is what the
+    /// model does not explain: with model (c), (G − [ω×]²)δr − 2[ω×]δv is
+    /// the model's, not the state's.
     fn true_state(
         &self,
         nominal: &Nominal,
         truth: &Nominal,
         t_s: f64,
-        dynamics: Option<&ascent_fusion::Dynamics>,
-    ) -> Option<SVector<f64, N>> {
+    ) -> Option<(SVector<f64, N>, Option<ascent_fusion::Dynamics>)> {
         let (n, t) = (nominal.state_at_s(t_s).ok()?, truth.state_at_s(t_s).ok()?);
         let ssk = nominal.ssk();
-        let dr = true_deviation_ssk_m(nominal, truth, t_s)?;
+        let dr = ssk.vector_from_ecef(&(t.r_ecef_m - n.r_ecef_m));
         let dv = ssk.vector_from_ecef(&(t.v_ecef_mps - n.v_ecef_mps));
-        let explained = dynamics.map_or_else(Vector3::zeros, |d| {
+        let dynamics = self.tuning.dynamics(nominal, t_s, &dr);
+        let explained = dynamics.as_ref().map_or_else(Vector3::zeros, |d| {
             let w = d.omega_ssk_radps;
             d.gravity_gradient_ssk * dr - w.cross(&w.cross(&dr)) - 2.0 * w.cross(&dv)
         });
@@ -187,7 +183,7 @@ impl<const N: usize> Bound<N> {
         if let Some(acc) = self.layout.acc() {
             put(acc, &da);
         }
-        Some(x)
+        Some((x, dynamics))
     }
 
     /// Moves the bound on to `t_s` (never back) on the tracker's
@@ -261,10 +257,4 @@ impl<const N: usize> Bound<N> {
         self.ended = carried.is_err();
         carried.map(|_| ())
     }
-}
-
-/// The truth's position deviation from the nominal at `t_s`, SSK, m.
-fn true_deviation_ssk_m(nominal: &Nominal, truth: &Nominal, t_s: f64) -> Option<Vector3<f64>> {
-    let (n, t) = (nominal.state_at_s(t_s).ok()?, truth.state_at_s(t_s).ok()?);
-    Some(nominal.ssk().vector_from_ecef(&(t.r_ecef_m - n.r_ecef_m)))
 }

@@ -470,69 +470,46 @@ impl TrackConfig {
     pub fn gnss_bias(&self, ratio: [f64; 3]) -> [GaussMarkov; 3] {
         GaussMarkov::axes(self.gnss_bias_sigma_m, ratio, self.gnss_bias_tau_s)
     }
-}
 
-/// One number for all three axes, or three.
-impl TrackConfig {
     /// Refuses values their types allow but no run can use: a report
     /// interval below [`crate::tracker::MIN_REPORT_INTERVAL_S`] (1e-9 s
     /// had filled 24 GB), an initial σ that is not positive (a negative
     /// one had been squared), a lock-out guard that cannot fire or fires
     /// on nothing.
     pub fn check(&self) -> Result<(), TrackError> {
-        let least = crate::tracker::MIN_REPORT_INTERVAL_S;
         let g = &self.guard;
-        let checks = [
-            (
-                "report_interval_s",
-                self.report_interval_s,
-                self.report_interval_s >= least,
-                "≥ 0.001 s",
-            ),
-            (
-                "initial_sigma_pos_m",
-                self.initial_sigma_pos_m,
-                self.initial_sigma_pos_m > 0.0,
-                "> 0",
-            ),
-            (
-                "initial_sigma_vel_mps",
-                self.initial_sigma_vel_mps,
-                self.initial_sigma_vel_mps > 0.0,
-                "> 0",
-            ),
+        let least_s = crate::tracker::MIN_REPORT_INTERVAL_S;
+        let positive = [
+            ("initial_sigma_pos_m", self.initial_sigma_pos_m),
+            ("initial_sigma_vel_mps", self.initial_sigma_vel_mps),
             (
                 "initial_sigma_clock_bias_m",
                 self.initial_sigma_clock_bias_m,
-                self.initial_sigma_clock_bias_m > 0.0,
-                "> 0",
             ),
             (
                 "initial_sigma_clock_drift_mps",
                 self.initial_sigma_clock_drift_mps,
-                self.initial_sigma_clock_drift_mps > 0.0,
-                "> 0",
             ),
             (
                 "initial_sigma_glonass_offset_m",
                 self.initial_sigma_glonass_offset_m,
-                self.initial_sigma_glonass_offset_m > 0.0,
-                "> 0",
             ),
-            ("guard.stall_s", g.stall_s, g.stall_s > 0.0, "> 0"),
+            ("guard.stall_s", g.stall_s),
+        ]
+        .map(|(key, v)| (key, v, v > 0.0, "> 0"));
+        let counts = [
+            ("guard.min_rejections", g.min_rejections as usize),
+            ("guard.consecutive", g.consecutive as usize),
+            ("guard.quorum", g.quorum),
+        ]
+        .map(|(key, n)| (key, n as f64, n >= 1, "≥ 1"));
+        let others = [
             (
-                "guard.min_rejections",
-                f64::from(g.min_rejections),
-                g.min_rejections >= 1,
-                "≥ 1",
+                "report_interval_s",
+                self.report_interval_s,
+                self.report_interval_s >= least_s,
+                "≥ 0.001 s",
             ),
-            (
-                "guard.consecutive",
-                f64::from(g.consecutive),
-                g.consecutive >= 1,
-                "≥ 1",
-            ),
-            ("guard.quorum", g.quorum as f64, g.quorum >= 1, "≥ 1"),
             ("guard.inflation", g.inflation, g.inflation > 1.0, "> 1"),
             (
                 "guard.refute_sigma",
@@ -541,10 +518,8 @@ impl TrackConfig {
                 "≥ 0",
             ),
         ];
-        match checks
-            .into_iter()
-            .find(|(_, v, ok, _)| !(*ok && v.is_finite()))
-        {
+        let mut all = others.into_iter().chain(positive).chain(counts);
+        match all.find(|(_, v, ok, _)| !(*ok && v.is_finite())) {
             Some((key, value, _, allowed)) => Err(TrackError::Value {
                 key,
                 value,
@@ -566,6 +541,7 @@ fn exactly<'de, D: serde::Deserializer<'de>, const N: usize>(d: D) -> Result<[f6
         .map_err(|_| serde::de::Error::invalid_length(found, &format!("{N} numbers").as_str()))
 }
 
+/// One number for all three axes, or three.
 fn one_or_three<'de, D: serde::Deserializer<'de>>(d: D) -> Result<[f64; 3], D::Error> {
     #[derive(Deserialize)]
     #[serde(untagged)]
